@@ -1,0 +1,29 @@
+#!/usr/bin/env bash
+# Installs every Debian package dexmpc needs; skips those already present.
+# Uses sudo only when not root.
+set -euo pipefail
+
+packages=(
+  g++ cmake ninja-build
+  libmujoco-dev libqhull-dev   # MuJoCo 2.2.2; its CMake package needs qhull's headers
+  libeigen3-dev libceres-dev   # linear algebra; calibration least squares
+  libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev
+  libglfw3-dev xvfb xauth libgl1-mesa-dri   # viewer and headless rendering
+  ffmpeg                       # videos
+  python3 python3-matplotlib   # plots (Debian's python3, /usr/bin/python3)
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+if [ ${#missing[@]} -eq 0 ]; then
+  exit 0
+fi
+sudo=""
+if [ "$(id -u)" -ne 0 ]; then sudo="sudo"; fi
+echo "install_deps: installing ${missing[*]}"
+$sudo apt-get update -qq
+DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq "${missing[@]}"
