@@ -64,6 +64,7 @@ file(GLOB app_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/dexmpc/*.cc)
 add_executable(dexmpc_cli ${app_sources})
 set_target_properties(dexmpc_cli PROPERTIES OUTPUT_NAME dexmpc)
 target_link_libraries(dexmpc_cli PRIVATE dexmpc CLI11::CLI11)
+target_include_directories(dexmpc_cli PRIVATE ${PROJECT_SOURCE_DIR})
 
 # Tests: every tests/<area>/<name>_test.cc is one executable linked to dexmpc_<area>.
 # Names ending in _scenario_test are closed-loop runs (label "scenario": release build only);

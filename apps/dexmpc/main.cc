@@ -1,9 +1,23 @@
 // dexmpc: the command-line program. Each subcommand lives in a file of its own.
+#include <cstdio>
+#include <exception>
+
 #include <CLI/CLI.hpp>
+
+#include "apps/dexmpc/commands.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"dexmpc: receding-horizon optimal control of dexterous manipulation"};
   app.require_subcommand(1);
-  CLI11_PARSE(app, argc, argv);
+  dexmpc::AddInfoCommand(app);
+  dexmpc::AddPlanCommand(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "dexmpc: %s\n", e.what());
+    return 1;
+  }
   return 0;
 }

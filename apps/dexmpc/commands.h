@@ -1,0 +1,11 @@
+// The subcommands of the dexmpc program; each is defined in command_<name>.cc.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+namespace dexmpc {
+
+void AddInfoCommand(CLI::App& app);
+void AddPlanCommand(CLI::App& app);
+
+}  // namespace dexmpc

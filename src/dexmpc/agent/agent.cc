@@ -1,0 +1,113 @@
+#include "dexmpc/agent/agent.h"
+
+#include <chrono>
+
+#include "dexmpc/core/timer.h"
+
+namespace dexmpc {
+
+Agent::Agent(Planner* planner, AgentSettings settings) : planner_(planner), settings_(settings) {
+  exchange_.Allocate([this](Policy* p) { planner_->AllocatePolicy(p); });
+  updates_.reserve(settings_.report_capacity);
+}
+
+Agent::~Agent() { Stop(); }
+
+void Agent::SetState(const PlannerState& state) {
+  std::lock_guard<std::mutex> lock(state_mutex_);
+  if (!has_state_) {
+    latest_ = state;  // first call sizes the buffers
+    working_ = state;
+  } else {
+    latest_.time = state.time;
+    std::copy(state.state.begin(), state.state.end(), latest_.state.begin());
+    std::copy(state.mocap_pos.begin(), state.mocap_pos.end(), latest_.mocap_pos.begin());
+    std::copy(state.mocap_quat.begin(), state.mocap_quat.end(), latest_.mocap_quat.begin());
+  }
+  has_state_ = true;
+}
+
+void Agent::Record(const AgentUpdate& update) {
+  std::lock_guard<std::mutex> lock(report_mutex_);
+  if (updates_.size() < updates_.capacity()) updates_.push_back(update);
+}
+
+void Agent::TakeUpdates(std::vector<AgentUpdate>* out) {
+  std::lock_guard<std::mutex> lock(report_mutex_);
+  out->insert(out->end(), updates_.begin(), updates_.end());
+  updates_.clear();
+}
+
+void Agent::PlanOnce(double state_time) {
+  {
+    std::lock_guard<std::mutex> lock(state_mutex_);
+    working_.time = latest_.time;
+    std::copy(latest_.state.begin(), latest_.state.end(), working_.state.begin());
+    std::copy(latest_.mocap_pos.begin(), latest_.mocap_pos.end(), working_.mocap_pos.begin());
+    std::copy(latest_.mocap_quat.begin(), latest_.mocap_quat.end(), working_.mocap_quat.begin());
+  }
+  planner_->SetState(working_);
+  pending_.report = planner_->Iterate();
+  pending_.state_time = state_time;
+  pending_.update = ++update_count_;
+  planner_->GetPolicy(exchange_.back());
+}
+
+bool Agent::Tick(double t) {
+  if (settings_.mode != AgentMode::kLockstep) return false;
+  {
+    std::lock_guard<std::mutex> lock(state_mutex_);
+    if (!has_state_) return false;
+  }
+  bool published = false;
+  // a small tolerance keeps float sums of timesteps from slipping a tick
+  constexpr double kSlack = 1e-9;
+  if (busy_ && t + kSlack >= ready_time_) {
+    pending_.publish_time = t;
+    exchange_.Publish();
+    Record(pending_);
+    busy_ = false;
+    published = true;
+  }
+  if (!busy_) {
+    PlanOnce(t);
+    ready_time_ = t + settings_.latency;
+    busy_ = true;
+  }
+  return published;
+}
+
+void Agent::ThreadLoop() {
+  while (running_.load()) {
+    double state_time;
+    {
+      std::lock_guard<std::mutex> lock(state_mutex_);
+      if (!has_state_) {
+        state_time = -1;
+      } else {
+        state_time = latest_.time;
+      }
+    }
+    if (state_time < 0) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+      continue;
+    }
+    Stopwatch watch;
+    PlanOnce(state_time);
+    pending_.publish_time = state_time + watch.ElapsedMs() * 1e-3;
+    exchange_.Publish();
+    Record(pending_);
+  }
+}
+
+void Agent::Start() {
+  if (settings_.mode != AgentMode::kRealTime || running_.exchange(true)) return;
+  thread_ = std::thread([this] { ThreadLoop(); });
+}
+
+void Agent::Stop() {
+  if (!running_.exchange(false)) return;
+  if (thread_.joinable()) thread_.join();
+}
+
+}  // namespace dexmpc

@@ -1,0 +1,435 @@
+#include "dexmpc/estimation/marker_labeling.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include <Eigen/Geometry>
+
+namespace dexmpc {
+namespace {
+
+// columns gathered for a fit; a fixed capacity keeps fits off the heap.
+using MarkerColumns =
+    Eigen::Matrix<double, 3, Eigen::Dynamic, Eigen::ColMajor, 3, kMaxLayoutMarkers>;
+
+constexpr int EdgeIndex(int i, int j) { return i * kMaxLayoutMarkers + j; }
+
+// Whether hypothesis a beats b: more markers, then a smaller residual.
+template <typename T>
+bool Better(const T& a, const T& b) {
+  if (a.num_matched != b.num_matched) return a.num_matched > b.num_matched;
+  return a.fit.rms_residual < b.fit.rms_residual;
+}
+
+void CheckSettings(const LabelingSettings& s) {
+  const auto positive = [](double value) { return std::isfinite(value) && value > 0.0; };
+  if (!positive(s.distance_tolerance) || !positive(s.association_gate) ||
+      !positive(s.max_marker_residual) || !positive(s.max_rms_residual) ||
+      !positive(s.prior_gate) || !positive(s.marker_noise)) {
+    throw std::invalid_argument("LabelingSettings: tolerances, gates and noise must be positive");
+  }
+  if (!std::isfinite(s.ambiguity_ratio) || s.ambiguity_ratio < 1.0) {
+    throw std::invalid_argument("LabelingSettings: ambiguity_ratio must be at least 1");
+  }
+  if (s.min_markers < 3 || s.min_markers > kMaxLayoutMarkers) {
+    throw std::invalid_argument("LabelingSettings: min_markers must be in [3, " +
+                                std::to_string(kMaxLayoutMarkers) + "]");
+  }
+  if (s.max_hypotheses < 1) {
+    throw std::invalid_argument("LabelingSettings: max_hypotheses must be at least 1");
+  }
+}
+
+}  // namespace
+
+std::string_view LabelStatusName(LabelStatus status) {
+  switch (status) {
+    case LabelStatus::kFound:
+      return "found";
+    case LabelStatus::kTooFewMarkers:
+      return "too few markers";
+    case LabelStatus::kAmbiguous:
+      return "ambiguous";
+    case LabelStatus::kNotFound:
+      return "not found";
+  }
+  return "unknown";
+}
+
+MarkerLabeler::MarkerLabeler(std::vector<MarkerLayout> layouts, const LabelingSettings& settings)
+    : settings_(settings), edge_pairs_(kMaxLayoutMarkers * kMaxLayoutMarkers) {
+  CheckSettings(settings_);
+  bodies_.reserve(layouts.size());
+  for (MarkerLayout& layout : layouts) {
+    const int n = static_cast<int>(layout.points.cols());
+    const std::string where = "marker layout '" + layout.name + "': ";
+    if (n < 3 || n > kMaxLayoutMarkers) {
+      throw std::invalid_argument(where + "has " + std::to_string(n) + " markers, needs 3 to " +
+                                  std::to_string(kMaxLayoutMarkers));
+    }
+    if (!layout.points.allFinite()) throw std::invalid_argument(where + "non-finite marker");
+    if (!FitRigidTransform(layout.points, layout.points).ok()) {
+      throw std::invalid_argument(where + "markers are collinear");
+    }
+    Body body;
+    body.num_markers = n;
+    for (int i = 0; i < n; ++i) {
+      for (int j = 0; j < n; ++j) {
+        body.distance[i][j] = (layout.points.col(i) - layout.points.col(j)).norm();
+        if (i < j && body.distance[i][j] <= 2.0 * settings_.association_gate) {
+          throw std::invalid_argument(where + "markers " + std::to_string(i) + " and " +
+                                      std::to_string(j) +
+                                      " are closer than twice the association gate");
+        }
+      }
+    }
+    // triangles by their smallest altitude, so well-conditioned seeds come first.
+    std::vector<std::pair<double, Triangle>> ranked;
+    for (int i = 0; i < n; ++i) {
+      for (int j = i + 1; j < n; ++j) {
+        for (int k = j + 1; k < n; ++k) {
+          const Eigen::Vector3d a = layout.points.col(i);
+          const Eigen::Vector3d b = layout.points.col(j);
+          const Eigen::Vector3d c = layout.points.col(k);
+          MarkerColumns corners(3, 3);
+          corners << a, b, c;
+          if (!FitRigidTransform(corners, corners).ok()) continue;
+          const double twice_area = (b - a).cross(c - a).norm();
+          const double longest =
+              std::max({body.distance[i][j], body.distance[i][k], body.distance[j][k]});
+          ranked.emplace_back(twice_area / longest, Triangle{i, j, k});
+        }
+      }
+    }
+    std::stable_sort(ranked.begin(), ranked.end(),
+                     [](const auto& x, const auto& y) { return x.first > y.first; });
+    for (const auto& [altitude, triangle] : ranked) body.triangles.push_back(triangle);
+    body.layout = std::move(layout);
+    bodies_.push_back(std::move(body));
+  }
+  constexpr int kTypicalPoints = 64;
+  distances_.reserve(kTypicalPoints * kTypicalPoints);
+  available_.reserve(kTypicalPoints);
+  hypotheses_.reserve(64);
+  committed_.reserve(bodies_.size());
+  for (auto& pairs : edge_pairs_) pairs.reserve(16);
+}
+
+BodyLabels MarkerLabeler::LabelBody(int body, const Eigen::Ref<const Eigen::Matrix3Xd>& points,
+                                    const std::optional<RigidPose>& prior) {
+  const Body& model = bodies_.at(body);
+  PrepareFrame(points);
+  return Search(model, points, prior);
+}
+
+std::vector<BodyLabels> MarkerLabeler::LabelFrame(
+    const Eigen::Ref<const Eigen::Matrix3Xd>& points,
+    std::span<const std::optional<RigidPose>> priors) {
+  std::vector<BodyLabels> labels;
+  LabelFrame(points, priors, &labels);
+  return labels;
+}
+
+void MarkerLabeler::LabelFrame(const Eigen::Ref<const Eigen::Matrix3Xd>& points,
+                               std::span<const std::optional<RigidPose>> priors,
+                               std::vector<BodyLabels>* labels) {
+  const int num_bodies = this->num_bodies();
+  if (!priors.empty() && static_cast<int>(priors.size()) != num_bodies) {
+    throw std::invalid_argument("MarkerLabeler::LabelFrame: " + std::to_string(priors.size()) +
+                                " priors for " + std::to_string(num_bodies) + " bodies");
+  }
+  const auto prior = [&priors](int b) -> const std::optional<RigidPose>& {
+    static const std::optional<RigidPose> kNone;
+    return priors.empty() ? kNone : priors[b];
+  };
+  PrepareFrame(points);
+  labels->resize(num_bodies);
+  committed_.assign(num_bodies, 0);
+  for (int b = 0; b < num_bodies; ++b) (*labels)[b] = Search(bodies_[b], points, prior(b));
+
+  // commit the most confident found body, take its points away from the others
+  // and search again for those that used them (or were ambiguous).
+  while (true) {
+    int best = -1;
+    for (int b = 0; b < num_bodies; ++b) {
+      if (committed_[b] || (*labels)[b].status != LabelStatus::kFound) continue;
+      if (best < 0 || Better((*labels)[b], (*labels)[best])) best = b;
+    }
+    if (best < 0) break;
+    committed_[best] = 1;
+    for (const int point : (*labels)[best].point_of_marker) {
+      if (point != kMissingMarker) available_[point] = 0;
+    }
+    for (int b = 0; b < num_bodies; ++b) {
+      if (committed_[b]) continue;
+      const BodyLabels& current = (*labels)[b];
+      bool search_again = current.status == LabelStatus::kAmbiguous;
+      if (current.status == LabelStatus::kFound) {
+        for (const int point : current.point_of_marker) {
+          if (point != kMissingMarker && !available_[point]) search_again = true;
+        }
+      }
+      if (search_again) (*labels)[b] = Search(bodies_[b], points, prior(b));
+    }
+  }
+}
+
+void MarkerLabeler::PrepareFrame(const Eigen::Ref<const Eigen::Matrix3Xd>& points) {
+  num_points_ = static_cast<int>(points.cols());
+  distances_.resize(static_cast<size_t>(num_points_) * num_points_);
+  available_.assign(num_points_, 0);
+  for (int a = 0; a < num_points_; ++a) {
+    // a non-finite point can match nothing.
+    available_[a] = points.col(a).allFinite() ? 1 : 0;
+    for (int b = 0; b < num_points_; ++b) {
+      distances_[a * num_points_ + b] = (points.col(a) - points.col(b)).norm();
+    }
+  }
+}
+
+BodyLabels MarkerLabeler::Search(const Body& body, const Eigen::Ref<const Eigen::Matrix3Xd>& points,
+                                 const std::optional<RigidPose>& prior) {
+  BodyLabels result;
+  const int n = body.num_markers;
+  const double tolerance = settings_.distance_tolerance;
+  const auto found = [&](const Hypothesis& h) {
+    result.status = LabelStatus::kFound;
+    result.point_of_marker = h.point_of_marker;
+    result.num_matched = h.num_matched;
+    result.fit = h.fit;
+    return result;
+  };
+
+  // a complete body near its prior pose needs no search.
+  if (prior.has_value()) {
+    Hypothesis h;
+    if (Refine(body, points, prior->rotation, prior->position, settings_.prior_gate, &h) &&
+        h.num_matched == n) {
+      result.num_hypotheses = 1;
+      return found(h);
+    }
+  }
+
+  // measured pairs whose distance matches each layout edge.
+  bool any_edge = false;
+  for (int i = 0; i < n; ++i) {
+    for (int j = i + 1; j < n; ++j) edge_pairs_[EdgeIndex(i, j)].clear();
+  }
+  for (int a = 0; a < num_points_; ++a) {
+    if (!available_[a]) continue;
+    for (int b = a + 1; b < num_points_; ++b) {
+      if (!available_[b]) continue;
+      const double d = Distance(a, b);
+      for (int i = 0; i < n; ++i) {
+        for (int j = i + 1; j < n; ++j) {
+          if (std::abs(d - body.distance[i][j]) <= tolerance) {
+            edge_pairs_[EdgeIndex(i, j)].emplace_back(a, b);
+            any_edge = true;
+          }
+        }
+      }
+    }
+  }
+
+  // every measured triangle congruent to a layout triangle seeds a hypothesis.
+  hypotheses_.clear();
+  int num_verified = 0;
+  const auto collect = [&]() {
+    for (const Triangle& t : body.triangles) {
+      for (const auto& [first, second] : edge_pairs_[EdgeIndex(t.i, t.j)]) {
+        for (int flip = 0; flip < 2; ++flip) {
+          const int pa = flip ? second : first;
+          const int pb = flip ? first : second;
+          for (int pc = 0; pc < num_points_; ++pc) {
+            if (!available_[pc] || pc == pa || pc == pb) continue;
+            if (std::abs(Distance(pa, pc) - body.distance[t.i][t.k]) > tolerance ||
+                std::abs(Distance(pb, pc) - body.distance[t.j][t.k]) > tolerance) {
+              continue;
+            }
+            const bool known =
+                std::any_of(hypotheses_.begin(), hypotheses_.end(), [&](const auto& h) {
+                  return h.point_of_marker[t.i] == pa && h.point_of_marker[t.j] == pb &&
+                         h.point_of_marker[t.k] == pc;
+                });
+            if (known) continue;
+            if (num_verified++ >= settings_.max_hypotheses) return;
+
+            MarkerColumns layout_corners(3, 3);
+            MarkerColumns measured_corners(3, 3);
+            layout_corners << body.layout.points.col(t.i), body.layout.points.col(t.j),
+                body.layout.points.col(t.k);
+            measured_corners << points.col(pa), points.col(pb), points.col(pc);
+            const RigidFit seed = FitRigidTransform(layout_corners, measured_corners);
+            if (!seed.ok()) continue;
+            Hypothesis h;
+            if (!Refine(body, points, seed.rotation, seed.position, settings_.association_gate,
+                        &h)) {
+              continue;
+            }
+            const bool duplicate = std::any_of(
+                hypotheses_.begin(), hypotheses_.end(),
+                [&](const auto& other) { return other.point_of_marker == h.point_of_marker; });
+            if (!duplicate) hypotheses_.push_back(h);
+          }
+        }
+      }
+    }
+  };
+  collect();
+
+  result.num_hypotheses = static_cast<int>(hypotheses_.size());
+  if (hypotheses_.empty()) {
+    result.status = any_edge ? LabelStatus::kTooFewMarkers : LabelStatus::kNotFound;
+    return result;
+  }
+  const auto best_it = std::min_element(hypotheses_.begin(), hypotheses_.end(),
+                                        [](const auto& a, const auto& b) { return Better(a, b); });
+  const Hypothesis& best = *best_it;
+  if (best.num_matched < settings_.min_markers) {
+    result.status = LabelStatus::kTooFewMarkers;
+    return result;
+  }
+
+  // rivals: other assignments with as many markers that are nearly as likely.
+  const auto squared_residuals = [](const Hypothesis& h) {
+    return h.num_matched * h.fit.rms_residual * h.fit.rms_residual;
+  };
+  const double margin =
+      2.0 * settings_.marker_noise * settings_.marker_noise * std::log(settings_.ambiguity_ratio);
+  int num_rivals = 0;
+  int num_consistent = 0;
+  const Hypothesis* consistent = nullptr;
+  for (const Hypothesis& h : hypotheses_) {
+    const bool rival = &h == &best || (h.num_matched == best.num_matched &&
+                                       squared_residuals(h) < squared_residuals(best) + margin);
+    if (!rival) continue;
+    ++num_rivals;
+    if (prior.has_value() && ConsistentWithPrior(body, points, h, *prior)) {
+      ++num_consistent;
+      consistent = &h;
+    }
+  }
+  if (num_rivals == 1) return found(best);
+  if (num_consistent == 1) return found(*consistent);
+  result.status = LabelStatus::kAmbiguous;
+  return result;
+}
+
+bool MarkerLabeler::Refine(const Body& body, const Eigen::Ref<const Eigen::Matrix3Xd>& points,
+                           const Eigen::Matrix3d& rotation, const Eigen::Vector3d& position,
+                           double first_gate, Hypothesis* hypothesis) const {
+  const int n = body.num_markers;
+  std::array<int, kMaxLayoutMarkers> point_of_marker;
+  int count = Associate(body, points, rotation, position, first_gate, &point_of_marker);
+
+  const auto fit_matched = [&]() {
+    MarkerColumns layout_points(3, count);
+    MarkerColumns measured_points(3, count);
+    int column = 0;
+    for (int i = 0; i < n; ++i) {
+      if (point_of_marker[i] == kMissingMarker) continue;
+      layout_points.col(column) = body.layout.points.col(i);
+      measured_points.col(column) = points.col(point_of_marker[i]);
+      ++column;
+    }
+    return FitRigidTransform(layout_points, measured_points);
+  };
+
+  // fit, gather the markers the fitted pose predicts, fit again.
+  if (count < 3) return false;
+  RigidFit fit = fit_matched();
+  if (!fit.ok()) return false;
+  count = Associate(body, points, fit.rotation, fit.position, settings_.association_gate,
+                    &point_of_marker);
+  if (count < 3) return false;
+  fit = fit_matched();
+  if (!fit.ok()) return false;
+
+  // drop the worst marker while any residual is above noise level.
+  while (true) {
+    int worst = kMissingMarker;
+    double worst_residual = 0.0;
+    for (int i = 0; i < n; ++i) {
+      if (point_of_marker[i] == kMissingMarker) continue;
+      const double residual =
+          (fit.rotation * body.layout.points.col(i) + fit.position - points.col(point_of_marker[i]))
+              .norm();
+      if (residual > worst_residual) {
+        worst_residual = residual;
+        worst = i;
+      }
+    }
+    if (worst_residual <= settings_.max_marker_residual) break;
+    if (count <= 3) return false;
+    point_of_marker[worst] = kMissingMarker;
+    --count;
+    fit = fit_matched();
+    if (!fit.ok()) return false;
+  }
+  if (fit.rms_residual > settings_.max_rms_residual) return false;
+
+  hypothesis->point_of_marker = point_of_marker;
+  hypothesis->num_matched = count;
+  hypothesis->fit = fit;
+  return true;
+}
+
+int MarkerLabeler::Associate(const Body& body, const Eigen::Ref<const Eigen::Matrix3Xd>& points,
+                             const Eigen::Matrix3d& rotation, const Eigen::Vector3d& position,
+                             double gate,
+                             std::array<int, kMaxLayoutMarkers>* point_of_marker) const {
+  const int n = body.num_markers;
+  std::array<double, kMaxLayoutMarkers> squared_distance{};
+  point_of_marker->fill(kMissingMarker);
+  for (int i = 0; i < n; ++i) {
+    const Eigen::Vector3d predicted = rotation * body.layout.points.col(i) + position;
+    double nearest = gate * gate;
+    for (int c = 0; c < num_points_; ++c) {
+      if (!available_[c]) continue;
+      const double d2 = (points.col(c) - predicted).squaredNorm();
+      if (d2 <= nearest) {
+        nearest = d2;
+        (*point_of_marker)[i] = c;
+      }
+    }
+    squared_distance[i] = nearest;
+  }
+  // a point claimed by two markers stays with the closer one.
+  for (int i = 0; i < n; ++i) {
+    for (int j = i + 1; j < n; ++j) {
+      const int point = (*point_of_marker)[i];
+      if (point == kMissingMarker || point != (*point_of_marker)[j]) continue;
+      if (squared_distance[j] < squared_distance[i]) {
+        (*point_of_marker)[i] = kMissingMarker;
+      } else {
+        (*point_of_marker)[j] = kMissingMarker;
+      }
+    }
+  }
+  return static_cast<int>(std::count_if(point_of_marker->begin(), point_of_marker->begin() + n,
+                                        [](int point) { return point != kMissingMarker; }));
+}
+
+bool MarkerLabeler::ConsistentWithPrior(const Body& body,
+                                        const Eigen::Ref<const Eigen::Matrix3Xd>& points,
+                                        const Hypothesis& hypothesis,
+                                        const RigidPose& prior) const {
+  for (int i = 0; i < body.num_markers; ++i) {
+    const int point = hypothesis.point_of_marker[i];
+    if (point == kMissingMarker) continue;
+    const Eigen::Vector3d predicted = prior.rotation * body.layout.points.col(i) + prior.position;
+    if ((points.col(point) - predicted).norm() > settings_.prior_gate) return false;
+  }
+  return true;
+}
+
+BodyLabels LabelMarkers(const MarkerLayout& layout,
+                        const Eigen::Ref<const Eigen::Matrix3Xd>& points,
+                        const LabelingSettings& settings, const std::optional<RigidPose>& prior) {
+  MarkerLabeler labeler({layout}, settings);
+  return labeler.LabelBody(0, points, prior);
+}
+
+}  // namespace dexmpc

@@ -1,0 +1,197 @@
+// Labeling of unlabeled motion-capture markers: which measured point is which
+// marker of which rigid body, and the pose of each body that was found.
+//
+// Each body has a known layout of 3 to 8 markers in its own frame. Pairwise
+// distances do not depend on the pose, so triangles of measured points whose
+// side lengths match a layout triangle (within a tolerance) seed pose
+// hypotheses. Each hypothesis is fitted by Procrustes, extended to the other
+// markers it predicts, refitted and kept only if its residuals are at noise
+// level. The hypothesis with the most markers (then the smallest residual) wins;
+// a different hypothesis that is as good makes the body ambiguous.
+#pragma once
+
+#include <array>
+#include <optional>
+#include <span>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "dexmpc/estimation/procrustes.h"
+
+namespace dexmpc {
+
+// The largest number of markers a layout may have.
+inline constexpr int kMaxLayoutMarkers = 8;
+// The label of a layout marker that was not seen in the frame.
+inline constexpr int kMissingMarker = -1;
+
+// The markers of one rigid body: column i is marker i in the body frame (metres).
+struct MarkerLayout {
+  std::string name;
+  Eigen::Matrix3Xd points;
+};
+
+// Tolerances of the search. Lengths are in metres; the defaults suit markers
+// measured with about 0.3 mm noise per coordinate.
+struct LabelingSettings {
+  // Largest difference between a measured and a layout distance for a triangle
+  // of measured points to seed a hypothesis.
+  double distance_tolerance = 0.003;
+  // Largest distance from a marker predicted by a hypothesis to the measured
+  // point taken for it.
+  double association_gate = 0.003;
+  // Largest residual |R b + p - m| of any marker of an accepted hypothesis.
+  double max_marker_residual = 0.0015;
+  // Largest RMS residual of an accepted hypothesis.
+  double max_rms_residual = 0.001;
+  // Fewest matched markers for a body to count as found (at least 3).
+  int min_markers = 3;
+  // Standard deviation of the measurement noise per coordinate.
+  double marker_noise = 0.0003;
+  // Two different hypotheses with the same number of markers are ambiguous
+  // unless, under Gaussian noise of std marker_noise, the better one is more
+  // likely by at least this factor; i.e. unless their sums of squared residuals
+  // differ by more than 2 marker_noise^2 ln(ambiguity_ratio). The default
+  // makes two true fits (as of two identical bodies) ambiguous in all but about
+  // 0.3% of frames with 3 markers each.
+  double ambiguity_ratio = 1000.0;
+  // Largest distance from a marker predicted by the prior pose to a measured
+  // point for that point to be consistent with the prior.
+  double prior_gate = 0.01;
+  // Bound on the hypotheses verified for one body in one frame.
+  int max_hypotheses = 512;
+};
+
+// The outcome for one body in one frame.
+enum class LabelStatus {
+  kFound,          // a unique hypothesis with at least min_markers markers
+  kTooFewMarkers,  // no pose: some points match part of the layout, too few for a pose
+  kAmbiguous,      // several different hypotheses fit equally well
+  kNotFound,       // no points consistent with the layout
+};
+
+// A short lowercase name for the status, such as "too few markers".
+std::string_view LabelStatusName(LabelStatus status);
+
+// A body pose: a point b in the body frame is at rotation * b + position.
+struct RigidPose {
+  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();
+};
+
+// The labels of one body in one frame. Labels and pose are set only when status
+// is kFound; otherwise every label is kMissingMarker and fit is not ok.
+struct BodyLabels {
+  LabelStatus status = LabelStatus::kNotFound;
+  // point_of_marker[i] is the column of the frame holding layout marker i, or
+  // kMissingMarker; entries from the layout size on are kMissingMarker.
+  std::array<int, kMaxLayoutMarkers> point_of_marker = MissingLabels();
+  // How many layout markers were matched to points.
+  int num_matched = 0;
+  // How many distinct hypotheses passed verification (a diagnostic).
+  int num_hypotheses = 0;
+  // The Procrustes fit of the matched markers: the pose of the body.
+  RigidFit fit;
+
+  static constexpr std::array<int, kMaxLayoutMarkers> MissingLabels() {
+    std::array<int, kMaxLayoutMarkers> labels{};
+    labels.fill(kMissingMarker);
+    return labels;
+  }
+};
+
+// Labels the markers of a fixed set of bodies. Keeps scratch buffers between
+// frames, so one labeler must not be used by two threads at once.
+class MarkerLabeler {
+ public:
+  // Throws std::invalid_argument when a layout has fewer than 3 or more than
+  // kMaxLayoutMarkers markers, non-finite or collinear markers, or two markers
+  // closer than twice the association gate; or when the settings are invalid.
+  explicit MarkerLabeler(std::vector<MarkerLayout> layouts, const LabelingSettings& settings = {});
+
+  int num_bodies() const { return static_cast<int>(bodies_.size()); }
+  const MarkerLayout& layout(int body) const { return bodies_.at(body).layout; }
+  const LabelingSettings& settings() const { return settings_; }
+
+  // Labels one body in a frame whose columns are the measured points (in any
+  // order, possibly with other bodies' markers and spurious points), ignoring
+  // the other bodies. A prior pose (say, the previous frame's) lets a complete
+  // body be found without the full search and breaks ties between hypotheses;
+  // without it the full search runs.
+  BodyLabels LabelBody(int body, const Eigen::Ref<const Eigen::Matrix3Xd>& points,
+                       const std::optional<RigidPose>& prior = std::nullopt);
+
+  // Labels every body in one frame; each measured point goes to at most one
+  // body. Bodies are committed most confident first (most markers, then lowest
+  // residual), and the others are searched again among the points left. priors
+  // is empty or holds one optional pose per body (else std::invalid_argument).
+  std::vector<BodyLabels> LabelFrame(const Eigen::Ref<const Eigen::Matrix3Xd>& points,
+                                     std::span<const std::optional<RigidPose>> priors = {});
+
+  // As above, writing into labels (resized to num_bodies()) to reuse its storage.
+  void LabelFrame(const Eigen::Ref<const Eigen::Matrix3Xd>& points,
+                  std::span<const std::optional<RigidPose>> priors,
+                  std::vector<BodyLabels>* labels);
+
+ private:
+  struct Triangle {
+    int i, j, k;
+  };
+  struct Body {
+    MarkerLayout layout;
+    int num_markers = 0;
+    // layout distances, distance[i][j].
+    std::array<std::array<double, kMaxLayoutMarkers>, kMaxLayoutMarkers> distance{};
+    // non-degenerate marker triangles, best conditioned first.
+    std::vector<Triangle> triangles;
+  };
+  struct Hypothesis {
+    std::array<int, kMaxLayoutMarkers> point_of_marker;
+    int num_matched = 0;
+    RigidFit fit;
+  };
+
+  // Fills distances_ for the frame and marks every point available.
+  void PrepareFrame(const Eigen::Ref<const Eigen::Matrix3Xd>& points);
+  double Distance(int a, int b) const { return distances_[a * num_points_ + b]; }
+  // Labels one body among the available points of the prepared frame.
+  BodyLabels Search(const Body& body, const Eigen::Ref<const Eigen::Matrix3Xd>& points,
+                    const std::optional<RigidPose>& prior);
+  // Grows a pose into a verified hypothesis: takes the available point nearest
+  // each predicted marker (within first_gate, then association_gate), refits,
+  // drops markers with large residuals. Returns false if it is not acceptable.
+  bool Refine(const Body& body, const Eigen::Ref<const Eigen::Matrix3Xd>& points,
+              const Eigen::Matrix3d& rotation, const Eigen::Vector3d& position, double first_gate,
+              Hypothesis* hypothesis) const;
+  // Takes, for each predicted marker, the nearest available point within gate;
+  // a point nearest to two markers goes to the closer one. Returns the count.
+  int Associate(const Body& body, const Eigen::Ref<const Eigen::Matrix3Xd>& points,
+                const Eigen::Matrix3d& rotation, const Eigen::Vector3d& position, double gate,
+                std::array<int, kMaxLayoutMarkers>* point_of_marker) const;
+  // Whether every matched point lies within prior_gate of the prior's prediction.
+  bool ConsistentWithPrior(const Body& body, const Eigen::Ref<const Eigen::Matrix3Xd>& points,
+                           const Hypothesis& hypothesis, const RigidPose& prior) const;
+
+  std::vector<Body> bodies_;
+  LabelingSettings settings_;
+
+  // scratch, kept to avoid allocating every frame.
+  int num_points_ = 0;
+  std::vector<double> distances_;
+  std::vector<char> available_;
+  std::vector<std::vector<std::pair<int, int>>> edge_pairs_;
+  std::vector<Hypothesis> hypotheses_;
+  std::vector<char> committed_;
+};
+
+// Labels one body with a labeler of its own (convenient, but allocates).
+BodyLabels LabelMarkers(const MarkerLayout& layout,
+                        const Eigen::Ref<const Eigen::Matrix3Xd>& points,
+                        const LabelingSettings& settings = {},
+                        const std::optional<RigidPose>& prior = std::nullopt);
+
+}  // namespace dexmpc

@@ -1,0 +1,238 @@
+#include "dexmpc/planners/ilqg/ilqg_planner.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "dexmpc/core/state.h"
+#include "dexmpc/core/timer.h"
+#include "dexmpc/planners/ilqg/rollout.h"
+
+namespace dexmpc {
+
+IlqgPlanner::IlqgPlanner(const Task& task, const IlqgSettings& settings, int threads)
+    : model_(CopyModel(task.model.get())),
+      cost_(task.cost),
+      settings_(settings),
+      pool_(std::max(1, threads)) {
+  mjModel* m = model_.get();
+  if (settings_.timestep > 0) m->opt.timestep = settings_.timestep;
+  if (settings_.mpr_tolerance > 0) m->opt.mpr_tolerance = settings_.mpr_tolerance;
+  const int n = settings_.horizon;
+  const int nx = TangentDim(m);
+  for (int w = 0; w < pool_.size(); ++w) {
+    data_.push_back(MakeData(m));
+    knot_work_.emplace_back();
+    knot_work_.back().Allocate(m);
+  }
+  state_.Allocate(m);
+  warmstart0_.assign(m->nv, 0.0);
+  last_policy_.Allocate(m, n);
+  for (int w = 0; w < pool_.size(); ++w) policy_work_.emplace_back(last_policy_.WorkSize(), 0.0);
+  nominal_ = std::make_unique<Trajectory>();
+  nominal_->Allocate(m, cost_, n);
+  // step sizes alpha = 10^linspace(0, min_exponent, steps)
+  const int steps = settings_.line_search_steps;
+  for (int i = 0; i < steps; ++i) {
+    const double e = steps == 1 ? 0.0 : settings_.line_search_min_exponent * i / (steps - 1);
+    alphas_.push_back(std::pow(10.0, e));
+    candidates_.push_back(std::make_unique<Trajectory>());
+    candidates_.back()->Allocate(m, cost_, n);
+  }
+  knots_.resize(n + 1);
+  for (KnotDerivatives& k : knots_) k.Allocate(nx, m->nu);
+  u_nominal_.assign(n, Eigen::VectorXd::Zero(m->nu));
+  lower_.setConstant(m->nu, -std::numeric_limits<double>::infinity());
+  upper_.setConstant(m->nu, std::numeric_limits<double>::infinity());
+  for (int i = 0; i < m->nu; ++i) {
+    if (m->actuator_ctrllimited[i]) {
+      lower_[i] = m->actuator_ctrlrange[2 * i];
+      upper_[i] = m->actuator_ctrlrange[2 * i + 1];
+    }
+  }
+  backward_.Allocate(nx, m->nu, n);
+  gains_.assign(n * m->nu * nx, 0.0);
+  mu_ = settings_.regularization_init;
+}
+
+void IlqgPlanner::SetState(const PlannerState& state) {
+  state_.time = state.time;
+  std::copy(state.state.begin(), state.state.end(), state_.state.begin());
+  std::copy(state.mocap_pos.begin(), state.mocap_pos.end(), state_.mocap_pos.begin());
+  std::copy(state.mocap_quat.begin(), state.mocap_quat.end(), state_.mocap_quat.begin());
+  for (DataPtr& d : data_) state_.ApplyMocap(d.get());
+  has_state_ = true;
+}
+
+void IlqgPlanner::Reset() {
+  has_plan_ = false;
+  mu_ = settings_.regularization_init;
+  mu_factor_ = 1;
+  std::fill(warmstart0_.begin(), warmstart0_.end(), 0.0);
+}
+
+void IlqgPlanner::WarmStart() {
+  const mjModel* m = model_.get();
+  mjData* d = data_[0].get();
+  double* work = policy_work_[0].data();
+  const double t0 = state_.time;
+  const double dt = m->opt.timestep;
+  // the last plan, shifted to the new start time, with its feedback from the new state
+  Rollout(m, d, cost_, t0, state_.state.data(), warmstart0_.data(),
+          [&](int t, const double* x, double* u) {
+            if (has_plan_) {
+              last_policy_.Action(m, t0 + t * dt, settings_.feedback_scale > 0 ? x : nullptr, u, work);
+            } else {
+              mju_zero(u, m->nu);
+            }
+          },
+          nominal_.get());
+  // the warm start of the solver at the next plan's first knot, taken from this rollout
+  mju_copy(warmstart0_.data(), nominal_->warmstart(std::min(1, nominal_->horizon)), m->nv);
+}
+
+void IlqgPlanner::ComputeDerivatives() {
+  const mjModel* m = model_.get();
+  const Trajectory& nom = *nominal_;
+  const int n = settings_.horizon;
+  pool_.ParallelFor(n + 1, [&](int t, int worker) {
+    const bool is_final = t == n;
+    ComputeKnotDerivatives(m, data_[worker].get(), cost_, nom.start_time + t * nom.timestep,
+                           nom.state(t), is_final ? nullptr : nom.control(t), nom.warmstart(t),
+                           nom.residual(t), is_final, settings_.fd_epsilon, settings_.fd_centered,
+                           &knot_work_[worker], &knots_[t]);
+  });
+}
+
+void IlqgPlanner::IncreaseRegularization() {
+  mu_factor_ = std::max(mu_factor_ * settings_.regularization_factor, settings_.regularization_factor);
+  mu_ = std::max(mu_ * mu_factor_, settings_.regularization_min);
+}
+
+void IlqgPlanner::DecreaseRegularization() {
+  mu_factor_ = std::min(mu_factor_ / settings_.regularization_factor, 1.0 / settings_.regularization_factor);
+  mu_ *= mu_factor_;
+  if (mu_ < settings_.regularization_min) mu_ = 0;
+}
+
+bool IlqgPlanner::BackwardPassWithRetries() {
+  const Trajectory& nom = *nominal_;
+  for (int t = 0; t < settings_.horizon; ++t) {
+    u_nominal_[t] = Eigen::Map<const Eigen::VectorXd>(nom.control(t), nom.nu);
+  }
+  while (true) {
+    if (backward_.Compute(knots_, u_nominal_, lower_, upper_, mu_)) return true;
+    IncreaseRegularization();
+    if (mu_ > settings_.regularization_max) {
+      mu_ = settings_.regularization_max;
+      return false;
+    }
+  }
+}
+
+int IlqgPlanner::LineSearch(double* expected_reduction) {
+  const mjModel* m = model_.get();
+  const Trajectory& nom = *nominal_;
+  const int nx = TangentDim(m);
+  const int nu = m->nu;
+  const int ns = nom.ns;
+  const auto& k = backward_.feedforward();
+  const auto& K = backward_.feedback();
+  pool_.ParallelFor(static_cast<int>(alphas_.size()), [&](int i, int worker) {
+    const double alpha = alphas_[i];
+    double* dx = policy_work_[worker].data();  // nx values are enough
+    Rollout(m, data_[worker].get(), cost_, nom.start_time, nom.state(0), nom.warmstart(0),
+            [&](int t, const double* x, double* u) {
+              // u = u_nom + alpha k + K (x - x_nom)
+              StateDifference(m, nom.state(t), x, dx);
+              const double* un = nom.control(t);
+              for (int r = 0; r < nu; ++r) {
+                double v = un[r] + alpha * k[t][r];
+                for (int c = 0; c < nx; ++c) v += K[t](r, c) * dx[c];
+                u[r] = v;
+              }
+            },
+            candidates_[i].get());
+  });
+  (void)ns;
+  int best = -1;
+  for (int i = 0; i < static_cast<int>(alphas_.size()); ++i) {
+    const Trajectory& c = *candidates_[i];
+    if (c.diverged) continue;
+    const double actual = nom.total_cost - c.total_cost;
+    const double expected = backward_.ExpectedReduction(alphas_[i]);
+    const bool accepted = expected > 0 ? actual / expected > settings_.accept_ratio : actual > 0;
+    if (!accepted) continue;
+    if (best < 0 || c.total_cost < candidates_[best]->total_cost) {
+      best = i;
+      *expected_reduction = expected;
+    }
+  }
+  return best;
+}
+
+IterationReport IlqgPlanner::Iterate() {
+  IterationReport report;
+  if (!has_state_) return report;
+  const mjModel* m = model_.get();
+  const int nx = TangentDim(m);
+  const int nu = m->nu;
+  const int n = settings_.horizon;
+  Stopwatch total, phase;
+
+  WarmStart();
+  report.warm_start_cost = nominal_->total_cost;
+  report.times.rollout = phase.ElapsedMs();
+
+  phase.Restart();
+  ComputeDerivatives();
+  report.times.derivatives = phase.ElapsedMs();
+
+  phase.Restart();
+  const bool backward_ok = !nominal_->diverged && BackwardPassWithRetries();
+  report.times.backward = phase.ElapsedMs();
+
+  phase.Restart();
+  int best = -1;
+  if (backward_ok) {
+    double expected = 0;
+    best = LineSearch(&expected);
+  }
+  report.times.forward = phase.ElapsedMs();
+
+  if (best >= 0) {
+    std::swap(nominal_, candidates_[best]);
+    report.alpha = alphas_[best];
+    report.improved = true;
+    DecreaseRegularization();
+    // the feedback gains of the accepted step, row-major per knot
+    const auto& K = backward_.feedback();
+    for (int t = 0; t < n; ++t) {
+      Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
+          gains_.data() + t * nu * nx, nu, nx) = K[t] * settings_.feedback_scale;
+    }
+  } else {
+    IncreaseRegularization();
+    mu_ = std::min(mu_, settings_.regularization_max);
+    if (!has_plan_) std::fill(gains_.begin(), gains_.end(), 0.0);
+  }
+  // the plan in force: the accepted rollout, or the warm start; never a diverged one
+  if (!nominal_->diverged) {
+    last_policy_.Set(nominal_->start_time, nominal_->timestep, nominal_->states.data(),
+                     nominal_->controls.data(), gains_.data(), nominal_->total_cost, ++updates_);
+    has_plan_ = true;
+  }
+  report.cost = nominal_->total_cost;
+  report.regularization = mu_;
+  report.times.total = total.ElapsedMs();
+  return report;
+}
+
+void IlqgPlanner::AllocatePolicy(Policy* policy) const { policy->Allocate(model_.get(), settings_.horizon); }
+
+void IlqgPlanner::GetPolicy(Policy* policy) const {
+  if (!has_plan_) return;
+  *policy = last_policy_;  // same sizes: copies without allocating
+}
+
+}  // namespace dexmpc

@@ -1,0 +1,78 @@
+// iLQG (Tassa, Erez, Todorov 2012) with control limits (Tassa, Mansard, Todorov 2014), run as a
+// receding-horizon planner: each Iterate() warm-starts from the last plan shifted to the newest
+// state, then takes one derivative / backward pass / line-searched forward pass step.
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include "dexmpc/core/model.h"
+#include "dexmpc/core/thread_pool.h"
+#include "dexmpc/planners/ilqg/backward_pass.h"
+#include "dexmpc/planners/ilqg/knot_derivatives.h"
+#include "dexmpc/planners/ilqg/settings.h"
+#include "dexmpc/planners/ilqg/trajectory.h"
+#include "dexmpc/planners/planner.h"
+#include "dexmpc/task/task.h"
+
+namespace dexmpc {
+
+class IlqgPlanner : public Planner {
+ public:
+  // Plans over a copy of the task's model (its timestep and mpr_tolerance set from settings),
+  // on `threads` workers (including the calling thread). All memory is taken here.
+  IlqgPlanner(const Task& task, const IlqgSettings& settings, int threads);
+
+  void SetState(const PlannerState& state) override;
+  IterationReport Iterate() override;
+  void GetPolicy(Policy* policy) const override;
+  void AllocatePolicy(Policy* policy) const override;
+  void Reset() override;
+
+  const mjModel* model() const { return model_.get(); }
+  const IlqgSettings& settings() const { return settings_; }
+  const Trajectory& nominal() const { return *nominal_; }
+  const BackwardPass& backward_pass() const { return backward_; }
+  double regularization() const { return mu_; }
+  // The derivatives of the last iteration, knots 0..horizon.
+  const std::vector<KnotDerivatives>& derivatives() const { return knots_; }
+
+ private:
+  void WarmStart();
+  void ComputeDerivatives();
+  bool BackwardPassWithRetries();
+  // Rolls out the step sizes in parallel; returns the index of the best accepted one or -1.
+  int LineSearch(double* expected_reduction);
+  void IncreaseRegularization();
+  void DecreaseRegularization();
+
+  ModelPtr model_;
+  const Cost& cost_;
+  IlqgSettings settings_;
+  ThreadPool pool_;
+  std::vector<DataPtr> data_;              // one per worker
+  std::vector<KnotWorkspace> knot_work_;   // one per worker
+  std::vector<std::vector<double>> policy_work_;  // one per worker: Policy::Action scratch
+
+  PlannerState state_;
+  bool has_state_ = false;
+  std::vector<double> warmstart0_;  // solver warm start for the first knot
+
+  // the plan of the last iteration (the warm start of the next)
+  Policy last_policy_;
+  bool has_plan_ = false;
+  uint64_t updates_ = 0;
+
+  std::unique_ptr<Trajectory> nominal_;
+  std::vector<std::unique_ptr<Trajectory>> candidates_;  // one per step size
+  std::vector<double> alphas_;
+  std::vector<KnotDerivatives> knots_;
+  std::vector<Eigen::VectorXd> u_nominal_;
+  Eigen::VectorXd lower_, upper_;
+  BackwardPass backward_;
+  std::vector<double> gains_;  // horizon x nu x nx, row-major K of the accepted plan
+  double mu_ = 0;
+  double mu_factor_ = 1;
+};
+
+}  // namespace dexmpc

@@ -1,0 +1,63 @@
+// Rolling a control law out on the planning model.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+
+#include <mujoco/mujoco.h>
+
+#include "dexmpc/core/state.h"
+#include "dexmpc/planners/ilqg/trajectory.h"
+#include "dexmpc/task/cost.h"
+
+namespace dexmpc {
+
+// Clamps ctrl to the actuators' control ranges.
+void ClampControls(const mjModel* m, double* ctrl);
+
+// Rolls out from `x0` at `t0` (the mocap poses already in d): at each knot t < horizon, the
+// law `control(t, state, ctrl)` writes the controls (clamped afterwards), one mj_step follows.
+// The final knot's residuals come from mj_forward with zero controls. `warmstart0` seeds the
+// solver (nv values) so that the result depends only on the inputs. Sets total_cost (running
+// costs plus the final cost without control terms) and marks a non-finite state as diverged
+// (its cost is then +infinity).
+template <typename ControlLaw>
+void Rollout(const mjModel* m, mjData* d, const Cost& cost, double t0, const double* x0,
+             const double* warmstart0, ControlLaw&& control, Trajectory* out) {
+  out->start_time = t0;
+  out->timestep = m->opt.timestep;
+  out->diverged = false;
+  SetState(m, d, x0);
+  mju_copy(d->qacc_warmstart, warmstart0, m->nv);
+  d->time = t0;
+  double total = 0;
+  for (int t = 0; t <= out->horizon; ++t) {
+    double* u = t < out->horizon ? out->control(t) : nullptr;
+    if (u) {
+      GetState(m, d, out->state(t));
+      control(t, out->state(t), u);
+      ClampControls(m, u);
+      mju_copy(d->ctrl, u, m->nu);
+      mju_copy(out->warmstart(t), d->qacc_warmstart, m->nv);
+      mj_step(m, d);  // sensors in d now belong to the state before the step
+    } else {
+      mju_zero(d->ctrl, m->nu);
+      mju_copy(out->warmstart(t), d->qacc_warmstart, m->nv);
+      GetState(m, d, out->state(t));
+      mj_forward(m, d);
+    }
+    cost.Residuals(d->sensordata, d->ctrl, out->residual(t));
+    double* terms = out->term_costs.data() + t * out->nterms;
+    total += u ? cost.Value(out->residual(t), terms) : cost.FinalValue(out->residual(t), terms);
+    if (!IsFinite(out->state(t), out->ns) || !std::isfinite(total)) {
+      out->diverged = true;
+      out->total_cost = INFINITY;
+      // keep the trajectory well-defined for later readers
+      for (int k = t; k <= out->horizon; ++k) mju_copy(out->state(k), x0, out->ns);
+      return;
+    }
+  }
+  out->total_cost = total;
+}
+
+}  // namespace dexmpc

@@ -1,0 +1,31 @@
+// iLQG's settings, with defaults; a task overrides them with <numeric name="planner:KEY">.
+#pragma once
+
+#include <string>
+
+#include <mujoco/mujoco.h>
+
+namespace dexmpc {
+
+struct IlqgSettings {
+  int horizon = 30;                  // knots N of the plan (planner:horizon)
+  double timestep = 0;               // planning step in s; 0: the model's (planner:timestep)
+  int iterations = 1;                // iLQG iterations per re-plan (planner:iterations)
+  double regularization_init = 1;    // Levenberg-Marquardt mu on Vxx at start (planner:regularization_init)
+  double regularization_min = 1e-6;  // below this mu is set to 0 (planner:regularization_min)
+  double regularization_max = 1e10;  // above this the iteration gives up (planner:regularization_max)
+  double regularization_factor = 1.6;  // growth factor of the schedule (planner:regularization_factor)
+  int line_search_steps = 6;         // step sizes alpha = 10^linspace(0, min_exponent, steps) (planner:line_search_steps)
+  double line_search_min_exponent = -3;  // smallest alpha is 10^this (planner:line_search_min_exponent)
+  double accept_ratio = 0;           // accept a step when actual/expected reduction > this (planner:accept_ratio)
+  double fd_epsilon = 1e-6;          // finite-difference step of mjd_transitionFD (planner:fd_epsilon)
+  int fd_centered = 0;               // 1: centred differences (planner:fd_centered)
+  double mpr_tolerance = 0;          // >0: override the model's opt.mpr_tolerance while planning (planner:mpr_tolerance)
+  double feedback_scale = 1;         // scale of K in the forward pass (planner:feedback_scale)
+};
+
+// Reads the planner:* numeric fields of a task's model over the defaults. Throws InputError
+// naming the file and field on an unknown key or a value out of range.
+IlqgSettings ReadIlqgSettings(const mjModel* m, const std::string& file);
+
+}  // namespace dexmpc

@@ -1,0 +1,41 @@
+// The interface every planner implements, so the agent can run any of them.
+#pragma once
+
+#include "dexmpc/planners/planner_state.h"
+#include "dexmpc/planners/policy.h"
+
+namespace dexmpc {
+
+// Wall-clock time of one iteration's phases, in milliseconds (the paper's Fig. 4).
+struct PlannerTimes {
+  double rollout = 0;      // the warm-start rollout from the new state
+  double derivatives = 0;  // dynamics and cost derivatives on every knot
+  double backward = 0;     // the backward pass (with its retries)
+  double forward = 0;      // the line search's rollouts
+  double total = 0;
+};
+
+struct IterationReport {
+  PlannerTimes times;
+  double warm_start_cost = 0;  // cost of the warm start rolled out from the new state
+  double cost = 0;             // cost of the plan the iteration ends with
+  double alpha = 0;            // accepted step size, 0 when no step was accepted
+  double regularization = 0;   // mu after the iteration
+  bool improved = false;
+};
+
+class Planner {
+ public:
+  virtual ~Planner() = default;
+  // The state to plan from; the next Iterate() starts from it.
+  virtual void SetState(const PlannerState& state) = 0;
+  // One iteration of the optimiser from the last state, warm-started from the last plan.
+  virtual IterationReport Iterate() = 0;
+  // Writes the current plan into policy (allocated by AllocatePolicy). No allocation.
+  virtual void GetPolicy(Policy* policy) const = 0;
+  virtual void AllocatePolicy(Policy* policy) const = 0;
+  // Forgets the warm start.
+  virtual void Reset() = 0;
+};
+
+}  // namespace dexmpc

@@ -1,0 +1,25 @@
+// What a planner plans from: the time, the state and the poses of the model's mocap bodies
+// (targets and arm bases), as the estimator gives them.
+#pragma once
+
+#include <vector>
+
+#include <mujoco/mujoco.h>
+
+namespace dexmpc {
+
+struct PlannerState {
+  double time = 0;
+  std::vector<double> state;       // StateDim(m): qpos, qvel, act
+  std::vector<double> mocap_pos;   // 3 * nmocap
+  std::vector<double> mocap_quat;  // 4 * nmocap
+
+  // Sizes the vectors for m, filled from the model's defaults (qpos0, zero velocity, the
+  // mocap bodies' poses in the model).
+  void Allocate(const mjModel* m);
+
+  // Copies the mocap poses into d.
+  void ApplyMocap(mjData* d) const;
+};
+
+}  // namespace dexmpc

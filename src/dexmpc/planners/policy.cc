@@ -1,0 +1,101 @@
+#include "dexmpc/planners/policy.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "dexmpc/core/state.h"
+
+namespace dexmpc {
+
+void Policy::Allocate(const mjModel* m, int horizon) {
+  horizon_ = horizon;
+  ns_ = StateDim(m);
+  nx_ = TangentDim(m);
+  nu_ = m->nu;
+  nq_ = m->nq;
+  nv_ = m->nv;
+  states_.assign((horizon + 1) * ns_, 0.0);
+  controls_.assign(horizon * nu_, 0.0);
+  gains_.assign(horizon * nu_ * nx_, 0.0);
+  valid_ = false;
+}
+
+void Policy::Set(double start_time, double timestep, const double* states, const double* controls,
+                 const double* gains, double cost, uint64_t update) {
+  start_time_ = start_time;
+  timestep_ = timestep;
+  std::copy(states, states + states_.size(), states_.begin());
+  std::copy(controls, controls + controls_.size(), controls_.begin());
+  if (gains) {
+    std::copy(gains, gains + gains_.size(), gains_.begin());
+  } else {
+    std::fill(gains_.begin(), gains_.end(), 0.0);
+  }
+  cost_ = cost;
+  update_ = update;
+  valid_ = true;
+}
+
+void Policy::Locate(double t, int last, int* k, double* w) const {
+  const double s = (t - start_time_) / timestep_;
+  if (!(s > 0)) {
+    *k = 0;
+    *w = 0;
+    return;
+  }
+  if (s >= last) {
+    *k = last;
+    *w = 0;
+    return;
+  }
+  *k = static_cast<int>(std::floor(s));
+  *w = s - *k;
+}
+
+void Policy::Action(const mjModel* m, double t, const double* state, double* ctrl,
+                    double* work) const {
+  int k;
+  double w;
+  // controls live on knots 0..horizon-1
+  Locate(t, horizon_ - 1, &k, &w);
+  const double* u0 = controls_.data() + k * nu_;
+  const double* u1 = controls_.data() + std::min(k + 1, horizon_ - 1) * nu_;
+  for (int i = 0; i < nu_; ++i) ctrl[i] = (1 - w) * u0[i] + w * u1[i];
+  if (state) {
+    // feedback on the deviation from the interpolated nominal state
+    double* x_nominal = work;
+    double* dx = work + ns_;
+    int ks;
+    double ws;
+    Locate(t, horizon_, &ks, &ws);
+    const double* x0 = states_.data() + ks * ns_;
+    const double* x1 = states_.data() + std::min(ks + 1, horizon_) * ns_;
+    for (int i = 0; i < ns_; ++i) x_nominal[i] = (1 - ws) * x0[i] + ws * x1[i];
+    mj_normalizeQuat(m, x_nominal);
+    StateDifference(m, x_nominal, state, dx);
+    const double* K = gains_.data() + k * nu_ * nx_;
+    for (int i = 0; i < nu_; ++i) {
+      double feedback = 0;
+      for (int j = 0; j < nx_; ++j) feedback += K[i * nx_ + j] * dx[j];
+      ctrl[i] += feedback;
+    }
+  }
+  for (int i = 0; i < nu_; ++i) {
+    if (m->actuator_ctrllimited[i]) {
+      ctrl[i] = std::clamp(ctrl[i], m->actuator_ctrlrange[2 * i], m->actuator_ctrlrange[2 * i + 1]);
+    }
+  }
+}
+
+void Policy::PlannedState(const mjModel* m, double t, double* qpos, double* qvel) const {
+  int k;
+  double w;
+  Locate(t, horizon_, &k, &w);
+  const double* x0 = states_.data() + k * ns_;
+  const double* x1 = states_.data() + std::min(k + 1, horizon_) * ns_;
+  for (int i = 0; i < nq_; ++i) qpos[i] = (1 - w) * x0[i] + w * x1[i];
+  mj_normalizeQuat(m, qpos);
+  for (int i = 0; i < nv_; ++i) qvel[i] = (1 - w) * x0[nq_ + i] + w * x1[nq_ + i];
+}
+
+}  // namespace dexmpc

@@ -1,0 +1,29 @@
+// A task: the planning model, the cost declared in it, and the world model it names.
+#pragma once
+
+#include <string>
+
+#include "dexmpc/core/model.h"
+#include "dexmpc/task/cost.h"
+
+namespace dexmpc {
+
+struct Task {
+  std::string path;        // the task file
+  ModelPtr model;          // the planning model (the task file itself)
+  Cost cost;
+  std::string world_path;  // <text name="task:world">, relative to the task file; else the task
+  std::string keyframe;    // <text name="task:keyframe">: the initial state's keyframe; else 0
+
+  // The initial state: the keyframe named by task:keyframe, or the model's first keyframe, or
+  // qpos0 at rest. Writes StateDim(model) values.
+  void InitialState(double* x) const;
+};
+
+// Loads a task file. Throws InputError naming the file, the element and the problem.
+Task LoadTask(const std::string& path);
+
+// Resolves `relative` against the folder of `file` (absolute paths are kept).
+std::string ResolveBeside(const std::string& file, const std::string& relative);
+
+}  // namespace dexmpc

@@ -1,0 +1,494 @@
+#include "dexmpc/estimation/marker_labeling.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <numeric>
+#include <optional>
+#include <random>
+#include <set>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <Eigen/Geometry>
+
+namespace dexmpc {
+namespace {
+
+constexpr double kNoise = 0.0003;  // 0.3 mm per coordinate
+
+// The lid of the object: 4 markers within a 35 mm disk at z = 0, all six
+// pairwise distances at least 6.9 mm apart, every triangle at least 22 mm high.
+MarkerLayout LidLayout() {
+  MarkerLayout layout{"lid", Eigen::Matrix3Xd(3, 4)};
+  layout.points << 0.016, -0.009, 0.013, -0.019,  //
+      0.028, 0.033, -0.032, -0.012,               //
+      0.0, 0.0, 0.0, 0.0;
+  return layout;
+}
+
+// A 3-marker layout with the given side lengths |01|, |02|, |12| in the z = 0 plane.
+MarkerLayout TriangleLayout(const std::string& name, double d01, double d02, double d12) {
+  const double x = (d01 * d01 + d02 * d02 - d12 * d12) / (2.0 * d01);
+  MarkerLayout layout{name, Eigen::Matrix3Xd(3, 3)};
+  layout.points.col(0) = Eigen::Vector3d::Zero();
+  layout.points.col(1) = Eigen::Vector3d(d01, 0.0, 0.0);
+  layout.points.col(2) = Eigen::Vector3d(x, std::sqrt(d02 * d02 - x * x), 0.0);
+  // centre the markers on the body origin.
+  layout.points = layout.points.colwise() - layout.points.rowwise().mean();
+  return layout;
+}
+
+// The four arm bases: 3 markers each, distinct distances within and across bases.
+std::vector<MarkerLayout> BaseLayouts() {
+  return {
+      TriangleLayout("base0", 0.040, 0.055, 0.075), TriangleLayout("base1", 0.045, 0.065, 0.090),
+      TriangleLayout("base2", 0.050, 0.080, 0.100), TriangleLayout("base3", 0.060, 0.085, 0.110)};
+}
+
+std::vector<MarkerLayout> AllLayouts() {
+  std::vector<MarkerLayout> layouts = {LidLayout()};
+  for (MarkerLayout& base : BaseLayouts()) layouts.push_back(std::move(base));
+  return layouts;
+}
+
+Eigen::Matrix3d RandomRotation(std::mt19937& rng) {
+  std::normal_distribution<double> normal(0.0, 1.0);
+  Eigen::Quaterniond q(normal(rng), normal(rng), normal(rng), normal(rng));
+  q.normalize();
+  return q.toRotationMatrix();
+}
+
+Eigen::Vector3d UniformVector(std::mt19937& rng, double half_width) {
+  std::uniform_real_distribution<double> uniform(-half_width, half_width);
+  return Eigen::Vector3d(uniform(rng), uniform(rng), uniform(rng));
+}
+
+// One synthetic frame: the measured points and, for each body and marker, the
+// column that holds it (kMissingMarker if it was removed).
+struct Frame {
+  std::vector<Eigen::Vector3d> points;
+  std::vector<std::array<int, kMaxLayoutMarkers>> truth;
+  std::vector<RigidPose> poses;
+  // true positions of every marker, removed ones included.
+  std::vector<Eigen::Vector3d> true_markers;
+
+  Eigen::Matrix3Xd Matrix() const {
+    Eigen::Matrix3Xd m(3, points.size());
+    for (size_t i = 0; i < points.size(); ++i) m.col(i) = points[i];
+    return m;
+  }
+};
+
+void AddBody(std::mt19937& rng, const MarkerLayout& layout, const RigidPose& pose, int removed,
+             Frame* frame) {
+  std::normal_distribution<double> noise(0.0, kNoise);
+  std::array<int, kMaxLayoutMarkers> truth;
+  truth.fill(kMissingMarker);
+  for (int i = 0; i < layout.points.cols(); ++i) {
+    const Eigen::Vector3d exact = pose.rotation * layout.points.col(i) + pose.position;
+    frame->true_markers.push_back(exact);
+    if (i == removed) continue;
+    truth[i] = static_cast<int>(frame->points.size());
+    frame->points.push_back(exact + Eigen::Vector3d(noise(rng), noise(rng), noise(rng)));
+  }
+  frame->truth.push_back(truth);
+  frame->poses.push_back(pose);
+}
+
+// A spurious point near centre, at least 5 mm from every true marker (real
+// reflections do not sit on a marker: the cameras would merge the blobs).
+void AddSpurious(std::mt19937& rng, const Eigen::Vector3d& centre, double half_width,
+                 Frame* frame) {
+  while (true) {
+    const Eigen::Vector3d point = centre + UniformVector(rng, half_width);
+    const bool clear =
+        std::all_of(frame->true_markers.begin(), frame->true_markers.end(),
+                    [&](const auto& marker) { return (marker - point).norm() > 0.005; });
+    if (clear) {
+      frame->points.push_back(point);
+      return;
+    }
+  }
+}
+
+// Shuffles the columns, renumbering the truth to match.
+void Shuffle(std::mt19937& rng, Frame* frame) {
+  std::vector<int> order(frame->points.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::shuffle(order.begin(), order.end(), rng);
+  std::vector<int> new_index(order.size());
+  std::vector<Eigen::Vector3d> points(order.size());
+  for (size_t i = 0; i < order.size(); ++i) {
+    points[i] = frame->points[order[i]];
+    new_index[order[i]] = static_cast<int>(i);
+  }
+  frame->points = points;
+  for (auto& truth : frame->truth) {
+    for (int& point : truth) {
+      if (point != kMissingMarker) point = new_index[point];
+    }
+  }
+}
+
+RigidPose RandomObjectPose(std::mt19937& rng) {
+  return {RandomRotation(rng), Eigen::Vector3d(0.0, 0.0, 0.15) + UniformVector(rng, 0.1)};
+}
+
+// Bases sit around the object, 0.3 m out, in random orientations.
+RigidPose RandomBasePose(std::mt19937& rng, int base) {
+  const double angle = M_PI / 2.0 * base + M_PI / 4.0;
+  return {RandomRotation(rng), Eigen::Vector3d(0.3 * std::cos(angle), 0.3 * std::sin(angle), 0.0) +
+                                   UniformVector(rng, 0.04)};
+}
+
+double AngleBetween(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b) {
+  return Eigen::AngleAxisd(a.transpose() * b).angle();
+}
+
+// Counts mislabels of one body (a wrong point, or a point for a removed marker)
+// and checks the pose. Returns the number of wrong labels.
+int CountMislabels(const BodyLabels& labels, const std::array<int, kMaxLayoutMarkers>& truth,
+                   const RigidPose& pose) {
+  int wrong = 0;
+  for (int i = 0; i < kMaxLayoutMarkers; ++i) wrong += labels.point_of_marker[i] != truth[i];
+  if (labels.status == LabelStatus::kFound) {
+    EXPECT_LT((labels.fit.position - pose.position).norm(), 0.002);
+    EXPECT_LT(AngleBetween(labels.fit.rotation, pose.rotation), 0.1);
+  }
+  return wrong;
+}
+
+// The test layouts are what the search relies on: no two triangles (of the same
+// or of different bodies) have side lengths within 2 tolerances of each other.
+TEST(MarkerLabelingTest, TestLayoutsHaveNoCongruentTriangles) {
+  const double separation = 2.0 * LabelingSettings().distance_tolerance;
+  std::vector<std::array<double, 3>> triangles;
+  for (const MarkerLayout& layout : AllLayouts()) {
+    const Eigen::Matrix3Xd& p = layout.points;
+    for (int i = 0; i < p.cols(); ++i) {
+      for (int j = i + 1; j < p.cols(); ++j) {
+        for (int k = j + 1; k < p.cols(); ++k) {
+          std::array<double, 3> sides = {(p.col(i) - p.col(j)).norm(), (p.col(i) - p.col(k)).norm(),
+                                         (p.col(j) - p.col(k)).norm()};
+          std::sort(sides.begin(), sides.end());
+          triangles.push_back(sides);
+        }
+      }
+    }
+  }
+  for (size_t a = 0; a < triangles.size(); ++a) {
+    for (size_t b = a + 1; b < triangles.size(); ++b) {
+      double difference = 0.0;
+      for (int s = 0; s < 3; ++s) {
+        difference = std::max(difference, std::abs(triangles[a][s] - triangles[b][s]));
+      }
+      EXPECT_GT(difference, separation) << "triangles " << a << " and " << b;
+    }
+  }
+  // the lid's six distances differ pairwise by more than 5 mm.
+  const Eigen::Matrix3Xd& lid = LidLayout().points;
+  std::vector<double> distances;
+  for (int i = 0; i < 4; ++i) {
+    for (int j = i + 1; j < 4; ++j) distances.push_back((lid.col(i) - lid.col(j)).norm());
+  }
+  for (size_t a = 0; a < distances.size(); ++a) {
+    for (size_t b = a + 1; b < distances.size(); ++b) {
+      EXPECT_GT(std::abs(distances[a] - distances[b]), 0.005);
+    }
+  }
+  for (int i = 0; i < 4; ++i) EXPECT_LE(lid.col(i).norm(), 0.035);
+}
+
+const Eigen::Vector3d kWorkspaceCentre(0.0, 0.0, 0.15);
+
+TEST(MarkerLabelingTest, ObjectWithMissingAndSpuriousMarkerIsLabeled) {
+  std::mt19937 rng(21);
+  MarkerLabeler labeler({LidLayout()});
+  std::uniform_int_distribution<int> marker(0, 3);
+  int mislabels = 0;
+  int not_found = 0;
+  for (int trial = 0; trial < 1000; ++trial) {
+    Frame frame;
+    const RigidPose pose = RandomObjectPose(rng);
+    AddBody(rng, labeler.layout(0), pose, marker(rng), &frame);
+    AddSpurious(rng, kWorkspaceCentre, 0.3, &frame);
+    Shuffle(rng, &frame);
+
+    const BodyLabels labels = labeler.LabelBody(0, frame.Matrix());
+    if (labels.status != LabelStatus::kFound) {
+      ++not_found;
+      ADD_FAILURE() << "trial " << trial << ": " << LabelStatusName(labels.status);
+      continue;
+    }
+    EXPECT_EQ(labels.num_matched, 3);
+    const int wrong = CountMislabels(labels, frame.truth[0], pose);
+    if (wrong > 0) ADD_FAILURE() << "trial " << trial << ": " << wrong << " mislabels";
+    mislabels += wrong;
+  }
+  EXPECT_EQ(mislabels, 0);
+  EXPECT_EQ(not_found, 0);
+}
+
+// A spurious point within 5 cm of the object lies, in about 1% of frames, where
+// it makes a triangle with two true markers that is congruent (within noise) to
+// the triangle they make with the third: two 3-marker fits that only their
+// residuals tell apart. Those frames must come out ambiguous, never mislabeled;
+// a prior pose, as from tracking, settles them.
+TEST(MarkerLabelingTest, SpuriousPointNextToTheObjectIsNeverMislabeled) {
+  std::mt19937 rng(29);
+  MarkerLabeler labeler({LidLayout()});
+  std::uniform_int_distribution<int> marker(0, 3);
+  int mislabels = 0;
+  int ambiguous = 0;
+  int not_found = 0;
+  for (int trial = 0; trial < 1000; ++trial) {
+    Frame frame;
+    const RigidPose pose = RandomObjectPose(rng);
+    AddBody(rng, labeler.layout(0), pose, marker(rng), &frame);
+    AddSpurious(rng, pose.position, 0.05, &frame);
+    Shuffle(rng, &frame);
+
+    const BodyLabels blind = labeler.LabelBody(0, frame.Matrix());
+    mislabels +=
+        blind.status == LabelStatus::kFound ? CountMislabels(blind, frame.truth[0], pose) : 0;
+    ambiguous += blind.status == LabelStatus::kAmbiguous;
+
+    // the previous frame's pose: 3 mm and 0.03 rad away.
+    RigidPose prior = pose;
+    prior.position += Eigen::Vector3d(0.002, -0.002, 0.001);
+    prior.rotation = prior.rotation * Eigen::AngleAxisd(0.03, Eigen::Vector3d::UnitX()).matrix();
+    const BodyLabels tracked = labeler.LabelBody(0, frame.Matrix(), prior);
+    if (tracked.status != LabelStatus::kFound) {
+      ++not_found;
+      ADD_FAILURE() << "trial " << trial << " with prior: " << LabelStatusName(tracked.status);
+      continue;
+    }
+    mislabels += CountMislabels(tracked, frame.truth[0], pose);
+  }
+  EXPECT_EQ(mislabels, 0);
+  EXPECT_LE(ambiguous, 40);  // about 2% expected
+  EXPECT_EQ(not_found, 0);
+  std::printf("ambiguous without a prior: %d of 1000 frames\n", ambiguous);
+}
+
+TEST(MarkerLabelingTest, ObjectAndBasesInOneFrameAreAllLabeled) {
+  std::mt19937 rng(22);
+  MarkerLabeler labeler(AllLayouts());
+  std::uniform_int_distribution<int> marker(0, 3);
+  int mislabels = 0;
+  int not_found = 0;
+  for (int trial = 0; trial < 1000; ++trial) {
+    Frame frame;
+    const RigidPose object_pose = RandomObjectPose(rng);
+    AddBody(rng, labeler.layout(0), object_pose, marker(rng), &frame);
+    for (int base = 0; base < 4; ++base) {
+      AddBody(rng, labeler.layout(1 + base), RandomBasePose(rng, base), kMissingMarker, &frame);
+    }
+    AddSpurious(rng, kWorkspaceCentre, 0.35, &frame);
+    AddSpurious(rng, kWorkspaceCentre, 0.35, &frame);
+    Shuffle(rng, &frame);
+
+    const std::vector<BodyLabels> labels = labeler.LabelFrame(frame.Matrix());
+    ASSERT_EQ(labels.size(), 5u);
+    std::set<int> used;
+    for (int body = 0; body < 5; ++body) {
+      if (labels[body].status != LabelStatus::kFound) {
+        ++not_found;
+        ADD_FAILURE() << "trial " << trial << " body " << body << ": "
+                      << LabelStatusName(labels[body].status);
+        continue;
+      }
+      const int wrong = CountMislabels(labels[body], frame.truth[body], frame.poses[body]);
+      if (wrong > 0) ADD_FAILURE() << "trial " << trial << " body " << body << ": " << wrong;
+      mislabels += wrong;
+      for (const int point : labels[body].point_of_marker) {
+        if (point == kMissingMarker) continue;
+        EXPECT_TRUE(used.insert(point).second) << "point " << point << " reused";
+      }
+    }
+  }
+  EXPECT_EQ(mislabels, 0);
+  EXPECT_EQ(not_found, 0);
+}
+
+TEST(MarkerLabelingTest, CompleteObjectAmongClutterIsLabeled) {
+  std::mt19937 rng(23);
+  MarkerLabeler labeler({LidLayout()});
+  int mislabels = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    Frame frame;
+    const RigidPose pose = RandomObjectPose(rng);
+    AddBody(rng, labeler.layout(0), pose, kMissingMarker, &frame);
+    // 16 other points around the object: about 20 in the frame.
+    for (int i = 0; i < 16; ++i) AddSpurious(rng, pose.position, 0.15, &frame);
+    Shuffle(rng, &frame);
+    const BodyLabels labels = labeler.LabelBody(0, frame.Matrix());
+    ASSERT_EQ(labels.status, LabelStatus::kFound) << "trial " << trial;
+    EXPECT_EQ(labels.num_matched, 4);
+    mislabels += CountMislabels(labels, frame.truth[0], pose);
+  }
+  EXPECT_EQ(mislabels, 0);
+}
+
+TEST(MarkerLabelingTest, TwoMarkersAreTooFewAndAnEmptyFrameIsNotFound) {
+  std::mt19937 rng(24);
+  MarkerLabeler labeler({LidLayout()});
+  Frame frame;
+  const RigidPose pose = RandomObjectPose(rng);
+  AddBody(rng, labeler.layout(0), pose, kMissingMarker, &frame);
+  const Eigen::Matrix3Xd all = frame.Matrix();
+
+  const BodyLabels two = labeler.LabelBody(0, all.leftCols(2));
+  EXPECT_EQ(two.status, LabelStatus::kTooFewMarkers);
+  EXPECT_EQ(two.point_of_marker, BodyLabels::MissingLabels());
+  EXPECT_FALSE(two.fit.ok());
+
+  const BodyLabels empty = labeler.LabelBody(0, Eigen::Matrix3Xd(3, 0));
+  EXPECT_EQ(empty.status, LabelStatus::kNotFound);
+  EXPECT_EQ(empty.point_of_marker, BodyLabels::MissingLabels());
+
+  EXPECT_EQ(labeler.LabelBody(0, all.leftCols(1)).status, LabelStatus::kNotFound);
+  EXPECT_EQ(labeler.LabelBody(0, all.leftCols(3)).status, LabelStatus::kFound);
+  EXPECT_EQ(labeler.LabelFrame(Eigen::Matrix3Xd(3, 0))[0].status, LabelStatus::kNotFound);
+
+  // with four markers required, three are too few.
+  LabelingSettings strict;
+  strict.min_markers = 4;
+  MarkerLabeler strict_labeler({LidLayout()}, strict);
+  EXPECT_EQ(strict_labeler.LabelBody(0, all.leftCols(3)).status, LabelStatus::kTooFewMarkers);
+  EXPECT_EQ(strict_labeler.LabelBody(0, all).status, LabelStatus::kFound);
+}
+
+TEST(MarkerLabelingTest, SymmetricLayoutIsAmbiguous) {
+  // a square: every rotation by 90 degrees fits as well.
+  MarkerLayout square{"square", Eigen::Matrix3Xd(3, 4)};
+  square.points << 0.02, -0.02, -0.02, 0.02,  //
+      0.02, 0.02, -0.02, -0.02,               //
+      0.0, 0.0, 0.0, 0.0;
+  std::mt19937 rng(25);
+  Frame frame;
+  const RigidPose pose = RandomObjectPose(rng);
+  AddBody(rng, square, pose, kMissingMarker, &frame);
+  const BodyLabels labels = LabelMarkers(square, frame.Matrix());
+  EXPECT_EQ(labels.status, LabelStatus::kAmbiguous);
+  EXPECT_GE(labels.num_hypotheses, 4);
+  EXPECT_EQ(labels.point_of_marker, BodyLabels::MissingLabels());
+
+  // the previous pose settles it.
+  const BodyLabels with_prior = LabelMarkers(square, frame.Matrix(), {}, pose);
+  ASSERT_EQ(with_prior.status, LabelStatus::kFound);
+  EXPECT_EQ(with_prior.point_of_marker, frame.truth[0]);
+}
+
+TEST(MarkerLabelingTest, IdenticalBodiesNeedPriors) {
+  const MarkerLayout base = BaseLayouts()[0];
+  MarkerLabeler labeler({base, base});
+  std::mt19937 rng(26);
+  Frame frame;
+  AddBody(rng, base, RandomBasePose(rng, 0), kMissingMarker, &frame);
+  AddBody(rng, base, RandomBasePose(rng, 1), kMissingMarker, &frame);
+  Shuffle(rng, &frame);
+
+  const std::vector<BodyLabels> blind = labeler.LabelFrame(frame.Matrix());
+  EXPECT_EQ(blind[0].status, LabelStatus::kAmbiguous);
+  EXPECT_EQ(blind[1].status, LabelStatus::kAmbiguous);
+
+  // priors 5 mm and a few degrees off still tell the two apart.
+  std::vector<std::optional<RigidPose>> priors;
+  for (const RigidPose& pose : frame.poses) {
+    RigidPose prior = pose;
+    prior.position += Eigen::Vector3d(0.003, -0.003, 0.002);
+    prior.rotation = prior.rotation * Eigen::AngleAxisd(0.05, Eigen::Vector3d::UnitY()).matrix();
+    priors.push_back(prior);
+  }
+  const std::vector<BodyLabels> tracked = labeler.LabelFrame(frame.Matrix(), priors);
+  for (int body = 0; body < 2; ++body) {
+    ASSERT_EQ(tracked[body].status, LabelStatus::kFound) << body;
+    EXPECT_EQ(tracked[body].point_of_marker, frame.truth[body]);
+  }
+
+  // a prior for only one body: it is taken first and the other gets the rest.
+  priors[1].reset();
+  const std::vector<BodyLabels> half = labeler.LabelFrame(frame.Matrix(), priors);
+  for (int body = 0; body < 2; ++body) {
+    ASSERT_EQ(half[body].status, LabelStatus::kFound) << body;
+    EXPECT_EQ(half[body].point_of_marker, frame.truth[body]);
+  }
+}
+
+TEST(MarkerLabelingTest, PriorPoseSkipsTheSearch) {
+  std::mt19937 rng(27);
+  MarkerLabeler labeler({LidLayout()});
+  Frame frame;
+  const RigidPose pose = RandomObjectPose(rng);
+  AddBody(rng, labeler.layout(0), pose, kMissingMarker, &frame);
+  for (int i = 0; i < 10; ++i) AddSpurious(rng, pose.position, 0.15, &frame);
+  Shuffle(rng, &frame);
+
+  RigidPose prior = pose;
+  prior.position += Eigen::Vector3d(0.004, 0.0, -0.002);  // moved 4.5 mm since
+  const BodyLabels tracked = labeler.LabelBody(0, frame.Matrix(), prior);
+  ASSERT_EQ(tracked.status, LabelStatus::kFound);
+  EXPECT_EQ(tracked.num_hypotheses, 1);  // the fast path
+  EXPECT_EQ(tracked.point_of_marker, frame.truth[0]);
+
+  // a prior far off does no harm: the full search still runs.
+  prior.position += Eigen::Vector3d(0.2, 0.0, 0.0);
+  const BodyLabels searched = labeler.LabelBody(0, frame.Matrix(), prior);
+  ASSERT_EQ(searched.status, LabelStatus::kFound);
+  EXPECT_EQ(searched.point_of_marker, frame.truth[0]);
+}
+
+TEST(MarkerLabelingTest, NonFinitePointsAreIgnored) {
+  std::mt19937 rng(28);
+  MarkerLabeler labeler({LidLayout()});
+  Frame frame;
+  const RigidPose pose = RandomObjectPose(rng);
+  AddBody(rng, labeler.layout(0), pose, kMissingMarker, &frame);
+  Eigen::Matrix3Xd points(3, 5);
+  points << frame.Matrix(), Eigen::Vector3d::Constant(std::nan(""));
+  const BodyLabels labels = labeler.LabelBody(0, points);
+  ASSERT_EQ(labels.status, LabelStatus::kFound);
+  EXPECT_EQ(labels.point_of_marker, frame.truth[0]);
+}
+
+TEST(MarkerLabelingTest, InvalidLayoutsAndSettingsThrow) {
+  MarkerLayout two{"two", Eigen::Matrix3Xd::Random(3, 2)};
+  EXPECT_THROW(MarkerLabeler({two}), std::invalid_argument);
+  MarkerLayout nine{"nine", Eigen::Matrix3Xd::Random(3, 9)};
+  EXPECT_THROW(MarkerLabeler({nine}), std::invalid_argument);
+  MarkerLayout collinear{"collinear", Eigen::Matrix3Xd(3, 3)};
+  collinear.points << 0.0, 0.02, 0.05, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0;
+  EXPECT_THROW(MarkerLabeler({collinear}), std::invalid_argument);
+  MarkerLayout crowded = LidLayout();
+  crowded.points.col(3) = crowded.points.col(0) + Eigen::Vector3d(0.004, 0.0, 0.0);
+  EXPECT_THROW(MarkerLabeler({crowded}), std::invalid_argument);
+
+  LabelingSettings settings;
+  settings.min_markers = 2;
+  EXPECT_THROW(MarkerLabeler({LidLayout()}, settings), std::invalid_argument);
+  settings = LabelingSettings();
+  settings.distance_tolerance = -1.0;
+  EXPECT_THROW(MarkerLabeler({LidLayout()}, settings), std::invalid_argument);
+
+  MarkerLabeler labeler({LidLayout()});
+  const std::vector<std::optional<RigidPose>> priors(2);
+  EXPECT_THROW(labeler.LabelFrame(Eigen::Matrix3Xd(3, 0), priors), std::invalid_argument);
+}
+
+TEST(MarkerLabelingTest, StatusNamesAreDistinct) {
+  std::set<std::string> names;
+  for (const LabelStatus status : {LabelStatus::kFound, LabelStatus::kTooFewMarkers,
+                                   LabelStatus::kAmbiguous, LabelStatus::kNotFound}) {
+    names.insert(std::string(LabelStatusName(status)));
+  }
+  EXPECT_EQ(names.size(), 4u);
+  EXPECT_EQ(LabelStatusName(LabelStatus::kTooFewMarkers), "too few markers");
+}
+
+}  // namespace
+}  // namespace dexmpc

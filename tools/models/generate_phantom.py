@@ -1,0 +1,257 @@
+#!/usr/bin/env python3
+"""Writes the Phantom platform's two MJCF variants from one description.
+
+models/phantom/planning.xml: the model the planner optimises over (every link 1 kg, large
+armature and damping, soft contacts that let a fingertip sink ~10 mm, 10 ms step).
+models/phantom/world.xml: the stand-in for reality (light links, motor inertia, stiff
+contacts, 1 ms step). Both share every length and frame, so the same joint angles give the
+same fingertip positions in both.
+
+Run `python3 tools/models/generate_phantom.py` after changing this file; a test checks that
+the committed models equal this script's output. Standard library only.
+"""
+
+import itertools
+import math
+import pathlib
+import sys
+
+# ---- the platform: four arms around the object --------------------------------------------
+
+# (name, thigh length, shin length, shoulder height, base distance from the object axis,
+#  direction of the base as seen from the object, degrees)
+ARMS = [
+    ("arm0", 0.14, 0.14, 0.160, 0.220, 0.0),      # Premium 1.0
+    ("arm1", 0.14, 0.14, 0.160, 0.220, 90.0),     # Premium 1.0
+    ("arm2", 0.14, 0.14, 0.160, 0.220, 180.0),    # Premium 1.0
+    ("arm3", 0.209, 0.170, 0.175, 0.295, 270.0),  # Premium 1.5
+]
+FINGER_LENGTH = 0.03     # the L-shaped fingertip: a rod normal to the shin, in the arm's plane
+TIP_RADIUS = 0.012       # silicone-covered ball
+OBJECT_RADIUS = 0.035
+OBJECT_HALF_HEIGHT = 0.06
+OBJECT_MASS = 0.2
+LIP_RADIUS = 0.043       # foam lip near the top
+LIP_HALF_HEIGHT = 0.004
+LIP_HEIGHT = 0.035       # lip centre above the object centre
+GRASP_HEIGHT = 0.020     # fingertip targets, above the object centre
+GRASP_DEPTH = 0.020      # how far inside the surface a fingertip target lies (soft contacts)
+# lid markers (object frame, on the lid): no two pairwise distances within 5 mm
+OBJECT_MARKERS = [(0.018, 0.024), (0.003, -0.013), (0.015, 0.015), (-0.010, -0.028)]
+# base markers (base frame): three per base, distinct distances
+BASE_MARKERS = [(0.03, 0.0, 0.02), (-0.02, 0.025, 0.02), (-0.015, -0.035, 0.02)]
+JOINT_RANGES = {"yaw": (-60, 60), "thigh": (-40, 100), "shin": (0, 170)}  # degrees
+
+# ---- the two variants ---------------------------------------------------------------------
+
+VARIANTS = {
+    "planning": dict(
+        timestep=0.01,
+        link_mass=1.0,          # the paper's planning model: every link 1 kg
+        counterweight=1.0,      # fraction of gravity torque the link inertials cancel
+        armature=0.02,
+        damping=0.15,
+        contact_solref="0.04 1",
+        contact_solimp="0.9 0.95 0.005 0.5 2",
+        floor_solref="0.075 1",
+        floor_solimp="0.5 0.6 0.02 0.5 2",
+        impratio=10,
+        ctrl_range=1.4,         # joint torque, N m
+    ),
+    "world": dict(
+        timestep=0.001,
+        link_mass=0.05,         # real links ~50 g ...
+        motor_mass=0.12,        # ... plus ~120 g of motor, carried as the thigh's counterweight
+        counterweight=0.9,      # nearly counterbalanced: a few hundredths of a N m remain
+        armature=1.6e-4,        # reflected motor inertia
+        damping=0.002,
+        contact_solref="0.004 1",
+        contact_solimp="0.95 0.99 0.0005 0.5 2",
+        floor_solref="0.004 1",
+        floor_solimp="0.95 0.99 0.0005 0.5 2",
+        impratio=10,
+        ctrl_range=2.8,         # wide: the driver saturates motor torques itself
+    ),
+}
+
+
+def fmt(*values):
+    return " ".join(f"{v:.6g}" for v in values)
+
+
+def check_marker_layouts():
+    points = [(x, y, OBJECT_HALF_HEIGHT) for x, y in OBJECT_MARKERS]
+    distances = sorted(math.dist(a, b) for a, b in itertools.combinations(points, 2))
+    gaps = [b - a for a, b in zip(distances, distances[1:])]
+    if min(gaps) < 0.005:
+        sys.exit(f"object markers: two pairwise distances within 5 mm ({distances})")
+
+
+def finger_tip(l1, l2, thigh, shin):
+    """Fingertip position in the arm's plane relative to the shoulder (x forward, z up)."""
+    elevation = thigh - shin
+    x = l1 * math.cos(thigh) + l2 * math.cos(elevation) - FINGER_LENGTH * math.sin(elevation)
+    z = l1 * math.sin(thigh) + l2 * math.sin(elevation) + FINGER_LENGTH * math.cos(elevation)
+    return x, z
+
+
+def solve_pose(l1, l2, x, z):
+    """Thigh and shin angles (model convention) that put the fingertip at (x, z); coarse-to-fine."""
+    best = None
+    lo_t, hi_t, lo_s, hi_s = -0.5, 1.6, 0.2, 2.8
+    for _ in range(6):
+        for i, j in itertools.product(range(41), range(41)):
+            t = lo_t + (hi_t - lo_t) * i / 40
+            s = lo_s + (hi_s - lo_s) * j / 40
+            px, pz = finger_tip(l1, l2, t, s)
+            err = (px - x) ** 2 + (pz - z) ** 2 + 1e-4 * (s - t - 1.7) ** 2
+            if best is None or err < best[0]:
+                best = (err, t, s)
+        _, t, s = best
+        wt, ws = (hi_t - lo_t) / 10, (hi_s - lo_s) / 10
+        lo_t, hi_t, lo_s, hi_s = t - wt, t + wt, s - ws, s + ws
+    return best[1], best[2]
+
+
+def arm_xml(arm, v):
+    name, l1, l2, height, distance, direction = arm
+    a = math.radians(direction)
+    bx, by = distance * math.cos(a), distance * math.sin(a)
+    yaw = math.degrees(a + math.pi)  # the base's x axis points at the object
+    m = v["link_mass"]
+    # inertials: the shin's centre of mass sits (counterweight) at the elbow, the thigh's far
+    # enough behind the shoulder to balance the shin too
+    shin_com = l2 * 0.5 * (1 - v["counterweight"])
+    thigh_mass = m + v.get("motor_mass", 0.0)
+    thigh_com = (m * l1 * 0.5 - v["counterweight"] * (m * l1 * 0.5 + m * l1) - (1 - v["counterweight"]) * 0) / thigh_mass
+    rod = lambda mass, length: fmt(mass * 1e-3 * 0.1 + 1e-6, mass * length**2 / 12 + 1e-6, mass * length**2 / 12 + 1e-6)
+    markers = "\n".join(
+        f'      <site name="{name}_base_marker{i}" class="marker" pos="{fmt(*p)}"/>'
+        for i, p in enumerate(BASE_MARKERS))
+    return f"""
+    <body name="{name}_base" mocap="true" pos="{fmt(bx, by, 0)}" euler="0 0 {yaw:.6g}">
+      <geom name="{name}_base" class="visual" type="cylinder" size="0.05 0.01" pos="0 0 0.01" rgba="0.25 0.25 0.28 1"/>
+{markers}
+    </body>
+    <body name="{name}_turntable" pos="{fmt(bx, by, 0)}" euler="0 0 {yaw:.6g}">
+      <inertial pos="0 0 {height / 2:.6g}" mass="{m:.6g}" diaginertia="{rod(m, height)}"/>
+      <joint name="{name}_yaw" class="arm_joint" axis="0 0 1" range="{fmt(*JOINT_RANGES['yaw'])}"/>
+      <geom class="visual" type="box" size="0.03 0.03 {height / 2 - 0.01:.6g}" pos="0 0 {height / 2:.6g}" rgba="0.35 0.35 0.38 1"/>
+      <body name="{name}_thigh" pos="0 0 {height:.6g}">
+        <inertial pos="{thigh_com:.6g} 0 0" mass="{thigh_mass:.6g}" diaginertia="{rod(thigh_mass, l1)}"/>
+        <joint name="{name}_thigh" class="arm_joint" axis="0 -1 0" range="{fmt(*JOINT_RANGES['thigh'])}"/>
+        <geom class="visual" type="capsule" fromto="0 0 0 {l1:.6g} 0 0" size="0.008" rgba="0.6 0.6 0.65 1"/>
+        <body name="{name}_shin" pos="{l1:.6g} 0 0">
+          <inertial pos="{shin_com:.6g} 0 0" mass="{m:.6g}" diaginertia="{rod(m, l2)}"/>
+          <joint name="{name}_shin" class="arm_joint" axis="0 1 0" range="{fmt(*JOINT_RANGES['shin'])}"/>
+          <geom class="visual" type="capsule" fromto="0 0 0 {l2:.6g} 0 0" size="0.006" rgba="0.6 0.6 0.65 1"/>
+          <geom class="visual" type="capsule" fromto="{l2:.6g} 0 0 {l2:.6g} 0 {FINGER_LENGTH - TIP_RADIUS:.6g}" size="0.004" rgba="0.8 0.8 0.8 1"/>
+          <geom name="{name}_tip" class="fingertip" pos="{l2:.6g} 0 {FINGER_LENGTH:.6g}"/>
+          <site name="{name}_tip" pos="{l2:.6g} 0 {FINGER_LENGTH:.6g}" size="0.004"/>
+          <site name="{name}_tip_marker" class="marker" pos="{l2:.6g} 0 {FINGER_LENGTH + TIP_RADIUS + 0.003:.6g}"/>
+        </body>
+      </body>
+    </body>"""
+
+
+def home_pose(arm):
+    """Joint angles that hold the fingertip 3 cm outside its grasp point."""
+    name, l1, l2, height, distance, direction = arm
+    radius = OBJECT_RADIUS + TIP_RADIUS + 0.03
+    z = OBJECT_HALF_HEIGHT + GRASP_HEIGHT - height
+    thigh, shin = solve_pose(l1, l2, distance - radius, z)
+    return [0.0, thigh, shin]
+
+
+def object_xml():
+    markers = "\n".join(
+        f'      <site name="object_marker{i}" class="marker" pos="{fmt(x, y, OBJECT_HALF_HEIGHT + 0.003)}"/>'
+        for i, (x, y) in enumerate(OBJECT_MARKERS))
+    grasps = []
+    for name, _, _, _, _, direction in ARMS:
+        a = math.radians(direction)
+        r = OBJECT_RADIUS + TIP_RADIUS - GRASP_DEPTH
+        grasps.append(f'      <site name="object_grasp{name[3:]}" pos="{fmt(r * math.cos(a), r * math.sin(a), GRASP_HEIGHT)}" size="0.003" rgba="0 1 0 0.5"/>')
+    grasps = "\n".join(grasps)
+    return f"""
+    <body name="object" pos="0 0 {OBJECT_HALF_HEIGHT:.6g}">
+      <freejoint name="object"/>
+      <inertial pos="0 0 0" mass="{OBJECT_MASS:.6g}" diaginertia="{fmt(OBJECT_MASS * (3 * OBJECT_RADIUS**2 + (2 * OBJECT_HALF_HEIGHT)**2) / 12, OBJECT_MASS * (3 * OBJECT_RADIUS**2 + (2 * OBJECT_HALF_HEIGHT)**2) / 12, OBJECT_MASS * OBJECT_RADIUS**2 / 2)}"/>
+      <geom name="object_body" type="cylinder" size="{fmt(OBJECT_RADIUS, OBJECT_HALF_HEIGHT)}" rgba="0.85 0.5 0.2 1"/>
+      <geom name="object_side" class="collision_only" type="capsule" size="{fmt(OBJECT_RADIUS, OBJECT_HALF_HEIGHT - OBJECT_RADIUS)}"/>
+      <geom name="object_lip" type="cylinder" size="{fmt(LIP_RADIUS, LIP_HALF_HEIGHT)}" pos="0 0 {LIP_HEIGHT:.6g}" rgba="0.95 0.9 0.6 1"/>
+      <site name="object_center" pos="0 0 0" size="0.005"/>
+{markers}
+{grasps}
+    </body>"""
+
+
+def contact_xml():
+    pairs = ['    <pair name="object_floor" geom1="object_body" geom2="floor" class="floor_contact"/>']
+    for name, *_ in ARMS:
+        pairs.append(f'    <pair name="{name}_side" geom1="{name}_tip" geom2="object_side" class="finger_contact"/>')
+        pairs.append(f'    <pair name="{name}_lip" geom1="{name}_tip" geom2="object_lip" class="finger_contact"/>')
+        pairs.append(f'    <pair name="{name}_floor" geom1="{name}_tip" geom2="floor" class="floor_contact"/>')
+    return "\n".join(pairs)
+
+
+def model_xml(variant):
+    v = VARIANTS[variant]
+    arms = "".join(arm_xml(arm, v) for arm in ARMS)
+    actuators = "\n".join(
+        f'    <motor name="{arm[0]}_{j}" joint="{arm[0]}_{j}" ctrlrange="{-v["ctrl_range"]:.6g} {v["ctrl_range"]:.6g}"/>'
+        for arm in ARMS for j in ("yaw", "thigh", "shin"))
+    home_arms = " ".join(fmt(*home_pose(arm)) for arm in ARMS)
+    home = f"{home_arms} 0 0 {OBJECT_HALF_HEIGHT:.6g} 1 0 0 0"
+    return f"""<!-- Generated by tools/models/generate_phantom.py ({variant} variant): do not edit by hand. -->
+<mujoco model="phantom_{variant}">
+  <compiler angle="degree" autolimits="true"/>
+  <option timestep="{v['timestep']:.6g}" integrator="Euler" cone="elliptic" impratio="{v['impratio']:.6g}">
+    <flag warmstart="enable"/>
+  </option>
+  <size nkey="1"/>
+  <visual>
+    <global offwidth="1280" offheight="720"/>
+  </visual>
+  <default>
+    <geom contype="0" conaffinity="0"/>
+    <default class="visual"><geom group="1"/></default>
+    <default class="collision_only"><geom group="3" rgba="0 0 0 0"/></default>
+    <default class="fingertip"><geom type="sphere" size="{TIP_RADIUS:.6g}" rgba="0.2 0.6 0.9 1" group="1"/></default>
+    <default class="marker"><site size="0.004" rgba="1 1 1 1" group="4"/></default>
+    <default class="arm_joint"><joint type="hinge" armature="{v['armature']:.6g}" damping="{v['damping']:.6g}" limited="true"/></default>
+    <default class="finger_contact"><pair condim="4" friction="1.5 1.5 0.005 0.0001 0.0001" solref="{v['contact_solref']}" solimp="{v['contact_solimp']}"/></default>
+    <default class="floor_contact"><pair condim="3" friction="0.8 0.8 0.005 0.0001 0.0001" solref="{v['floor_solref']}" solimp="{v['floor_solimp']}"/></default>
+  </default>
+  <asset>
+    <texture name="grid" type="2d" builtin="checker" rgb1="0.82 0.82 0.8" rgb2="0.7 0.7 0.68" width="256" height="256"/>
+    <material name="grid" texture="grid" texrepeat="8 8"/>
+  </asset>
+  <worldbody>
+    <light pos="0 -0.4 1.2" dir="0 0.3 -1" diffuse="0.8 0.8 0.8"/>
+    <geom name="floor" type="plane" size="0.6 0.6 0.01" material="grid"/>{arms}{object_xml()}
+  </worldbody>
+  <contact>
+{contact_xml()}
+  </contact>
+  <actuator>
+{actuators}
+  </actuator>
+  <keyframe>
+    <key name="home" qpos="{home}"/>
+  </keyframe>
+</mujoco>
+"""
+
+
+def main():
+    check_marker_layouts()
+    root = pathlib.Path(__file__).resolve().parents[2] / "models" / "phantom"
+    out = pathlib.Path(sys.argv[1]) if len(sys.argv) > 1 else root
+    out.mkdir(parents=True, exist_ok=True)
+    for variant in VARIANTS:
+        (out / f"{variant}.xml").write_text(model_xml(variant))
+
+
+if __name__ == "__main__":
+    main()
