@@ -7,5 +7,6 @@ namespace dexmpc {
 
 void AddInfoCommand(CLI::App& app);
 void AddPlanCommand(CLI::App& app);
+void AddRunCommand(CLI::App& app);
 
 }  // namespace dexmpc

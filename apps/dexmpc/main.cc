@@ -11,6 +11,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   dexmpc::AddInfoCommand(app);
   dexmpc::AddPlanCommand(app);
+  dexmpc::AddRunCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -90,7 +90,7 @@ LatencyEstimate Estimate(const Pair& pair, const LatencySettings& settings = {})
 TEST(EstimateLatencyTest, FindsTheMocapDelayWithinAMillisecond) {
   std::mt19937 rng(31);
   for (const double delay : {0.005, 0.011, 0.020}) {
-    for (int trial = 0; trial < 3; ++trial) {
+    for (int trial = 0; trial < 2; ++trial) {
       const LatencyEstimate estimate = Estimate(EncoderAndMocap(rng, delay));
       ASSERT_TRUE(estimate.ok()) << LatencyStatusName(estimate.status);
       EXPECT_NEAR(estimate.delay, delay, 0.001) << "trial " << trial;

@@ -1,16 +1,16 @@
 #include "dexmpc/numeric/box_qp.h"
 
+#include <gtest/gtest.h>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
 #include <stdexcept>
 #include <vector>
-
-#include <Eigen/Cholesky>
-#include <Eigen/Core>
-#include <Eigen/Eigenvalues>
-#include <gtest/gtest.h>
 
 #include "dexmpc/numeric/cholesky.h"
 
@@ -178,10 +178,9 @@ TEST(BoxQPTest, MatchesBruteForceOnRandomProblems) {
         EXPECT_EQ(active, 0);
       }
 
-      const BoxQPStatus status =
-          qp.Solve(p.H, p.g, p.lower, p.upper, Eigen::VectorXd::Zero(n));
-      EXPECT_TRUE(Converged(status)) << "n=" << n << " trial=" << trial
-                                     << " status=" << static_cast<int>(status);
+      const BoxQPStatus status = qp.Solve(p.H, p.g, p.lower, p.upper, Eigen::VectorXd::Zero(n));
+      EXPECT_TRUE(Converged(status))
+          << "n=" << n << " trial=" << trial << " status=" << static_cast<int>(status);
       EXPECT_LT((qp.solution() - expected).cwiseAbs().maxCoeff(), 1e-6)
           << "n=" << n << " trial=" << trial << "\nqp: " << qp.solution().transpose()
           << "\nbrute: " << expected.transpose();
@@ -301,7 +300,8 @@ TEST(BoxQPTest, WarmStartOutsideTheBox) {
     qp.Allocate(n);
     for (int trial = 0; trial < 40; ++trial) {
       const Problem p = RandomProblem(n, rng, false);
-      const Eigen::VectorXd x0 = Eigen::VectorXd::NullaryExpr(n, [&] { return 50.0 * normal(rng); });
+      const Eigen::VectorXd x0 =
+          Eigen::VectorXd::NullaryExpr(n, [&] { return 50.0 * normal(rng); });
       const BoxQPStatus status = qp.Solve(p.H, p.g, p.lower, p.upper, x0);
       EXPECT_TRUE(Converged(status));
       int active = 0;
@@ -334,7 +334,8 @@ TEST(BoxQPTest, MaxIterationsStillDescribesTheReturnedPoint) {
   qp.Allocate(5);
   BoxQPSettings settings;
   settings.max_iterations = 1;
-  const BoxQPStatus status = qp.Solve(p.H, p.g, p.lower, p.upper, Eigen::VectorXd::Zero(5), settings);
+  const BoxQPStatus status =
+      qp.Solve(p.H, p.g, p.lower, p.upper, Eigen::VectorXd::Zero(5), settings);
   EXPECT_LE(qp.iterations(), 1);
   if (status == BoxQPStatus::kMaxIterations) {
     // the free set is the one at the returned point

@@ -1,5 +1,9 @@
 #include "dexmpc/planners/ilqg/backward_pass.h"
 
+#include <gtest/gtest.h>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
 #include <atomic>
 #include <cstddef>
 #include <cstdlib>
@@ -8,10 +12,6 @@
 #include <random>
 #include <stdexcept>
 #include <vector>
-
-#include <Eigen/Cholesky>
-#include <Eigen/Core>
-#include <gtest/gtest.h>
 
 #include "dexmpc/numeric/box_qp.h"
 
@@ -44,10 +44,14 @@ void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
 #pragma GCC diagnostic pop
 
-#if defined(__SANITIZE_ADDRESS__)
-extern "C" int __sanitizer_install_malloc_and_free_hooks(
-    void (*malloc_hook)(const volatile void*, std::size_t),
-    void (*free_hook)(const volatile void*));
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+// the sanitizers own malloc, so count through their hooks (declared here: gcc 12 ships no
+// sanitizer/allocator_interface.h)
+extern "C" {
+using SanitizerMallocHook = void (*)(const volatile void*, std::size_t);
+using SanitizerFreeHook = void (*)(const volatile void*);
+int __sanitizer_install_malloc_and_free_hooks(SanitizerMallocHook, SanitizerFreeHook);
+}
 namespace {
 void MallocHook(const volatile void*, std::size_t) { CountAllocation(); }
 void FreeHook(const volatile void*) {}
@@ -178,8 +182,8 @@ double RolloutCost(const LqProblem& lq, const BackwardPass& pass, double alpha,
   for (int t = 0; t < lq.horizon; ++t) {
     const auto i = static_cast<std::size_t>(t);
     const Eigen::VectorXd u = alpha * pass.feedforward()[i] + pass.feedback()[i] * x;
-    cost += 0.5 * x.dot(lq.Q * x) + 0.5 * u.dot(lq.R * u) + u.dot(lq.N * x) + lq.q.dot(x) +
-            lq.r.dot(u);
+    cost +=
+        0.5 * x.dot(lq.Q * x) + 0.5 * u.dot(lq.R * u) + u.dot(lq.N * x) + lq.q.dot(x) + lq.r.dot(u);
     x = (lq.A * x + lq.B * u).eval();
   }
   return cost + 0.5 * x.dot(lq.Qf * x) + lq.qf.dot(x);
@@ -220,7 +224,8 @@ TEST(BackwardPassTest, UnconstrainedMatchesRiccati) {
     // on an LQ problem the predicted change alpha dv1 + alpha^2 dv2 is exact
     for (const double alpha : {1.0, 0.5, 0.1}) {
       const double predicted = alpha * pass.dv1() + alpha * alpha * pass.dv2();
-      EXPECT_NEAR(RolloutCost(lq, pass, alpha, Eigen::VectorXd::Zero(lq.nx)), predicted, 1e-8 * (1.0 + std::abs(predicted)));
+      EXPECT_NEAR(RolloutCost(lq, pass, alpha, Eigen::VectorXd::Zero(lq.nx)), predicted,
+                  1e-8 * (1.0 + std::abs(predicted)));
       EXPECT_DOUBLE_EQ(pass.ExpectedReduction(alpha), -predicted);
     }
 
@@ -362,12 +367,18 @@ TEST(BackwardPassTest, AllocationCounterSeesEigenAndStdAllocations) {
   // the counter must be able to see both kinds, or the next test proves nothing
   g_allocations = 0;
   g_counting = true;
-  { const Eigen::MatrixXd m = Eigen::MatrixXd::Zero(30, 30); (void)m; }
+  {
+    const Eigen::MatrixXd m = Eigen::MatrixXd::Zero(30, 30);
+    (void)m;
+  }
   g_counting = false;
   EXPECT_GT(g_allocations.load(), 0);
   g_allocations = 0;
   g_counting = true;
-  { std::vector<double> v(100); (void)v; }
+  {
+    std::vector<double> v(100);
+    (void)v;
+  }
   g_counting = false;
   EXPECT_GT(g_allocations.load(), 0);
 }

@@ -9,6 +9,10 @@ namespace {
 
 // More grid samples than this are refused rather than allocated.
 constexpr double kMaxGridSamples = 5e7;
+// Lags of more steps than this would overflow the lag index.
+constexpr double kMaxLagSteps = 1e9;
+// signals on the grid, one row per coordinate: rows are contiguous for the dot products.
+using GridSignal = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 // A detrended signal whose RMS is below this fraction of its largest magnitude is flat.
 constexpr double kFlatFraction = 1e-10;
 
@@ -31,15 +35,17 @@ bool ValidSettings(const LatencySettings& s) {
                       std::isfinite(s.grid_step) && std::isfinite(s.min_overlap) &&
                       std::isfinite(s.min_correlation);
   return finite && s.grid_step > 0.0 && s.max_lag >= s.min_lag && s.min_overlap >= 0.0 &&
-         s.min_correlation <= 1.0 && (s.max_lag - s.min_lag) / s.grid_step < kMaxGridSamples;
+         s.min_correlation <= 1.0 && (s.max_lag - s.min_lag) / s.grid_step < kMaxGridSamples &&
+         std::abs(s.min_lag) / s.grid_step < kMaxLagSteps &&
+         std::abs(s.max_lag) / s.grid_step < kMaxLagSteps;
 }
 
 // Samples a piecewise-linear signal at start + k step for k < count. Times
 // (at least 2) must be increasing; grid times are clamped into their range.
-Eigen::MatrixXd Resample(const Eigen::Ref<const Eigen::VectorXd>& times,
-                         const Eigen::Ref<const Eigen::MatrixXd>& values, double start, double step,
-                         Eigen::Index count) {
-  Eigen::MatrixXd out(values.rows(), count);
+GridSignal Resample(const Eigen::Ref<const Eigen::VectorXd>& times,
+                    const Eigen::Ref<const Eigen::MatrixXd>& values, double start, double step,
+                    Eigen::Index count) {
+  GridSignal out(values.rows(), count);
   const Eigen::Index last = times.size() - 1;
   Eigen::Index i = 0;  // the segment [times(i), times(i + 1)] holding the grid time
   for (Eigen::Index k = 0; k < count; ++k) {
@@ -54,11 +60,11 @@ Eigen::MatrixXd Resample(const Eigen::Ref<const Eigen::VectorXd>& times,
 // Detrends in place: differences if asked, then the mean of each row removed
 // (the correlation removes each window's mean again; this only keeps the
 // numbers small). Returns the largest magnitude before detrending.
-double Detrended(Detrend detrend, Eigen::MatrixXd* signal) {
+double Detrended(Detrend detrend, GridSignal* signal) {
   const double magnitude = signal->cwiseAbs().maxCoeff();
   if (detrend == Detrend::kFirstDifference) {
     const Eigen::Index n = signal->cols();
-    const Eigen::MatrixXd differences = signal->rightCols(n - 1) - signal->leftCols(n - 1);
+    const GridSignal differences = signal->rightCols(n - 1) - signal->leftCols(n - 1);
     *signal = differences;
   }
   signal->colwise() -= signal->rowwise().mean();
@@ -111,13 +117,14 @@ LatencyEstimate EstimateLatency(const Eigen::Ref<const Eigen::VectorXd>& times_a
   if (!(end - start >= settings.min_overlap) || end - start < 3.0 * step) {
     return Failure(LatencyStatus::kTooShort);
   }
-  if ((end - start) / step + num_lags > kMaxGridSamples)
+  if ((end - start) / step + num_lags > kMaxGridSamples) {
     return Failure(LatencyStatus::kInvalidInput);
+  }
   const Eigen::Index count = static_cast<Eigen::Index>(std::floor((end - start) / step)) + 1;
   // A on s_j = start - lag_high step + j step, so A(t_k - lag step) = a(k + lag_high - lag).
-  Eigen::MatrixXd a =
+  GridSignal a =
       Resample(times_a, values_a, start - lag_high * step, step, count + lag_high - lag_low);
-  Eigen::MatrixXd b = Resample(times_b, values_b, start, step, count);
+  GridSignal b = Resample(times_b, values_b, start, step, count);
   const double magnitude_a = Detrended(settings.detrend, &a);
   const double magnitude_b = Detrended(settings.detrend, &b);
   const Eigen::Index length = b.cols();

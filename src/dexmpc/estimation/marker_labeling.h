@@ -62,7 +62,9 @@ struct LabelingSettings {
   // Largest distance from a marker predicted by the prior pose to a measured
   // point for that point to be consistent with the prior.
   double prior_gate = 0.01;
-  // Bound on the hypotheses verified for one body in one frame.
+  // Bound on the seed triangles verified for one body in one frame, which
+  // bounds the time of a frame full of clutter; once reached, the body is
+  // decided among the hypotheses verified so far.
   int max_hypotheses = 512;
 };
 
@@ -121,7 +123,8 @@ class MarkerLabeler {
   // order, possibly with other bodies' markers and spurious points), ignoring
   // the other bodies. A prior pose (say, the previous frame's) lets a complete
   // body be found without the full search and breaks ties between hypotheses;
-  // without it the full search runs.
+  // without it the full search runs. Throws std::out_of_range unless
+  // 0 <= body < num_bodies().
   BodyLabels LabelBody(int body, const Eigen::Ref<const Eigen::Matrix3Xd>& points,
                        const std::optional<RigidPose>& prior = std::nullopt);
 

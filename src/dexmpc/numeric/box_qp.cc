@@ -39,8 +39,8 @@ bool BoxQP::UpdateFreeSet(const Eigen::Ref<const Eigen::VectorXd>& lower,
   int count = 0;
   for (int i = 0; i < n_; ++i) {
     // clamped: sitting on a bound with the descent direction pointing out of the box
-    const bool clamped = (x_(i) == lower(i) && gradient_(i) > 0.0) ||
-                         (x_(i) == upper(i) && gradient_(i) < 0.0);
+    const bool clamped =
+        (x_(i) == lower(i) && gradient_(i) > 0.0) || (x_(i) == upper(i) && gradient_(i) < 0.0);
     const std::uint8_t is_free = clamped ? 0 : 1;
     std::uint8_t& stored = free_[static_cast<std::size_t>(i)];
     if (stored != is_free) changed = true;

@@ -2,11 +2,10 @@
 // Todorov 2014, "Control-limited differential dynamic programming").
 #pragma once
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <span>
 #include <vector>
-
-#include <Eigen/Core>
 
 namespace dexmpc {
 
@@ -121,14 +120,14 @@ class BoxQP {
   int num_free_ = 0;
   int iterations_ = 0;
   double objective_ = 0.0;
-  Eigen::VectorXd x_;            // current iterate
-  Eigen::VectorXd hx_;           // H x_
-  Eigen::VectorXd gradient_;     // g + H x_
-  Eigen::VectorXd search_;       // Newton direction, zero on clamped coordinates
-  Eigen::VectorXd candidate_;    // line-search trial point
-  Eigen::VectorXd h_candidate_;  // H candidate_
-  Eigen::VectorXd compact_;      // free-set workspace
-  Eigen::MatrixXd factor_;       // leading num_free_ block: Cholesky factor of H_ff
+  Eigen::VectorXd x_;               // current iterate
+  Eigen::VectorXd hx_;              // H x_
+  Eigen::VectorXd gradient_;        // g + H x_
+  Eigen::VectorXd search_;          // Newton direction, zero on clamped coordinates
+  Eigen::VectorXd candidate_;       // line-search trial point
+  Eigen::VectorXd h_candidate_;     // H candidate_
+  Eigen::VectorXd compact_;         // free-set workspace
+  Eigen::MatrixXd factor_;          // leading num_free_ block: Cholesky factor of H_ff
   std::vector<std::uint8_t> free_;  // 1 where free
   std::vector<int> free_indices_;   // first num_free_ entries used
 };

@@ -2,10 +2,9 @@
 // regularization on the value Hessian (Tassa, Erez and Todorov 2012).
 #pragma once
 
+#include <Eigen/Core>
 #include <span>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "dexmpc/numeric/box_qp.h"
 
@@ -44,7 +43,9 @@ struct KnotDerivatives {
 // The box QP at knot t is warm-started with k_{t+1} of the same pass; the last knot N-1 uses
 // the k_{N-1} of the previous Compute (zero after Allocate).
 //
-// All memory is taken by Allocate; Compute does no heap allocation. Not thread-safe.
+// All memory is taken by Allocate; Compute does no heap allocation, provided lower and upper
+// are plain vectors (an expression such as -upper would make Eigen::Ref build a heap
+// temporary). Not thread-safe.
 class BackwardPass {
  public:
   // Sizes the pass for nx >= 0 states, nu >= 0 controls and horizon >= 0 knots, zeroing the
@@ -63,8 +64,7 @@ class BackwardPass {
   // names the knot, the gains and values at knots above it are those of this pass and the rest
   // are stale. The caller raises mu and retries. Throws std::invalid_argument on wrong sizes or
   // a negative mu.
-  bool Compute(std::span<const KnotDerivatives> knots,
-               std::span<const Eigen::VectorXd> u_nominal,
+  bool Compute(std::span<const KnotDerivatives> knots, std::span<const Eigen::VectorXd> u_nominal,
                const Eigen::Ref<const Eigen::VectorXd>& lower,
                const Eigen::Ref<const Eigen::VectorXd>& upper, double mu,
                const BoxQPSettings& qp_settings = {});
@@ -112,8 +112,8 @@ class BackwardPass {
   Eigen::MatrixXd at_vxx_;  // A'Vxx, nx x nx
   Eigen::MatrixXd bt_vxx_;  // B'Vxx, nu x nx
   Eigen::VectorXd du_lower_, du_upper_;
-  Eigen::VectorXd quu_k_;       // Quu k
-  Eigen::VectorXd quu_k_plus_qu_;     // Quu k + Qu
+  Eigen::VectorXd quu_k_;              // Quu k
+  Eigen::VectorXd quu_k_plus_qu_;      // Quu k + Qu
   Eigen::MatrixXd quu_gain_plus_qux_;  // Quu K + Qux, nu x nx
   BoxQP box_qp_;
 };

@@ -1,0 +1,122 @@
+#include "dexmpc/experiments/closed_loop.h"
+
+#include <chrono>
+#include <thread>
+
+#include "dexmpc/core/state.h"
+#include "dexmpc/experiments/torque_plant.h"
+
+namespace dexmpc {
+
+ClosedLoop::ClosedLoop(const Task& task, Plant* plant, Agent* agent, ClosedLoopSettings settings)
+    : task_(task),
+      plant_(plant),
+      agent_(agent),
+      settings_(std::move(settings)),
+      evaluator_(task.model.get(), task.cost) {
+  const mjModel* m = task.model.get();
+  state_.Allocate(m);
+  target_mocap_ = FindTargetMocap(m);
+  if (target_mocap_ >= 0) {
+    const int body = mj_name2id(m, mjOBJ_BODY, "target");
+    mju_copy3(target_, m->body_pos + 3 * body);
+  }
+  const int object_joint = mj_name2id(m, mjOBJ_JOINT, "object");
+  if (object_joint >= 0) object_qpos_ = m->jnt_qposadr[object_joint];
+  term_costs_.assign(task.cost.num_terms(), 0.0);
+  plan_qpos_.assign(m->nq, 0.0);
+  plan_qvel_.assign(m->nv, 0.0);
+  samples_.reserve(static_cast<size_t>(settings_.duration / settings_.log_period) + 16);
+}
+
+void ClosedLoop::SetTarget(const double pos[3]) {
+  mju_copy3(target_, pos);
+  plant_->SetTarget(pos);
+}
+
+void ClosedLoop::Event(const std::string& text) {
+  if (log_) log_->WriteEvent(plant_->time(), text);
+}
+
+void ClosedLoop::Sample(const Policy* policy) {
+  const mjModel* m = task_.model.get();
+  RunSample s;
+  s.time = plant_->time();
+  mju_copy3(s.target, target_);
+  s.truth = plant_->Truth();
+  if (object_qpos_ >= 0) {
+    s.has_estimate = true;
+    mju_copy3(s.est_pos, state_.state.data() + object_qpos_);
+    mju_copy4(s.est_quat, state_.state.data() + object_qpos_ + 3);
+  }
+  if (policy && object_qpos_ >= 0) {
+    policy->PlannedState(m, s.time, plan_qpos_.data(), plan_qvel_.data());
+    s.plan_object_z = plan_qpos_[object_qpos_ + 2];
+  }
+  samples_.push_back(s);
+  if (log_) {
+    evaluator_.Value(state_.state.data(), plant_->applied_controls());
+    // the cost at the observed state and the controls applied
+    const mjData* d = evaluator_.data();
+    residuals_.resize(task_.cost.residual_dim());
+    task_.cost.Residuals(d->sensordata, d->ctrl, residuals_.data());
+    const double total = task_.cost.Value(residuals_.data(), term_costs_.data());
+    log_->WriteSample(s, term_costs_.data(), total, plant_->applied_controls());
+  }
+}
+
+void ClosedLoop::Run(const Script& script) {
+  const mjModel* m = task_.model.get();
+  if (!settings_.log_dir.empty()) {
+    log_ = std::make_unique<RunLog>(settings_.log_dir, m, task_.cost, plant_->has_estimator());
+  }
+  const bool real_time = agent_->settings().mode == AgentMode::kRealTime;
+  const double start = plant_->time();
+  next_sample_ = start;
+  const auto wall_start = std::chrono::steady_clock::now();
+  bool started = false;
+  std::vector<AgentUpdate> fresh;
+  fresh.reserve(1024);
+  while (plant_->time() < start + settings_.duration - 1e-9) {
+    const double t = plant_->time();
+    if (script) script(t, *this);
+    plant_->Observe(&state_);
+    if (target_mocap_ >= 0) mju_copy3(state_.mocap_pos.data() + 3 * target_mocap_, target_);
+    agent_->SetState(state_);
+    if (real_time && !started) {
+      agent_->Start();
+      started = true;
+    }
+    agent_->Tick(t);
+    const Policy* policy = agent_->policy();
+    if (log_ && settings_.log_plans && policy && policy->update() != last_logged_plan_) {
+      last_logged_plan_ = policy->update();
+      log_->WritePlan(*policy, t);
+    }
+    if (t + 1e-9 >= next_sample_) {
+      Sample(policy);
+      next_sample_ += settings_.log_period;
+    }
+    plant_->Step(policy);
+    fresh.clear();
+    agent_->TakeUpdates(&fresh);
+    for (const AgentUpdate& u : fresh) {
+      updates_.push_back(u);
+      if (log_) log_->WriteUpdate(u);
+    }
+    if (real_time) {
+      // keep simulated time on the wall clock
+      const auto due = wall_start + std::chrono::duration<double>(plant_->time() - start);
+      std::this_thread::sleep_until(due);
+    }
+  }
+  if (started) agent_->Stop();
+  fresh.clear();
+  agent_->TakeUpdates(&fresh);
+  for (const AgentUpdate& u : fresh) {
+    updates_.push_back(u);
+    if (log_) log_->WriteUpdate(u);
+  }
+}
+
+}  // namespace dexmpc

@@ -1,0 +1,68 @@
+// The closed loop: plant -> agent (planner) -> plant, with a script of target changes and events,
+// a log, and in-memory samples for metrics.
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "dexmpc/agent/agent.h"
+#include "dexmpc/experiments/plant.h"
+#include "dexmpc/experiments/run_log.h"
+#include "dexmpc/task/cost_evaluator.h"
+#include "dexmpc/task/task.h"
+
+namespace dexmpc {
+
+struct ClosedLoopSettings {
+  double duration = 5;       // simulated seconds
+  double log_period = 0.01;  // seconds between samples (run.csv rows)
+  std::string log_dir;       // empty: no files, samples only
+  bool log_plans = true;     // write every published plan to plans.csv
+};
+
+class ClosedLoop;
+// Called once per control period before the plant steps; may change targets, push, etc.
+using Script = std::function<void(double time, ClosedLoop& loop)>;
+
+class ClosedLoop {
+ public:
+  // Borrows the task, plant and agent for its lifetime.
+  ClosedLoop(const Task& task, Plant* plant, Agent* agent, ClosedLoopSettings settings);
+
+  // Runs for settings.duration; lockstep or real time as the agent is set up.
+  void Run(const Script& script);
+
+  // The target position of the task's mocap body "target" (planner and world display).
+  void SetTarget(const double pos[3]);
+  const double* target() const { return target_; }
+  void Event(const std::string& text);
+
+  Plant* plant() { return plant_; }
+  const std::vector<RunSample>& samples() const { return samples_; }
+  const std::vector<AgentUpdate>& updates() const { return updates_; }
+  RunLog* log() { return log_.get(); }
+
+ private:
+  void Sample(const Policy* policy);
+
+  const Task& task_;
+  Plant* plant_;
+  Agent* agent_;
+  ClosedLoopSettings settings_;
+  std::unique_ptr<RunLog> log_;
+  CostEvaluator evaluator_;
+  PlannerState state_;
+  int target_mocap_ = -1;
+  int object_qpos_ = -1;
+  double target_[3] = {0, 0, 0};
+  std::vector<RunSample> samples_;
+  std::vector<AgentUpdate> updates_;
+  std::vector<double> term_costs_, residuals_;
+  std::vector<double> plan_qpos_, plan_qvel_;
+  uint64_t last_logged_plan_ = 0;
+  double next_sample_ = 0;
+};
+
+}  // namespace dexmpc

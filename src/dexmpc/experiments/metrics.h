@@ -1,0 +1,44 @@
+// Figures of merit computed from a run's samples (world truth).
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "dexmpc/experiments/run_log.h"
+
+namespace dexmpc {
+
+// The object's height error |z - target z| at a sample.
+double HeightError(const RunSample& s);
+// The object's planar distance to the target at a sample.
+double PlanarError(const RunSample& s);
+// The tilt of the object's axis from vertical, in radians.
+double Tilt(const RunSample& s);
+// Distance between the estimated and true object position.
+double EstimatePositionError(const RunSample& s);
+// Angle between the estimated and true object orientation, in radians.
+double EstimateOrientationError(const RunSample& s);
+
+// The first sample time at or after `from` from which the height error stays below `tolerance`
+// for `hold` seconds; NaN if never.
+double SettleTime(const std::vector<RunSample>& samples, double from, double tolerance, double hold);
+
+// Root mean square and maximum of f over the samples with time in [t0, t1).
+template <typename F>
+void WindowStats(const std::vector<RunSample>& samples, double t0, double t1, F&& f, double* rms,
+                 double* max) {
+  double sum = 0, peak = 0;
+  int n = 0;
+  for (const RunSample& s : samples) {
+    if (s.time < t0 - 1e-9 || s.time >= t1 - 1e-9) continue;
+    const double v = f(s);
+    sum += v * v;
+    peak = std::max(peak, std::abs(v));
+    ++n;
+  }
+  *rms = n ? std::sqrt(sum / n) : 0.0;
+  *max = peak;
+}
+
+}  // namespace dexmpc

@@ -1,0 +1,60 @@
+// Writes a run's log directory in the format of docs/log-format.md.
+#pragma once
+
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include <mujoco/mujoco.h>
+
+#include "dexmpc/agent/agent.h"
+#include "dexmpc/experiments/plant.h"
+#include "dexmpc/task/cost.h"
+
+namespace dexmpc {
+
+// One logging tick, as recorded in memory (for metrics) and in run.csv.
+struct RunSample {
+  double time = 0;
+  double target[3] = {0, 0, 0};
+  WorldTruth truth;
+  bool has_estimate = false;
+  double est_pos[3] = {0, 0, 0};
+  double est_quat[4] = {1, 0, 0, 0};
+  double plan_object_z = NAN;
+};
+
+class RunLog {
+ public:
+  // Creates the directory (and parents); throws InputError when it cannot write there.
+  // `model` is the planning model (policies' states), `cost` names the cost columns.
+  RunLog(const std::string& dir, const mjModel* model, const Cost& cost, bool with_estimate);
+  ~RunLog();
+  RunLog(const RunLog&) = delete;
+  RunLog& operator=(const RunLog&) = delete;
+
+  void WriteSample(const RunSample& sample, const double* term_costs, double total_cost,
+                   const double* ctrl);
+  void WritePlan(const Policy& policy, double publish_time);
+  void WriteUpdate(const AgentUpdate& update);
+  void WriteEvent(double time, const std::string& text);
+  // Writes summary.json (one JSON object) from its already-formatted members.
+  void WriteSummary(const std::string& json_object);
+
+  const std::string& dir() const { return dir_; }
+
+ private:
+  std::FILE* Open(const std::string& name);
+
+  std::string dir_;
+  const mjModel* model_;
+  int nterms_;
+  bool with_estimate_;
+  int object_qpos_ = -1;  // qpos address of the object's free joint in the planning model
+  std::FILE* run_ = nullptr;
+  std::FILE* plans_ = nullptr;
+  std::FILE* planner_ = nullptr;
+  std::FILE* events_ = nullptr;
+};
+
+}  // namespace dexmpc

@@ -1,0 +1,76 @@
+#include "dexmpc/experiments/torque_plant.h"
+
+#include <string>
+
+#include "dexmpc/core/state.h"
+
+namespace dexmpc {
+
+int FindObjectBody(const mjModel* m) { return mj_name2id(m, mjOBJ_BODY, "object"); }
+
+int FindTargetMocap(const mjModel* m) {
+  const int body = mj_name2id(m, mjOBJ_BODY, "target");
+  return body >= 0 ? m->body_mocapid[body] : -1;
+}
+
+std::vector<int> FindTipSites(const mjModel* m) {
+  std::vector<int> tips;
+  for (int i = 0; i < 4; ++i) {
+    const int id = mj_name2id(m, mjOBJ_SITE, ("arm" + std::to_string(i) + "_tip").c_str());
+    if (id >= 0) tips.push_back(id);
+  }
+  return tips;
+}
+
+WorldTruth ReadTruth(const mjModel* m, const mjData* d, int object_body, const std::vector<int>& tips) {
+  (void)m;
+  WorldTruth truth;
+  if (object_body >= 0) {
+    truth.has_object = true;
+    mju_copy3(truth.object_pos, d->xpos + 3 * object_body);
+    mju_copy4(truth.object_quat, d->xquat + 4 * object_body);
+  }
+  truth.num_tips = static_cast<int>(tips.size());
+  for (size_t i = 0; i < tips.size(); ++i) mju_copy3(truth.tips[i], d->site_xpos + 3 * tips[i]);
+  return truth;
+}
+
+TorquePlant::TorquePlant(const Task& task) : m_(CopyModel(task.model.get())), d_(MakeData(m_.get())) {
+  state_.assign(StateDim(m_.get()), 0.0);
+  task.InitialState(state_.data());
+  const int key = task.keyframe.empty() ? (m_->nkey ? 0 : -1) : mj_name2id(m_.get(), mjOBJ_KEY, task.keyframe.c_str());
+  if (key >= 0) mj_resetDataKeyframe(m_.get(), d_.get(), key);
+  SetState(m_.get(), d_.get(), state_.data());
+  mj_forward(m_.get(), d_.get());
+  object_body_ = FindObjectBody(m_.get());
+  target_mocap_ = FindTargetMocap(m_.get());
+  tip_sites_ = FindTipSites(m_.get());
+  Policy sizing;
+  sizing.Allocate(m_.get(), 1);
+  work_.assign(sizing.WorkSize(), 0.0);
+}
+
+void TorquePlant::Observe(PlannerState* state) {
+  state->time = d_->time;
+  GetState(m_.get(), d_.get(), state->state.data());
+  mju_copy(state->mocap_pos.data(), d_->mocap_pos, 3 * m_->nmocap);
+  mju_copy(state->mocap_quat.data(), d_->mocap_quat, 4 * m_->nmocap);
+}
+
+void TorquePlant::Step(const Policy* policy) {
+  if (policy) {
+    GetState(m_.get(), d_.get(), state_.data());
+    policy->Action(m_.get(), d_->time, state_.data(), d_->ctrl, work_.data());
+  } else {
+    mju_zero(d_->ctrl, m_->nu);
+  }
+  mj_step(m_.get(), d_.get());
+}
+
+void TorquePlant::SetTarget(const double pos[3]) {
+  if (target_mocap_ >= 0) mju_copy3(d_->mocap_pos + 3 * target_mocap_, pos);
+}
+
+WorldTruth TorquePlant::Truth() const { return ReadTruth(m_.get(), d_.get(), object_body_, tip_sites_); }
+
+}  // namespace dexmpc

@@ -1,0 +1,45 @@
+// The simplest plant: the planning model is its own world, the planner sees the true state, and
+// the plan's controls (with its feedback) are applied as they are.
+#pragma once
+
+#include <vector>
+
+#include "dexmpc/core/model.h"
+#include "dexmpc/experiments/plant.h"
+#include "dexmpc/task/task.h"
+
+namespace dexmpc {
+
+class TorquePlant : public Plant {
+ public:
+  // Copies the task's model; starts from the task's initial state.
+  explicit TorquePlant(const Task& task);
+
+  double time() const override { return d_->time; }
+  double control_period() const override { return m_->opt.timestep; }
+  void Observe(PlannerState* state) override;
+  void Step(const Policy* policy) override;
+  const double* applied_controls() const override { return d_->ctrl; }
+  void SetTarget(const double pos[3]) override;
+  WorldTruth Truth() const override;
+
+  const mjModel* model() const { return m_.get(); }
+  mjData* data() { return d_.get(); }
+
+ private:
+  ModelPtr m_;
+  DataPtr d_;
+  std::vector<double> state_, work_;
+  int object_body_ = -1;
+  int target_mocap_ = -1;
+  std::vector<int> tip_sites_;
+};
+
+// Ids shared by plants and logs: the body "object", the mocap id of body "target", and the
+// sites arm0_tip .. arm3_tip that exist.
+int FindObjectBody(const mjModel* m);
+int FindTargetMocap(const mjModel* m);
+std::vector<int> FindTipSites(const mjModel* m);
+WorldTruth ReadTruth(const mjModel* m, const mjData* d, int object_body, const std::vector<int>& tips);
+
+}  // namespace dexmpc

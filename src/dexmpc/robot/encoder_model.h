@@ -1,0 +1,46 @@
+// Encoder counts <-> joint angles with a nominal calibration.
+//
+// A Phantom joint is driven by a capstan cable from a motor whose optical encoder has `lines`
+// cycles per motor revolution, decoded in quadrature (x4). At the joint:
+//   counts per radian = lines * quadrature / (2π) * cable_ratio
+//   angle = (counts - zero_counts) / counts_per_radian        (Phantom convention, rad)
+// The defaults: 1024 lines x 4 and cable ratio 10 for the Premium 1.0 arms (6519 counts/rad,
+// 1.53e-4 rad/count); 13.3 / 11.2 / 11.2 for the Premium 1.5 (8670 / 7301 / 7301 counts/rad,
+// 1.15e-4 / 1.37e-4 rad/count).
+#pragma once
+
+#include "dexmpc/robot/arm_joints.h"
+
+#include <array>
+
+namespace dexmpc {
+
+struct EncoderCalibration {
+  double lines = 1024;       // encoder cycles per motor revolution
+  double quadrature = 4;     // counts per cycle (x4 decoding)
+  double cable_ratio = 10;   // motor revolutions per joint revolution
+  double zero_counts = 0;    // the count at joint angle 0 (Phantom convention)
+
+  double CountsPerRadian() const;
+};
+
+using ArmCalibration = std::array<EncoderCalibration, kArmJoints>;
+
+// Nominal calibrations of the two Phantom models on the platform.
+ArmCalibration Premium10Calibration();  // cable ratios 10 / 10 / 10
+ArmCalibration Premium15Calibration();  // cable ratios 13.3 / 11.2 / 11.2
+
+// The paper's platform: arms 0-2 are Premium 1.0, arm 3 is a Premium 1.5.
+ArmCalibration PlatformCalibration(int arm);
+
+// Angle (rad) of a count.
+double CountsToAngle(int32_t counts, const EncoderCalibration& calibration);
+
+// The count an encoder shows at an angle: floor(angle * counts_per_radian + zero_counts), i.e.
+// the last edge passed. Saturates at the int32 range; a non-finite result gives 0.
+int32_t AngleToCounts(double angle, const EncoderCalibration& calibration);
+
+JointArray CountsToAngles(const CountArray& counts, const ArmCalibration& calibration);
+CountArray AnglesToCounts(const JointArray& angles, const ArmCalibration& calibration);
+
+}  // namespace dexmpc

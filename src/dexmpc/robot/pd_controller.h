@@ -1,0 +1,69 @@
+// The low-level PD position controller of one arm, run at the robot rate (~1 kHz).
+//
+// The plan gives desired model-joint positions, velocities and (optionally) torques; they are
+// transformed to Phantom joints and compared with the encoder angles (nominal calibration) and
+// encoder velocities (finite differences, first-order low-pass):
+//   τp = Kp (p_des - p) + Kd (ṗ_des - ṗ) + feedforward_scale * Tᵀ τm_plan,   Kp = kp_ratio * Kd
+// The output is a MotorCommand in the Phantom convention, stamped with the encoder sample's time.
+// It does not saturate: the driver does (and adds its safety terms). No allocation.
+#pragma once
+
+#include "dexmpc/robot/arm_joints.h"
+#include "dexmpc/robot/encoder_model.h"
+#include "dexmpc/robot/robot.h"
+
+namespace dexmpc {
+
+struct PdSettings {
+  // derivative gain at each Phantom joint (N m s/rad); the shin's is smaller because its inertia
+  // (~2.5e-4 kg m²) is a seventh of the yaw's and thigh's (~1.5e-3 - 1.8e-3 kg m²)
+  JointArray kd = {0.2, 0.2, 0.05};
+  double kp_ratio = 10;               // Kp = kp_ratio * Kd per joint (1/s)
+  double velocity_cutoff_hz = 100;    // low-pass on the encoder finite differences; <= 0: none
+  double feedforward_scale = 0;       // fraction of the plan's torque added to the PD torque
+  ArmCalibration calibration = Premium10Calibration();  // nominal encoder calibration
+};
+
+// The defaults for an arm of the paper's platform: Premium 1.0 arms 0-2, Premium 1.5 arm 3
+// (its calibration, and Kd 0.3 / 0.3 / 0.06 for its heavier links).
+PdSettings PlatformPdSettings(int arm);
+
+// The plan's values for an arm at the current time, in the model convention.
+struct JointTarget {
+  JointArray position{};  // rad
+  JointArray velocity{};  // rad/s
+  JointArray torque{};    // N m, the plan's joint torques (model convention)
+};
+
+class PdController {
+ public:
+  // Throws std::invalid_argument for negative gains or a non-positive cable ratio.
+  explicit PdController(const PdSettings& settings = {});
+
+  // Updates the estimates from a sample and returns the command for the target. A sample whose
+  // time is not after the previous one's is not differentiated again (the velocity estimate is
+  // kept); the first sample after construction or Reset() gives zero velocity.
+  MotorCommand Update(const EncoderSample& sample, const JointTarget& target);
+
+  // Forgets the previous sample and the velocity estimate.
+  void Reset();
+
+  // The latest estimates, Phantom convention.
+  const JointArray& angles() const { return angles_; }
+  const JointArray& velocities() const { return velocities_; }
+  // The same in the model convention, for estimators and logs.
+  JointArray model_angles() const;
+  JointArray model_velocities() const;
+
+  bool has_sample() const { return has_sample_; }
+  const PdSettings& settings() const { return settings_; }
+
+ private:
+  PdSettings settings_;
+  bool has_sample_ = false;
+  double last_time_ = 0;
+  JointArray angles_{};
+  JointArray velocities_{};
+};
+
+}  // namespace dexmpc

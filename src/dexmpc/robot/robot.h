@@ -1,0 +1,51 @@
+// The driver interface of the Phantom platform: what a real driver implements and what the
+// simulated one (world/simulated_phantom.h) implements for the world model.
+//
+// Everything here is in the Phantom convention (joints p = yaw, thigh, shin against the base; see
+// phantom_kinematics.h), in the units of the hardware: raw encoder counts in, motor-side joint
+// torques out. Times are on the robot's clock, Robot::time(), in seconds. The calls are made from
+// one thread (the robot-rate control loop) and must not allocate.
+#pragma once
+
+#include "dexmpc/robot/arm_joints.h"
+
+namespace dexmpc {
+
+// One reading of an arm's three encoders.
+struct EncoderSample {
+  double time = 0;      // when the encoders were latched, robot clock (s)
+  CountArray counts{};  // raw quadrature counts, Phantom joint order and sign
+};
+
+// Torques for an arm's three motors, expressed at the joints.
+struct MotorCommand {
+  double time = 0;       // the robot time the command was computed for (normally the time of the
+                         // encoder sample it was computed from); the watchdog ages it
+  JointArray torque{};   // N m at each Phantom joint (motor torque x cable ratio), Phantom signs
+};
+
+class Robot {
+ public:
+  virtual ~Robot() = default;
+
+  // Number of arms; arms are 0 .. num_arms() - 1.
+  virtual int num_arms() const = 0;
+
+  // The robot's clock (s), monotonic.
+  virtual double time() const = 0;
+
+  // The period at which the encoders are sampled (s), nominally 0.001.
+  virtual double sample_period() const = 0;
+
+  // Copies the newest encoder sample of an arm into *out. False (and *out unchanged) when the
+  // arm has no sample yet or its device failed. Reading twice may return the same sample: compare
+  // the times.
+  virtual bool ReadEncoders(int arm, EncoderSample* out) = 0;
+
+  // Replaces the arm's command. The driver applies the newest command until a newer one arrives;
+  // when the newest is older than the driver's watchdog timeout it ignores it and damps the arm to
+  // rest. Commands with a non-finite torque are rejected (the previous one stays in force).
+  virtual void SendCommand(int arm, const MotorCommand& command) = 0;
+};
+
+}  // namespace dexmpc

@@ -1,0 +1,167 @@
+#include "dexmpc/world/simulated_phantom.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "dexmpc/robot/phantom_kinematics.h"
+
+namespace dexmpc {
+namespace {
+
+double Clamp(double value, double limit) { return std::clamp(value, -limit, limit); }
+
+}  // namespace
+
+HiddenErrors RandomHiddenErrors(std::mt19937* rng, double max_offset, double max_ratio_error) {
+  std::uniform_real_distribution<double> offset(-max_offset, max_offset);
+  std::uniform_real_distribution<double> ratio(-max_ratio_error, max_ratio_error);
+  HiddenErrors errors;
+  for (int j = 0; j < kArmJoints; ++j) {
+    errors.zero_offset[j] = offset(*rng);
+    errors.cable_ratio_error[j] = ratio(*rng);
+  }
+  return errors;
+}
+
+ArmCalibration TrueCalibration(const ArmCalibration& nominal, const HiddenErrors& errors) {
+  ArmCalibration calibration = nominal;
+  for (int j = 0; j < kArmJoints; ++j) {
+    calibration[j].cable_ratio *= 1 + errors.cable_ratio_error[j];
+    calibration[j].zero_counts += errors.zero_offset[j];
+  }
+  return calibration;
+}
+
+SimulatedPhantom::SimulatedPhantom(SimulatedWorld* world, const SimulatedPhantomSettings& settings)
+    : world_(world), settings_(settings) {
+  const int n = world_->num_arms();
+  const auto check_size = [n](size_t size, const char* what) {
+    if (size != 0 && static_cast<int>(size) != n) {
+      throw std::invalid_argument(std::string("SimulatedPhantomSettings: ") + what +
+                                  " must be empty or have one entry per arm");
+    }
+  };
+  check_size(settings.calibration.size(), "calibration");
+  check_size(settings.hidden_errors.size(), "hidden_errors");
+  if (!(settings.sample_period > 0)) {
+    throw std::invalid_argument("SimulatedPhantomSettings: sample_period must be > 0");
+  }
+  sample_steps_ = std::max(1, static_cast<int>(std::lround(settings.sample_period / world_->timestep())));
+
+  std::mt19937 rng(settings.seed);
+  const mjModel* m = world_->model();
+  arms_.resize(n);
+  for (int i = 0; i < n; ++i) {
+    ArmState& arm = arms_[i];
+    arm.nominal = settings.calibration.empty() ? PlatformCalibration(i) : settings.calibration[i];
+    if (settings.random_hidden_errors) {
+      arm.hidden = RandomHiddenErrors(&rng, settings.random_offset_counts, settings.random_ratio_error);
+    } else if (!settings.hidden_errors.empty()) {
+      arm.hidden = settings.hidden_errors[i];
+    }
+    arm.true_calibration = TrueCalibration(arm.nominal, arm.hidden);
+    for (int j = 0; j < kArmJoints; ++j) {
+      const int joint = world_->arm(i).joint[j];
+      arm.limited[j] = m->jnt_limited[joint];
+      arm.range_low[j] = m->jnt_range[2 * joint];
+      arm.range_high[j] = m->jnt_range[2 * joint + 1];
+    }
+  }
+}
+
+bool SimulatedPhantom::ReadEncoders(int arm, EncoderSample* out) {
+  const ArmState& state = arms_.at(arm);
+  if (!state.has_sample) return false;
+  *out = state.sample;
+  return true;
+}
+
+void SimulatedPhantom::SendCommand(int arm, const MotorCommand& command) {
+  ArmState& state = arms_.at(arm);
+  for (double tau : command.torque) {
+    if (!std::isfinite(tau)) {
+      ++state.status.rejected_commands;
+      return;
+    }
+  }
+  state.command = command;
+  state.has_command = true;
+  // a stamp from the future would keep a command fresh forever: age it from its receipt at most
+  state.command_stamp = std::isfinite(command.time) ? std::min(command.time, time()) : time();
+}
+
+void SimulatedPhantom::Sense() {
+  const int64_t step = std::llround(world_->time() / world_->timestep());
+  if (step == last_sample_step_ || step % sample_steps_ != 0) return;
+  last_sample_step_ = step;
+  for (int i = 0; i < num_arms(); ++i) {
+    ArmState& arm = arms_[i];
+    arm.sample.time = world_->time();
+    arm.sample.counts = AnglesToCounts(ToPhantomJoints(world_->ArmPositions(i)), arm.true_calibration);
+    arm.has_sample = true;
+  }
+}
+
+void SimulatedPhantom::Actuate() {
+  for (int i = 0; i < num_arms(); ++i) world_->SetArmTorques(i, ToModelTorques(Drive(i)));
+}
+
+JointArray SimulatedPhantom::Drive(int i) {
+  ArmState& arm = arms_[i];
+  ArmDriveStatus& status = arm.status;
+  const SimulatedPhantomSettings& s = settings_;
+  const JointArray theta = world_->ArmPositions(i);
+  const JointArray theta_dot = world_->ArmVelocities(i);
+  const JointArray p_dot = ToPhantomJoints(theta_dot);
+
+  // 1. the command, or the watchdog's damping
+  status.watchdog = !arm.has_command || time() - arm.command_stamp > s.watchdog_timeout;
+  JointArray tau;
+  for (int j = 0; j < kArmJoints; ++j) {
+    tau[j] = status.watchdog ? -s.watchdog_damping[j] * p_dot[j] : arm.command.torque[j];
+  }
+
+  // 2. saturation; 3. velocity limit
+  for (int j = 0; j < kArmJoints; ++j) {
+    tau[j] = Clamp(tau[j], s.torque_limit[j]);
+    const double excess = std::abs(p_dot[j]) - s.velocity_limit;
+    status.velocity_limited[j] = excess > 0;
+    if (excess > 0) {
+      const double direction = p_dot[j] > 0 ? 1.0 : -1.0;
+      if (tau[j] * direction > 0) tau[j] = 0;
+      tau[j] -= direction * s.velocity_damping[j] * excess;
+    }
+  }
+
+  // 4. soft limits on the model joints, where the ranges are
+  JointArray tau_model = ToModelTorques(tau);
+  for (int j = 0; j < kArmJoints; ++j) {
+    status.soft_limited[j] = false;
+    if (!arm.limited[j]) continue;
+    const double margin = std::min(s.soft_limit_margin, 0.25 * (arm.range_high[j] - arm.range_low[j]));
+    if (!(margin > 0)) continue;
+    const double upper = theta[j] - (arm.range_high[j] - margin);
+    const double lower = (arm.range_low[j] + margin) - theta[j];
+    if (upper > 0) {
+      if (tau_model[j] > 0) tau_model[j] *= std::max(0.0, 1 - upper / margin);
+      tau_model[j] -= s.soft_limit_stiffness * upper + s.soft_limit_damping[j] * std::max(theta_dot[j], 0.0);
+      status.soft_limited[j] = true;
+    } else if (lower > 0) {
+      if (tau_model[j] < 0) tau_model[j] *= std::max(0.0, 1 - lower / margin);
+      tau_model[j] += s.soft_limit_stiffness * lower + s.soft_limit_damping[j] * std::max(-theta_dot[j], 0.0);
+      status.soft_limited[j] = true;
+    }
+  }
+  tau = ToPhantomTorques(tau_model);
+
+  // 5. what the motors can do
+  for (int j = 0; j < kArmJoints; ++j) {
+    status.saturated[j] = std::abs(tau[j]) >= s.torque_limit[j];
+    tau[j] = Clamp(tau[j], s.torque_limit[j]);
+  }
+  status.torque = tau;
+  return tau;
+}
+
+}  // namespace dexmpc

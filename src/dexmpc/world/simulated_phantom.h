@@ -1,0 +1,133 @@
+// The simulated Phantom drivers: the Robot interface on the world model, for all its arms.
+//
+// Sensing (Sense): the true model joint angles are transformed to the Phantom convention and read
+// by encoders with hidden errors, known only to the world (zero offsets and cable-ratio errors
+// against the nominal calibration the controller uses), quantized by floor, and latched with the
+// world time every sample_period.
+//
+// Actuation (Actuate), per arm, each world step, in this order (Phantom convention unless said):
+//   1. the newest command, or, when it is older than watchdog_timeout (or there is none yet),
+//      watchdog damping τ = -b ṗ that brings the arm to rest;
+//   2. saturation at torque_limit;
+//   3. velocity limit: on a joint faster than velocity_limit, torque that would speed it up
+//      further is dropped and damping on the excess speed is added;
+//   4. soft virtual limits (model convention, where the hard joint ranges are): inside
+//      soft_limit_margin of a range end, torque towards the end is scaled down to zero at the
+//      end, and a spring and a damper (the damper only when moving towards the end) push back;
+//   5. saturation at torque_limit again (the motors can do no more), then the model torques
+//      τm = T⁻ᵀ τp go to the world's motors.
+// The safety terms use the true joint state (the simulation's stand-in for the firmware's own
+// encoder readings, which differ by the hidden errors only).
+//
+// A world step is: Sense(); the controller reads and sends; Actuate(); world.Step(). Nothing
+// waits for wall-clock time. No allocation after construction.
+#pragma once
+
+#include <cstdint>
+#include <random>
+#include <vector>
+
+#include "dexmpc/robot/arm_joints.h"
+#include "dexmpc/robot/encoder_model.h"
+#include "dexmpc/robot/robot.h"
+#include "dexmpc/world/simulated_world.h"
+
+namespace dexmpc {
+
+// Encoder errors of one arm that only the world knows.
+struct HiddenErrors {
+  JointArray zero_offset{};        // counts added to every reading
+  JointArray cable_ratio_error{};  // relative: the true ratio is nominal * (1 + error)
+};
+
+// Uniform errors: offsets in [-max_offset, max_offset] counts, ratio errors in
+// [-max_ratio_error, max_ratio_error].
+HiddenErrors RandomHiddenErrors(std::mt19937* rng, double max_offset, double max_ratio_error);
+
+// The calibration the encoders really have: nominal with the hidden errors applied.
+ArmCalibration TrueCalibration(const ArmCalibration& nominal, const HiddenErrors& errors);
+
+struct SimulatedPhantomSettings {
+  double sample_period = 0.001;  // encoder sampling period (s); rounded to whole world steps
+  // nominal calibration per arm; empty: PlatformCalibration(arm)
+  std::vector<ArmCalibration> calibration;
+  // hidden errors per arm; empty: none (all zero)
+  std::vector<HiddenErrors> hidden_errors;
+  bool random_hidden_errors = false;  // draw every arm's hidden errors (replaces hidden_errors)
+  uint32_t seed = 1;                  // seeds the draw
+  double random_offset_counts = 200;  // bound of the drawn zero offsets (counts)
+  double random_ratio_error = 0.01;   // bound of the drawn relative cable-ratio errors
+
+  // motor torque limit at each Phantom joint (N m): 0.14 N m continuous at the motor x cable
+  // ratio ~10
+  JointArray torque_limit = {1.4, 1.4, 1.4};
+  double velocity_limit = 8.0;                 // Phantom joint speed beyond which torque is cut (rad/s)
+  JointArray velocity_damping = {0.4, 0.4, 0.08};  // on the speed beyond the limit (N m s/rad)
+  double soft_limit_margin = 0.15;             // width of the soft zone inside each joint range (rad)
+  double soft_limit_stiffness = 15;            // spring in the soft zone (N m/rad)
+  JointArray soft_limit_damping = {0.4, 0.4, 0.08};  // damper in the soft zone, model joints (N m s/rad)
+  double watchdog_timeout = 0.05;              // a command older than this is ignored (s)
+  // watchdog damping at each Phantom joint (N m s/rad): strong enough that the arm's residual
+  // gravity (~0.01 N m) lets it creep at < 0.03 rad/s, below the explicit-damping stability bound
+  // 2 I / dt (~0.5 for the shin's 2.5e-4 kg m²)
+  JointArray watchdog_damping = {0.5, 0.5, 0.1};
+};
+
+// What the driver did to an arm on the latest Actuate().
+struct ArmDriveStatus {
+  bool watchdog = false;         // the command was stale (or missing): the arm is being damped
+  std::array<bool, kArmJoints> saturated{};         // the final torque hit torque_limit
+  std::array<bool, kArmJoints> velocity_limited{};  // the joint was over velocity_limit
+  std::array<bool, kArmJoints> soft_limited{};      // the model joint was in a soft zone
+  JointArray torque{};           // the applied Phantom torques (N m)
+  int rejected_commands = 0;     // commands with non-finite torques, since construction
+};
+
+class SimulatedPhantom : public Robot {
+ public:
+  // The world must outlive the driver. Throws std::invalid_argument for settings whose per-arm
+  // lists are neither empty nor one per arm, or a non-positive sample period.
+  SimulatedPhantom(SimulatedWorld* world, const SimulatedPhantomSettings& settings = {});
+
+  int num_arms() const override { return world_->num_arms(); }
+  double time() const override { return world_->time(); }
+  double sample_period() const override { return sample_steps_ * world_->timestep(); }
+  bool ReadEncoders(int arm, EncoderSample* out) override;
+  void SendCommand(int arm, const MotorCommand& command) override;
+
+  // Latches every arm's encoders when a sample is due at the world's current time.
+  void Sense();
+  // Writes the torques for the coming world step (the sequence in the file comment).
+  void Actuate();
+
+  // Simulation side only: the hidden errors, the true calibration and the latest drive status.
+  const HiddenErrors& hidden_errors(int arm) const { return arms_.at(arm).hidden; }
+  const ArmCalibration& true_calibration(int arm) const { return arms_.at(arm).true_calibration; }
+  const ArmCalibration& nominal_calibration(int arm) const { return arms_.at(arm).nominal; }
+  const ArmDriveStatus& status(int arm) const { return arms_.at(arm).status; }
+  const SimulatedPhantomSettings& settings() const { return settings_; }
+
+ private:
+  struct ArmState {
+    ArmCalibration nominal;
+    HiddenErrors hidden;
+    ArmCalibration true_calibration;
+    bool has_sample = false;
+    EncoderSample sample;
+    bool has_command = false;
+    MotorCommand command;
+    double command_stamp = 0;  // min(command.time, time of receipt): what the watchdog ages
+    ArmDriveStatus status;
+    JointArray range_low{}, range_high{};  // model joint ranges (rad)
+    std::array<bool, kArmJoints> limited{};
+  };
+  JointArray Drive(int arm);
+
+  SimulatedWorld* world_;
+  SimulatedPhantomSettings settings_;
+  int sample_steps_ = 1;           // world steps per encoder sample
+  int64_t last_sample_step_ = -1;  // the world step of the latest sample
+  std::vector<ArmState> arms_;
+};
+
+}  // namespace dexmpc

@@ -1,0 +1,144 @@
+#include "dexmpc/world/simulated_world.h"
+
+#include <array>
+#include <stdexcept>
+
+#include "dexmpc/core/error.h"
+
+namespace dexmpc {
+namespace {
+
+constexpr std::array<const char*, kArmJoints> kJointNames = {"yaw", "thigh", "shin"};
+
+WorldArm FindArm(const mjModel* m, int i, const std::string& path) {
+  const std::string prefix = "arm" + std::to_string(i) + "_";
+  WorldArm arm;
+  for (int j = 0; j < kArmJoints; ++j) {
+    const std::string name = prefix + kJointNames[j];
+    arm.joint[j] = RequireId(m, mjOBJ_JOINT, name, path);
+    if (m->jnt_type[arm.joint[j]] != mjJNT_HINGE) {
+      throw InputError(path, "<joint name=\"" + name + "\">", "must be a hinge");
+    }
+    arm.qpos_adr[j] = m->jnt_qposadr[arm.joint[j]];
+    arm.dof_adr[j] = m->jnt_dofadr[arm.joint[j]];
+    arm.motor[j] = RequireId(m, mjOBJ_ACTUATOR, name, path);
+    if (m->actuator_trntype[arm.motor[j]] != mjTRN_JOINT || m->actuator_trnid[2 * arm.motor[j]] != arm.joint[j]) {
+      throw InputError(path, "<motor name=\"" + name + "\">", "must drive joint " + name);
+    }
+  }
+  arm.base_body = RequireId(m, mjOBJ_BODY, prefix + "base", path);
+  arm.base_mocap = m->body_mocapid[arm.base_body];
+  if (arm.base_mocap < 0) throw InputError(path, "<body name=\"" + prefix + "base\">", "must be a mocap body");
+  arm.turntable_body = RequireId(m, mjOBJ_BODY, prefix + "turntable", path);
+  if (m->body_parentid[arm.turntable_body] != 0) {
+    throw InputError(path, "<body name=\"" + prefix + "turntable\">", "must be a child of the world body");
+  }
+  arm.tip_site = RequireId(m, mjOBJ_SITE, prefix + "tip", path);
+  return arm;
+}
+
+}  // namespace
+
+SimulatedWorld::SimulatedWorld(const std::string& model_path)
+    : path_(model_path), m_(LoadModel(model_path)), d_(MakeData(m_.get())) {
+  for (int i = 0; mj_name2id(m_.get(), mjOBJ_JOINT, ("arm" + std::to_string(i) + "_yaw").c_str()) >= 0; ++i) {
+    arms_.push_back(FindArm(m_.get(), i, path_));
+  }
+  if (arms_.empty()) throw InputError(path_, "<joint name=\"arm0_yaw\">", "not found: the world has no arm");
+  home_key_ = mj_name2id(m_.get(), mjOBJ_KEY, "home");
+  if (home_key_ < 0 && m_->nkey > 0) home_key_ = 0;
+  pushes_.resize(m_->nbody);
+  Reset();
+}
+
+void SimulatedWorld::Reset() {
+  // mj_resetData puts mocap bodies back at the model's body_pos; keep moved bases where they are
+  std::vector<double> mocap_pos(d_->mocap_pos, d_->mocap_pos + 3 * m_->nmocap);
+  std::vector<double> mocap_quat(d_->mocap_quat, d_->mocap_quat + 4 * m_->nmocap);
+  if (home_key_ >= 0) {
+    mj_resetDataKeyframe(m_.get(), d_.get(), home_key_);
+  } else {
+    mj_resetData(m_.get(), d_.get());
+  }
+  for (const WorldArm& arm : arms_) {
+    mju_copy3(d_->mocap_pos + 3 * arm.base_mocap, mocap_pos.data() + 3 * arm.base_mocap);
+    mju_copy4(d_->mocap_quat + 4 * arm.base_mocap, mocap_quat.data() + 4 * arm.base_mocap);
+  }
+  for (PushState& push : pushes_) push = PushState();
+  active_pushes_ = 0;
+  mju_zero(d_->xfrc_applied, 6 * m_->nbody);
+  mj_forward(m_.get(), d_.get());
+}
+
+void SimulatedWorld::ApplyPushes() {
+  if (active_pushes_ == 0) return;
+  // a push acts on the steps that start before its end time
+  const double now = d_->time + 0.5 * m_->opt.timestep;
+  for (int b = 0; b < m_->nbody; ++b) {
+    PushState& push = pushes_[b];
+    if (!push.active) continue;
+    if (now < push.end_time) {
+      mju_copy(d_->xfrc_applied + 6 * b, push.wrench, 6);
+    } else {
+      mju_zero(d_->xfrc_applied + 6 * b, 6);
+      push.active = false;
+      --active_pushes_;
+    }
+  }
+}
+
+void SimulatedWorld::Step() {
+  ApplyPushes();
+  mj_step(m_.get(), d_.get());
+}
+
+JointArray SimulatedWorld::ArmPositions(int i) const {
+  const WorldArm& a = arms_.at(i);
+  return {d_->qpos[a.qpos_adr[0]], d_->qpos[a.qpos_adr[1]], d_->qpos[a.qpos_adr[2]]};
+}
+
+JointArray SimulatedWorld::ArmVelocities(int i) const {
+  const WorldArm& a = arms_.at(i);
+  return {d_->qvel[a.dof_adr[0]], d_->qvel[a.dof_adr[1]], d_->qvel[a.dof_adr[2]]};
+}
+
+void SimulatedWorld::SetArmState(int i, const JointArray& positions, const JointArray& velocities) {
+  const WorldArm& a = arms_.at(i);
+  for (int j = 0; j < kArmJoints; ++j) {
+    d_->qpos[a.qpos_adr[j]] = positions[j];
+    d_->qvel[a.dof_adr[j]] = velocities[j];
+  }
+  mj_forward(m_.get(), d_.get());
+}
+
+void SimulatedWorld::SetArmTorques(int i, const JointArray& torques) {
+  const WorldArm& a = arms_.at(i);
+  for (int j = 0; j < kArmJoints; ++j) d_->ctrl[a.motor[j]] = torques[j];
+}
+
+void SimulatedWorld::MoveBase(int i, const Eigen::Vector3d& pos, const Eigen::Quaterniond& quat) {
+  const WorldArm& a = arms_.at(i);
+  const Eigen::Quaterniond q = quat.normalized();
+  const double p[3] = {pos.x(), pos.y(), pos.z()};
+  const double wxyz[4] = {q.w(), q.x(), q.y(), q.z()};
+  mju_copy3(d_->mocap_pos + 3 * a.base_mocap, p);
+  mju_copy4(d_->mocap_quat + 4 * a.base_mocap, wxyz);
+  // the turntable is a child of the world: mj_kinematics places it at body_pos/body_quat
+  mju_copy3(m_->body_pos + 3 * a.turntable_body, p);
+  mju_copy4(m_->body_quat + 4 * a.turntable_body, wxyz);
+  mj_forward(m_.get(), d_.get());
+}
+
+void SimulatedWorld::Push(int body, const Eigen::Vector3d& force, const Eigen::Vector3d& torque,
+                          double duration) {
+  PushState& push = pushes_.at(body);
+  if (!push.active) ++active_pushes_;
+  push.active = true;
+  push.end_time = d_->time + duration;
+  for (int k = 0; k < 3; ++k) {
+    push.wrench[k] = force[k];
+    push.wrench[3 + k] = torque[k];
+  }
+}
+
+}  // namespace dexmpc

@@ -1,0 +1,97 @@
+// The stand-in for reality: the world model and its state, stepped at the world's timestep.
+//
+// Only simulation-side components (simulated drivers and sensors, scenarios, logs of the truth)
+// use this class; the controller side sees the world only through them. The world owns its own
+// model copy, so that scenarios can move the arms' bases at run time.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <mujoco/mujoco.h>
+
+#include "dexmpc/core/model.h"
+#include "dexmpc/robot/arm_joints.h"
+
+namespace dexmpc {
+
+// The world model's elements of one arm i (names arm{i}_...).
+struct WorldArm {
+  std::array<int, kArmJoints> joint{};     // arm{i}_yaw, arm{i}_thigh, arm{i}_shin
+  std::array<int, kArmJoints> qpos_adr{};  // their qpos addresses
+  std::array<int, kArmJoints> dof_adr{};   // their dof addresses
+  std::array<int, kArmJoints> motor{};     // the motors of the same names
+  int base_body = -1;       // arm{i}_base (mocap: the base as seen by markers)
+  int base_mocap = -1;      // its mocap index
+  int turntable_body = -1;  // arm{i}_turntable: the chain's root, at the base's pose
+  int tip_site = -1;        // arm{i}_tip
+};
+
+class SimulatedWorld {
+ public:
+  // Loads the world model (e.g. models/phantom_lift/world.xml), finds arms arm0, arm1, ... (as
+  // long as arm{i}_yaw exists) and starts from the keyframe "home" if there is one, else the
+  // first keyframe, else qpos0. Throws InputError when the model does not load, has no arm, or an
+  // arm lacks one of its elements.
+  explicit SimulatedWorld(const std::string& model_path);
+
+  // Back to the initial state (time 0); keeps moved bases; ends pushes.
+  void Reset();
+
+  // Advances one world timestep: applies the pushes in force, then mj_step.
+  void Step();
+
+  double time() const { return d_->time; }
+  double timestep() const { return m_->opt.timestep; }
+  const std::string& path() const { return path_; }
+
+  const mjModel* model() const { return m_.get(); }
+  const mjData* data() const { return d_.get(); }
+  // Mutable access for simulation-side code (e.g. placing the object). After changing positions
+  // call mj_forward(model(), data()) so that derived quantities agree.
+  mjData* mutable_data() { return d_.get(); }
+
+  int num_arms() const { return static_cast<int>(arms_.size()); }
+  const WorldArm& arm(int i) const { return arms_.at(i); }
+
+  // An arm's true joint positions and velocities, model convention.
+  JointArray ArmPositions(int arm) const;
+  JointArray ArmVelocities(int arm) const;
+
+  // Sets an arm's joint positions and velocities (model convention) and runs mj_forward.
+  void SetArmState(int arm, const JointArray& positions, const JointArray& velocities);
+
+  // The generalized torques of an arm's motors for the next steps (ctrl, model convention, N m);
+  // they stay in force until set again. MuJoCo clamps them to the motors' ctrlrange.
+  void SetArmTorques(int arm, const JointArray& torques);
+
+  // Moves an arm's base: the mocap body arm{i}_base and the chain's root arm{i}_turntable (its
+  // body_pos/body_quat in this world's model), then mj_forward. quat is normalised.
+  void MoveBase(int arm, const Eigen::Vector3d& pos, const Eigen::Quaterniond& quat);
+
+  // Pushes a body: a force (N) and torque (N m), world frame, at its centre of mass
+  // (xfrc_applied), during the next steps until `duration` seconds have passed. A new push of a
+  // body replaces its previous one.
+  void Push(int body, const Eigen::Vector3d& force, const Eigen::Vector3d& torque, double duration);
+  bool pushing(int body) const { return pushes_.at(body).active; }
+
+ private:
+  struct PushState {
+    bool active = false;
+    double end_time = 0;
+    double wrench[6] = {0, 0, 0, 0, 0, 0};
+  };
+  void ApplyPushes();
+
+  std::string path_;
+  ModelPtr m_;
+  DataPtr d_;
+  int home_key_ = -1;
+  std::vector<WorldArm> arms_;
+  std::vector<PushState> pushes_;  // one per body
+  int active_pushes_ = 0;
+};
+
+}  // namespace dexmpc

@@ -1,0 +1,57 @@
+// The lift on the planning model as its own world, in lockstep (issue 3's closed-loop check).
+#include <gtest/gtest.h>
+
+#include "dexmpc/experiments/closed_loop.h"
+#include "dexmpc/experiments/metrics.h"
+#include "dexmpc/experiments/torque_plant.h"
+#include "dexmpc/planners/ilqg/ilqg_planner.h"
+
+namespace dexmpc {
+namespace {
+
+const std::string kLift = std::string(DEXMPC_SOURCE_DIR) + "/models/phantom_lift/task.xml";
+
+std::vector<RunSample> RunLift(const Task& task, double duration) {
+  IlqgPlanner planner(task, ReadIlqgSettings(task.model.get(), task.path), 2);
+  AgentSettings agent_settings;  // lockstep, 20 ms latency
+  Agent agent(&planner, agent_settings);
+  TorquePlant plant(task);
+  ClosedLoopSettings settings;
+  settings.duration = duration;
+  ClosedLoop loop(task, &plant, &agent, settings);
+  loop.Run(nullptr);
+  return loop.samples();
+}
+
+TEST(LiftScenario, LiftsWithinThreeSecondsAndHoldsUpright) {
+  const Task task = LoadTask(kLift);
+  const std::vector<RunSample> samples = RunLift(task, 8.0);
+  // the target is 5 cm above the object's resting height
+  EXPECT_NEAR(samples.front().target[2] - samples.front().truth.object_pos[2], 0.05, 1e-9);
+  const double settle = SettleTime(samples, 0.0, 0.01, 5.0);
+  ASSERT_FALSE(std::isnan(settle)) << "never held within 1 cm for 5 s";
+  EXPECT_LE(settle, 3.0);
+  double rms, max_error, tilt_rms, max_tilt;
+  WindowStats(samples, settle, settle + 5.0, HeightError, &rms, &max_error);
+  WindowStats(samples, settle, settle + 5.0, Tilt, &tilt_rms, &max_tilt);
+  EXPECT_LT(max_error, 0.01);
+  EXPECT_LT(max_tilt, 10.0 * M_PI / 180.0);
+  RecordProperty("settle_s", std::to_string(settle));
+  RecordProperty("hold_rms_mm", std::to_string(rms * 1e3));
+}
+
+TEST(LiftScenario, RepeatsToTheBit) {
+  const Task task = LoadTask(kLift);
+  const std::vector<RunSample> a = RunLift(task, 1.0);
+  const std::vector<RunSample> b = RunLift(task, 1.0);
+  ASSERT_EQ(a.size(), b.size());
+  for (size_t i = 0; i < a.size(); ++i) {
+    for (int k = 0; k < 3; ++k) ASSERT_EQ(a[i].truth.object_pos[k], b[i].truth.object_pos[k]) << i;
+    for (int t = 0; t < 4; ++t) {
+      for (int k = 0; k < 3; ++k) ASSERT_EQ(a[i].truth.tips[t][k], b[i].truth.tips[t][k]) << i;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace dexmpc

@@ -1,0 +1,151 @@
+// The PD position controller against hand-computed torques, its velocity estimate, and the
+// multi-arm loop against a fake driver.
+#include <cmath>
+#include <numbers>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "dexmpc/robot/encoder_model.h"
+#include "dexmpc/robot/pd_controller.h"
+#include "dexmpc/robot/phantom_kinematics.h"
+#include "dexmpc/robot/position_controller.h"
+
+namespace dexmpc {
+namespace {
+
+EncoderSample SampleAt(double time, const JointArray& phantom_angles, const ArmCalibration& c) {
+  return {time, AnglesToCounts(phantom_angles, c)};
+}
+
+TEST(PdController, ZeroErrorGivesZeroTorque) {
+  PdController pd;
+  const ArmCalibration& c = pd.settings().calibration;
+  // exact multiples of a count, so the reading is exact
+  const JointArray p = {100 / c[0].CountsPerRadian(), 3000 / c[1].CountsPerRadian(), 9000 / c[2].CountsPerRadian()};
+  JointTarget target;
+  target.position = ToModelJoints(p);
+  const MotorCommand command = pd.Update(SampleAt(0.5, p, c), target);
+  EXPECT_DOUBLE_EQ(command.time, 0.5);
+  for (int j = 0; j < kArmJoints; ++j) EXPECT_NEAR(command.torque[j], 0, 1e-12);
+}
+
+TEST(PdController, PositionErrorInPhantomJoints) {
+  PdSettings settings;
+  settings.kd = {0.2, 0.3, 0.05};
+  PdController pd(settings);
+  const JointArray p = {0, 0, 0};
+  JointTarget target;
+  // the model shin 0.1 rad ahead with the thigh in place: only the Phantom shin is off
+  target.position = {0, 0, 0.1};
+  MotorCommand command = pd.Update(SampleAt(0, p, settings.calibration), target);
+  EXPECT_NEAR(command.torque[0], 0, 1e-12);
+  EXPECT_NEAR(command.torque[1], 0, 1e-12);
+  EXPECT_NEAR(command.torque[2], 10 * 0.05 * 0.1, 1e-12);
+  // the model thigh 0.1 ahead, shin relative angle kept: the Phantom shin must follow it
+  pd.Reset();
+  target.position = {0, 0.1, 0.1};
+  command = pd.Update(SampleAt(0, p, settings.calibration), target);
+  EXPECT_NEAR(command.torque[1], 10 * 0.3 * 0.1, 1e-12);
+  EXPECT_NEAR(command.torque[2], 0, 1e-12);
+  // velocity target, same mapping; feedforward scaled and transformed by Tᵀ
+  pd.Reset();
+  target = {};
+  target.velocity = {0.5, 0.0, 1.0};
+  target.torque = {0.1, 0.2, 0.3};
+  PdSettings ff = settings;
+  ff.feedforward_scale = 0.5;
+  PdController pd_ff(ff);
+  command = pd_ff.Update(SampleAt(0, p, settings.calibration), target);
+  EXPECT_NEAR(command.torque[0], 0.2 * 0.5 + 0.5 * 0.1, 1e-12);
+  EXPECT_NEAR(command.torque[1], 0.3 * 0.0 + 0.5 * (0.2 + 0.3), 1e-12);
+  EXPECT_NEAR(command.torque[2], 0.05 * 1.0 + 0.5 * 0.3, 1e-12);
+}
+
+TEST(PdController, VelocityEstimateFollowsARamp) {
+  PdSettings settings;
+  settings.velocity_cutoff_hz = 50;
+  PdController pd(settings);
+  const JointArray rate = {0.7, -1.3, 2.0};
+  const double dt = 0.001;
+  JointTarget target;
+  for (int k = 0; k <= 200; ++k) {
+    const double t = k * dt;
+    pd.Update(SampleAt(t, {rate[0] * t, rate[1] * t, rate[2] * t}, settings.calibration), target);
+  }
+  for (int j = 0; j < kArmJoints; ++j) {
+    // quantization: one count per sample is 0.15 rad/s of raw difference, smoothed by the filter
+    EXPECT_NEAR(pd.velocities()[j], rate[j], 0.05) << j;
+  }
+  const JointArray model_velocity = pd.model_velocities();
+  EXPECT_NEAR(model_velocity[2], rate[1] + rate[2], 0.1);
+  // a repeated sample is not differentiated again
+  const JointArray before = pd.velocities();
+  pd.Update(SampleAt(0.2, {rate[0] * 0.2, rate[1] * 0.2, rate[2] * 0.2}, settings.calibration), target);
+  EXPECT_EQ(pd.velocities(), before);
+}
+
+TEST(PdController, FilterCutoffSetsTheLag) {
+  // a step in velocity: after one time constant the estimate reaches 1 - 1/e of it
+  PdSettings settings;
+  settings.velocity_cutoff_hz = 20;
+  settings.calibration[0].lines = 1e6;  // fine encoder: no quantization
+  PdController pd(settings);
+  const double tau = 1 / (2 * std::numbers::pi * 20);
+  const double dt = 0.0005;
+  JointTarget target;
+  const int steps = static_cast<int>(std::round(tau / dt));
+  for (int k = 0; k <= steps; ++k) pd.Update(SampleAt(k * dt, {1.0 * k * dt, 0, 0}, settings.calibration), target);
+  EXPECT_NEAR(pd.velocities()[0], 1 - std::exp(-steps * dt / tau), 0.01);
+}
+
+TEST(PdController, RejectsBadSettings) {
+  PdSettings settings;
+  settings.kd[1] = -1;
+  EXPECT_THROW(PdController{settings}, std::invalid_argument);
+  settings = {};
+  settings.calibration[2].cable_ratio = 0;
+  EXPECT_THROW(PdController{settings}, std::invalid_argument);
+}
+
+// A driver that records commands; arm 1 never has a sample.
+class FakeRobot : public Robot {
+ public:
+  int num_arms() const override { return 3; }
+  double time() const override { return 1.0; }
+  double sample_period() const override { return 0.001; }
+  bool ReadEncoders(int arm, EncoderSample* out) override {
+    if (arm == 1) return false;
+    *out = {1.0, {0, 0, 0}};
+    return true;
+  }
+  void SendCommand(int arm, const MotorCommand& command) override {
+    sent.push_back(arm);
+    last = command;
+  }
+  std::vector<int> sent;
+  MotorCommand last;
+};
+
+TEST(PositionController, CommandsEveryArmWithASample) {
+  FakeRobot robot;
+  PositionController controller = PositionController::ForPlatform(3);
+  std::vector<JointTarget> targets(3);
+  targets[2].position = {0.1, 0, 0};
+  EXPECT_EQ(controller.Step(&robot, targets), 2);
+  EXPECT_EQ(robot.sent, (std::vector<int>{0, 2}));
+  EXPECT_DOUBLE_EQ(robot.last.time, 1.0);
+  EXPECT_NEAR(robot.last.torque[0], 10 * PlatformPdSettings(2).kd[0] * 0.1, 1e-12);
+  std::vector<JointTarget> wrong(2);
+  EXPECT_THROW(controller.Step(&robot, wrong), std::invalid_argument);
+}
+
+TEST(PositionController, PlatformDefaults) {
+  EXPECT_DOUBLE_EQ(PlatformPdSettings(3).calibration[0].cable_ratio, 13.3);
+  EXPECT_GT(PlatformPdSettings(3).kd[1], PlatformPdSettings(0).kd[1]);
+  EXPECT_DOUBLE_EQ(PlatformPdSettings(0).kp_ratio, 10);
+  EXPECT_DOUBLE_EQ(PlatformPdSettings(0).feedforward_scale, 0);
+}
+
+}  // namespace
+}  // namespace dexmpc

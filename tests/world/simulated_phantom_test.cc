@@ -1,0 +1,429 @@
+// The simulated Phantom drivers with the PD position controller in the world model: encoders with
+// hidden errors, torque saturation, the velocity limit, soft joint limits, the watchdog, PD
+// tracking, and the simulation's speed.
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "dexmpc/robot/phantom_kinematics.h"
+#include "dexmpc/robot/position_controller.h"
+#include "dexmpc/world/simulated_phantom.h"
+#include "dexmpc/world/simulated_world.h"
+
+namespace dexmpc {
+namespace {
+
+const std::string kWorld = std::string(DEXMPC_SOURCE_DIR) + "/models/phantom_lift/world.xml";
+
+// The world, the drivers and the PD loop, stepped in the order of a real robot tick.
+struct Rig {
+  explicit Rig(const SimulatedPhantomSettings& settings = {})
+      : world(kWorld), robot(&world, settings), controller(PositionController::ForPlatform(world.num_arms())),
+        targets(world.num_arms()) {}
+
+  // the object far from every fingertip
+  void MoveObjectAway() {
+    const int joint = mj_name2id(world.model(), mjOBJ_JOINT, "object");
+    world.mutable_data()->qpos[world.model()->jnt_qposadr[joint]] = 1.0;
+    mj_forward(world.model(), world.mutable_data());
+  }
+
+  void Tick(bool control) {
+    robot.Sense();
+    if (control) controller.Step(&robot, targets);
+    robot.Actuate();
+    world.Step();
+  }
+
+  // joint limit constraints active in the world now
+  int ActiveJointLimits() const {
+    int n = 0;
+    for (int r = 0; r < world.data()->nefc; ++r) n += world.data()->efc_type[r] == mjCNSTR_LIMIT_JOINT;
+    return n;
+  }
+
+  // contacts that involve a fingertip and the object
+  int FingerObjectContacts() const {
+    const int object = mj_name2id(world.model(), mjOBJ_BODY, "object");
+    int n = 0;
+    for (int c = 0; c < world.data()->ncon; ++c) {
+      const mjContact& con = world.data()->contact[c];
+      n += world.model()->geom_bodyid[con.geom1] == object || world.model()->geom_bodyid[con.geom2] == object;
+    }
+    return n;
+  }
+
+  JointArray PhantomVelocities(int arm) const { return ToPhantomJoints(world.ArmVelocities(arm)); }
+
+  SimulatedWorld world;
+  SimulatedPhantom robot;
+  PositionController controller;
+  std::vector<JointTarget> targets;
+};
+
+JointArray HomeOf(const SimulatedWorld& world, int arm) {
+  const int key = mj_name2id(world.model(), mjOBJ_KEY, "home");
+  const double* q = world.model()->key_qpos + key * world.model()->nq;
+  const WorldArm& a = world.arm(arm);
+  return {q[a.qpos_adr[0]], q[a.qpos_adr[1]], q[a.qpos_adr[2]]};
+}
+
+// ---- encoders ----------------------------------------------------------------------------
+
+TEST(SimulatedPhantom, EncodersReadTheTrueAnglePlusTheHiddenOffset) {
+  SimulatedPhantomSettings settings;
+  for (int i = 0; i < 4; ++i) {
+    HiddenErrors e;
+    e.zero_offset = {150.3 - 40 * i, -75.6 + 10 * i, 20.0 * i};
+    settings.hidden_errors.push_back(e);
+  }
+  Rig rig(settings);
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-0.5, 0.5);
+  for (int trial = 0; trial < 200; ++trial) {
+    for (int i = 0; i < 4; ++i) {
+      const JointArray home = HomeOf(rig.world, i);
+      rig.world.SetArmState(i, {home[0] + u(rng), home[1] + u(rng), home[2] + u(rng)}, {0, 0, 0});
+    }
+    rig.robot.Sense();
+    for (int i = 0; i < 4; ++i) {
+      EncoderSample sample;
+      ASSERT_TRUE(rig.robot.ReadEncoders(i, &sample));
+      EXPECT_DOUBLE_EQ(sample.time, rig.world.time());
+      const ArmCalibration& nominal = rig.robot.nominal_calibration(i);
+      const JointArray read = CountsToAngles(sample.counts, nominal);
+      const JointArray truth = ToPhantomJoints(rig.world.ArmPositions(i));
+      for (int j = 0; j < 3; ++j) {
+        const double count = 1 / nominal[j].CountsPerRadian();
+        const double expected = truth[j] + settings.hidden_errors[i].zero_offset[j] * count;
+        EXPECT_LE(read[j], expected + 1e-12);
+        EXPECT_GT(read[j], expected - count);
+      }
+    }
+    rig.world.Step();
+  }
+}
+
+TEST(SimulatedPhantom, CableRatioErrorScalesTheReading) {
+  SimulatedPhantomSettings settings;
+  settings.hidden_errors.assign(4, HiddenErrors{});
+  settings.hidden_errors[3].cable_ratio_error = {0.01, -0.01, 0.005};
+  Rig rig(settings);
+  rig.robot.Sense();
+  EncoderSample sample;
+  ASSERT_TRUE(rig.robot.ReadEncoders(3, &sample));
+  const JointArray read = CountsToAngles(sample.counts, rig.robot.nominal_calibration(3));
+  const JointArray truth = ToPhantomJoints(rig.world.ArmPositions(3));
+  for (int j = 0; j < 3; ++j) {
+    const double count = 1 / rig.robot.nominal_calibration(3)[j].CountsPerRadian();
+    EXPECT_NEAR(read[j], truth[j] * (1 + settings.hidden_errors[3].cable_ratio_error[j]), 1.01 * count);
+  }
+  // the nominal reading of a 1 % ratio error is off by 1 % of the angle: many counts here
+  EXPECT_GT(std::abs(read[1] - truth[1]), 10 / rig.robot.nominal_calibration(3)[1].CountsPerRadian());
+}
+
+TEST(SimulatedPhantom, RandomHiddenErrorsAreSeededAndBounded) {
+  SimulatedPhantomSettings settings;
+  settings.random_hidden_errors = true;
+  settings.seed = 5;
+  SimulatedWorld world(kWorld);
+  SimulatedPhantom a(&world, settings), b(&world, settings);
+  settings.seed = 6;
+  SimulatedPhantom c(&world, settings);
+  for (int i = 0; i < 4; ++i) {
+    EXPECT_EQ(a.hidden_errors(i).zero_offset, b.hidden_errors(i).zero_offset);
+    EXPECT_EQ(a.hidden_errors(i).cable_ratio_error, b.hidden_errors(i).cable_ratio_error);
+    EXPECT_NE(a.hidden_errors(i).zero_offset, c.hidden_errors(i).zero_offset);
+    for (int j = 0; j < 3; ++j) {
+      EXPECT_LE(std::abs(a.hidden_errors(i).zero_offset[j]), settings.random_offset_counts);
+      EXPECT_LE(std::abs(a.hidden_errors(i).cable_ratio_error[j]), settings.random_ratio_error);
+    }
+  }
+  EXPECT_NE(a.hidden_errors(0).zero_offset, a.hidden_errors(1).zero_offset);
+}
+
+TEST(SimulatedPhantom, SamplesAtTheRobotRate) {
+  SimulatedPhantomSettings settings;
+  settings.sample_period = 0.002;
+  Rig rig(settings);
+  EXPECT_DOUBLE_EQ(rig.robot.sample_period(), 0.002);
+  EncoderSample sample;
+  EXPECT_FALSE(rig.robot.ReadEncoders(0, &sample));
+  std::vector<double> times;
+  for (int k = 0; k < 10; ++k) {
+    rig.robot.Sense();
+    ASSERT_TRUE(rig.robot.ReadEncoders(0, &sample));
+    if (times.empty() || times.back() != sample.time) times.push_back(sample.time);
+    rig.world.Step();
+  }
+  ASSERT_EQ(times.size(), 5u);
+  for (int k = 0; k < 5; ++k) EXPECT_NEAR(times[k], 0.002 * k, 1e-12);
+}
+
+// ---- commands and safety -----------------------------------------------------------------
+
+TEST(SimulatedPhantom, SaturatesAtTheMotorLimit) {
+  Rig rig;
+  rig.robot.Sense();
+  rig.robot.SendCommand(0, {rig.robot.time(), {10.0, -10.0, 10.0}});
+  rig.robot.SendCommand(1, {rig.robot.time(), {0.3, -0.2, 0.1}});
+  rig.robot.Actuate();
+  const ArmDriveStatus& status = rig.robot.status(0);
+  EXPECT_FALSE(status.watchdog);
+  EXPECT_EQ(status.torque, (JointArray{1.4, -1.4, 1.4}));
+  EXPECT_EQ(status.saturated, (std::array<bool, 3>{true, true, true}));
+  // the model motors get τm = T⁻ᵀ τp
+  const WorldArm& arm = rig.world.arm(0);
+  EXPECT_DOUBLE_EQ(rig.world.data()->ctrl[arm.motor[0]], 1.4);
+  EXPECT_DOUBLE_EQ(rig.world.data()->ctrl[arm.motor[1]], -2.8);
+  EXPECT_DOUBLE_EQ(rig.world.data()->ctrl[arm.motor[2]], 1.4);
+  // an unsaturated command passes unchanged
+  EXPECT_EQ(rig.robot.status(1).torque, (JointArray{0.3, -0.2, 0.1}));
+  const WorldArm& arm1 = rig.world.arm(1);
+  EXPECT_NEAR(rig.world.data()->ctrl[arm1.motor[1]], -0.3, 1e-15);
+  // arms without a command are damped: at rest, no torque
+  EXPECT_TRUE(rig.robot.status(2).watchdog);
+}
+
+TEST(SimulatedPhantom, RejectsNonFiniteCommands) {
+  Rig rig;
+  rig.robot.SendCommand(0, {0, {0.1, 0.1, 0.1}});
+  rig.robot.SendCommand(0, {0, {0.5, std::nan(""), 0.1}});
+  rig.robot.Actuate();
+  EXPECT_EQ(rig.robot.status(0).rejected_commands, 1);
+  EXPECT_EQ(rig.robot.status(0).torque, (JointArray{0.1, 0.1, 0.1}));
+}
+
+// The yaw joint driven at full torque across its range; returns the peak yaw speed.
+double FullTorqueYawSweep(double velocity_limit, bool* hit_hard_limit) {
+  SimulatedPhantomSettings settings;
+  settings.velocity_limit = velocity_limit;
+  Rig rig(settings);
+  rig.MoveObjectAway();
+  const JointArray home = HomeOf(rig.world, 0);
+  rig.world.SetArmState(0, {-0.85, home[1], home[2]}, {0, 0, 0});
+  double peak = 0;
+  *hit_hard_limit = false;
+  const double high = rig.world.model()->jnt_range[2 * rig.world.arm(0).joint[0] + 1];
+  for (int k = 0; k < 400; ++k) {
+    rig.robot.Sense();
+    rig.robot.SendCommand(0, {rig.robot.time(), {1.4, 0, 0}});
+    rig.robot.Actuate();
+    rig.world.Step();
+    peak = std::max(peak, std::abs(rig.world.ArmVelocities(0)[0]));
+    if (rig.world.ArmPositions(0)[0] > high) *hit_hard_limit = true;
+  }
+  return peak;
+}
+
+TEST(SimulatedPhantom, VelocityLimitCapsJointSpeed) {
+  bool hit = false;
+  const double limited = FullTorqueYawSweep(8.0, &hit);
+  EXPECT_LE(limited, 8.0 * 1.2);
+  EXPECT_GT(limited, 8.0 * 0.9);
+  EXPECT_FALSE(hit);
+  // without the limit the same sweep is several times faster and overruns the soft zone
+  const double unlimited = FullTorqueYawSweep(1e9, &hit);
+  std::printf("yaw sweep at full torque: peak %.2f rad/s limited (8), %.2f rad/s unlimited\n", limited, unlimited);
+  EXPECT_GT(unlimited, 3 * limited);
+  EXPECT_TRUE(hit);
+}
+
+TEST(SimulatedPhantom, SoftLimitsKeepEveryJointOffItsHardLimits) {
+  Rig rig;
+  rig.MoveObjectAway();
+  const mjModel* m = rig.world.model();
+  double worst = 1e9;  // smallest distance to a hard limit seen, rad
+  for (int pattern = 0; pattern < 8; ++pattern) {
+    const JointArray torque = {pattern & 1 ? 1.4 : -1.4, pattern & 2 ? 1.4 : -1.4, pattern & 4 ? 1.4 : -1.4};
+    for (int k = 0; k < 600; ++k) {
+      rig.robot.Sense();
+      for (int i = 0; i < 4; ++i) rig.robot.SendCommand(i, {rig.robot.time(), torque});
+      rig.robot.Actuate();
+      rig.world.Step();
+      ASSERT_EQ(rig.ActiveJointLimits(), 0) << "pattern " << pattern << " step " << k;
+      for (int i = 0; i < 4; ++i) {
+        const JointArray q = rig.world.ArmPositions(i);
+        for (int j = 0; j < 3; ++j) {
+          const int joint = rig.world.arm(i).joint[j];
+          worst = std::min({worst, q[j] - m->jnt_range[2 * joint], m->jnt_range[2 * joint + 1] - q[j]});
+        }
+      }
+    }
+  }
+  std::printf("full-torque sweeps: closest approach to a hard limit %.4f rad\n", worst);
+  EXPECT_GT(worst, 0.0);
+}
+
+// ---- watchdog ----------------------------------------------------------------------------
+
+TEST(SimulatedPhantom, WatchdogDampsTheArmsToRest) {
+  Rig rig;
+  rig.MoveObjectAway();
+  // swing every joint of every arm (0.25 rad at 1 Hz, ~1.6 rad/s) under PD control
+  std::vector<JointArray> home(4);
+  for (int i = 0; i < 4; ++i) home[i] = HomeOf(rig.world, i);
+  const double w = 2 * std::numbers::pi;
+  const auto set_targets = [&](double t) {
+    for (int i = 0; i < 4; ++i) {
+      for (int j = 0; j < 3; ++j) {
+        rig.targets[i].position[j] = home[i][j] + 0.25 * std::sin(w * t + j + i);
+        rig.targets[i].velocity[j] = 0.25 * w * std::cos(w * t + j + i);
+      }
+    }
+  };
+  for (int k = 0; k < 700; ++k) {
+    set_targets(rig.world.time());
+    rig.Tick(true);
+  }
+  double speed_at_stop = 0;
+  for (int i = 0; i < 4; ++i) {
+    for (double v : rig.PhantomVelocities(i)) speed_at_stop = std::max(speed_at_stop, std::abs(v));
+  }
+  EXPECT_GT(speed_at_stop, 0.5);
+  // the controller stops: the last command (stamped 0.699 s) is in force for 50 ms
+  const double last_command = rig.world.time() - 0.001;
+  double tripped_at = -1, rest_at = -1;
+  const double threshold = 0.05;  // rad/s
+  double max_speed_after_rest = 0;
+  while (rig.world.time() < last_command + 1.5) {
+    rig.Tick(false);
+    const double age = rig.world.time() - 0.001 - last_command;  // at the Actuate of this tick
+    for (int i = 0; i < 4; ++i) {
+      if (age <= 0.05 - 1e-9) {
+        ASSERT_FALSE(rig.robot.status(i).watchdog) << age;
+      } else if (age > 0.05 + 1e-9) {
+        ASSERT_TRUE(rig.robot.status(i).watchdog) << age;
+      }
+    }
+    if (tripped_at < 0 && rig.robot.status(0).watchdog) tripped_at = rig.world.time() - 0.001;
+    double speed = 0;
+    for (int i = 0; i < 4; ++i) {
+      for (double v : rig.PhantomVelocities(i)) speed = std::max(speed, std::abs(v));
+    }
+    if (tripped_at >= 0 && rest_at < 0 && speed < threshold) rest_at = rig.world.time();
+    if (rest_at >= 0) max_speed_after_rest = std::max(max_speed_after_rest, speed);
+  }
+  ASSERT_GE(tripped_at, 0);
+  ASSERT_GE(rest_at, 0);
+  std::printf("watchdog: tripped %.3f s after the last command; all joints < %.2f rad/s %.3f s later; "
+              "creep afterwards <= %.4f rad/s\n",
+              tripped_at - last_command, threshold, rest_at - tripped_at, max_speed_after_rest);
+  EXPECT_NEAR(tripped_at - last_command, 0.051, 1.5e-3);
+  EXPECT_LT(rest_at - tripped_at, 0.5);
+  EXPECT_LT(max_speed_after_rest, threshold);
+}
+
+TEST(SimulatedPhantom, WatchdogAgesFutureStampsFromReceipt) {
+  Rig rig;
+  rig.robot.SendCommand(0, {1e9, {0.01, 0, 0}});
+  for (int k = 0; k < 60; ++k) {
+    rig.robot.Actuate();
+    rig.world.Step();
+  }
+  rig.robot.Actuate();
+  EXPECT_TRUE(rig.robot.status(0).watchdog);
+}
+
+// ---- PD tracking in the world ------------------------------------------------------------
+
+struct TrackingResult {
+  double rms = 0;       // over all joints of all arms, model convention (rad)
+  double max_abs = 0;   // (rad)
+  double steps_per_second = 0;
+};
+
+// Sinusoids of 5 degrees at 0.5-1 Hz on every joint of every arm, around home, object away.
+TrackingResult TrackSinusoids(const SimulatedPhantomSettings& settings, double seconds) {
+  Rig rig(settings);
+  rig.MoveObjectAway();
+  const double amplitude = 5 * std::numbers::pi / 180;
+  std::vector<JointArray> home(4), freq(4), phase(4);
+  std::mt19937 rng(21);
+  std::uniform_real_distribution<double> f(0.5, 1.0), ph(0, 2 * std::numbers::pi);
+  for (int i = 0; i < 4; ++i) {
+    home[i] = HomeOf(rig.world, i);
+    for (int j = 0; j < 3; ++j) {
+      freq[i][j] = f(rng);
+      phase[i][j] = ph(rng);
+    }
+  }
+  const auto set_targets = [&](double t) {
+    for (int i = 0; i < 4; ++i) {
+      for (int j = 0; j < 3; ++j) {
+        const double w = 2 * std::numbers::pi * freq[i][j];
+        rig.targets[i].position[j] = home[i][j] + amplitude * std::sin(w * t + phase[i][j]);
+        rig.targets[i].velocity[j] = amplitude * w * std::cos(w * t + phase[i][j]);
+      }
+    }
+  };
+  // start on the trajectory
+  set_targets(0);
+  for (int i = 0; i < 4; ++i) rig.world.SetArmState(i, rig.targets[i].position, rig.targets[i].velocity);
+
+  TrackingResult result;
+  double sum = 0;
+  int count = 0;
+  const int steps = static_cast<int>(std::lround(seconds / rig.world.timestep()));
+  const auto start = std::chrono::steady_clock::now();
+  for (int k = 0; k < steps; ++k) {
+    set_targets(rig.world.time());
+    rig.Tick(true);
+    EXPECT_EQ(rig.FingerObjectContacts(), 0);
+    // error at the new time against the trajectory there
+    set_targets(rig.world.time());
+    for (int i = 0; i < 4; ++i) {
+      const JointArray q = rig.world.ArmPositions(i);
+      for (int j = 0; j < 3; ++j) {
+        const double e = q[j] - rig.targets[i].position[j];
+        sum += e * e;
+        ++count;
+        result.max_abs = std::max(result.max_abs, std::abs(e));
+      }
+    }
+  }
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  result.rms = std::sqrt(sum / count);
+  result.steps_per_second = steps / wall;
+  return result;
+}
+
+TEST(SimulatedPhantom, PdTracksSinusoidsOnEveryJoint) {
+  const TrackingResult r = TrackSinusoids({}, 4.0);
+  std::printf("PD tracking of 5 deg, 0.5-1 Hz sinusoids: RMS %.5f rad (%.3f deg), max %.5f rad; "
+              "%.0f loop steps/s (%.0fx real time)\n",
+              r.rms, r.rms * 180 / std::numbers::pi, r.max_abs, r.steps_per_second, r.steps_per_second / 1000);
+  EXPECT_LT(r.rms, 0.01);
+  EXPECT_LT(r.max_abs, 0.03);
+  // far faster than real time (also under the sanitizers)
+  EXPECT_GT(r.steps_per_second, 2000);
+}
+
+TEST(SimulatedPhantom, HiddenOffsetsShiftWhereThePdHolds) {
+  // the controller drives the reading to the target, so the true angle is off by the offset
+  SimulatedPhantomSettings settings;
+  settings.hidden_errors.assign(4, HiddenErrors{});
+  settings.hidden_errors[0].zero_offset = {300, -200, 100};
+  const auto hold = [](const SimulatedPhantomSettings& s) {
+    Rig rig(s);
+    rig.MoveObjectAway();
+    for (int i = 0; i < 4; ++i) rig.targets[i].position = HomeOf(rig.world, i);
+    for (int k = 0; k < 1500; ++k) rig.Tick(true);
+    return ToPhantomJoints(rig.world.ArmPositions(0));
+  };
+  const JointArray clean = hold({});
+  const JointArray biased = hold(settings);
+  const ArmCalibration nominal = PlatformCalibration(0);
+  for (int j = 0; j < 3; ++j) {
+    const double count = 1 / nominal[j].CountsPerRadian();
+    EXPECT_NEAR(biased[j] - clean[j], -settings.hidden_errors[0].zero_offset[j] * count, 3 * count) << j;
+  }
+}
+
+}  // namespace
+}  // namespace dexmpc
