@@ -73,6 +73,7 @@ target_include_directories(dexmpc_cli PRIVATE ${PROJECT_SOURCE_DIR})
 # Names ending in _scenario_test are closed-loop runs (label "scenario": release build only);
 # names ending in _thread_test also run under ThreadSanitizer (label "thread").
 option(DEXMPC_TESTS "Build the tests" ON)
+set(DEXMPC_TEST_PATTERN "_test$" CACHE STRING "Regex: only test executables whose names match are built")
 if(DEXMPC_TESTS AND GTest_FOUND)
   enable_testing()
   include(GoogleTest)
@@ -84,6 +85,9 @@ if(DEXMPC_TESTS AND GTest_FOUND)
     file(GLOB test_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tests/${area}/*_test.cc)
     foreach(source ${test_sources})
       get_filename_component(name ${source} NAME_WE)
+      if(NOT name MATCHES "${DEXMPC_TEST_PATTERN}")
+        continue()
+      endif()
       add_executable(${name} ${source})
       target_link_libraries(${name} PRIVATE dexmpc_${area} GTest::gtest_main GTest::gmock)
       set(labels unit)
@@ -96,6 +100,15 @@ if(DEXMPC_TESTS AND GTest_FOUND)
                            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60)
     endforeach()
   endforeach()
+endif()
+
+# The report generator's tests (Python with Debian's matplotlib: /usr/bin/python3 only).
+find_program(DEXMPC_SYSTEM_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(DEXMPC_TESTS AND GTest_FOUND AND DEXMPC_SYSTEM_PYTHON AND DEXMPC_SANITIZE STREQUAL "")
+  add_test(NAME report_test
+           COMMAND ${DEXMPC_SYSTEM_PYTHON} -B -m unittest discover -s ${PROJECT_SOURCE_DIR}/tests/report -p "test_*.py" -v
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(report_test PROPERTIES LABELS unit ENVIRONMENT MPLBACKEND=Agg TIMEOUT 300)
 endif()
 
 option(DEXMPC_BENCHMARKS "Build the benchmarks" ON)

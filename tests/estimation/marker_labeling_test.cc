@@ -275,6 +275,32 @@ TEST(MarkerLabelingTest, SpuriousPointNextToTheObjectIsNeverMislabeled) {
   std::printf("ambiguous without a prior: %d of 1000 frames\n", ambiguous);
 }
 
+// A spurious point 2.5 mm from where the missing marker should be is inside the
+// association gate but not at noise level: it must not be taken for the marker.
+TEST(MarkerLabelingTest, SpuriousPointNearTheMissingMarkerIsNotTakenForIt) {
+  std::mt19937 rng(30);
+  MarkerLabeler labeler({LidLayout()});
+  std::uniform_int_distribution<int> marker(0, 3);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  int mislabels = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    Frame frame;
+    const RigidPose pose = RandomObjectPose(rng);
+    const int removed = marker(rng);
+    AddBody(rng, labeler.layout(0), pose, removed, &frame);
+    const Eigen::Vector3d direction =
+        Eigen::Vector3d(normal(rng), normal(rng), normal(rng)).normalized();
+    frame.points.push_back(frame.true_markers[removed] + 0.0025 * direction);
+    Shuffle(rng, &frame);
+
+    const BodyLabels labels = labeler.LabelBody(0, frame.Matrix());
+    ASSERT_EQ(labels.status, LabelStatus::kFound) << "trial " << trial;
+    EXPECT_EQ(labels.point_of_marker[removed], kMissingMarker) << "trial " << trial;
+    mislabels += CountMislabels(labels, frame.truth[0], pose);
+  }
+  EXPECT_EQ(mislabels, 0);
+}
+
 TEST(MarkerLabelingTest, ObjectAndBasesInOneFrameAreAllLabeled) {
   std::mt19937 rng(22);
   MarkerLabeler labeler(AllLayouts());

@@ -1,6 +1,6 @@
 // Offscreen rendering of the lift world (needs a display: run under xvfb-run).
 #include <chrono>
-#include <cmath>
+#include <ctime>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -113,7 +113,8 @@ TEST_F(OffscreenRendererTest, DrawsThePlanTrace) {
   for (int k = 0; k <= horizon; ++k) {
     double* x = states.data() + k * nx;
     for (int i = 0; i < planning->nq; ++i) x[i] = planning->key_qpos[i];
-    x[14] += 0.004 * k;  // the object rises 12 cm
+    x[12] += 0.004 * k;  // the object moves 12 cm sideways and 6 cm up: out of its own body
+    x[14] += 0.002 * k;
   }
   Policy policy;
   policy.Allocate(planning.get(), horizon);
@@ -145,8 +146,9 @@ TEST_F(OffscreenRendererTest, DrawsThePlanTrace) {
 TEST_F(OffscreenRendererTest, TimesA1280x720Frame) {
   OffscreenRenderer renderer(model_.get());
   renderer.Render(data_.get());  // warm up
-  const int frames = 30;
+  const int frames = 10;
   const auto start = std::chrono::steady_clock::now();
+  const std::clock_t cpu_start = std::clock();
   for (int i = 0; i < frames; ++i) {
     mj_step(model_.get(), data_.get());
     renderer.Render(data_.get());
@@ -154,8 +156,11 @@ TEST_F(OffscreenRendererTest, TimesA1280x720Frame) {
   const double ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count() /
       frames;
+  const double cpu_ms = 1000.0 * (std::clock() - cpu_start) / CLOCKS_PER_SEC / frames;
   RecordProperty("ms_per_1280x720_frame", std::to_string(ms));
-  std::printf("offscreen 1280x720: %.1f ms per frame (update, render, read back)\n", ms);
+  RecordProperty("cpu_ms_per_1280x720_frame", std::to_string(cpu_ms));
+  std::printf("offscreen 1280x720 (model's shadows, 4x MSAA): %.1f ms per frame wall clock, "
+              "%.1f ms CPU (all threads) (update, render, read back)\n", ms, cpu_ms);
   EXPECT_LT(ms, 2000.0);
 }
 
@@ -164,6 +169,8 @@ TEST_F(OffscreenRendererTest, RecordsATwoSecondVideo) {
   OffscreenSettings settings;
   settings.width = 640;
   settings.height = 360;
+  settings.samples = 0;  // fast settings: the test is about the video, not the looks
+  settings.shadow_size = 0;
   OffscreenRenderer renderer(model_.get(), settings);
   VideoSettings video;
   video.width = 640;
@@ -171,15 +178,17 @@ TEST_F(OffscreenRendererTest, RecordsATwoSecondVideo) {
   video.fps = 30;
   VideoWriter writer(path, video);
   // 2 s of the world (zero controls), a frame every 1/30 s of simulated time
-  const int steps_per_frame = static_cast<int>(std::lround(1.0 / (30 * model_->opt.timestep)));
   for (int frame = 0; frame < 60; ++frame) {
     char stamp[32];
     std::snprintf(stamp, sizeof(stamp), "t = %.3f s", data_->time);
     writer.Write(renderer.Render(data_.get(), nullptr, stamp));
-    for (int i = 0; i < steps_per_frame; ++i) mj_step(model_.get(), data_.get());
+    while (data_->time < (frame + 1) / 30.0 - 0.5 * model_->opt.timestep) {
+      mj_step(model_.get(), data_.get());
+    }
   }
   writer.Close();
-  EXPECT_NEAR(data_->time, 2.0, 1e-6);
+  EXPECT_EQ(writer.frames(), 60);
+  EXPECT_NEAR(data_->time, 2.0, 1e-3);
   const render_test::VideoInfo info = render_test::Probe(path);
   EXPECT_EQ(info.frames, 60);
   EXPECT_EQ(info.width, 640);

@@ -1,9 +1,12 @@
 // The simulated Phantom drivers with the PD position controller in the world model: encoders with
 // hidden errors, torque saturation, the velocity limit, soft joint limits, the watchdog, PD
 // tracking, and the simulation's speed.
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <new>
 #include <numbers>
 #include <string>
 #include <vector>
@@ -14,6 +17,16 @@
 #include "dexmpc/robot/position_controller.h"
 #include "dexmpc/world/simulated_phantom.h"
 #include "dexmpc/world/simulated_world.h"
+
+// counts the C++ heap allocations of this test program
+static std::atomic<long> g_allocations{0};
+void* operator new(std::size_t size) {
+  ++g_allocations;
+  if (void* p = std::malloc(size ? size : 1)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 namespace dexmpc {
 namespace {
@@ -47,13 +60,14 @@ struct Rig {
     return n;
   }
 
-  // contacts that involve a fingertip and the object
+  // contacts between the object and anything but the floor
   int FingerObjectContacts() const {
     const int object = mj_name2id(world.model(), mjOBJ_BODY, "object");
     int n = 0;
     for (int c = 0; c < world.data()->ncon; ++c) {
       const mjContact& con = world.data()->contact[c];
-      n += world.model()->geom_bodyid[con.geom1] == object || world.model()->geom_bodyid[con.geom2] == object;
+      const int b1 = world.model()->geom_bodyid[con.geom1], b2 = world.model()->geom_bodyid[con.geom2];
+      n += (b1 == object && b2 != 0) || (b2 == object && b1 != 0);
     }
     return n;
   }
@@ -288,12 +302,15 @@ TEST(SimulatedPhantom, WatchdogDampsTheArmsToRest) {
   EXPECT_GT(speed_at_stop, 0.5);
   // the controller stops: the last command (stamped 0.699 s) is in force for 50 ms
   const double last_command = rig.world.time() - 0.001;
-  double tripped_at = -1, rest_at = -1;
+  double tripped_at = -1;
+  double last_fast = -1;  // the last tick at which some joint was at or above the threshold
   const double threshold = 0.05;  // rad/s
-  double max_speed_after_rest = 0;
-  while (rig.world.time() < last_command + 1.5) {
+  double creep = 0;  // the largest joint speed in the last 0.5 s
+  const double end = last_command + 1.5;
+  while (rig.world.time() < end) {
     rig.Tick(false);
-    const double age = rig.world.time() - 0.001 - last_command;  // at the Actuate of this tick
+    const double now = rig.world.time() - 0.001;  // the time of this tick's Actuate
+    const double age = now - last_command;
     for (int i = 0; i < 4; ++i) {
       if (age <= 0.05 - 1e-9) {
         ASSERT_FALSE(rig.robot.status(i).watchdog) << age;
@@ -301,22 +318,22 @@ TEST(SimulatedPhantom, WatchdogDampsTheArmsToRest) {
         ASSERT_TRUE(rig.robot.status(i).watchdog) << age;
       }
     }
-    if (tripped_at < 0 && rig.robot.status(0).watchdog) tripped_at = rig.world.time() - 0.001;
+    if (tripped_at < 0 && rig.robot.status(0).watchdog) tripped_at = now;
     double speed = 0;
     for (int i = 0; i < 4; ++i) {
       for (double v : rig.PhantomVelocities(i)) speed = std::max(speed, std::abs(v));
     }
-    if (tripped_at >= 0 && rest_at < 0 && speed < threshold) rest_at = rig.world.time();
-    if (rest_at >= 0) max_speed_after_rest = std::max(max_speed_after_rest, speed);
+    if (speed >= threshold) last_fast = rig.world.time();
+    if (rig.world.time() > end - 0.5) creep = std::max(creep, speed);
   }
   ASSERT_GE(tripped_at, 0);
-  ASSERT_GE(rest_at, 0);
-  std::printf("watchdog: tripped %.3f s after the last command; all joints < %.2f rad/s %.3f s later; "
-              "creep afterwards <= %.4f rad/s\n",
-              tripped_at - last_command, threshold, rest_at - tripped_at, max_speed_after_rest);
+  const double settle = last_fast - tripped_at;
+  std::printf("watchdog: tripped %.3f s after the last command; every joint below %.2f rad/s for good "
+              "%.3f s later; creep in the last 0.5 s <= %.4f rad/s\n",
+              tripped_at - last_command, threshold, settle, creep);
   EXPECT_NEAR(tripped_at - last_command, 0.051, 1.5e-3);
-  EXPECT_LT(rest_at - tripped_at, 0.5);
-  EXPECT_LT(max_speed_after_rest, threshold);
+  EXPECT_LT(settle, 0.5);
+  EXPECT_LT(creep, 0.5 * threshold);
 }
 
 TEST(SimulatedPhantom, WatchdogAgesFutureStampsFromReceipt) {
@@ -330,12 +347,26 @@ TEST(SimulatedPhantom, WatchdogAgesFutureStampsFromReceipt) {
   EXPECT_TRUE(rig.robot.status(0).watchdog);
 }
 
+TEST(SimulatedPhantom, TheRobotTickDoesNotAllocate) {
+  SimulatedPhantomSettings settings;
+  settings.random_hidden_errors = true;
+  Rig rig(settings);
+  for (int i = 0; i < 4; ++i) rig.targets[i].position = HomeOf(rig.world, i);
+  rig.world.Push(mj_name2id(rig.world.model(), mjOBJ_BODY, "object"), Eigen::Vector3d(0, 0, 0.1),
+                 Eigen::Vector3d::Zero(), 0.05);
+  rig.Tick(true);
+  const long before = g_allocations.load();
+  for (int k = 0; k < 200; ++k) rig.Tick(k < 100);
+  EXPECT_EQ(g_allocations.load() - before, 0);
+}
+
 // ---- PD tracking in the world ------------------------------------------------------------
 
 struct TrackingResult {
   double rms = 0;       // over all joints of all arms, model convention (rad)
   double max_abs = 0;   // (rad)
   double steps_per_second = 0;
+  double world_step_share = 0;  // of the loop's wall time spent in SimulatedWorld::Step
 };
 
 // Sinusoids of 5 degrees at 0.5-1 Hz on every joint of every arm, around home, object away.
@@ -370,10 +401,16 @@ TrackingResult TrackSinusoids(const SimulatedPhantomSettings& settings, double s
   double sum = 0;
   int count = 0;
   const int steps = static_cast<int>(std::lround(seconds / rig.world.timestep()));
+  double in_step = 0;
   const auto start = std::chrono::steady_clock::now();
   for (int k = 0; k < steps; ++k) {
     set_targets(rig.world.time());
-    rig.Tick(true);
+    rig.robot.Sense();
+    rig.controller.Step(&rig.robot, rig.targets);
+    rig.robot.Actuate();
+    const auto before_step = std::chrono::steady_clock::now();
+    rig.world.Step();
+    in_step += std::chrono::duration<double>(std::chrono::steady_clock::now() - before_step).count();
     EXPECT_EQ(rig.FingerObjectContacts(), 0);
     // error at the new time against the trajectory there
     set_targets(rig.world.time());
@@ -390,14 +427,16 @@ TrackingResult TrackSinusoids(const SimulatedPhantomSettings& settings, double s
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   result.rms = std::sqrt(sum / count);
   result.steps_per_second = steps / wall;
+  result.world_step_share = in_step / wall;
   return result;
 }
 
 TEST(SimulatedPhantom, PdTracksSinusoidsOnEveryJoint) {
   const TrackingResult r = TrackSinusoids({}, 4.0);
   std::printf("PD tracking of 5 deg, 0.5-1 Hz sinusoids: RMS %.5f rad (%.3f deg), max %.5f rad; "
-              "%.0f loop steps/s (%.0fx real time)\n",
-              r.rms, r.rms * 180 / std::numbers::pi, r.max_abs, r.steps_per_second, r.steps_per_second / 1000);
+              "%.0f loop steps/s (%.0fx real time), %.0f %% of it in the world's mj_step\n",
+              r.rms, r.rms * 180 / std::numbers::pi, r.max_abs, r.steps_per_second, r.steps_per_second / 1000,
+              100 * r.world_step_share);
   EXPECT_LT(r.rms, 0.01);
   EXPECT_LT(r.max_abs, 0.03);
   // far faster than real time (also under the sanitizers)

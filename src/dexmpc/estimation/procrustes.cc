@@ -67,7 +67,7 @@ RigidFit Fit(const Eigen::Ref<const Eigen::Matrix3Xd>& body,
   // flip the axis of the smallest singular value when U V' is a reflection.
   const Eigen::Matrix3d& u = svd.matrixU();
   const Eigen::Matrix3d& v = svd.matrixV();
-  const double sign = 1.0;
+  const double sign = (u.determinant() * v.determinant() < 0.0) ? -1.0 : 1.0;
   const Eigen::Vector3d fix(1.0, 1.0, sign);
 
   RigidFit fit;

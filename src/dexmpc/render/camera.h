@@ -7,8 +7,8 @@ namespace dexmpc {
 
 // The default frames the lift: the object at the origin and the four arms within ~0.3 m of it.
 struct CameraSettings {
-  double lookat[3] = {0.0, 0.0, 0.07};  // the point looked at, world frame (m)
-  double distance = 0.95;               // from the camera to lookat (m)
+  double lookat[3] = {0.0, 0.0, 0.08};  // the point looked at, world frame (m)
+  double distance = 0.8;                // from the camera to lookat (m)
   double azimuth = 135.0;               // about the world z axis (degrees; MuJoCo's convention)
   double elevation = -28.0;             // above (positive) or below the horizon (degrees)
 };

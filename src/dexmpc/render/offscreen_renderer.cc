@@ -40,14 +40,17 @@ OffscreenRenderer::OffscreenRenderer(const mjModel* m, const OffscreenSettings& 
     ModelPtr raised;
     const mjModel* context_model = m;
     if (width_ > m->vis.global.offwidth || height_ > m->vis.global.offheight ||
-        (settings.samples >= 0 && settings.samples != m->vis.quality.offsamples)) {
+        (settings.samples >= 0 && settings.samples != m->vis.quality.offsamples) ||
+        (settings.shadow_size > 0 && settings.shadow_size != m->vis.quality.shadowsize)) {
       raised = CopyModel(m);
       raised->vis.global.offwidth = std::max(width_, m->vis.global.offwidth);
       raised->vis.global.offheight = std::max(height_, m->vis.global.offheight);
       if (settings.samples >= 0) raised->vis.quality.offsamples = settings.samples;
+      if (settings.shadow_size > 0) raised->vis.quality.shadowsize = settings.shadow_size;
       context_model = raised.get();
     }
     mjv_makeScene(m, &scene_, settings.max_geoms);
+    if (settings.shadow_size == 0) scene_.flags[mjRND_SHADOW] = 0;
     try {
       mjr_makeContext(context_model, &context_, mjFONTSCALE_150);
     } catch (const std::runtime_error& e) {

@@ -23,6 +23,8 @@ struct OffscreenSettings {
   int width = 1280;       // frame width (pixels); > the model's offwidth raises it in a copy
   int height = 720;       // frame height (pixels); > the model's offheight raises it likewise
   int samples = -1;       // multisampling of the offscreen buffer; -1: the model's offsamples
+  int shadow_size = -1;   // shadow map size (pixels); -1: the model's shadowsize; 0: no
+                          // shadows (about half the frame time with software OpenGL)
   CameraSettings camera;  // the initial free camera (camera() changes it later)
   int max_geoms = 2000;   // the scene's capacity: the model's geoms plus extras (plan trace)
 };

@@ -25,12 +25,12 @@ struct PlanTraceSettings {
   int max_knots = 256;  // knots kept without allocating (more: grows once, then kept)
   bool spheres = true;  // a small sphere per point and knot
   bool lines = true;    // a line segment per point between consecutive knots
-  double sphere_radius = 0.003;  // of the knot spheres (m)
-  double line_width = 2.0;       // of the segments (pixels; mjGEOM_LINE)
+  double sphere_radius = 0.004;  // of the knot spheres (m)
+  double line_width = 3.0;       // of the segments (pixels; mjGEOM_LINE)
   double target_radius = 0.012;  // of the target marker, a sphere (m); 0: no marker
-  float object_rgba[4] = {0.85f, 0.5f, 0.2f, 0.45f};  // the object centre's trace
-  float tip_rgba[4] = {0.2f, 0.6f, 0.9f, 0.45f};      // the fingertips' traces
-  float target_rgba[4] = {0.1f, 0.9f, 0.2f, 0.3f};    // the target marker
+  float object_rgba[4] = {1.0f, 0.85f, 0.2f, 0.6f};  // the object centre's trace (yellow)
+  float tip_rgba[4] = {0.3f, 0.85f, 1.0f, 0.6f};     // the fingertips' traces (light blue)
+  float target_rgba[4] = {0.1f, 0.9f, 0.2f, 0.35f};  // the target marker (green)
 };
 
 class PlanTrace {

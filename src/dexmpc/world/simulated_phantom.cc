@@ -116,7 +116,8 @@ JointArray SimulatedPhantom::Drive(int i) {
   const JointArray p_dot = ToPhantomJoints(theta_dot);
 
   // 1. the command, or the watchdog's damping
-  status.watchdog = !arm.has_command || time() - arm.command_stamp > s.watchdog_timeout;
+  // (a nanosecond of slack: the world's clock is a sum of timesteps)
+  status.watchdog = !arm.has_command || time() - arm.command_stamp > s.watchdog_timeout + 1e-9;
   JointArray tau;
   for (int j = 0; j < kArmJoints; ++j) {
     tau[j] = status.watchdog ? -s.watchdog_damping[j] * p_dot[j] : arm.command.torque[j];
@@ -136,6 +137,7 @@ JointArray SimulatedPhantom::Drive(int i) {
 
   // 4. soft limits on the model joints, where the ranges are
   JointArray tau_model = ToModelTorques(tau);
+  bool any_soft = false;
   for (int j = 0; j < kArmJoints; ++j) {
     status.soft_limited[j] = false;
     if (!arm.limited[j]) continue;
@@ -146,14 +148,15 @@ JointArray SimulatedPhantom::Drive(int i) {
     if (upper > 0) {
       if (tau_model[j] > 0) tau_model[j] *= std::max(0.0, 1 - upper / margin);
       tau_model[j] -= s.soft_limit_stiffness * upper + s.soft_limit_damping[j] * std::max(theta_dot[j], 0.0);
-      status.soft_limited[j] = true;
+      status.soft_limited[j] = any_soft = true;
     } else if (lower > 0) {
       if (tau_model[j] < 0) tau_model[j] *= std::max(0.0, 1 - lower / margin);
       tau_model[j] += s.soft_limit_stiffness * lower + s.soft_limit_damping[j] * std::max(-theta_dot[j], 0.0);
-      status.soft_limited[j] = true;
+      status.soft_limited[j] = any_soft = true;
     }
   }
-  tau = ToPhantomTorques(tau_model);
+  // (outside the soft zones the torques pass bit for bit)
+  if (any_soft) tau = ToPhantomTorques(tau_model);
 
   // 5. what the motors can do
   for (int j = 0; j < kArmJoints; ++j) {

@@ -67,10 +67,11 @@ struct SimulatedPhantomSettings {
   double soft_limit_stiffness = 15;            // spring in the soft zone (N m/rad)
   JointArray soft_limit_damping = {0.4, 0.4, 0.08};  // damper in the soft zone, model joints (N m s/rad)
   double watchdog_timeout = 0.05;              // a command older than this is ignored (s)
-  // watchdog damping at each Phantom joint (N m s/rad): strong enough that the arm's residual
-  // gravity (~0.01 N m) lets it creep at < 0.03 rad/s, below the explicit-damping stability bound
-  // 2 I / dt (~0.5 for the shin's 2.5e-4 kg m²)
-  JointArray watchdog_damping = {0.5, 0.5, 0.1};
+  // watchdog damping at each Phantom joint (N m s/rad): strong enough that the arms' residual
+  // gravity (<= 0.015 N m at the thigh) lets them creep at < 0.02 rad/s, and well below the
+  // stability bound of damping computed once per step, 2 I / dt (3 for the thigh's 1.5e-3 kg m²,
+  // 0.5 for the shin's 2.5e-4 kg m²)
+  JointArray watchdog_damping = {1.0, 1.0, 0.1};
 };
 
 // What the driver did to an arm on the latest Actuate().

@@ -194,7 +194,10 @@ IterationReport IlqgPlanner::Iterate() {
 
   phase.Restart();
   int best = -1;
-  if (backward_ok) {
+  // at a (local) optimum the pass predicts no improvement: nothing to search, mu stays
+  const bool converged =
+      backward_ok && backward_.ExpectedReduction(1.0) <= 1e-12 * (1.0 + std::abs(nominal_->total_cost));
+  if (backward_ok && !converged) {
     double expected = 0;
     best = LineSearch(&expected);
   }
@@ -212,8 +215,10 @@ IterationReport IlqgPlanner::Iterate() {
           gains_.data() + t * nu * nx, nu, nx) = K[t] * settings_.feedback_scale;
     }
   } else {
-    IncreaseRegularization();
-    mu_ = std::min(mu_, settings_.regularization_max);
+    if (!converged) {
+      IncreaseRegularization();
+      mu_ = std::min(mu_, settings_.regularization_max);
+    }
     if (!has_plan_) std::fill(gains_.begin(), gains_.end(), 0.0);
   }
   // the plan in force: the accepted rollout, or the warm start; never a diverged one

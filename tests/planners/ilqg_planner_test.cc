@@ -1,0 +1,90 @@
+// iLQG on the tasks: monotone decrease, convergence on the cart-pole, control limits.
+#include <gtest/gtest.h>
+
+#include "dexmpc/planners/ilqg/ilqg_planner.h"
+
+namespace dexmpc {
+namespace {
+
+const std::string kModels = std::string(DEXMPC_SOURCE_DIR) + "/models/";
+
+PlannerState InitialState(const Task& task) {
+  PlannerState state;
+  state.Allocate(task.model.get());
+  task.InitialState(state.state.data());
+  return state;
+}
+
+TEST(IlqgPlanner, CostDecreasesMonotonicallyUnderHighRegularization) {
+  const Task task = LoadTask(kModels + "phantom_lift/task.xml");
+  IlqgSettings settings = ReadIlqgSettings(task.model.get(), task.path);
+  settings.regularization_init = 10;
+  settings.regularization_factor = 1.0001;  // mu stays near 10
+  IlqgPlanner planner(task, settings, 2);
+  planner.SetState(InitialState(task));
+  double last = INFINITY;
+  int improved = 0;
+  for (int i = 0; i < 8; ++i) {
+    const IterationReport r = planner.Iterate();
+    EXPECT_LE(r.cost, r.warm_start_cost);
+    EXPECT_LE(r.cost, last + 1e-12) << "iteration " << i;
+    EXPECT_GT(r.regularization, 9.0);
+    improved += r.improved;
+    last = r.cost;
+  }
+  EXPECT_GT(improved, 0);
+}
+
+TEST(IlqgPlanner, SwingsTheCartPoleUpFromRest) {
+  const Task task = LoadTask(kModels + "cartpole/task.xml");
+  IlqgPlanner planner(task, ReadIlqgSettings(task.model.get(), task.path), 2);
+  const PlannerState start = InitialState(task);
+  planner.SetState(start);
+  const double initial = planner.Iterate().cost;
+  for (int i = 0; i < 60; ++i) planner.Iterate();
+  const Trajectory& plan = planner.nominal();
+  EXPECT_LT(plan.total_cost, 0.8 * initial);
+  // the pole ends upright (hinge angle 0 mod 2 pi) and nearly still
+  const double hinge = plan.state(plan.horizon)[1];
+  EXPECT_LT(std::abs(std::remainder(hinge, 2 * M_PI)), 0.15);
+  EXPECT_LT(std::abs(plan.state(plan.horizon)[3]), 1.0);
+  // the controls respect the actuator's range, and use it
+  double peak = 0;
+  for (int t = 0; t < plan.horizon; ++t) {
+    EXPECT_LE(std::abs(plan.control(t)[0]), 30.0 + 1e-12);
+    peak = std::max(peak, std::abs(plan.control(t)[0]));
+  }
+  EXPECT_GT(peak, 29.0);
+}
+
+TEST(IlqgPlanner, RespectsControlLimitsOnTheLift) {
+  const Task task = LoadTask(kModels + "phantom_lift/task.xml");
+  IlqgPlanner planner(task, ReadIlqgSettings(task.model.get(), task.path), 2);
+  planner.SetState(InitialState(task));
+  for (int i = 0; i < 5; ++i) planner.Iterate();
+  const mjModel* m = task.model.get();
+  const Trajectory& plan = planner.nominal();
+  for (int t = 0; t < plan.horizon; ++t) {
+    for (int i = 0; i < m->nu; ++i) {
+      EXPECT_GE(plan.control(t)[i], m->actuator_ctrlrange[2 * i] - 1e-12);
+      EXPECT_LE(plan.control(t)[i], m->actuator_ctrlrange[2 * i + 1] + 1e-12);
+    }
+  }
+}
+
+TEST(IlqgPlanner, NonFiniteStateGivesNoPlanAndNoCrash) {
+  const Task task = LoadTask(kModels + "phantom_lift/task.xml");
+  IlqgPlanner planner(task, ReadIlqgSettings(task.model.get(), task.path), 1);
+  PlannerState state = InitialState(task);
+  state.state[3] = NAN;
+  planner.SetState(state);
+  const IterationReport r = planner.Iterate();
+  EXPECT_FALSE(r.improved);
+  Policy policy;
+  planner.AllocatePolicy(&policy);
+  planner.GetPolicy(&policy);
+  EXPECT_TRUE(policy.empty());
+}
+
+}  // namespace
+}  // namespace dexmpc
