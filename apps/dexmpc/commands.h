@@ -8,5 +8,7 @@ namespace dexmpc {
 void AddInfoCommand(CLI::App& app);
 void AddPlanCommand(CLI::App& app);
 void AddRunCommand(CLI::App& app);
+void AddExperimentCommand(CLI::App& app);
+void AddReportCommand(CLI::App& app);
 
 }  // namespace dexmpc

@@ -12,6 +12,8 @@ int main(int argc, char** argv) {
   dexmpc::AddInfoCommand(app);
   dexmpc::AddPlanCommand(app);
   dexmpc::AddRunCommand(app);
+  dexmpc::AddExperimentCommand(app);
+  dexmpc::AddReportCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

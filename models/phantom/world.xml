@@ -30,23 +30,24 @@
       <site name="arm0_base_marker0" class="marker" pos="0.03 0 0.02"/>
       <site name="arm0_base_marker1" class="marker" pos="-0.02 0.025 0.02"/>
       <site name="arm0_base_marker2" class="marker" pos="-0.015 -0.035 0.02"/>
-    </body>
-    <body name="arm0_turntable" pos="0.22 0 0" euler="0 0 180">
-      <inertial pos="0 0 0.08" mass="0.05" diaginertia="6e-06 0.000107667 0.000107667"/>
-      <joint name="arm0_yaw" class="arm_joint" axis="0 0 1" range="-60 60"/>
-      <geom class="visual" type="box" size="0.03 0.03 0.07" pos="0 0 0.08" rgba="0.35 0.35 0.38 1"/>
-      <body name="arm0_thigh" pos="0 0 0.16">
-        <inertial pos="-0.035 0 0" mass="0.17" diaginertia="1.8e-05 0.000278667 0.000278667"/>
-        <joint name="arm0_thigh" class="arm_joint" axis="0 -1 0" range="-40 100"/>
-        <geom class="visual" type="capsule" fromto="0 0 0 0.14 0 0" size="0.008" rgba="0.6 0.6 0.65 1"/>
-        <body name="arm0_shin" pos="0.14 0 0">
-          <inertial pos="0.007 0 0" mass="0.05" diaginertia="6e-06 8.26667e-05 8.26667e-05"/>
-          <joint name="arm0_shin" class="arm_joint" axis="0 1 0" range="0 170"/>
-          <geom class="visual" type="capsule" fromto="0 0 0 0.14 0 0" size="0.006" rgba="0.6 0.6 0.65 1"/>
-          <geom class="visual" type="capsule" fromto="0.14 0 0 0.14 0 0.018" size="0.004" rgba="0.8 0.8 0.8 1"/>
-          <geom name="arm0_tip" class="fingertip" pos="0.14 0 0.03"/>
-          <site name="arm0_tip" pos="0.14 0 0.03" size="0.004"/>
-          <site name="arm0_tip_marker" class="marker" pos="0.14 0 0.045"/>
+      <!-- the arm hangs from its base: moving the base (a mocap body) moves the arm -->
+      <body name="arm0_turntable">
+        <inertial pos="0 0 0.08" mass="0.05" diaginertia="6e-06 0.000107667 0.000107667"/>
+        <joint name="arm0_yaw" class="arm_joint" axis="0 0 1" range="-60 60"/>
+        <geom class="visual" type="box" size="0.03 0.03 0.07" pos="0 0 0.08" rgba="0.35 0.35 0.38 1"/>
+        <body name="arm0_thigh" pos="0 0 0.16">
+          <inertial pos="-0.035 0 0" mass="0.17" diaginertia="1.8e-05 0.000278667 0.000278667"/>
+          <joint name="arm0_thigh" class="arm_joint" axis="0 -1 0" range="-40 100"/>
+          <geom class="visual" type="capsule" fromto="0 0 0 0.14 0 0" size="0.008" rgba="0.6 0.6 0.65 1"/>
+          <body name="arm0_shin" pos="0.14 0 0">
+            <inertial pos="0.007 0 0" mass="0.05" diaginertia="6e-06 8.26667e-05 8.26667e-05"/>
+            <joint name="arm0_shin" class="arm_joint" axis="0 1 0" range="0 170"/>
+            <geom class="visual" type="capsule" fromto="0 0 0 0.14 0 0" size="0.006" rgba="0.6 0.6 0.65 1"/>
+            <geom class="visual" type="capsule" fromto="0.14 0 0 0.14 0 0.018" size="0.004" rgba="0.8 0.8 0.8 1"/>
+            <geom name="arm0_tip" class="fingertip" pos="0.14 0 0.03"/>
+            <site name="arm0_tip" pos="0.14 0 0.03" size="0.004"/>
+            <site name="arm0_tip_marker" class="marker" pos="0.14 0 0.045"/>
+          </body>
         </body>
       </body>
     </body>
@@ -55,23 +56,24 @@
       <site name="arm1_base_marker0" class="marker" pos="0.03 0 0.02"/>
       <site name="arm1_base_marker1" class="marker" pos="-0.02 0.025 0.02"/>
       <site name="arm1_base_marker2" class="marker" pos="-0.015 -0.035 0.02"/>
-    </body>
-    <body name="arm1_turntable" pos="1.34711e-17 0.22 0" euler="0 0 270">
-      <inertial pos="0 0 0.08" mass="0.05" diaginertia="6e-06 0.000107667 0.000107667"/>
-      <joint name="arm1_yaw" class="arm_joint" axis="0 0 1" range="-60 60"/>
-      <geom class="visual" type="box" size="0.03 0.03 0.07" pos="0 0 0.08" rgba="0.35 0.35 0.38 1"/>
-      <body name="arm1_thigh" pos="0 0 0.16">
-        <inertial pos="-0.035 0 0" mass="0.17" diaginertia="1.8e-05 0.000278667 0.000278667"/>
-        <joint name="arm1_thigh" class="arm_joint" axis="0 -1 0" range="-40 100"/>
-        <geom class="visual" type="capsule" fromto="0 0 0 0.14 0 0" size="0.008" rgba="0.6 0.6 0.65 1"/>
-        <body name="arm1_shin" pos="0.14 0 0">
-          <inertial pos="0.007 0 0" mass="0.05" diaginertia="6e-06 8.26667e-05 8.26667e-05"/>
-          <joint name="arm1_shin" class="arm_joint" axis="0 1 0" range="0 170"/>
-          <geom class="visual" type="capsule" fromto="0 0 0 0.14 0 0" size="0.006" rgba="0.6 0.6 0.65 1"/>
-          <geom class="visual" type="capsule" fromto="0.14 0 0 0.14 0 0.018" size="0.004" rgba="0.8 0.8 0.8 1"/>
-          <geom name="arm1_tip" class="fingertip" pos="0.14 0 0.03"/>
-          <site name="arm1_tip" pos="0.14 0 0.03" size="0.004"/>
-          <site name="arm1_tip_marker" class="marker" pos="0.14 0 0.045"/>
+      <!-- the arm hangs from its base: moving the base (a mocap body) moves the arm -->
+      <body name="arm1_turntable">
+        <inertial pos="0 0 0.08" mass="0.05" diaginertia="6e-06 0.000107667 0.000107667"/>
+        <joint name="arm1_yaw" class="arm_joint" axis="0 0 1" range="-60 60"/>
+        <geom class="visual" type="box" size="0.03 0.03 0.07" pos="0 0 0.08" rgba="0.35 0.35 0.38 1"/>
+        <body name="arm1_thigh" pos="0 0 0.16">
+          <inertial pos="-0.035 0 0" mass="0.17" diaginertia="1.8e-05 0.000278667 0.000278667"/>
+          <joint name="arm1_thigh" class="arm_joint" axis="0 -1 0" range="-40 100"/>
+          <geom class="visual" type="capsule" fromto="0 0 0 0.14 0 0" size="0.008" rgba="0.6 0.6 0.65 1"/>
+          <body name="arm1_shin" pos="0.14 0 0">
+            <inertial pos="0.007 0 0" mass="0.05" diaginertia="6e-06 8.26667e-05 8.26667e-05"/>
+            <joint name="arm1_shin" class="arm_joint" axis="0 1 0" range="0 170"/>
+            <geom class="visual" type="capsule" fromto="0 0 0 0.14 0 0" size="0.006" rgba="0.6 0.6 0.65 1"/>
+            <geom class="visual" type="capsule" fromto="0.14 0 0 0.14 0 0.018" size="0.004" rgba="0.8 0.8 0.8 1"/>
+            <geom name="arm1_tip" class="fingertip" pos="0.14 0 0.03"/>
+            <site name="arm1_tip" pos="0.14 0 0.03" size="0.004"/>
+            <site name="arm1_tip_marker" class="marker" pos="0.14 0 0.045"/>
+          </body>
         </body>
       </body>
     </body>
@@ -80,23 +82,24 @@
       <site name="arm2_base_marker0" class="marker" pos="0.03 0 0.02"/>
       <site name="arm2_base_marker1" class="marker" pos="-0.02 0.025 0.02"/>
       <site name="arm2_base_marker2" class="marker" pos="-0.015 -0.035 0.02"/>
-    </body>
-    <body name="arm2_turntable" pos="-0.22 2.69422e-17 0" euler="0 0 360">
-      <inertial pos="0 0 0.08" mass="0.05" diaginertia="6e-06 0.000107667 0.000107667"/>
-      <joint name="arm2_yaw" class="arm_joint" axis="0 0 1" range="-60 60"/>
-      <geom class="visual" type="box" size="0.03 0.03 0.07" pos="0 0 0.08" rgba="0.35 0.35 0.38 1"/>
-      <body name="arm2_thigh" pos="0 0 0.16">
-        <inertial pos="-0.035 0 0" mass="0.17" diaginertia="1.8e-05 0.000278667 0.000278667"/>
-        <joint name="arm2_thigh" class="arm_joint" axis="0 -1 0" range="-40 100"/>
-        <geom class="visual" type="capsule" fromto="0 0 0 0.14 0 0" size="0.008" rgba="0.6 0.6 0.65 1"/>
-        <body name="arm2_shin" pos="0.14 0 0">
-          <inertial pos="0.007 0 0" mass="0.05" diaginertia="6e-06 8.26667e-05 8.26667e-05"/>
-          <joint name="arm2_shin" class="arm_joint" axis="0 1 0" range="0 170"/>
-          <geom class="visual" type="capsule" fromto="0 0 0 0.14 0 0" size="0.006" rgba="0.6 0.6 0.65 1"/>
-          <geom class="visual" type="capsule" fromto="0.14 0 0 0.14 0 0.018" size="0.004" rgba="0.8 0.8 0.8 1"/>
-          <geom name="arm2_tip" class="fingertip" pos="0.14 0 0.03"/>
-          <site name="arm2_tip" pos="0.14 0 0.03" size="0.004"/>
-          <site name="arm2_tip_marker" class="marker" pos="0.14 0 0.045"/>
+      <!-- the arm hangs from its base: moving the base (a mocap body) moves the arm -->
+      <body name="arm2_turntable">
+        <inertial pos="0 0 0.08" mass="0.05" diaginertia="6e-06 0.000107667 0.000107667"/>
+        <joint name="arm2_yaw" class="arm_joint" axis="0 0 1" range="-60 60"/>
+        <geom class="visual" type="box" size="0.03 0.03 0.07" pos="0 0 0.08" rgba="0.35 0.35 0.38 1"/>
+        <body name="arm2_thigh" pos="0 0 0.16">
+          <inertial pos="-0.035 0 0" mass="0.17" diaginertia="1.8e-05 0.000278667 0.000278667"/>
+          <joint name="arm2_thigh" class="arm_joint" axis="0 -1 0" range="-40 100"/>
+          <geom class="visual" type="capsule" fromto="0 0 0 0.14 0 0" size="0.008" rgba="0.6 0.6 0.65 1"/>
+          <body name="arm2_shin" pos="0.14 0 0">
+            <inertial pos="0.007 0 0" mass="0.05" diaginertia="6e-06 8.26667e-05 8.26667e-05"/>
+            <joint name="arm2_shin" class="arm_joint" axis="0 1 0" range="0 170"/>
+            <geom class="visual" type="capsule" fromto="0 0 0 0.14 0 0" size="0.006" rgba="0.6 0.6 0.65 1"/>
+            <geom class="visual" type="capsule" fromto="0.14 0 0 0.14 0 0.018" size="0.004" rgba="0.8 0.8 0.8 1"/>
+            <geom name="arm2_tip" class="fingertip" pos="0.14 0 0.03"/>
+            <site name="arm2_tip" pos="0.14 0 0.03" size="0.004"/>
+            <site name="arm2_tip_marker" class="marker" pos="0.14 0 0.045"/>
+          </body>
         </body>
       </body>
     </body>
@@ -105,23 +108,24 @@
       <site name="arm3_base_marker0" class="marker" pos="0.03 0 0.02"/>
       <site name="arm3_base_marker1" class="marker" pos="-0.02 0.025 0.02"/>
       <site name="arm3_base_marker2" class="marker" pos="-0.015 -0.035 0.02"/>
-    </body>
-    <body name="arm3_turntable" pos="-5.41906e-17 -0.295 0" euler="0 0 450">
-      <inertial pos="0 0 0.0875" mass="0.05" diaginertia="6e-06 0.000128604 0.000128604"/>
-      <joint name="arm3_yaw" class="arm_joint" axis="0 0 1" range="-60 60"/>
-      <geom class="visual" type="box" size="0.03 0.03 0.0775" pos="0 0 0.0875" rgba="0.35 0.35 0.38 1"/>
-      <body name="arm3_thigh" pos="0 0 0.175">
-        <inertial pos="-0.05225 0 0" mass="0.17" diaginertia="1.8e-05 0.000619814 0.000619814"/>
-        <joint name="arm3_thigh" class="arm_joint" axis="0 -1 0" range="-40 100"/>
-        <geom class="visual" type="capsule" fromto="0 0 0 0.209 0 0" size="0.008" rgba="0.6 0.6 0.65 1"/>
-        <body name="arm3_shin" pos="0.209 0 0">
-          <inertial pos="0.0085 0 0" mass="0.05" diaginertia="6e-06 0.000121417 0.000121417"/>
-          <joint name="arm3_shin" class="arm_joint" axis="0 1 0" range="0 170"/>
-          <geom class="visual" type="capsule" fromto="0 0 0 0.17 0 0" size="0.006" rgba="0.6 0.6 0.65 1"/>
-          <geom class="visual" type="capsule" fromto="0.17 0 0 0.17 0 0.018" size="0.004" rgba="0.8 0.8 0.8 1"/>
-          <geom name="arm3_tip" class="fingertip" pos="0.17 0 0.03"/>
-          <site name="arm3_tip" pos="0.17 0 0.03" size="0.004"/>
-          <site name="arm3_tip_marker" class="marker" pos="0.17 0 0.045"/>
+      <!-- the arm hangs from its base: moving the base (a mocap body) moves the arm -->
+      <body name="arm3_turntable">
+        <inertial pos="0 0 0.0875" mass="0.05" diaginertia="6e-06 0.000128604 0.000128604"/>
+        <joint name="arm3_yaw" class="arm_joint" axis="0 0 1" range="-60 60"/>
+        <geom class="visual" type="box" size="0.03 0.03 0.0775" pos="0 0 0.0875" rgba="0.35 0.35 0.38 1"/>
+        <body name="arm3_thigh" pos="0 0 0.175">
+          <inertial pos="-0.05225 0 0" mass="0.17" diaginertia="1.8e-05 0.000619814 0.000619814"/>
+          <joint name="arm3_thigh" class="arm_joint" axis="0 -1 0" range="-40 100"/>
+          <geom class="visual" type="capsule" fromto="0 0 0 0.209 0 0" size="0.008" rgba="0.6 0.6 0.65 1"/>
+          <body name="arm3_shin" pos="0.209 0 0">
+            <inertial pos="0.0085 0 0" mass="0.05" diaginertia="6e-06 0.000121417 0.000121417"/>
+            <joint name="arm3_shin" class="arm_joint" axis="0 1 0" range="0 170"/>
+            <geom class="visual" type="capsule" fromto="0 0 0 0.17 0 0" size="0.006" rgba="0.6 0.6 0.65 1"/>
+            <geom class="visual" type="capsule" fromto="0.17 0 0 0.17 0 0.018" size="0.004" rgba="0.8 0.8 0.8 1"/>
+            <geom name="arm3_tip" class="fingertip" pos="0.17 0 0.03"/>
+            <site name="arm3_tip" pos="0.17 0 0.03" size="0.004"/>
+            <site name="arm3_tip_marker" class="marker" pos="0.17 0 0.045"/>
+          </body>
         </body>
       </body>
     </body>

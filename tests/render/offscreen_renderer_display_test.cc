@@ -1,12 +1,12 @@
 // Offscreen rendering of the lift world (needs a display: run under xvfb-run).
+#include <gtest/gtest.h>
+
 #include <chrono>
-#include <ctime>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <filesystem>
 #include <string>
-
-#include <gtest/gtest.h>
 
 #include "dexmpc/core/model.h"
 #include "dexmpc/planners/policy.h"
@@ -159,8 +159,10 @@ TEST_F(OffscreenRendererTest, TimesA1280x720Frame) {
   const double cpu_ms = 1000.0 * (std::clock() - cpu_start) / CLOCKS_PER_SEC / frames;
   RecordProperty("ms_per_1280x720_frame", std::to_string(ms));
   RecordProperty("cpu_ms_per_1280x720_frame", std::to_string(cpu_ms));
-  std::printf("offscreen 1280x720 (model's shadows, 4x MSAA): %.1f ms per frame wall clock, "
-              "%.1f ms CPU (all threads) (update, render, read back)\n", ms, cpu_ms);
+  std::printf(
+      "offscreen 1280x720 (model's shadows, 4x MSAA): %.1f ms per frame wall clock, "
+      "%.1f ms CPU (all threads) (update, render, read back)\n",
+      ms, cpu_ms);
   EXPECT_LT(ms, 2000.0);
 }
 

@@ -1,13 +1,13 @@
 // Helpers of the rendering tests: the display check, commands, images decoded by ffmpeg.
 #pragma once
 
+#include <gtest/gtest.h>
+
 #include <array>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 namespace dexmpc::render_test {
 
@@ -53,8 +53,11 @@ struct Image {
 inline Image DecodeWithFfmpeg(const std::string& path) {
   Image image;
   int status = -1;
-  const std::string size = Run("ffprobe -v error -select_streams v:0 -show_entries "
-                               "stream=width,height -of csv=p=0 '" + path + "'", &status);
+  const std::string size =
+      Run("ffprobe -v error -select_streams v:0 -show_entries "
+          "stream=width,height -of csv=p=0 '" +
+              path + "'",
+          &status);
   if (status != 0 || std::sscanf(size.c_str(), "%d,%d", &image.width, &image.height) != 2) {
     return Image{};
   }
@@ -101,9 +104,11 @@ struct VideoInfo {
 inline VideoInfo Probe(const std::string& path) {
   VideoInfo info;
   int status = -1;
-  const std::string out = Run("ffprobe -v error -count_frames -select_streams v:0 -show_entries "
-                              "stream=nb_read_frames,width,height -of csv=p=0 '" + path + "'",
-                              &status);
+  const std::string out =
+      Run("ffprobe -v error -count_frames -select_streams v:0 -show_entries "
+          "stream=nb_read_frames,width,height -of csv=p=0 '" +
+              path + "'",
+          &status);
   // csv order follows the stream's field order: width,height,nb_read_frames
   if (status == 0) std::sscanf(out.c_str(), "%d,%d,%d", &info.width, &info.height, &info.frames);
   return info;

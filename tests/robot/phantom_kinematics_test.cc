@@ -83,7 +83,7 @@ TEST(PhantomKinematics, TorqueTransformConservesPower) {
 
 // The Phantom's forward kinematics in its own joints: the shin's orientation depends on p3 only
 // (the parallel linkage), p3 = angle of the shin below the horizontal.
-Eigen::Vector3d PhantomTip(const mjModel* m, int arm, const JointArray& p) {
+Eigen::Vector3d PhantomTip(const mjModel* m, const mjData* d, int arm, const JointArray& p) {
   const std::string prefix = "arm" + std::to_string(arm) + "_";
   const int turntable = mj_name2id(m, mjOBJ_BODY, (prefix + "turntable").c_str());
   const int thigh = mj_name2id(m, mjOBJ_BODY, (prefix + "thigh").c_str());
@@ -95,9 +95,14 @@ Eigen::Vector3d PhantomTip(const mjModel* m, int arm, const JointArray& p) {
   const double finger = m->site_pos[3 * tip + 2];
   const double x = l1 * std::cos(p[1]) + l2 * std::cos(p[2]) + finger * std::sin(p[2]);
   const double z = l1 * std::sin(p[1]) - l2 * std::sin(p[2]) + finger * std::cos(p[2]);
-  const Eigen::Vector3d base_pos(m->body_pos + 3 * turntable);
+  // the turntable's mount: its parent's frame (the world or the base) and its offset in it
+  const int parent = m->body_parentid[turntable];
+  const double* pq = d->xquat + 4 * parent;
   const double* q = m->body_quat + 4 * turntable;
-  const Eigen::Quaterniond base_quat(q[0], q[1], q[2], q[3]);
+  const Eigen::Quaterniond parent_quat(pq[0], pq[1], pq[2], pq[3]);
+  const Eigen::Vector3d base_pos =
+      Eigen::Vector3d(d->xpos + 3 * parent) + parent_quat * Eigen::Vector3d(m->body_pos + 3 * turntable);
+  const Eigen::Quaterniond base_quat = parent_quat * Eigen::Quaterniond(q[0], q[1], q[2], q[3]);
   const Eigen::Vector3d in_base = Eigen::AngleAxisd(p[0], Eigen::Vector3d::UnitZ()) * Eigen::Vector3d(x, 0, height + z);
   return base_pos + base_quat * in_base;
 }
@@ -118,7 +123,7 @@ TEST(PhantomKinematics, FingertipFromModelJointsEqualsPhantomGeometry) {
       for (int j = 0; j < 3; ++j) d->qpos[qadr + j] = theta[j];
       mj_kinematics(m.get(), d.get());
       const Eigen::Vector3d mujoco_tip(d->site_xpos + 3 * tip);
-      EXPECT_LT((mujoco_tip - PhantomTip(m.get(), arm, p)).norm(), 1e-12) << "arm " << arm;
+      EXPECT_LT((mujoco_tip - PhantomTip(m.get(), d.get(), arm, p)).norm(), 1e-12) << "arm " << arm;
       // the shin's orientation does not depend on the Phantom thigh (parallel linkage)
       const Eigen::Matrix<double, 3, 3, Eigen::RowMajor> shin_before(d->xmat + 9 * shin);
       const JointArray theta2 = ToModelJoints(JointArray{p[0], p[1] + 0.3, p[2]});

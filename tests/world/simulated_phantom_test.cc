@@ -9,6 +9,7 @@
 #include <new>
 #include <numbers>
 #include <string>
+#include <ctime>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -18,8 +19,10 @@
 #include "dexmpc/world/simulated_phantom.h"
 #include "dexmpc/world/simulated_world.h"
 
-// counts the C++ heap allocations of this test program
+// counts the C++ heap allocations of this test program (GCC cannot see that new uses malloc)
 static std::atomic<long> g_allocations{0};
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
 void* operator new(std::size_t size) {
   ++g_allocations;
   if (void* p = std::malloc(size ? size : 1)) return p;
@@ -27,6 +30,7 @@ void* operator new(std::size_t size) {
 }
 void operator delete(void* p) noexcept { std::free(p); }
 void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#pragma GCC diagnostic pop
 
 namespace dexmpc {
 namespace {
@@ -362,10 +366,17 @@ TEST(SimulatedPhantom, TheRobotTickDoesNotAllocate) {
 
 // ---- PD tracking in the world ------------------------------------------------------------
 
+double ThreadCpuSeconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return t.tv_sec + 1e-9 * t.tv_nsec;
+}
+
 struct TrackingResult {
   double rms = 0;       // over all joints of all arms, model convention (rad)
   double max_abs = 0;   // (rad)
-  double steps_per_second = 0;
+  double steps_per_second = 0;      // per second of wall time
+  double steps_per_cpu_second = 0;  // per second of this thread's CPU time (load-independent)
   double world_step_share = 0;  // of the loop's wall time spent in SimulatedWorld::Step
 };
 
@@ -403,6 +414,7 @@ TrackingResult TrackSinusoids(const SimulatedPhantomSettings& settings, double s
   const int steps = static_cast<int>(std::lround(seconds / rig.world.timestep()));
   double in_step = 0;
   const auto start = std::chrono::steady_clock::now();
+  const double cpu_start = ThreadCpuSeconds();
   for (int k = 0; k < steps; ++k) {
     set_targets(rig.world.time());
     rig.robot.Sense();
@@ -427,20 +439,23 @@ TrackingResult TrackSinusoids(const SimulatedPhantomSettings& settings, double s
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   result.rms = std::sqrt(sum / count);
   result.steps_per_second = steps / wall;
+  result.steps_per_cpu_second = steps / (ThreadCpuSeconds() - cpu_start);
   result.world_step_share = in_step / wall;
   return result;
 }
 
 TEST(SimulatedPhantom, PdTracksSinusoidsOnEveryJoint) {
   const TrackingResult r = TrackSinusoids({}, 4.0);
-  std::printf("PD tracking of 5 deg, 0.5-1 Hz sinusoids: RMS %.5f rad (%.3f deg), max %.5f rad; "
-              "%.0f loop steps/s (%.0fx real time), %.0f %% of it in the world's mj_step\n",
-              r.rms, r.rms * 180 / std::numbers::pi, r.max_abs, r.steps_per_second, r.steps_per_second / 1000,
-              100 * r.world_step_share);
+  std::printf("PD tracking of 5 deg, 0.5-1 Hz sinusoids: RMS %.5f rad (%.3f deg), max %.5f rad\n",
+              r.rms, r.rms * 180 / std::numbers::pi, r.max_abs);
+  std::printf("loop speed: %.0f ticks per CPU second (%.0fx real time), %.0f per wall second; "
+              "%.0f %% of the wall time in the world's mj_step\n",
+              r.steps_per_cpu_second, r.steps_per_cpu_second / 1000, r.steps_per_second, 100 * r.world_step_share);
   EXPECT_LT(r.rms, 0.01);
   EXPECT_LT(r.max_abs, 0.03);
-  // far faster than real time (also under the sanitizers)
-  EXPECT_GT(r.steps_per_second, 2000);
+  // far faster than real time, also under the sanitizers (MuJoCo itself is not instrumented);
+  // CPU time, so that a loaded machine does not fail the test
+  EXPECT_GT(r.steps_per_cpu_second, 3000);
 }
 
 TEST(SimulatedPhantom, HiddenOffsetsShiftWhereThePdHolds) {

@@ -1,6 +1,8 @@
 // The simulated world: arms found, torques applied, bases moved at run time (mocap and the
 // chain's root together), pushes that last their duration.
 #include <cmath>
+#include <cstdio>
+#include <numbers>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -61,6 +63,7 @@ TEST(SimulatedWorld, MovingABaseMovesTheArm) {
   const int base = world.arm(arm).base_body;
   const Eigen::Vector3d tip0 = SitePos(world, tip);
   const Eigen::Vector3d other_tip0 = SitePos(world, world.arm(0).tip_site);
+  EXPECT_TRUE(world.arm(arm).turntable_on_base);  // the platform models hang the arm from its base
   const Eigen::Vector3d base0(world.data()->xpos + 3 * base);
   const double* q0 = world.data()->xquat + 4 * base;
   const Eigen::Quaterniond quat0(q0[0], q0[1], q0[2], q0[3]);
@@ -92,6 +95,55 @@ TEST(SimulatedWorld, MovingABaseMovesTheArm) {
   world.Reset();
   EXPECT_LT((Eigen::Vector3d(world.data()->xpos + 3 * base) - (base0 + offset)).norm(), 1e-12);
   EXPECT_LT((SitePos(world, tip) - expected).norm(), 1e-9);
+}
+
+// One arm whose chain is a child of the world at the base's pose (not of the base): moving the
+// base must also move the turntable's body_pos/body_quat.
+constexpr char kWorldChildArm[] = R"(
+<mujoco>
+  <compiler angle="degree" autolimits="true"/>
+  <option timestep="0.001"/>
+  <worldbody>
+    <body name="arm0_base" mocap="true" pos="0.2 0 0" euler="0 0 180"/>
+    <body name="arm0_turntable" pos="0.2 0 0" euler="0 0 180">
+      <joint name="arm0_yaw" axis="0 0 1" range="-60 60" armature="1e-4"/>
+      <geom type="box" size="0.02 0.02 0.05" pos="0 0 0.05" mass="0.05"/>
+      <body name="arm0_thigh" pos="0 0 0.16">
+        <joint name="arm0_thigh" axis="0 -1 0" range="-40 100" armature="1e-4"/>
+        <geom type="capsule" fromto="0 0 0 0.14 0 0" size="0.008" mass="0.05"/>
+        <body name="arm0_shin" pos="0.14 0 0">
+          <joint name="arm0_shin" axis="0 1 0" range="0 170" armature="1e-4"/>
+          <geom type="capsule" fromto="0 0 0 0.14 0 0" size="0.006" mass="0.05"/>
+          <site name="arm0_tip" pos="0.14 0 0.03"/>
+        </body>
+      </body>
+    </body>
+  </worldbody>
+  <actuator>
+    <motor name="arm0_yaw" joint="arm0_yaw"/>
+    <motor name="arm0_thigh" joint="arm0_thigh"/>
+    <motor name="arm0_shin" joint="arm0_shin"/>
+  </actuator>
+</mujoco>)";
+
+TEST(SimulatedWorld, MovesABaseWhoseArmIsAChildOfTheWorld) {
+  const std::string path = testing::TempDir() + "/world_child_arm.xml";
+  FILE* f = std::fopen(path.c_str(), "w");
+  std::fputs(kWorldChildArm, f);
+  std::fclose(f);
+  SimulatedWorld world(path);
+  ASSERT_EQ(world.num_arms(), 1);
+  EXPECT_FALSE(world.arm(0).turntable_on_base);
+  const int tip = world.arm(0).tip_site;
+  const Eigen::Vector3d tip0 = SitePos(world, tip);
+  const Eigen::Vector3d base0(0.2, 0, 0);
+  const Eigen::Quaterniond quat0(Eigen::AngleAxisd(std::numbers::pi, Eigen::Vector3d::UnitZ()));
+  const Eigen::Vector3d offset(-0.01, 0.04, 0.0);
+  const Eigen::Quaterniond turn(Eigen::AngleAxisd(-0.3, Eigen::Vector3d::UnitZ()));
+  world.MoveBase(0, base0 + offset, turn * quat0);
+  EXPECT_LT((SitePos(world, tip) - (base0 + offset + turn * (tip0 - base0))).norm(), 1e-9);
+  const int turntable = world.arm(0).turntable_body;
+  EXPECT_LT((Eigen::Vector3d(world.data()->xpos + 3 * turntable) - (base0 + offset)).norm(), 1e-12);
 }
 
 TEST(SimulatedWorld, PushLastsItsDuration) {

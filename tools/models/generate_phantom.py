@@ -132,23 +132,24 @@ def arm_xml(arm, v):
     <body name="{name}_base" mocap="true" pos="{fmt(bx, by, 0)}" euler="0 0 {yaw:.6g}">
       <geom name="{name}_base" class="visual" type="cylinder" size="0.05 0.01" pos="0 0 0.01" rgba="0.25 0.25 0.28 1"/>
 {markers}
-    </body>
-    <body name="{name}_turntable" pos="{fmt(bx, by, 0)}" euler="0 0 {yaw:.6g}">
-      <inertial pos="0 0 {height / 2:.6g}" mass="{m:.6g}" diaginertia="{rod(m, height)}"/>
-      <joint name="{name}_yaw" class="arm_joint" axis="0 0 1" range="{fmt(*JOINT_RANGES['yaw'])}"/>
-      <geom class="visual" type="box" size="0.03 0.03 {height / 2 - 0.01:.6g}" pos="0 0 {height / 2:.6g}" rgba="0.35 0.35 0.38 1"/>
-      <body name="{name}_thigh" pos="0 0 {height:.6g}">
-        <inertial pos="{thigh_com:.6g} 0 0" mass="{thigh_mass:.6g}" diaginertia="{rod(thigh_mass, l1)}"/>
-        <joint name="{name}_thigh" class="arm_joint" axis="0 -1 0" range="{fmt(*JOINT_RANGES['thigh'])}"/>
-        <geom class="visual" type="capsule" fromto="0 0 0 {l1:.6g} 0 0" size="0.008" rgba="0.6 0.6 0.65 1"/>
-        <body name="{name}_shin" pos="{l1:.6g} 0 0">
-          <inertial pos="{shin_com:.6g} 0 0" mass="{m:.6g}" diaginertia="{rod(m, l2)}"/>
-          <joint name="{name}_shin" class="arm_joint" axis="0 1 0" range="{fmt(*JOINT_RANGES['shin'])}"/>
-          <geom class="visual" type="capsule" fromto="0 0 0 {l2:.6g} 0 0" size="0.006" rgba="0.6 0.6 0.65 1"/>
-          <geom class="visual" type="capsule" fromto="{l2:.6g} 0 0 {l2:.6g} 0 {FINGER_LENGTH - TIP_RADIUS:.6g}" size="0.004" rgba="0.8 0.8 0.8 1"/>
-          <geom name="{name}_tip" class="fingertip" pos="{l2:.6g} 0 {FINGER_LENGTH:.6g}"/>
-          <site name="{name}_tip" pos="{l2:.6g} 0 {FINGER_LENGTH:.6g}" size="0.004"/>
-          <site name="{name}_tip_marker" class="marker" pos="{l2:.6g} 0 {FINGER_LENGTH + TIP_RADIUS + 0.003:.6g}"/>
+      <!-- the arm hangs from its base: moving the base (a mocap body) moves the arm -->
+      <body name="{name}_turntable">
+        <inertial pos="0 0 {height / 2:.6g}" mass="{m:.6g}" diaginertia="{rod(m, height)}"/>
+        <joint name="{name}_yaw" class="arm_joint" axis="0 0 1" range="{fmt(*JOINT_RANGES['yaw'])}"/>
+        <geom class="visual" type="box" size="0.03 0.03 {height / 2 - 0.01:.6g}" pos="0 0 {height / 2:.6g}" rgba="0.35 0.35 0.38 1"/>
+        <body name="{name}_thigh" pos="0 0 {height:.6g}">
+          <inertial pos="{thigh_com:.6g} 0 0" mass="{thigh_mass:.6g}" diaginertia="{rod(thigh_mass, l1)}"/>
+          <joint name="{name}_thigh" class="arm_joint" axis="0 -1 0" range="{fmt(*JOINT_RANGES['thigh'])}"/>
+          <geom class="visual" type="capsule" fromto="0 0 0 {l1:.6g} 0 0" size="0.008" rgba="0.6 0.6 0.65 1"/>
+          <body name="{name}_shin" pos="{l1:.6g} 0 0">
+            <inertial pos="{shin_com:.6g} 0 0" mass="{m:.6g}" diaginertia="{rod(m, l2)}"/>
+            <joint name="{name}_shin" class="arm_joint" axis="0 1 0" range="{fmt(*JOINT_RANGES['shin'])}"/>
+            <geom class="visual" type="capsule" fromto="0 0 0 {l2:.6g} 0 0" size="0.006" rgba="0.6 0.6 0.65 1"/>
+            <geom class="visual" type="capsule" fromto="{l2:.6g} 0 0 {l2:.6g} 0 {FINGER_LENGTH - TIP_RADIUS:.6g}" size="0.004" rgba="0.8 0.8 0.8 1"/>
+            <geom name="{name}_tip" class="fingertip" pos="{l2:.6g} 0 {FINGER_LENGTH:.6g}"/>
+            <site name="{name}_tip" pos="{l2:.6g} 0 {FINGER_LENGTH:.6g}" size="0.004"/>
+            <site name="{name}_tip_marker" class="marker" pos="{l2:.6g} 0 {FINGER_LENGTH + TIP_RADIUS + 0.003:.6g}"/>
+          </body>
         </body>
       </body>
     </body>"""

@@ -5,7 +5,9 @@
 #include <stdexcept>
 #include <string>
 
+#include <Eigen/Cholesky>
 #include <Eigen/Geometry>
+#include <Eigen/LU>
 
 namespace dexmpc {
 namespace {
@@ -26,8 +28,8 @@ bool Better(const T& a, const T& b) {
 void CheckSettings(const LabelingSettings& s) {
   const auto positive = [](double value) { return std::isfinite(value) && value > 0.0; };
   if (!positive(s.distance_tolerance) || !positive(s.association_gate) ||
-      !positive(s.max_marker_residual) || !positive(s.max_rms_residual) ||
-      !positive(s.prior_gate) || !positive(s.marker_noise)) {
+      !positive(s.outlier_sigmas) ||
+      !positive(s.max_rms_residual) || !positive(s.prior_gate) || !positive(s.marker_noise)) {
     throw std::invalid_argument("LabelingSettings: tolerances, gates and noise must be positive");
   }
   if (!std::isfinite(s.ambiguity_ratio) || s.ambiguity_ratio < 1.0) {
@@ -324,12 +326,13 @@ bool MarkerLabeler::Refine(const Body& body, const Eigen::Ref<const Eigen::Matri
   std::array<int, kMaxLayoutMarkers> point_of_marker;
   int count = Associate(body, points, rotation, position, first_gate, &point_of_marker);
 
-  const auto fit_matched = [&]() {
-    MarkerColumns layout_points(3, count);
-    MarkerColumns measured_points(3, count);
+  // the fit of the matched markers except skip (kMissingMarker: all of them).
+  const auto fit_matched = [&](int skip = kMissingMarker) {
+    MarkerColumns layout_points(3, count - (skip == kMissingMarker ? 0 : 1));
+    MarkerColumns measured_points(3, layout_points.cols());
     int column = 0;
     for (int i = 0; i < n; ++i) {
-      if (point_of_marker[i] == kMissingMarker) continue;
+      if (point_of_marker[i] == kMissingMarker || i == skip) continue;
       layout_points.col(column) = body.layout.points.col(i);
       measured_points.col(column) = points.col(point_of_marker[i]);
       ++column;
@@ -347,27 +350,57 @@ bool MarkerLabeler::Refine(const Body& body, const Eigen::Ref<const Eigen::Matri
   fit = fit_matched();
   if (!fit.ok()) return false;
 
-  // drop the worst marker while any residual is above noise level.
-  while (true) {
+  // how far, in noise sigmas, the point of marker `skip` is from where the pose
+  // fitted to the other markers puts it, counting that pose's own (linearized)
+  // uncertainty: translation sigma^2 / k, rotation sigma^2 / inertia.
+  const auto prediction_sigmas = [&](int skip, const RigidFit& others) {
+    Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+    int k = 0;
+    for (int j = 0; j < n; ++j) {
+      if (point_of_marker[j] == kMissingMarker || j == skip) continue;
+      centroid += body.layout.points.col(j);
+      ++k;
+    }
+    centroid /= k;
+    Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();
+    for (int j = 0; j < n; ++j) {
+      if (point_of_marker[j] == kMissingMarker || j == skip) continue;
+      const Eigen::Vector3d r = others.rotation * (body.layout.points.col(j) - centroid);
+      inertia += r.squaredNorm() * Eigen::Matrix3d::Identity() - r * r.transpose();
+    }
+    const Eigen::Vector3d arm = others.rotation * (body.layout.points.col(skip) - centroid);
+    Eigen::Matrix3d cross;
+    cross << 0.0, -arm.z(), arm.y(), arm.z(), 0.0, -arm.x(), -arm.y(), arm.x(), 0.0;
+    const Eigen::Matrix3d covariance = (1.0 + 1.0 / k) * Eigen::Matrix3d::Identity() +
+                                       cross * inertia.inverse() * cross.transpose();
+    const Eigen::Vector3d error = others.rotation * body.layout.points.col(skip) + others.position -
+                                  points.col(point_of_marker[skip]);
+    return std::sqrt(error.dot(covariance.ldlt().solve(error))) / settings_.marker_noise;
+  };
+
+  // a wrong point drags the fit towards itself, hiding part of its error in the
+  // others' residuals; the pose fitted without it shows all of it. so drop the
+  // point the other markers predict worst while it is an outlier.
+  while (count > 3) {
     int worst = kMissingMarker;
-    double worst_residual = 0.0;
+    double worst_sigmas = 0.0;
     for (int i = 0; i < n; ++i) {
       if (point_of_marker[i] == kMissingMarker) continue;
-      const double residual =
-          (fit.rotation * body.layout.points.col(i) + fit.position - points.col(point_of_marker[i]))
-              .norm();
-      if (residual > worst_residual) {
-        worst_residual = residual;
+      const RigidFit others = fit_matched(i);
+      if (!others.ok()) continue;
+      const double sigmas = prediction_sigmas(i, others);
+      if (sigmas > worst_sigmas) {
+        worst_sigmas = sigmas;
         worst = i;
       }
     }
-    if (worst_residual <= settings_.max_marker_residual) break;
-    if (count <= 3) return false;
+    if (worst_sigmas <= settings_.outlier_sigmas) break;
     point_of_marker[worst] = kMissingMarker;
     --count;
     fit = fit_matched();
     if (!fit.ok()) return false;
   }
+
   if (fit.rms_residual > settings_.max_rms_residual) return false;
 
   hypothesis->point_of_marker = point_of_marker;

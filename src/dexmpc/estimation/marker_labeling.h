@@ -44,8 +44,11 @@ struct LabelingSettings {
   // Largest distance from a marker predicted by a hypothesis to the measured
   // point taken for it.
   double association_gate = 0.003;
-  // Largest residual |R b + p - m| of any marker of an accepted hypothesis.
-  double max_marker_residual = 0.0015;
+  // While a hypothesis has at least 4 markers, a matched point is dropped if it
+  // lies more than this many marker_noise sigmas from where the pose fitted to
+  // the other markers puts it (a Mahalanobis distance that also counts the
+  // uncertainty of that pose). 5 sigmas drop a true marker about once in 10^5.
+  double outlier_sigmas = 5.0;
   // Largest RMS residual of an accepted hypothesis.
   double max_rms_residual = 0.001;
   // Fewest matched markers for a body to count as found (at least 3).
@@ -166,7 +169,8 @@ class MarkerLabeler {
                     const std::optional<RigidPose>& prior);
   // Grows a pose into a verified hypothesis: takes the available point nearest
   // each predicted marker (within first_gate, then association_gate), refits,
-  // drops markers with large residuals. Returns false if it is not acceptable.
+  // drops points the other markers do not predict well, and checks the RMS.
+  // Returns false if the hypothesis is not acceptable.
   bool Refine(const Body& body, const Eigen::Ref<const Eigen::Matrix3Xd>& points,
               const Eigen::Matrix3d& rotation, const Eigen::Vector3d& position, double first_gate,
               Hypothesis* hypothesis) const;

@@ -38,6 +38,14 @@ class Plant {
   virtual void SetTarget(const double pos[3]) = 0;
   // For logging and scoring only: never given to the planner.
   virtual WorldTruth Truth() const = 0;
+  // Scripted events in the world (the paper moves bases by hand and pushes the object).
+  // Sets the pose of arm `arm`'s base (a mocap body) in the world.
+  virtual void MoveBase(int arm, const double pos[3], const double quat[4]) = 0;
+  // Applies a constant external force (N, world frame, at the body's centre of mass) to a body of
+  // the world until changed; zero clears it.
+  virtual void ApplyForce(int body, const double force[3]) = 0;
+  // The world model (for looking up bodies by name in scripts).
+  virtual const mjModel* world_model() const = 0;
   // True when Observe() gives an estimate rather than the true state (logs then carry both).
   virtual bool has_estimator() const { return false; }
 };

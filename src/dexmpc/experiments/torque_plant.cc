@@ -8,6 +8,11 @@ namespace dexmpc {
 
 int FindObjectBody(const mjModel* m) { return mj_name2id(m, mjOBJ_BODY, "object"); }
 
+int FindBaseMocap(const mjModel* m, int arm) {
+  const int body = mj_name2id(m, mjOBJ_BODY, ("arm" + std::to_string(arm) + "_base").c_str());
+  return body >= 0 ? m->body_mocapid[body] : -1;
+}
+
 int FindTargetMocap(const mjModel* m) {
   const int body = mj_name2id(m, mjOBJ_BODY, "target");
   return body >= 0 ? m->body_mocapid[body] : -1;
@@ -65,6 +70,8 @@ void TorquePlant::Step(const Policy* policy) {
     mju_zero(d_->ctrl, m_->nu);
   }
   mj_step(m_.get(), d_.get());
+  // positions of bodies and sites for the new state (mj_step leaves those of the old one)
+  mj_kinematics(m_.get(), d_.get());
 }
 
 void TorquePlant::SetTarget(const double pos[3]) {
@@ -72,5 +79,21 @@ void TorquePlant::SetTarget(const double pos[3]) {
 }
 
 WorldTruth TorquePlant::Truth() const { return ReadTruth(m_.get(), d_.get(), object_body_, tip_sites_); }
+
+}  // namespace dexmpc
+
+namespace dexmpc {
+
+void TorquePlant::MoveBase(int arm, const double pos[3], const double quat[4]) {
+  const int id = FindBaseMocap(m_.get(), arm);
+  if (id < 0) return;
+  mju_copy3(d_->mocap_pos + 3 * id, pos);
+  mju_copy4(d_->mocap_quat + 4 * id, quat);
+}
+
+void TorquePlant::ApplyForce(int body, const double force[3]) {
+  if (body < 0 || body >= m_->nbody) return;
+  mju_copy3(d_->xfrc_applied + 6 * body, force);
+}
 
 }  // namespace dexmpc

@@ -22,6 +22,9 @@ class TorquePlant : public Plant {
   const double* applied_controls() const override { return d_->ctrl; }
   void SetTarget(const double pos[3]) override;
   WorldTruth Truth() const override;
+  void MoveBase(int arm, const double pos[3], const double quat[4]) override;
+  void ApplyForce(int body, const double force[3]) override;
+  const mjModel* world_model() const override { return m_.get(); }
 
   const mjModel* model() const { return m_.get(); }
   mjData* data() { return d_.get(); }
@@ -38,6 +41,8 @@ class TorquePlant : public Plant {
 // Ids shared by plants and logs: the body "object", the mocap id of body "target", and the
 // sites arm0_tip .. arm3_tip that exist.
 int FindObjectBody(const mjModel* m);
+// The mocap id of arm `arm`'s base (body arm<i>_base), or -1.
+int FindBaseMocap(const mjModel* m, int arm);
 int FindTargetMocap(const mjModel* m);
 std::vector<int> FindTipSites(const mjModel* m);
 WorldTruth ReadTruth(const mjModel* m, const mjData* d, int object_body, const std::vector<int>& tips);

@@ -1,8 +1,8 @@
 #include "dexmpc/render/glfw_library.h"
 
-#include <mutex>
-
 #include <GLFW/glfw3.h>
+
+#include <mutex>
 
 #include "dexmpc/render/render_error.h"
 
@@ -10,8 +10,8 @@ namespace dexmpc {
 namespace {
 
 std::mutex mutex;
-int users = 0;              // instances alive; guarded by mutex
-std::string last_error;     // GLFW's last message; guarded by mutex
+int users = 0;           // instances alive; guarded by mutex
+std::string last_error;  // GLFW's last message; guarded by mutex
 
 void OnGlfwError(int code, const char* description) {
   // called by GLFW on the thread of the failing call, which may already hold mutex (glfwInit)

@@ -23,9 +23,9 @@ class GlfwLibrary {
   static std::string TakeLastError();
 };
 
-// The hint appended to errors that come from a missing display.
+// The hint appended to errors that come from a missing display or OpenGL.
 inline constexpr const char* kDisplayHint =
-    "no usable display: set DISPLAY, or run headless under "
+    "no usable display: set DISPLAY to an X server with OpenGL (GLX), or run headless under "
     "xvfb-run -a -s \"-screen 0 1280x1024x24\"";
 
 }  // namespace dexmpc

@@ -1,11 +1,11 @@
 #include "dexmpc/render/offscreen_renderer.h"
 
+#include <GLFW/glfw3.h>
+
 #include <algorithm>
 #include <cstring>
 #include <stdexcept>
 #include <string>
-
-#include <GLFW/glfw3.h>
 
 #include "dexmpc/render/plan_trace.h"
 #include "dexmpc/render/render_error.h"
@@ -30,8 +30,10 @@ OffscreenRenderer::OffscreenRenderer(const mjModel* m, const OffscreenSettings& 
     glfwWindowHint(GLFW_DOUBLEBUFFER, GLFW_FALSE);
     window_ = glfwCreateWindow(64, 64, "dexmpc offscreen", nullptr, nullptr);
     if (!window_) {
-      throw RenderError("OffscreenRenderer: cannot create a hidden window with an OpenGL "
-                        "context (" + GlfwLibrary::TakeLastError() + "); " + kDisplayHint);
+      throw RenderError(
+          "OffscreenRenderer: cannot create a hidden window with an OpenGL "
+          "context (" +
+          GlfwLibrary::TakeLastError() + "); " + kDisplayHint);
     }
     MakeCurrent();
 
@@ -59,8 +61,9 @@ OffscreenRenderer::OffscreenRenderer(const mjModel* m, const OffscreenSettings& 
     }
     mjr_setBuffer(mjFB_OFFSCREEN, &context_);
     if (context_.currentBuffer != mjFB_OFFSCREEN) {
-      throw RenderError("OffscreenRenderer: this OpenGL implementation has no offscreen "
-                        "framebuffer (framebuffer objects)");
+      throw RenderError(
+          "OffscreenRenderer: this OpenGL implementation has no offscreen "
+          "framebuffer (framebuffer objects)");
     }
     if (context_.offWidth < width_ || context_.offHeight < height_) {
       throw RenderError("OffscreenRenderer: asked for " + std::to_string(width_) + "x" +
@@ -110,7 +113,8 @@ const std::vector<unsigned char>& OffscreenRenderer::RenderScene(const char* ove
   mjr_setBuffer(mjFB_OFFSCREEN, &context_);
   const mjrRect viewport = {0, 0, width_, height_};
   mjr_render(viewport, &scene_, &context_);
-  if (overlay && *overlay) mjr_overlay(mjFONT_NORMAL, mjGRID_TOPLEFT, viewport, overlay, nullptr, &context_);
+  if (overlay && *overlay)
+    mjr_overlay(mjFONT_NORMAL, mjGRID_TOPLEFT, viewport, overlay, nullptr, &context_);
   mjr_readPixels(readback_.data(), nullptr, viewport, &context_);
   const size_t row = static_cast<size_t>(3) * width_;
   for (int r = 0; r < height_; ++r) {
@@ -119,8 +123,7 @@ const std::vector<unsigned char>& OffscreenRenderer::RenderScene(const char* ove
   return rgb_;
 }
 
-const std::vector<unsigned char>& OffscreenRenderer::Render(const mjData* d,
-                                                            const PlanTrace* trace,
+const std::vector<unsigned char>& OffscreenRenderer::Render(const mjData* d, const PlanTrace* trace,
                                                             const char* overlay) {
   UpdateScene(d);
   if (trace) trace->AddTo(&scene_);

@@ -5,9 +5,9 @@
 // Use from one thread (the one that created it).
 #pragma once
 
-#include <vector>
-
 #include <mujoco/mujoco.h>
+
+#include <vector>
 
 #include "dexmpc/core/model.h"
 #include "dexmpc/render/camera.h"

@@ -10,10 +10,10 @@
 //   trace.AddTo(&scene);                          // every frame, after mjv_updateScene
 #pragma once
 
+#include <mujoco/mujoco.h>
+
 #include <array>
 #include <vector>
-
-#include <mujoco/mujoco.h>
 
 #include "dexmpc/core/model.h"
 
@@ -22,9 +22,9 @@ namespace dexmpc {
 class Policy;
 
 struct PlanTraceSettings {
-  int max_knots = 256;  // knots kept without allocating (more: grows once, then kept)
-  bool spheres = true;  // a small sphere per point and knot
-  bool lines = true;    // a line segment per point between consecutive knots
+  int max_knots = 256;           // knots kept without allocating (more: grows once, then kept)
+  bool spheres = true;           // a small sphere per point and knot
+  bool lines = true;             // a line segment per point between consecutive knots
   double sphere_radius = 0.004;  // of the knot spheres (m)
   double line_width = 3.0;       // of the segments (pixels; mjGEOM_LINE)
   double target_radius = 0.012;  // of the target marker, a sphere (m); 0: no marker

@@ -91,7 +91,8 @@ std::vector<uint8_t> EncodePng(const uint8_t* rgb, int width, int height) {
   std::vector<uint8_t> header;
   PutU32(&header, static_cast<uint32_t>(width));
   PutU32(&header, static_cast<uint32_t>(height));
-  header.insert(header.end(), {8, 2, 0, 0, 0});  // 8 bits, truecolour, deflate, no filter, no interlace
+  header.insert(header.end(),
+                {8, 2, 0, 0, 0});  // 8 bits, truecolour, deflate, no filter, no interlace
   PutChunk(&png, "IHDR", header);
   PutChunk(&png, "IDAT", zlib);
   PutChunk(&png, "IEND", {});

@@ -1,16 +1,16 @@
 #include "dexmpc/render/video_writer.h"
 
-#include <cerrno>
-#include <cstdio>
-#include <cstdlib>
-#include <cstring>
-#include <sstream>
-
 #include <fcntl.h>
 #include <spawn.h>
 #include <sys/socket.h>
 #include <sys/wait.h>
 #include <unistd.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <sstream>
 
 #include "dexmpc/render/render_error.h"
 
@@ -43,11 +43,34 @@ VideoWriter::VideoWriter(const std::string& path, const VideoSettings& settings)
   std::ostringstream size, fps;
   size << settings.width << "x" << settings.height;
   fps << settings.fps;
-  const std::vector<std::string> args = {
-      settings.ffmpeg, "-y", "-hide_banner", "-nostats", "-loglevel", "error",
-      "-f", "rawvideo", "-pix_fmt", "rgb24", "-s", size.str(), "-r", fps.str(), "-i", "-",
-      "-an", "-pix_fmt", "yuv420p", "-c:v", "libx264", "-preset", settings.preset,
-      "-crf", std::to_string(settings.crf), "-movflags", "+faststart", path};
+  const std::vector<std::string> args = {settings.ffmpeg,
+                                         "-y",
+                                         "-hide_banner",
+                                         "-nostats",
+                                         "-loglevel",
+                                         "error",
+                                         "-f",
+                                         "rawvideo",
+                                         "-pix_fmt",
+                                         "rgb24",
+                                         "-s",
+                                         size.str(),
+                                         "-r",
+                                         fps.str(),
+                                         "-i",
+                                         "-",
+                                         "-an",
+                                         "-pix_fmt",
+                                         "yuv420p",
+                                         "-c:v",
+                                         "libx264",
+                                         "-preset",
+                                         settings.preset,
+                                         "-crf",
+                                         std::to_string(settings.crf),
+                                         "-movflags",
+                                         "+faststart",
+                                         path};
   std::vector<char*> argv;
   for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
   argv.push_back(nullptr);
@@ -73,8 +96,8 @@ VideoWriter::VideoWriter(const std::string& path, const VideoSettings& settings)
   posix_spawn_file_actions_adddup2(&actions, sockets[1], STDIN_FILENO);
   posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
   posix_spawn_file_actions_adddup2(&actions, stderr_, STDERR_FILENO);
-  const int spawned = posix_spawnp(&pid_, settings.ffmpeg.c_str(), &actions, nullptr,
-                                   argv.data(), environ);
+  const int spawned =
+      posix_spawnp(&pid_, settings.ffmpeg.c_str(), &actions, nullptr, argv.data(), environ);
   posix_spawn_file_actions_destroy(&actions);
   close(sockets[1]);
   if (spawned != 0) {

@@ -3,10 +3,10 @@
 // Frames go to ffmpeg's stdin; its exit status is checked on Close.
 #pragma once
 
+#include <sys/types.h>
+
 #include <string>
 #include <vector>
-
-#include <sys/types.h>
 
 namespace dexmpc {
 

@@ -1,12 +1,12 @@
 #include "dexmpc/render/viewer.h"
 
+#include <GLFW/glfw3.h>
+
 #include <algorithm>
 #include <cstdio>
 #include <cstring>
 #include <stdexcept>
 #include <utility>
-
-#include <GLFW/glfw3.h>
 
 #include "dexmpc/render/png_writer.h"
 #include "dexmpc/render/render_error.h"
@@ -32,7 +32,9 @@ void Viewer::Guarded(F&& f) {
 }
 
 Viewer::Viewer(ViewerSource* source, const ViewerSettings& settings)
-    : source_(source), settings_(settings), model_(source ? source->model() : nullptr),
+    : source_(source),
+      settings_(settings),
+      model_(source ? source->model() : nullptr),
       paused_(settings.start_paused) {
   InstallErrorHandler();
   if (!model_ || !source->data()) throw RenderError("Viewer: the source has no model or data");
@@ -44,8 +46,8 @@ Viewer::Viewer(ViewerSource* source, const ViewerSettings& settings)
   try {
     glfwDefaultWindowHints();
     glfwWindowHint(GLFW_SAMPLES, std::max(0, settings.samples));
-    window_ = glfwCreateWindow(settings.width, settings.height, settings.title.c_str(), nullptr,
-                               nullptr);
+    window_ =
+        glfwCreateWindow(settings.width, settings.height, settings.title.c_str(), nullptr, nullptr);
     if (!window_ && settings.samples > 0) {
       GlfwLibrary::TakeLastError();
       glfwWindowHint(GLFW_SAMPLES, 0);
@@ -59,6 +61,7 @@ Viewer::Viewer(ViewerSource* source, const ViewerSettings& settings)
     glfwMakeContextCurrent(window_);
     glfwSwapInterval(settings.vsync ? 1 : 0);
     mjv_makeScene(model_, &scene_, settings.max_geoms);
+    if (!settings.shadows) scene_.flags[mjRND_SHADOW] = 0;
     try {
       mjr_makeContext(model_, &context_, mjFONTSCALE_150);
     } catch (const std::runtime_error& e) {
@@ -76,9 +79,8 @@ Viewer::Viewer(ViewerSource* source, const ViewerSettings& settings)
       glfwGetCursorPos(w, &x, &y);
       Self(w)->OnMouseButton(button, action, mods, x, y);
     });
-    glfwSetCursorPosCallback(window_, [](GLFWwindow* w, double x, double y) {
-      Self(w)->OnMouseMove(x, y);
-    });
+    glfwSetCursorPosCallback(window_,
+                             [](GLFWwindow* w, double x, double y) { Self(w)->OnMouseMove(x, y); });
     glfwSetScrollCallback(window_, [](GLFWwindow* w, double, double dy) { Self(w)->OnScroll(dy); });
   } catch (...) {
     Free();
@@ -117,7 +119,18 @@ bool Viewer::Frame() {
   const double now = glfwGetTime();
   const double wall = now - last_time_;
   last_time_ = now;
-  if (wall > 0) fps_ = fps_ == 0 ? 1 / wall : 0.9 * fps_ + 0.1 / wall;
+  // frames per second over windows of at least half a second (the first: from the first frame)
+  if (frames_ == 0) {
+    fps_window_start_ = now;
+    fps_window_frames_ = 0;
+  } else if (now > fps_window_start_) {
+    const double elapsed = now - fps_window_start_;
+    if (elapsed >= 0.5 || fps_ == 0) fps_ = (frames_ - fps_window_frames_) / elapsed;
+    if (elapsed >= 0.5) {
+      fps_window_start_ = now;
+      fps_window_frames_ = frames_;
+    }
+  }
 
   source_->ApplyPerturbation(perturb_);
   if (!paused_) {
@@ -172,7 +185,7 @@ void Viewer::Draw() {
   }
 
   char values[160];
-  std::snprintf(values, sizeof(values), "%s\n%.3f s\n%.0f\n%s", paused_ ? "paused" : "running",
+  std::snprintf(values, sizeof(values), "%s\n%.3f s\n%.1f\n%s", paused_ ? "paused" : "running",
                 view_->time, fps_,
                 perturb_.select > 0 ? mj_id2name(model_, mjOBJ_BODY, perturb_.select)
                                           ? mj_id2name(model_, mjOBJ_BODY, perturb_.select)

@@ -18,11 +18,11 @@
 // thread.
 #pragma once
 
+#include <mujoco/mujoco.h>
+
 #include <exception>
 #include <string>
 #include <vector>
-
-#include <mujoco/mujoco.h>
 
 #include "dexmpc/core/model.h"
 #include "dexmpc/render/camera.h"
@@ -46,6 +46,7 @@ struct ViewerSettings {
   double max_advance = 0.1;      // most simulated time per frame (s): slow frames do not jump
   double target_step = 0.005;    // target move per key press (m)
   int samples = 4;               // window multisampling (falls back to none if unavailable)
+  bool shadows = true;           // draw shadows (off: about twice as fast with software GL)
   bool vsync = true;             // wait for the display's refresh on each frame
   int max_geoms = 4000;          // the scene's capacity: model geoms plus the plan trace
 };
@@ -109,15 +110,17 @@ class Viewer {
   bool quit_ = false;
   int step_requests_ = 0;
   int frames_ = 0;
-  double last_time_ = 0;   // glfwGetTime() of the last frame
-  double fps_ = 0;         // smoothed frames per second
+  double last_time_ = 0;  // glfwGetTime() of the last frame
+  double fps_ = 0;        // frames per second, 0 until known
+  double fps_window_start_ = 0;
+  int fps_window_frames_ = 0;
   bool button_left_ = false, button_right_ = false, button_middle_ = false;
   int button_mods_ = 0;  // the modifier keys when the last button went down
   double last_x_ = 0, last_y_ = 0;
   int last_click_button_ = -1;
   double last_click_time_ = -1;
   std::string overlay_, names_, values_, status_;  // reused text buffers
-  std::vector<unsigned char> pixels_;               // screenshot buffers
+  std::vector<unsigned char> pixels_;              // screenshot buffers
   std::vector<unsigned char> flipped_;
   std::exception_ptr pending_error_;  // thrown in a GLFW callback, rethrown by Frame
 };

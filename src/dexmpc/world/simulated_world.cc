@@ -30,9 +30,12 @@ WorldArm FindArm(const mjModel* m, int i, const std::string& path) {
   arm.base_mocap = m->body_mocapid[arm.base_body];
   if (arm.base_mocap < 0) throw InputError(path, "<body name=\"" + prefix + "base\">", "must be a mocap body");
   arm.turntable_body = RequireId(m, mjOBJ_BODY, prefix + "turntable", path);
-  if (m->body_parentid[arm.turntable_body] != 0) {
-    throw InputError(path, "<body name=\"" + prefix + "turntable\">", "must be a child of the world body");
+  const int parent = m->body_parentid[arm.turntable_body];
+  if (parent != 0 && parent != arm.base_body) {
+    throw InputError(path, "<body name=\"" + prefix + "turntable\">",
+                     "must be a child of the world body or of " + prefix + "base");
   }
+  arm.turntable_on_base = parent == arm.base_body;
   arm.tip_site = RequireId(m, mjOBJ_SITE, prefix + "tip", path);
   return arm;
 }
@@ -123,9 +126,12 @@ void SimulatedWorld::MoveBase(int i, const Eigen::Vector3d& pos, const Eigen::Qu
   const double wxyz[4] = {q.w(), q.x(), q.y(), q.z()};
   mju_copy3(d_->mocap_pos + 3 * a.base_mocap, p);
   mju_copy4(d_->mocap_quat + 4 * a.base_mocap, wxyz);
-  // the turntable is a child of the world: mj_kinematics places it at body_pos/body_quat
-  mju_copy3(m_->body_pos + 3 * a.turntable_body, p);
-  mju_copy4(m_->body_quat + 4 * a.turntable_body, wxyz);
+  // a turntable hanging from the base follows the mocap body; one that is a child of the world
+  // (at the base's pose) is placed by mj_kinematics from body_pos/body_quat on every call
+  if (!a.turntable_on_base) {
+    mju_copy3(m_->body_pos + 3 * a.turntable_body, p);
+    mju_copy4(m_->body_quat + 4 * a.turntable_body, wxyz);
+  }
   mj_forward(m_.get(), d_.get());
 }
 

@@ -26,6 +26,7 @@ struct WorldArm {
   int base_body = -1;       // arm{i}_base (mocap: the base as seen by markers)
   int base_mocap = -1;      // its mocap index
   int turntable_body = -1;  // arm{i}_turntable: the chain's root, at the base's pose
+  bool turntable_on_base = false;  // the turntable is a child of the base (else of the world)
   int tip_site = -1;        // arm{i}_tip
 };
 
@@ -67,8 +68,10 @@ class SimulatedWorld {
   // they stay in force until set again. MuJoCo clamps them to the motors' ctrlrange.
   void SetArmTorques(int arm, const JointArray& torques);
 
-  // Moves an arm's base: the mocap body arm{i}_base and the chain's root arm{i}_turntable (its
-  // body_pos/body_quat in this world's model), then mj_forward. quat is normalised.
+  // Moves an arm's base: the mocap body arm{i}_base and with it the chain's root
+  // arm{i}_turntable, then mj_forward. A turntable that is a child of the base follows it; one
+  // that is a child of the world gets the pose as its body_pos/body_quat in this world's model.
+  // quat is normalised.
   void MoveBase(int arm, const Eigen::Vector3d& pos, const Eigen::Quaterniond& quat);
 
   // Pushes a body: a force (N) and torque (N m), world frame, at its centre of mass

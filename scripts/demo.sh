@@ -1,0 +1,12 @@
+#!/usr/bin/env bash
+# The main job: installs what it needs, builds, and runs the lifting demo (the paper's lift-drop
+# experiment on the world model, in lockstep), writing its log, plots, report and video to
+# out/lift-drop/.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+scripts/install_deps.sh
+cmake -S . -B build/release -G Ninja -DCMAKE_BUILD_TYPE=Release
+cmake --build build/release -j "$(nproc)" --target dexmpc_cli
+xvfb-run -a -s "-screen 0 1280x1024x24" \
+  build/release/dexmpc experiment lift-drop --log out/lift-drop --video out/lift-drop/video.mp4 "$@"
+echo "open out/lift-drop/report.html"

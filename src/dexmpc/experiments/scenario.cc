@@ -1,0 +1,272 @@
+#include "dexmpc/experiments/scenario.h"
+
+#include <cmath>
+#include <cstdio>
+#include <memory>
+
+#include "dexmpc/core/error.h"
+#include "dexmpc/experiments/metrics.h"
+
+namespace dexmpc {
+namespace {
+
+// A JSON object written field by field.
+class Json {
+ public:
+  explicit Json(const char* experiment) { text_ = std::string("{\"experiment\": \"") + experiment + "\""; }
+  Json& Number(const char* key, double value) {
+    char buffer[64];
+    if (std::isfinite(value)) {
+      std::snprintf(buffer, sizeof buffer, "%.6g", value);
+    } else {
+      std::snprintf(buffer, sizeof buffer, "null");
+    }
+    text_ += std::string(", \"") + key + "\": " + buffer;
+    return *this;
+  }
+  Json& Bool(const char* key, bool value) {
+    text_ += std::string(", \"") + key + "\": " + (value ? "true" : "false");
+    return *this;
+  }
+  std::string str() const { return text_ + "}"; }
+
+ private:
+  std::string text_;
+};
+
+// Adds the estimation figures (world truth against the planner's view of the object).
+void EstimationFigures(const std::vector<RunSample>& samples, double t0, double t1, Json* json) {
+  double rms, max, orms, omax;
+  WindowStats(samples, t0, t1, EstimatePositionError, &rms, &max);
+  WindowStats(samples, t0, t1, EstimateOrientationError, &orms, &omax);
+  json->Number("estimate_position_rms_mm", rms * 1e3).Number("estimate_orientation_rms_deg", orms * 180 / M_PI);
+}
+
+// Scenarios share the lift: the task's target is the lifted pose; "down" is 5 cm below it.
+class LiftScenarioBase : public Scenario {
+ protected:
+  void Remember(ClosedLoop& loop) {
+    if (initialized_) return;
+    mju_copy3(lifted_, loop.target());
+    initialized_ = true;
+  }
+  void SetTargetOnce(ClosedLoop& loop, double t, double at, const double pos[3], const char* text) {
+    if (t + 1e-9 >= at && t < at + 0.5 * loop.plant()->control_period() + 1e-9) {
+      loop.SetTarget(pos);
+      loop.Event(text);
+    }
+  }
+  bool initialized_ = false;
+  double lifted_[3] = {0, 0, 0};
+};
+
+// Lift to +5 cm, hold, put it down, lift again (paper Fig. 5, 6).
+class LiftDrop : public LiftScenarioBase {
+ public:
+  const char* name() const override { return "lift-drop"; }
+  const char* description() const override {
+    return "lift to +5 cm, hold 3 s, set down, lift again and hold 3 s";
+  }
+  double duration() const override { return 12.0; }
+  void Script(double t, ClosedLoop& loop) override {
+    Remember(loop);
+    const double down[3] = {lifted_[0], lifted_[1], lifted_[2] - 0.05};
+    SetTargetOnce(loop, t, 0.0, lifted_, "target up 5 cm");
+    SetTargetOnce(loop, t, 5.0, down, "target down 5 cm");
+    SetTargetOnce(loop, t, 7.0, lifted_, "target up 5 cm");
+  }
+  ScenarioResult Summarize(const ClosedLoop& loop) const override {
+    const auto& s = loop.samples();
+    double rms1, max1, rms2, max2, tilt_rms, tilt_max;
+    WindowStats(s, 2.0, 5.0, HeightError, &rms1, &max1);
+    WindowStats(s, 9.0, 12.0, HeightError, &rms2, &max2);
+    WindowStats(s, 2.0, 5.0, Tilt, &tilt_rms, &tilt_max);
+    const double settle = SettleTime(s, 0.0, 0.01, 1.0);
+    const bool held = max1 < 0.02 && max2 < 0.02;
+    Json json(name());
+    json.Number("settle_s", settle)
+        .Number("hold1_rms_mm", rms1 * 1e3)
+        .Number("hold1_max_mm", max1 * 1e3)
+        .Number("hold2_rms_mm", rms2 * 1e3)
+        .Number("hold2_max_mm", max2 * 1e3)
+        .Number("hold1_tilt_max_deg", tilt_max * 180 / M_PI)
+        .Bool("never_dropped", held);
+    EstimationFigures(s, 0.0, duration(), &json);
+    return {json.str(), held && rms1 < 0.005 && rms2 < 0.005};
+  }
+};
+
+// Hold the height while the planar target moves on a 3 cm circle at 0.1 Hz (paper Fig. 7).
+class Track : public LiftScenarioBase {
+ public:
+  static constexpr double kStart = 3.0, kRadius = 0.03, kFrequency = 0.1;
+  const char* name() const override { return "track"; }
+  const char* description() const override { return "lift, then follow a 3 cm circle at 0.1 Hz for 10 s"; }
+  double duration() const override { return kStart + 1.0 / kFrequency; }
+  void Script(double t, ClosedLoop& loop) override {
+    Remember(loop);
+    if (t < kStart) return;
+    const double phase = 2 * M_PI * kFrequency * (t - kStart);
+    // the circle starts at the lifted point and goes round it
+    const double pos[3] = {lifted_[0] + kRadius * (std::cos(phase) - 1), lifted_[1] + kRadius * std::sin(phase),
+                           lifted_[2]};
+    loop.SetTarget(pos);
+  }
+  ScenarioResult Summarize(const ClosedLoop& loop) const override {
+    const auto& s = loop.samples();
+    double planar_rms, planar_max, height_rms, height_max;
+    WindowStats(s, kStart, duration(), PlanarError, &planar_rms, &planar_max);
+    WindowStats(s, kStart, duration(), HeightError, &height_rms, &height_max);
+    Json json(name());
+    json.Number("track_planar_rms_mm", planar_rms * 1e3)
+        .Number("track_planar_max_mm", planar_max * 1e3)
+        .Number("track_height_rms_mm", height_rms * 1e3);
+    EstimationFigures(s, 0.0, duration(), &json);
+    return {json.str(), planar_rms < 0.01 && height_max < 0.03};
+  }
+};
+
+// Error distance to the target in 3D.
+double TargetError(const RunSample& s) { return std::hypot(PlanarError(s), HeightError(s)); }
+
+// The first time after `from` from which the 3D target error stays below tol to the end.
+double RecoveryTime(const std::vector<RunSample>& s, double from, double tol) {
+  double since = NAN;
+  for (const RunSample& x : s) {
+    if (x.time < from) continue;
+    if (TargetError(x) < tol) {
+      if (std::isnan(since)) since = x.time;
+    } else {
+      since = NAN;
+    }
+  }
+  return since;
+}
+
+// While holding, two bases slide 2 cm and turn 10 degrees over 1 s (paper Fig. 8).
+class MoveBases : public LiftScenarioBase {
+ public:
+  static constexpr double kStart = 4.0, kDuration = 1.0;
+  const char* name() const override { return "move-bases"; }
+  const char* description() const override {
+    return "hold, then arms 0 and 1 bases slide 2 cm and turn 10 degrees over 1 s";
+  }
+  double duration() const override { return 9.0; }
+  void Script(double t, ClosedLoop& loop) override {
+    Remember(loop);
+    const mjModel* m = loop.plant()->world_model();
+    if (!bases_saved_) {
+      for (int arm = 0; arm < 2; ++arm) {
+        const int body = mj_name2id(m, mjOBJ_BODY, ("arm" + std::to_string(arm) + "_base").c_str());
+        if (body < 0) return;
+        mju_copy3(base_pos_[arm], m->body_pos + 3 * body);
+        mju_copy4(base_quat_[arm], m->body_quat + 4 * body);
+      }
+      bases_saved_ = true;
+    }
+    if (t < kStart || t > kStart + kDuration + 0.01) return;
+    if (t < kStart + 1e-9 + loop.plant()->control_period() * 0.5) loop.Event("bases start moving");
+    const double f = std::min(1.0, (t - kStart) / kDuration);
+    for (int arm = 0; arm < 2; ++arm) {
+      // slide 2 cm sideways (tangentially) and turn 10 degrees about the vertical
+      const double side = arm == 0 ? 1.0 : -1.0;
+      double pos[3] = {base_pos_[arm][0], base_pos_[arm][1], base_pos_[arm][2]};
+      const double radial = std::atan2(pos[1], pos[0]);
+      pos[0] += -std::sin(radial) * 0.02 * f * side;
+      pos[1] += std::cos(radial) * 0.02 * f * side;
+      double turn[4], quat[4];
+      const double axis[3] = {0, 0, 1};
+      mju_axisAngle2Quat(turn, axis, side * 10 * M_PI / 180 * f);
+      mju_mulQuat(quat, turn, base_quat_[arm]);
+      loop.plant()->MoveBase(arm, pos, quat);
+    }
+  }
+  ScenarioResult Summarize(const ClosedLoop& loop) const override {
+    const auto& s = loop.samples();
+    const double recovered = RecoveryTime(s, kStart, 0.01);
+    double rms, max;
+    WindowStats(s, kStart, duration(), TargetError, &rms, &max);
+    Json json(name());
+    json.Number("recovered_after_s", recovered - (kStart + kDuration)).Number("error_max_mm", max * 1e3);
+    EstimationFigures(s, 0.0, duration(), &json);
+    const bool ok = !std::isnan(recovered) && recovered - (kStart + kDuration) <= 2.0;
+    return {json.str(), ok};
+  }
+
+ private:
+  bool bases_saved_ = false;
+  double base_pos_[2][3] = {}, base_quat_[2][4] = {};
+};
+
+// External pushes: 1 N on the object for 0.2 s, then 0.5 N on an arm's shin for 0.2 s.
+class Push : public LiftScenarioBase {
+ public:
+  static constexpr double kObjectPush = 4.0, kArmPush = 7.0, kLength = 0.2;
+  const char* name() const override { return "push"; }
+  const char* description() const override {
+    return "hold; push the object with 1 N for 0.2 s, then an arm with 0.5 N for 0.2 s";
+  }
+  double duration() const override { return 10.0; }
+  void Script(double t, ClosedLoop& loop) override {
+    Remember(loop);
+    const mjModel* m = loop.plant()->world_model();
+    const int object = mj_name2id(m, mjOBJ_BODY, "object");
+    const int shin = mj_name2id(m, mjOBJ_BODY, "arm1_shin");
+    const double half = 0.5 * loop.plant()->control_period();
+    const double push[3] = {1.0, 0, 0}, arm_push[3] = {0, 0, -0.5}, none[3] = {0, 0, 0};
+    if (std::abs(t - kObjectPush) < half) {
+      loop.plant()->ApplyForce(object, push);
+      loop.Event("push object 1 N");
+    }
+    if (std::abs(t - kObjectPush - kLength) < half) loop.plant()->ApplyForce(object, none);
+    if (std::abs(t - kArmPush) < half) {
+      loop.plant()->ApplyForce(shin, arm_push);
+      loop.Event("push arm1 0.5 N");
+    }
+    if (std::abs(t - kArmPush - kLength) < half) loop.plant()->ApplyForce(shin, none);
+  }
+  ScenarioResult Summarize(const ClosedLoop& loop) const override {
+    const auto& s = loop.samples();
+    const double object_recovery = RecoveryTime(s, kObjectPush, 0.01);
+    const double arm_recovery = RecoveryTime(s, kArmPush, 0.01);
+    double rms, max, rms2, max2;
+    WindowStats(s, kObjectPush, kArmPush, TargetError, &rms, &max);
+    WindowStats(s, kArmPush, duration(), TargetError, &rms2, &max2);
+    // recovery of the object push is judged before the arm push
+    double object_back = NAN;
+    for (const RunSample& x : s) {
+      if (x.time < kObjectPush + kLength || x.time >= kArmPush) continue;
+      if (TargetError(x) < 0.01) {
+        if (std::isnan(object_back)) object_back = x.time;
+      } else {
+        object_back = NAN;
+      }
+    }
+    Json json(name());
+    json.Number("object_push_recovered_after_s", object_back - (kObjectPush + kLength))
+        .Number("object_push_error_max_mm", max * 1e3)
+        .Number("arm_push_recovered_after_s", arm_recovery - (kArmPush + kLength))
+        .Number("arm_push_error_max_mm", max2 * 1e3);
+    EstimationFigures(s, 0.0, duration(), &json);
+    (void)object_recovery;
+    const bool ok = !std::isnan(object_back) && object_back - (kObjectPush + kLength) <= 2.0 &&
+                    !std::isnan(arm_recovery) && arm_recovery - (kArmPush + kLength) <= 2.0;
+    return {json.str(), ok};
+  }
+};
+
+}  // namespace
+
+std::vector<std::string> ScenarioNames() { return {"lift-drop", "track", "move-bases", "push"}; }
+
+std::unique_ptr<Scenario> MakeScenario(const std::string& name) {
+  if (name == "lift-drop") return std::make_unique<LiftDrop>();
+  if (name == "track") return std::make_unique<Track>();
+  if (name == "move-bases") return std::make_unique<MoveBases>();
+  if (name == "push") return std::make_unique<Push>();
+  std::string known;
+  for (const std::string& n : ScenarioNames()) known += (known.empty() ? "" : ", ") + n;
+  throw InputError("", "experiment '" + name + "'", "unknown (known: " + known + ")");
+}
+
+}  // namespace dexmpc

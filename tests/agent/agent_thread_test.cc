@@ -1,0 +1,109 @@
+// The agent's threads: the planner thread publishes while a controller thread reads, with no
+// torn plan and no data race (this test also runs under ThreadSanitizer).
+#include <atomic>
+#include <thread>
+
+#include <gtest/gtest.h>
+
+#include "dexmpc/agent/agent.h"
+
+namespace dexmpc {
+namespace {
+
+// A planner whose every plan is filled with one value: its update count. A reader that sees two
+// values in one plan has seen a torn write.
+class StampPlanner : public Planner {
+ public:
+  StampPlanner() : model_(mj_loadXML(Path().c_str(), nullptr, nullptr, 0)) {}
+  ~StampPlanner() override { mj_deleteModel(model_); }
+  void SetState(const PlannerState& state) override { time_ = state.time; }
+  IterationReport Iterate() override {
+    ++count_;
+    return {};
+  }
+  void AllocatePolicy(Policy* policy) const override { policy->Allocate(model_, 20); }
+  void GetPolicy(Policy* policy) const override {
+    states_.assign(policy->states().size(), static_cast<double>(count_));
+    controls_.assign(policy->controls().size(), static_cast<double>(count_));
+    gains_.assign(policy->gains().size(), static_cast<double>(count_));
+    policy->Set(time_, 0.01, states_.data(), controls_.data(), gains_.data(), count_, count_);
+  }
+  void Reset() override {}
+
+ private:
+  static std::string Path() { return std::string(DEXMPC_SOURCE_DIR) + "/models/cartpole/task.xml"; }
+  mjModel* model_;
+  double time_ = 0;
+  uint64_t count_ = 0;
+  mutable std::vector<double> states_, controls_, gains_;
+};
+
+TEST(AgentThread, RealTimePlansArriveWholeAndInOrder) {
+  StampPlanner planner;
+  AgentSettings settings;
+  settings.mode = AgentMode::kRealTime;
+  Agent agent(&planner, settings);
+  PlannerState state;
+  state.state.assign(4, 0.0);
+  agent.SetState(state);
+  agent.Start();
+  std::atomic<bool> stop{false};
+  std::thread estimator([&] {
+    PlannerState s = state;
+    for (int i = 0; !stop.load(); ++i) {
+      s.time = i * 1e-3;
+      agent.SetState(s);
+    }
+  });
+  uint64_t last = 0;
+  int seen = 0;
+  for (int i = 0; i < 20000 && seen < 200; ++i) {
+    const Policy* p = agent.policy();
+    if (!p) continue;
+    const double stamp = p->states().front();
+    for (double v : p->states()) ASSERT_EQ(v, stamp);
+    for (double v : p->controls()) ASSERT_EQ(v, stamp);
+    for (double v : p->gains()) ASSERT_EQ(v, stamp);
+    ASSERT_EQ(p->update(), static_cast<uint64_t>(stamp));
+    ASSERT_GE(p->update(), last);
+    if (p->update() > last) ++seen;
+    last = p->update();
+    std::this_thread::yield();
+  }
+  stop = true;
+  estimator.join();
+  agent.Stop();
+  EXPECT_GT(seen, 10);
+  std::vector<AgentUpdate> updates;
+  agent.TakeUpdates(&updates);
+  EXPECT_FALSE(updates.empty());
+}
+
+TEST(AgentThread, LockstepPlanBecomesUsableAfterTheLatency) {
+  StampPlanner planner;
+  AgentSettings settings;
+  settings.latency = 0.02;
+  Agent agent(&planner, settings);
+  PlannerState state;
+  state.state.assign(4, 0.0);
+  EXPECT_FALSE(agent.Tick(0.0));  // no state yet: nothing to plan from
+  agent.SetState(state);
+  for (int step = 0; step <= 10; ++step) {
+    const double t = step * 0.005;
+    state.time = t;
+    agent.SetState(state);
+    const bool published = agent.Tick(t);
+    // plans start at 0, 0.02, 0.04 and are published 20 ms later
+    EXPECT_EQ(published, step == 4 || step == 8) << "t = " << t;
+    const Policy* p = agent.policy();
+    if (step < 4) {
+      EXPECT_EQ(p, nullptr);
+    } else {
+      ASSERT_NE(p, nullptr);
+      EXPECT_DOUBLE_EQ(p->start_time(), step < 8 ? 0.0 : 0.02);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace dexmpc
