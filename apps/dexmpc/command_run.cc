@@ -1,10 +1,10 @@
-// dexmpc run TASK: the closed loop on the planning model as its own world.
+// dexmpc run TASK: the closed loop, on the task's world model (or the planning model as the world).
 #include <cstdio>
 #include <memory>
 
 #include "apps/dexmpc/commands.h"
 #include "dexmpc/experiments/closed_loop.h"
-#include "dexmpc/experiments/torque_plant.h"
+#include "apps/dexmpc/plant_factory.h"
 #include "dexmpc/planners/ilqg/ilqg_planner.h"
 
 namespace dexmpc {
@@ -17,15 +17,17 @@ void AddRunCommand(CLI::App& app) {
     double latency = 0.02;
     std::string mode = "lockstep";
     int threads = 2;
+    PlantOptions plant;
   };
   auto o = std::make_shared<Options>();
-  auto* cmd = app.add_subcommand("run", "Run the closed loop (planning model as the world) and log it");
+  auto* cmd = app.add_subcommand("run", "Run the closed loop and log it");
   cmd->add_option("task", o->task, "task file")->required();
   cmd->add_option("--log", o->log, "log directory");
   cmd->add_option("--duration", o->duration, "simulated seconds")->check(CLI::PositiveNumber);
   cmd->add_option("--latency", o->latency, "lockstep: seconds from a plan's state to its use")->check(CLI::NonNegativeNumber);
   cmd->add_option("--mode", o->mode, "lockstep or realtime")->check(CLI::IsMember({"lockstep", "realtime"}));
   cmd->add_option("--threads", o->threads, "planner threads")->check(CLI::PositiveNumber);
+  AddPlantOptions(cmd, &o->plant);
   cmd->callback([o] {
     const Task task = LoadTask(o->task);
     const IlqgSettings settings = ReadIlqgSettings(task.model.get(), task.path);
@@ -34,11 +36,11 @@ void AddRunCommand(CLI::App& app) {
     agent_settings.mode = o->mode == "realtime" ? AgentMode::kRealTime : AgentMode::kLockstep;
     agent_settings.latency = o->latency;
     Agent agent(&planner, agent_settings);
-    TorquePlant plant(task);
+    std::unique_ptr<Plant> plant = MakePlant(task, o->plant);
     ClosedLoopSettings loop_settings;
     loop_settings.duration = o->duration;
     loop_settings.log_dir = o->log;
-    ClosedLoop loop(task, &plant, &agent, loop_settings);
+    ClosedLoop loop(task, plant.get(), &agent, loop_settings);
     loop.Run(nullptr);
     const RunSample& last = loop.samples().back();
     std::printf("ran %s for %.2f s: %zu plans; object at %.4f %.4f %.4f; log in %s\n", o->task.c_str(),

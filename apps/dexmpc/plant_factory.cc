@@ -1,19 +1,27 @@
 #include "apps/dexmpc/plant_factory.h"
 
+#include "dexmpc/experiments/robot_plant.h"
 #include "dexmpc/experiments/torque_plant.h"
 
 namespace dexmpc {
 
 void AddPlantOptions(CLI::App* cmd, PlantOptions* o) {
-  cmd->add_option("--plant", o->plant, "planning: the planning model is the world")
-      ->check(CLI::IsMember({"planning"}));
+  cmd->add_option("--plant", o->plant, "world: the world model through the robot and its PD controller; planning: the planning model as its own world")
+      ->check(CLI::IsMember({"world", "planning"}));
+  cmd->add_option("--pd-gain-scale", o->pd_gain_scale, "scale of the PD gains")->check(CLI::PositiveNumber);
+  cmd->add_option("--feedforward", o->feedforward, "fraction of the plan's torques added to the PD torques")
+      ->check(CLI::Range(0.0, 1.0));
   cmd->add_option("--world", o->world, "world model (default: the task's task:world)");
   cmd->add_option("--seed", o->seed, "seed of the simulated world's random sources");
 }
 
 std::unique_ptr<Plant> MakePlant(const Task& task, const PlantOptions& o) {
-  (void)o;
-  return std::make_unique<TorquePlant>(task);
+  if (o.plant == "planning") return std::make_unique<TorquePlant>(task);
+  RobotPlantSettings settings;
+  settings.pd_gain_scale = o.pd_gain_scale;
+  settings.feedforward = o.feedforward;
+  settings.phantom.seed = o.seed;
+  return std::make_unique<RobotPlant>(task, o.world.empty() ? task.world_path : o.world, settings);
 }
 
 }  // namespace dexmpc

@@ -12,9 +12,12 @@
 namespace dexmpc {
 
 struct PlantOptions {
-  std::string plant = "planning";  // "planning": the planning model as its own world
+  std::string plant = "world";  // "world": the world model through the robot; "planning": the
+                                // planning model as its own world, controls applied as planned
   std::string world;               // world model file (default: the task's)
   unsigned seed = 1;               // seeds every random source of the simulated world
+  double pd_gain_scale = 1;        // scales the PD gains of every joint
+  double feedforward = 0;          // fraction of the plan's torques the PD controller adds
 };
 
 void AddPlantOptions(CLI::App* cmd, PlantOptions* options);

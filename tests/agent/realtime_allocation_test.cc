@@ -1,25 +1,11 @@
 // The real-time path allocates nothing after start-up: planning iterations, publishing, reading
-// and evaluating the policy. Every operator new of this test binary is counted.
-#include <atomic>
-#include <cstdlib>
-#include <new>
-
+// and evaluating the policy. Every operator new and malloc of this test binary is counted.
 #include <gtest/gtest.h>
 
 #include "dexmpc/agent/agent.h"
 #include "dexmpc/planners/ilqg/ilqg_planner.h"
 
-namespace {
-std::atomic<long> allocations{0};
-}  // namespace
-
-void* operator new(std::size_t size) {
-  allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(size ? size : 1)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#include "../common/allocation_counter.h"
 
 namespace dexmpc {
 namespace {
@@ -44,17 +30,18 @@ TEST(RealTimeAllocation, PlanningAndControlAllocateNothingAfterStartUp) {
     agent.SetState(state);
     agent.Tick(t);
   }
-  const long before = allocations.load();
+  const long allocations = CountAllocations([&] {
   for (int i = 0; i < 10; ++i, t += 0.01) {
     state.time = t;
     agent.SetState(state);
     agent.Tick(t);  // plans (iLQG iteration on the pool) and publishes
     const Policy* p = agent.policy();
-    ASSERT_NE(p, nullptr);
+    if (!p) FAIL() << "no policy";
     p->Action(m, t, state.state.data(), ctrl.data(), work.data());
     agent.TakeUpdates(&updates);
   }
-  EXPECT_EQ(allocations.load() - before, 0);
+  });
+  EXPECT_EQ(allocations, 0);
 }
 
 }  // namespace

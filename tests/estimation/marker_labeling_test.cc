@@ -357,6 +357,41 @@ TEST(MarkerLabelingTest, ObjectAndBasesInOneFrameAreAllLabeled) {
   EXPECT_EQ(not_found, 0);
 }
 
+// Two bodies whose layouts put a marker at the same place: the point there goes
+// to one of them only, and the other is found without it.
+TEST(MarkerLabelingTest, SharedPointGoesToOneBody) {
+  const MarkerLayout lid = LidLayout();
+  MarkerLayout neighbour{"neighbour", Eigen::Matrix3Xd(3, 4)};
+  neighbour.points.col(0) = lid.points.col(0);
+  neighbour.points.col(1) = Eigen::Vector3d(0.090, 0.050, 0.020);
+  neighbour.points.col(2) = Eigen::Vector3d(0.070, -0.040, 0.010);
+  neighbour.points.col(3) = Eigen::Vector3d(0.125, 0.0, -0.015);
+  MarkerLabeler labeler({lid, neighbour});
+  std::mt19937 rng(31);
+  for (int trial = 0; trial < 50; ++trial) {
+    Frame frame;
+    const RigidPose pose = RandomObjectPose(rng);
+    AddBody(rng, lid, pose, kMissingMarker, &frame);
+    // the neighbour's first marker is the lid's.
+    std::array<int, kMaxLayoutMarkers> truth = frame.truth[0];
+    for (int i = 1; i < 4; ++i) {
+      truth[i] = static_cast<int>(frame.points.size());
+      frame.points.push_back(pose.rotation * neighbour.points.col(i) + pose.position);
+    }
+    const std::vector<BodyLabels> labels = labeler.LabelFrame(frame.Matrix());
+    ASSERT_EQ(labels[0].status, LabelStatus::kFound) << "trial " << trial;
+    ASSERT_EQ(labels[1].status, LabelStatus::kFound) << "trial " << trial;
+    EXPECT_EQ(labels[0].num_matched + labels[1].num_matched, 7);
+    const bool lid_has_it = labels[0].point_of_marker[0] == frame.truth[0][0];
+    const bool neighbour_has_it = labels[1].point_of_marker[0] == frame.truth[0][0];
+    EXPECT_NE(lid_has_it, neighbour_has_it) << "trial " << trial;
+    for (int i = 1; i < 4; ++i) {
+      EXPECT_EQ(labels[0].point_of_marker[i], frame.truth[0][i]);
+      EXPECT_EQ(labels[1].point_of_marker[i], truth[i]);
+    }
+  }
+}
+
 TEST(MarkerLabelingTest, CompleteObjectAmongClutterIsLabeled) {
   std::mt19937 rng(23);
   MarkerLabeler labeler({LidLayout()});
@@ -403,6 +438,22 @@ TEST(MarkerLabelingTest, TwoMarkersAreTooFewAndAnEmptyFrameIsNotFound) {
   MarkerLabeler strict_labeler({LidLayout()}, strict);
   EXPECT_EQ(strict_labeler.LabelBody(0, all.leftCols(3)).status, LabelStatus::kTooFewMarkers);
   EXPECT_EQ(strict_labeler.LabelBody(0, all).status, LabelStatus::kFound);
+}
+
+// Three points whose distances match the layout within the seed tolerance but
+// whose shape does not match it at noise level are not the body.
+TEST(MarkerLabelingTest, DistortedTriangleIsRejected) {
+  const MarkerLayout lid = LidLayout();
+  MarkerLabeler labeler({lid});
+  Eigen::Matrix3Xd points = lid.points.leftCols(3);
+  const Eigen::Vector3d centroid = points.rowwise().mean();
+  const BodyLabels exact = labeler.LabelBody(0, points);
+  ASSERT_EQ(exact.status, LabelStatus::kFound);
+  // marker 0 moved 2.5 mm away from the centroid: distances change by < 2.5 mm.
+  points.col(0) += 0.0025 * (points.col(0) - centroid).normalized();
+  const BodyLabels distorted = labeler.LabelBody(0, points);
+  EXPECT_EQ(distorted.status, LabelStatus::kTooFewMarkers);
+  EXPECT_FALSE(distorted.fit.ok());
 }
 
 TEST(MarkerLabelingTest, SymmetricLayoutIsAmbiguous) {

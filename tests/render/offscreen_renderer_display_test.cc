@@ -1,12 +1,12 @@
 // Offscreen rendering of the lift world (needs a display: run under xvfb-run).
-#include <gtest/gtest.h>
-
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <ctime>
 #include <filesystem>
 #include <string>
+
+#include <gtest/gtest.h>
 
 #include "dexmpc/core/model.h"
 #include "dexmpc/planners/policy.h"
@@ -198,19 +198,23 @@ TEST_F(OffscreenRendererTest, RecordsATwoSecondVideo) {
   std::filesystem::remove(path);
 }
 
-// Last: it re-initialises GLFW without a display.
-TEST(OffscreenRendererNoDisplayTest, ReportsAMissingDisplay) {
-  const ModelPtr model = LoadModel(render_test::kWorld);
-  const char* display = std::getenv("DISPLAY");
-  const std::string saved = display ? display : "";
-  unsetenv("DISPLAY");
-  try {
-    OffscreenRenderer renderer(model.get());
-    FAIL() << "created a renderer without a display";
-  } catch (const RenderError& e) {
-    EXPECT_NE(std::string(e.what()).find("xvfb-run"), std::string::npos) << e.what();
-  }
-  if (!saved.empty()) setenv("DISPLAY", saved.c_str(), 1);
+// In a fresh process (a death test re-runs this binary), where GLFW was never initialised.
+TEST(OffscreenRendererDeathTest, ReportsAMissingDisplay) {
+  GTEST_FLAG_SET(death_test_style, "threadsafe");
+  EXPECT_EXIT(
+      {
+        unsetenv("DISPLAY");
+        const ModelPtr model = LoadModel(render_test::kWorld);
+        try {
+          OffscreenRenderer renderer(model.get());
+          std::fprintf(stderr, "created a renderer without a display\n");
+        } catch (const RenderError& e) {
+          std::fprintf(stderr, "%s\n", e.what());
+          std::_Exit(std::string(e.what()).find("xvfb-run") != std::string::npos ? 0 : 1);
+        }
+        std::_Exit(1);
+      },
+      ::testing::ExitedWithCode(0), "no usable display");
 }
 
 }  // namespace

@@ -1,8 +1,4 @@
 // The plan trace's geoms for a Policy with known states (no display needed: mjvScene only).
-#include "dexmpc/render/plan_trace.h"
-
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -10,13 +6,20 @@
 #include <stdexcept>
 #include <vector>
 
+#include <gtest/gtest.h>
+
 #include "dexmpc/core/error.h"
 #include "dexmpc/core/model.h"
 #include "dexmpc/core/state.h"
 #include "dexmpc/planners/policy.h"
+#include "dexmpc/render/plan_trace.h"
 #include "render_test_util.h"
 
 // Counts heap allocations while counting_allocations is set, to check "allocation-free".
+// (GCC 12 takes the replaced operators, once inlined, for a new/free mismatch.)
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+#endif
 namespace {
 bool counting_allocations = false;
 int allocations = 0;

@@ -1,14 +1,13 @@
 // PNG files from the zlib-free encoder: structure, checksums, and ffmpeg's reading of them.
-#include "dexmpc/render/png_writer.h"
-
-#include <gtest/gtest.h>
-
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <string>
 #include <vector>
 
+#include <gtest/gtest.h>
+
+#include "dexmpc/render/png_writer.h"
 #include "dexmpc/render/render_error.h"
 #include "render_test_util.h"
 

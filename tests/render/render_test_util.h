@@ -1,13 +1,13 @@
 // Helpers of the rendering tests: the display check, commands, images decoded by ffmpeg.
 #pragma once
 
-#include <gtest/gtest.h>
-
 #include <array>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
 #include <vector>
+
+#include <gtest/gtest.h>
 
 namespace dexmpc::render_test {
 

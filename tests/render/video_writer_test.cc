@@ -1,13 +1,12 @@
 // Videos through ffmpeg, from synthetic frames (no display needed; needs ffmpeg and ffprobe).
-#include "dexmpc/render/video_writer.h"
-
-#include <gtest/gtest.h>
-
 #include <filesystem>
 #include <string>
 #include <vector>
 
+#include <gtest/gtest.h>
+
 #include "dexmpc/render/render_error.h"
+#include "dexmpc/render/video_writer.h"
 #include "render_test_util.h"
 
 namespace dexmpc {

@@ -1,12 +1,13 @@
 // The live viewer with a trivial source: the lift world stepping with zero controls (needs a
 // display: run under xvfb-run).
-#include <GLFW/glfw3.h>
-#include <gtest/gtest.h>
-
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <string>
+
+#include <GLFW/glfw3.h>
+#include <gtest/gtest.h>
 
 #include "dexmpc/core/model.h"
 #include "dexmpc/render/render_error.h"
@@ -200,19 +201,23 @@ TEST_F(DisplayTest, ViewerSelectsAndPerturbsTheObjectWithTheMouse) {
   EXPECT_EQ(viewer.selected_body(), 0);
 }
 
-// Last: it re-initialises GLFW without a display.
-TEST(ViewerNoDisplayTest, ReportsAMissingDisplay) {
-  WorldSource source;
-  const char* display = std::getenv("DISPLAY");
-  const std::string saved = display ? display : "";
-  unsetenv("DISPLAY");
-  try {
-    Viewer viewer(&source);
-    FAIL() << "opened a viewer without a display";
-  } catch (const RenderError& e) {
-    EXPECT_NE(std::string(e.what()).find("xvfb-run"), std::string::npos) << e.what();
-  }
-  if (!saved.empty()) setenv("DISPLAY", saved.c_str(), 1);
+// In a fresh process (a death test re-runs this binary), where GLFW was never initialised.
+TEST(ViewerDeathTest, ReportsAMissingDisplay) {
+  GTEST_FLAG_SET(death_test_style, "threadsafe");
+  EXPECT_EXIT(
+      {
+        unsetenv("DISPLAY");
+        WorldSource source;
+        try {
+          Viewer viewer(&source);
+          std::fprintf(stderr, "created a viewer without a display\n");
+        } catch (const RenderError& e) {
+          std::fprintf(stderr, "%s\n", e.what());
+          std::_Exit(std::string(e.what()).find("xvfb-run") != std::string::npos ? 0 : 1);
+        }
+        std::_Exit(1);
+      },
+      ::testing::ExitedWithCode(0), "no usable display");
 }
 
 }  // namespace

@@ -1,9 +1,8 @@
 // The viewer's command-line options.
-#include "dexmpc/render/viewer_options.h"
-
 #include <gtest/gtest.h>
 
 #include "dexmpc/core/error.h"
+#include "dexmpc/render/viewer_options.h"
 
 namespace dexmpc {
 namespace {

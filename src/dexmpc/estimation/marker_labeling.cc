@@ -28,8 +28,8 @@ bool Better(const T& a, const T& b) {
 void CheckSettings(const LabelingSettings& s) {
   const auto positive = [](double value) { return std::isfinite(value) && value > 0.0; };
   if (!positive(s.distance_tolerance) || !positive(s.association_gate) ||
-      !positive(s.outlier_sigmas) ||
-      !positive(s.max_rms_residual) || !positive(s.prior_gate) || !positive(s.marker_noise)) {
+      !positive(s.outlier_sigmas) || !positive(s.max_rms_residual) || !positive(s.prior_gate) ||
+      !positive(s.marker_noise)) {
     throw std::invalid_argument("LabelingSettings: tolerances, gates and noise must be positive");
   }
   if (!std::isfinite(s.ambiguity_ratio) || s.ambiguity_ratio < 1.0) {
@@ -186,7 +186,7 @@ void MarkerLabeler::PrepareFrame(const Eigen::Ref<const Eigen::Matrix3Xd>& point
     // a non-finite point can match nothing.
     available_[a] = points.col(a).allFinite() ? 1 : 0;
     for (int b = 0; b < num_points_; ++b) {
-      distances_[a * num_points_ + b] = (points.col(a) - points.col(b)).norm();
+      distances_[static_cast<size_t>(a) * num_points_ + b] = (points.col(a) - points.col(b)).norm();
     }
   }
 }

@@ -5,9 +5,12 @@
 // distances do not depend on the pose, so triangles of measured points whose
 // side lengths match a layout triangle (within a tolerance) seed pose
 // hypotheses. Each hypothesis is fitted by Procrustes, extended to the other
-// markers it predicts, refitted and kept only if its residuals are at noise
-// level. The hypothesis with the most markers (then the smallest residual) wins;
-// a different hypothesis that is as good makes the body ambiguous.
+// markers it predicts, refitted, rid of points the other markers do not predict
+// within noise, and kept only if its residual is at noise level. The hypothesis
+// with the most markers (then the smallest residual) wins; a different one with
+// as many markers that is nearly as likely makes the body ambiguous. The search
+// is over at most 56 layout triangles and the measured pairs at their side
+// lengths, and is cut off after max_hypotheses seeds.
 #pragma once
 
 #include <array>
@@ -38,6 +41,8 @@ struct MarkerLayout {
 // Tolerances of the search. Lengths are in metres; the defaults suit markers
 // measured with about 0.3 mm noise per coordinate.
 struct LabelingSettings {
+  // Standard deviation of the measurement noise per coordinate.
+  double marker_noise = 0.0003;
   // Largest difference between a measured and a layout distance for a triangle
   // of measured points to seed a hypothesis.
   double distance_tolerance = 0.003;
@@ -47,20 +52,19 @@ struct LabelingSettings {
   // While a hypothesis has at least 4 markers, a matched point is dropped if it
   // lies more than this many marker_noise sigmas from where the pose fitted to
   // the other markers puts it (a Mahalanobis distance that also counts the
-  // uncertainty of that pose). 5 sigmas drop a true marker about once in 10^5.
+  // uncertainty of that pose). At 5 sigmas a true marker fails in about 1.5 of
+  // 10^5 checks.
   double outlier_sigmas = 5.0;
   // Largest RMS residual of an accepted hypothesis.
   double max_rms_residual = 0.001;
   // Fewest matched markers for a body to count as found (at least 3).
   int min_markers = 3;
-  // Standard deviation of the measurement noise per coordinate.
-  double marker_noise = 0.0003;
   // Two different hypotheses with the same number of markers are ambiguous
   // unless, under Gaussian noise of std marker_noise, the better one is more
-  // likely by at least this factor; i.e. unless their sums of squared residuals
-  // differ by more than 2 marker_noise^2 ln(ambiguity_ratio). The default
-  // makes two true fits (as of two identical bodies) ambiguous in all but about
-  // 0.3% of frames with 3 markers each.
+  // likely by at least this factor, i.e. unless their sums of squared residuals
+  // differ by more than 2 marker_noise^2 ln(ambiguity_ratio). With the default,
+  // two true 3-marker fits (as of two identical bodies) are told apart, by
+  // chance, in only about 0.24% of frames.
   double ambiguity_ratio = 1000.0;
   // Largest distance from a marker predicted by the prior pose to a measured
   // point for that point to be consistent with the prior.
@@ -123,11 +127,12 @@ class MarkerLabeler {
   const LabelingSettings& settings() const { return settings_; }
 
   // Labels one body in a frame whose columns are the measured points (in any
-  // order, possibly with other bodies' markers and spurious points), ignoring
-  // the other bodies. A prior pose (say, the previous frame's) lets a complete
-  // body be found without the full search and breaks ties between hypotheses;
-  // without it the full search runs. Throws std::out_of_range unless
-  // 0 <= body < num_bodies().
+  // order, possibly with other bodies' markers and spurious points; non-finite
+  // columns are ignored), ignoring the other bodies. A std::vector<Vector3d> v
+  // can be passed as Eigen::Map<const Eigen::Matrix3Xd>(v[0].data(), 3, v.size()). A prior pose
+  // (say, the previous frame's) lets a complete body be found without the full search and breaks
+  // ties between hypotheses; without it the full search runs. Throws std::out_of_range unless 0 <=
+  // body < num_bodies().
   BodyLabels LabelBody(int body, const Eigen::Ref<const Eigen::Matrix3Xd>& points,
                        const std::optional<RigidPose>& prior = std::nullopt);
 
@@ -161,9 +166,11 @@ class MarkerLabeler {
     RigidFit fit;
   };
 
-  // Fills distances_ for the frame and marks every point available.
+  // Fills distances_ for the frame and marks every finite point available.
   void PrepareFrame(const Eigen::Ref<const Eigen::Matrix3Xd>& points);
-  double Distance(int a, int b) const { return distances_[a * num_points_ + b]; }
+  double Distance(int a, int b) const {
+    return distances_[static_cast<size_t>(a) * num_points_ + b];
+  }
   // Labels one body among the available points of the prepared frame.
   BodyLabels Search(const Body& body, const Eigen::Ref<const Eigen::Matrix3Xd>& points,
                     const std::optional<RigidPose>& prior);

@@ -1,9 +1,13 @@
 // GLFW's process-wide initialisation, shared by every window of the rendering layer.
 //
-// glfwInit/glfwTerminate are global: a GlfwLibrary keeps GLFW initialised while any instance
-// exists, so an offscreen renderer and a viewer can live side by side. GLFW, and therefore every
-// class of the rendering layer that owns a window or a GL context, must be used from the thread
-// that created it (the main thread for the viewer).
+// The first GlfwLibrary to be constructed initialises GLFW (glfwInit); GLFW then stays
+// initialised until the process exits: glfwTerminate is never called, as in MuJoCo's own
+// samples on Linux (terminating crashes some drivers, and unloading the GL driver makes its
+// internal allocations show up as leaks under LeakSanitizer). A failed initialisation (e.g. no
+// DISPLAY) is retried by the next construction.
+//
+// GLFW, and therefore every class of the rendering layer that owns a window or a GL context,
+// must be used from one thread: the one that created it (the main thread for the viewer).
 #pragma once
 
 #include <string>
@@ -12,10 +16,9 @@ namespace dexmpc {
 
 class GlfwLibrary {
  public:
-  // Initialises GLFW if no other instance did. Throws RenderError with GLFW's message (and a
-  // hint to use xvfb-run when there is no display) when it cannot.
+  // Initialises GLFW unless it is already. Throws RenderError with GLFW's message and a hint
+  // to use xvfb-run when it cannot (no display).
   GlfwLibrary();
-  ~GlfwLibrary();
   GlfwLibrary(const GlfwLibrary&) = delete;
   GlfwLibrary& operator=(const GlfwLibrary&) = delete;
 

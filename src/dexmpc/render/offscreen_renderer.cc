@@ -1,11 +1,11 @@
 #include "dexmpc/render/offscreen_renderer.h"
 
-#include <GLFW/glfw3.h>
-
 #include <algorithm>
 #include <cstring>
 #include <stdexcept>
 #include <string>
+
+#include <GLFW/glfw3.h>
 
 #include "dexmpc/render/plan_trace.h"
 #include "dexmpc/render/render_error.h"
@@ -31,8 +31,7 @@ OffscreenRenderer::OffscreenRenderer(const mjModel* m, const OffscreenSettings& 
     window_ = glfwCreateWindow(64, 64, "dexmpc offscreen", nullptr, nullptr);
     if (!window_) {
       throw RenderError(
-          "OffscreenRenderer: cannot create a hidden window with an OpenGL "
-          "context (" +
+          "OffscreenRenderer: cannot create a hidden window with an OpenGL context (" +
           GlfwLibrary::TakeLastError() + "); " + kDisplayHint);
     }
     MakeCurrent();
@@ -62,8 +61,7 @@ OffscreenRenderer::OffscreenRenderer(const mjModel* m, const OffscreenSettings& 
     mjr_setBuffer(mjFB_OFFSCREEN, &context_);
     if (context_.currentBuffer != mjFB_OFFSCREEN) {
       throw RenderError(
-          "OffscreenRenderer: this OpenGL implementation has no offscreen "
-          "framebuffer (framebuffer objects)");
+          "OffscreenRenderer: this OpenGL implementation has no offscreen framebuffer (FBO)");
     }
     if (context_.offWidth < width_ || context_.offHeight < height_) {
       throw RenderError("OffscreenRenderer: asked for " + std::to_string(width_) + "x" +

@@ -5,9 +5,9 @@
 // Use from one thread (the one that created it).
 #pragma once
 
-#include <mujoco/mujoco.h>
-
 #include <vector>
+
+#include <mujoco/mujoco.h>
 
 #include "dexmpc/core/model.h"
 #include "dexmpc/render/camera.h"
@@ -67,7 +67,7 @@ class OffscreenRenderer {
   void MakeCurrent() const;
   void Free();
 
-  GlfwLibrary glfw_;  // first member: GLFW stays initialised until the rest is freed
+  GlfwLibrary glfw_;  // first member: GLFW is initialised before anything else
   const mjModel* model_;
   const int width_, height_;
   DataPtr data_;  // the private copy of the state drawn

@@ -10,10 +10,10 @@
 //   trace.AddTo(&scene);                          // every frame, after mjv_updateScene
 #pragma once
 
-#include <mujoco/mujoco.h>
-
 #include <array>
 #include <vector>
+
+#include <mujoco/mujoco.h>
 
 #include "dexmpc/core/model.h"
 

@@ -1,12 +1,12 @@
 #include "dexmpc/render/viewer.h"
 
-#include <GLFW/glfw3.h>
-
 #include <algorithm>
 #include <cstdio>
 #include <cstring>
 #include <stdexcept>
 #include <utility>
+
+#include <GLFW/glfw3.h>
 
 #include "dexmpc/render/png_writer.h"
 #include "dexmpc/render/render_error.h"

@@ -18,11 +18,11 @@
 // thread.
 #pragma once
 
-#include <mujoco/mujoco.h>
-
 #include <exception>
 #include <string>
 #include <vector>
+
+#include <mujoco/mujoco.h>
 
 #include "dexmpc/core/model.h"
 #include "dexmpc/render/camera.h"
@@ -94,7 +94,7 @@ class Viewer {
   template <typename F>
   void Guarded(F&& f);
 
-  GlfwLibrary glfw_;  // first member: GLFW stays initialised until the rest is freed
+  GlfwLibrary glfw_;  // first member: GLFW is initialised before anything else
   ViewerSource* source_;
   const ViewerSettings settings_;
   const mjModel* model_;

@@ -3,9 +3,9 @@
 //   ApplyPerturbation, Advance (when running) or single steps, data (copied), AddPlanTrace.
 #pragma once
 
-#include <mujoco/mujoco.h>
-
 #include <string>
+
+#include <mujoco/mujoco.h>
 
 namespace dexmpc {
 

@@ -1,0 +1,382 @@
+#include "dexmpc/estimation/state_estimator.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+#include "dexmpc/core/error.h"
+#include "dexmpc/core/model.h"
+#include "dexmpc/core/state.h"
+#include "dexmpc/estimation/rotation.h"
+
+namespace dexmpc {
+namespace {
+
+constexpr char kModel[] = "planning model";
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
+constexpr std::array<const char*, kArmJoints> kJointNames = {"yaw", "thigh", "shin"};
+
+std::string SiteElement(const std::string& name) { return "<site name=\"" + name + "\">"; }
+
+// The markers prefix0, prefix1, ... on body `body`, as a layout (body-frame positions). An empty
+// layout when there is no prefix0.
+MarkerLayout FindLayout(const mjModel* m, const std::string& name, const std::string& prefix, int body) {
+  MarkerLayout layout;
+  layout.name = name;
+  std::vector<Eigen::Vector3d> points;
+  for (int k = 0;; ++k) {
+    const std::string site_name = prefix + std::to_string(k);
+    const int site = mj_name2id(m, mjOBJ_SITE, site_name.c_str());
+    if (site < 0) break;
+    if (m->site_bodyid[site] != body) {
+      const char* body_name = mj_id2name(m, mjOBJ_BODY, body);
+      throw InputError(kModel, SiteElement(site_name),
+                       std::string("must be on body '") + (body_name ? body_name : "?") + "'");
+    }
+    points.emplace_back(m->site_pos[3 * site], m->site_pos[3 * site + 1], m->site_pos[3 * site + 2]);
+  }
+  const int n = static_cast<int>(points.size());
+  if (n > 0 && (n < 3 || n > kMaxLayoutMarkers)) {
+    throw InputError(kModel, SiteElement(prefix + "0"),
+                     name + " has " + std::to_string(n) + " markers; a pose needs 3 to " +
+                         std::to_string(kMaxLayoutMarkers));
+  }
+  layout.points.resize(3, n);
+  for (int i = 0; i < n; ++i) layout.points.col(i) = points[i];
+  return layout;
+}
+
+void CheckSettings(const StateEstimatorSettings& s) {
+  const auto fail = [](const std::string& what) {
+    throw std::invalid_argument("StateEstimatorSettings: " + what);
+  };
+  if (!std::isfinite(s.assumed_latency)) fail("assumed_latency must be finite");
+  if (!std::isfinite(s.capture_clock_offset)) fail("capture_clock_offset must be finite");
+  if (!std::isfinite(s.object_prior_max_age) || s.object_prior_max_age < 0) {
+    fail("object_prior_max_age must be >= 0");
+  }
+  if (!std::isfinite(s.base_search_radius) || s.base_search_radius < 0) {
+    fail("base_search_radius must be >= 0");
+  }
+  if (s.max_points < 1) fail("max_points must be positive");
+}
+
+}  // namespace
+
+struct StateEstimator::Setup {
+  std::vector<Arm> arms;
+  std::vector<Base> bases;
+  std::vector<MarkerLayout> layouts;
+  int object_qpos = -1, object_dof = -1;
+  Eigen::Vector3d object_reference = Eigen::Vector3d::Zero();
+};
+
+StateEstimator::Setup StateEstimator::Inspect(const mjModel* m, const StateEstimatorSettings& s) {
+  if (!m) throw std::invalid_argument("StateEstimator: the model is null");
+  CheckSettings(s);
+  Setup setup;
+  // arms and their bases
+  for (int i = 0;; ++i) {
+    const std::string prefix = "arm" + std::to_string(i) + "_";
+    if (mj_name2id(m, mjOBJ_JOINT, (prefix + "yaw").c_str()) < 0) break;
+    ArmCalibration calibration = PlatformCalibration(i);
+    if (!s.calibration.empty()) {
+      if (i >= static_cast<int>(s.calibration.size())) {
+        throw std::invalid_argument("StateEstimatorSettings: calibration has " +
+                                    std::to_string(s.calibration.size()) +
+                                    " arms; the model has more");
+      }
+      calibration = s.calibration[i];
+    }
+    Arm arm{{}, {}, ArmStateFilter(calibration, s.arm)};
+    for (int j = 0; j < kArmJoints; ++j) {
+      const std::string name = prefix + kJointNames[j];
+      const int joint = RequireId(m, mjOBJ_JOINT, name, kModel);
+      if (m->jnt_type[joint] != mjJNT_HINGE) {
+        throw InputError(kModel, "<joint name=\"" + name + "\">", "must be a hinge");
+      }
+      arm.qpos_adr[j] = m->jnt_qposadr[joint];
+      arm.dof_adr[j] = m->jnt_dofadr[joint];
+    }
+    setup.arms.push_back(arm);
+
+    Base base{-1, -1, BaseFilter(Eigen::Vector3d::Zero(), Eigen::Quaterniond::Identity(), s.base)};
+    const int body = mj_name2id(m, mjOBJ_BODY, (prefix + "base").c_str());
+    if (body >= 0 && m->body_mocapid[body] >= 0) {
+      base.mocap = m->body_mocapid[body];
+      base.filter = BaseFilter(Eigen::Vector3d(m->body_pos + 3 * body), QuatFromMj(m->body_quat + 4 * body), s.base);
+      MarkerLayout layout = FindLayout(m, prefix + "base", prefix + "base_marker", body);
+      if (layout.points.cols() > 0) {
+        base.body_index = static_cast<int>(setup.layouts.size()) + 1;  // after the object
+        setup.layouts.push_back(std::move(layout));
+      }
+    }
+    setup.bases.push_back(base);
+  }
+  if (setup.arms.empty()) throw InputError(kModel, "<joint name=\"arm0_yaw\">", "not found: the model has no arm");
+  if (!s.calibration.empty() && s.calibration.size() != setup.arms.size()) {
+    throw std::invalid_argument("StateEstimatorSettings: calibration has " + std::to_string(s.calibration.size()) +
+                                " arms, the model " + std::to_string(setup.arms.size()));
+  }
+
+  // the object
+  const int joint = RequireId(m, mjOBJ_JOINT, s.object_joint, kModel);
+  if (m->jnt_type[joint] != mjJNT_FREE) {
+    throw InputError(kModel, "<joint name=\"" + s.object_joint + "\">", "must be a free joint");
+  }
+  setup.object_qpos = m->jnt_qposadr[joint];
+  setup.object_dof = m->jnt_dofadr[joint];
+  const int object_body = m->jnt_bodyid[joint];
+  MarkerLayout object = FindLayout(m, "object", s.object_marker_prefix, object_body);
+  if (object.points.cols() == 0) {
+    throw InputError(kModel, SiteElement(s.object_marker_prefix + "0"), "not found: the object has no markers");
+  }
+  setup.object_reference = object.points.rowwise().mean();
+  setup.layouts.insert(setup.layouts.begin(), std::move(object));
+  return setup;
+}
+
+StateEstimator::StateEstimator(const mjModel* m, const StateEstimatorSettings& settings)
+    : StateEstimator(m, settings, Inspect(m, settings)) {}
+
+StateEstimator::StateEstimator(const mjModel* m, const StateEstimatorSettings& settings, Setup setup)
+    : m_(m),
+      settings_(settings),
+      arms_(std::move(setup.arms)),
+      bases_(std::move(setup.bases)),
+      object_qpos_(setup.object_qpos),
+      object_dof_(setup.object_dof),
+      labeler_(std::move(setup.layouts), settings.labeling),
+      object_filter_(setup.object_reference, settings.object) {
+  const int num_bodies = labeler_.num_bodies();
+  priors_.assign(num_bodies, std::nullopt);
+  labels_.resize(num_bodies);
+  point_owner_.reserve(settings_.max_points);
+  subset_.resize(3, settings_.max_points);
+  subset_index_.resize(settings_.max_points);
+  matched_.resize(3, kMaxLayoutMarkers);
+  status_.arms.resize(arms_.size());
+  status_.bases.resize(bases_.size());
+  for (size_t i = 0; i < bases_.size(); ++i) status_.bases[i].has_markers = bases_[i].body_index >= 0;
+  status_.object.age = kInfinity;
+  for (auto& arm : status_.arms) arm.age = kInfinity;
+  for (auto& base : status_.bases) base.age = kInfinity;
+}
+
+double StateEstimator::CaptureTime(const MocapFrame& frame) const {
+  return settings_.mocap_timing == MocapTiming::kArrivalMinusLatency
+             ? frame.arrival_time - settings_.assumed_latency
+             : frame.capture_time - settings_.capture_clock_offset;
+}
+
+InputStatus StateEstimator::AddEncoders(int arm, const EncoderSample& sample) {
+  if (arm < 0 || arm >= num_arms()) {
+    throw std::out_of_range("StateEstimator::AddEncoders: arm " + std::to_string(arm) + " of " +
+                            std::to_string(num_arms()));
+  }
+  const InputStatus result = arms_[arm].filter.Add(sample);
+  status_.arms[arm].last_input = result;
+  status_.arms[arm].has_sample = arms_[arm].filter.has_sample();
+  return result;
+}
+
+InputStatus StateEstimator::AddMocapFrame(const MocapFrame& frame) {
+  const auto reject = [this](InputStatus why) {
+    ++status_.frames_rejected;
+    status_.last_frame_input = why;
+    return why;
+  };
+  if (!IsFinite(frame)) return reject(InputStatus::kNonFinite);
+  const double t = CaptureTime(frame);
+  if (!std::isfinite(t)) return reject(InputStatus::kNonFinite);
+  if (status_.frames_accepted > 0 && t < status_.last_frame_time) return reject(InputStatus::kOutOfOrder);
+  ++status_.frames_accepted;
+  status_.last_frame_input = InputStatus::kAccepted;
+  status_.last_frame_time = t;
+
+  const Eigen::Map<const Eigen::Matrix3Xd> points = frame.PointMatrix();
+  const int n = frame.num_points();
+
+  // priors: the object's prediction while it is fresh, the bases' estimates.
+  priors_[0].reset();
+  if (object_filter_.initialized() && t - object_filter_.time() <= settings_.object_prior_max_age) {
+    const ObjectPoseEstimate predicted = object_filter_.Predict(t);
+    priors_[0] = RigidPose{predicted.orientation.toRotationMatrix(), predicted.position};
+  }
+  for (const Base& base : bases_) {
+    if (base.body_index < 0) continue;
+    priors_[base.body_index] = RigidPose{base.filter.orientation().toRotationMatrix(), base.filter.position()};
+  }
+  labeler_.LabelFrame(points, priors_, &labels_);
+
+  point_owner_.assign(n, kUnlabeledPoint);
+  const auto own = [this](const BodyLabels& labels, int owner) {
+    for (const int point : labels.point_of_marker) {
+      if (point != kMissingMarker) point_owner_[point] = owner;
+    }
+  };
+  if (labels_[0].status == LabelStatus::kFound) own(labels_[0], kObjectPoint);
+  for (int i = 0; i < num_arms(); ++i) {
+    const Base& base = bases_[i];
+    if (base.body_index >= 0 && labels_[base.body_index].status == LabelStatus::kFound) {
+      own(labels_[base.body_index], kFirstBasePoint + i);
+    }
+  }
+  for (int i = 0; i < num_arms(); ++i) {
+    const Base& base = bases_[i];
+    if (base.body_index >= 0 && labels_[base.body_index].status != LabelStatus::kFound) {
+      SearchBase(i, points);
+    }
+  }
+
+  // the object
+  ObjectEstimatorStatus& object = status_.object;
+  const BodyLabels& object_labels = labels_[0];
+  object.last_label = object_labels.status;
+  object.found_in_last_frame = object_labels.status == LabelStatus::kFound;
+  object.last_num_markers = object_labels.num_matched;
+  if (object.found_in_last_frame) {
+    const MarkerLayout& layout = labeler_.layout(0);
+    int k = 0;
+    for (int i = 0; i < layout.points.cols(); ++i) {
+      if (object_labels.point_of_marker[i] != kMissingMarker) matched_.col(k++) = layout.points.col(i);
+    }
+    PoseMeasurement measurement;
+    measurement.time = t;
+    measurement.rotation = object_labels.fit.rotation;
+    measurement.position = object_labels.fit.position;
+    measurement.covariance = FitCovariance(matched_.leftCols(k), object_labels.fit.rotation,
+                                           object_filter_.reference_point(), settings_.labeling.marker_noise);
+    object.last_update = object_filter_.Add(measurement);
+    if (object.last_update == ObjectFilter::Update::kRejected) ++object.num_rejected;
+    object.initialized = object_filter_.initialized();
+    if (object.last_update == ObjectFilter::Update::kStarted || object.last_update == ObjectFilter::Update::kUpdated) {
+      object.last_pose_time = t;
+    }
+  }
+
+  // the bases
+  for (int i = 0; i < num_arms(); ++i) {
+    Base& base = bases_[i];
+    BaseEstimatorStatus& base_status = status_.bases[i];
+    if (base.body_index < 0) continue;
+    const BodyLabels& labels = labels_[base.body_index];
+    base_status.found_in_last_frame = labels.status == LabelStatus::kFound;
+    if (base_status.found_in_last_frame) {
+      base.filter.Add(t, labels.fit.position, Eigen::Quaterniond(labels.fit.rotation));
+    }
+    base_status.seen = base.filter.seen();
+    base_status.move_suspected = base.filter.move_suspected();
+    base_status.num_moves = base.filter.num_moves();
+  }
+  return InputStatus::kAccepted;
+}
+
+void StateEstimator::SearchBase(int arm, const Eigen::Ref<const Eigen::Matrix3Xd>& points) {
+  const Base& base = bases_[arm];
+  const int n = static_cast<int>(points.cols());
+  if (subset_.cols() < n) {  // a frame larger than max_points: grow once
+    subset_.resize(3, n);
+    subset_index_.resize(n);
+  }
+  // near its estimate first, then anywhere among the free points.
+  for (const double radius : {settings_.base_search_radius, kInfinity}) {
+    int k = 0;
+    for (int j = 0; j < n; ++j) {
+      if (point_owner_[j] != kUnlabeledPoint) continue;
+      if ((points.col(j) - base.filter.position()).norm() > radius) continue;
+      subset_.col(k) = points.col(j);
+      subset_index_[k] = j;
+      ++k;
+    }
+    if (k < 3) continue;
+    BodyLabels labels = labeler_.LabelBody(base.body_index, subset_.leftCols(k));
+    if (labels.status != LabelStatus::kFound) continue;
+    for (int& point : labels.point_of_marker) {
+      if (point != kMissingMarker) {
+        point = subset_index_[point];
+        point_owner_[point] = kFirstBasePoint + arm;
+      }
+    }
+    labels_[base.body_index] = labels;
+    return;
+  }
+}
+
+bool StateEstimator::Estimate(double now, PlannerState* out) {
+  if (!std::isfinite(now)) return false;
+  const mjModel* m = m_;
+  if (static_cast<int>(out->state.size()) != StateDim(m) ||
+      static_cast<int>(out->mocap_pos.size()) != 3 * m->nmocap ||
+      static_cast<int>(out->mocap_quat.size()) != 4 * m->nmocap) {
+    throw std::invalid_argument("StateEstimator::Estimate: the PlannerState is not sized for the model (" +
+                                std::to_string(out->state.size()) + " state values for " +
+                                std::to_string(StateDim(m)) + "; call Allocate)");
+  }
+  status_.time = now;
+  out->time = now;
+  double* qpos = out->state.data();
+  double* qvel = qpos + m->nq;
+  mju_copy(qpos, m->qpos0, m->nq);
+  mju_zero(qvel, m->nv + m->na);
+
+  bool ready = true;
+  for (int i = 0; i < num_arms(); ++i) {
+    const Arm& arm = arms_[i];
+    ArmEstimatorStatus& arm_status = status_.arms[i];
+    if (!arm.filter.has_sample()) {
+      arm_status.age = kInfinity;
+      ready = false;
+      continue;
+    }
+    arm_status.age = now - arm.filter.sample_time();
+    Eigen::Vector3d q, v;
+    arm.filter.Estimate(now, &q, &v);
+    if (!q.allFinite() || !v.allFinite()) {  // cannot happen with finite inputs; never pass it on
+      ready = false;
+      continue;
+    }
+    for (int j = 0; j < kArmJoints; ++j) {
+      qpos[arm.qpos_adr[j]] = q[j];
+      qvel[arm.dof_adr[j]] = v[j];
+    }
+  }
+
+  ObjectEstimatorStatus& object = status_.object;
+  if (object_filter_.initialized()) {
+    const ObjectPoseEstimate pose = object_filter_.Predict(now);
+    object.age = now - object.last_pose_time;
+    object.holding = pose.clamped;
+    const Eigen::Vector3d local_angular = pose.orientation.conjugate() * pose.angular_velocity;
+    if (pose.position.allFinite() && pose.orientation.coeffs().allFinite() && pose.linear_velocity.allFinite() &&
+        local_angular.allFinite()) {
+      Eigen::Map<Eigen::Vector3d>(qpos + object_qpos_) = pose.position;
+      QuatToMj(pose.orientation, qpos + object_qpos_ + 3);
+      // a free joint's velocity: linear of the body origin in the world frame, angular in the
+      // body frame
+      Eigen::Map<Eigen::Vector3d>(qvel + object_dof_) = pose.linear_velocity;
+      Eigen::Map<Eigen::Vector3d>(qvel + object_dof_ + 3) = local_angular;
+    } else {
+      ready = false;
+    }
+  } else {
+    object.age = kInfinity;
+    object.holding = false;
+    ready = false;
+  }
+
+  for (int i = 0; i < num_arms(); ++i) {
+    const Base& base = bases_[i];
+    BaseEstimatorStatus& base_status = status_.bases[i];
+    base_status.age = base.filter.seen() ? now - base.filter.time() : kInfinity;
+    if (base.mocap < 0) continue;
+    Eigen::Map<Eigen::Vector3d>(out->mocap_pos.data() + 3 * base.mocap) = base.filter.position();
+    QuatToMj(base.filter.orientation(), out->mocap_quat.data() + 4 * base.mocap);
+  }
+  status_.ready = ready;
+  return ready;
+}
+
+}  // namespace dexmpc

@@ -1,0 +1,194 @@
+// The estimator hub: the planner's state from the sensors only (joint encoders and motion capture),
+// never from the world's true state.
+//
+//   encoders (1 kHz) --AddEncoders--> ArmStateFilter per arm --------------------+
+//   mocap frames (240 Hz) --AddMocapFrame--> MarkerLabeler (object + bases)      |
+//        --> Procrustes poses --> ObjectFilter (object), BaseFilter (bases) -----+--> Estimate(now)
+//                                                                                   PlannerState
+//
+// The planning model tells the estimator what to look for:
+//   - arms arm0, arm1, ... (as long as the hinge arm{i}_yaw exists) with hinges arm{i}_yaw,
+//     arm{i}_thigh, arm{i}_shin: their qpos/qvel come from the encoders (nominal calibration
+//     unless settings.calibration says otherwise), Phantom angles mapped by θ = T p;
+//   - the object: the free joint settings.object_joint and the sites named
+//     settings.object_marker_prefix + "0", "1", ... on its body (their site_pos is the marker
+//     layout in the body frame); its qpos/qvel come from the motion capture;
+//   - bases: mocap bodies arm{i}_base with sites arm{i}_base_marker0, 1, ... on them; their
+//     mocap_pos/mocap_quat in the PlannerState come from the motion capture (the model's pose
+//     until first seen). Bases have identical layouts; each is told apart by its last pose.
+// Other joints keep qpos0 and zero velocity; other mocap bodies (e.g. the target) are untouched.
+//
+// Timing. A frame's capture time on the controller's clock is taken as
+// arrival_time - assumed_latency (kArrivalMinusLatency: the tracker's clock is not trusted) or
+// capture_time - capture_clock_offset (kCaptureTime). Estimate(now) extrapolates the object from
+// that time to now (latency compensation); occluded, it is extrapolated for at most
+// object.max_prediction and then held. Calls are made from one thread; after construction no call
+// allocates (frames of at most settings.max_points points).
+#pragma once
+
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <mujoco/mujoco.h>
+
+#include "dexmpc/estimation/arm_state_filter.h"
+#include "dexmpc/estimation/base_filter.h"
+#include "dexmpc/estimation/input_status.h"
+#include "dexmpc/estimation/marker_labeling.h"
+#include "dexmpc/estimation/object_filter.h"
+#include "dexmpc/planners/planner_state.h"
+#include "dexmpc/robot/encoder_model.h"
+#include "dexmpc/robot/robot.h"
+#include "dexmpc/sensors/motion_capture.h"
+
+namespace dexmpc {
+
+// Which time of a mocap frame the estimator uses as its capture time.
+enum class MocapTiming {
+  kArrivalMinusLatency,  // arrival_time - assumed_latency (default: the tracker's clock unknown)
+  kCaptureTime,          // capture_time - capture_clock_offset (the tracker's clock is known)
+};
+
+struct StateEstimatorSettings {
+  MocapTiming mocap_timing = MocapTiming::kArrivalMinusLatency;
+  double assumed_latency = 0.011;    // capture to arrival (s), e.g. from CalibrateLatency
+  double capture_clock_offset = 0;   // tracker clock minus controller clock (s), kCaptureTime
+  LabelingSettings labeling;         // marker labeling; labeling.marker_noise also sets the
+                                     // measurement covariance of the poses
+  ObjectFilterSettings object;       // the object's Kalman filter
+  BaseFilterSettings base;           // the bases' averaging and move detection
+  ArmStateFilterSettings arm;        // encoder decoding and velocity filtering
+  std::vector<ArmCalibration> calibration;  // per arm; empty: PlatformCalibration(arm)
+  std::string object_joint = "object";                // the object's free joint
+  std::string object_marker_prefix = "object_marker";  // its marker sites: prefix + 0, 1, ...
+  // The object's predicted pose seeds the labeling while its last pose is younger than this (s).
+  double object_prior_max_age = 0.1;
+  // A base the whole-frame labeling misses (e.g. moved by more than labeling.prior_gate) is
+  // searched for among the free points within this distance of its estimate (m).
+  double base_search_radius = 0.08;
+  int max_points = 64;               // frame size for which nothing allocates
+};
+
+struct ObjectEstimatorStatus {
+  bool initialized = false;     // a pose has been accepted at least once
+  bool found_in_last_frame = false;
+  LabelStatus last_label = LabelStatus::kNotFound;   // of the last frame
+  ObjectFilter::Update last_update = ObjectFilter::Update::kStarted;  // of the last found pose
+  int last_num_markers = 0;     // markers matched in the last frame
+  double last_pose_time = 0;    // capture time of the last accepted pose (controller clock)
+  double age = 0;               // now - last_pose_time at the last Estimate (+inf if none)
+  bool holding = false;         // the last Estimate held the pose (older than max_prediction)
+  int num_rejected = 0;         // poses rejected by the filter's gate, in total
+};
+
+struct BaseEstimatorStatus {
+  bool has_markers = false;     // the model gives this base markers (else: always nominal)
+  bool seen = false;
+  bool found_in_last_frame = false;
+  double age = 0;               // since the last pose averaged in, at the last Estimate (+inf if none)
+  bool move_suspected = false;
+  int num_moves = 0;
+};
+
+struct ArmEstimatorStatus {
+  bool has_sample = false;
+  double age = 0;               // now - sample time at the last Estimate (+inf if none)
+  InputStatus last_input = InputStatus::kAccepted;
+};
+
+struct EstimatorStatus {
+  double time = 0;              // of the last Estimate
+  bool ready = false;           // every arm has encoders and the object has been seen
+  ObjectEstimatorStatus object;
+  std::vector<BaseEstimatorStatus> bases;  // per arm
+  std::vector<ArmEstimatorStatus> arms;
+  int frames_accepted = 0;
+  int frames_rejected = 0;      // non-finite or out of order
+  InputStatus last_frame_input = InputStatus::kAccepted;
+  double last_frame_time = 0;   // capture time of the last accepted frame (controller clock)
+};
+
+// The owner of a point of the last frame (StateEstimator::point_owner()).
+inline constexpr int kUnlabeledPoint = -1;
+inline constexpr int kObjectPoint = 0;
+// Points of arm i's base have owner kFirstBasePoint + i.
+inline constexpr int kFirstBasePoint = 1;
+
+class StateEstimator {
+ public:
+  // m: the planning model (must outlive the estimator). Throws InputError naming a missing or
+  // wrong element (arm joints, object joint, fewer than 3 or more than kMaxLayoutMarkers
+  // markers), std::invalid_argument naming a bad setting.
+  explicit StateEstimator(const mjModel* m, const StateEstimatorSettings& settings = {});
+
+  // An arm's encoder sample (1 kHz). Throws std::out_of_range for an arm that does not exist.
+  InputStatus AddEncoders(int arm, const EncoderSample& sample);
+
+  // A motion-capture frame (240 Hz): labels it, fits the poses, updates the filters. A frame
+  // with any non-finite time or coordinate is dropped whole (kNonFinite), as is one whose
+  // capture time precedes the last frame's (kOutOfOrder).
+  InputStatus AddMocapFrame(const MocapFrame& frame);
+
+  // Fills out (sized by out->Allocate(m)) for time `now`: time, state (qpos, qvel, act),
+  // and the bases' mocap poses; other mocap entries are left as they are. Returns
+  // status().ready. A non-finite `now` leaves out unchanged and returns false. Throws
+  // std::invalid_argument when out is not sized for the model.
+  bool Estimate(double now, PlannerState* out);
+
+  const EstimatorStatus& status() const { return status_; }
+  const StateEstimatorSettings& settings() const { return settings_; }
+  int num_arms() const { return static_cast<int>(arms_.size()); }
+
+  // The object's filtered pose extrapolated to `now` (identity before it is seen).
+  ObjectPoseEstimate ObjectPose(double now) const { return object_filter_.Predict(now); }
+  // A base's estimated pose (nominal until seen).
+  const BaseFilter& base(int arm) const { return bases_.at(arm).filter; }
+  const ArmStateFilter& arm(int arm) const { return arms_.at(arm).filter; }
+
+  // The marker layouts the estimator looks for (object first, then bases with markers).
+  const MarkerLabeler& labeler() const { return labeler_; }
+  // Per point of the last accepted frame: kUnlabeledPoint, kObjectPoint or kFirstBasePoint + arm.
+  std::span<const int> point_owner() const { return point_owner_; }
+  // The capture time (controller clock) the estimator assigned to a frame.
+  double CaptureTime(const MocapFrame& frame) const;
+
+ private:
+  struct Arm {
+    std::array<int, kArmJoints> qpos_adr{};
+    std::array<int, kArmJoints> dof_adr{};
+    ArmStateFilter filter;
+  };
+  struct Base {
+    int mocap = -1;       // mocap id of arm{i}_base, or -1
+    int body_index = -1;  // index in the labeler, or -1 (no markers)
+    BaseFilter filter;
+  };
+  struct Setup;  // what the model gives: arms, bases, layouts
+  static Setup Inspect(const mjModel* m, const StateEstimatorSettings& settings);
+  StateEstimator(const mjModel* m, const StateEstimatorSettings& settings, Setup setup);
+  // Looks for a base the whole-frame labeling missed among the points no body took.
+  void SearchBase(int arm, const Eigen::Ref<const Eigen::Matrix3Xd>& points);
+
+  const mjModel* m_;
+  StateEstimatorSettings settings_;
+  std::vector<Arm> arms_;
+  std::vector<Base> bases_;
+  int object_qpos_ = -1, object_dof_ = -1;
+  MarkerLabeler labeler_;
+  ObjectFilter object_filter_;
+  EstimatorStatus status_;
+
+  // per-frame scratch, sized at construction.
+  std::vector<std::optional<RigidPose>> priors_;
+  std::vector<BodyLabels> labels_;
+  std::vector<int> point_owner_;
+  Eigen::Matrix3Xd subset_;
+  std::vector<int> subset_index_;
+  Eigen::Matrix3Xd matched_;
+};
+
+}  // namespace dexmpc

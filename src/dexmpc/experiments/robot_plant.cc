@@ -1,0 +1,163 @@
+#include "dexmpc/experiments/robot_plant.h"
+
+#include <cmath>
+#include <string>
+
+#include "dexmpc/core/error.h"
+#include "dexmpc/core/state.h"
+#include "dexmpc/experiments/torque_plant.h"
+#include "dexmpc/robot/encoder_model.h"
+#include "dexmpc/robot/phantom_kinematics.h"
+
+namespace dexmpc {
+namespace {
+
+const char* const kJoints[3] = {"yaw", "thigh", "shin"};
+
+PositionController MakeController(int arms, double gain_scale, double feedforward) {
+  std::vector<PdSettings> settings;
+  for (int i = 0; i < arms; ++i) {
+    PdSettings s = PlatformPdSettings(i);
+    for (double& kd : s.kd) kd *= gain_scale;
+    s.feedforward_scale = feedforward;
+    settings.push_back(s);
+  }
+  return PositionController(std::move(settings));
+}
+
+}  // namespace
+
+RobotPlant::RobotPlant(const Task& task, const std::string& world_path, const RobotPlantSettings& settings)
+    : planning_(task.model.get()),
+      world_(world_path),
+      phantom_(&world_, settings.phantom),
+      controller_(MakeController(world_.num_arms(), settings.pd_gain_scale, settings.feedforward)),
+      settings_(settings) {
+  const mjModel* m = planning_;
+  const int arms = world_.num_arms();
+  for (int arm = 0; arm < arms; ++arm) {
+    std::array<int, 3> qpos{}, dof{};
+    for (int j = 0; j < 3; ++j) {
+      const std::string name = "arm" + std::to_string(arm) + "_" + kJoints[j];
+      const int id = RequireId(m, mjOBJ_JOINT, name, task.path);
+      qpos[j] = m->jnt_qposadr[id];
+      dof[j] = m->jnt_dofadr[id];
+    }
+    arm_qpos_.push_back(qpos);
+    arm_dof_.push_back(dof);
+  }
+  const int object = mj_name2id(m, mjOBJ_JOINT, "object");
+  if (object >= 0) {
+    object_qpos_ = m->jnt_qposadr[object];
+    object_dof_ = m->jnt_dofadr[object];
+    const int world_object = RequireId(world_.model(), mjOBJ_JOINT, "object", world_path);
+    world_object_qpos_ = world_.model()->jnt_qposadr[world_object];
+    world_object_dof_ = world_.model()->jnt_dofadr[world_object];
+  }
+  targets_.resize(arms);
+  arm_angles_.assign(arms, JointArray{});
+  arm_velocities_.assign(arms, JointArray{});
+  last_angles_.assign(arms, JointArray{});
+  plan_qpos_.assign(m->nq, 0.0);
+  plan_qvel_.assign(m->nv, 0.0);
+  applied_.assign(m->nu, 0.0);
+  object_body_ = FindObjectBody(world_.model());
+  target_mocap_ = FindTargetMocap(world_.model());
+  tip_sites_ = FindTipSites(world_.model());
+  phantom_.Sense();
+  ReadArms();
+  // until the first plan, hold the arms where they are
+  for (int arm = 0; arm < arms; ++arm) {
+    targets_[arm].position = arm_angles_[arm];
+    targets_[arm].velocity = {0, 0, 0};
+  }
+}
+
+void RobotPlant::ReadArms() {
+  // encoder counts -> Phantom angles (nominal calibration) -> model joints, and filtered velocities
+  EncoderSample sample;
+  bool fresh = false;
+  double time = last_sample_time_;
+  for (int arm = 0; arm < world_.num_arms(); ++arm) {
+    if (!phantom_.ReadEncoders(arm, &sample)) continue;
+    const JointArray angles = ToModelJoints(CountsToAngles(sample.counts, controller_.arm(arm).settings().calibration));
+    if (last_sample_time_ >= 0 && sample.time > last_sample_time_) {
+      const double dt = sample.time - last_sample_time_;
+      const double a = 1 - std::exp(-2 * M_PI * settings_.velocity_cutoff_hz * dt);
+      for (int j = 0; j < 3; ++j) {
+        const double raw = (angles[j] - arm_angles_[arm][j]) / dt;
+        arm_velocities_[arm][j] += a * (raw - arm_velocities_[arm][j]);
+      }
+    }
+    arm_angles_[arm] = angles;
+    time = sample.time;
+    fresh = true;
+  }
+  if (fresh) last_sample_time_ = time;
+}
+
+void RobotPlant::Observe(PlannerState* state) {
+  const mjModel* m = planning_;
+  state->time = world_.time();
+  double* qpos = state->state.data();
+  double* qvel = qpos + m->nq;
+  for (size_t arm = 0; arm < arm_qpos_.size(); ++arm) {
+    for (int j = 0; j < 3; ++j) {
+      qpos[arm_qpos_[arm][j]] = arm_angles_[arm][j];
+      qvel[arm_dof_[arm][j]] = arm_velocities_[arm][j];
+    }
+  }
+  if (object_qpos_ >= 0) {
+    // the object's true pose: allowed until the motion-capture estimator replaces it
+    const mjData* d = world_.data();
+    mju_copy(qpos + object_qpos_, d->qpos + world_object_qpos_, 7);
+    mju_copy(qvel + object_dof_, d->qvel + world_object_dof_, 6);
+  }
+  // the bases' poses, as the world has them (likewise until the estimator sees the base markers)
+  for (int arm = 0; arm < world_.num_arms(); ++arm) {
+    const int wid = FindBaseMocap(world_.model(), arm);
+    const int pid = FindBaseMocap(m, arm);
+    if (wid < 0 || pid < 0) continue;
+    mju_copy3(state->mocap_pos.data() + 3 * pid, world_.data()->mocap_pos + 3 * wid);
+    mju_copy4(state->mocap_quat.data() + 4 * pid, world_.data()->mocap_quat + 4 * wid);
+  }
+}
+
+void RobotPlant::Step(const Policy* policy) {
+  const double t = world_.time();
+  if (policy && !policy->empty()) {
+    // the plan's joint positions and velocities now, and its torques as feedforward
+    policy->PlannedState(planning_, t, plan_qpos_.data(), plan_qvel_.data());
+    policy->Action(planning_, t, nullptr, applied_.data(), nullptr);
+    for (size_t arm = 0; arm < arm_qpos_.size(); ++arm) {
+      for (int j = 0; j < 3; ++j) {
+        targets_[arm].position[j] = plan_qpos_[arm_qpos_[arm][j]];
+        targets_[arm].velocity[j] = plan_qvel_[arm_dof_[arm][j]];
+        targets_[arm].torque[j] = applied_[3 * arm + j];
+      }
+    }
+  }
+  controller_.Step(&phantom_, targets_);
+  phantom_.Actuate();
+  const int steps = static_cast<int>(std::lround(phantom_.sample_period() / world_.timestep()));
+  for (int i = 0; i < steps; ++i) world_.Step();
+  phantom_.Sense();
+  ReadArms();
+}
+
+void RobotPlant::SetTarget(const double pos[3]) {
+  if (target_mocap_ >= 0) mju_copy3(world_.mutable_data()->mocap_pos + 3 * target_mocap_, pos);
+}
+
+WorldTruth RobotPlant::Truth() const { return ReadTruth(world_.model(), world_.data(), object_body_, tip_sites_); }
+
+void RobotPlant::MoveBase(int arm, const double pos[3], const double quat[4]) {
+  world_.MoveBase(arm, Eigen::Vector3d(pos[0], pos[1], pos[2]), Eigen::Quaterniond(quat[0], quat[1], quat[2], quat[3]));
+}
+
+void RobotPlant::ApplyForce(int body, const double force[3]) {
+  // a push lasting until changed: the scripts end it with a zero force
+  world_.Push(body, Eigen::Vector3d(force[0], force[1], force[2]), Eigen::Vector3d::Zero(), 1e9);
+}
+
+}  // namespace dexmpc

@@ -1,0 +1,69 @@
+// The plant of the paper's system: the world model stands in for reality, the simulated Phantom
+// drivers read encoders and drive motors, and a PD position controller at the robot rate tracks
+// the plan's joint positions and velocities.
+//
+// The planner sees the arms only through the encoders. The object and the bases come from an
+// ObjectSource: the world's true poses until the motion-capture estimator replaces them.
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include "dexmpc/experiments/plant.h"
+#include "dexmpc/robot/position_controller.h"
+#include "dexmpc/task/task.h"
+#include "dexmpc/world/simulated_phantom.h"
+#include "dexmpc/world/simulated_world.h"
+
+namespace dexmpc {
+
+struct RobotPlantSettings {
+  SimulatedPhantomSettings phantom;  // the drivers (torque limits, watchdog, hidden errors)
+  double pd_gain_scale = 1;          // scales Kd (and with it Kp = 10 Kd) of every joint
+  double feedforward = 0;            // fraction of the plan's torques added to the PD torques
+  double velocity_cutoff_hz = 30;    // low-pass of the encoder velocities the planner sees
+};
+
+class RobotPlant : public Plant {
+ public:
+  // world_path: the world model (e.g. the task's task:world). Throws InputError when the world
+  // lacks an arm, a joint or the object that the task's model has.
+  RobotPlant(const Task& task, const std::string& world_path, const RobotPlantSettings& settings);
+
+  double time() const override { return world_.time(); }
+  double control_period() const override { return phantom_.sample_period(); }
+  void Observe(PlannerState* state) override;
+  void Step(const Policy* policy) override;
+  const double* applied_controls() const override { return applied_.data(); }
+  void SetTarget(const double pos[3]) override;
+  WorldTruth Truth() const override;
+  void MoveBase(int arm, const double pos[3], const double quat[4]) override;
+  void ApplyForce(int body, const double force[3]) override;
+  const mjModel* world_model() const override { return world_.model(); }
+
+  SimulatedWorld& world() { return world_; }
+  SimulatedPhantom& phantom() { return phantom_; }
+
+ private:
+  void ReadArms();
+
+  const mjModel* planning_;  // the planning model: layout of states and policies
+  SimulatedWorld world_;
+  SimulatedPhantom phantom_;
+  PositionController controller_;
+  RobotPlantSettings settings_;
+  std::vector<JointTarget> targets_;
+  // per arm: qpos / qvel addresses of yaw, thigh, shin in the planning model
+  std::vector<std::array<int, 3>> arm_qpos_, arm_dof_;
+  int object_qpos_ = -1, object_dof_ = -1;  // planning model
+  int world_object_qpos_ = -1, world_object_dof_ = -1;
+  std::vector<double> plan_qpos_, plan_qvel_, work_;
+  std::vector<double> applied_;
+  // the arms as the encoders give them (model convention)
+  std::vector<JointArray> arm_angles_, arm_velocities_, last_angles_;
+  double last_sample_time_ = -1;
+  int object_body_ = -1, target_mocap_ = -1;
+  std::vector<int> tip_sites_;
+};
+
+}  // namespace dexmpc
