@@ -27,7 +27,8 @@ find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(Threads REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Ceres QUIET)
-find_package(glfw3 QUIET)
+find_package(glfw3 REQUIRED)
+find_package(OpenGL REQUIRED)
 find_package(GTest QUIET)
 find_package(benchmark QUIET)
 
@@ -57,7 +58,7 @@ dexmpc_area(sensors dexmpc_core)
 # the controller side (estimation, agent) never links the simulated world
 dexmpc_area(world dexmpc_robot dexmpc_sensors dexmpc_task)
 dexmpc_area(estimation dexmpc_robot dexmpc_sensors dexmpc_task)
-dexmpc_area(render dexmpc_core)
+dexmpc_area(render dexmpc_planners glfw OpenGL::GL)
 dexmpc_area(experiments dexmpc_agent dexmpc_estimation dexmpc_world dexmpc_render)
 
 add_library(dexmpc INTERFACE)

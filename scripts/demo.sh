@@ -8,5 +8,5 @@ scripts/install_deps.sh
 cmake -S . -B build/release -G Ninja -DCMAKE_BUILD_TYPE=Release
 cmake --build build/release -j "$(nproc)" --target dexmpc_cli
 xvfb-run -a -s "-screen 0 1280x1024x24" \
-  build/release/dexmpc experiment lift-drop --log out/lift-drop --video out/lift-drop/video.mp4 "$@"
+  build/release/dexmpc experiment lift-drop --plant planning --log out/lift-drop --video out/lift-drop/video.mp4 "$@"
 echo "open out/lift-drop/report.html"

@@ -15,8 +15,9 @@
     <default class="fingertip"><geom type="sphere" size="0.012" rgba="0.2 0.6 0.9 1" group="1"/></default>
     <default class="marker"><site size="0.004" rgba="1 1 1 1" group="4"/></default>
     <default class="arm_joint"><joint type="hinge" armature="0.02" damping="0.15" limited="true"/></default>
-    <default class="finger_contact"><pair condim="4" friction="1.5 1.5 0.005 0.0001 0.0001" solref="0.04 1" solimp="0.9 0.95 0.005 0.5 2"/></default>
-    <default class="floor_contact"><pair condim="3" friction="0.8 0.8 0.005 0.0001 0.0001" solref="0.075 1" solimp="0.5 0.6 0.02 0.5 2"/></default>
+    <default class="finger_contact"><pair condim="4" friction="1.5 1.5 0.005 0.0001 0.0001" solref="0.04 1" solimp="0.9 0.95 0.005 0.5 2" margin="0.008"/></default>
+    <default class="lip_contact"><pair condim="4" friction="1.5 1.5 0.005 0.0001 0.0001" solref="0.04 1" solimp="0.9 0.95 0.005 0.5 2" margin="0.008"/></default>
+    <default class="floor_contact"><pair condim="3" friction="0.8 0.8 0.005 0.0001 0.0001" solref="0.075 1" solimp="0.5 0.6 0.02 0.5 2" margin="0.01"/></default>
   </default>
   <asset>
     <texture name="grid" type="2d" builtin="checker" rgb1="0.82 0.82 0.8" rgb2="0.7 0.7 0.68" width="256" height="256"/>
@@ -149,16 +150,16 @@
   <contact>
     <pair name="object_floor" geom1="object_body" geom2="floor" class="floor_contact"/>
     <pair name="arm0_side" geom1="arm0_tip" geom2="object_side" class="finger_contact"/>
-    <pair name="arm0_lip" geom1="arm0_tip" geom2="object_lip" class="finger_contact"/>
+    <pair name="arm0_lip" geom1="arm0_tip" geom2="object_lip" class="lip_contact"/>
     <pair name="arm0_floor" geom1="arm0_tip" geom2="floor" class="floor_contact"/>
     <pair name="arm1_side" geom1="arm1_tip" geom2="object_side" class="finger_contact"/>
-    <pair name="arm1_lip" geom1="arm1_tip" geom2="object_lip" class="finger_contact"/>
+    <pair name="arm1_lip" geom1="arm1_tip" geom2="object_lip" class="lip_contact"/>
     <pair name="arm1_floor" geom1="arm1_tip" geom2="floor" class="floor_contact"/>
     <pair name="arm2_side" geom1="arm2_tip" geom2="object_side" class="finger_contact"/>
-    <pair name="arm2_lip" geom1="arm2_tip" geom2="object_lip" class="finger_contact"/>
+    <pair name="arm2_lip" geom1="arm2_tip" geom2="object_lip" class="lip_contact"/>
     <pair name="arm2_floor" geom1="arm2_tip" geom2="floor" class="floor_contact"/>
     <pair name="arm3_side" geom1="arm3_tip" geom2="object_side" class="finger_contact"/>
-    <pair name="arm3_lip" geom1="arm3_tip" geom2="object_lip" class="finger_contact"/>
+    <pair name="arm3_lip" geom1="arm3_tip" geom2="object_lip" class="lip_contact"/>
     <pair name="arm3_floor" geom1="arm3_tip" geom2="floor" class="floor_contact"/>
   </contact>
   <actuator>

@@ -99,7 +99,8 @@ TEST_F(OffscreenRendererTest, RejectsBadSizes) {
     OffscreenRenderer renderer(model_.get(), settings);
     FAIL() << "a 100000x100000 buffer was accepted";
   } catch (const RenderError& e) {
-    SUCCEED() << e.what();
+    EXPECT_NE(std::string(e.what()).find("larger than this OpenGL allows"), std::string::npos)
+        << e.what();
   } catch (const std::exception& e) {
     FAIL() << "not a RenderError: " << e.what();
   }

@@ -55,6 +55,13 @@ VARIANTS = {
         contact_solimp="0.9 0.95 0.005 0.5 2",
         floor_solref="0.075 1",
         floor_solimp="0.5 0.6 0.02 0.5 2",
+        # contact margins: the soft planning contacts push back from this far out, so that a
+        # fingertip resting on the stiff real object, or the object on the table, is where the
+        # planning model's equilibrium puts it (its ~10 mm sink happens inside the margin)
+        finger_margin=0.008,
+        floor_margin=0.01,
+        lip_solref="0.04 1",
+        lip_solimp="0.9 0.95 0.005 0.5 2",
         impratio=10,
         ctrl_range=1.4,         # joint torque, N m
     ),
@@ -69,6 +76,10 @@ VARIANTS = {
         contact_solimp="0.95 0.99 0.0005 0.5 2",
         floor_solref="0.004 1",
         floor_solimp="0.95 0.99 0.0005 0.5 2",
+        finger_margin=0,
+        floor_margin=0,
+        lip_solref="0.02 1",     # the lip is foam: a few millimetres of give
+        lip_solimp="0.8 0.9 0.004 0.5 2",
         impratio=10,
         ctrl_range=2.8,         # wide: the driver saturates motor torques itself
     ),
@@ -191,7 +202,7 @@ def contact_xml():
     pairs = ['    <pair name="object_floor" geom1="object_body" geom2="floor" class="floor_contact"/>']
     for name, *_ in ARMS:
         pairs.append(f'    <pair name="{name}_side" geom1="{name}_tip" geom2="object_side" class="finger_contact"/>')
-        pairs.append(f'    <pair name="{name}_lip" geom1="{name}_tip" geom2="object_lip" class="finger_contact"/>')
+        pairs.append(f'    <pair name="{name}_lip" geom1="{name}_tip" geom2="object_lip" class="lip_contact"/>')
         pairs.append(f'    <pair name="{name}_floor" geom1="{name}_tip" geom2="floor" class="floor_contact"/>')
     return "\n".join(pairs)
 
@@ -221,8 +232,9 @@ def model_xml(variant):
     <default class="fingertip"><geom type="sphere" size="{TIP_RADIUS:.6g}" rgba="0.2 0.6 0.9 1" group="1"/></default>
     <default class="marker"><site size="0.004" rgba="1 1 1 1" group="4"/></default>
     <default class="arm_joint"><joint type="hinge" armature="{v['armature']:.6g}" damping="{v['damping']:.6g}" limited="true"/></default>
-    <default class="finger_contact"><pair condim="4" friction="1.5 1.5 0.005 0.0001 0.0001" solref="{v['contact_solref']}" solimp="{v['contact_solimp']}"/></default>
-    <default class="floor_contact"><pair condim="3" friction="0.8 0.8 0.005 0.0001 0.0001" solref="{v['floor_solref']}" solimp="{v['floor_solimp']}"/></default>
+    <default class="finger_contact"><pair condim="4" friction="1.5 1.5 0.005 0.0001 0.0001" solref="{v['contact_solref']}" solimp="{v['contact_solimp']}" margin="{v['finger_margin']:.6g}"/></default>
+    <default class="lip_contact"><pair condim="4" friction="1.5 1.5 0.005 0.0001 0.0001" solref="{v['lip_solref']}" solimp="{v['lip_solimp']}" margin="{v['finger_margin']:.6g}"/></default>
+    <default class="floor_contact"><pair condim="3" friction="0.8 0.8 0.005 0.0001 0.0001" solref="{v['floor_solref']}" solimp="{v['floor_solimp']}" margin="{v['floor_margin']:.6g}"/></default>
   </default>
   <asset>
     <texture name="grid" type="2d" builtin="checker" rgb1="0.82 0.82 0.8" rgb2="0.7 0.7 0.68" width="256" height="256"/>

@@ -11,6 +11,28 @@
 #include "dexmpc/render/render_error.h"
 
 namespace dexmpc {
+namespace {
+
+// Throws RenderError when the current GL context cannot hold a width x height framebuffer.
+// (GL is reached through GLFW: nothing links libGL.)
+void CheckSize(int width, int height) {
+  using GetIntegerv = void (*)(unsigned, int*);
+  const auto get = reinterpret_cast<GetIntegerv>(glfwGetProcAddress("glGetIntegerv"));
+  if (!get) return;
+  int renderbuffer = 0;
+  int viewport[2] = {0, 0};
+  get(0x84E8, &renderbuffer);  // GL_MAX_RENDERBUFFER_SIZE
+  get(0x0D3A, viewport);       // GL_MAX_VIEWPORT_DIMS
+  const int max_width = std::min(renderbuffer, viewport[0]);
+  const int max_height = std::min(renderbuffer, viewport[1]);
+  if (max_width > 0 && max_height > 0 && (width > max_width || height > max_height)) {
+    throw RenderError("OffscreenRenderer: a " + std::to_string(width) + "x" +
+                      std::to_string(height) + " frame is larger than this OpenGL allows (" +
+                      std::to_string(max_width) + "x" + std::to_string(max_height) + ")");
+  }
+}
+
+}  // namespace
 
 OffscreenRenderer::OffscreenRenderer(const mjModel* m, const OffscreenSettings& settings)
     : model_(m), width_(settings.width), height_(settings.height) {
@@ -35,6 +57,7 @@ OffscreenRenderer::OffscreenRenderer(const mjModel* m, const OffscreenSettings& 
           GlfwLibrary::TakeLastError() + "); " + kDisplayHint);
     }
     MakeCurrent();
+    CheckSize(width_, height_);
 
     // mjr_makeContext sizes the offscreen buffer from the model's <visual>: raise it in a copy
     // of the model when a larger frame or other multisampling is asked for

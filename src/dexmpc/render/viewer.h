@@ -1,21 +1,22 @@
 // A live window over GLFW that draws a ViewerSource with MuJoCo's renderer and lets the user
 // drive it, like MuJoCo's simulate:
 //
-//   space            pause / resume
-//   right arrow      one step when paused (one model timestep)
-//   backspace        reset
-//   arrows, shift+right when paused   move the target in world x (left/right) and y (up/down)
-//   page up / down   move the target in world z
-//   escape           quit
-//   mouse            left drag: rotate the camera (shift: about the vertical), right drag:
-//                    translate (shift: horizontally), middle drag or wheel: zoom;
-//                    double-click (ctrl or not): select the body under the cursor (on nothing:
-//                    deselect); right double-click: look at the point under the cursor;
-//                    ctrl+left drag: rotate the selected body, ctrl+right drag: translate it
-//                    (ctrl+shift+right: horizontally) (mjvPerturb via ApplyPerturbation)
+//   space              pause / resume
+//   right arrow        when paused: one step (one model timestep); running: target +x
+//   left/right arrow   move the target along world -x / +x (shift+right: +x also when paused)
+//   up/down arrow      move the target along world +y / -y
+//   page up/down       move the target along world +z / -z
+//   backspace          reset
+//   escape             quit
+//   mouse              left drag: rotate the camera (shift: about the vertical), right drag:
+//                      translate (shift: horizontally), middle drag or wheel: zoom;
+//                      double-click (ctrl or not): select the body under the cursor (on
+//                      nothing: deselect); right double-click: look at the point under it;
+//                      ctrl+left drag: rotate the selected body, ctrl+right drag: translate it
+//                      (ctrl+shift+right: horizontally) (mjvPerturb via ApplyPerturbation)
 //
 // Needs a display (X11; headless: xvfb-run -a -s "-screen 0 1280x1024x24"). Use from the main
-// thread.
+// thread. docs/rendering.md has the details.
 #pragma once
 
 #include <exception>
