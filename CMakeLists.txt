@@ -72,7 +72,8 @@ target_include_directories(dexmpc_cli PRIVATE ${PROJECT_SOURCE_DIR})
 
 # Tests: every tests/<area>/<name>_test.cc is one executable linked to dexmpc_<area>.
 # Names ending in _scenario_test are closed-loop runs (label "scenario": release build only);
-# names ending in _thread_test also run under ThreadSanitizer (label "thread").
+# names ending in _thread_test also run under ThreadSanitizer (label "unit_thread"); names ending
+# in _display_test need an X display (label "unit_display").
 option(DEXMPC_TESTS "Build the tests" ON)
 set(DEXMPC_TEST_PATTERN "_test$" CACHE STRING "Regex: only test executables whose names match are built")
 if(DEXMPC_TESTS AND GTest_FOUND)
@@ -95,7 +96,9 @@ if(DEXMPC_TESTS AND GTest_FOUND)
       if(name MATCHES "_scenario_test$")
         set(labels scenario)
       elseif(name MATCHES "_thread_test$")
-        set(labels unit thread)
+        set(labels unit_thread)   # ctest -L is a regex: -L unit picks these too
+      elseif(name MATCHES "_display_test$")
+        set(labels unit_display)  # opens windows or GL contexts: needs an X display (xvfb-run)
       endif()
       gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST PROPERTIES LABELS "${labels}"
                            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60)

@@ -3,6 +3,7 @@
 #include <memory>
 
 #include "apps/dexmpc/commands.h"
+#include "dexmpc/experiments/video_recorder.h"
 #include "dexmpc/experiments/closed_loop.h"
 #include "apps/dexmpc/plant_factory.h"
 #include "dexmpc/planners/ilqg/ilqg_planner.h"
@@ -17,6 +18,8 @@ void AddRunCommand(CLI::App& app) {
     double latency = 0.02;
     std::string mode = "lockstep";
     int threads = 2;
+    int iterations = 0;
+    std::string video;
     PlantOptions plant;
   };
   auto o = std::make_shared<Options>();
@@ -27,10 +30,13 @@ void AddRunCommand(CLI::App& app) {
   cmd->add_option("--latency", o->latency, "lockstep: seconds from a plan's state to its use")->check(CLI::NonNegativeNumber);
   cmd->add_option("--mode", o->mode, "lockstep or realtime")->check(CLI::IsMember({"lockstep", "realtime"}));
   cmd->add_option("--threads", o->threads, "planner threads")->check(CLI::PositiveNumber);
+  cmd->add_option("--video", o->video, "write an mp4 of the world with the plan's trace (needs a display: xvfb-run)");
+  cmd->add_option("--iterations", o->iterations, "iLQG iterations per update (default: the task's)")->check(CLI::NonNegativeNumber);
   AddPlantOptions(cmd, &o->plant);
   cmd->callback([o] {
     const Task task = LoadTask(o->task);
-    const IlqgSettings settings = ReadIlqgSettings(task.model.get(), task.path);
+    IlqgSettings settings = ReadIlqgSettings(task.model.get(), task.path);
+    if (o->iterations > 0) settings.iterations = o->iterations;
     IlqgPlanner planner(task, settings, o->threads);
     AgentSettings agent_settings;
     agent_settings.mode = o->mode == "realtime" ? AgentMode::kRealTime : AgentMode::kLockstep;
@@ -41,7 +47,13 @@ void AddRunCommand(CLI::App& app) {
     loop_settings.duration = o->duration;
     loop_settings.log_dir = o->log;
     ClosedLoop loop(task, plant.get(), &agent, loop_settings);
+    std::unique_ptr<VideoRecorder> video;
+    if (!o->video.empty()) {
+      video = std::make_unique<VideoRecorder>(o->video, plant->world_model(), task.model.get());
+      loop.SetFrameSink(video.get());
+    }
     loop.Run(nullptr);
+    if (video) video->Close();
     const RunSample& last = loop.samples().back();
     std::printf("ran %s for %.2f s: %zu plans; object at %.4f %.4f %.4f; log in %s\n", o->task.c_str(),
                 o->duration, loop.updates().size(), last.truth.object_pos[0], last.truth.object_pos[1],

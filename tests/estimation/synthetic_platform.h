@@ -76,9 +76,11 @@ inline Truth Nominal(const mjModel* m) {
 
 // The test run: rest, a 5 cm lift (0.5-1.5 s), then a 2 cm-radius circle at 0.5 Hz with a yaw
 // turn of 0.3 rad/s and a 1.5 degree tilt wobble at 0.3 Hz; the arms wave around home.
-inline Script LiftAndCircle(const mjModel* m) {
+// tilt_axis: the body axis of the wobble.
+inline Script LiftAndCircle(const mjModel* m, const Eigen::Vector3d& tilt_axis = Eigen::Vector3d::UnitX()) {
   const Truth nominal = Nominal(m);
-  return [nominal](double t) {
+  const Eigen::Vector3d axis = tilt_axis.normalized();
+  return [nominal, axis](double t) {
     Truth s = nominal;
     const double lift = 0.05 * Smoothstep((t - 0.5) / 1.0);
     // the circle's phase and the yaw turn at rates that ramp in smoothly
@@ -88,7 +90,7 @@ inline Script LiftAndCircle(const mjModel* m) {
     const double yaw = 0.3 * RampedTime(t - 1.5, 1.0);
     const double tilt = Smoothstep((t - 1.5) / 1.0) * 1.5 * std::numbers::pi / 180 *
                         std::sin(2 * std::numbers::pi * 0.3 * (t - 1.5));
-    s.object_quat = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(tilt, Eigen::Vector3d::UnitX());
+    s.object_quat = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(tilt, axis);
     for (int i = 0; i < kArms; ++i) {
       for (int j = 0; j < 3; ++j) {
         s.arms[i][j] += 0.15 * std::sin(2 * std::numbers::pi * (0.4 + 0.1 * j) * t + i + 2 * j);

@@ -1,6 +1,8 @@
 #include "dexmpc/agent/agent.h"
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 
 #include "dexmpc/core/timer.h"
 
@@ -47,9 +49,17 @@ void Agent::PlanOnce(double state_time) {
     std::copy(latest_.mocap_quat.begin(), latest_.mocap_quat.end(), working_.mocap_quat.begin());
   }
   planner_->SetState(working_);
-  pending_.report = planner_->Iterate();
   pending_.state_time = state_time;
   pending_.update = ++update_count_;
+  const int iterations = std::max(1, planner_->iterations_per_update());
+  for (int i = 0; i < iterations; ++i) {
+    pending_.report = planner_->Iterate();
+    // all but the last iteration are recorded here; the last one when the plan is published
+    if (i + 1 < iterations) {
+      pending_.publish_time = NAN;
+      Record(pending_);
+    }
+  }
   planner_->GetPolicy(exchange_.back());
 }
 

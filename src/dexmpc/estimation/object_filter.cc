@@ -37,7 +37,8 @@ ObjectFilter::ObjectFilter(const Eigen::Vector3d& reference_point, const ObjectF
     : reference_point_(reference_point), settings_(settings) {
   const auto positive = [](double v) { return std::isfinite(v) && v > 0.0; };
   if (!reference_point_.allFinite()) throw std::invalid_argument("ObjectFilter: reference point is not finite");
-  if (!positive(settings_.acceleration_noise) || !positive(settings_.angular_acceleration_noise) ||
+  if (!positive(settings_.acceleration_noise) || !positive(settings_.tilt_acceleration_noise) ||
+      !positive(settings_.yaw_acceleration_noise) ||
       !positive(settings_.initial_velocity_std) || !positive(settings_.initial_angular_velocity_std) ||
       !positive(settings_.gate) || !positive(settings_.reinit_gap) ||
       !std::isfinite(settings_.max_prediction) || settings_.max_prediction < 0.0) {
@@ -85,9 +86,11 @@ ObjectFilter::Update ObjectFilter::Add(const PoseMeasurement& m) {
   f.block<3, 3>(6, 9).diagonal().setConstant(dt);
   Matrix12 q = Matrix12::Zero();
   const double qa = settings_.acceleration_noise * settings_.acceleration_noise;
-  const double qr = settings_.angular_acceleration_noise * settings_.angular_acceleration_noise;
+  const double qt = settings_.tilt_acceleration_noise * settings_.tilt_acceleration_noise;
+  const double qy = settings_.yaw_acceleration_noise * settings_.yaw_acceleration_noise;
   const double g11 = dt * dt * dt / 3.0, g12 = dt * dt / 2.0, g22 = dt;
   for (int k = 0; k < 3; ++k) {
+    const double qr = k == 2 ? qy : qt;
     q(k, k) = qa * g11;
     q(k, 3 + k) = q(3 + k, k) = qa * g12;
     q(3 + k, 3 + k) = qa * g22;

@@ -8,8 +8,10 @@
 // the world frame). Between measurements (dt = time step, I = 3x3 identity):
 //   p += v dt,   q = exp(w dt) q,   v, w constant
 //   P = F P F' + Q,  F = [I dt I 0 0; 0 I 0 0; 0 0 I dt I; 0 0 0 I]
-//   Q = diag(qa G, qr G),  G = [dt^3/3 I, dt^2/2 I; dt^2/2 I, dt I]
-// with qa = acceleration_noise^2 and qr = angular_acceleration_noise^2 (white accelerations).
+//   Q = [qa G11 I, qa G12 I, 0, 0; qa G12 I, qa G22 I, 0, 0; 0, 0, G11 Qr, G12 Qr; 0, 0, G12 Qr, G22 Qr]
+//   G11 = dt^3/3, G12 = dt^2/2, G22 = dt,   Qr = diag(qt, qt, qy) (world x, y, z)
+// with qa = acceleration_noise^2, qt = tilt_acceleration_noise^2, qy = yaw_acceleration_noise^2
+// (white accelerations).
 // A measurement is a pose (p_m of the reference point, q_m) with a 6x6 covariance Rm (from the
 // marker geometry: FitCovariance). Innovation y = (p_m - p, log(q_m q^-1)), H = [I 0 0 0; 0 0 I 0],
 //   S = H P H' + Rm,   d2 = y' S^-1 y     (squared Mahalanobis distance, 6 degrees of freedom)
@@ -26,8 +28,12 @@
 namespace dexmpc {
 
 struct ObjectFilterSettings {
-  double acceleration_noise = 0.1;          // sqrt of the white acceleration's density (m/s^2/sqrt(Hz))
-  double angular_acceleration_noise = 0.1;  // same for the angular acceleration (rad/s^2/sqrt(Hz))
+  double acceleration_noise = 0.05;         // sqrt of the white acceleration's density (m/s^2/sqrt(Hz))
+  // The same for the angular acceleration about the world's horizontal axes (tilting) and about
+  // its vertical (turning), in rad/s^2/sqrt(Hz). Tilting is filtered harder: the model's lid
+  // markers measure one tilt axis poorly (docs/estimation.md).
+  double tilt_acceleration_noise = 0.03;
+  double yaw_acceleration_noise = 0.3;
   double initial_velocity_std = 0.2;        // velocity std at (re)start (m/s)
   double initial_angular_velocity_std = 2.0;  // angular velocity std at (re)start (rad/s)
   double gate = 50.0;                       // largest accepted squared Mahalanobis distance (6 dof)

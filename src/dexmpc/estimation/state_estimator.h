@@ -67,8 +67,15 @@ struct StateEstimatorSettings {
   std::string object_marker_prefix = "object_marker";  // its marker sites: prefix + 0, 1, ...
   // The object's predicted pose seeds the labeling while its last pose is younger than this (s).
   double object_prior_max_age = 0.1;
-  // A base the whole-frame labeling misses (e.g. moved by more than labeling.prior_gate) is
-  // searched for among the free points within this distance of its estimate (m).
+  // The labeling's own outlier test, linearized, rejects true markers of a nearly collinear
+  // layout (the model's lid markers: about 1 frame in 5 loses marker 3); with a fresh
+  // prediction the object's markers it missed are then taken by nearest point within
+  // prediction_gate (m) of the predicted marker and verified by the fit's residuals.
+  bool complete_from_prediction = true;
+  double prediction_gate = 0.004;
+  // Bases (identical layouts) are labeled among the free points within this distance of their
+  // estimates (m); one not found there is searched for among all points left, and accepted
+  // unless it lies this close to another base's estimate. Must be well below the bases' spacing.
   double base_search_radius = 0.08;
   int max_points = 64;               // frame size for which nothing allocates
 };
@@ -170,8 +177,15 @@ class StateEstimator {
   struct Setup;  // what the model gives: arms, bases, layouts
   static Setup Inspect(const mjModel* m, const StateEstimatorSettings& settings);
   StateEstimator(const mjModel* m, const StateEstimatorSettings& settings, Setup setup);
-  // Looks for a base the whole-frame labeling missed among the points no body took.
-  void SearchBase(int arm, const Eigen::Ref<const Eigen::Matrix3Xd>& points);
+  // When the labeling missed some object markers (or the object), takes for each marker the
+  // nearest point within prediction_gate of where the prior puts it, fits, drops points beyond
+  // labeling.outlier_sigmas noise sigmas of the fit, and keeps the result if it has more markers.
+  void CompleteFromPrior(const Eigen::Ref<const Eigen::Matrix3Xd>& points, const RigidPose& prior,
+                         BodyLabels* labels);
+  // Labels body `body` among the points no body took yet (and, with a center, within radius
+  // of it). True, with *out set and its labels indexing `points`, when found.
+  bool LabelAmongFree(int body, const Eigen::Ref<const Eigen::Matrix3Xd>& points, const Eigen::Vector3d* center,
+                      double radius, const std::optional<RigidPose>& prior, BodyLabels* out);
 
   const mjModel* m_;
   StateEstimatorSettings settings_;
@@ -183,7 +197,6 @@ class StateEstimator {
   EstimatorStatus status_;
 
   // per-frame scratch, sized at construction.
-  std::vector<std::optional<RigidPose>> priors_;
   std::vector<BodyLabels> labels_;
   std::vector<int> point_owner_;
   Eigen::Matrix3Xd subset_;

@@ -65,58 +65,73 @@ void ClosedLoop::Sample(const Policy* policy) {
   }
 }
 
-void ClosedLoop::Run(const Script& script) {
+void ClosedLoop::Begin() {
   const mjModel* m = task_.model.get();
   if (!settings_.log_dir.empty()) {
     log_ = std::make_unique<RunLog>(settings_.log_dir, m, task_.cost, plant_->has_estimator());
   }
+  start_time_ = plant_->time();
+  next_sample_ = start_time_;
+  next_frame_ = start_time_;
+  wall_start_ = std::chrono::steady_clock::now();
+  fresh_.reserve(1024);
+}
+
+bool ClosedLoop::done() const { return plant_->time() >= start_time_ + settings_.duration - 1e-9; }
+
+void ClosedLoop::Step(const Script& script) {
   const bool real_time = agent_->settings().mode == AgentMode::kRealTime;
-  const double start = plant_->time();
-  next_sample_ = start;
-  const auto wall_start = std::chrono::steady_clock::now();
-  bool started = false;
-  std::vector<AgentUpdate> fresh;
-  fresh.reserve(1024);
-  while (plant_->time() < start + settings_.duration - 1e-9) {
-    const double t = plant_->time();
-    if (script) script(t, *this);
-    plant_->Observe(&state_);
-    if (target_mocap_ >= 0) mju_copy3(state_.mocap_pos.data() + 3 * target_mocap_, target_);
-    agent_->SetState(state_);
-    if (real_time && !started) {
-      agent_->Start();
-      started = true;
-    }
-    agent_->Tick(t);
-    const Policy* policy = agent_->policy();
-    if (log_ && settings_.log_plans && policy && policy->update() != last_logged_plan_) {
-      last_logged_plan_ = policy->update();
-      log_->WritePlan(*policy, t);
-    }
-    if (t + 1e-9 >= next_sample_) {
-      Sample(policy);
-      next_sample_ += settings_.log_period;
-    }
-    plant_->Step(policy);
-    fresh.clear();
-    agent_->TakeUpdates(&fresh);
-    for (const AgentUpdate& u : fresh) {
-      updates_.push_back(u);
-      if (log_) log_->WriteUpdate(u);
-    }
-    if (real_time) {
-      // keep simulated time on the wall clock
-      const auto due = wall_start + std::chrono::duration<double>(plant_->time() - start);
-      std::this_thread::sleep_until(due);
-    }
+  const double t = plant_->time();
+  if (script) script(t, *this);
+  plant_->Observe(&state_);
+  if (target_mocap_ >= 0) mju_copy3(state_.mocap_pos.data() + 3 * target_mocap_, target_);
+  agent_->SetState(state_);
+  if (real_time && !started_) {
+    agent_->Start();
+    started_ = true;
   }
-  if (started) agent_->Stop();
-  fresh.clear();
-  agent_->TakeUpdates(&fresh);
-  for (const AgentUpdate& u : fresh) {
+  agent_->Tick(t);
+  policy_ = agent_->policy();
+  if (log_ && settings_.log_plans && policy_ && policy_->update() != last_logged_plan_) {
+    last_logged_plan_ = policy_->update();
+    log_->WritePlan(*policy_, t);
+  }
+  if (t + 1e-9 >= next_sample_) {
+    Sample(policy_);
+    next_sample_ += settings_.log_period;
+  }
+  if (sink_ && t + 1e-9 >= next_frame_) {
+    sink_->Frame(plant_->world_data(), policy_, target_);
+    next_frame_ += sink_->frame_period();
+  }
+  plant_->Step(policy_);
+  fresh_.clear();
+  agent_->TakeUpdates(&fresh_);
+  for (const AgentUpdate& u : fresh_) {
     updates_.push_back(u);
     if (log_) log_->WriteUpdate(u);
   }
+  if (real_time) {
+    // keep simulated time on the wall clock
+    std::this_thread::sleep_until(wall_start_ + std::chrono::duration<double>(plant_->time() - start_time_));
+  }
+}
+
+void ClosedLoop::End() {
+  if (started_) agent_->Stop();
+  started_ = false;
+  fresh_.clear();
+  agent_->TakeUpdates(&fresh_);
+  for (const AgentUpdate& u : fresh_) {
+    updates_.push_back(u);
+    if (log_) log_->WriteUpdate(u);
+  }
+}
+
+void ClosedLoop::Run(const Script& script) {
+  Begin();
+  while (!done()) Step(script);
+  End();
 }
 
 }  // namespace dexmpc

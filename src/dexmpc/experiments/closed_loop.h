@@ -2,6 +2,7 @@
 // a log, and in-memory samples for metrics.
 #pragma once
 
+#include <chrono>
 #include <functional>
 #include <memory>
 #include <string>
@@ -26,6 +27,14 @@ class ClosedLoop;
 // Called once per control period before the plant steps; may change targets, push, etc.
 using Script = std::function<void(double time, ClosedLoop& loop)>;
 
+// Receives the world at a fixed rate of simulated time (for videos).
+class FrameSink {
+ public:
+  virtual ~FrameSink() = default;
+  virtual double frame_period() const = 0;
+  virtual void Frame(const mjData* world, const Policy* policy, const double target[3]) = 0;
+};
+
 class ClosedLoop {
  public:
   // Borrows the task, plant and agent for its lifetime.
@@ -33,6 +42,17 @@ class ClosedLoop {
 
   // Runs for settings.duration; lockstep or real time as the agent is set up.
   void Run(const Script& script);
+
+  // The same run in pieces (for the viewer): Begin, then Step until done(), then End.
+  void Begin();
+  void Step(const Script& script);
+  void End();
+  bool done() const;
+
+  // Frames of the world go to sink (not owned) at its frame period; nullptr: none.
+  void SetFrameSink(FrameSink* sink) { sink_ = sink; }
+  // The newest plan in force (nullptr before the first).
+  const Policy* policy() const { return policy_; }
 
   // The target position of the task's mocap body "target" (planner and world display).
   void SetTarget(const double pos[3]);
@@ -63,6 +83,13 @@ class ClosedLoop {
   std::vector<double> plan_qpos_, plan_qvel_;
   uint64_t last_logged_plan_ = 0;
   double next_sample_ = 0;
+  double start_time_ = 0;
+  double next_frame_ = 0;
+  bool started_ = false;  // real time: the planner thread runs
+  std::chrono::steady_clock::time_point wall_start_;
+  std::vector<AgentUpdate> fresh_;
+  const Policy* policy_ = nullptr;
+  FrameSink* sink_ = nullptr;
 };
 
 }  // namespace dexmpc

@@ -44,8 +44,9 @@ class Plant {
   // Applies a constant external force (N, world frame, at the body's centre of mass) to a body of
   // the world until changed; zero clears it.
   virtual void ApplyForce(int body, const double force[3]) = 0;
-  // The world model (for looking up bodies by name in scripts).
+  // The world model and its state, for scripts, videos and viewers (never for the planner).
   virtual const mjModel* world_model() const = 0;
+  virtual const mjData* world_data() const = 0;
   // True when Observe() gives an estimate rather than the true state (logs then carry both).
   virtual bool has_estimator() const { return false; }
 };

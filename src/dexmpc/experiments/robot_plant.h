@@ -40,6 +40,7 @@ class RobotPlant : public Plant {
   void MoveBase(int arm, const double pos[3], const double quat[4]) override;
   void ApplyForce(int body, const double force[3]) override;
   const mjModel* world_model() const override { return world_.model(); }
+  const mjData* world_data() const override { return world_.data(); }
 
   SimulatedWorld& world() { return world_; }
   SimulatedPhantom& phantom() { return phantom_; }

@@ -25,6 +25,7 @@ class TorquePlant : public Plant {
   void MoveBase(int arm, const double pos[3], const double quat[4]) override;
   void ApplyForce(int body, const double force[3]) override;
   const mjModel* world_model() const override { return m_.get(); }
+  const mjData* world_data() const override { return d_.get(); }
 
   const mjModel* model() const { return m_.get(); }
   mjData* data() { return d_.get(); }

@@ -36,6 +36,8 @@ class Planner {
   virtual void AllocatePolicy(Policy* policy) const = 0;
   // Forgets the warm start.
   virtual void Reset() = 0;
+  // How many iterations the agent runs per update (each from the same state).
+  virtual int iterations_per_update() const { return 1; }
 };
 
 }  // namespace dexmpc

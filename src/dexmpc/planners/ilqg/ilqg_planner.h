@@ -28,6 +28,7 @@ class IlqgPlanner : public Planner {
   void GetPolicy(Policy* policy) const override;
   void AllocatePolicy(Policy* policy) const override;
   void Reset() override;
+  int iterations_per_update() const override { return settings_.iterations; }
 
   const mjModel* model() const { return model_.get(); }
   const IlqgSettings& settings() const { return settings_; }

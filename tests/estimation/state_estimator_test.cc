@@ -1,0 +1,451 @@
+// The estimator hub on synthetic sensor data from the planning model's kinematics: encoders
+// quantized with the nominal calibration, motion capture with noise, 11 ms delay, occlusion
+// bursts and spurious points. The object is tracked through a lift and a circle, through a 50 ms
+// occlusion, a moved base is re-acquired, and non-finite input never reaches the state.
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <numbers>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "dexmpc/core/error.h"
+#include "dexmpc/estimation/rotation.h"
+#include "dexmpc/estimation/state_estimator.h"
+#include "synthetic_platform.h"
+
+namespace dexmpc {
+namespace {
+
+using testing_support::Encoders;
+using testing_support::kArms;
+using testing_support::kTask;
+using testing_support::Nominal;
+using testing_support::Script;
+using testing_support::SizeState;
+using testing_support::SyntheticMocap;
+using testing_support::SyntheticMocapSettings;
+using testing_support::Truth;
+
+constexpr double kDegree = std::numbers::pi / 180;
+
+struct Model {
+  ModelPtr m = LoadModel(kTask);
+  int object_qpos = m->jnt_qposadr[mj_name2id(m.get(), mjOBJ_JOINT, "object")];
+  int object_dof = m->jnt_dofadr[mj_name2id(m.get(), mjOBJ_JOINT, "object")];
+  int BaseMocap(int arm) const {
+    return m->body_mocapid[mj_name2id(m.get(), mjOBJ_BODY, ("arm" + std::to_string(arm) + "_base").c_str())];
+  }
+  int ArmQpos(int arm, int j) const {
+    return m->jnt_qposadr[mj_name2id(m.get(), mjOBJ_JOINT, SyntheticMocap::JointName(arm, j).c_str())];
+  }
+};
+
+Eigen::Vector3d ObjectPos(const Model& model, const PlannerState& s) {
+  return Eigen::Vector3d(s.state.data() + model.object_qpos);
+}
+Eigen::Quaterniond ObjectQuat(const Model& model, const PlannerState& s) {
+  return QuatFromMj(s.state.data() + model.object_qpos + 3);
+}
+
+// Runs the sensors and the estimator at 1 kHz for `duration` s; every 10 ms estimates and calls
+// evaluate(t, truth at t, estimate).
+template <typename Evaluate>
+void Simulate(const Model& model, StateEstimator* estimator, SyntheticMocap* mocap, const Script& script,
+              double duration, Evaluate evaluate) {
+  PlannerState estimate;
+  SizeState(model.m.get(), &estimate);
+  MocapFrame frame;
+  const int steps = static_cast<int>(std::lround(duration / 0.001));
+  for (int k = 0; k <= steps; ++k) {
+    const double t = 0.001 * k;
+    const Truth truth = script(t);
+    for (int arm = 0; arm < kArms; ++arm) {
+      ASSERT_EQ(estimator->AddEncoders(arm, Encoders(truth, arm, t)), InputStatus::kAccepted);
+    }
+    mocap->Capture(t, script);
+    while (mocap->Poll(t, &frame)) ASSERT_EQ(estimator->AddMocapFrame(frame), InputStatus::kAccepted);
+    if (k % 10 == 0) {
+      estimator->Estimate(t, &estimate);
+      evaluate(t, truth, estimate);
+    }
+  }
+}
+
+// Root mean square and largest error of the object and arms over a run.
+struct Errors {
+  double position2 = 0, angle2 = 0, velocity2 = 0;
+  double max_position = 0, max_angle = 0, max_counts = 0;
+  int n = 0;
+  double position_rms() const { return std::sqrt(position2 / n); }
+  double angle_rms() const { return std::sqrt(angle2 / n); }
+  double velocity_rms() const { return std::sqrt(velocity2 / n); }
+};
+
+void Accumulate(const Model& model, const Script& script, double t, const Truth& truth, const PlannerState& s,
+                Errors* e) {
+  const double position = (ObjectPos(model, s) - truth.object_pos).norm();
+  const double angle = AngleBetween(ObjectQuat(model, s), truth.object_quat);
+  const double h = 1e-4;
+  const Eigen::Vector3d velocity = (script(t + h).object_pos - script(t - h).object_pos) / (2 * h);
+  const Eigen::Vector3d estimated_velocity(s.state.data() + model.m->nq + model.object_dof);
+  e->position2 += position * position;
+  e->angle2 += angle * angle;
+  e->velocity2 += (estimated_velocity - velocity).squaredNorm();
+  e->max_position = std::max(e->max_position, position);
+  e->max_angle = std::max(e->max_angle, angle);
+  for (int arm = 0; arm < kArms; ++arm) {
+    JointArray q;
+    for (int j = 0; j < 3; ++j) q[j] = s.state[model.ArmQpos(arm, j)];
+    const JointArray p = ToPhantomJoints(q), p_true = ToPhantomJoints(truth.arms[arm]);
+    const ArmCalibration c = PlatformCalibration(arm);
+    for (int j = 0; j < 3; ++j) {
+      e->max_counts = std::max(e->max_counts, std::abs(p[j] - p_true[j]) * c[j].CountsPerRadian());
+    }
+  }
+  ++e->n;
+}
+
+TEST(StateEstimator, FindsTheModelsArmsObjectAndBases) {
+  const Model model;
+  StateEstimator estimator(model.m.get());
+  EXPECT_EQ(estimator.num_arms(), 4);
+  const MarkerLabeler& labeler = estimator.labeler();
+  ASSERT_EQ(labeler.num_bodies(), 5);
+  EXPECT_EQ(labeler.layout(0).name, "object");
+  EXPECT_EQ(labeler.layout(0).points.cols(), 4);
+  EXPECT_NEAR(labeler.layout(0).points(2, 0), 0.063, 1e-12);  // on the lid, body frame
+  for (int i = 0; i < 4; ++i) {
+    EXPECT_EQ(labeler.layout(1 + i).name, "arm" + std::to_string(i) + "_base");
+    EXPECT_EQ(labeler.layout(1 + i).points.cols(), 3);
+    EXPECT_TRUE(estimator.status().bases[i].has_markers);
+    EXPECT_FALSE(estimator.status().bases[i].seen);
+  }
+  // nothing seen yet: not ready, the bases at the model's poses, the object at qpos0
+  PlannerState s;
+  SizeState(model.m.get(), &s);
+  EXPECT_FALSE(estimator.Estimate(0.0, &s));
+  EXPECT_EQ(estimator.status().object.age, std::numeric_limits<double>::infinity());
+  for (int i = 0; i < 4; ++i) {
+    const Truth nominal = Nominal(model.m.get());
+    EXPECT_LT((Eigen::Vector3d(s.mocap_pos.data() + 3 * model.BaseMocap(i)) - nominal.base_pos[i]).norm(), 1e-12);
+  }
+  EXPECT_DOUBLE_EQ(ObjectPos(model, s).z(), model.m->qpos0[model.object_qpos + 2]);
+}
+
+TEST(StateEstimator, ModelErrorsNameTheProblem) {
+  const Model model;
+  StateEstimatorSettings s;
+  s.object_marker_prefix = "lid_marker";
+  try {
+    StateEstimator estimator(model.m.get(), s);
+    FAIL() << "no object markers, no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("lid_marker0"), std::string::npos) << e.what();
+  }
+  s = {};
+  s.object_joint = "arm0_yaw";
+  EXPECT_THROW(StateEstimator(model.m.get(), s), InputError);  // not a free joint
+  s = {};
+  s.calibration.resize(2);
+  EXPECT_THROW(StateEstimator(model.m.get(), s), std::invalid_argument);  // 2 calibrations, 4 arms
+  StateEstimator estimator(model.m.get());
+  EXPECT_THROW(estimator.AddEncoders(4, EncoderSample{}), std::out_of_range);
+  PlannerState wrong;
+  EXPECT_THROW(estimator.Estimate(0.0, &wrong), std::invalid_argument);
+}
+
+TEST(StateEstimator, TracksTheLiftAndCircle) {
+  const Model model;
+  const Script script = testing_support::LiftAndCircle(model.m.get());
+  SyntheticMocap mocap(model.m.get(), SyntheticMocapSettings{});
+  StateEstimator estimator(model.m.get());
+  Errors errors, circle;
+  Simulate(model, &estimator, &mocap, script, 6.0, [&](double t, const Truth& truth, const PlannerState& s) {
+    if (t < 0.3) return;  // the filter's start
+    Accumulate(model, script, t, truth, s, &errors);
+    if (t >= 2.0) Accumulate(model, script, t, truth, s, &circle);
+    EXPECT_TRUE(estimator.status().ready);
+  });
+  std::printf("object position rms %.3f mm (max %.3f), orientation rms %.3f deg (max %.3f), velocity rms %.1f mm/s, "
+              "arms max %.2f counts; circle only: %.3f mm, %.3f deg\n",
+              1e3 * errors.position_rms(), 1e3 * errors.max_position, errors.angle_rms() / kDegree,
+              errors.max_angle / kDegree, 1e3 * errors.velocity_rms(), errors.max_counts, 1e3 * circle.position_rms(),
+              circle.angle_rms() / kDegree);
+  EXPECT_LT(errors.position_rms(), 0.001);
+  EXPECT_LT(errors.max_position, 0.003);
+  EXPECT_LT(errors.angle_rms(), 1.0 * kDegree);
+  EXPECT_LT(errors.velocity_rms(), 0.02);
+  EXPECT_LE(errors.max_counts, 2.0);
+  EXPECT_GT(estimator.status().frames_accepted, 1400);
+  EXPECT_EQ(estimator.status().frames_rejected, 0);
+  for (int i = 0; i < 4; ++i) {
+    // still bases: averaged to well below the per-frame noise
+    const Truth nominal = Nominal(model.m.get());
+    EXPECT_LT((estimator.base(i).position() - nominal.base_pos[i]).norm(), 0.0002);
+    EXPECT_LT(AngleBetween(estimator.base(i).orientation(), nominal.base_quat[i]), 0.2 * kDegree);
+    EXPECT_EQ(estimator.status().bases[i].num_moves, 0);
+  }
+}
+
+TEST(StateEstimator, LatencyCompensationMatters) {
+  // the same run (noise-free), estimated as if frames were not delayed: the estimate lags the
+  // moving object by the 11 ms.
+  const Model model;
+  const Script script = testing_support::LiftAndCircle(model.m.get());
+  const auto run = [&](double assumed_latency) {
+    SyntheticMocapSettings clean;  // no noise: the lag alone
+    clean.noise = 0;
+    clean.occlusion_probability = 0;
+    SyntheticMocap mocap(model.m.get(), clean);
+    StateEstimatorSettings settings;
+    settings.assumed_latency = assumed_latency;
+    StateEstimator estimator(model.m.get(), settings);
+    Errors circle;
+    Simulate(model, &estimator, &mocap, script, 5.0, [&](double t, const Truth& truth, const PlannerState& s) {
+      if (t >= 2.0) Accumulate(model, script, t, truth, s, &circle);
+    });
+    return circle.position_rms();
+  };
+  const double compensated = run(0.011), uncompensated = run(0.0);
+  std::printf("circle position rms: %.3f mm compensated, %.3f mm assuming no delay\n", 1e3 * compensated,
+              1e3 * uncompensated);
+  EXPECT_LT(compensated, 0.5 * uncompensated);
+}
+
+TEST(StateEstimator, HoldsThroughA50msOcclusion) {
+  const Model model;
+  const Script script = testing_support::LiftAndCircle(model.m.get());
+  SyntheticMocap mocap(model.m.get(), SyntheticMocapSettings{});
+  mocap.Hide(3.0, 3.05, "object_marker");
+  StateEstimator estimator(model.m.get());
+  double worst = 0, oldest = 0;
+  bool reacquired = false;
+  Simulate(model, &estimator, &mocap, script, 3.5, [&](double t, const Truth& truth, const PlannerState& s) {
+    if (t < 3.0) return;
+    const ObjectEstimatorStatus& object = estimator.status().object;
+    if (t <= 3.08) {
+      worst = std::max(worst, (ObjectPos(model, s) - truth.object_pos).norm());
+      oldest = std::max(oldest, object.age);
+    }
+    if (t >= 3.1) {
+      reacquired = reacquired || (object.found_in_last_frame && object.age < 0.02);
+      EXPECT_LT((ObjectPos(model, s) - truth.object_pos).norm(), 0.003) << t;
+    }
+  });
+  std::printf("50 ms occlusion: largest error %.3f mm, oldest pose %.1f ms\n", 1e3 * worst, 1e3 * oldest);
+  EXPECT_LT(worst, 0.003);
+  EXPECT_GT(oldest, 0.05);  // the occlusion was noticed: the pose aged
+  EXPECT_TRUE(reacquired);
+}
+
+TEST(StateEstimator, ReacquiresAMovedBase) {
+  // at 2 s the base of arm 1 is moved by 2 cm and turned by 10 degrees (and its arm with it).
+  const Model model;
+  const Script circle = testing_support::LiftAndCircle(model.m.get());
+  const Truth nominal = Nominal(model.m.get());
+  const Eigen::Vector3d moved_pos = nominal.base_pos[1] + Eigen::Vector3d(0.012, -0.016, 0.0);
+  const Eigen::Quaterniond moved_quat = Eigen::AngleAxisd(10 * kDegree, Eigen::Vector3d::UnitZ()) * nominal.base_quat[1];
+  const Script script = [&](double t) {
+    Truth truth = circle(t);
+    if (t >= 2.0) {
+      truth.base_pos[1] = moved_pos;
+      truth.base_quat[1] = moved_quat;
+    }
+    return truth;
+  };
+  SyntheticMocap mocap(model.m.get(), SyntheticMocapSettings{});
+  StateEstimator estimator(model.m.get());
+  double settled_at = -1, worst_after = 0, worst_other = 0;
+  Simulate(model, &estimator, &mocap, script, 3.0, [&](double t, const Truth&, const PlannerState& s) {
+    const int mocap_id = model.BaseMocap(1);
+    const Eigen::Vector3d pos(s.mocap_pos.data() + 3 * mocap_id);
+    const Eigen::Quaterniond quat = QuatFromMj(s.mocap_quat.data() + 4 * mocap_id);
+    const bool good = (pos - moved_pos).norm() < 0.0005 && AngleBetween(quat, moved_quat) < 0.5 * kDegree;
+    if (t >= 2.0 && settled_at < 0 && good) settled_at = t;
+    if (t >= 2.5) worst_after = std::max(worst_after, (pos - moved_pos).norm());
+    for (const int other : {0, 2, 3}) {
+      const Eigen::Vector3d p(s.mocap_pos.data() + 3 * model.BaseMocap(other));
+      worst_other = std::max(worst_other, (p - nominal.base_pos[other]).norm());
+    }
+  });
+  std::printf("moved base re-estimated %.0f ms after the move\n", 1e3 * (settled_at - 2.0));
+  ASSERT_GT(settled_at, 0.0) << "the moved base was never re-estimated";
+  EXPECT_LT(settled_at - 2.0, 0.5);
+  EXPECT_LT(worst_after, 0.0005);
+  EXPECT_LT(worst_other, 0.001);  // the other bases stayed where they are
+  EXPECT_EQ(estimator.status().bases[1].num_moves, 1);
+  EXPECT_TRUE(estimator.status().bases[1].found_in_last_frame);
+  EXPECT_LT(AngleBetween(estimator.base(1).orientation(), moved_quat), 0.3 * kDegree);
+}
+
+TEST(StateEstimator, FindsBasesAwayFromTheirModelPoses) {
+  // the bases stand 3-5 cm and up to 15 degrees from where the model puts them (beyond the
+  // labeling's prior gate): they are found by the search around their poses.
+  const Model model;
+  const Script circle = testing_support::LiftAndCircle(model.m.get());
+  const Script script = [&](double t) {
+    Truth truth = circle(t);
+    for (int i = 0; i < kArms; ++i) {
+      truth.base_pos[i] += Eigen::Vector3d(0.03 * std::cos(i), 0.03 * std::sin(i), 0.0) * (1 + 0.2 * i);
+      truth.base_quat[i] = Eigen::AngleAxisd((5 + 3 * i) * kDegree, Eigen::Vector3d::UnitZ()) * truth.base_quat[i];
+    }
+    return truth;
+  };
+  SyntheticMocap mocap(model.m.get(), SyntheticMocapSettings{});
+  StateEstimator estimator(model.m.get());
+  Simulate(model, &estimator, &mocap, script, 0.5, [](double, const Truth&, const PlannerState&) {});
+  const Truth truth = script(0.5);
+  for (int i = 0; i < kArms; ++i) {
+    EXPECT_TRUE(estimator.status().bases[i].seen) << i;
+    EXPECT_LT((estimator.base(i).position() - truth.base_pos[i]).norm(), 0.0005) << i;
+    EXPECT_LT(AngleBetween(estimator.base(i).orientation(), truth.base_quat[i]), 0.5 * kDegree) << i;
+  }
+}
+
+TEST(StateEstimator, ReacquiresAnObjectThatJumped) {
+  // the object is knocked 4 cm sideways between two frames: the filter gates the poses out at
+  // first (max_rejections), then restarts from them.
+  const Model model;
+  const Script rest = testing_support::LiftAndCircle(model.m.get());
+  const Script script = [&](double t) {
+    Truth truth = rest(std::min(t, 0.4));
+    if (t >= 1.0) truth.object_pos += Eigen::Vector3d(0.04, 0.0, 0.0);
+    return truth;
+  };
+  SyntheticMocap mocap(model.m.get(), SyntheticMocapSettings{});
+  StateEstimator estimator(model.m.get());
+  double within_3mm = -1, within_1mm = -1;
+  Simulate(model, &estimator, &mocap, script, 1.5, [&](double t, const Truth& truth, const PlannerState& s) {
+    const double error = (ObjectPos(model, s) - truth.object_pos).norm();
+    if (t >= 1.0 && within_3mm < 0 && error < 0.003) within_3mm = t;
+    if (t >= 1.0 && within_1mm < 0 && error < 0.001) within_1mm = t;
+    if (within_1mm > 0 && t > within_1mm + 0.1) EXPECT_LT(error, 0.0025) << t;  // and stays
+  });
+  std::printf("object jump: within 3 mm after %.0f ms, within 1 mm after %.0f ms\n", 1e3 * (within_3mm - 1.0),
+              1e3 * (within_1mm - 1.0));
+  ASSERT_GT(within_3mm, 0.0);
+  ASSERT_GT(within_1mm, 0.0);
+  // 11 ms delay, 9 frames gated out (38 ms), then a restart from single poses
+  EXPECT_LT(within_3mm - 1.0, 0.08);
+  EXPECT_LT(within_1mm - 1.0, 0.3);
+  EXPECT_GT(estimator.status().object.num_rejected, 0);
+}
+
+TEST(StateEstimator, UsesTheCaptureClockWhenConfigured) {
+  // the tracker stamps frames on its own clock, 50 s ahead; configured with that offset the
+  // estimator tracks as well as from arrival times.
+  const Model model;
+  const Script script = testing_support::LiftAndCircle(model.m.get());
+  SyntheticMocapSettings mocap_settings;
+  mocap_settings.latency = 0.02;
+  SyntheticMocap mocap(model.m.get(), mocap_settings);
+  StateEstimatorSettings settings;
+  settings.mocap_timing = MocapTiming::kCaptureTime;
+  settings.capture_clock_offset = 50.0;
+  settings.assumed_latency = 0.0;  // not used in this mode
+  StateEstimator estimator(model.m.get(), settings);
+  Errors errors;
+  PlannerState estimate;
+  SizeState(model.m.get(), &estimate);
+  MocapFrame frame;
+  for (int k = 0; k <= 4000; ++k) {
+    const double t = 0.001 * k;
+    const Truth truth = script(t);
+    for (int arm = 0; arm < kArms; ++arm) estimator.AddEncoders(arm, Encoders(truth, arm, t));
+    mocap.Capture(t, script);
+    while (mocap.Poll(t, &frame)) {
+      frame.capture_time += 50.0;  // stamped on the tracker's clock
+      ASSERT_EQ(estimator.AddMocapFrame(frame), InputStatus::kAccepted);
+      EXPECT_NEAR(estimator.status().last_frame_time, frame.capture_time - 50.0, 1e-9);
+    }
+    if (k % 10 == 0 && t >= 2.0) {
+      estimator.Estimate(t, &estimate);
+      Accumulate(model, script, t, truth, estimate, &errors);
+    }
+  }
+  std::printf("capture-clock timing, 20 ms delay: position rms %.3f mm\n", 1e3 * errors.position_rms());
+  EXPECT_LT(errors.position_rms(), 0.001);
+}
+
+TEST(StateEstimator, RejectsNonFiniteInput) {
+  const Model model;
+  const Script script = testing_support::LiftAndCircle(model.m.get());
+  SyntheticMocap mocap(model.m.get(), SyntheticMocapSettings{});
+  StateEstimator estimator(model.m.get());
+  Simulate(model, &estimator, &mocap, script, 0.5, [](double, const Truth&, const PlannerState&) {});
+  PlannerState before, after;
+  SizeState(model.m.get(), &before);
+  SizeState(model.m.get(), &after);
+  ASSERT_TRUE(estimator.Estimate(0.5, &before));
+  const int accepted = estimator.status().frames_accepted;
+
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  MocapFrame frame;
+  mocap.Capture(0.6, script);
+  ASSERT_TRUE(mocap.Poll(0.6, &frame));
+  MocapFrame bad = frame;
+  bad.points[0].y() = nan;
+  EXPECT_EQ(estimator.AddMocapFrame(bad), InputStatus::kNonFinite);
+  bad = frame;
+  bad.arrival_time = nan;
+  EXPECT_EQ(estimator.AddMocapFrame(bad), InputStatus::kNonFinite);
+  bad = frame;
+  bad.capture_time = inf;
+  EXPECT_EQ(estimator.AddMocapFrame(bad), InputStatus::kNonFinite);
+  bad = frame;
+  bad.arrival_time = 0.1;  // before frames already taken
+  EXPECT_EQ(estimator.AddMocapFrame(bad), InputStatus::kOutOfOrder);
+  EXPECT_EQ(estimator.status().frames_rejected, 4);
+  EXPECT_EQ(estimator.status().last_frame_input, InputStatus::kOutOfOrder);
+  EXPECT_EQ(estimator.status().frames_accepted, accepted);
+
+  EncoderSample sample = Encoders(script(0.5), 0, nan);
+  EXPECT_EQ(estimator.AddEncoders(0, sample), InputStatus::kNonFinite);
+  sample.time = inf;
+  EXPECT_EQ(estimator.AddEncoders(0, sample), InputStatus::kNonFinite);
+  sample.time = 0.2;
+  EXPECT_EQ(estimator.AddEncoders(0, sample), InputStatus::kOutOfOrder);
+  sample.time = 0.5;
+  EXPECT_EQ(estimator.AddEncoders(0, sample), InputStatus::kDuplicate);
+  EXPECT_EQ(estimator.status().arms[0].last_input, InputStatus::kDuplicate);
+
+  // nothing of it reached the state
+  ASSERT_TRUE(estimator.Estimate(0.5, &after));
+  EXPECT_EQ(before.state, after.state);
+  EXPECT_EQ(before.mocap_pos, after.mocap_pos);
+  EXPECT_TRUE(IsFinite(after.state.data(), static_cast<int>(after.state.size())));
+  // a non-finite time leaves the output alone
+  PlannerState untouched = after;
+  EXPECT_FALSE(estimator.Estimate(nan, &untouched));
+  EXPECT_EQ(untouched.state, after.state);
+  EXPECT_EQ(untouched.time, after.time);
+}
+
+TEST(StateEstimator, LeavesOtherMocapBodiesAndJointsAlone) {
+  const Model model;
+  const Script script = testing_support::LiftAndCircle(model.m.get());
+  SyntheticMocap mocap(model.m.get(), SyntheticMocapSettings{});
+  StateEstimator estimator(model.m.get());
+  Simulate(model, &estimator, &mocap, script, 0.3, [](double, const Truth&, const PlannerState&) {});
+  PlannerState s;
+  SizeState(model.m.get(), &s);
+  const int target = model.m->body_mocapid[mj_name2id(model.m.get(), mjOBJ_BODY, "target")];
+  ASSERT_GE(target, 0);
+  s.mocap_pos[3 * target + 2] = 0.123;
+  s.mocap_quat[4 * target] = 0.5;
+  ASSERT_TRUE(estimator.Estimate(0.3, &s));
+  EXPECT_EQ(s.mocap_pos[3 * target + 2], 0.123);
+  EXPECT_EQ(s.mocap_quat[4 * target], 0.5);
+  EXPECT_DOUBLE_EQ(s.time, 0.3);
+  // the arms from the encoders, the object from the mocap
+  const Truth truth = script(0.3);
+  EXPECT_NEAR(s.state[model.ArmQpos(2, 1)], truth.arms[2][1], 0.001);
+  EXPECT_LT((ObjectPos(model, s) - truth.object_pos).norm(), 0.002);
+}
+
+}  // namespace
+}  // namespace dexmpc
