@@ -10,5 +10,6 @@ void AddPlanCommand(CLI::App& app);
 void AddRunCommand(CLI::App& app);
 void AddExperimentCommand(CLI::App& app);
 void AddReportCommand(CLI::App& app);
+void AddViewCommand(CLI::App& app);
 
 }  // namespace dexmpc

@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
   dexmpc::AddRunCommand(app);
   dexmpc::AddExperimentCommand(app);
   dexmpc::AddReportCommand(app);
+  dexmpc::AddViewCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

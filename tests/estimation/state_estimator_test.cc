@@ -174,6 +174,7 @@ TEST(StateEstimator, TracksTheLiftAndCircle) {
               1e3 * errors.position_rms(), 1e3 * errors.max_position, errors.angle_rms() / kDegree,
               errors.max_angle / kDegree, 1e3 * errors.velocity_rms(), errors.max_counts, 1e3 * circle.position_rms(),
               circle.angle_rms() / kDegree);
+  std::printf("object poses rejected by the gate: %d\n", estimator.status().object.num_rejected);
   EXPECT_LT(errors.position_rms(), 0.001);
   EXPECT_LT(errors.max_position, 0.003);
   EXPECT_LT(errors.angle_rms(), 1.0 * kDegree);
@@ -181,6 +182,7 @@ TEST(StateEstimator, TracksTheLiftAndCircle) {
   EXPECT_LE(errors.max_counts, 2.0);
   EXPECT_GT(estimator.status().frames_accepted, 1400);
   EXPECT_EQ(estimator.status().frames_rejected, 0);
+  EXPECT_LE(estimator.status().object.num_rejected, 2);  // the gate passes true poses
   for (int i = 0; i < 4; ++i) {
     // still bases: averaged to well below the per-frame noise
     const Truth nominal = Nominal(model.m.get());
@@ -322,7 +324,9 @@ TEST(StateEstimator, ReacquiresAnObjectThatJumped) {
     const double error = (ObjectPos(model, s) - truth.object_pos).norm();
     if (t >= 1.0 && within_3mm < 0 && error < 0.003) within_3mm = t;
     if (t >= 1.0 && within_1mm < 0 && error < 0.001) within_1mm = t;
-    if (within_1mm > 0 && t > within_1mm + 0.1) EXPECT_LT(error, 0.0025) << t;  // and stays
+    if (within_1mm > 0 && t > within_1mm + 0.1) {
+      EXPECT_LT(error, 0.0025) << t;  // and stays there
+    }
   });
   std::printf("object jump: within 3 mm after %.0f ms, within 1 mm after %.0f ms\n", 1e3 * (within_3mm - 1.0),
               1e3 * (within_1mm - 1.0));

@@ -63,11 +63,11 @@ void WriteLatencyLog(const std::string& path, const LatencyLog& log) {
   while (a < na || b < nb) {
     if (b >= nb || (a < na && log.tip_time[a] <= log.mocap_time[b])) {
       const Eigen::Vector3d& p = log.tip[a];
-      std::fprintf(f, "%.9g,%.9g,%.9g,%.9g,nan,nan,nan\n", log.tip_time[a], p.x(), p.y(), p.z());
+      std::fprintf(f, "%.9f,%.9g,%.9g,%.9g,nan,nan,nan\n", log.tip_time[a], p.x(), p.y(), p.z());
       ++a;
     } else {
       const Eigen::Vector3d& p = log.mocap_point[b];
-      std::fprintf(f, "%.9g,nan,nan,nan,%.9g,%.9g,%.9g\n", log.mocap_time[b], p.x(), p.y(), p.z());
+      std::fprintf(f, "%.9f,nan,nan,nan,%.9g,%.9g,%.9g\n", log.mocap_time[b], p.x(), p.y(), p.z());
       ++b;
     }
   }

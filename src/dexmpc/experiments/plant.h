@@ -47,6 +47,8 @@ class Plant {
   // The world model and its state, for scripts, videos and viewers (never for the planner).
   virtual const mjModel* world_model() const = 0;
   virtual const mjData* world_data() const = 0;
+  // Mutable world state, for a viewer's mouse perturbations only.
+  virtual mjData* mutable_world_data() = 0;
   // True when Observe() gives an estimate rather than the true state (logs then carry both).
   virtual bool has_estimator() const { return false; }
 };

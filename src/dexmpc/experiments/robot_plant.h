@@ -41,6 +41,7 @@ class RobotPlant : public Plant {
   void ApplyForce(int body, const double force[3]) override;
   const mjModel* world_model() const override { return world_.model(); }
   const mjData* world_data() const override { return world_.data(); }
+  mjData* mutable_world_data() override { return world_.mutable_data(); }
 
   SimulatedWorld& world() { return world_; }
   SimulatedPhantom& phantom() { return phantom_; }

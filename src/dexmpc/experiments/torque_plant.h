@@ -26,6 +26,7 @@ class TorquePlant : public Plant {
   void ApplyForce(int body, const double force[3]) override;
   const mjModel* world_model() const override { return m_.get(); }
   const mjData* world_data() const override { return d_.get(); }
+  mjData* mutable_world_data() override { return d_.get(); }
 
   const mjModel* model() const { return m_.get(); }
   mjData* data() { return d_.get(); }
