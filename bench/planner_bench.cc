@@ -68,7 +68,9 @@ BENCHMARK(BM_TransitionFD)->Unit(benchmark::kMillisecond);
 void BM_IlqgIteration(benchmark::State& bench) {
   LiftFixture& f = Fixture();
   const int threads = static_cast<int>(bench.range(0));
-  IlqgPlanner planner(f.task, ReadIlqgSettings(f.task.model.get(), f.task.path), threads);
+  IlqgSettings settings = ReadIlqgSettings(f.task.model.get(), f.task.path);
+  settings.derivative_skip = static_cast<int>(bench.range(1));
+  IlqgPlanner planner(f.task, settings, threads);
   planner.SetState(f.state);
   for (int i = 0; i < 3; ++i) planner.Iterate();
   PlannerTimes sum;
@@ -88,7 +90,14 @@ void BM_IlqgIteration(benchmark::State& bench) {
   bench.counters["forward_ms"] = sum.forward / n;
   bench.counters["total_ms"] = sum.total / n;
 }
-BENCHMARK(BM_IlqgIteration)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+// arguments: threads, derivative_skip
+BENCHMARK(BM_IlqgIteration)
+    ->ArgNames({"threads", "skip"})
+    ->Args({1, 1})
+    ->Args({2, 1})
+    ->Args({2, 4})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 }  // namespace
 }  // namespace dexmpc

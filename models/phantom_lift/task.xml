@@ -48,5 +48,7 @@
     <numeric name="planner:horizon" data="30"/>
     <!-- sphere-cylinder contacts go through MPR: finite differences need a tight tolerance -->
     <numeric name="planner:mpr_tolerance" data="1e-12"/>
+    <!-- differentiate every 4th knot and interpolate: 9 of 31 derivative evaluations -->
+    <numeric name="planner:derivative_skip" data="4"/>
   </custom>
 </mujoco>

@@ -1,7 +1,6 @@
 // Latency calibration: the fingertip marker predicted from (quantized, offset) encoders against
 // the same marker in the motion capture, delayed by 5, 11 and 20 ms; the log round trip; errors.
 #include <cmath>
-#include <cstdlib>
 #include <cstdio>
 #include <fstream>
 #include <numbers>
@@ -19,16 +18,16 @@ namespace {
 
 using namespace testing_support;
 
-// The object rests; arm 0 moves its tip around (several incommensurate frequencies, so that the
-// correlation has one clear peak); the other arms stand still.
+// The object rests; arm 0 moves its tip briskly (0.3-2 Hz, incommensurate frequencies, so that
+// the correlation has one clear peak; up to ~0.3 m/s); the other arms stand still.
 Script WavingArm(const mjModel* m) {
   const Truth nominal = Nominal(m);
   return [nominal](double t) {
     Truth s = nominal;
     const double two_pi = 2 * std::numbers::pi;
-    s.arms[0][0] += 0.25 * std::sin(two_pi * 0.37 * t) + 0.08 * std::sin(two_pi * 1.3 * t + 1);
-    s.arms[0][1] += 0.15 * std::sin(two_pi * 0.53 * t + 2) + 0.05 * std::sin(two_pi * 1.7 * t);
-    s.arms[0][2] += 0.20 * std::sin(two_pi * 0.29 * t + 0.5) + 0.05 * std::sin(two_pi * 2.1 * t + 3);
+    s.arms[0][0] += 0.25 * std::sin(two_pi * 0.37 * t) + 0.16 * std::sin(two_pi * 1.3 * t + 1);
+    s.arms[0][1] += 0.15 * std::sin(two_pi * 0.53 * t + 2) + 0.10 * std::sin(two_pi * 1.7 * t);
+    s.arms[0][2] += 0.20 * std::sin(two_pi * 0.29 * t + 0.5) + 0.10 * std::sin(two_pi * 2.1 * t + 3);
     return s;
   };
 }
@@ -53,7 +52,7 @@ LatencyLog Record(const mjModel* m, double latency, double seconds, bool with_es
     const double t = 0.001 * k;
     const Truth truth = script(t);
     EncoderSample sample = Encoders(truth, 0, t);
-    for (auto& c : sample.counts) c += std::getenv("NOOFF") ? 0 : 40;
+    for (auto& c : sample.counts) c += 40;
     EXPECT_TRUE(recorder.AddEncoders(sample));
     mocap.Capture(t, script);
     while (mocap.Poll(t, &frame)) {
@@ -75,10 +74,7 @@ TEST_P(LatencyCalibrationTest, FindsTheMocapDelay) {
   const ModelPtr m = LoadModel(kTask);
   const double latency = GetParam();
   const LatencyLog log = Record(m.get(), latency, 8.0, /*with_estimator=*/true);
-  LatencyCalibrationSettings cs;
-  if (std::getenv("MEAN")) cs.latency.detrend = Detrend::kRemoveMean;
-  if (std::getenv("GRID")) cs.latency.grid_step = std::atof(std::getenv("GRID"));
-  const LatencyCalibration result = CalibrateLatency(log, cs);
+  const LatencyCalibration result = CalibrateLatency(log);
   std::printf("delay %.1f ms: estimated %.2f ms (correlation %.4f, %d of %d frames with a tip)\n", 1e3 * latency,
               1e3 * result.estimate.delay, result.estimate.peak_correlation, result.num_matched, result.num_frames);
   ASSERT_TRUE(result.estimate.ok()) << LatencyStatusName(result.estimate.status);

@@ -72,6 +72,31 @@ TEST(IlqgPlanner, RespectsControlLimitsOnTheLift) {
   }
 }
 
+TEST(IlqgPlanner, DerivativeSkipInterpolatesBetweenEvaluatedKnots) {
+  const Task task = LoadTask(kModels + "phantom_lift/task.xml");
+  IlqgSettings every = ReadIlqgSettings(task.model.get(), task.path);
+  every.derivative_skip = 1;
+  IlqgSettings skipping = every;
+  skipping.derivative_skip = 4;
+  IlqgPlanner full(task, every, 1), sparse(task, skipping, 1);
+  full.SetState(InitialState(task));
+  sparse.SetState(InitialState(task));
+  full.Iterate();
+  sparse.Iterate();
+  const auto& a = full.derivatives();
+  const auto& b = sparse.derivatives();
+  const int n = every.horizon;
+  // evaluated knots (0, 4, ..., 28, the last running knot 29 and the final one) agree exactly
+  for (int t : {0, 4, 8, 28, n - 1, n}) {
+    EXPECT_EQ((a[t].cx - b[t].cx).norm(), 0.0) << t;
+    if (t < n) EXPECT_EQ((a[t].A - b[t].A).norm(), 0.0) << t;
+  }
+  // knot 2 lies halfway between knots 0 and 4, knot 29's neighbour 28 is evaluated
+  EXPECT_NEAR((b[2].A - 0.5 * (b[0].A + b[4].A)).norm(), 0.0, 1e-12);
+  EXPECT_NEAR((b[3].B - (0.25 * b[0].B + 0.75 * b[4].B)).norm(), 0.0, 1e-12);
+  EXPECT_NEAR((b[2].cxx - 0.5 * (b[0].cxx + b[4].cxx)).norm(), 0.0, 1e-12);
+}
+
 TEST(IlqgPlanner, NonFiniteStateGivesNoPlanAndNoCrash) {
   const Task task = LoadTask(kModels + "phantom_lift/task.xml");
   IlqgPlanner planner(task, ReadIlqgSettings(task.model.get(), task.path), 1);

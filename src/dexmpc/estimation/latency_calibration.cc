@@ -23,6 +23,24 @@ constexpr std::array<const char*, kArmJoints> kJointNames = {"yaw", "thigh", "sh
 
 std::string Line(int number) { return "line " + std::to_string(number); }
 
+// The centered moving average over [t - half_width, t + half_width] of samples (times strictly
+// increasing), in place of each sample. Samples at the window's ends (to 1 us) count on both
+// sides alike, so that rounding of uniform times cannot make the window lopsided (a shift).
+void Smooth(const std::vector<double>& times, std::vector<Eigen::Vector3d>* values, double half_width) {
+  const size_t n = times.size();
+  if (half_width <= 0 || n == 0) return;
+  constexpr double kTie = 1e-6;
+  std::vector<Eigen::Vector3d> out(n);
+  size_t lo = 0, hi = 0;
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  for (size_t i = 0; i < n; ++i) {
+    while (hi < n && times[hi] <= times[i] + half_width + kTie) sum += (*values)[hi++];
+    while (times[lo] < times[i] - half_width - kTie) sum -= (*values)[lo++];
+    out[i] = sum / static_cast<double>(hi - lo);
+  }
+  *values = std::move(out);
+}
+
 }  // namespace
 
 TipMarkerPredictor::TipMarkerPredictor(const mjModel* m, int arm, const std::string& site)
@@ -216,8 +234,12 @@ LatencyCalibration CalibrateLatency(const LatencyLog& log, const LatencyCalibrat
   result.num_matched = static_cast<int>(times.size());
   if (result.num_matched < std::max(settings.min_frames, 2)) return result;
 
-  const Eigen::Map<const Eigen::VectorXd> times_a(log.tip_time.data(), static_cast<Eigen::Index>(num_tips));
-  const Eigen::Map<const Eigen::Matrix3Xd> values_a(log.tip.front().data(), 3, static_cast<Eigen::Index>(num_tips));
+  std::vector<double> tip_times(log.tip_time.begin(), log.tip_time.begin() + num_tips);
+  std::vector<Eigen::Vector3d> predicted(log.tip.begin(), log.tip.begin() + num_tips);
+  Smooth(tip_times, &predicted, settings.smoothing);
+  Smooth(times, &tips, settings.smoothing);
+  const Eigen::Map<const Eigen::VectorXd> times_a(tip_times.data(), static_cast<Eigen::Index>(num_tips));
+  const Eigen::Map<const Eigen::Matrix3Xd> values_a(predicted.front().data(), 3, static_cast<Eigen::Index>(num_tips));
   const Eigen::Map<const Eigen::VectorXd> times_b(times.data(), static_cast<Eigen::Index>(times.size()));
   const Eigen::Map<const Eigen::Matrix3Xd> values_b(tips.front().data(), 3, static_cast<Eigen::Index>(tips.size()));
   result.estimate = EstimateLatency(times_a, values_a, times_b, values_b, settings.latency);

@@ -107,15 +107,20 @@ class LatencyLogRecorder {
 };
 
 struct LatencyCalibrationSettings {
-  // The correlation (lags min_lag..max_lag, grid, detrending); detrending by first differences
-  // removes the constant offset between the encoder-derived and the seen marker (encoder zero
-  // errors, base pose errors).
+  // The correlation (lags min_lag..max_lag, grid, detrending). Keep first differences: they
+  // remove the offset between the encoder-derived and the seen marker (encoder zero errors, base
+  // pose errors), which is not quite constant (it turns with the arm) and biases a correlation
+  // of positions (kRemoveMean) by a fraction of a millisecond.
   LatencySettings latency;
   // A frame's tip is its candidate nearest the predicted tip (over the predictions at
   // time - max_lag .. time - min_lag); frames whose nearest is farther than this are skipped (m).
   double match_gate = 0.02;
   // Fewest frames with a tip for an estimate.
   int min_frames = 100;
+  // Both tracks are smoothed by a centered moving average over +-smoothing seconds before they
+  // are correlated (the same zero-phase filter on both: no shift), since first differences of
+  // the raw mocap track are dominated by marker noise. 0: no smoothing.
+  double smoothing = 0.02;
 };
 
 struct LatencyCalibration {

@@ -2,7 +2,7 @@
 // never from the world's true state.
 //
 //   encoders (1 kHz) --AddEncoders--> ArmStateFilter per arm --------------------+
-//   mocap frames (240 Hz) --AddMocapFrame--> MarkerLabeler (object + bases)      |
+//   mocap frames (240 Hz) --AddMocapFrame--> labeling (object, then bases)        |
 //        --> Procrustes poses --> ObjectFilter (object), BaseFilter (bases) -----+--> Estimate(now)
 //                                                                                   PlannerState
 //
@@ -17,6 +17,17 @@
 //     mocap_pos/mocap_quat in the PlannerState come from the motion capture (the model's pose
 //     until first seen). Bases have identical layouts; each is told apart by its last pose.
 // Other joints keep qpos0 and zero velocity; other mocap bodies (e.g. the target) are untouched.
+//
+// Labeling a frame (points go to at most one body):
+//   1. the object: MarkerLabeler::LabelBody over all points, seeded with the filter's prediction
+//      while it is fresh; markers it missed are then completed from the prediction
+//      (complete_from_prediction);
+//   2. each base among the free points within base_search_radius of its estimate (the layouts
+//      are identical, so a base is told apart by where it was);
+//   3. a base still missing among all free points (it was moved far), unless it turns up near
+//      another base's estimate.
+// The object's pose goes to the ObjectFilter with the covariance of its markers' geometry
+// (FitCovariance); bases' poses to their BaseFilters.
 //
 // Timing. A frame's capture time on the controller's clock is taken as
 // arrival_time - assumed_latency (kArrivalMinusLatency: the tracker's clock is not trusted) or

@@ -95,13 +95,34 @@ void IlqgPlanner::ComputeDerivatives() {
   const mjModel* m = model_.get();
   const Trajectory& nom = *nominal_;
   const int n = settings_.horizon;
-  pool_.ParallelFor(n + 1, [&](int t, int worker) {
+  const int skip = std::max(1, settings_.derivative_skip);
+  // the knots differentiated: every skip-th one, the last running knot and the final knot
+  const int evaluated = (n - 1 + skip - 1) / skip + 1;
+  pool_.ParallelFor(evaluated + 1, [&](int job, int worker) {
+    const int t = job < evaluated ? std::min(job * skip, n - 1) : n;
     const bool is_final = t == n;
     ComputeKnotDerivatives(m, data_[worker].get(), cost_, nom.start_time + t * nom.timestep,
                            nom.state(t), is_final ? nullptr : nom.control(t), nom.warmstart(t),
                            nom.residual(t), is_final, settings_.fd_epsilon, settings_.fd_centered,
                            &knot_work_[worker], &knots_[t]);
   });
+  // knots in between: linear interpolation of the neighbours' derivatives
+  for (int t0 = 0; t0 < n - 1; t0 += skip) {
+    const int t1 = std::min(t0 + skip, n - 1);
+    for (int t = t0 + 1; t < t1; ++t) {
+      const double w = static_cast<double>(t - t0) / (t1 - t0);
+      const KnotDerivatives& a = knots_[t0];
+      const KnotDerivatives& b = knots_[t1];
+      KnotDerivatives& k = knots_[t];
+      k.A = (1 - w) * a.A + w * b.A;
+      k.B = (1 - w) * a.B + w * b.B;
+      k.cx = (1 - w) * a.cx + w * b.cx;
+      k.cu = (1 - w) * a.cu + w * b.cu;
+      k.cxx = (1 - w) * a.cxx + w * b.cxx;
+      k.cuu = (1 - w) * a.cuu + w * b.cuu;
+      k.cux = (1 - w) * a.cux + w * b.cux;
+    }
+  }
 }
 
 void IlqgPlanner::IncreaseRegularization() {

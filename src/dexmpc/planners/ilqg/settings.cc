@@ -35,6 +35,7 @@ IlqgSettings ReadIlqgSettings(const mjModel* m, const std::string& file) {
       {"fd_centered", [&](double v) { s.fd_centered = static_cast<int>(v); }, 0, 1},
       {"mpr_tolerance", [&](double v) { s.mpr_tolerance = v; }, 0, 1},
       {"feedback_scale", [&](double v) { s.feedback_scale = v; }, 0, 10},
+      {"derivative_skip", [&](double v) { s.derivative_skip = static_cast<int>(v); }, 1, 100},
   };
   std::vector<std::string> known;
   for (const Field& f : fields) known.push_back(std::string("planner:") + f.key);

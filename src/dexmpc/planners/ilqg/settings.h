@@ -22,6 +22,7 @@ struct IlqgSettings {
   int fd_centered = 0;               // 1: centred differences (planner:fd_centered)
   double mpr_tolerance = 0;          // >0: override the model's opt.mpr_tolerance while planning (planner:mpr_tolerance)
   double feedback_scale = 1;         // scale of K in the forward pass (planner:feedback_scale)
+  int derivative_skip = 1;           // differentiate every k-th knot, interpolate between (planner:derivative_skip)
 };
 
 // Reads the planner:* numeric fields of a task's model over the defaults. Throws InputError
