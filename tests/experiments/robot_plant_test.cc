@@ -1,0 +1,57 @@
+// The robot plant: the world model through the simulated drivers and the PD controller.
+#include <gtest/gtest.h>
+
+#include "dexmpc/experiments/closed_loop.h"
+#include "dexmpc/experiments/robot_plant.h"
+#include "dexmpc/planners/ilqg/ilqg_planner.h"
+
+namespace dexmpc {
+namespace {
+
+const std::string kLift = std::string(DEXMPC_SOURCE_DIR) + "/models/phantom_lift/task.xml";
+
+std::vector<RunSample> RunWorld(const Task& task, double duration) {
+  IlqgPlanner planner(task, ReadIlqgSettings(task.model.get(), task.path), 2);
+  Agent agent(&planner, AgentSettings{});
+  RobotPlant plant(task, task.world_path, RobotPlantSettings{});
+  ClosedLoopSettings settings;
+  settings.duration = duration;
+  ClosedLoop loop(task, &plant, &agent, settings);
+  loop.Run(nullptr);
+  return loop.samples();
+}
+
+TEST(RobotPlant, ObservesTheArmsThroughTheEncoders) {
+  const Task task = LoadTask(kLift);
+  RobotPlant plant(task, task.world_path, RobotPlantSettings{});
+  PlannerState state;
+  state.Allocate(task.model.get());
+  plant.Observe(&state);
+  const mjData* d = plant.world_data();
+  const double count = 1.3e-4;  // about one encoder count at the joint
+  for (int i = 0; i < 12; ++i) EXPECT_NEAR(state.state[i], d->qpos[i], 2 * count) << "joint " << i;
+  // quantized: the planner's view is not the world's float
+  int differ = 0;
+  for (int i = 0; i < 12; ++i) differ += state.state[i] != d->qpos[i];
+  EXPECT_GT(differ, 0);
+}
+
+TEST(RobotPlant, RunsInLockstepToTheBit) {
+  const Task task = LoadTask(kLift);
+  const std::vector<RunSample> a = RunWorld(task, 0.5);
+  const std::vector<RunSample> b = RunWorld(task, 0.5);
+  ASSERT_EQ(a.size(), b.size());
+  ASSERT_GT(a.size(), 40u);
+  for (size_t i = 0; i < a.size(); ++i) {
+    for (int t = 0; t < 4; ++t) {
+      for (int k = 0; k < 3; ++k) ASSERT_EQ(a[i].truth.tips[t][k], b[i].truth.tips[t][k]) << i;
+    }
+  }
+  // the plans move the fingertips towards the object
+  const double* tip0 = a.front().truth.tips[0];
+  const double* tip1 = a.back().truth.tips[0];
+  EXPECT_LT(std::hypot(tip1[0], tip1[1]), std::hypot(tip0[0], tip0[1]) - 0.01);
+}
+
+}  // namespace
+}  // namespace dexmpc
