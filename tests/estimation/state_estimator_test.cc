@@ -192,6 +192,31 @@ TEST(StateEstimator, TracksTheLiftAndCircle) {
   }
 }
 
+TEST(StateEstimator, AWellSpreadLidLayoutTracksCloser) {
+  // The model's lid markers lie within 4.3 mm of a line: one tilt axis is measured to ~5 degrees
+  // per frame, ~5 mm at the object's centre, and most of the error above is that axis filtered.
+  // The same run with the lid markers spread out (moved in this model copy only, for the
+  // estimator and the cameras alike) shows what the estimator does with a good layout.
+  Model model;
+  const double spread[4][2] = {{-0.008, 0.023}, {-0.024, 0.0}, {-0.013, -0.013}, {0.028, -0.007}};
+  for (int i = 0; i < 4; ++i) {
+    const int site = mj_name2id(model.m.get(), mjOBJ_SITE, ("object_marker" + std::to_string(i)).c_str());
+    model.m->site_pos[3 * site] = spread[i][0];
+    model.m->site_pos[3 * site + 1] = spread[i][1];
+  }
+  const Script script = testing_support::LiftAndCircle(model.m.get());
+  SyntheticMocap mocap(model.m.get(), SyntheticMocapSettings{});
+  StateEstimator estimator(model.m.get());
+  Errors errors;
+  Simulate(model, &estimator, &mocap, script, 6.0, [&](double t, const Truth& truth, const PlannerState& s) {
+    if (t >= 0.3) Accumulate(model, script, t, truth, s, &errors);
+  });
+  std::printf("spread lid layout: object position rms %.3f mm (max %.3f), orientation rms %.3f deg\n",
+              1e3 * errors.position_rms(), 1e3 * errors.max_position, errors.angle_rms() / kDegree);
+  EXPECT_LT(errors.position_rms(), 0.0004);
+  EXPECT_LT(errors.angle_rms(), 0.3 * kDegree);
+}
+
 TEST(StateEstimator, LatencyCompensationMatters) {
   // the same run (noise-free), estimated as if frames were not delayed: the estimate lags the
   // moving object by the 11 ms.
@@ -380,19 +405,22 @@ TEST(StateEstimator, RejectsNonFiniteInput) {
   SyntheticMocap mocap(model.m.get(), SyntheticMocapSettings{});
   StateEstimator estimator(model.m.get());
   Simulate(model, &estimator, &mocap, script, 0.5, [](double, const Truth&, const PlannerState&) {});
-  PlannerState before, after;
-  SizeState(model.m.get(), &before);
-  SizeState(model.m.get(), &after);
-  ASSERT_TRUE(estimator.Estimate(0.5, &before));
-  const int accepted = estimator.status().frames_accepted;
-
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const double inf = std::numeric_limits<double>::infinity();
   MocapFrame frame;
   mocap.Capture(0.6, script);
   ASSERT_TRUE(mocap.Poll(0.6, &frame));
+  ASSERT_EQ(estimator.AddMocapFrame(frame), InputStatus::kAccepted);
+  PlannerState before, after;
+  SizeState(model.m.get(), &before);
+  SizeState(model.m.get(), &after);
+  ASSERT_TRUE(estimator.Estimate(0.6, &before));
+  const int accepted = estimator.status().frames_accepted;
+
   MocapFrame bad = frame;
   bad.points[0].y() = nan;
+  bad.frame_number += 1;
+  bad.arrival_time += 0.004;
   EXPECT_EQ(estimator.AddMocapFrame(bad), InputStatus::kNonFinite);
   bad = frame;
   bad.arrival_time = nan;
@@ -403,8 +431,9 @@ TEST(StateEstimator, RejectsNonFiniteInput) {
   bad = frame;
   bad.arrival_time = 0.1;  // before frames already taken
   EXPECT_EQ(estimator.AddMocapFrame(bad), InputStatus::kOutOfOrder);
-  EXPECT_EQ(estimator.status().frames_rejected, 4);
-  EXPECT_EQ(estimator.status().last_frame_input, InputStatus::kOutOfOrder);
+  EXPECT_EQ(estimator.AddMocapFrame(frame), InputStatus::kDuplicate);  // the same frame again
+  EXPECT_EQ(estimator.status().frames_rejected, 5);
+  EXPECT_EQ(estimator.status().last_frame_input, InputStatus::kDuplicate);
   EXPECT_EQ(estimator.status().frames_accepted, accepted);
 
   EncoderSample sample = Encoders(script(0.5), 0, nan);
@@ -418,7 +447,7 @@ TEST(StateEstimator, RejectsNonFiniteInput) {
   EXPECT_EQ(estimator.status().arms[0].last_input, InputStatus::kDuplicate);
 
   // nothing of it reached the state
-  ASSERT_TRUE(estimator.Estimate(0.5, &after));
+  ASSERT_TRUE(estimator.Estimate(0.6, &after));
   EXPECT_EQ(before.state, after.state);
   EXPECT_EQ(before.mocap_pos, after.mocap_pos);
   EXPECT_TRUE(IsFinite(after.state.data(), static_cast<int>(after.state.size())));

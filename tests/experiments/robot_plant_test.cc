@@ -10,8 +10,8 @@ namespace {
 
 const std::string kLift = std::string(DEXMPC_SOURCE_DIR) + "/models/phantom_lift/task.xml";
 
-std::vector<RunSample> RunWorld(const Task& task, double duration) {
-  IlqgPlanner planner(task, ReadIlqgSettings(task.model.get(), task.path), 2);
+std::vector<RunSample> RunWorld(const Task& task, double duration, int threads = 2) {
+  IlqgPlanner planner(task, ReadIlqgSettings(task.model.get(), task.path), threads);
   Agent agent(&planner, AgentSettings{});
   RobotPlant plant(task, task.world_path, RobotPlantSettings{});
   ClosedLoopSettings settings;
@@ -37,9 +37,9 @@ TEST(RobotPlant, ObservesTheArmsThroughTheEncoders) {
 }
 
 TEST(RobotPlant, RunsInLockstepToTheBit) {
-  const Task task = LoadTask(kLift);
-  const std::vector<RunSample> a = RunWorld(task, 0.5);
-  const std::vector<RunSample> b = RunWorld(task, 0.5);
+  const int threads = 2;
+  const std::vector<RunSample> a = RunWorld(LoadTask(kLift), 0.5, threads);
+  const std::vector<RunSample> b = RunWorld(LoadTask(kLift), 0.5, threads);
   ASSERT_EQ(a.size(), b.size());
   ASSERT_GT(a.size(), 40u);
   for (size_t i = 0; i < a.size(); ++i) {

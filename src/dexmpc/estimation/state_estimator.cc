@@ -190,10 +190,16 @@ InputStatus StateEstimator::AddMocapFrame(const MocapFrame& frame) {
   if (!IsFinite(frame)) return reject(InputStatus::kNonFinite);
   const double t = CaptureTime(frame);
   if (!std::isfinite(t)) return reject(InputStatus::kNonFinite);
-  if (status_.frames_accepted > 0 && t < status_.last_frame_time) return reject(InputStatus::kOutOfOrder);
+  if (status_.frames_accepted > 0) {
+    if (t < status_.last_frame_time) return reject(InputStatus::kOutOfOrder);
+    if (t == status_.last_frame_time && frame.frame_number == last_frame_number_) {
+      return reject(InputStatus::kDuplicate);
+    }
+  }
   ++status_.frames_accepted;
   status_.last_frame_input = InputStatus::kAccepted;
   status_.last_frame_time = t;
+  last_frame_number_ = frame.frame_number;
 
   const Eigen::Map<const Eigen::Matrix3Xd> points = frame.PointMatrix();
   const int n = frame.num_points();

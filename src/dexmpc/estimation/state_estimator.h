@@ -125,7 +125,7 @@ struct EstimatorStatus {
   std::vector<BaseEstimatorStatus> bases;  // per arm
   std::vector<ArmEstimatorStatus> arms;
   int frames_accepted = 0;
-  int frames_rejected = 0;      // non-finite or out of order
+  int frames_rejected = 0;      // non-finite, out of order or duplicates
   InputStatus last_frame_input = InputStatus::kAccepted;
   double last_frame_time = 0;   // capture time of the last accepted frame (controller clock)
 };
@@ -148,7 +148,8 @@ class StateEstimator {
 
   // A motion-capture frame (240 Hz): labels it, fits the poses, updates the filters. A frame
   // with any non-finite time or coordinate is dropped whole (kNonFinite), as is one whose
-  // capture time precedes the last frame's (kOutOfOrder).
+  // capture time precedes the last frame's (kOutOfOrder), or the last frame again (same time and
+  // frame number: kDuplicate).
   InputStatus AddMocapFrame(const MocapFrame& frame);
 
   // Fills out (sized by out->Allocate(m)) for time `now`: time, state (qpos, qvel, act),
@@ -206,6 +207,7 @@ class StateEstimator {
   MarkerLabeler labeler_;
   ObjectFilter object_filter_;
   EstimatorStatus status_;
+  int last_frame_number_ = 0;
 
   // per-frame scratch, sized at construction.
   std::vector<BodyLabels> labels_;

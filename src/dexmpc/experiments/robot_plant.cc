@@ -32,7 +32,9 @@ RobotPlant::RobotPlant(const Task& task, const std::string& world_path, const Ro
       world_(world_path),
       phantom_(&world_, settings.phantom),
       controller_(MakeController(world_.num_arms(), settings.pd_gain_scale, settings.feedforward)),
-      settings_(settings) {
+      settings_(settings),
+      mocap_(world_.model(), world_.data(), settings.mocap),
+      estimator_(task.model.get(), settings.estimator) {
   const mjModel* m = planning_;
   const int arms = world_.num_arms();
   for (int arm = 0; arm < arms; ++arm) {
@@ -66,6 +68,8 @@ RobotPlant::RobotPlant(const Task& task, const std::string& world_path, const Ro
   tip_sites_ = FindTipSites(world_.model());
   phantom_.Sense();
   ReadArms();
+  mocap_.Capture(world_.time());
+  if (settings_.estimate) FeedEstimator();
   // until the first plan, hold the arms where they are
   for (int arm = 0; arm < arms; ++arm) {
     targets_[arm].position = arm_angles_[arm];
@@ -96,8 +100,21 @@ void RobotPlant::ReadArms() {
   if (fresh) last_sample_time_ = time;
 }
 
+void RobotPlant::FeedEstimator() {
+  EncoderSample sample;
+  for (int arm = 0; arm < world_.num_arms(); ++arm) {
+    if (phantom_.ReadEncoders(arm, &sample)) estimator_.AddEncoders(arm, sample);
+  }
+  while (mocap_.Poll(world_.time(), &frame_)) estimator_.AddMocapFrame(frame_);
+}
+
 void RobotPlant::Observe(PlannerState* state) {
   const mjModel* m = planning_;
+  if (settings_.estimate) {
+    // the estimator's view; it leaves the target's mocap pose to the caller
+    estimator_.Estimate(world_.time(), state);
+    return;
+  }
   state->time = world_.time();
   double* qpos = state->state.data();
   double* qvel = qpos + m->nq;
@@ -140,9 +157,13 @@ void RobotPlant::Step(const Policy* policy) {
   controller_.Step(&phantom_, targets_);
   phantom_.Actuate();
   const int steps = static_cast<int>(std::lround(phantom_.sample_period() / world_.timestep()));
-  for (int i = 0; i < steps; ++i) world_.Step();
+  for (int i = 0; i < steps; ++i) {
+    world_.Step();
+    mocap_.Capture(world_.time());
+  }
   phantom_.Sense();
   ReadArms();
+  if (settings_.estimate) FeedEstimator();
 }
 
 void RobotPlant::SetTarget(const double pos[3]) {

@@ -2,16 +2,19 @@
 // drivers read encoders and drive motors, and a PD position controller at the robot rate tracks
 // the plan's joint positions and velocities.
 //
-// The planner sees the arms only through the encoders. The object and the bases come from an
-// ObjectSource: the world's true poses until the motion-capture estimator replaces them.
+// The planner sees the arms only through the encoders, and the object and the bases only through
+// the simulated motion capture, both fused by the estimator hub (estimation/state_estimator.h).
+// With estimate = false the object's and bases' true poses are used instead (a diagnostic).
 #pragma once
 
 #include <memory>
 #include <vector>
 
+#include "dexmpc/estimation/state_estimator.h"
 #include "dexmpc/experiments/plant.h"
 #include "dexmpc/robot/position_controller.h"
 #include "dexmpc/task/task.h"
+#include "dexmpc/world/simulated_mocap.h"
 #include "dexmpc/world/simulated_phantom.h"
 #include "dexmpc/world/simulated_world.h"
 
@@ -21,7 +24,10 @@ struct RobotPlantSettings {
   SimulatedPhantomSettings phantom;  // the drivers (torque limits, watchdog, hidden errors)
   double pd_gain_scale = 1;          // scales Kd (and with it Kp = 10 Kd) of every joint
   double feedforward = 0;            // fraction of the plan's torques added to the PD torques
-  double velocity_cutoff_hz = 30;    // low-pass of the encoder velocities the planner sees
+  double velocity_cutoff_hz = 30;    // low-pass of the encoder velocities (estimate = false)
+  bool estimate = true;              // the planner's state from encoders + mocap (else truth)
+  SimulatedMocapSettings mocap;      // the simulated motion capture (its seed included)
+  StateEstimatorSettings estimator;  // the estimator hub
 };
 
 class RobotPlant : public Plant {
@@ -39,21 +45,27 @@ class RobotPlant : public Plant {
   WorldTruth Truth() const override;
   void MoveBase(int arm, const double pos[3], const double quat[4]) override;
   void ApplyForce(int body, const double force[3]) override;
+  bool has_estimator() const override { return settings_.estimate; }
   const mjModel* world_model() const override { return world_.model(); }
   const mjData* world_data() const override { return world_.data(); }
   mjData* mutable_world_data() override { return world_.mutable_data(); }
 
   SimulatedWorld& world() { return world_; }
   SimulatedPhantom& phantom() { return phantom_; }
+  const StateEstimator& estimator() const { return estimator_; }
 
  private:
   void ReadArms();
+  void FeedEstimator();
 
   const mjModel* planning_;  // the planning model: layout of states and policies
   SimulatedWorld world_;
   SimulatedPhantom phantom_;
   PositionController controller_;
   RobotPlantSettings settings_;
+  SimulatedMocap mocap_;       // world side: sees the world's markers
+  StateEstimator estimator_;   // controller side: sees encoders and mocap frames only
+  MocapFrame frame_;
   std::vector<JointTarget> targets_;
   // per arm: qpos / qvel addresses of yaw, thigh, shin in the planning model
   std::vector<std::array<int, 3>> arm_qpos_, arm_dof_;

@@ -21,6 +21,7 @@ IlqgPlanner::IlqgPlanner(const Task& task, const IlqgSettings& settings, int thr
   const int n = settings_.horizon;
   const int nx = TangentDim(m);
   for (int w = 0; w < pool_.size(); ++w) {
+    worker_models_.push_back(CopyModel(m));
     data_.push_back(MakeData(m));
     knot_work_.emplace_back();
     knot_work_.back().Allocate(m);
@@ -76,6 +77,7 @@ void IlqgPlanner::WarmStart() {
   mjData* d = data_[0].get();
   double* work = policy_work_[0].data();
   const double t0 = state_.time;
+  state_.ApplyMocap(d);
   const double dt = m->opt.timestep;
   // the last plan, shifted to the new start time, with its feedback from the new state
   Rollout(m, d, cost_, t0, state_.state.data(), warmstart0_.data(),
@@ -101,7 +103,9 @@ void IlqgPlanner::ComputeDerivatives() {
   pool_.ParallelFor(evaluated + 1, [&](int job, int worker) {
     const int t = job < evaluated ? std::min(job * skip, n - 1) : n;
     const bool is_final = t == n;
-    ComputeKnotDerivatives(m, data_[worker].get(), cost_, nom.start_time + t * nom.timestep,
+    // MuJoCo resets a data whose state went bad (mocap poses included): set them every job
+    state_.ApplyMocap(data_[worker].get());
+    ComputeKnotDerivatives(worker_models_[worker].get(), data_[worker].get(), cost_, nom.start_time + t * nom.timestep,
                            nom.state(t), is_final ? nullptr : nom.control(t), nom.warmstart(t),
                            nom.residual(t), is_final, settings_.fd_epsilon, settings_.fd_centered,
                            &knot_work_[worker], &knots_[t]);
@@ -162,7 +166,8 @@ int IlqgPlanner::LineSearch(double* expected_reduction) {
   pool_.ParallelFor(static_cast<int>(alphas_.size()), [&](int i, int worker) {
     const double alpha = alphas_[i];
     double* dx = policy_work_[worker].data();  // nx values are enough
-    Rollout(m, data_[worker].get(), cost_, nom.start_time, nom.state(0), nom.warmstart(0),
+    state_.ApplyMocap(data_[worker].get());
+    Rollout(worker_models_[worker].get(), data_[worker].get(), cost_, nom.start_time, nom.state(0), nom.warmstart(0),
             [&](int t, const double* x, double* u) {
               // u = u_nom + alpha k + K (x - x_nom)
               StateDifference(m, nom.state(t), x, dx);

@@ -51,6 +51,9 @@ class IlqgPlanner : public Planner {
   const Cost& cost_;
   IlqgSettings settings_;
   ThreadPool pool_;
+  // one model copy and one mjData per worker: mjd_transitionFD in MuJoCo 2.2.2 may write to the
+  // model it is given (its const is cast away), so workers must not share one
+  std::vector<ModelPtr> worker_models_;
   std::vector<DataPtr> data_;              // one per worker
   std::vector<KnotWorkspace> knot_work_;   // one per worker
   std::vector<std::vector<double>> policy_work_;  // one per worker: Policy::Action scratch
