@@ -11,5 +11,6 @@ void AddRunCommand(CLI::App& app);
 void AddExperimentCommand(CLI::App& app);
 void AddReportCommand(CLI::App& app);
 void AddViewCommand(CLI::App& app);
+void AddCalibrateCommand(CLI::App& app);
 
 }  // namespace dexmpc

@@ -15,6 +15,7 @@ int main(int argc, char** argv) {
   dexmpc::AddExperimentCommand(app);
   dexmpc::AddReportCommand(app);
   dexmpc::AddViewCommand(app);
+  dexmpc::AddCalibrateCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

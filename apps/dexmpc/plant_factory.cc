@@ -11,6 +11,11 @@ void AddPlantOptions(CLI::App* cmd, PlantOptions* o) {
   cmd->add_option("--pd-gain-scale", o->pd_gain_scale, "scale of the PD gains")->check(CLI::PositiveNumber);
   cmd->add_option("--feedforward", o->feedforward, "fraction of the plan's torques added to the PD torques")
       ->check(CLI::Range(0.0, 1.0));
+  cmd->add_option("--state", o->state, "the planner's state: estimate (encoders + mocap) or truth (a diagnostic)")
+      ->check(CLI::IsMember({"estimate", "truth"}));
+  cmd->add_option("--mocap-latency", o->mocap_latency, "delay of the simulated motion capture (s)")
+      ->check(CLI::Range(0.0, 0.2));
+  cmd->add_option("--latency-log", o->latency_log, "record encoders and mocap for `dexmpc calibrate latency`");
   cmd->add_option("--world", o->world, "world model (default: the task's task:world)");
   cmd->add_option("--seed", o->seed, "seed of the simulated world's random sources");
 }
@@ -20,6 +25,10 @@ std::unique_ptr<Plant> MakePlant(const Task& task, const PlantOptions& o) {
   RobotPlantSettings settings;
   settings.pd_gain_scale = o.pd_gain_scale;
   settings.feedforward = o.feedforward;
+  settings.estimate = o.state == "estimate";
+  settings.mocap.seed = o.seed;
+  settings.mocap.latency = o.mocap_latency;
+  settings.latency_log = o.latency_log;
   settings.phantom.seed = o.seed;
   return std::make_unique<RobotPlant>(task, o.world.empty() ? task.world_path : o.world, settings);
 }

@@ -53,5 +53,27 @@ TEST(RobotPlant, RunsInLockstepToTheBit) {
   EXPECT_LT(std::hypot(tip1[0], tip1[1]), std::hypot(tip0[0], tip0[1]) - 0.01);
 }
 
+TEST(RobotPlant, PlannerSeesTheEstimateNotTheWorld) {
+  const Task task = LoadTask(kLift);
+  RobotPlant plant(task, task.world_path, RobotPlantSettings{});
+  PlannerState state;
+  state.Allocate(task.model.get());
+  for (int i = 0; i < 200; ++i) plant.Step(nullptr);  // 0.2 s: the mocap has delivered frames
+  // move the object in the world: the planner learns of it only through the cameras' delay
+  mjData* world = plant.mutable_world_data();
+  const int object_qpos = plant.world_model()->jnt_qposadr[mj_name2id(plant.world_model(), mjOBJ_JOINT, "object")];
+  plant.Observe(&state);
+  const double before = state.state[object_qpos];
+  EXPECT_NEAR(before, world->qpos[object_qpos], 0.002);
+  EXPECT_NE(before, world->qpos[object_qpos]);  // noisy markers, not the world's number
+  world->qpos[object_qpos] += 0.03;
+  mj_forward(plant.world_model(), world);
+  plant.Observe(&state);
+  EXPECT_NEAR(state.state[object_qpos], before, 0.002);  // not seen yet
+  for (int i = 0; i < 100; ++i) plant.Step(nullptr);
+  plant.Observe(&state);
+  EXPECT_NEAR(state.state[object_qpos], world->qpos[object_qpos], 0.003);  // seen after the delay
+}
+
 }  // namespace
 }  // namespace dexmpc

@@ -1,6 +1,7 @@
 #include "dexmpc/experiments/robot_plant.h"
 
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 #include "dexmpc/core/error.h"
@@ -13,6 +14,13 @@ namespace dexmpc {
 namespace {
 
 const char* const kJoints[3] = {"yaw", "thigh", "shin"};
+
+// The mocap settings, with the fingertip marker visible when a latency log is recorded.
+SimulatedMocapSettings MocapSettings(const RobotPlantSettings& s) {
+  SimulatedMocapSettings mocap = s.mocap;
+  if (!s.latency_log.empty()) mocap.extra_sites.push_back("arm0_tip_marker");
+  return mocap;
+}
 
 PositionController MakeController(int arms, double gain_scale, double feedforward) {
   std::vector<PdSettings> settings;
@@ -33,7 +41,7 @@ RobotPlant::RobotPlant(const Task& task, const std::string& world_path, const Ro
       phantom_(&world_, settings.phantom),
       controller_(MakeController(world_.num_arms(), settings.pd_gain_scale, settings.feedforward)),
       settings_(settings),
-      mocap_(world_.model(), world_.data(), settings.mocap),
+      mocap_(world_.model(), world_.data(), MocapSettings(settings)),
       estimator_(task.model.get(), settings.estimator) {
   const mjModel* m = planning_;
   const int arms = world_.num_arms();
@@ -66,6 +74,9 @@ RobotPlant::RobotPlant(const Task& task, const std::string& world_path, const Ro
   object_body_ = FindObjectBody(world_.model());
   target_mocap_ = FindTargetMocap(world_.model());
   tip_sites_ = FindTipSites(world_.model());
+  if (!settings_.latency_log.empty()) {
+    latency_recorder_ = std::make_unique<LatencyLogRecorder>(task.model.get(), 0);
+  }
   phantom_.Sense();
   ReadArms();
   mocap_.Capture(world_.time());
@@ -103,9 +114,26 @@ void RobotPlant::ReadArms() {
 void RobotPlant::FeedEstimator() {
   EncoderSample sample;
   for (int arm = 0; arm < world_.num_arms(); ++arm) {
-    if (phantom_.ReadEncoders(arm, &sample)) estimator_.AddEncoders(arm, sample);
+    if (!phantom_.ReadEncoders(arm, &sample)) continue;
+    estimator_.AddEncoders(arm, sample);
+    if (arm == 0 && latency_recorder_) latency_recorder_->AddEncoders(sample);
   }
-  while (mocap_.Poll(world_.time(), &frame_)) estimator_.AddMocapFrame(frame_);
+  while (mocap_.Poll(world_.time(), &frame_)) {
+    estimator_.AddMocapFrame(frame_);
+    if (latency_recorder_) latency_recorder_->AddMocapFrame(frame_);
+  }
+}
+
+void RobotPlant::WriteLatencyLog() {
+  if (latency_recorder_) dexmpc::WriteLatencyLog(settings_.latency_log, latency_recorder_->log());
+}
+
+RobotPlant::~RobotPlant() {
+  try {
+    WriteLatencyLog();
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "dexmpc: %s\n", e.what());
+  }
 }
 
 void RobotPlant::Observe(PlannerState* state) {

@@ -10,6 +10,7 @@
 #include <memory>
 #include <vector>
 
+#include "dexmpc/estimation/latency_calibration.h"
 #include "dexmpc/estimation/state_estimator.h"
 #include "dexmpc/experiments/plant.h"
 #include "dexmpc/robot/position_controller.h"
@@ -28,6 +29,9 @@ struct RobotPlantSettings {
   bool estimate = true;              // the planner's state from encoders + mocap (else truth)
   SimulatedMocapSettings mocap;      // the simulated motion capture (its seed included)
   StateEstimatorSettings estimator;  // the estimator hub
+  // When set: record arm 0's encoder-predicted fingertip marker and the mocap frames (with the
+  // marker arm0_tip_marker added to the cameras' view) for `dexmpc calibrate latency`.
+  std::string latency_log;
 };
 
 class RobotPlant : public Plant {
@@ -35,6 +39,7 @@ class RobotPlant : public Plant {
   // world_path: the world model (e.g. the task's task:world). Throws InputError when the world
   // lacks an arm, a joint or the object that the task's model has.
   RobotPlant(const Task& task, const std::string& world_path, const RobotPlantSettings& settings);
+  ~RobotPlant() override;
 
   double time() const override { return world_.time(); }
   double control_period() const override { return phantom_.sample_period(); }
@@ -53,6 +58,8 @@ class RobotPlant : public Plant {
   SimulatedWorld& world() { return world_; }
   SimulatedPhantom& phantom() { return phantom_; }
   const StateEstimator& estimator() const { return estimator_; }
+  // Writes the latency log, if one was asked for (also done on destruction).
+  void WriteLatencyLog();
 
  private:
   void ReadArms();
@@ -66,6 +73,7 @@ class RobotPlant : public Plant {
   SimulatedMocap mocap_;       // world side: sees the world's markers
   StateEstimator estimator_;   // controller side: sees encoders and mocap frames only
   MocapFrame frame_;
+  std::unique_ptr<LatencyLogRecorder> latency_recorder_;
   std::vector<JointTarget> targets_;
   // per arm: qpos / qvel addresses of yaw, thigh, shin in the planning model
   std::vector<std::array<int, 3>> arm_qpos_, arm_dof_;
