@@ -1,6 +1,7 @@
 // The agent's threads: the planner thread publishes while a controller thread reads, with no
 // torn plan and no data race (this test also runs under ThreadSanitizer).
 #include <atomic>
+#include <chrono>
 #include <thread>
 
 #include <gtest/gtest.h>
@@ -57,7 +58,9 @@ TEST(AgentThread, RealTimePlansArriveWholeAndInOrder) {
   });
   uint64_t last = 0;
   int seen = 0;
-  for (int i = 0; i < 20000 && seen < 200; ++i) {
+  // read until 200 new plans were seen, or 20 s passed (a busy machine may starve the planner)
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+  while (seen < 200 && std::chrono::steady_clock::now() < deadline) {
     const Policy* p = agent.policy();
     if (!p) continue;
     const double stamp = p->states().front();
