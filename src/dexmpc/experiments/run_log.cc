@@ -39,14 +39,18 @@ RunLog::RunLog(const std::string& dir, const mjModel* model, const Cost& cost, b
   std::fprintf(events_, "time,event\n");
 }
 
-RunLog::~RunLog() {
-  for (std::FILE* f : {run_, plans_, planner_, events_}) {
-    if (f) std::fclose(f);
+RunLog::~RunLog() { Close(); }
+
+void RunLog::Close() {
+  for (std::FILE** f : {&run_, &plans_, &planner_, &events_}) {
+    if (*f) std::fclose(*f);
+    *f = nullptr;
   }
 }
 
 void RunLog::WriteSample(const RunSample& s, const double* term_costs, double total_cost,
                          const double* ctrl) {
+  if (!run_) return;
   const WorldTruth& w = s.truth;
   std::fprintf(run_, "%.6f,%.9g,%.9g,%.9g", s.time, s.target[0], s.target[1], s.target[2]);
   if (w.has_object) {
@@ -77,6 +81,7 @@ void RunLog::WriteSample(const RunSample& s, const double* term_costs, double to
 }
 
 void RunLog::WritePlan(const Policy& policy, double publish_time) {
+  if (!plans_) return;
   const int ns = StateDim(model_);
   for (int k = 0; k <= policy.horizon(); ++k) {
     const double* x = policy.states().data() + k * ns;
@@ -92,6 +97,7 @@ void RunLog::WritePlan(const Policy& policy, double publish_time) {
 }
 
 void RunLog::WriteUpdate(const AgentUpdate& u) {
+  if (!planner_) return;
   const PlannerTimes& t = u.report.times;
   std::fprintf(planner_, "%llu,%.6f,%.4f,%.4f,%.4f,%.4f,%.4f,%.9g,%.6g,%.6g\n",
                static_cast<unsigned long long>(u.update), u.state_time, t.rollout, t.derivatives,
@@ -99,6 +105,7 @@ void RunLog::WriteUpdate(const AgentUpdate& u) {
 }
 
 void RunLog::WriteEvent(double time, const std::string& text) {
+  if (!events_) return;
   std::string quoted = "\"";
   for (char c : text) quoted += c == '"' ? std::string("\"\"") : std::string(1, c);
   quoted += "\"";

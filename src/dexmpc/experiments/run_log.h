@@ -40,6 +40,8 @@ class RunLog {
   void WriteEvent(double time, const std::string& text);
   // Writes summary.json (one JSON object) from its already-formatted members.
   void WriteSummary(const std::string& json_object);
+  // Flushes and closes the files (the destructor does it too); nothing is written after.
+  void Close();
 
   const std::string& dir() const { return dir_; }
 

@@ -129,11 +129,11 @@ class Track : public LiftScenarioBase {
 // Error distance to the target in 3D.
 double TargetError(const RunSample& s) { return std::hypot(PlanarError(s), HeightError(s)); }
 
-// The first time after `from` from which the 3D target error stays below tol to the end.
-double RecoveryTime(const std::vector<RunSample>& s, double from, double tol) {
+// The first time in [from, until) from which the 3D target error stays below tol until `until`.
+double RecoveryTime(const std::vector<RunSample>& s, double from, double tol, double until = INFINITY) {
   double since = NAN;
   for (const RunSample& x : s) {
-    if (x.time < from) continue;
+    if (x.time < from || x.time >= until) continue;
     if (TargetError(x) < tol) {
       if (std::isnan(since)) since = x.time;
     } else {
@@ -227,28 +227,18 @@ class Push : public LiftScenarioBase {
   }
   ScenarioResult Summarize(const ClosedLoop& loop) const override {
     const auto& s = loop.samples();
-    const double object_recovery = RecoveryTime(s, kObjectPush, 0.01);
+    // recovery from the object push is judged before the arm push
+    const double object_back = RecoveryTime(s, kObjectPush + kLength, 0.01, kArmPush);
     const double arm_recovery = RecoveryTime(s, kArmPush, 0.01);
     double rms, max, rms2, max2;
     WindowStats(s, kObjectPush, kArmPush, TargetError, &rms, &max);
     WindowStats(s, kArmPush, duration(), TargetError, &rms2, &max2);
-    // recovery of the object push is judged before the arm push
-    double object_back = NAN;
-    for (const RunSample& x : s) {
-      if (x.time < kObjectPush + kLength || x.time >= kArmPush) continue;
-      if (TargetError(x) < 0.01) {
-        if (std::isnan(object_back)) object_back = x.time;
-      } else {
-        object_back = NAN;
-      }
-    }
     Json json(name());
     json.Number("object_push_recovered_after_s", object_back - (kObjectPush + kLength))
         .Number("object_push_error_max_mm", max * 1e3)
         .Number("arm_push_recovered_after_s", arm_recovery - (kArmPush + kLength))
         .Number("arm_push_error_max_mm", max2 * 1e3);
     EstimationFigures(s, 0.0, duration(), &json);
-    (void)object_recovery;
     const bool ok = !std::isnan(object_back) && object_back - (kObjectPush + kLength) <= 2.0 &&
                     !std::isnan(arm_recovery) && arm_recovery - (kArmPush + kLength) <= 2.0;
     return {json.str(), ok};
