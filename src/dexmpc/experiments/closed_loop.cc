@@ -55,12 +55,9 @@ void ClosedLoop::Sample(const Policy* policy) {
   }
   samples_.push_back(s);
   if (log_) {
-    evaluator_.Value(state_.state.data(), plant_->applied_controls());
-    // the cost at the observed state and the controls applied
-    const mjData* d = evaluator_.data();
-    residuals_.resize(task_.cost.residual_dim());
-    task_.cost.Residuals(d->sensordata, d->ctrl, residuals_.data());
-    const double total = task_.cost.Value(residuals_.data(), term_costs_.data());
+    // the cost at the observed state, its targets and the controls applied
+    state_.ApplyMocap(evaluator_.data());
+    const double total = evaluator_.Value(state_.state.data(), plant_->applied_controls(), false, term_costs_.data());
     log_->WriteSample(s, term_costs_.data(), total, plant_->applied_controls());
   }
 }

@@ -79,7 +79,7 @@ class ClosedLoop {
   double target_[3] = {0, 0, 0};
   std::vector<RunSample> samples_;
   std::vector<AgentUpdate> updates_;
-  std::vector<double> term_costs_, residuals_;
+  std::vector<double> term_costs_;
   std::vector<double> plan_qpos_, plan_qvel_;
   uint64_t last_logged_plan_ = 0;
   double next_sample_ = 0;

@@ -11,7 +11,7 @@ CostEvaluator::CostEvaluator(const mjModel* m, const Cost& cost, double epsilon)
   D_.assign(m->nsensordata * m->nu, 0.0);
 }
 
-double CostEvaluator::Value(const double* x, const double* u, bool is_final) {
+double CostEvaluator::Value(const double* x, const double* u, bool is_final, double* term_values) {
   SetState(m_, d_.get(), x);
   if (u) {
     mju_copy(d_->ctrl, u, m_->nu);
@@ -20,7 +20,7 @@ double CostEvaluator::Value(const double* x, const double* u, bool is_final) {
   }
   mj_forward(m_, d_.get());
   cost_.Residuals(d_->sensordata, d_->ctrl, residuals_.data());
-  return is_final ? cost_.FinalValue(residuals_.data(), nullptr) : cost_.Value(residuals_.data(), nullptr);
+  return is_final ? cost_.FinalValue(residuals_.data(), term_values) : cost_.Value(residuals_.data(), term_values);
 }
 
 CostEvaluation CostEvaluator::Evaluate(const double* x, const double* u, bool is_final) {
@@ -32,13 +32,7 @@ CostEvaluation CostEvaluator::Evaluate(const double* x, const double* u, bool is
   e.cxx.setZero(nx, nx);
   e.cuu.setZero(m_->nu, m_->nu);
   e.cux.setZero(m_->nu, nx);
-  e.value = Value(x, u, is_final);
-  cost_.Residuals(d_->sensordata, d_->ctrl, residuals_.data());
-  if (is_final) {
-    cost_.FinalValue(residuals_.data(), e.term_values.data());
-  } else {
-    cost_.Value(residuals_.data(), e.term_values.data());
-  }
+  e.value = Value(x, u, is_final, e.term_values.data());
   const double time = d_->time;
   mjd_transitionFD(m_, d_.get(), epsilon_, 0, nullptr, nullptr, C_.data(), D_.data());
   d_->time = time;

@@ -24,11 +24,11 @@ class CostEvaluator {
   CostEvaluator(const mjModel* m, const Cost& cost, double epsilon = 1e-6);
 
   // x: StateDim values; u: nu values or null (zero controls). With is_final, control terms are
-  // left out. mocap poses are those of the model unless set with SetMocap.
+  // left out. The mocap poses (targets) are those in data(): the model's until changed there.
   CostEvaluation Evaluate(const double* x, const double* u, bool is_final = false);
 
-  // The value only (mj_forward, no derivatives).
-  double Value(const double* x, const double* u, bool is_final = false);
+  // The value only (mj_forward, no derivatives); each term's value into term_values if not null.
+  double Value(const double* x, const double* u, bool is_final = false, double* term_values = nullptr);
 
   mjData* data() { return d_.get(); }
 
