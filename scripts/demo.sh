@@ -2,7 +2,7 @@
 # The main job: installs what it needs, builds, and runs the lifting demo (the paper's lift-drop
 # experiment, in lockstep, on the planning model as its own world: the lift on the world model
 # does not work yet), writing its log, plots, report and video to out/lift-drop/. Extra
-# arguments go to `dexmpc experiment` (e.g. --plant world).
+# arguments go to `dexmpc experiment` (e.g. --latency 0.04).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install_deps.sh
