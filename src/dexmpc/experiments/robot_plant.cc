@@ -198,7 +198,7 @@ void RobotPlant::SetTarget(const double pos[3]) {
   if (target_mocap_ >= 0) mju_copy3(world_.mutable_data()->mocap_pos + 3 * target_mocap_, pos);
 }
 
-WorldTruth RobotPlant::Truth() const { return ReadTruth(world_.model(), world_.data(), object_body_, tip_sites_); }
+WorldTruth RobotPlant::Truth() const { return ReadTruth(world_.data(), object_body_, tip_sites_); }
 
 void RobotPlant::MoveBase(int arm, const double pos[3], const double quat[4]) {
   world_.MoveBase(arm, Eigen::Vector3d(pos[0], pos[1], pos[2]), Eigen::Quaterniond(quat[0], quat[1], quat[2], quat[3]));

@@ -27,8 +27,7 @@ std::vector<int> FindTipSites(const mjModel* m) {
   return tips;
 }
 
-WorldTruth ReadTruth(const mjModel* m, const mjData* d, int object_body, const std::vector<int>& tips) {
-  (void)m;
+WorldTruth ReadTruth(const mjData* d, int object_body, const std::vector<int>& tips) {
   WorldTruth truth;
   if (object_body >= 0) {
     truth.has_object = true;
@@ -78,11 +77,7 @@ void TorquePlant::SetTarget(const double pos[3]) {
   if (target_mocap_ >= 0) mju_copy3(d_->mocap_pos + 3 * target_mocap_, pos);
 }
 
-WorldTruth TorquePlant::Truth() const { return ReadTruth(m_.get(), d_.get(), object_body_, tip_sites_); }
-
-}  // namespace dexmpc
-
-namespace dexmpc {
+WorldTruth TorquePlant::Truth() const { return ReadTruth(d_.get(), object_body_, tip_sites_); }
 
 void TorquePlant::MoveBase(int arm, const double pos[3], const double quat[4]) {
   const int id = FindBaseMocap(m_.get(), arm);

@@ -47,6 +47,6 @@ int FindObjectBody(const mjModel* m);
 int FindBaseMocap(const mjModel* m, int arm);
 int FindTargetMocap(const mjModel* m);
 std::vector<int> FindTipSites(const mjModel* m);
-WorldTruth ReadTruth(const mjModel* m, const mjData* d, int object_body, const std::vector<int>& tips);
+WorldTruth ReadTruth(const mjData* d, int object_body, const std::vector<int>& tips);
 
 }  // namespace dexmpc
