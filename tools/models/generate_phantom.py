@@ -134,7 +134,7 @@ def arm_xml(arm, v):
     # enough behind the shoulder to balance the shin too
     shin_com = l2 * 0.5 * (1 - v["counterweight"])
     thigh_mass = m + v.get("motor_mass", 0.0)
-    thigh_com = (m * l1 * 0.5 - v["counterweight"] * (m * l1 * 0.5 + m * l1) - (1 - v["counterweight"]) * 0) / thigh_mass
+    thigh_com = (m * l1 * 0.5 - v["counterweight"] * (m * l1 * 0.5 + m * l1)) / thigh_mass
     rod = lambda mass, length: fmt(mass * 1e-3 * 0.1 + 1e-6, mass * length**2 / 12 + 1e-6, mass * length**2 / 12 + 1e-6)
     markers = "\n".join(
         f'      <site name="{name}_base_marker{i}" class="marker" pos="{fmt(*p)}"/>'

@@ -102,27 +102,26 @@ void ClosedLoop::Step(const Script& script) {
     next_frame_ += sink_->frame_period();
   }
   plant_->Step(policy_);
-  fresh_.clear();
-  agent_->TakeUpdates(&fresh_);
-  for (const AgentUpdate& u : fresh_) {
-    updates_.push_back(u);
-    if (log_) log_->WriteUpdate(u);
-  }
+  DrainUpdates();
   if (real_time) {
     // keep simulated time on the wall clock
     std::this_thread::sleep_until(wall_start_ + std::chrono::duration<double>(plant_->time() - start_time_));
   }
 }
 
-void ClosedLoop::End() {
-  if (started_) agent_->Stop();
-  started_ = false;
+void ClosedLoop::DrainUpdates() {
   fresh_.clear();
   agent_->TakeUpdates(&fresh_);
   for (const AgentUpdate& u : fresh_) {
     updates_.push_back(u);
     if (log_) log_->WriteUpdate(u);
   }
+}
+
+void ClosedLoop::End() {
+  if (started_) agent_->Stop();
+  started_ = false;
+  DrainUpdates();
 }
 
 void ClosedLoop::Run(const Script& script) {

@@ -66,6 +66,8 @@ class ClosedLoop {
 
  private:
   void Sample(const Policy* policy);
+  // moves the agent's new iteration reports into updates_ and the log
+  void DrainUpdates();
 
   const Task& task_;
   Plant* plant_;

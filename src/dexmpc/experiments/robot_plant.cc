@@ -190,8 +190,12 @@ void RobotPlant::Step(const Policy* policy) {
     mocap_.Capture(world_.time());
   }
   phantom_.Sense();
-  ReadArms();
-  if (settings_.estimate) FeedEstimator();
+  // the estimator decodes the encoders itself; the plant's own decoding serves estimate = false
+  if (settings_.estimate) {
+    FeedEstimator();
+  } else {
+    ReadArms();
+  }
 }
 
 void RobotPlant::SetTarget(const double pos[3]) {

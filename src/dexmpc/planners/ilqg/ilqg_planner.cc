@@ -160,7 +160,6 @@ int IlqgPlanner::LineSearch(double* expected_reduction) {
   const Trajectory& nom = *nominal_;
   const int nx = TangentDim(m);
   const int nu = m->nu;
-  const int ns = nom.ns;
   const auto& k = backward_.feedforward();
   const auto& K = backward_.feedback();
   pool_.ParallelFor(static_cast<int>(alphas_.size()), [&](int i, int worker) {
@@ -180,7 +179,6 @@ int IlqgPlanner::LineSearch(double* expected_reduction) {
             },
             candidates_[i].get());
   });
-  (void)ns;
   int best = -1;
   for (int i = 0; i < static_cast<int>(alphas_.size()); ++i) {
     const Trajectory& c = *candidates_[i];
