@@ -11,6 +11,9 @@ void AddPlantOptions(CLI::App* cmd, PlantOptions* o) {
   cmd->add_option("--pd-gain-scale", o->pd_gain_scale, "scale of the PD gains")->check(CLI::PositiveNumber);
   cmd->add_option("--feedforward", o->feedforward, "fraction of the plan's torques added to the PD torques")
       ->check(CLI::Range(0.0, 1.0));
+  cmd->add_option("--contact-feedforward", o->contact_feedforward,
+                  "fraction of the plan's contact torques added to the PD torques")
+      ->check(CLI::Range(0.0, 2.0));
   cmd->add_option("--state", o->state, "the planner's state: estimate (encoders + mocap) or truth (a diagnostic)")
       ->check(CLI::IsMember({"estimate", "truth"}));
   cmd->add_option("--mocap-latency", o->mocap_latency, "delay of the simulated motion capture (s)")
@@ -25,6 +28,7 @@ std::unique_ptr<Plant> MakePlant(const Task& task, const PlantOptions& o) {
   RobotPlantSettings settings;
   settings.pd_gain_scale = o.pd_gain_scale;
   settings.feedforward = o.feedforward;
+  settings.contact_feedforward = o.contact_feedforward;
   settings.estimate = o.state == "estimate";
   settings.mocap.seed = o.seed;
   settings.mocap.latency = o.mocap_latency;

@@ -18,6 +18,7 @@ struct PlantOptions {
   unsigned seed = 1;               // seeds every random source of the simulated world
   double pd_gain_scale = 1;        // scales the PD gains of every joint
   double feedforward = 0;          // fraction of the plan's torques the PD controller adds
+  double contact_feedforward = 1;  // fraction of the plan's contact torques it adds
   std::string state = "estimate";  // the planner's state: "estimate" (sensors) or "truth"
   double mocap_latency = 0.011;    // the simulated motion capture's delay (s)
   std::string latency_log;         // record a log for `dexmpc calibrate latency`

@@ -43,7 +43,7 @@
     <text name="cost:finger2" data="sensor=tip2 - grasp2; norm=smooth_l2; p=0.002; weight=1"/>
     <text name="cost:finger3" data="sensor=tip3 - grasp3; norm=smooth_l2; p=0.002; weight=1"/>
     <!-- w_u u'u -->
-    <text name="cost:control" data="control; norm=quadratic; weight=0.0001"/>
+    <text name="cost:control" data="control; norm=quadratic; weight=0.001"/>
 
     <numeric name="planner:horizon" data="30"/>
     <!-- sphere-cylinder contacts go through MPR: finite differences need a tight tolerance -->

@@ -22,12 +22,12 @@ SimulatedMocapSettings MocapSettings(const RobotPlantSettings& s) {
   return mocap;
 }
 
-PositionController MakeController(int arms, double gain_scale, double feedforward) {
+PositionController MakeController(int arms, double gain_scale) {
   std::vector<PdSettings> settings;
   for (int i = 0; i < arms; ++i) {
     PdSettings s = PlatformPdSettings(i);
     for (double& kd : s.kd) kd *= gain_scale;
-    s.feedforward_scale = feedforward;
+    s.feedforward_scale = 1;  // the plant composes the feedforward torque
     settings.push_back(s);
   }
   return PositionController(std::move(settings));
@@ -39,7 +39,7 @@ RobotPlant::RobotPlant(const Task& task, const std::string& world_path, const Ro
     : planning_(task.model.get()),
       world_(world_path),
       phantom_(&world_, settings.phantom),
-      controller_(MakeController(world_.num_arms(), settings.pd_gain_scale, settings.feedforward)),
+      controller_(MakeController(world_.num_arms(), settings.pd_gain_scale)),
       settings_(settings),
       mocap_(world_.model(), world_.data(), MocapSettings(settings)),
       estimator_(task.model.get(), settings.estimator) {
@@ -70,6 +70,7 @@ RobotPlant::RobotPlant(const Task& task, const std::string& world_path, const Ro
   last_angles_.assign(arms, JointArray{});
   plan_qpos_.assign(m->nq, 0.0);
   plan_qvel_.assign(m->nv, 0.0);
+  plan_contact_.assign(m->nv, 0.0);
   applied_.assign(m->nu, 0.0);
   object_body_ = FindObjectBody(world_.model());
   target_mocap_ = FindTargetMocap(world_.model());
@@ -174,11 +175,13 @@ void RobotPlant::Step(const Policy* policy) {
     // the plan's joint positions and velocities now, and its torques as feedforward
     policy->PlannedState(planning_, t, plan_qpos_.data(), plan_qvel_.data());
     policy->Action(planning_, t, nullptr, applied_.data(), nullptr);
+    policy->PlannedContactForce(t, plan_contact_.data());
     for (size_t arm = 0; arm < arm_qpos_.size(); ++arm) {
       for (int j = 0; j < 3; ++j) {
         targets_[arm].position[j] = plan_qpos_[arm_qpos_[arm][j]];
         targets_[arm].velocity[j] = plan_qvel_[arm_dof_[arm][j]];
-        targets_[arm].torque[j] = applied_[3 * arm + j];
+        targets_[arm].torque[j] = settings_.feedforward * applied_[3 * arm + j] -
+                                  settings_.contact_feedforward * plan_contact_[arm_dof_[arm][j]];
       }
     }
   }

@@ -25,6 +25,8 @@ struct RobotPlantSettings {
   SimulatedPhantomSettings phantom;  // the drivers (torque limits, watchdog, hidden errors)
   double pd_gain_scale = 1;          // scales Kd (and with it Kp = 10 Kd) of every joint
   double feedforward = 0;            // fraction of the plan's torques added to the PD torques
+  // fraction of the plan's contact torques (minus J_cᵀ f_c on the arm joints) added
+  double contact_feedforward = 1;
   double velocity_cutoff_hz = 30;    // low-pass of the encoder velocities (estimate = false)
   bool estimate = true;              // the planner's state from encoders + mocap (else truth)
   SimulatedMocapSettings mocap;      // the simulated motion capture (its seed included)
@@ -79,7 +81,7 @@ class RobotPlant : public Plant {
   std::vector<std::array<int, 3>> arm_qpos_, arm_dof_;
   int object_qpos_ = -1, object_dof_ = -1;  // planning model
   int world_object_qpos_ = -1, world_object_dof_ = -1;
-  std::vector<double> plan_qpos_, plan_qvel_, work_;
+  std::vector<double> plan_qpos_, plan_qvel_, plan_contact_, work_;
   std::vector<double> applied_;
   // the arms as the encoders give them (model convention)
   std::vector<JointArray> arm_angles_, arm_velocities_, last_angles_;

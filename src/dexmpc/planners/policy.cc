@@ -17,6 +17,7 @@ void Policy::Allocate(const mjModel* m, int horizon) {
   states_.assign((horizon + 1) * ns_, 0.0);
   controls_.assign(horizon * nu_, 0.0);
   gains_.assign(horizon * nu_ * nx_, 0.0);
+  contact_forces_.assign(horizon * nv_, 0.0);
   valid_ = false;
 }
 
@@ -31,9 +32,14 @@ void Policy::Set(double start_time, double timestep, const double* states, const
   } else {
     std::fill(gains_.begin(), gains_.end(), 0.0);
   }
+  std::fill(contact_forces_.begin(), contact_forces_.end(), 0.0);
   cost_ = cost;
   update_ = update;
   valid_ = true;
+}
+
+void Policy::SetContactForces(const double* forces) {
+  std::copy(forces, forces + contact_forces_.size(), contact_forces_.begin());
 }
 
 void Policy::Locate(double t, int last, int* k, double* w) const {
@@ -85,6 +91,15 @@ void Policy::Action(const mjModel* m, double t, const double* state, double* ctr
       ctrl[i] = std::clamp(ctrl[i], m->actuator_ctrlrange[2 * i], m->actuator_ctrlrange[2 * i + 1]);
     }
   }
+}
+
+void Policy::PlannedContactForce(double t, double* qfrc) const {
+  int k;
+  double w;
+  Locate(t, horizon_ - 1, &k, &w);
+  const double* f0 = contact_forces_.data() + k * nv_;
+  const double* f1 = contact_forces_.data() + std::min(k + 1, horizon_ - 1) * nv_;
+  for (int i = 0; i < nv_; ++i) qfrc[i] = (1 - w) * f0[i] + w * f1[i];
 }
 
 void Policy::PlannedState(const mjModel* m, double t, double* qpos, double* qvel) const {

@@ -31,14 +31,23 @@ class Policy {
   // The planned qpos and qvel at time t, interpolated linearly (quaternions renormalised).
   void PlannedState(const mjModel* m, double t, double* qpos, double* qvel) const;
 
+  // The contacts' planned generalized force at time t (nv values, interpolated linearly between
+  // running knots like the controls): J_cᵀ f_c, the force the planned contacts exert on each
+  // dof. A controller that cannot reproduce the plan's contacts by tracking positions (a stiff
+  // world, a compliant arm) feeds its negative forward. Zero when the planner gave none.
+  void PlannedContactForce(double t, double* qfrc) const;
+
   int WorkSize() const { return nx_ + ns_; }
 
-  // Writes every buffer; used by planners.
+  // Writes every buffer except the contact forces, which it zeroes; used by planners.
   void Set(double start_time, double timestep, const double* states, const double* controls,
            const double* gains, double cost, uint64_t update);
+  // Writes the contact forces (horizon x nv), after Set.
+  void SetContactForces(const double* forces);
   const std::vector<double>& states() const { return states_; }      // (horizon+1) x StateDim
   const std::vector<double>& controls() const { return controls_; }  // horizon x nu
   const std::vector<double>& gains() const { return gains_; }        // horizon x nu x TangentDim
+  const std::vector<double>& contact_forces() const { return contact_forces_; }  // horizon x nv
   double cost() const { return cost_; }
   uint64_t update() const { return update_; }  // the planner's update counter
 
@@ -50,7 +59,7 @@ class Policy {
   bool valid_ = false;
   double start_time_ = 0, timestep_ = 0, cost_ = 0;
   uint64_t update_ = 0;
-  std::vector<double> states_, controls_, gains_;
+  std::vector<double> states_, controls_, gains_, contact_forces_;
 };
 
 }  // namespace dexmpc

@@ -11,7 +11,7 @@ namespace dexmpc {
 PdSettings PlatformPdSettings(int arm) {
   PdSettings settings;
   settings.calibration = PlatformCalibration(arm);
-  if (arm == 3) settings.kd = {0.3, 0.3, 0.06};
+  if (arm == 3) settings.kd = {0.9, 0.9, 0.18};
   return settings;
 }
 

@@ -17,7 +17,7 @@ namespace dexmpc {
 struct PdSettings {
   // derivative gain at each Phantom joint (N m s/rad); the shin's is smaller because its inertia
   // (~2.5e-4 kg m²) is a seventh of the yaw's and thigh's (~1.5e-3 - 1.8e-3 kg m²)
-  JointArray kd = {0.2, 0.2, 0.05};
+  JointArray kd = {0.6, 0.6, 0.15};
   double kp_ratio = 10;               // Kp = kp_ratio * Kd per joint (1/s)
   double velocity_cutoff_hz = 100;    // low-pass on the encoder finite differences; <= 0: none
   double feedforward_scale = 0;       // fraction of the plan's torque added to the PD torque
@@ -25,7 +25,7 @@ struct PdSettings {
 };
 
 // The defaults for an arm of the paper's platform: Premium 1.0 arms 0-2, Premium 1.5 arm 3
-// (its calibration, and Kd 0.3 / 0.3 / 0.06 for its heavier links).
+// (its calibration, and Kd 0.9 / 0.9 / 0.18 for its heavier links).
 PdSettings PlatformPdSettings(int arm);
 
 // The plan's values for an arm at the current time, in the model convention.

@@ -249,6 +249,7 @@ IterationReport IlqgPlanner::Iterate() {
   if (!nominal_->diverged) {
     last_policy_.Set(nominal_->start_time, nominal_->timestep, nominal_->states.data(),
                      nominal_->controls.data(), gains_.data(), nominal_->total_cost, ++updates_);
+    last_policy_.SetContactForces(nominal_->contact_forces.data());
     has_plan_ = true;
   }
   report.cost = nominal_->total_cost;

@@ -6,6 +6,7 @@
 
 #include <mujoco/mujoco.h>
 
+#include "dexmpc/core/contact_force.h"
 #include "dexmpc/core/state.h"
 #include "dexmpc/planners/ilqg/trajectory.h"
 #include "dexmpc/task/cost.h"
@@ -17,7 +18,8 @@ void ClampControls(const mjModel* m, double* ctrl);
 
 // Rolls out from `x0` at `t0` (the mocap poses already in d): at each knot t < horizon, the
 // law `control(t, state, ctrl)` writes the controls (clamped afterwards), one mj_step follows.
-// The final knot's residuals come from mj_forward with zero controls. `warmstart0` seeds the
+// The final knot's residuals come from mj_forward with zero controls. Each running knot's
+// contact forces (J_cᵀ f_c, nv values) are recorded for controllers that feed them forward. `warmstart0` seeds the
 // solver (nv values) so that the result depends only on the inputs. Sets total_cost (running
 // costs plus the final cost without control terms) and marks a non-finite state as diverged
 // (its cost is then +infinity).
@@ -39,7 +41,8 @@ void Rollout(const mjModel* m, mjData* d, const Cost& cost, double t0, const dou
       ClampControls(m, u);
       mju_copy(d->ctrl, u, m->nu);
       mju_copy(out->warmstart(t), d->qacc_warmstart, m->nv);
-      mj_step(m, d);  // sensors in d now belong to the state before the step
+      mj_step(m, d);  // sensors and constraint forces in d now belong to the state before the step
+      ContactGeneralizedForce(m, d, out->contact_force(t));
     } else {
       mju_zero(d->ctrl, m->nu);
       mju_copy(out->warmstart(t), d->qacc_warmstart, m->nv);
