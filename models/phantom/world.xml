@@ -137,10 +137,10 @@
       <geom name="object_side" class="collision_only" type="capsule" size="0.035 0.025"/>
       <geom name="object_lip" type="cylinder" size="0.043 0.004" pos="0 0 0.035" rgba="0.95 0.9 0.6 1"/>
       <site name="object_center" pos="0 0 0" size="0.005"/>
-      <site name="object_marker0" class="marker" pos="0.018 0.024 0.063"/>
-      <site name="object_marker1" class="marker" pos="0.003 -0.013 0.063"/>
-      <site name="object_marker2" class="marker" pos="0.015 0.015 0.063"/>
-      <site name="object_marker3" class="marker" pos="-0.01 -0.028 0.063"/>
+      <site name="object_marker0" class="marker" pos="-0.008 0.023 0.063"/>
+      <site name="object_marker1" class="marker" pos="-0.024 0 0.063"/>
+      <site name="object_marker2" class="marker" pos="-0.013 -0.013 0.063"/>
+      <site name="object_marker3" class="marker" pos="0.028 -0.007 0.063"/>
       <site name="object_grasp0" pos="0.027 0 0.02" size="0.003" rgba="0 1 0 0.5"/>
       <site name="object_grasp1" pos="1.65327e-18 0.027 0.02" size="0.003" rgba="0 1 0 0.5"/>
       <site name="object_grasp2" pos="-0.027 3.30655e-18 0.02" size="0.003" rgba="0 1 0 0.5"/>

@@ -36,8 +36,9 @@ LIP_HALF_HEIGHT = 0.004
 LIP_HEIGHT = 0.035       # lip centre above the object centre
 GRASP_HEIGHT = 0.020     # fingertip targets, above the object centre
 GRASP_DEPTH = 0.020      # how far inside the surface a fingertip target lies (soft contacts)
-# lid markers (object frame, on the lid): no two pairwise distances within 5 mm
-OBJECT_MARKERS = [(0.018, 0.024), (0.003, -0.013), (0.015, 0.015), (-0.010, -0.028)]
+# lid markers (object frame, on the lid): spread in both directions (tilt about every axis is
+# observed), no two pairwise distances within 5 mm (labeling tells them apart)
+OBJECT_MARKERS = [(-0.008, 0.023), (-0.024, 0.0), (-0.013, -0.013), (0.028, -0.007)]
 # base markers (base frame): three per base, distinct distances
 BASE_MARKERS = [(0.03, 0.0, 0.02), (-0.02, 0.025, 0.02), (-0.015, -0.035, 0.02)]
 JOINT_RANGES = {"yaw": (-60, 60), "thigh": (-40, 100), "shin": (0, 170)}  # degrees
