@@ -18,7 +18,9 @@
 namespace dexmpc {
 namespace {
 
-// The model's lid markers (models/phantom/planning.xml), object frame.
+// A hard lid layout, object frame: the model's first one (before the markers were spread), four
+// markers within 4.3 mm of a line, so one tilt axis is measured to ~5 degrees per frame. The
+// filter is tested on it because it is the worst case a user's object may give.
 Eigen::Matrix3Xd LidMarkers() {
   Eigen::Matrix3Xd p(3, 4);
   p << 0.018, 0.003, 0.015, -0.010,  //
@@ -54,7 +56,7 @@ TEST(FitCovariance, MatchesMonteCarlo) {
       empirical += e * e.transpose() / n;
     }
     const Eigen::Matrix<double, 6, 6> predicted = FitCovariance(layout, rotation, reference, sigma);
-    // the small-noise model holds to a few percent even on the lid's weak axis (~5 degrees)
+    // the small-noise model holds to a few percent even on the layout's weak axis (~5 degrees)
     const double tolerance = 0.05;
     EXPECT_LT((empirical - predicted).norm() / predicted.norm(), tolerance) << num_markers << " markers\n"
                                                                             << empirical << "\n\n"
@@ -106,7 +108,7 @@ TEST(ObjectFilter, LearnsAConstantMotionAndExtrapolatesIt) {
 }
 
 TEST(ObjectFilter, AveragesNoiseDown) {
-  // a still object: the filtered pose is far better than one frame's (the lid's weak axis
+  // a still object: the filtered pose is far better than one frame's (the layout's weak axis
   // gives one frame ~5 degrees and ~5 mm at the centre).
   ObjectFilter filter(LidMarkers().rowwise().mean());
   const Eigen::Quaterniond q(Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ()));

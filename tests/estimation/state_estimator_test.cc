@@ -175,9 +175,10 @@ TEST(StateEstimator, TracksTheLiftAndCircle) {
               errors.max_angle / kDegree, 1e3 * errors.velocity_rms(), errors.max_counts, 1e3 * circle.position_rms(),
               circle.angle_rms() / kDegree);
   std::printf("object poses rejected by the gate: %d\n", estimator.status().object.num_rejected);
-  EXPECT_LT(errors.position_rms(), 0.001);
-  EXPECT_LT(errors.max_position, 0.003);
-  EXPECT_LT(errors.angle_rms(), 1.0 * kDegree);
+  // the lid's spread markers observe tilt about every axis: 0.3 mm, 0.22 deg RMS measured
+  EXPECT_LT(errors.position_rms(), 0.0004);
+  EXPECT_LT(errors.max_position, 0.0015);
+  EXPECT_LT(errors.angle_rms(), 0.3 * kDegree);
   EXPECT_LT(errors.velocity_rms(), 0.02);
   EXPECT_LE(errors.max_counts, 2.0);
   EXPECT_GT(estimator.status().frames_accepted, 1400);
@@ -190,31 +191,6 @@ TEST(StateEstimator, TracksTheLiftAndCircle) {
     EXPECT_LT(AngleBetween(estimator.base(i).orientation(), nominal.base_quat[i]), 0.2 * kDegree);
     EXPECT_EQ(estimator.status().bases[i].num_moves, 0);
   }
-}
-
-TEST(StateEstimator, AWellSpreadLidLayoutTracksCloser) {
-  // The model's lid markers lie within 4.3 mm of a line: one tilt axis is measured to ~5 degrees
-  // per frame, ~5 mm at the object's centre, and most of the error above is that axis filtered.
-  // The same run with the lid markers spread out (moved in this model copy only, for the
-  // estimator and the cameras alike) shows what the estimator does with a good layout.
-  Model model;
-  const double spread[4][2] = {{-0.008, 0.023}, {-0.024, 0.0}, {-0.013, -0.013}, {0.028, -0.007}};
-  for (int i = 0; i < 4; ++i) {
-    const int site = mj_name2id(model.m.get(), mjOBJ_SITE, ("object_marker" + std::to_string(i)).c_str());
-    model.m->site_pos[3 * site] = spread[i][0];
-    model.m->site_pos[3 * site + 1] = spread[i][1];
-  }
-  const Script script = testing_support::LiftAndCircle(model.m.get());
-  SyntheticMocap mocap(model.m.get(), SyntheticMocapSettings{});
-  StateEstimator estimator(model.m.get());
-  Errors errors;
-  Simulate(model, &estimator, &mocap, script, 6.0, [&](double t, const Truth& truth, const PlannerState& s) {
-    if (t >= 0.3) Accumulate(model, script, t, truth, s, &errors);
-  });
-  std::printf("spread lid layout: object position rms %.3f mm (max %.3f), orientation rms %.3f deg\n",
-              1e3 * errors.position_rms(), 1e3 * errors.max_position, errors.angle_rms() / kDegree);
-  EXPECT_LT(errors.position_rms(), 0.0004);
-  EXPECT_LT(errors.angle_rms(), 0.3 * kDegree);
 }
 
 TEST(StateEstimator, LatencyCompensationMatters) {

@@ -4,6 +4,7 @@
 #include "dexmpc/experiments/closed_loop.h"
 #include "dexmpc/experiments/robot_plant.h"
 #include "dexmpc/planners/ilqg/ilqg_planner.h"
+#include "dexmpc/robot/phantom_kinematics.h"
 
 namespace dexmpc {
 namespace {
@@ -51,6 +52,47 @@ TEST(RobotPlant, RunsInLockstepToTheBit) {
   const double* tip0 = a.front().truth.tips[0];
   const double* tip1 = a.back().truth.tips[0];
   EXPECT_LT(std::hypot(tip1[0], tip1[1]), std::hypot(tip0[0], tip0[1]) - 0.01);
+}
+
+// A plan that holds the observed state, with the given contact forces on every knot.
+Policy HoldingPolicy(const Task& task, const PlannerState& state, const std::vector<double>& contact_force) {
+  const mjModel* m = task.model.get();
+  const int horizon = 5;
+  Policy policy;
+  policy.Allocate(m, horizon);
+  std::vector<double> states;
+  for (int k = 0; k <= horizon; ++k) states.insert(states.end(), state.state.begin(), state.state.end());
+  const std::vector<double> controls(horizon * m->nu, 0.0);
+  policy.Set(state.time, m->opt.timestep, states.data(), controls.data(), nullptr, 0, 1);
+  std::vector<double> forces;
+  for (int k = 0; k < horizon; ++k) forces.insert(forces.end(), contact_force.begin(), contact_force.end());
+  policy.SetContactForces(forces.data());
+  return policy;
+}
+
+TEST(RobotPlant, FeedsThePlannedContactTorquesForward) {
+  const Task task = LoadTask(kLift);
+  const mjModel* m = task.model.get();
+  std::vector<double> force(m->nv, 0.0);
+  const int shin = m->jnt_dofadr[mj_name2id(m, mjOBJ_JOINT, "arm2_shin")];
+  const int thigh = m->jnt_dofadr[mj_name2id(m, mjOBJ_JOINT, "arm2_thigh")];
+  force[shin] = 0.05;   // the object pushes the shin back: the arm must push with -0.05 N m
+  force[thigh] = -0.02;
+  JointArray torque[2];
+  for (int with = 0; with < 2; ++with) {
+    RobotPlantSettings settings;
+    settings.contact_feedforward = with;
+    RobotPlant plant(task, task.world_path, settings);
+    PlannerState state;
+    state.Allocate(m);
+    plant.Observe(&state);
+    const Policy policy = HoldingPolicy(task, state, force);
+    plant.Step(&policy);
+    torque[with] = plant.phantom().status(2).torque;
+  }
+  // the difference is Tᵀ (−f) in the Phantom's joints; nothing else differs between the runs
+  const JointArray expected = ToPhantomTorques(JointArray{0.0, 0.02, -0.05});
+  for (int j = 0; j < 3; ++j) EXPECT_NEAR(torque[1][j] - torque[0][j], expected[j], 1e-12) << j;
 }
 
 TEST(RobotPlant, PlannerSeesTheEstimateNotTheWorld) {

@@ -1,5 +1,6 @@
 #include "dexmpc/experiments/scenario.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -34,12 +35,14 @@ class Json {
   std::string text_;
 };
 
-// Adds the estimation figures (world truth against the planner's view of the object).
-void EstimationFigures(const std::vector<RunSample>& samples, double t0, double t1, Json* json) {
+// Adds the estimation figures (world truth against the planner's view of the object) and
+// returns whether they meet the target: position RMS under 1 mm.
+bool EstimationFigures(const std::vector<RunSample>& samples, double t0, double t1, Json* json) {
   double rms, max, orms, omax;
   WindowStats(samples, t0, t1, EstimatePositionError, &rms, &max);
   WindowStats(samples, t0, t1, EstimateOrientationError, &orms, &omax);
   json->Number("estimate_position_rms_mm", rms * 1e3).Number("estimate_orientation_rms_deg", orms * 180 / M_PI);
+  return rms < 0.001;
 }
 
 // Scenarios share the lift: the task's target is the lifted pose; "down" is 5 cm below it.
@@ -91,8 +94,8 @@ class LiftDrop : public LiftScenarioBase {
         .Number("hold2_max_mm", max2 * 1e3)
         .Number("hold1_tilt_max_deg", tilt_max * 180 / M_PI)
         .Bool("never_dropped", held);
-    EstimationFigures(s, 0.0, duration(), &json);
-    return {json.str(), held && rms1 < 0.005 && rms2 < 0.005};
+    const bool estimated = EstimationFigures(s, 0.0, duration(), &json);
+    return {json.str(), held && rms1 < 0.005 && rms2 < 0.005 && estimated};
   }
 };
 
@@ -121,15 +124,16 @@ class Track : public LiftScenarioBase {
     json.Number("track_planar_rms_mm", planar_rms * 1e3)
         .Number("track_planar_max_mm", planar_max * 1e3)
         .Number("track_height_rms_mm", height_rms * 1e3);
-    EstimationFigures(s, 0.0, duration(), &json);
-    return {json.str(), planar_rms < 0.01 && height_max < 0.03};
+    const bool estimated = EstimationFigures(s, 0.0, duration(), &json);
+    return {json.str(), planar_rms < 0.01 && height_max < 0.03 && estimated};
   }
 };
 
 // Error distance to the target in 3D.
 double TargetError(const RunSample& s) { return std::hypot(PlanarError(s), HeightError(s)); }
 
-// The first time in [from, until) from which the 3D target error stays below tol until `until`.
+// The first time in [from, until) from which the 3D target error stays below tol until `until`
+// (NaN if it never does).
 double RecoveryTime(const std::vector<RunSample>& s, double from, double tol, double until = INFINITY) {
   double since = NAN;
   for (const RunSample& x : s) {
@@ -141,6 +145,12 @@ double RecoveryTime(const std::vector<RunSample>& s, double from, double tol, do
     }
   }
   return since;
+}
+
+// Seconds from `end` (a disturbance's end) to `recovered` (RecoveryTime): 0 when the error never
+// left the band, NaN when it never came back.
+double SecondsToRecover(double recovered, double end) {
+  return std::isnan(recovered) ? NAN : std::max(0.0, recovered - end);
 }
 
 // While holding, two bases slide 2 cm and turn 10 degrees over 1 s (paper Fig. 8).
@@ -187,9 +197,11 @@ class MoveBases : public LiftScenarioBase {
     double rms, max;
     WindowStats(s, kStart, duration(), TargetError, &rms, &max);
     Json json(name());
-    json.Number("recovered_after_s", recovered - (kStart + kDuration)).Number("error_max_mm", max * 1e3);
-    EstimationFigures(s, 0.0, duration(), &json);
-    const bool ok = !std::isnan(recovered) && recovered - (kStart + kDuration) <= 2.0;
+    // seconds after the move until the error stays within 1 cm; 0: it never left
+    const double after = SecondsToRecover(recovered, kStart + kDuration);
+    json.Number("recovered_after_s", after).Number("error_max_mm", max * 1e3);
+    const bool estimated = EstimationFigures(s, 0.0, duration(), &json);
+    const bool ok = !std::isnan(after) && after <= 2.0 && estimated;
     return {json.str(), ok};
   }
 
@@ -233,14 +245,17 @@ class Push : public LiftScenarioBase {
     double rms, max, rms2, max2;
     WindowStats(s, kObjectPush, kArmPush, TargetError, &rms, &max);
     WindowStats(s, kArmPush, duration(), TargetError, &rms2, &max2);
+    // seconds after each push ended until the error stays within 1 cm; 0: it never left
+    const double object_after = SecondsToRecover(object_back, kObjectPush + kLength);
+    const double arm_after = SecondsToRecover(arm_recovery, kArmPush + kLength);
     Json json(name());
-    json.Number("object_push_recovered_after_s", object_back - (kObjectPush + kLength))
+    json.Number("object_push_recovered_after_s", object_after)
         .Number("object_push_error_max_mm", max * 1e3)
-        .Number("arm_push_recovered_after_s", arm_recovery - (kArmPush + kLength))
+        .Number("arm_push_recovered_after_s", arm_after)
         .Number("arm_push_error_max_mm", max2 * 1e3);
-    EstimationFigures(s, 0.0, duration(), &json);
-    const bool ok = !std::isnan(object_back) && object_back - (kObjectPush + kLength) <= 2.0 &&
-                    !std::isnan(arm_recovery) && arm_recovery - (kArmPush + kLength) <= 2.0;
+    const bool estimated = EstimationFigures(s, 0.0, duration(), &json);
+    const bool ok = !std::isnan(object_after) && object_after <= 2.0 && !std::isnan(arm_after) &&
+                    arm_after <= 2.0 && estimated;
     return {json.str(), ok};
   }
 };

@@ -94,7 +94,6 @@ void IlqgPlanner::WarmStart() {
 }
 
 void IlqgPlanner::ComputeDerivatives() {
-  const mjModel* m = model_.get();
   const Trajectory& nom = *nominal_;
   const int n = settings_.horizon;
   const int skip = std::max(1, settings_.derivative_skip);

@@ -34,8 +34,9 @@ void Rollout(const mjModel* m, mjData* d, const Cost& cost, double t0, const dou
   d->time = t0;
   double total = 0;
   for (int t = 0; t <= out->horizon; ++t) {
-    double* u = t < out->horizon ? out->control(t) : nullptr;
-    if (u) {
+    const bool running = t < out->horizon;  // (not a null control: with nu = 0 every one is)
+    if (running) {
+      double* u = out->control(t);
       GetState(m, d, out->state(t));
       control(t, out->state(t), u);
       ClampControls(m, u);
@@ -51,7 +52,7 @@ void Rollout(const mjModel* m, mjData* d, const Cost& cost, double t0, const dou
     }
     cost.Residuals(d->sensordata, d->ctrl, out->residual(t));
     double* terms = out->term_costs.data() + t * out->nterms;
-    total += u ? cost.Value(out->residual(t), terms) : cost.FinalValue(out->residual(t), terms);
+    total += running ? cost.Value(out->residual(t), terms) : cost.FinalValue(out->residual(t), terms);
     if (!IsFinite(out->state(t), out->ns) || !std::isfinite(total)) {
       out->diverged = true;
       out->total_cost = INFINITY;

@@ -1,0 +1,88 @@
+// The paper's experiments on the world model (0.17 kg links, stiff contacts, 1 ms steps) through
+// the simulated Phantoms and their PD controllers, in lockstep at 20 ms planner latency: the
+// figures of issues 4 (robot) and 5 (estimation). The planner plans on the planning model and
+// sees only what the encoders and the motion capture give, unless a test says otherwise.
+#include <cstdlib>
+
+#include <gtest/gtest.h>
+
+#include "dexmpc/experiments/robot_plant.h"
+#include "dexmpc/experiments/scenario.h"
+#include "dexmpc/planners/ilqg/ilqg_planner.h"
+
+namespace dexmpc {
+namespace {
+
+const std::string kLift = std::string(DEXMPC_SOURCE_DIR) + "/models/phantom_lift/task.xml";
+
+ScenarioResult RunOnWorld(const std::string& name, const RobotPlantSettings& plant_settings = {}) {
+  const Task task = LoadTask(kLift);
+  std::unique_ptr<Scenario> scenario = MakeScenario(name);
+  IlqgPlanner planner(task, ReadIlqgSettings(task.model.get(), task.path), 2);
+  Agent agent(&planner, AgentSettings{});  // lockstep, 20 ms latency
+  RobotPlant plant(task, task.world_path, plant_settings);
+  ClosedLoopSettings settings;
+  settings.duration = scenario->duration();
+  ClosedLoop loop(task, &plant, &agent, settings);
+  loop.Run([&](double t, ClosedLoop& l) { scenario->Script(t, l); });
+  return scenario->Summarize(loop);
+}
+
+// A number of the summary's one-line JSON; fails the test when the key is missing.
+double Figure(const ScenarioResult& r, const std::string& key) {
+  const std::string quoted = "\"" + key + "\": ";
+  const size_t at = r.json.find(quoted);
+  if (at == std::string::npos) {
+    ADD_FAILURE() << key << " missing from " << r.json;
+    return NAN;
+  }
+  return std::strtod(r.json.c_str() + at + quoted.size(), nullptr);
+}
+
+void ExpectEstimateWithinAMillimetre(const ScenarioResult& r) {
+  EXPECT_LT(Figure(r, "estimate_position_rms_mm"), 1.0) << r.json;
+  EXPECT_LT(Figure(r, "estimate_orientation_rms_deg"), 2.0) << r.json;
+}
+
+TEST(WorldScenarios, LiftDropHoldsBothTimesOnEstimatedState) {
+  const ScenarioResult r = RunOnWorld("lift-drop");
+  EXPECT_TRUE(r.passed) << r.json;
+  EXPECT_LT(Figure(r, "hold1_rms_mm"), 5.0) << r.json;
+  EXPECT_LT(Figure(r, "hold2_rms_mm"), 5.0) << r.json;
+  EXPECT_NE(r.json.find("\"never_dropped\": true"), std::string::npos) << r.json;
+  ExpectEstimateWithinAMillimetre(r);
+}
+
+TEST(WorldScenarios, LiftDropHoldsBothTimesOnTheTrueObjectPose) {
+  RobotPlantSettings settings;
+  settings.estimate = false;  // issue 4's loop: encoders for the arms, the object's true pose
+  const ScenarioResult r = RunOnWorld("lift-drop", settings);
+  EXPECT_TRUE(r.passed) << r.json;
+  EXPECT_LT(Figure(r, "hold1_rms_mm"), 5.0) << r.json;
+  EXPECT_LT(Figure(r, "hold2_rms_mm"), 5.0) << r.json;
+}
+
+TEST(WorldScenarios, TrackFollowsTheCircleWithinACentimetre) {
+  const ScenarioResult r = RunOnWorld("track");
+  EXPECT_TRUE(r.passed) << r.json;
+  EXPECT_LT(Figure(r, "track_planar_rms_mm"), 10.0) << r.json;
+  ExpectEstimateWithinAMillimetre(r);
+}
+
+TEST(WorldScenarios, MovedBasesAreLearnedAndTheObjectRecovers) {
+  const ScenarioResult r = RunOnWorld("move-bases");
+  EXPECT_TRUE(r.passed) << r.json;
+  EXPECT_LE(Figure(r, "recovered_after_s"), 2.0) << r.json;
+  ExpectEstimateWithinAMillimetre(r);
+}
+
+TEST(WorldScenarios, RecoversFromPushesOnTheObjectAndAnArm) {
+  const ScenarioResult r = RunOnWorld("push");
+  EXPECT_TRUE(r.passed) << r.json;
+  EXPECT_LE(Figure(r, "object_push_recovered_after_s"), 2.0) << r.json;
+  EXPECT_LE(Figure(r, "arm_push_recovered_after_s"), 2.0) << r.json;
+  ExpectEstimateWithinAMillimetre(r);
+}
+
+}  // namespace
+}  // namespace dexmpc
