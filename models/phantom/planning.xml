@@ -15,8 +15,8 @@
     <default class="fingertip"><geom type="sphere" size="0.012" rgba="0.2 0.6 0.9 1" group="1"/></default>
     <default class="marker"><site size="0.004" rgba="1 1 1 1" group="4"/></default>
     <default class="arm_joint"><joint type="hinge" armature="0.02" damping="0.15" limited="true"/></default>
-    <default class="finger_contact"><pair condim="4" friction="1.5 1.5 0.005 0.0001 0.0001" solref="0.04 1" solimp="0.9 0.95 0.005 0.5 2" margin="0.008"/></default>
-    <default class="lip_contact"><pair condim="4" friction="1.5 1.5 0.005 0.0001 0.0001" solref="0.04 1" solimp="0.9 0.95 0.005 0.5 2" margin="0.008"/></default>
+    <default class="finger_contact"><pair condim="4" friction="0.8 0.8 0.005 0.0001 0.0001" solref="0.04 1" solimp="0.9 0.95 0.005 0.5 2" margin="0"/></default>
+    <default class="lip_contact"><pair condim="4" friction="0.8 0.8 0.005 0.0001 0.0001" solref="0.04 1" solimp="0.9 0.95 0.005 0.5 2" margin="0"/></default>
     <default class="floor_contact"><pair condim="3" friction="0.8 0.8 0.005 0.0001 0.0001" solref="0.075 1" solimp="0.5 0.6 0.02 0.5 2" margin="0.01"/></default>
   </default>
   <asset>

@@ -3,8 +3,9 @@
        l(x,u) = w_u u'u + w_t ct + c1 + c2 + c3
      c1 planar distance to the target, c2 tilt from vertical, c3 height error, ct the sum of the
      fingertips' distances to their targets on the object. The paper's weights are w_u = 0.001,
-     w_t = 0.01; on this planning model they lift the object and then lose it (the grip is too
-     weak against the control cost), so this task uses w_u = 1e-4, w_t = 1 (README: "Weights"). -->
+     w_t = 0.01; with w_t = 0.01 on this planning model the grip is too weak and the object is
+     lost, so this task uses w_t = 1 and the paper's w_u = 0.001 (README: "The lift task and its
+     weights"). -->
 <mujoco model="phantom_lift">
   <include file="../phantom/planning.xml"/>
 

@@ -73,7 +73,7 @@ class LatencyCalibrationTest : public ::testing::TestWithParam<double> {};
 TEST_P(LatencyCalibrationTest, FindsTheMocapDelay) {
   const ModelPtr m = LoadModel(kTask);
   const double latency = GetParam();
-  const LatencyLog log = Record(m.get(), latency, 8.0, /*with_estimator=*/true);
+  const LatencyLog log = Record(m.get(), latency, 60.0, /*with_estimator=*/true);  // a one-minute log
   const LatencyCalibration result = CalibrateLatency(log);
   std::printf("delay %.1f ms: estimated %.2f ms (correlation %.4f, %d of %d frames with a tip)\n", 1e3 * latency,
               1e3 * result.estimate.delay, result.estimate.peak_correlation, result.num_matched, result.num_frames);

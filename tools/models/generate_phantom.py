@@ -56,13 +56,21 @@ VARIANTS = {
         contact_solimp="0.9 0.95 0.005 0.5 2",
         floor_solref="0.075 1",
         floor_solimp="0.5 0.6 0.02 0.5 2",
-        # contact margins: the soft planning contacts push back from this far out, so that a
-        # fingertip resting on the stiff real object, or the object on the table, is where the
-        # planning model's equilibrium puts it (its ~10 mm sink happens inside the margin)
-        finger_margin=0.008,
+        # contact margins. The floor's pushes back from 1 cm out, so that the object resting on
+        # the stiff real table is where the planning model's equilibrium puts it. The fingers'
+        # is zero: a planned fingertip sinks into the object (the paper's design), the PD target
+        # lies inside the real object and the planned contact force is fed forward
+        # (docs/robot.md); an 8 mm margin made world grasps sit on the lip's rim and fail on
+        # about half of the noise seeds (4 mm: a quarter).
+        finger_margin=0.0,
         floor_margin=0.01,
         lip_solref="0.04 1",
         lip_solimp="0.9 0.95 0.005 0.5 2",
+        # fingertip friction: planned below the world's 1.5, a margin for the contact normals
+        # that differ between the soft plan and the stiff world (at the lip's edge most); with
+        # 1.5 here world lifts failed on 2-3 of 8 seeds by sliding up over the lip, with 0.8
+        # on 1 of 16 runs (docs/robot.md)
+        finger_friction=0.8,
         impratio=10,
         ctrl_range=1.4,         # joint torque, N m
     ),
@@ -81,6 +89,7 @@ VARIANTS = {
         floor_margin=0,
         lip_solref="0.02 1",     # the lip is foam: a few millimetres of give
         lip_solimp="0.8 0.9 0.004 0.5 2",
+        finger_friction=1.5,    # silicone fingertips on the object and its foam lip
         impratio=10,
         ctrl_range=2.8,         # wide: the driver saturates motor torques itself
     ),
@@ -233,8 +242,8 @@ def model_xml(variant):
     <default class="fingertip"><geom type="sphere" size="{TIP_RADIUS:.6g}" rgba="0.2 0.6 0.9 1" group="1"/></default>
     <default class="marker"><site size="0.004" rgba="1 1 1 1" group="4"/></default>
     <default class="arm_joint"><joint type="hinge" armature="{v['armature']:.6g}" damping="{v['damping']:.6g}" limited="true"/></default>
-    <default class="finger_contact"><pair condim="4" friction="1.5 1.5 0.005 0.0001 0.0001" solref="{v['contact_solref']}" solimp="{v['contact_solimp']}" margin="{v['finger_margin']:.6g}"/></default>
-    <default class="lip_contact"><pair condim="4" friction="1.5 1.5 0.005 0.0001 0.0001" solref="{v['lip_solref']}" solimp="{v['lip_solimp']}" margin="{v['finger_margin']:.6g}"/></default>
+    <default class="finger_contact"><pair condim="4" friction="{fmt(v['finger_friction'], v['finger_friction'])} 0.005 0.0001 0.0001" solref="{v['contact_solref']}" solimp="{v['contact_solimp']}" margin="{v['finger_margin']:.6g}"/></default>
+    <default class="lip_contact"><pair condim="4" friction="{fmt(v['finger_friction'], v['finger_friction'])} 0.005 0.0001 0.0001" solref="{v['lip_solref']}" solimp="{v['lip_solimp']}" margin="{v['finger_margin']:.6g}"/></default>
     <default class="floor_contact"><pair condim="3" friction="0.8 0.8 0.005 0.0001 0.0001" solref="{v['floor_solref']}" solimp="{v['floor_solimp']}" margin="{v['floor_margin']:.6g}"/></default>
   </default>
   <asset>

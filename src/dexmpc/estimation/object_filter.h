@@ -28,16 +28,19 @@
 namespace dexmpc {
 
 struct ObjectFilterSettings {
-  double acceleration_noise = 0.05;         // sqrt of the white acceleration's density (m/s^2/sqrt(Hz))
+  double acceleration_noise = 0.15;         // sqrt of the white acceleration's density (m/s^2/sqrt(Hz))
   // The same for the angular acceleration about the world's horizontal axes (tilting) and about
-  // its vertical (turning), in rad/s^2/sqrt(Hz). Tilting is filtered harder: the model's lid
-  // markers measure one tilt axis poorly (docs/estimation.md).
-  double tilt_acceleration_noise = 0.03;
+  // its vertical (turning), in rad/s^2/sqrt(Hz). Tilt is filtered harder: a 6 cm lever turns its
+  // error into position error at the object's centre. Measured on the world lifts (docs/
+  // estimation.md): 0.05 / 0.03 / 0.3 lagged the grasped object's jerks, 0.5-1 everywhere was
+  // noisier; both gave larger errors than these.
+  double tilt_acceleration_noise = 0.1;
   double yaw_acceleration_noise = 0.3;
   double initial_velocity_std = 0.2;        // velocity std at (re)start (m/s)
   double initial_angular_velocity_std = 2.0;  // angular velocity std at (re)start (rad/s)
   double gate = 50.0;                       // largest accepted squared Mahalanobis distance (6 dof)
-  int max_rejections = 8;                   // consecutive rejections before restarting
+  int max_rejections = 2;                   // consecutive rejections before restarting (a
+                                            // jerk the model missed: restart within 12.5 ms)
   double reinit_gap = 0.25;                 // a longer gap since the last accepted pose restarts (s)
   double max_prediction = 0.25;             // poses are extrapolated at most this far (s)
 };

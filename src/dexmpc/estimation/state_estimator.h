@@ -79,7 +79,7 @@ struct StateEstimatorSettings {
   // The object's predicted pose seeds the labeling while its last pose is younger than this (s).
   double object_prior_max_age = 0.1;
   // The labeling's own outlier test, linearized, rejects true markers of a nearly collinear
-  // layout (the model's lid markers: about 1 frame in 5 loses marker 3); with a fresh
+  // layout (the model's first lid layout: about 1 frame in 5 lost marker 3); with a fresh
   // prediction the object's markers it missed are then taken by nearest point within
   // prediction_gate (m) of the predicted marker and verified by the fit's residuals.
   bool complete_from_prediction = true;

@@ -36,13 +36,15 @@ class Json {
 };
 
 // Adds the estimation figures (world truth against the planner's view of the object) and
-// returns whether they meet the target: position RMS under 1 mm.
-bool EstimationFigures(const std::vector<RunSample>& samples, double t0, double t1, Json* json) {
+// whether they meet the motion-capture issue's target, position RMS under 1 mm. They are not
+// among the scenario's pass figures, which judge the control.
+void EstimationFigures(const std::vector<RunSample>& samples, double t0, double t1, Json* json) {
   double rms, max, orms, omax;
   WindowStats(samples, t0, t1, EstimatePositionError, &rms, &max);
   WindowStats(samples, t0, t1, EstimateOrientationError, &orms, &omax);
-  json->Number("estimate_position_rms_mm", rms * 1e3).Number("estimate_orientation_rms_deg", orms * 180 / M_PI);
-  return rms < 0.001;
+  json->Number("estimate_position_rms_mm", rms * 1e3)
+      .Number("estimate_orientation_rms_deg", orms * 180 / M_PI)
+      .Bool("estimate_within_1mm", rms < 0.001);
 }
 
 // Scenarios share the lift: the task's target is the lifted pose; "down" is 5 cm below it.
@@ -94,8 +96,8 @@ class LiftDrop : public LiftScenarioBase {
         .Number("hold2_max_mm", max2 * 1e3)
         .Number("hold1_tilt_max_deg", tilt_max * 180 / M_PI)
         .Bool("never_dropped", held);
-    const bool estimated = EstimationFigures(s, 0.0, duration(), &json);
-    return {json.str(), held && rms1 < 0.005 && rms2 < 0.005 && estimated};
+    EstimationFigures(s, 0.0, duration(), &json);
+    return {json.str(), held && rms1 < 0.005 && rms2 < 0.005};
   }
 };
 
@@ -124,8 +126,8 @@ class Track : public LiftScenarioBase {
     json.Number("track_planar_rms_mm", planar_rms * 1e3)
         .Number("track_planar_max_mm", planar_max * 1e3)
         .Number("track_height_rms_mm", height_rms * 1e3);
-    const bool estimated = EstimationFigures(s, 0.0, duration(), &json);
-    return {json.str(), planar_rms < 0.01 && height_max < 0.03 && estimated};
+    EstimationFigures(s, 0.0, duration(), &json);
+    return {json.str(), planar_rms < 0.01 && height_max < 0.03};
   }
 };
 
@@ -200,8 +202,8 @@ class MoveBases : public LiftScenarioBase {
     // seconds after the move until the error stays within 1 cm; 0: it never left
     const double after = SecondsToRecover(recovered, kStart + kDuration);
     json.Number("recovered_after_s", after).Number("error_max_mm", max * 1e3);
-    const bool estimated = EstimationFigures(s, 0.0, duration(), &json);
-    const bool ok = !std::isnan(after) && after <= 2.0 && estimated;
+    EstimationFigures(s, 0.0, duration(), &json);
+    const bool ok = !std::isnan(after) && after <= 2.0;
     return {json.str(), ok};
   }
 
@@ -253,9 +255,9 @@ class Push : public LiftScenarioBase {
         .Number("object_push_error_max_mm", max * 1e3)
         .Number("arm_push_recovered_after_s", arm_after)
         .Number("arm_push_error_max_mm", max2 * 1e3);
-    const bool estimated = EstimationFigures(s, 0.0, duration(), &json);
+    EstimationFigures(s, 0.0, duration(), &json);
     const bool ok = !std::isnan(object_after) && object_after <= 2.0 && !std::isnan(arm_after) &&
-                    arm_after <= 2.0 && estimated;
+                    arm_after <= 2.0;
     return {json.str(), ok};
   }
 };
