@@ -47,44 +47,75 @@ void ExpectEstimateWithinOneAndAHalfMillimetres(const ScenarioResult& r) {
   EXPECT_LT(Figure(r, "estimate_orientation_rms_deg"), 2.0) << r.json;
 }
 
-TEST(WorldScenarios, LiftDropHoldsBothTimesOnEstimatedState) {
-  const ScenarioResult r = RunOnWorld("lift-drop");
+// The control figures of each experiment (issue 4), on either state.
+void ExpectLiftDropFigures(const ScenarioResult& r) {
   EXPECT_TRUE(r.passed) << r.json;
   EXPECT_LT(Figure(r, "hold1_rms_mm"), 5.0) << r.json;
   EXPECT_LT(Figure(r, "hold2_rms_mm"), 5.0) << r.json;
   EXPECT_NE(r.json.find("\"never_dropped\": true"), std::string::npos) << r.json;
+}
+
+void ExpectTrackFigures(const ScenarioResult& r) {
+  EXPECT_TRUE(r.passed) << r.json;
+  EXPECT_LT(Figure(r, "track_planar_rms_mm"), 10.0) << r.json;
+}
+
+void ExpectMoveBasesFigures(const ScenarioResult& r) {
+  EXPECT_TRUE(r.passed) << r.json;
+  EXPECT_LE(Figure(r, "recovered_after_s"), 2.0) << r.json;
+}
+
+void ExpectPushFigures(const ScenarioResult& r) {
+  EXPECT_TRUE(r.passed) << r.json;
+  EXPECT_LE(Figure(r, "object_push_recovered_after_s"), 2.0) << r.json;
+  EXPECT_LE(Figure(r, "arm_push_recovered_after_s"), 2.0) << r.json;
+}
+
+// Issue 4's loop: the arms from the encoders, the object's and bases' true poses.
+RobotPlantSettings TrueObjectPose() {
+  RobotPlantSettings settings;
+  settings.estimate = false;
+  return settings;
+}
+
+TEST(WorldScenarios, LiftDropHoldsBothTimesOnEstimatedState) {
+  const ScenarioResult r = RunOnWorld("lift-drop");
+  ExpectLiftDropFigures(r);
   ExpectEstimateWithinOneAndAHalfMillimetres(r);
 }
 
 TEST(WorldScenarios, LiftDropHoldsBothTimesOnTheTrueObjectPose) {
-  RobotPlantSettings settings;
-  settings.estimate = false;  // issue 4's loop: encoders for the arms, the object's true pose
-  const ScenarioResult r = RunOnWorld("lift-drop", settings);
-  EXPECT_TRUE(r.passed) << r.json;
-  EXPECT_LT(Figure(r, "hold1_rms_mm"), 5.0) << r.json;
-  EXPECT_LT(Figure(r, "hold2_rms_mm"), 5.0) << r.json;
+  ExpectLiftDropFigures(RunOnWorld("lift-drop", TrueObjectPose()));
 }
 
-TEST(WorldScenarios, TrackFollowsTheCircleWithinACentimetre) {
+TEST(WorldScenarios, TrackFollowsTheCircleOnEstimatedState) {
   const ScenarioResult r = RunOnWorld("track");
-  EXPECT_TRUE(r.passed) << r.json;
-  EXPECT_LT(Figure(r, "track_planar_rms_mm"), 10.0) << r.json;
+  ExpectTrackFigures(r);
   ExpectEstimateWithinOneAndAHalfMillimetres(r);
 }
 
-TEST(WorldScenarios, MovedBasesAreLearnedAndTheObjectRecovers) {
+TEST(WorldScenarios, TrackFollowsTheCircleOnTheTrueObjectPose) {
+  ExpectTrackFigures(RunOnWorld("track", TrueObjectPose()));
+}
+
+TEST(WorldScenarios, MovedBasesAreLearnedOnEstimatedState) {
   const ScenarioResult r = RunOnWorld("move-bases");
-  EXPECT_TRUE(r.passed) << r.json;
-  EXPECT_LE(Figure(r, "recovered_after_s"), 2.0) << r.json;
+  ExpectMoveBasesFigures(r);
   ExpectEstimateWithinOneAndAHalfMillimetres(r);
 }
 
-TEST(WorldScenarios, RecoversFromPushesOnTheObjectAndAnArm) {
+TEST(WorldScenarios, MovedBasesRecoverOnTheTrueBasePoses) {
+  ExpectMoveBasesFigures(RunOnWorld("move-bases", TrueObjectPose()));
+}
+
+TEST(WorldScenarios, RecoversFromPushesOnEstimatedState) {
   const ScenarioResult r = RunOnWorld("push");
-  EXPECT_TRUE(r.passed) << r.json;
-  EXPECT_LE(Figure(r, "object_push_recovered_after_s"), 2.0) << r.json;
-  EXPECT_LE(Figure(r, "arm_push_recovered_after_s"), 2.0) << r.json;
+  ExpectPushFigures(r);
   ExpectEstimateWithinOneAndAHalfMillimetres(r);
+}
+
+TEST(WorldScenarios, RecoversFromPushesOnTheTrueObjectPose) {
+  ExpectPushFigures(RunOnWorld("push", TrueObjectPose()));
 }
 
 }  // namespace
