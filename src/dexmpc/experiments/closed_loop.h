@@ -60,6 +60,7 @@ class ClosedLoop {
   void Event(const std::string& text);
 
   Plant* plant() { return plant_; }
+  const Plant* plant() const { return plant_; }
   const std::vector<RunSample>& samples() const { return samples_; }
   const std::vector<AgentUpdate>& updates() const { return updates_; }
   RunLog* log() { return log_.get(); }

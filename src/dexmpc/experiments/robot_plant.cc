@@ -172,7 +172,8 @@ void RobotPlant::Observe(PlannerState* state) {
 void RobotPlant::Step(const Policy* policy) {
   const double t = world_.time();
   if (policy && !policy->empty()) {
-    // the plan's joint positions and velocities now, and its torques as feedforward
+    // the plan's joint positions and velocities now, and the feedforward: its controls and the
+    // torques with which its contacts press (docs/robot.md)
     policy->PlannedState(planning_, t, plan_qpos_.data(), plan_qvel_.data());
     policy->Action(planning_, t, nullptr, applied_.data(), nullptr);
     policy->PlannedContactForce(t, plan_contact_.data());

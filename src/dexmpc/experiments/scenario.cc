@@ -35,10 +35,13 @@ class Json {
   std::string text_;
 };
 
-// Adds the estimation figures (world truth against the planner's view of the object) and
-// whether they meet the motion-capture issue's target, position RMS under 1 mm. They are not
-// among the scenario's pass figures, which judge the control.
-void EstimationFigures(const std::vector<RunSample>& samples, double t0, double t1, Json* json) {
+// Adds the estimation figures (world truth against the estimator's view of the object) and
+// whether they meet the motion-capture issue's target, position RMS under 1 mm; none when the
+// planner saw the true state. They are not among the scenario's pass figures, which judge the
+// control.
+void EstimationFigures(const ClosedLoop& loop, double t0, double t1, Json* json) {
+  if (!loop.plant()->has_estimator()) return;
+  const std::vector<RunSample>& samples = loop.samples();
   double rms, max, orms, omax;
   WindowStats(samples, t0, t1, EstimatePositionError, &rms, &max);
   WindowStats(samples, t0, t1, EstimateOrientationError, &orms, &omax);
@@ -96,7 +99,7 @@ class LiftDrop : public LiftScenarioBase {
         .Number("hold2_max_mm", max2 * 1e3)
         .Number("hold1_tilt_max_deg", tilt_max * 180 / M_PI)
         .Bool("never_dropped", held);
-    EstimationFigures(s, 0.0, duration(), &json);
+    EstimationFigures(loop, 0.0, duration(), &json);
     return {json.str(), held && rms1 < 0.005 && rms2 < 0.005};
   }
 };
@@ -126,7 +129,7 @@ class Track : public LiftScenarioBase {
     json.Number("track_planar_rms_mm", planar_rms * 1e3)
         .Number("track_planar_max_mm", planar_max * 1e3)
         .Number("track_height_rms_mm", height_rms * 1e3);
-    EstimationFigures(s, 0.0, duration(), &json);
+    EstimationFigures(loop, 0.0, duration(), &json);
     return {json.str(), planar_rms < 0.01 && height_max < 0.03};
   }
 };
@@ -202,7 +205,7 @@ class MoveBases : public LiftScenarioBase {
     // seconds after the move until the error stays within 1 cm; 0: it never left
     const double after = SecondsToRecover(recovered, kStart + kDuration);
     json.Number("recovered_after_s", after).Number("error_max_mm", max * 1e3);
-    EstimationFigures(s, 0.0, duration(), &json);
+    EstimationFigures(loop, 0.0, duration(), &json);
     const bool ok = !std::isnan(after) && after <= 2.0;
     return {json.str(), ok};
   }
@@ -255,7 +258,7 @@ class Push : public LiftScenarioBase {
         .Number("object_push_error_max_mm", max * 1e3)
         .Number("arm_push_recovered_after_s", arm_after)
         .Number("arm_push_error_max_mm", max2 * 1e3);
-    EstimationFigures(s, 0.0, duration(), &json);
+    EstimationFigures(loop, 0.0, duration(), &json);
     const bool ok = !std::isnan(object_after) && object_after <= 2.0 && !std::isnan(arm_after) &&
                     arm_after <= 2.0;
     return {json.str(), ok};
