@@ -2,7 +2,10 @@
 // the simulated Phantoms and their PD controllers, in lockstep at 20 ms planner latency: the
 // figures of issues 4 (robot) and 5 (estimation). The planner plans on the planning model and
 // sees only what the encoders and the motion capture give, unless a test says otherwise.
+#include <cmath>
 #include <cstdlib>
+#include <memory>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -40,8 +43,9 @@ double Figure(const ScenarioResult& r, const std::string& key) {
 }
 
 // The estimate's error against the world's truth over the run. The motion-capture issue's target
-// is 1 mm RMS; measured 0.8-1.25 mm on these runs (the held object jitters and turns faster than
-// the 240 Hz, 11 ms delayed cameras follow), so the bound asserted is what the estimator does.
+// is 1 mm RMS; measured 0.79-1.08 mm on these runs, up to 1.25 mm with other noise seeds (the
+// held object jitters and turns faster than the 240 Hz, 11 ms delayed cameras follow), so the
+// bound asserted is what the estimator does.
 void ExpectEstimateWithinOneAndAHalfMillimetres(const ScenarioResult& r) {
   EXPECT_LT(Figure(r, "estimate_position_rms_mm"), 1.5) << r.json;
   EXPECT_LT(Figure(r, "estimate_orientation_rms_deg"), 2.0) << r.json;
