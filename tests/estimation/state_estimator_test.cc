@@ -193,6 +193,84 @@ TEST(StateEstimator, TracksTheLiftAndCircle) {
   }
 }
 
+// The estimate's object position error at three times of MoveTheTipsAround.
+struct Estimate {
+  Eigen::Vector3d before, just_after, long_after;
+};
+
+// The fingertips' centroid of the planning model's kinematics at the given arm angles.
+Eigen::Vector3d TipCentroid(const Model& model, const Truth& truth) {
+  const DataPtr d = MakeData(model.m.get());
+  for (int arm = 0; arm < testing_support::kArms; ++arm) {
+    for (int j = 0; j < 3; ++j) d->qpos[model.ArmQpos(arm, j)] = truth.arms[arm][j];
+  }
+  mj_kinematics(model.m.get(), d.get());
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  for (int arm = 0; arm < testing_support::kArms; ++arm) {
+    c += Eigen::Vector3d(d->site_xpos + 3 * mj_name2id(model.m.get(), mjOBJ_SITE, ("arm" + std::to_string(arm) + "_tip").c_str()));
+  }
+  return c / testing_support::kArms;
+}
+
+// A still object; at 1 s every arm's thigh steps by 0.05 rad, moving the fingertips' centroid.
+Estimate MoveTheTipsAround(const Model& model, const StateEstimatorSettings& settings, Eigen::Vector3d* tip_step) {
+  const Truth rest = testing_support::Nominal(model.m.get());
+  Truth moved = rest;
+  for (auto& arm : moved.arms) arm[1] += 0.05;
+  *tip_step = TipCentroid(model, moved) - TipCentroid(model, rest);
+  const testing_support::Script script = [&](double t) { return t < 1.0 ? rest : moved; };
+  SyntheticMocap mocap(model.m.get(), SyntheticMocapSettings{});
+  StateEstimator estimator(model.m.get(), settings);
+  Estimate out;
+  Simulate(model, &estimator, &mocap, script, 5.0, [&](double t, const Truth& truth, const PlannerState& s) {
+    if (std::abs(t - 0.99) < 1e-9) out.before = ObjectPos(model, s) - truth.object_pos;
+    if (std::abs(t - 1.01) < 1e-9) out.just_after = ObjectPos(model, s) - truth.object_pos;
+    if (std::abs(t - 5.0) < 1e-9) out.long_after = ObjectPos(model, s) - truth.object_pos;
+  });
+  return out;
+}
+
+TEST(StateEstimator, FingertipsGiveTheHeldObjectsFastMotion) {
+  // Every fingertip counts as touching (a wide band: home puts them 3 cm off the surface), and any
+  // jump is believed. The object stays still and the fingertips move: the estimate moves with them
+  // at once, and the cameras pull it back within seconds (a 2 Hz offset filter).
+  const Model model;
+  StateEstimatorSettings settings;
+  settings.tip_contact_min_radius = 0;
+  settings.tip_contact_radius = 1.0;
+  settings.tip_max_jump = 1.0;
+  Eigen::Vector3d step;
+  const Estimate e = MoveTheTipsAround(model, settings, &step);
+  ASSERT_GT(step.norm(), 0.005);
+  EXPECT_LT(e.before.norm(), 0.001);
+  // 10 ms after the step, the 2 Hz offset filter has given back about a fifth of it
+  const Eigen::Vector3d along = step.normalized();
+  EXPECT_GT(e.just_after.dot(along), 0.6 * step.norm()) << e.just_after.transpose() << " vs " << step.transpose();
+  EXPECT_LT((e.just_after - e.just_after.dot(along) * along).norm(), 0.1 * step.norm());
+  EXPECT_LT(e.long_after.norm(), 0.001);
+}
+
+TEST(StateEstimator, FingertipsThatJumpAgainstTheObjectAreIgnored) {
+  // the same, with the default 3 mm guard: an 8 mm jump of the fingertips is a slide, not the
+  // object's motion
+  const Model model;
+  StateEstimatorSettings settings;
+  settings.tip_contact_min_radius = 0;
+  settings.tip_contact_radius = 1.0;
+  Eigen::Vector3d step;
+  const Estimate e = MoveTheTipsAround(model, settings, &step);
+  ASSERT_GT(step.norm(), 0.005);
+  EXPECT_LT(e.just_after.norm(), 0.001);
+}
+
+TEST(StateEstimator, FingertipsAwayFromTheObjectAreIgnored) {
+  // the default radius: home's fingertips are off the object, the estimate is the cameras' alone
+  const Model model;
+  Eigen::Vector3d step;
+  const Estimate e = MoveTheTipsAround(model, StateEstimatorSettings{}, &step);
+  EXPECT_LT(e.just_after.norm(), 0.001);
+}
+
 TEST(StateEstimator, LatencyCompensationMatters) {
   // the same run (noise-free), estimated as if frames were not delayed: the estimate lags the
   // moving object by the 11 ms.

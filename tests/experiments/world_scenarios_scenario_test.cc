@@ -42,13 +42,12 @@ double Figure(const ScenarioResult& r, const std::string& key) {
   return std::strtod(r.json.c_str() + at + quoted.size(), nullptr);
 }
 
-// The estimate's error against the world's truth over the run. The motion-capture issue's target
-// is 1 mm RMS; measured 0.79-1.08 mm on these runs, up to 1.25 mm with other noise seeds (the
-// held object jitters and turns faster than the 240 Hz, 11 ms delayed cameras follow), so the
-// bound asserted is what the estimator does.
-void ExpectEstimateWithinOneAndAHalfMillimetres(const ScenarioResult& r) {
-  EXPECT_LT(Figure(r, "estimate_position_rms_mm"), 1.5) << r.json;
+// The estimate's error against the world's truth over the run: the motion-capture issue's target,
+// 1 mm RMS for the position.
+void ExpectEstimateWithinAMillimetre(const ScenarioResult& r) {
+  EXPECT_LT(Figure(r, "estimate_position_rms_mm"), 1.0) << r.json;
   EXPECT_LT(Figure(r, "estimate_orientation_rms_deg"), 2.0) << r.json;
+  EXPECT_NE(r.json.find("\"estimate_within_1mm\": true"), std::string::npos) << r.json;
 }
 
 // The control figures of each experiment (issue 4), on either state.
@@ -85,7 +84,7 @@ RobotPlantSettings TrueObjectPose() {
 TEST(WorldScenarios, LiftDropHoldsBothTimesOnEstimatedState) {
   const ScenarioResult r = RunOnWorld("lift-drop");
   ExpectLiftDropFigures(r);
-  ExpectEstimateWithinOneAndAHalfMillimetres(r);
+  ExpectEstimateWithinAMillimetre(r);
 }
 
 TEST(WorldScenarios, LiftDropHoldsBothTimesOnTheTrueObjectPose) {
@@ -95,7 +94,7 @@ TEST(WorldScenarios, LiftDropHoldsBothTimesOnTheTrueObjectPose) {
 TEST(WorldScenarios, TrackFollowsTheCircleOnEstimatedState) {
   const ScenarioResult r = RunOnWorld("track");
   ExpectTrackFigures(r);
-  ExpectEstimateWithinOneAndAHalfMillimetres(r);
+  ExpectEstimateWithinAMillimetre(r);
 }
 
 TEST(WorldScenarios, TrackFollowsTheCircleOnTheTrueObjectPose) {
@@ -105,7 +104,7 @@ TEST(WorldScenarios, TrackFollowsTheCircleOnTheTrueObjectPose) {
 TEST(WorldScenarios, MovedBasesAreLearnedOnEstimatedState) {
   const ScenarioResult r = RunOnWorld("move-bases");
   ExpectMoveBasesFigures(r);
-  ExpectEstimateWithinOneAndAHalfMillimetres(r);
+  ExpectEstimateWithinAMillimetre(r);
 }
 
 TEST(WorldScenarios, MovedBasesRecoverOnTheTrueBasePoses) {
@@ -115,7 +114,7 @@ TEST(WorldScenarios, MovedBasesRecoverOnTheTrueBasePoses) {
 TEST(WorldScenarios, RecoversFromPushesOnEstimatedState) {
   const ScenarioResult r = RunOnWorld("push");
   ExpectPushFigures(r);
-  ExpectEstimateWithinOneAndAHalfMillimetres(r);
+  ExpectEstimateWithinAMillimetre(r);
 }
 
 TEST(WorldScenarios, RecoversFromPushesOnTheTrueObjectPose) {

@@ -162,6 +162,17 @@ StateEstimator::StateEstimator(const mjModel* m, const StateEstimatorSettings& s
   status_.object.age = kInfinity;
   for (auto& arm : status_.arms) arm.age = kInfinity;
   for (auto& base : status_.bases) base.age = kInfinity;
+  if (settings_.tip_fusion_cutoff_hz > 0) {
+    kinematics_ = MakeData(m_);
+    for (int i = 0; i < num_arms(); ++i) {
+      const int site = mj_name2id(m_, mjOBJ_SITE, ("arm" + std::to_string(i) + settings_.tip_site_suffix).c_str());
+      if (site < 0) {
+        tip_sites_.clear();
+        break;
+      }
+      tip_sites_.push_back(site);
+    }
+  }
 }
 
 double StateEstimator::CaptureTime(const MocapFrame& frame) const {
@@ -447,8 +458,44 @@ bool StateEstimator::Estimate(double now, PlannerState* out) {
     Eigen::Map<Eigen::Vector3d>(out->mocap_pos.data() + 3 * base.mocap) = base.filter.position();
     QuatToMj(base.filter.orientation(), out->mocap_quat.data() + 4 * base.mocap);
   }
+  if (ready && kinematics_ && !tip_sites_.empty()) FuseFingertips(now, out);
   status_.ready = ready;
   return ready;
+}
+
+void StateEstimator::FuseFingertips(double now, PlannerState* out) {
+  mjData* d = kinematics_.get();
+  mju_copy(d->qpos, out->state.data(), m_->nq);
+  mju_copy(d->mocap_pos, out->mocap_pos.data(), 3 * m_->nmocap);
+  mju_copy(d->mocap_quat, out->mocap_quat.data(), 4 * m_->nmocap);
+  mj_kinematics(m_, d);
+  Eigen::Map<Eigen::Vector3d> position(out->state.data() + object_qpos_);
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  bool contact = true;
+  for (int site : tip_sites_) {
+    const Eigen::Vector3d tip(d->site_xpos + 3 * site);
+    centroid += tip;
+    // the object's axis is vertical while it is held upright; the test ignores tilt
+    const Eigen::Vector3d r = tip - position;
+    const double radial = std::hypot(r.x(), r.y());
+    contact = contact && radial >= settings_.tip_contact_min_radius && radial <= settings_.tip_contact_radius &&
+              std::abs(r.z()) <= settings_.tip_contact_height;
+  }
+  centroid /= static_cast<double>(tip_sites_.size());
+  const Eigen::Vector3d offset = position - centroid;
+  if (!contact || (tip_offset_valid_ && (offset - tip_offset_).norm() > settings_.tip_max_jump)) {
+    tip_offset_valid_ = false;
+    return;
+  }
+  if (!tip_offset_valid_ || !(now > tip_offset_time_)) {
+    if (!tip_offset_valid_) tip_offset_ = offset;
+  } else {
+    const double a = 1 - std::exp(-2 * M_PI * settings_.tip_fusion_cutoff_hz * (now - tip_offset_time_));
+    tip_offset_ += a * (offset - tip_offset_);
+  }
+  tip_offset_valid_ = true;
+  tip_offset_time_ = now;
+  position = centroid + tip_offset_;
 }
 
 }  // namespace dexmpc

@@ -46,6 +46,7 @@
 #include <Eigen/Geometry>
 #include <mujoco/mujoco.h>
 
+#include "dexmpc/core/model.h"
 #include "dexmpc/estimation/arm_state_filter.h"
 #include "dexmpc/estimation/base_filter.h"
 #include "dexmpc/estimation/input_status.h"
@@ -89,6 +90,20 @@ struct StateEstimatorSettings {
   // unless it lies this close to another base's estimate. Must be well below the bases' spacing.
   double base_search_radius = 0.08;
   int max_points = 64;               // frame size for which nothing allocates
+  // Fingertip fusion: while every fingertip (the model's sites arm{i} + tip_site_suffix; none
+  // missing) lies on the object's side (between the two radii from its estimated axis, and within
+  // the height band of its centre), the object's position is the fingertips' centroid
+  // (planning-model kinematics of the encoder angles: no delay) plus the cameras' offset from it,
+  // low-passed at this cutoff (Hz). The fast motion of a held object comes from the encoders, the
+  // slow from the cameras. An offset that jumps by more than tip_max_jump from its low-pass (a
+  // fingertip sliding on the object) turns the fusion off until the next estimate. Measured in
+  // closed loop on the world (docs/estimation.md). <= 0: off.
+  double tip_fusion_cutoff_hz = 2;
+  double tip_contact_min_radius = 0.04;  // m, from the object's axis
+  double tip_contact_radius = 0.06;      // m
+  double tip_contact_height = 0.045;     // m, above or below the object's centre
+  double tip_max_jump = 0.003;           // m
+  std::string tip_site_suffix = "_tip";  // fingertip sites: arm{i} + suffix
 };
 
 struct ObjectEstimatorStatus {
@@ -199,6 +214,9 @@ class StateEstimator {
   bool LabelAmongFree(int body, const Eigen::Ref<const Eigen::Matrix3Xd>& points, const Eigen::Vector3d* center,
                       double radius, const std::optional<RigidPose>& prior, BodyLabels* out);
 
+  // Replaces the object's position in out by the fingertips' centroid plus the low-passed offset.
+  void FuseFingertips(double now, PlannerState* out);
+
   const mjModel* m_;
   StateEstimatorSettings settings_;
   std::vector<Arm> arms_;
@@ -208,6 +226,12 @@ class StateEstimator {
   ObjectFilter object_filter_;
   EstimatorStatus status_;
   int last_frame_number_ = 0;
+  // fingertip fusion (tip_fusion_cutoff_hz > 0)
+  DataPtr kinematics_;          // the planning model's kinematics at the estimated arm state
+  std::vector<int> tip_sites_;  // per arm, or empty when a site is missing
+  bool tip_offset_valid_ = false;
+  double tip_offset_time_ = 0;
+  Eigen::Vector3d tip_offset_ = Eigen::Vector3d::Zero();  // object position minus tips' centroid
 
   // per-frame scratch, sized at construction.
   std::vector<BodyLabels> labels_;
