@@ -230,14 +230,19 @@ Estimate MoveTheTipsAround(const Model& model, const StateEstimatorSettings& set
   return out;
 }
 
-TEST(StateEstimator, FingertipsGiveTheHeldObjectsFastMotion) {
-  // Every fingertip counts as touching (a wide band: home puts them 3 cm off the surface), and any
-  // jump is believed. The object stays still and the fingertips move: the estimate moves with them
-  // at once, and the cameras pull it back within seconds (a 2 Hz offset filter).
-  const Model model;
+// Settings under which every fingertip counts as touching (home puts them 3 cm off the surface).
+StateEstimatorSettings EveryTipTouching() {
   StateEstimatorSettings settings;
   settings.tip_contact_min_radius = 0;
   settings.tip_contact_radius = 1.0;
+  return settings;
+}
+
+TEST(StateEstimator, FingertipsGiveTheHeldObjectsFastMotion) {
+  // Any jump is believed. The object stays still and the fingertips move: the estimate moves with
+  // them at once, and the cameras pull it back within seconds (a 2 Hz offset filter).
+  const Model model;
+  StateEstimatorSettings settings = EveryTipTouching();
   settings.tip_max_jump = 1.0;
   Eigen::Vector3d step;
   const Estimate e = MoveTheTipsAround(model, settings, &step);
@@ -251,14 +256,11 @@ TEST(StateEstimator, FingertipsGiveTheHeldObjectsFastMotion) {
 }
 
 TEST(StateEstimator, FingertipsThatJumpAgainstTheObjectAreIgnored) {
-  // the same, with the default 3 mm guard: an 8 mm jump of the fingertips is a slide, not the
+  // the same with the default 3 mm guard: an 8 mm jump of the fingertips is a slide, not the
   // object's motion
   const Model model;
-  StateEstimatorSettings settings;
-  settings.tip_contact_min_radius = 0;
-  settings.tip_contact_radius = 1.0;
   Eigen::Vector3d step;
-  const Estimate e = MoveTheTipsAround(model, settings, &step);
+  const Estimate e = MoveTheTipsAround(model, EveryTipTouching(), &step);
   ASSERT_GT(step.norm(), 0.005);
   EXPECT_LT(e.just_after.norm(), 0.001);
 }
