@@ -89,7 +89,9 @@ TEST(IlqgPlanner, DerivativeSkipInterpolatesBetweenEvaluatedKnots) {
   // evaluated knots (0, 4, ..., 28, the last running knot 29 and the final one) agree exactly
   for (int t : {0, 4, 8, 28, n - 1, n}) {
     EXPECT_EQ((a[t].cx - b[t].cx).norm(), 0.0) << t;
-    if (t < n) EXPECT_EQ((a[t].A - b[t].A).norm(), 0.0) << t;
+    if (t < n) {
+      EXPECT_EQ((a[t].A - b[t].A).norm(), 0.0) << t;
+    }
   }
   // knot 2 lies halfway between knots 0 and 4, knot 29's neighbour 28 is evaluated
   EXPECT_NEAR((b[2].A - 0.5 * (b[0].A + b[4].A)).norm(), 0.0, 1e-12);

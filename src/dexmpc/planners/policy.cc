@@ -60,13 +60,7 @@ void Policy::Locate(double t, int last, int* k, double* w) const {
 
 void Policy::Action(const mjModel* m, double t, const double* state, double* ctrl,
                     double* work) const {
-  int k;
-  double w;
-  // controls live on knots 0..horizon-1
-  Locate(t, horizon_ - 1, &k, &w);
-  const double* u0 = controls_.data() + k * nu_;
-  const double* u1 = controls_.data() + std::min(k + 1, horizon_ - 1) * nu_;
-  for (int i = 0; i < nu_; ++i) ctrl[i] = (1 - w) * u0[i] + w * u1[i];
+  const int k = InterpolateRunning(controls_, nu_, t, ctrl);
   if (state) {
     // feedback on the deviation from the interpolated nominal state
     double* x_nominal = work;
@@ -93,13 +87,16 @@ void Policy::Action(const mjModel* m, double t, const double* state, double* ctr
   }
 }
 
-void Policy::PlannedContactForce(double t, double* qfrc) const {
+void Policy::PlannedContactForce(double t, double* qfrc) const { InterpolateRunning(contact_forces_, nv_, t, qfrc); }
+
+int Policy::InterpolateRunning(const std::vector<double>& values, int width, double t, double* out) const {
   int k;
   double w;
   Locate(t, horizon_ - 1, &k, &w);
-  const double* f0 = contact_forces_.data() + k * nv_;
-  const double* f1 = contact_forces_.data() + std::min(k + 1, horizon_ - 1) * nv_;
-  for (int i = 0; i < nv_; ++i) qfrc[i] = (1 - w) * f0[i] + w * f1[i];
+  const double* v0 = values.data() + k * width;
+  const double* v1 = values.data() + std::min(k + 1, horizon_ - 1) * width;
+  for (int i = 0; i < width; ++i) out[i] = (1 - w) * v0[i] + w * v1[i];
+  return k;
 }
 
 void Policy::PlannedState(const mjModel* m, double t, double* qpos, double* qvel) const {

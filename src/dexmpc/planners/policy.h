@@ -54,6 +54,9 @@ class Policy {
  private:
   // knot index k and weight w in [0,1) of time t, clamped to the horizon
   void Locate(double t, int last, int* k, double* w) const;
+  // Interpolates values given on the running knots 0..horizon-1 (width per knot) at time t into
+  // out; returns the knot at or before t.
+  int InterpolateRunning(const std::vector<double>& values, int width, double t, double* out) const;
 
   int horizon_ = 0, ns_ = 0, nx_ = 0, nu_ = 0, nq_ = 0, nv_ = 0;
   bool valid_ = false;
