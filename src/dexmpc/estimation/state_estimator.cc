@@ -458,7 +458,7 @@ bool StateEstimator::Estimate(double now, PlannerState* out) {
     Eigen::Map<Eigen::Vector3d>(out->mocap_pos.data() + 3 * base.mocap) = base.filter.position();
     QuatToMj(base.filter.orientation(), out->mocap_quat.data() + 4 * base.mocap);
   }
-  if (ready && kinematics_ && !tip_sites_.empty()) FuseFingertips(now, out);
+  if (ready && !tip_sites_.empty()) FuseFingertips(now, out);  // sites only with fusion on
   status_.ready = ready;
   return ready;
 }
@@ -487,9 +487,9 @@ void StateEstimator::FuseFingertips(double now, PlannerState* out) {
     tip_offset_valid_ = false;
     return;
   }
-  if (!tip_offset_valid_ || !(now > tip_offset_time_)) {
-    if (!tip_offset_valid_) tip_offset_ = offset;
-  } else {
+  if (!tip_offset_valid_) {
+    tip_offset_ = offset;  // (re)start from the cameras' offset
+  } else if (now > tip_offset_time_) {
     const double a = 1 - std::exp(-2 * M_PI * settings_.tip_fusion_cutoff_hz * (now - tip_offset_time_));
     tip_offset_ += a * (offset - tip_offset_);
   }
