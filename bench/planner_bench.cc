@@ -1,34 +1,52 @@
-// The planner's speed on the lift task at N = 30, read against its floor: one mj_step and one
-// mjd_transitionFD measured in the same run, from the same state (fingers on the object).
+// The planner's speed on the lift task, as the agent runs it, against a fixed yardstick.
 //
-//   build/release/planner_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+//   build/release/planner_bench --benchmark_filter=RecedingHorizon   # the headline: ref_fd_ratio
+//   build/release/planner_bench --benchmark_repetitions=3 --benchmark_report_aggregates_only=true
+//   build/release/planner_bench --record-lift=bench/reference/lift_states.csv   # re-record the lift
+//
+// BM_RecedingHorizon/threads:T replays the recorded lift (bench/lift_replay.h): the planner gets
+// each recorded state in turn and iterates from it, warm-started from its previous plan, as in
+// the agent's lockstep loop; the first second is warm-up, the remaining 11 s (550 updates) are
+// timed. Its counters are the median and p95 iteration (ms), the median per phase, and
+// ref_fd_ratio: the median over one mjd_transitionFD of the frozen reference model
+// (bench/reference/lift_task.xml at its keyframe "bench", with MuJoCo's own collision functions)
+// measured before and every 50 updates during the case (the median of those), so machine speed
+// cancels and a cheaper planning model counts as a gain.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "bench/lift_replay.h"
 #include "dexmpc/agent/agent.h"
-#include "dexmpc/core/state.h"
 #include "dexmpc/experiments/closed_loop.h"
-#include "dexmpc/experiments/torque_plant.h"
+#include "dexmpc/experiments/robot_plant.h"
+#include "dexmpc/planners/state_recording.h"
+#include "dexmpc/core/sphere_cylinder_collision.h"
+#include "dexmpc/core/state.h"
+#include "dexmpc/core/timer.h"
 #include "dexmpc/planners/ilqg/ilqg_planner.h"
 
 namespace dexmpc {
 namespace {
 
-// The lift task and a state 1.5 s into a lockstep lift: the object held in the fingers.
+const std::string kSource = DEXMPC_SOURCE_DIR;
+const std::string kTask = kSource + "/models/phantom_lift/task.xml";
+const std::string kReferenceModel = kSource + "/bench/reference/lift_task.xml";
+const std::string kLiftStates = kSource + "/bench/reference/lift_states.csv";
+constexpr double kWarmUpSeconds = 1.0;
+
 struct LiftFixture {
-  LiftFixture() : task(LoadTask(std::string(DEXMPC_SOURCE_DIR) + "/models/phantom_lift/task.xml")) {
-    IlqgPlanner planner(task, ReadIlqgSettings(task.model.get(), task.path), 2);
-    Agent agent(&planner, AgentSettings{});
-    TorquePlant plant(task);
-    ClosedLoopSettings settings;
-    settings.duration = 1.5;
-    ClosedLoop loop(task, &plant, &agent, settings);
-    loop.Run(nullptr);
-    state.Allocate(task.model.get());
-    plant.Observe(&state);
-    mju_copy(state.mocap_pos.data(), plant.data()->mocap_pos, 3 * task.model->nmocap);
+  LiftFixture() : task(LoadTask(kTask)), states(ReadPlannerStates(task.model.get(), kLiftStates)) {
+    // the bench state of the step and derivative cases: the object held, 1.5 s into the lift
+    held = *std::find_if(states.begin(), states.end(), [](const PlannerState& s) { return s.time >= 1.5; });
   }
   Task task;
-  PlannerState state;
+  std::vector<PlannerState> states;
+  PlannerState held;
 };
 
 LiftFixture& Fixture() {
@@ -36,70 +54,210 @@ LiftFixture& Fixture() {
   return fixture;
 }
 
-void BM_MjStep(benchmark::State& bench) {
-  LiftFixture& f = Fixture();
-  const mjModel* m = f.task.model.get();
-  DataPtr d = MakeData(m);
-  for (auto _ : bench) {
-    SetState(m, d.get(), f.state.state.data());
-    f.state.ApplyMocap(d.get());
-    mj_step(m, d.get());
+double Median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+double Percentile(std::vector<double> v, double p) {
+  std::sort(v.begin(), v.end());
+  return v[std::min(v.size() - 1, static_cast<size_t>(p * v.size()))];
+}
+
+// Times mjd_transitionFD as the planner calls it (forward differences, the task's epsilon, sensor
+// derivatives included) on m and d's current state: the median of `calls`, in ms. Like the
+// planner's (whose warm start comes from its rollout), the constraint solver is warm-started
+// from the state's own accelerations (one mj_forward first): from a cold start each of the
+// ~40 nudges would iterate the solver from zero, which triples the cost at a grasp.
+double TimeTransitionFD(const mjModel* m, mjData* d, double epsilon, int calls) {
+  const int nx = TangentDim(m);
+  std::vector<double> A(nx * nx), B(nx * m->nu), C(m->nsensordata * nx), D(m->nsensordata * m->nu);
+  std::vector<double> state(StateDim(m));
+  GetState(m, d, state.data());
+  mj_forward(m, d);
+  mju_copy(d->qacc_warmstart, d->qacc, m->nv);
+  std::vector<double> times;
+  for (int i = 0; i < calls; ++i) {
+    SetState(m, d, state.data());
+    Stopwatch watch;
+    mjd_transitionFD(m, d, epsilon, 0, A.data(), B.data(), C.data(), D.data());
+    times.push_back(watch.ElapsedMs());
   }
-  bench.counters["contacts"] = d->ncon;
+  return Median(times);
+}
+
+// The yardstick: one forward-difference mjd_transitionFD of the frozen reference model at its
+// bench keyframe, with MuJoCo's own sphere-cylinder collision (libccd MPR), in ms.
+class Yardstick {
+ public:
+  Yardstick() : m_(LoadModel(kReferenceModel)), settings_(ReadIlqgSettings(m_.get(), kReferenceModel)) {
+    m_->opt.mpr_tolerance = settings_.mpr_tolerance;
+    d_ = MakeData(m_.get());
+    key_ = RequireId(m_.get(), mjOBJ_KEY, "bench", kReferenceModel);
+  }
+  // The median of `calls`.
+  double Time(int calls) {
+    mj_resetDataKeyframe(m_.get(), d_.get(), key_);
+    const SphereCylinderCollider previous = UseSphereCylinderCollider(SphereCylinderCollider::kMuJoCo);
+    const double ms = TimeTransitionFD(m_.get(), d_.get(), settings_.fd_epsilon, calls);
+    UseSphereCylinderCollider(previous);
+    return ms;
+  }
+
+ private:
+  ModelPtr m_;
+  IlqgSettings settings_;
+  DataPtr d_;
+  int key_ = -1;
+};
+
+double ReferenceTransitionFD() {
+  static Yardstick yardstick;
+  return yardstick.Time(101);
+}
+
+void BM_ReferenceTransitionFD(benchmark::State& bench) {
+  for (auto _ : bench) bench.SetIterationTime(ReferenceTransitionFD() * 1e-3);
+}
+BENCHMARK(BM_ReferenceTransitionFD)->Unit(benchmark::kMillisecond)->UseManualTime()->Iterations(3);
+
+// A planning-model copy as the planner makes it, at the held state.
+struct PlanningCopy {
+  explicit PlanningCopy(const LiftFixture& f) : m(CopyModel(f.task.model.get())) {
+    settings = ReadIlqgSettings(m.get(), f.task.path);
+    if (settings.mpr_tolerance > 0) m->opt.mpr_tolerance = settings.mpr_tolerance;
+    d = MakeData(m.get());
+    SetState(m.get(), d.get(), f.held.state.data());
+    f.held.ApplyMocap(d.get());
+  }
+  ModelPtr m;
+  DataPtr d;
+  IlqgSettings settings;
+};
+
+void BM_MjStep(benchmark::State& bench) {
+  const LiftFixture& f = Fixture();
+  PlanningCopy p(f);
+  for (auto _ : bench) {
+    SetState(p.m.get(), p.d.get(), f.held.state.data());
+    mj_step(p.m.get(), p.d.get());
+  }
+  bench.counters["contacts"] = p.d->ncon;
 }
 BENCHMARK(BM_MjStep)->Unit(benchmark::kMicrosecond);
 
 void BM_TransitionFD(benchmark::State& bench) {
-  LiftFixture& f = Fixture();
-  ModelPtr m = CopyModel(f.task.model.get());
-  m->opt.mpr_tolerance = ReadIlqgSettings(m.get(), f.task.path).mpr_tolerance;
-  DataPtr d = MakeData(m.get());
-  const int nx = TangentDim(m.get());
-  std::vector<double> A(nx * nx), B(nx * m->nu), C(m->nsensordata * nx), D(m->nsensordata * m->nu);
-  SetState(m.get(), d.get(), f.state.state.data());
-  f.state.ApplyMocap(d.get());
-  for (auto _ : bench) {
-    mjd_transitionFD(m.get(), d.get(), 1e-6, 0, A.data(), B.data(), C.data(), D.data());
-  }
+  const LiftFixture& f = Fixture();
+  PlanningCopy p(f);
+  for (auto _ : bench) bench.SetIterationTime(TimeTransitionFD(p.m.get(), p.d.get(), p.settings.fd_epsilon, 1) * 1e-3);
 }
-BENCHMARK(BM_TransitionFD)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_TransitionFD)->Unit(benchmark::kMillisecond)->UseManualTime();
 
-// One receding-horizon iteration (warm start from the previous plan) per benchmark iteration.
-void BM_IlqgIteration(benchmark::State& bench) {
-  LiftFixture& f = Fixture();
+// One benchmark iteration = one planner update of the replayed lift (one Iterate() per update at
+// the task's settings).
+void BM_RecedingHorizon(benchmark::State& bench) {
+  const LiftFixture& f = Fixture();
   const int threads = static_cast<int>(bench.range(0));
-  IlqgSettings settings = ReadIlqgSettings(f.task.model.get(), f.task.path);
-  settings.derivative_skip = static_cast<int>(bench.range(1));
-  IlqgPlanner planner(f.task, settings, threads);
-  planner.SetState(f.state);
-  for (int i = 0; i < 3; ++i) planner.Iterate();
-  PlannerTimes sum;
-  int n = 0;
-  for (auto _ : bench) {
-    const IterationReport r = planner.Iterate();
-    sum.rollout += r.times.rollout;
-    sum.derivatives += r.times.derivatives;
-    sum.backward += r.times.backward;
-    sum.forward += r.times.forward;
-    sum.total += r.times.total;
-    ++n;
+  // the yardstick, measured again every 50 updates (untimed): the VM's speed drifts within a case
+  Yardstick yardstick;
+  std::vector<double> reference{yardstick.Time(51)};
+  IlqgPlanner planner(f.task, ReadIlqgSettings(f.task.model.get(), f.task.path), threads);
+  const double t0 = f.states.front().time;
+  size_t next = 0;
+  for (; next < f.states.size() && f.states[next].time < t0 + kWarmUpSeconds; ++next) {
+    planner.SetState(f.states[next]);
+    planner.Iterate();
   }
-  bench.counters["rollout_ms"] = sum.rollout / n;
-  bench.counters["derivatives_ms"] = sum.derivatives / n;
-  bench.counters["backward_ms"] = sum.backward / n;
-  bench.counters["forward_ms"] = sum.forward / n;
-  bench.counters["total_ms"] = sum.total / n;
+  const size_t timed = f.states.size() - next;
+  std::vector<double> total, rollout, derivatives, backward, forward;
+  for (std::vector<double>* v : {&total, &rollout, &derivatives, &backward, &forward}) v->reserve(timed);
+  for (auto _ : bench) {
+    planner.SetState(f.states[next]);
+    next = next + 1 < f.states.size() ? next + 1 : next;
+    Stopwatch watch;
+    const IterationReport r = planner.Iterate();
+    const double ms = watch.ElapsedMs();
+    bench.SetIterationTime(ms * 1e-3);
+    total.push_back(ms);
+    rollout.push_back(r.times.rollout);
+    derivatives.push_back(r.times.derivatives);
+    backward.push_back(r.times.backward);
+    forward.push_back(r.times.forward);
+    if (total.size() % 50 == 0) reference.push_back(yardstick.Time(11));
+  }
+  const double reference_ms = Median(reference);
+  bench.counters["median_ms"] = Median(total);
+  bench.counters["p95_ms"] = Percentile(total, 0.95);
+  bench.counters["rollout_ms"] = Median(rollout);
+  bench.counters["derivatives_ms"] = Median(derivatives);
+  bench.counters["backward_ms"] = Median(backward);
+  bench.counters["forward_ms"] = Median(forward);
+  bench.counters["ref_fd_ms"] = reference_ms;
+  bench.counters["ref_fd_ratio"] = Median(total) / reference_ms;
 }
-// arguments: threads, derivative_skip
-BENCHMARK(BM_IlqgIteration)
-    ->ArgNames({"threads", "skip"})
-    ->Args({1, 1})
-    ->Args({2, 1})
-    ->Args({2, 4})
+// the timed updates: the recording's 12 s less the warm-up, at one update per 20 ms
+BENCHMARK(BM_RecedingHorizon)
+    ->ArgName("threads")
+    ->Arg(1)
+    ->Arg(2)
+    ->Iterations(550)
     ->Unit(benchmark::kMillisecond)
-    ->UseRealTime();
+    ->UseManualTime();
+
+// The closed loop in real time, as `dexmpc run TASK --mode realtime --threads T` runs it: the
+// world model, the simulated Phantoms with their PD loop and the estimator on the calling thread,
+// the planner on T threads, 5 s of a lift. Counters: planner updates per wall second, how far the
+// world trailed the wall clock (mean and max, ms), and the hold error over the last 3 s (mm).
+void BM_RealTimeLoop(benchmark::State& bench) {
+  const LiftFixture& f = Fixture();
+  const int threads = static_cast<int>(bench.range(0));
+  RealTimeReport report;
+  double hold_rms_mm = 0;
+  for (auto _ : bench) {
+    IlqgPlanner planner(f.task, ReadIlqgSettings(f.task.model.get(), f.task.path), threads);
+    AgentSettings agent_settings;
+    agent_settings.mode = AgentMode::kRealTime;
+    Agent agent(&planner, agent_settings);
+    RobotPlant plant(f.task, f.task.world_path, RobotPlantSettings{});
+    ClosedLoopSettings settings;
+    settings.duration = 5;
+    ClosedLoop loop(f.task, &plant, &agent, settings);
+    loop.Run(nullptr);
+    report = loop.real_time_report();
+    bench.SetIterationTime(report.wall_seconds);
+    double sum = 0;
+    int n = 0;
+    for (const RunSample& s : loop.samples()) {
+      if (s.time < 2) continue;
+      double e2 = 0;
+      for (int i = 0; i < 3; ++i) e2 += (s.truth.object_pos[i] - s.target[i]) * (s.truth.object_pos[i] - s.target[i]);
+      sum += e2;
+      ++n;
+    }
+    hold_rms_mm = 1e3 * std::sqrt(sum / std::max(1, n));
+  }
+  bench.counters["updates_per_s"] = report.updates_per_second;
+  bench.counters["lag_mean_ms"] = report.mean_lag_ms;
+  bench.counters["lag_max_ms"] = report.max_lag_ms;
+  bench.counters["hold_rms_mm"] = hold_rms_mm;
+}
+BENCHMARK(BM_RealTimeLoop)->ArgName("threads")->Arg(1)->Arg(2)->Iterations(1)->Unit(benchmark::kSecond)->UseManualTime();
 
 }  // namespace
 }  // namespace dexmpc
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  constexpr char kRecord[] = "--record-lift=";
+  for (int i = 1; i < argc; ++i) {
+    if (std::strncmp(argv[i], kRecord, std::strlen(kRecord)) == 0) {
+      const dexmpc::Task task = dexmpc::LoadTask(dexmpc::kTask);
+      dexmpc::RecordLiftStates(task, argv[i] + std::strlen(kRecord));
+      return 0;
+    }
+  }
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

@@ -58,6 +58,12 @@ void AddRunCommand(CLI::App& app) {
     std::printf("ran %s for %.2f s: %zu plans; object at %.4f %.4f %.4f; log in %s\n", o->task.c_str(),
                 o->duration, loop.updates().size(), last.truth.object_pos[0], last.truth.object_pos[1],
                 last.truth.object_pos[2], o->log.c_str());
+    if (agent_settings.mode == AgentMode::kRealTime) {
+      const RealTimeReport& rt = loop.real_time_report();
+      std::printf("real time: %.1f planner updates per second; the world trailed the wall clock by %.2f ms on "
+                  "average, %.2f ms at most\n",
+                  rt.updates_per_second, rt.mean_lag_ms, rt.max_lag_ms);
+    }
   });
 }
 

@@ -1,5 +1,6 @@
 #include "apps/dexmpc/plant_factory.h"
 
+#include "dexmpc/core/sphere_cylinder_collision.h"
 #include "dexmpc/experiments/robot_plant.h"
 #include "dexmpc/experiments/torque_plant.h"
 
@@ -16,6 +17,9 @@ void AddPlantOptions(CLI::App* cmd, PlantOptions* o) {
       ->check(CLI::Range(0.0, 2.0));
   cmd->add_option("--state", o->state, "the planner's state: estimate (encoders + mocap) or truth (a diagnostic)")
       ->check(CLI::IsMember({"estimate", "truth"}));
+  cmd->add_option("--sphere-cylinder", o->sphere_cylinder,
+                  "sphere-cylinder collision of the planner and the world: mujoco (MPR) or analytic (exact)")
+      ->check(CLI::IsMember({"mujoco", "analytic"}));
   cmd->add_option("--mocap-latency", o->mocap_latency, "delay of the simulated motion capture (s)")
       ->check(CLI::Range(0.0, 0.2));
   cmd->add_option("--latency-log", o->latency_log, "record encoders and mocap for `dexmpc calibrate latency`");
@@ -24,6 +28,8 @@ void AddPlantOptions(CLI::App* cmd, PlantOptions* o) {
 }
 
 std::unique_ptr<Plant> MakePlant(const Task& task, const PlantOptions& o) {
+  UseSphereCylinderCollider(o.sphere_cylinder == "analytic" ? SphereCylinderCollider::kAnalytic
+                                                            : SphereCylinderCollider::kMuJoCo);
   if (o.plant == "planning") return std::make_unique<TorquePlant>(task);
   RobotPlantSettings settings;
   settings.pd_gain_scale = o.pd_gain_scale;

@@ -22,9 +22,13 @@ struct PlantOptions {
   std::string state = "estimate";  // the planner's state: "estimate" (sensors) or "truth"
   double mocap_latency = 0.011;    // the simulated motion capture's delay (s)
   std::string latency_log;         // record a log for `dexmpc calibrate latency`
+  // sphere-cylinder collision of every model in the process, planner and world alike:
+  // "mujoco" (MuJoCo 2.2.2's MPR) or "analytic" (core/sphere_cylinder_collision.h)
+  std::string sphere_cylinder = "mujoco";
 };
 
 void AddPlantOptions(CLI::App* cmd, PlantOptions* options);
+// Also installs options.sphere_cylinder, before anything steps.
 std::unique_ptr<Plant> MakePlant(const Task& task, const PlantOptions& options);
 
 }  // namespace dexmpc

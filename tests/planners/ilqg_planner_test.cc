@@ -1,4 +1,6 @@
 // iLQG on the tasks: monotone decrease, convergence on the cart-pole, control limits.
+#include <cmath>
+
 #include <gtest/gtest.h>
 
 #include "dexmpc/planners/ilqg/ilqg_planner.h"
@@ -33,6 +35,34 @@ TEST(IlqgPlanner, CostDecreasesMonotonicallyUnderHighRegularization) {
     last = r.cost;
   }
   EXPECT_GT(improved, 0);
+}
+
+// The batched line search rolls out the step sizes two at a time, largest first, and stops at
+// the first batch with an accepted step. Whenever the all-at-once search (batch 0) picks a step
+// of the first batch, the batched one must pick the same, to the bit, from two rollouts.
+TEST(IlqgPlanner, BatchedLineSearchPicksTheFullSearchsStepFromItsFirstBatch) {
+  const Task task = LoadTask(kModels + "phantom_lift/task.xml");
+  IlqgSettings all = ReadIlqgSettings(task.model.get(), task.path);
+  all.line_search_batch = 0;
+  IlqgSettings batched = all;
+  batched.line_search_batch = 2;
+  IlqgPlanner full(task, all, 1), fast(task, batched, 1);
+  full.SetState(InitialState(task));
+  fast.SetState(InitialState(task));
+  const double second_alpha = std::pow(10.0, all.line_search_min_exponent / (all.line_search_steps - 1));
+  int compared = 0;
+  for (int i = 0; i < 30; ++i) {
+    const IterationReport a = full.Iterate();
+    const IterationReport b = fast.Iterate();
+    if (!a.improved) break;
+    EXPECT_EQ(a.line_search_rollouts, all.line_search_steps) << "iteration " << i;
+    if (a.alpha != 1.0 && a.alpha != second_alpha) break;  // from here the two plans differ
+    EXPECT_EQ(b.alpha, a.alpha) << "iteration " << i;
+    EXPECT_EQ(b.cost, a.cost) << "iteration " << i;
+    EXPECT_EQ(b.line_search_rollouts, 2) << "iteration " << i;
+    ++compared;
+  }
+  EXPECT_GE(compared, 3);
 }
 
 TEST(IlqgPlanner, SwingsTheCartPoleUpFromRest) {

@@ -1,4 +1,5 @@
-// mjd_transitionFD's output layout in MuJoCo 2.2.2, and the knot derivatives built on it.
+// mjd_transitionFD's output layout in MuJoCo 2.2.2, the knot derivatives built on it, and the
+// final knot's cheaper path.
 #include <filesystem>
 #include <fstream>
 
@@ -6,6 +7,7 @@
 
 #include "dexmpc/core/state.h"
 #include "dexmpc/planners/ilqg/knot_derivatives.h"
+#include "dexmpc/planners/state_recording.h"
 #include "dexmpc/task/task.h"
 
 namespace dexmpc {
@@ -60,6 +62,51 @@ TEST(KnotDerivatives, TransitionFdLayoutAndTimeRestored) {
   // B: a unit of control changes the velocity after one step by dt * gear / (mass + dt * damping)
   EXPECT_NEAR(out.B(1, 0), 0.01 * 3 / (2 + 0.01 * 0.5), 1e-6);
   EXPECT_NEAR(out.A(0, 0), 1.0, 1e-6);
+}
+
+// The final knot's cost derivatives from position nudges of the kinematics (the lift task's
+// sensors are all position-stage) equal those of a full mjd_transitionFD, on real grasps of the
+// recorded lift, with forward and centred differences.
+TEST(KnotDerivatives, FinalKnotFromPositionSensorsEqualsTransitionFd) {
+  const std::string source = DEXMPC_SOURCE_DIR;
+  const Task task = LoadTask(source + "/models/phantom_lift/task.xml");
+  const mjModel* m = task.model.get();
+  const std::vector<PlannerState> lift = ReadPlannerStates(m, source + "/bench/reference/lift_states.csv");
+  DataPtr d = MakeData(m);
+  KnotWorkspace fast, full;
+  fast.Allocate(m);
+  full.Allocate(m);
+  ASSERT_TRUE(fast.position_sensors_only);
+  full.position_sensors_only = false;
+  const int nx = TangentDim(m);
+  std::vector<double> residuals(task.cost.residual_dim());
+  for (size_t i = 0; i < lift.size(); i += 60) {
+    SetState(m, d.get(), lift[i].state.data());
+    lift[i].ApplyMocap(d.get());
+    mj_forward(m, d.get());
+    task.cost.Residuals(d->sensordata, d->ctrl, residuals.data());
+    const std::vector<double> warmstart(d->qacc, d->qacc + m->nv);
+    for (bool centered : {false, true}) {
+      KnotDerivatives a, b;
+      a.Allocate(nx, m->nu);
+      b.Allocate(nx, m->nu);
+      ComputeKnotDerivatives(m, d.get(), task.cost, lift[i].time, lift[i].state.data(), nullptr, warmstart.data(),
+                             residuals.data(), true, 1e-6, centered, &fast, &a);
+      ComputeKnotDerivatives(m, d.get(), task.cost, lift[i].time, lift[i].state.data(), nullptr, warmstart.data(),
+                             residuals.data(), true, 1e-6, centered, &full, &b);
+      EXPECT_LT((a.cx - b.cx).norm(), 1e-9 * (1 + b.cx.norm())) << "t = " << lift[i].time << " centred " << centered;
+      EXPECT_LT((a.cxx - b.cxx).norm(), 1e-9 * (1 + b.cxx.norm())) << "t = " << lift[i].time << " centred " << centered;
+      EXPECT_GT(b.cxx.norm(), 0);
+    }
+  }
+}
+
+// A model with a sensor beyond the position stage keeps the full mjd_transitionFD at the final knot.
+TEST(KnotDerivatives, VelocitySensorsKeepTheFullPath) {
+  const Task task = LoadTask(WriteModel());  // jointpos and actuatorfrc (an acceleration-stage sensor)
+  KnotWorkspace work;
+  work.Allocate(task.model.get());
+  EXPECT_FALSE(work.position_sensors_only);
 }
 
 }  // namespace

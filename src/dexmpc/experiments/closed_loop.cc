@@ -1,5 +1,6 @@
 #include "dexmpc/experiments/closed_loop.h"
 
+#include <algorithm>
 #include <chrono>
 #include <thread>
 
@@ -104,8 +105,13 @@ void ClosedLoop::Step(const Script& script) {
   plant_->Step(policy_);
   DrainUpdates();
   if (real_time) {
-    // keep simulated time on the wall clock
-    std::this_thread::sleep_until(wall_start_ + std::chrono::duration<double>(plant_->time() - start_time_));
+    // keep simulated time on the wall clock; when the step came late, record by how much
+    const auto due = wall_start_ + std::chrono::duration<double>(plant_->time() - start_time_);
+    const double lag_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - due).count();
+    lag_sum_ms_ += std::max(0.0, lag_ms);
+    ++lag_count_;
+    real_time_.max_lag_ms = std::max(real_time_.max_lag_ms, lag_ms);
+    std::this_thread::sleep_until(due);
   }
 }
 
@@ -119,9 +125,15 @@ void ClosedLoop::DrainUpdates() {
 }
 
 void ClosedLoop::End() {
+  const bool real_time = started_;
   if (started_) agent_->Stop();
   started_ = false;
   DrainUpdates();
+  if (real_time) {
+    real_time_.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start_).count();
+    real_time_.updates_per_second = updates_.size() / real_time_.wall_seconds;
+    real_time_.mean_lag_ms = lag_count_ > 0 ? lag_sum_ms_ / lag_count_ : 0;
+  }
 }
 
 void ClosedLoop::Run(const Script& script) {

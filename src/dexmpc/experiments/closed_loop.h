@@ -35,6 +35,14 @@ class FrameSink {
   virtual void Frame(const mjData* world, const Policy* policy, const double target[3]) = 0;
 };
 
+// How a real-time run kept up with the wall clock.
+struct RealTimeReport {
+  double wall_seconds = 0;        // from Begin to End
+  double updates_per_second = 0;  // planner updates published per wall second
+  double mean_lag_ms = 0;         // how far the world's time trailed the wall clock after each step
+  double max_lag_ms = 0;
+};
+
 class ClosedLoop {
  public:
   // Borrows the task, plant and agent for its lifetime.
@@ -64,6 +72,8 @@ class ClosedLoop {
   const std::vector<RunSample>& samples() const { return samples_; }
   const std::vector<AgentUpdate>& updates() const { return updates_; }
   RunLog* log() { return log_.get(); }
+  // Real time: the run's rate and lag (complete after End); lockstep: all zero.
+  const RealTimeReport& real_time_report() const { return real_time_; }
 
  private:
   void Sample(const Policy* policy);
@@ -90,6 +100,9 @@ class ClosedLoop {
   double next_frame_ = 0;
   bool started_ = false;  // real time: the planner thread runs
   std::chrono::steady_clock::time_point wall_start_;
+  RealTimeReport real_time_;
+  double lag_sum_ms_ = 0;
+  int lag_count_ = 0;
   std::vector<AgentUpdate> fresh_;
   const Policy* policy_ = nullptr;
   FrameSink* sink_ = nullptr;

@@ -35,7 +35,7 @@ RunLog::RunLog(const std::string& dir, const mjModel* model, const Cost& cost, b
   for (int i = 0; i < 4; ++i) std::fprintf(run_, ",tip%d_x,tip%d_y,tip%d_z", i, i, i);
   std::fprintf(run_, "\n");
   std::fprintf(plans_, "update,publish_time,knot,time,object_x,object_y,object_z\n");
-  std::fprintf(planner_, "update,start_time,rollout_ms,derivatives_ms,backward_ms,forward_ms,total_ms,cost,alpha,regularization\n");
+  std::fprintf(planner_, "update,start_time,rollout_ms,derivatives_ms,backward_ms,forward_ms,total_ms,cost,alpha,regularization,line_search_rollouts\n");
   std::fprintf(events_, "time,event\n");
 }
 
@@ -99,9 +99,10 @@ void RunLog::WritePlan(const Policy& policy, double publish_time) {
 void RunLog::WriteUpdate(const AgentUpdate& u) {
   if (!planner_) return;
   const PlannerTimes& t = u.report.times;
-  std::fprintf(planner_, "%llu,%.6f,%.4f,%.4f,%.4f,%.4f,%.4f,%.9g,%.6g,%.6g\n",
+  std::fprintf(planner_, "%llu,%.6f,%.4f,%.4f,%.4f,%.4f,%.4f,%.9g,%.6g,%.6g,%d\n",
                static_cast<unsigned long long>(u.update), u.state_time, t.rollout, t.derivatives,
-               t.backward, t.forward, t.total, u.report.cost, u.report.alpha, u.report.regularization);
+               t.backward, t.forward, t.total, u.report.cost, u.report.alpha, u.report.regularization,
+               u.report.line_search_rollouts);
 }
 
 void RunLog::WriteEvent(double time, const std::string& text) {

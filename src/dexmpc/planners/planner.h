@@ -9,7 +9,8 @@ namespace dexmpc {
 // Wall-clock time of one iteration's phases, in milliseconds (the paper's Fig. 4).
 struct PlannerTimes {
   double rollout = 0;      // the warm-start rollout from the new state
-  double derivatives = 0;  // dynamics and cost derivatives on every knot
+  double derivatives = 0;  // dynamics and cost derivatives, after the rollout ended (with two or
+                           // more threads they begin during it, on the knots it has passed)
   double backward = 0;     // the backward pass (with its retries)
   double forward = 0;      // the line search's rollouts
   double total = 0;
@@ -20,6 +21,7 @@ struct IterationReport {
   double warm_start_cost = 0;  // cost of the warm start rolled out from the new state
   double cost = 0;             // cost of the plan the iteration ends with
   double alpha = 0;            // accepted step size, 0 when no step was accepted
+  int line_search_rollouts = 0;  // candidates the line search rolled out
   double regularization = 0;   // mu after the iteration
   bool improved = false;
 };

@@ -72,16 +72,18 @@ void IlqgPlanner::Reset() {
   std::fill(warmstart0_.begin(), warmstart0_.end(), 0.0);
 }
 
-void IlqgPlanner::WarmStart() {
-  const mjModel* m = model_.get();
-  mjData* d = data_[0].get();
-  double* work = policy_work_[0].data();
+void IlqgPlanner::WarmStart(int worker, std::atomic<int>* knots_done) {
+  const mjModel* m = worker_models_[worker].get();
+  mjData* d = data_[worker].get();
+  double* work = policy_work_[worker].data();
   const double t0 = state_.time;
   state_.ApplyMocap(d);
   const double dt = m->opt.timestep;
   // the last plan, shifted to the new start time, with its feedback from the new state
-  Rollout(m, d, cost_, t0, state_.state.data(), warmstart0_.data(),
+  Rollout(m, d, cost_, t0, state_.state.data(), RolloutWarmStart{.first = warmstart0_.data()},
           [&](int t, const double* x, double* u) {
+            knots_done->store(t, std::memory_order_release);  // knots before t are complete
+            knots_done->notify_all();
             if (has_plan_) {
               last_policy_.Action(m, t0 + t * dt, settings_.feedback_scale > 0 ? x : nullptr, u, work);
             } else {
@@ -91,24 +93,44 @@ void IlqgPlanner::WarmStart() {
           nominal_.get());
   // the warm start of the solver at the next plan's first knot, taken from this rollout
   mju_copy(warmstart0_.data(), nominal_->warmstart(std::min(1, nominal_->horizon)), m->nv);
+  knots_done->store(nominal_->horizon + 1, std::memory_order_release);
+  knots_done->notify_all();
 }
 
-void IlqgPlanner::ComputeDerivatives() {
+void IlqgPlanner::WarmStartAndDifferentiate(PlannerTimes* times) {
   const Trajectory& nom = *nominal_;
   const int n = settings_.horizon;
   const int skip = std::max(1, settings_.derivative_skip);
   // the knots differentiated: every skip-th one, the last running knot and the final knot
   const int evaluated = (n - 1 + skip - 1) / skip + 1;
-  pool_.ParallelFor(evaluated + 1, [&](int job, int worker) {
-    const int t = job < evaluated ? std::min(job * skip, n - 1) : n;
+  // job 0 is the warm-start rollout; job j > 0 differentiates a knot as soon as the rollout has
+  // passed it. The pool hands out job 0 first, so no worker waits on a rollout not yet begun;
+  // on one worker the jobs run in order and never wait. A waiting worker sleeps (a futex, not a
+  // spin): on a 2-core robot computer the world's thread needs that core.
+  std::atomic<int> knots_done{0};
+  Stopwatch watch;
+  pool_.ParallelFor(evaluated + 2, [&](int job, int worker) {
+    if (job == 0) {
+      WarmStart(worker, &knots_done);
+      times->rollout = watch.ElapsedMs();
+      return;
+    }
+    const int t = job <= evaluated ? std::min((job - 1) * skip, n - 1) : n;
+    for (int done = knots_done.load(std::memory_order_acquire); done <= t;
+         done = knots_done.load(std::memory_order_acquire)) {
+      knots_done.wait(done, std::memory_order_acquire);
+    }
+    // (a diverged rollout's knots are differentiated too, and discarded below: reading its
+    // diverged flag here would race with the rollout, which sets it when it diverges)
     const bool is_final = t == n;
     // MuJoCo resets a data whose state went bad (mocap poses included): set them every job
     state_.ApplyMocap(data_[worker].get());
     ComputeKnotDerivatives(worker_models_[worker].get(), data_[worker].get(), cost_, nom.start_time + t * nom.timestep,
-                           nom.state(t), is_final ? nullptr : nom.control(t), nom.warmstart(t),
+                           nom.state(t), is_final ? nullptr : nom.control(t), nom.acceleration(t),
                            nom.residual(t), is_final, settings_.fd_epsilon, settings_.fd_centered,
                            &knot_work_[worker], &knots_[t]);
   });
+  if (nom.diverged) return;  // the backward pass is skipped
   // knots in between: linear interpolation of the neighbours' derivatives
   for (int t0 = 0; t0 < n - 1; t0 += skip) {
     const int t1 = std::min(t0 + skip, n - 1);
@@ -154,20 +176,22 @@ bool IlqgPlanner::BackwardPassWithRetries() {
   }
 }
 
-int IlqgPlanner::LineSearch(double* expected_reduction) {
+int IlqgPlanner::LineSearch(double* expected_reduction, int* rollouts) {
   const mjModel* m = model_.get();
   const Trajectory& nom = *nominal_;
   const int nx = TangentDim(m);
   const int nu = m->nu;
   const auto& k = backward_.feedforward();
   const auto& K = backward_.feedback();
-  pool_.ParallelFor(static_cast<int>(alphas_.size()), [&](int i, int worker) {
+  // the candidate of step alpha: u = u_nom + alpha k + K (x - x_nom), warm-started per knot from
+  // the nominal's accelerations
+  const auto roll_out = [&](int i, int worker) {
     const double alpha = alphas_[i];
     double* dx = policy_work_[worker].data();  // nx values are enough
     state_.ApplyMocap(data_[worker].get());
-    Rollout(worker_models_[worker].get(), data_[worker].get(), cost_, nom.start_time, nom.state(0), nom.warmstart(0),
+    Rollout(worker_models_[worker].get(), data_[worker].get(), cost_, nom.start_time, nom.state(0),
+            RolloutWarmStart{.per_knot = nom.accelerations.data()},
             [&](int t, const double* x, double* u) {
-              // u = u_nom + alpha k + K (x - x_nom)
               StateDifference(m, nom.state(t), x, dx);
               const double* un = nom.control(t);
               for (int r = 0; r < nu; ++r) {
@@ -177,18 +201,25 @@ int IlqgPlanner::LineSearch(double* expected_reduction) {
               }
             },
             candidates_[i].get());
-  });
+  };
+  const int steps = static_cast<int>(alphas_.size());
+  const int batch = settings_.line_search_batch > 0 ? std::min(settings_.line_search_batch, steps) : steps;
   int best = -1;
-  for (int i = 0; i < static_cast<int>(alphas_.size()); ++i) {
-    const Trajectory& c = *candidates_[i];
-    if (c.diverged) continue;
-    const double actual = nom.total_cost - c.total_cost;
-    const double expected = backward_.ExpectedReduction(alphas_[i]);
-    const bool accepted = expected > 0 ? actual / expected > settings_.accept_ratio : actual > 0;
-    if (!accepted) continue;
-    if (best < 0 || c.total_cost < candidates_[best]->total_cost) {
-      best = i;
-      *expected_reduction = expected;
+  for (int first = 0; first < steps && best < 0; first += batch) {
+    const int count = std::min(batch, steps - first);
+    pool_.ParallelFor(count, [&](int job, int worker) { roll_out(first + job, worker); });
+    *rollouts += count;
+    for (int i = first; i < first + count; ++i) {
+      const Trajectory& c = *candidates_[i];
+      if (c.diverged) continue;
+      const double actual = nom.total_cost - c.total_cost;
+      const double expected = backward_.ExpectedReduction(alphas_[i]);
+      const bool accepted = expected > 0 ? actual / expected > settings_.accept_ratio : actual > 0;
+      if (!accepted) continue;
+      if (best < 0 || c.total_cost < candidates_[best]->total_cost) {
+        best = i;
+        *expected_reduction = expected;
+      }
     }
   }
   return best;
@@ -203,13 +234,10 @@ IterationReport IlqgPlanner::Iterate() {
   const int n = settings_.horizon;
   Stopwatch total, phase;
 
-  WarmStart();
+  WarmStartAndDifferentiate(&report.times);
   report.warm_start_cost = nominal_->total_cost;
-  report.times.rollout = phase.ElapsedMs();
-
-  phase.Restart();
-  ComputeDerivatives();
-  report.times.derivatives = phase.ElapsedMs();
+  // the rollout's time is its own; the derivatives' is what remained of the overlapped phase
+  report.times.derivatives = phase.ElapsedMs() - report.times.rollout;
 
   phase.Restart();
   const bool backward_ok = !nominal_->diverged && BackwardPassWithRetries();
@@ -222,7 +250,7 @@ IterationReport IlqgPlanner::Iterate() {
       backward_ok && backward_.ExpectedReduction(1.0) <= 1e-12 * (1.0 + std::abs(nominal_->total_cost));
   if (backward_ok && !converged) {
     double expected = 0;
-    best = LineSearch(&expected);
+    best = LineSearch(&expected, &report.line_search_rollouts);
   }
   report.times.forward = phase.ElapsedMs();
 

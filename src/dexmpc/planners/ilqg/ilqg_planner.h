@@ -3,6 +3,7 @@
 // state, then takes one derivative / backward pass / line-searched forward pass step.
 #pragma once
 
+#include <atomic>
 #include <memory>
 #include <vector>
 
@@ -39,11 +40,17 @@ class IlqgPlanner : public Planner {
   const std::vector<KnotDerivatives>& derivatives() const { return knots_; }
 
  private:
-  void WarmStart();
-  void ComputeDerivatives();
+  // Rolls the last plan out from the new state into nominal_ on `worker`, storing in knots_done
+  // how many knots are complete as it goes (horizon + 1 at the end).
+  void WarmStart(int worker, std::atomic<int>* knots_done);
+  // The warm start and the knots' derivatives, overlapped on the pool; fills times->rollout.
+  void WarmStartAndDifferentiate(PlannerTimes* times);
   bool BackwardPassWithRetries();
-  // Rolls out the step sizes in parallel; returns the index of the best accepted one or -1.
-  int LineSearch(double* expected_reduction);
+  // Rolls out the step sizes in batches of settings_.line_search_batch, largest first, each batch
+  // in parallel, up to the first batch with an accepted step; returns the index of that batch's
+  // lowest-cost accepted step, or -1.
+  // Adds the number of candidates rolled out to *rollouts.
+  int LineSearch(double* expected_reduction, int* rollouts);
   void IncreaseRegularization();
   void DecreaseRegularization();
 

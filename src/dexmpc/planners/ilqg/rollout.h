@@ -16,25 +16,37 @@ namespace dexmpc {
 // Clamps ctrl to the actuators' control ranges.
 void ClampControls(const mjModel* m, double* ctrl);
 
+// What seeds the constraint solver in a rollout, so that the result depends only on the inputs.
+struct RolloutWarmStart {
+  // nv values for the first step; each later step starts from the one before's accelerations,
+  // as mj_step does. Used when per_knot is null.
+  const double* first = nullptr;
+  // (horizon+1) x nv values, one per knot: a nearby trajectory's accelerations (the nominal's,
+  // for a line-search candidate). In contact, the previous step's accelerations are a poor
+  // start (3-7 solver iterations a step on a grasp); a nearby trajectory's are a good one.
+  const double* per_knot = nullptr;
+};
+
 // Rolls out from `x0` at `t0` (the mocap poses already in d): at each knot t < horizon, the
 // law `control(t, state, ctrl)` writes the controls (clamped afterwards), one mj_step follows.
-// The final knot's residuals come from mj_forward with zero controls. Each running knot's
-// contact forces (J_cᵀ f_c, nv values) are recorded for controllers that feed them forward. `warmstart0` seeds the
-// solver (nv values) so that the result depends only on the inputs. Sets total_cost (running
+// The final knot's residuals come from mj_forward with zero controls. Each knot's accelerations
+// (qacc, as the constraint solver found them) are recorded: they warm-start its derivatives. Each running knot's
+// contact forces (J_cᵀ f_c, nv values) are recorded for controllers that feed them forward. Sets total_cost (running
 // costs plus the final cost without control terms) and marks a non-finite state as diverged
 // (its cost is then +infinity).
 template <typename ControlLaw>
 void Rollout(const mjModel* m, mjData* d, const Cost& cost, double t0, const double* x0,
-             const double* warmstart0, ControlLaw&& control, Trajectory* out) {
+             const RolloutWarmStart& warmstart, ControlLaw&& control, Trajectory* out) {
   out->start_time = t0;
   out->timestep = m->opt.timestep;
   out->diverged = false;
   SetState(m, d, x0);
-  mju_copy(d->qacc_warmstart, warmstart0, m->nv);
+  if (!warmstart.per_knot) mju_copy(d->qacc_warmstart, warmstart.first, m->nv);
   d->time = t0;
   double total = 0;
   for (int t = 0; t <= out->horizon; ++t) {
     const bool running = t < out->horizon;  // (not a null control: with nu = 0 every one is)
+    if (warmstart.per_knot) mju_copy(d->qacc_warmstart, warmstart.per_knot + t * m->nv, m->nv);
     if (running) {
       double* u = out->control(t);
       GetState(m, d, out->state(t));
@@ -42,13 +54,15 @@ void Rollout(const mjModel* m, mjData* d, const Cost& cost, double t0, const dou
       ClampControls(m, u);
       mju_copy(d->ctrl, u, m->nu);
       mju_copy(out->warmstart(t), d->qacc_warmstart, m->nv);
-      mj_step(m, d);  // sensors and constraint forces in d now belong to the state before the step
+      mj_step(m, d);  // sensors, qacc and constraint forces in d now belong to the state before the step
+      mju_copy(out->acceleration(t), d->qacc, m->nv);
       ContactGeneralizedForce(m, d, out->contact_force(t));
     } else {
       mju_zero(d->ctrl, m->nu);
       mju_copy(out->warmstart(t), d->qacc_warmstart, m->nv);
       GetState(m, d, out->state(t));
       mj_forward(m, d);
+      mju_copy(out->acceleration(t), d->qacc, m->nv);
     }
     cost.Residuals(d->sensordata, d->ctrl, out->residual(t));
     double* terms = out->term_costs.data() + t * out->nterms;

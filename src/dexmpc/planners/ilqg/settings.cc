@@ -30,6 +30,7 @@ IlqgSettings ReadIlqgSettings(const mjModel* m, const std::string& file) {
       {"regularization_factor", [&](double v) { s.regularization_factor = v; }, 1.0001, 100},
       {"line_search_steps", [&](double v) { s.line_search_steps = static_cast<int>(v); }, 1, 64},
       {"line_search_min_exponent", [&](double v) { s.line_search_min_exponent = v; }, -20, 0},
+      {"line_search_batch", [&](double v) { s.line_search_batch = static_cast<int>(v); }, 0, 64},
       {"accept_ratio", [&](double v) { s.accept_ratio = v; }, -1, 1},
       {"fd_epsilon", [&](double v) { s.fd_epsilon = v; }, 1e-12, 1e-1},
       {"fd_centered", [&](double v) { s.fd_centered = static_cast<int>(v); }, 0, 1},

@@ -17,6 +17,9 @@ struct IlqgSettings {
   double regularization_factor = 1.6;  // growth factor of the schedule (planner:regularization_factor)
   int line_search_steps = 6;         // step sizes alpha = 10^linspace(0, min_exponent, steps) (planner:line_search_steps)
   double line_search_min_exponent = -3;  // smallest alpha is 10^this (planner:line_search_min_exponent)
+  // step sizes rolled out together, largest first; the search stops at the first batch with an
+  // accepted step and takes its lowest cost; 0: all at once (planner:line_search_batch)
+  int line_search_batch = 2;
   double accept_ratio = 0;           // accept a step when actual/expected reduction > this (planner:accept_ratio)
   double fd_epsilon = 1e-6;          // finite-difference step of mjd_transitionFD (planner:fd_epsilon)
   int fd_centered = 0;               // 1: centred differences (planner:fd_centered)

@@ -15,6 +15,7 @@ void Trajectory::Allocate(const mjModel* m, const Cost& cost, int horizon_in) {
   controls.assign(horizon * nu, 0.0);
   residuals.assign((horizon + 1) * nr, 0.0);
   warmstarts.assign((horizon + 1) * nv, 0.0);
+  accelerations.assign((horizon + 1) * nv, 0.0);
   contact_forces.assign(horizon * nv, 0.0);
   term_costs.assign((horizon + 1) * nterms, 0.0);
 }

@@ -18,6 +18,7 @@ struct Trajectory {
   std::vector<double> controls;    // horizon x nu (knot horizon has none)
   std::vector<double> residuals;   // (horizon+1) x nr, sensors at each knot's state
   std::vector<double> warmstarts;  // (horizon+1) x nv: the solver warm start at each knot
+  std::vector<double> accelerations;  // (horizon+1) x nv: qacc at each knot, as the solver found it
   std::vector<double> contact_forces;  // horizon x nv: contacts' generalized force at each knot
   std::vector<double> term_costs;  // (horizon+1) x nterms
   double total_cost = 0;
@@ -32,6 +33,8 @@ struct Trajectory {
   const double* residual(int t) const { return residuals.data() + t * nr; }
   double* warmstart(int t) { return warmstarts.data() + t * nv; }
   const double* warmstart(int t) const { return warmstarts.data() + t * nv; }
+  double* acceleration(int t) { return accelerations.data() + t * nv; }
+  const double* acceleration(int t) const { return accelerations.data() + t * nv; }
   double* contact_force(int t) { return contact_forces.data() + t * nv; }
   const double* contact_force(int t) const { return contact_forces.data() + t * nv; }
 };

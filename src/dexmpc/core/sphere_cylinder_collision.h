@@ -1,0 +1,42 @@
+// An exact, closed-form sphere-cylinder collision for MuJoCo 2.2.2.
+//
+// MuJoCo 2.2.2 collides a sphere with a cylinder through libccd's MPR, a general iterative method
+// for convex shapes. On the lift task that pair (each fingertip against the object's lip) costs
+// about half of a step, and its finite differences are noisy unless MPR's tolerance is 1e-12.
+// The nearest points of a sphere and a cylinder have a closed form (side, cap or rim), which this
+// computes to rounding error at the cost of a sphere-capsule test.
+//
+// Not the default. On the recorded grasps MPR's depth is up to 0.9 mm and its normal up to 11
+// degrees off the exact ones, and its finite-difference derivatives are mostly noise; yet a
+// planner with the exact collision held the object worse in real time (docs/performance.md), so
+// MuJoCo's own stays in force until the margin sweeps say otherwise. `--sphere-cylinder
+// analytic` selects this one for a run.
+//
+// MuJoCo looks collision functions up in its global table mjCOLLISIONFUNC, so the choice applies
+// to every model in the process. Switching while another thread is stepping a model is a data
+// race: choose before the planner and the world start.
+#pragma once
+
+#include <mujoco/mujoco.h>
+
+namespace dexmpc {
+
+enum class SphereCylinderCollider {
+  kMuJoCo,    // the engine's own entry (libccd MPR in 2.2.2)
+  kAnalytic,  // CollideSphereCylinder
+};
+
+// Sets the sphere-cylinder entry of MuJoCo's collision table; returns the one it replaced.
+SphereCylinderCollider UseSphereCylinderCollider(SphereCylinderCollider collider);
+
+// The collider now in the table.
+SphereCylinderCollider CurrentSphereCylinderCollider();
+
+// An mjfCollision for geom g1 (a sphere) against geom g2 (a cylinder): writes at most one
+// contact to con when the surfaces are closer than margin (negative dist: penetration), with
+// MuJoCo's conventions: the normal (con->frame[0..2]) points from the sphere to the cylinder, the
+// position is midway between the surfaces, the tangent hint (frame[3..5]) is zero. Returns the
+// number of contacts written.
+int CollideSphereCylinder(const mjModel* m, const mjData* d, mjContact* con, int g1, int g2, mjtNum margin);
+
+}  // namespace dexmpc
