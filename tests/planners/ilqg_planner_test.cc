@@ -17,6 +17,16 @@ PlannerState InitialState(const Task& task) {
   return state;
 }
 
+// Two one-thread planners on a task whose settings differ, both at the task's initial state.
+struct PlannerPair {
+  PlannerPair(const Task& task, const IlqgSettings& first_settings, const IlqgSettings& second_settings)
+      : first(task, first_settings, 1), second(task, second_settings, 1) {
+    first.SetState(InitialState(task));
+    second.SetState(InitialState(task));
+  }
+  IlqgPlanner first, second;
+};
+
 TEST(IlqgPlanner, CostDecreasesMonotonicallyUnderHighRegularization) {
   const Task task = LoadTask(kModels + "phantom_lift/task.xml");
   IlqgSettings settings = ReadIlqgSettings(task.model.get(), task.path);
@@ -46,9 +56,9 @@ TEST(IlqgPlanner, BatchedLineSearchPicksTheFullSearchsStepFromItsFirstBatch) {
   all.line_search_batch = 0;
   IlqgSettings batched = all;
   batched.line_search_batch = 2;
-  IlqgPlanner full(task, all, 1), fast(task, batched, 1);
-  full.SetState(InitialState(task));
-  fast.SetState(InitialState(task));
+  PlannerPair pair(task, all, batched);
+  IlqgPlanner& full = pair.first;
+  IlqgPlanner& fast = pair.second;
   const double second_alpha = std::pow(10.0, all.line_search_min_exponent / (all.line_search_steps - 1));
   int compared = 0;
   for (int i = 0; i < 30; ++i) {
@@ -108,9 +118,9 @@ TEST(IlqgPlanner, DerivativeSkipInterpolatesBetweenEvaluatedKnots) {
   every.derivative_skip = 1;
   IlqgSettings skipping = every;
   skipping.derivative_skip = 4;
-  IlqgPlanner full(task, every, 1), sparse(task, skipping, 1);
-  full.SetState(InitialState(task));
-  sparse.SetState(InitialState(task));
+  PlannerPair pair(task, every, skipping);
+  IlqgPlanner& full = pair.first;
+  IlqgPlanner& sparse = pair.second;
   full.Iterate();
   sparse.Iterate();
   const auto& a = full.derivatives();

@@ -1,16 +1,16 @@
 // An exact, closed-form sphere-cylinder collision for MuJoCo 2.2.2.
 //
 // MuJoCo 2.2.2 collides a sphere with a cylinder through libccd's MPR, a general iterative method
-// for convex shapes. On the lift task that pair (each fingertip against the object's lip) costs
-// about half of a step, and its finite differences are noisy unless MPR's tolerance is 1e-12.
-// The nearest points of a sphere and a cylinder have a closed form (side, cap or rim), which this
-// computes to rounding error at the cost of a sphere-capsule test.
+// for convex shapes whose penetration is taken along the line through the shapes' centres, not
+// between their nearest points. On the lift's grasps (each fingertip against the object's lip)
+// its depth is up to 0.9 mm and its normal up to 11 degrees off, and its finite differences are
+// mostly noise even at tolerance 1e-12. The nearest points of a sphere and a cylinder have a
+// closed form (side, cap or rim), which this computes to rounding error; the planner's
+// derivatives with it are 1.3x cheaper and do not depend on the nudge.
 //
-// Not the default. On the recorded grasps MPR's depth is up to 0.9 mm and its normal up to 11
-// degrees off the exact ones, and its finite-difference derivatives are mostly noise; yet a
-// planner with the exact collision held the object worse in real time (docs/performance.md), so
-// MuJoCo's own stays in force until the margin sweeps say otherwise. `--sphere-cylinder
-// analytic` selects this one for a run.
+// Not the default: with it the loop held the object worse in real time, in part or in whole
+// because the faster planner re-plans more often (docs/performance.md). `--sphere-cylinder
+// analytic` selects it for a run.
 //
 // MuJoCo looks collision functions up in its global table mjCOLLISIONFUNC, so the choice applies
 // to every model in the process. Switching while another thread is stepping a model is a data

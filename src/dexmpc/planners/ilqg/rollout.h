@@ -30,10 +30,10 @@ struct RolloutWarmStart {
 // Rolls out from `x0` at `t0` (the mocap poses already in d): at each knot t < horizon, the
 // law `control(t, state, ctrl)` writes the controls (clamped afterwards), one mj_step follows.
 // The final knot's residuals come from mj_forward with zero controls. Each knot's accelerations
-// (qacc, as the constraint solver found them) are recorded: they warm-start its derivatives. Each running knot's
-// contact forces (J_cᵀ f_c, nv values) are recorded for controllers that feed them forward. Sets total_cost (running
-// costs plus the final cost without control terms) and marks a non-finite state as diverged
-// (its cost is then +infinity).
+// (qacc, as the constraint solver found them) are recorded: they warm-start its derivatives.
+// Each running knot's contact forces (J_cᵀ f_c, nv values) are recorded for controllers that
+// feed them forward. Sets total_cost (running costs plus the final cost without control terms)
+// and marks a non-finite state as diverged (its cost is then +infinity).
 template <typename ControlLaw>
 void Rollout(const mjModel* m, mjData* d, const Cost& cost, double t0, const double* x0,
              const RolloutWarmStart& warmstart, ControlLaw&& control, Trajectory* out) {
