@@ -72,6 +72,9 @@ void ClosedLoop::Begin() {
   next_sample_ = start_time_;
   next_frame_ = start_time_;
   wall_start_ = std::chrono::steady_clock::now();
+  real_time_ = RealTimeReport{};
+  lag_sum_ms_ = 0;
+  lag_count_ = 0;
   fresh_.reserve(1024);
 }
 
