@@ -1,10 +1,8 @@
 // The lift on the planning model as its own world, in lockstep (issue 3's closed-loop check).
 #include <gtest/gtest.h>
 
-#include "dexmpc/experiments/closed_loop.h"
 #include "dexmpc/experiments/metrics.h"
-#include "dexmpc/experiments/torque_plant.h"
-#include "dexmpc/planners/ilqg/ilqg_planner.h"
+#include "../common/planning_loop.h"
 
 namespace dexmpc {
 namespace {
@@ -12,15 +10,7 @@ namespace {
 const std::string kLift = std::string(DEXMPC_SOURCE_DIR) + "/models/phantom_lift/task.xml";
 
 std::vector<RunSample> RunLift(const Task& task, double duration) {
-  IlqgPlanner planner(task, ReadIlqgSettings(task.model.get(), task.path), 2);
-  AgentSettings agent_settings;  // lockstep, 20 ms latency
-  Agent agent(&planner, agent_settings);
-  TorquePlant plant(task);
-  ClosedLoopSettings settings;
-  settings.duration = duration;
-  ClosedLoop loop(task, &plant, &agent, settings);
-  loop.Run(nullptr);
-  return loop.samples();
+  return RunOnPlanningModel(task, duration, 2).samples;  // lockstep, 20 ms latency
 }
 
 TEST(LiftScenario, LiftsWithinThreeSecondsAndHoldsUpright) {

@@ -1,9 +1,7 @@
 // The closed loop's real-time report: the planner's rate and the world's lag on the wall clock.
 #include <gtest/gtest.h>
 
-#include "dexmpc/experiments/closed_loop.h"
-#include "dexmpc/experiments/torque_plant.h"
-#include "dexmpc/planners/ilqg/ilqg_planner.h"
+#include "../common/planning_loop.h"
 
 namespace dexmpc {
 namespace {
@@ -11,18 +9,9 @@ namespace {
 const std::string kCartPole = std::string(DEXMPC_SOURCE_DIR) + "/models/cartpole/task.xml";
 
 RealTimeReport RunCartPole(AgentMode mode, double duration, size_t* updates) {
-  const Task task = LoadTask(kCartPole);
-  IlqgPlanner planner(task, ReadIlqgSettings(task.model.get(), task.path), 1);
-  AgentSettings agent_settings;
-  agent_settings.mode = mode;
-  Agent agent(&planner, agent_settings);
-  TorquePlant plant(task);
-  ClosedLoopSettings settings;
-  settings.duration = duration;
-  ClosedLoop loop(task, &plant, &agent, settings);
-  loop.Run(nullptr);
-  *updates = loop.updates().size();
-  return loop.real_time_report();
+  const PlanningLoopRun run = RunOnPlanningModel(LoadTask(kCartPole), duration, 1, mode);
+  *updates = run.updates;
+  return run.real_time;
 }
 
 TEST(RealTimeReportThread, CountsThePlannersUpdatesOnTheWallClock) {
