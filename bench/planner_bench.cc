@@ -22,13 +22,14 @@
 
 #include "bench/lift_replay.h"
 #include "dexmpc/agent/agent.h"
-#include "dexmpc/experiments/closed_loop.h"
-#include "dexmpc/experiments/robot_plant.h"
-#include "dexmpc/planners/state_recording.h"
 #include "dexmpc/core/sphere_cylinder_collision.h"
 #include "dexmpc/core/state.h"
 #include "dexmpc/core/timer.h"
+#include "dexmpc/experiments/closed_loop.h"
+#include "dexmpc/experiments/metrics.h"
+#include "dexmpc/experiments/robot_plant.h"
 #include "dexmpc/planners/ilqg/ilqg_planner.h"
+#include "dexmpc/planners/state_recording.h"
 
 namespace dexmpc {
 namespace {
@@ -169,11 +170,14 @@ void BM_RecedingHorizon(benchmark::State& bench) {
     planner.Iterate();
   }
   const size_t timed = f.states.size() - next;
+  if (timed < static_cast<size_t>(bench.max_iterations)) {
+    bench.SkipWithError("the recording has fewer timed updates than the case's iterations");
+    return;
+  }
   std::vector<double> total, rollout, derivatives, backward, forward;
   for (std::vector<double>* v : {&total, &rollout, &derivatives, &backward, &forward}) v->reserve(timed);
   for (auto _ : bench) {
-    planner.SetState(f.states[next]);
-    next = next + 1 < f.states.size() ? next + 1 : next;
+    planner.SetState(f.states[next++]);
     Stopwatch watch;
     const IterationReport r = planner.Iterate();
     const double ms = watch.ElapsedMs();
@@ -225,16 +229,10 @@ void BM_RealTimeLoop(benchmark::State& bench) {
     loop.Run(nullptr);
     report = loop.real_time_report();
     bench.SetIterationTime(report.wall_seconds);
-    double sum = 0;
-    int n = 0;
-    for (const RunSample& s : loop.samples()) {
-      if (s.time < 2) continue;
-      double e2 = 0;
-      for (int i = 0; i < 3; ++i) e2 += (s.truth.object_pos[i] - s.target[i]) * (s.truth.object_pos[i] - s.target[i]);
-      sum += e2;
-      ++n;
-    }
-    hold_rms_mm = 1e3 * std::sqrt(sum / std::max(1, n));
+    double rms, max;
+    WindowStats(loop.samples(), 2.0, settings.duration + 1.0,
+                [](const RunSample& s) { return std::hypot(PlanarError(s), HeightError(s)); }, &rms, &max);
+    hold_rms_mm = 1e3 * rms;
   }
   bench.counters["updates_per_s"] = report.updates_per_second;
   bench.counters["lag_mean_ms"] = report.mean_lag_ms;

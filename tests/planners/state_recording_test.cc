@@ -79,6 +79,11 @@ TEST(StateRecording, BadFilesNameTheFileAndTheLine) {
   EXPECT_EQ(e.element(), "line 3");
   EXPECT_NE(e.problem().find("not a number: 'abc"), std::string::npos) << e.what();
 
+  // a number followed by anything else is not a number either
+  e = ReadError(m, WriteFile("trailing.csv", "0.5x" + row.substr(row.find(',')) + "\n"));
+  EXPECT_EQ(e.element(), "line 1");
+  EXPECT_NE(e.problem().find("not a number: '0.5x'"), std::string::npos) << e.what();
+
   const std::string short_row = WriteFile("short.csv", row + ",1\n");
   e = ReadError(m, short_row);
   EXPECT_EQ(e.element(), "line 1");

@@ -41,7 +41,7 @@ std::vector<PlannerState> ReadPlannerStates(const mjModel* m, const std::string&
       } catch (const std::exception&) {
         used = 0;
       }
-      if (used == 0) throw InputError(path, "line " + std::to_string(number), "not a number: '" + field + "'");
+      if (used == 0 || used != field.size()) throw InputError(path, "line " + std::to_string(number), "not a number: '" + field + "'");
     }
     if (values.size() != expected) {
       throw InputError(path, "line " + std::to_string(number),
