@@ -31,6 +31,8 @@ find_package(glfw3 REQUIRED)
 find_package(OpenGL REQUIRED)
 find_package(GTest QUIET)
 find_package(benchmark QUIET)
+find_package(tomlplusplus REQUIRED)   # sweep specs (Debian's libtomlplusplus-dev)
+find_package(nlohmann_json REQUIRED)  # run summaries (Debian's nlohmann-json3-dev)
 
 # One static library per part of the data flow, from the files of its folder:
 # src/dexmpc/<area>/**.cc -> dexmpc_<area>.
@@ -60,6 +62,8 @@ dexmpc_area(world dexmpc_robot dexmpc_sensors dexmpc_task)
 dexmpc_area(estimation dexmpc_robot dexmpc_sensors dexmpc_task)
 dexmpc_area(render dexmpc_planners glfw OpenGL::GL)
 dexmpc_area(experiments dexmpc_agent dexmpc_estimation dexmpc_world dexmpc_render)
+# margin sweeps: specs, job lists, the gathered table (runs experiments as separate processes)
+dexmpc_area(sweep dexmpc_core tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
 
 add_library(dexmpc INTERFACE)
 target_link_libraries(dexmpc INTERFACE dexmpc_experiments)
@@ -67,7 +71,7 @@ target_link_libraries(dexmpc INTERFACE dexmpc_experiments)
 file(GLOB app_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/dexmpc/*.cc)
 add_executable(dexmpc_cli ${app_sources})
 set_target_properties(dexmpc_cli PROPERTIES OUTPUT_NAME dexmpc)
-target_link_libraries(dexmpc_cli PRIVATE dexmpc CLI11::CLI11)
+target_link_libraries(dexmpc_cli PRIVATE dexmpc dexmpc_sweep CLI11::CLI11)
 target_include_directories(dexmpc_cli PRIVATE ${PROJECT_SOURCE_DIR})
 
 # Tests: every tests/<area>/<name>_test.cc is one executable linked to dexmpc_<area>.
@@ -92,6 +96,8 @@ if(DEXMPC_TESTS AND GTest_FOUND)
       endif()
       add_executable(${name} ${source})
       target_link_libraries(${name} PRIVATE dexmpc_${area} GTest::gtest_main GTest::gmock)
+      # tests of the command-line program (the sweep's) run the built dexmpc
+      target_compile_definitions(${name} PRIVATE DEXMPC_BINARY_DIR="${PROJECT_BINARY_DIR}")
       set(labels unit)
       if(name MATCHES "_scenario_test$")
         set(labels scenario)

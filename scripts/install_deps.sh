@@ -11,6 +11,8 @@ packages=(
   libglfw3-dev xvfb xauth libgl1-mesa-dri   # viewer and headless rendering
   ffmpeg                       # videos
   python3 python3-matplotlib   # plots (Debian's python3, /usr/bin/python3)
+  libtomlplusplus-dev nlohmann-json3-dev   # sweep specs (TOML), run summaries (JSON)
+  parallel                     # GNU parallel: the sweeps' job engine
 )
 
 missing=()

@@ -3,24 +3,38 @@
 #include <memory>
 
 #include "apps/dexmpc/commands.h"
-#include "dexmpc/experiments/video_recorder.h"
-#include "apps/dexmpc/report_runner.h"
+#include "apps/dexmpc/loop_options.h"
 #include "apps/dexmpc/plant_factory.h"
+#include "apps/dexmpc/report_runner.h"
 #include "dexmpc/experiments/scenario.h"
-#include "dexmpc/planners/ilqg/ilqg_planner.h"
+#include "dexmpc/experiments/video_recorder.h"
 
 namespace dexmpc {
+namespace {
+
+void AddPushOptions(CLI::App* cmd, PushSettings* p) {
+  cmd->add_option("--object-push-force", p->object_force, "push: force on the object (N)")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--object-push-azimuth", p->object_azimuth_deg, "push: its direction, degrees from +x towards +y");
+  cmd->add_option("--object-push-elevation", p->object_elevation_deg, "push: its direction, degrees above horizontal");
+  cmd->add_option("--object-push-time", p->object_time, "push: when it starts (s)");
+  cmd->add_option("--arm-push-force", p->arm_force, "push: force on the arm's shin (N)")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--arm-push-azimuth", p->arm_azimuth_deg, "push: its direction, degrees from +x towards +y");
+  cmd->add_option("--arm-push-elevation", p->arm_elevation_deg, "push: its direction, degrees above horizontal (-90: down)");
+  cmd->add_option("--arm-push-time", p->arm_time, "push: when it starts (s)");
+  cmd->add_option("--arm-push-arm", p->arm, "push: which arm")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--push-length", p->length, "push: how long each push lasts (s)")->check(CLI::PositiveNumber);
+}
+
+}  // namespace
 
 void AddExperimentCommand(CLI::App& app) {
   struct Options {
     std::string name;
     std::string task = std::string(DEXMPC_SOURCE_DIR) + "/models/phantom_lift/task.xml";
     std::string log;
+    LoopOptions loop;
     PlantOptions plant;
-    double latency = 0.02;
-    int threads = 2;
-    int iterations = 0;
-    std::string video;
+    ScenarioSettings scenario;
     bool no_report = false;
   };
   auto o = std::make_shared<Options>();
@@ -28,30 +42,23 @@ void AddExperimentCommand(CLI::App& app) {
   cmd->add_option("name", o->name, "experiment")->required()->check(CLI::IsMember(ScenarioNames()));
   cmd->add_option("--task", o->task, "task file");
   cmd->add_option("--log", o->log, "log directory (default out/NAME)");
-  cmd->add_option("--latency", o->latency, "lockstep: seconds from a plan's state to its use")->check(CLI::NonNegativeNumber);
-  cmd->add_option("--threads", o->threads, "planner threads")->check(CLI::PositiveNumber);
-  cmd->add_option("--video", o->video, "write an mp4 of the world with the plan's trace (needs a display: xvfb-run)");
-  cmd->add_option("--iterations", o->iterations, "iLQG iterations per update (default: the task's)")->check(CLI::NonNegativeNumber);
   cmd->add_flag("--no-report", o->no_report, "skip the plots");
+  AddLoopOptions(cmd, &o->loop);
   AddPlantOptions(cmd, &o->plant);
+  AddPushOptions(cmd, &o->scenario.push);
   cmd->callback([o] {
     const std::string log = o->log.empty() ? "out/" + o->name : o->log;
     const Task task = LoadTask(o->task);
-    std::unique_ptr<Scenario> scenario = MakeScenario(o->name);
-    IlqgSettings planner_settings = ReadIlqgSettings(task.model.get(), task.path);
-    if (o->iterations > 0) planner_settings.iterations = o->iterations;
-    IlqgPlanner planner(task, planner_settings, o->threads);
-    AgentSettings agent_settings;
-    agent_settings.latency = o->latency;
-    Agent agent(&planner, agent_settings);
+    std::unique_ptr<Scenario> scenario = MakeScenario(o->name, o->scenario);
+    LoopAgent agent = MakeLoopAgent(task, o->loop);
     std::unique_ptr<Plant> plant = MakePlant(task, o->plant);
     ClosedLoopSettings settings;
     settings.duration = scenario->duration();
     settings.log_dir = log;
-    ClosedLoop loop(task, plant.get(), &agent, settings);
+    ClosedLoop loop(task, plant.get(), agent.agent.get(), settings);
     std::unique_ptr<VideoRecorder> video;
-    if (!o->video.empty()) {
-      video = std::make_unique<VideoRecorder>(o->video, plant->world_model(), task.model.get());
+    if (!o->loop.video.empty()) {
+      video = std::make_unique<VideoRecorder>(o->loop.video, plant->world_model(), task.model.get());
       loop.SetFrameSink(video.get());
     }
     loop.Run([&](double t, ClosedLoop& l) { scenario->Script(t, l); });
@@ -60,6 +67,7 @@ void AddExperimentCommand(CLI::App& app) {
     loop.log()->Close();  // the report reads the files
     if (video) video->Close();
     std::printf("%s\n", result.json.c_str());
+    PrintRealTimeReport(loop);
     std::printf("%s: %s; log in %s\n", o->name.c_str(), result.passed ? "targets met" : "targets NOT met", log.c_str());
     if (!o->no_report && RunReport(log) != 0) throw std::runtime_error("the report failed for " + log);
   });

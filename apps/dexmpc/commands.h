@@ -12,5 +12,6 @@ void AddExperimentCommand(CLI::App& app);
 void AddReportCommand(CLI::App& app);
 void AddViewCommand(CLI::App& app);
 void AddCalibrateCommand(CLI::App& app);
+void AddSweepCommand(CLI::App& app);
 
 }  // namespace dexmpc

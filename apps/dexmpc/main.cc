@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
   dexmpc::AddReportCommand(app);
   dexmpc::AddViewCommand(app);
   dexmpc::AddCalibrateCommand(app);
+  dexmpc::AddSweepCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,5 +1,6 @@
 #include "apps/dexmpc/plant_factory.h"
 
+#include "dexmpc/core/error.h"
 #include "dexmpc/core/sphere_cylinder_collision.h"
 #include "dexmpc/experiments/robot_plant.h"
 #include "dexmpc/experiments/torque_plant.h"
@@ -22,6 +23,16 @@ void AddPlantOptions(CLI::App* cmd, PlantOptions* o) {
       ->check(CLI::IsMember({"mujoco", "analytic"}));
   cmd->add_option("--mocap-latency", o->mocap_latency, "delay of the simulated motion capture (s)")
       ->check(CLI::Range(0.0, 0.2));
+  cmd->add_option("--mocap-noise", o->mocap_noise, "noise of the simulated motion capture per coordinate, std (m)")
+      ->check(CLI::Range(0.0, 0.01));
+  cmd->add_option("--object-mass", o->variation.object_mass, "the world's object mass (kg; default: the world model's)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--object-radius-delta", o->variation.object_radius_delta,
+                  "added to the world's object radius, lip included (m)")
+      ->check(CLI::Range(-0.02, 0.02));
+  cmd->add_option("--fingertip-friction", o->variation.fingertip_friction,
+                  "sliding friction of the world's fingertip contacts (default: the world model's)")
+      ->check(CLI::Range(0.0, 10.0));
   cmd->add_option("--latency-log", o->latency_log, "record encoders and mocap for `dexmpc calibrate latency`");
   cmd->add_option("--world", o->world, "world model (default: the task's task:world)");
   cmd->add_option("--seed", o->seed, "seed of the simulated world's random sources");
@@ -30,7 +41,10 @@ void AddPlantOptions(CLI::App* cmd, PlantOptions* o) {
 std::unique_ptr<Plant> MakePlant(const Task& task, const PlantOptions& o) {
   UseSphereCylinderCollider(o.sphere_cylinder == "analytic" ? SphereCylinderCollider::kAnalytic
                                                             : SphereCylinderCollider::kMuJoCo);
-  if (o.plant == "planning") return std::make_unique<TorquePlant>(task);
+  if (o.plant == "planning") {
+    if (!o.variation.empty()) throw InputError("", "--plant planning", "the world variations need --plant world");
+    return std::make_unique<TorquePlant>(task);
+  }
   RobotPlantSettings settings;
   settings.pd_gain_scale = o.pd_gain_scale;
   settings.feedforward = o.feedforward;
@@ -38,6 +52,8 @@ std::unique_ptr<Plant> MakePlant(const Task& task, const PlantOptions& o) {
   settings.estimate = o.state == "estimate";
   settings.mocap.seed = o.seed;
   settings.mocap.latency = o.mocap_latency;
+  settings.mocap.marker_noise = o.mocap_noise;
+  settings.world = o.variation;
   settings.latency_log = o.latency_log;
   settings.phantom.seed = o.seed;
   return std::make_unique<RobotPlant>(task, o.world.empty() ? task.world_path : o.world, settings);

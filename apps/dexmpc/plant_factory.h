@@ -8,6 +8,7 @@
 
 #include "dexmpc/experiments/plant.h"
 #include "dexmpc/task/task.h"
+#include "dexmpc/world/world_variation.h"
 
 namespace dexmpc {
 
@@ -21,6 +22,8 @@ struct PlantOptions {
   double contact_feedforward = 1;  // fraction of the plan's contact torques it adds
   std::string state = "estimate";  // the planner's state: "estimate" (sensors) or "truth"
   double mocap_latency = 0.011;    // the simulated motion capture's delay (s)
+  double mocap_noise = 0.0003;     // its noise per marker coordinate, standard deviation (m)
+  WorldVariation variation;        // the world's object and friction against its model's
   std::string latency_log;         // record a log for `dexmpc calibrate latency`
   // sphere-cylinder collision of every model in the process, planner and world alike:
   // "mujoco" (MuJoCo 2.2.2's MPR) or "analytic" (core/sphere_cylinder_collision.h)

@@ -37,7 +37,7 @@ PositionController MakeController(int arms, double gain_scale) {
 
 RobotPlant::RobotPlant(const Task& task, const std::string& world_path, const RobotPlantSettings& settings)
     : planning_(task.model.get()),
-      world_(world_path),
+      world_(world_path, settings.world),
       phantom_(&world_, settings.phantom),
       controller_(MakeController(world_.num_arms(), settings.pd_gain_scale)),
       settings_(settings),

@@ -22,6 +22,7 @@
 namespace dexmpc {
 
 struct RobotPlantSettings {
+  WorldVariation world;              // the world's object and friction against its model's
   SimulatedPhantomSettings phantom;  // the drivers (torque limits, watchdog, hidden errors)
   double pd_gain_scale = 1;          // scales Kd (and with it Kp = 10 Kd) of every joint
   double feedforward = 0;            // fraction of the plan's torques added to the PD torques

@@ -6,6 +6,7 @@
 #include <memory>
 
 #include "dexmpc/core/error.h"
+#include "dexmpc/core/model.h"
 #include "dexmpc/experiments/metrics.h"
 
 namespace dexmpc {
@@ -30,6 +31,17 @@ class Json {
     return *this;
   }
   std::string str() const { return text_ + "}"; }
+  // The figures every experiment ends with (scenario.h); a real-time run adds how it kept up.
+  ScenarioResult Finish(const ClosedLoop& loop, double error_rms, bool passed) {
+    const RealTimeReport& rt = loop.real_time_report();
+    if (rt.wall_seconds > 0) {
+      Number("updates_per_second", rt.updates_per_second)
+          .Number("mean_lag_ms", rt.mean_lag_ms)
+          .Number("max_lag_ms", rt.max_lag_ms);
+    }
+    Number("error_rms_mm", error_rms * 1e3).Bool("passed", passed);
+    return {str(), passed};
+  }
 
  private:
   std::string text_;
@@ -100,7 +112,7 @@ class LiftDrop : public LiftScenarioBase {
         .Number("hold1_tilt_max_deg", tilt_max * 180 / M_PI)
         .Bool("never_dropped", held);
     EstimationFigures(loop, 0.0, duration(), &json);
-    return {json.str(), held && rms1 < 0.005 && rms2 < 0.005};
+    return json.Finish(loop, std::max(rms1, rms2), held && rms1 < 0.005 && rms2 < 0.005);
   }
 };
 
@@ -130,7 +142,7 @@ class Track : public LiftScenarioBase {
         .Number("track_planar_max_mm", planar_max * 1e3)
         .Number("track_height_rms_mm", height_rms * 1e3);
     EstimationFigures(loop, 0.0, duration(), &json);
-    return {json.str(), planar_rms < 0.01 && height_max < 0.03};
+    return json.Finish(loop, planar_rms, planar_rms < 0.01 && height_max < 0.03);
   }
 };
 
@@ -207,7 +219,7 @@ class MoveBases : public LiftScenarioBase {
     json.Number("recovered_after_s", after).Number("error_max_mm", max * 1e3);
     EstimationFigures(loop, 0.0, duration(), &json);
     const bool ok = !std::isnan(after) && after <= 2.0;
-    return {json.str(), ok};
+    return json.Finish(loop, rms, ok);
   }
 
  private:
@@ -215,44 +227,70 @@ class MoveBases : public LiftScenarioBase {
   double base_pos_[2][3] = {}, base_quat_[2][4] = {};
 };
 
-// External pushes: 1 N on the object for 0.2 s, then 0.5 N on an arm's shin for 0.2 s.
+// A unit vector from an azimuth and an elevation in degrees (PushSettings).
+void Direction(double azimuth_deg, double elevation_deg, double force, double out[3]) {
+  const double az = azimuth_deg * M_PI / 180, el = elevation_deg * M_PI / 180;
+  out[0] = force * std::cos(el) * std::cos(az);
+  out[1] = force * std::cos(el) * std::sin(az);
+  out[2] = force * std::sin(el);
+}
+
+// External pushes (defaults: 1 N on the object for 0.2 s at 4 s, then 0.5 N down on arm 1's shin
+// for 0.2 s at 7 s).
 class Push : public LiftScenarioBase {
  public:
-  static constexpr double kObjectPush = 4.0, kArmPush = 7.0, kLength = 0.2;
+  explicit Push(const PushSettings& settings) : p_(settings) {
+    if (p_.object_force < 0 || p_.arm_force < 0) throw InputError("", "push", "a force must be >= 0");
+    if (!(p_.length > 0)) throw InputError("", "push", "its length must be positive");
+    if (p_.object_time < 1.0) throw InputError("", "push", "the object push must start after 1 s (the lift)");
+    if (p_.arm_time < p_.object_time + p_.length) {
+      throw InputError("", "push", "the arm push must start after the object push has ended");
+    }
+    if (p_.arm_time + p_.length > duration()) throw InputError("", "push", "the arm push must end within the run");
+    if (p_.arm < 0) throw InputError("", "push", "the arm index must be >= 0");
+  }
   const char* name() const override { return "push"; }
   const char* description() const override {
-    return "hold; push the object with 1 N for 0.2 s, then an arm with 0.5 N for 0.2 s";
+    return "hold; push the object (1 N for 0.2 s), then an arm (0.5 N for 0.2 s)";
   }
-  double duration() const override { return 10.0; }
+  // 3 s after the arm push, at least 10 s
+  double duration() const override { return std::max(10.0, p_.arm_time + 3.0); }
   void Script(double t, ClosedLoop& loop) override {
     Remember(loop);
     const mjModel* m = loop.plant()->world_model();
-    const int object = mj_name2id(m, mjOBJ_BODY, "object");
-    const int shin = mj_name2id(m, mjOBJ_BODY, "arm1_shin");
+    const int object = RequireId(m, mjOBJ_BODY, "object", "world model");
+    const int shin = RequireId(m, mjOBJ_BODY, "arm" + std::to_string(p_.arm) + "_shin", "world model");
     const double half = 0.5 * loop.plant()->control_period();
-    const double push[3] = {1.0, 0, 0}, arm_push[3] = {0, 0, -0.5}, none[3] = {0, 0, 0};
-    if (std::abs(t - kObjectPush) < half) {
+    double push[3], arm_push[3];
+    const double none[3] = {0, 0, 0};
+    Direction(p_.object_azimuth_deg, p_.object_elevation_deg, p_.object_force, push);
+    Direction(p_.arm_azimuth_deg, p_.arm_elevation_deg, p_.arm_force, arm_push);
+    char text[96];
+    if (std::abs(t - p_.object_time) < half) {
       loop.plant()->ApplyForce(object, push);
-      loop.Event("push object 1 N");
+      std::snprintf(text, sizeof text, "push object %.3g N", p_.object_force);
+      loop.Event(text);
     }
-    if (std::abs(t - kObjectPush - kLength) < half) loop.plant()->ApplyForce(object, none);
-    if (std::abs(t - kArmPush) < half) {
+    if (std::abs(t - p_.object_time - p_.length) < half) loop.plant()->ApplyForce(object, none);
+    if (std::abs(t - p_.arm_time) < half) {
       loop.plant()->ApplyForce(shin, arm_push);
-      loop.Event("push arm1 0.5 N");
+      std::snprintf(text, sizeof text, "push arm%d %.3g N", p_.arm, p_.arm_force);
+      loop.Event(text);
     }
-    if (std::abs(t - kArmPush - kLength) < half) loop.plant()->ApplyForce(shin, none);
+    if (std::abs(t - p_.arm_time - p_.length) < half) loop.plant()->ApplyForce(shin, none);
   }
   ScenarioResult Summarize(const ClosedLoop& loop) const override {
     const auto& s = loop.samples();
     // recovery from the object push is judged before the arm push
-    const double object_back = RecoveryTime(s, kObjectPush + kLength, 0.01, kArmPush);
-    const double arm_recovery = RecoveryTime(s, kArmPush, 0.01);
-    double rms, max, rms2, max2;
-    WindowStats(s, kObjectPush, kArmPush, TargetError, &rms, &max);
-    WindowStats(s, kArmPush, duration(), TargetError, &rms2, &max2);
+    const double object_back = RecoveryTime(s, p_.object_time + p_.length, 0.01, p_.arm_time);
+    const double arm_recovery = RecoveryTime(s, p_.arm_time, 0.01);
+    double rms, max, rms2, max2, rms_all, max_all;
+    WindowStats(s, p_.object_time, p_.arm_time, TargetError, &rms, &max);
+    WindowStats(s, p_.arm_time, duration(), TargetError, &rms2, &max2);
+    WindowStats(s, p_.object_time, duration(), TargetError, &rms_all, &max_all);
     // seconds after each push ended until the error stays within 1 cm; 0: it never left
-    const double object_after = SecondsToRecover(object_back, kObjectPush + kLength);
-    const double arm_after = SecondsToRecover(arm_recovery, kArmPush + kLength);
+    const double object_after = SecondsToRecover(object_back, p_.object_time + p_.length);
+    const double arm_after = SecondsToRecover(arm_recovery, p_.arm_time + p_.length);
     Json json(name());
     json.Number("object_push_recovered_after_s", object_after)
         .Number("object_push_error_max_mm", max * 1e3)
@@ -261,19 +299,22 @@ class Push : public LiftScenarioBase {
     EstimationFigures(loop, 0.0, duration(), &json);
     const bool ok = !std::isnan(object_after) && object_after <= 2.0 && !std::isnan(arm_after) &&
                     arm_after <= 2.0;
-    return {json.str(), ok};
+    return json.Finish(loop, rms_all, ok);
   }
+
+ private:
+  PushSettings p_;
 };
 
 }  // namespace
 
 std::vector<std::string> ScenarioNames() { return {"lift-drop", "track", "move-bases", "push"}; }
 
-std::unique_ptr<Scenario> MakeScenario(const std::string& name) {
+std::unique_ptr<Scenario> MakeScenario(const std::string& name, const ScenarioSettings& settings) {
   if (name == "lift-drop") return std::make_unique<LiftDrop>();
   if (name == "track") return std::make_unique<Track>();
   if (name == "move-bases") return std::make_unique<MoveBases>();
-  if (name == "push") return std::make_unique<Push>();
+  if (name == "push") return std::make_unique<Push>(settings.push);
   std::string known;
   for (const std::string& n : ScenarioNames()) known += (known.empty() ? "" : ", ") + n;
   throw InputError("", "experiment '" + name + "'", "unknown (known: " + known + ")");

@@ -10,8 +10,25 @@
 namespace dexmpc {
 
 struct ScenarioResult {
-  std::string json;  // one JSON object: {"experiment": NAME, ...figures}
+  // one JSON object: {"experiment": NAME, ...figures, "error_rms_mm": E, "passed": P}, where E is
+  // the experiment's headline error (lift-drop: the worse hold; track: planar; move-bases and
+  // push: 3D distance to the target from the first disturbance on) and P is `passed`
+  std::string json;
   bool passed = false;  // the figures meet the scenario's targets
+};
+
+// The pushes of the `push` experiment. A direction is an azimuth in the horizontal plane
+// (degrees from +x towards +y) and an elevation (degrees above it); the arm's push acts on its
+// shin.
+struct PushSettings {
+  double object_force = 1.0, object_azimuth_deg = 0, object_elevation_deg = 0, object_time = 4.0;
+  double arm_force = 0.5, arm_azimuth_deg = 0, arm_elevation_deg = -90, arm_time = 7.0;
+  int arm = 1;
+  double length = 0.2;  // seconds each push lasts
+};
+
+struct ScenarioSettings {
+  PushSettings push;
 };
 
 class Scenario {
@@ -26,8 +43,10 @@ class Scenario {
   virtual ScenarioResult Summarize(const ClosedLoop& loop) const = 0;
 };
 
-// lift-drop, track, move-bases, push. Throws InputError for an unknown name.
-std::unique_ptr<Scenario> MakeScenario(const std::string& name);
+// lift-drop, track, move-bases, push. Throws InputError for an unknown name or settings that do
+// not fit the experiment (a push outside the run, the arm's push before the object's has ended,
+// a negative force).
+std::unique_ptr<Scenario> MakeScenario(const std::string& name, const ScenarioSettings& settings = {});
 std::vector<std::string> ScenarioNames();
 
 }  // namespace dexmpc

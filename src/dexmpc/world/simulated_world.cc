@@ -42,8 +42,10 @@ WorldArm FindArm(const mjModel* m, int i, const std::string& path) {
 
 }  // namespace
 
-SimulatedWorld::SimulatedWorld(const std::string& model_path)
-    : path_(model_path), m_(LoadModel(model_path)), d_(MakeData(m_.get())) {
+SimulatedWorld::SimulatedWorld(const std::string& model_path, const WorldVariation& variation)
+    : path_(model_path), m_(LoadModel(model_path)) {
+  ApplyWorldVariation(m_.get(), path_, variation);
+  d_ = MakeData(m_.get());
   for (int i = 0; mj_name2id(m_.get(), mjOBJ_JOINT, ("arm" + std::to_string(i) + "_yaw").c_str()) >= 0; ++i) {
     arms_.push_back(FindArm(m_.get(), i, path_));
   }

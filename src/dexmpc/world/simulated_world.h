@@ -14,6 +14,7 @@
 
 #include "dexmpc/core/model.h"
 #include "dexmpc/robot/arm_joints.h"
+#include "dexmpc/world/world_variation.h"
 
 namespace dexmpc {
 
@@ -34,9 +35,10 @@ class SimulatedWorld {
  public:
   // Loads the world model (e.g. models/phantom_lift/world.xml), finds arms arm0, arm1, ... (as
   // long as arm{i}_yaw exists) and starts from the keyframe "home" if there is one, else the
-  // first keyframe, else qpos0. Throws InputError when the model does not load, has no arm, or an
-  // arm lacks one of its elements.
-  explicit SimulatedWorld(const std::string& model_path);
+  // first keyframe, else qpos0, after applying `variation` to its model (world_variation.h).
+  // Throws InputError when the model does not load, has no arm, an arm lacks one of its
+  // elements, or the variation does not apply.
+  explicit SimulatedWorld(const std::string& model_path, const WorldVariation& variation = {});
 
   // Back to the initial state (time 0); keeps moved bases; ends pushes.
   void Reset();

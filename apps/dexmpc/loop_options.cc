@@ -1,0 +1,35 @@
+#include "apps/dexmpc/loop_options.h"
+
+#include <cstdio>
+
+namespace dexmpc {
+
+void AddLoopOptions(CLI::App* cmd, LoopOptions* o) {
+  cmd->add_option("--mode", o->mode, "lockstep or realtime")->check(CLI::IsMember({"lockstep", "realtime"}));
+  cmd->add_option("--latency", o->latency, "lockstep: seconds from a plan's state to its use")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--threads", o->threads, "planner threads")->check(CLI::PositiveNumber);
+  cmd->add_option("--iterations", o->iterations, "iLQG iterations per update (default: the task's)")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--video", o->video, "write an mp4 of the world with the plan's trace (needs a display: xvfb-run)");
+}
+
+LoopAgent MakeLoopAgent(const Task& task, const LoopOptions& o) {
+  IlqgSettings settings = ReadIlqgSettings(task.model.get(), task.path);
+  if (o.iterations > 0) settings.iterations = o.iterations;
+  LoopAgent result;
+  result.planner = std::make_unique<IlqgPlanner>(task, settings, o.threads);
+  AgentSettings agent_settings;
+  agent_settings.mode = o.mode == "realtime" ? AgentMode::kRealTime : AgentMode::kLockstep;
+  agent_settings.latency = o.latency;
+  result.agent = std::make_unique<Agent>(result.planner.get(), agent_settings);
+  return result;
+}
+
+void PrintRealTimeReport(const ClosedLoop& loop) {
+  const RealTimeReport& rt = loop.real_time_report();
+  if (rt.wall_seconds <= 0) return;
+  std::printf("real time: %.1f planner updates per second; the world trailed the wall clock by %.2f ms on "
+              "average, %.2f ms at most\n",
+              rt.updates_per_second, rt.mean_lag_ms, rt.max_lag_ms);
+}
+
+}  // namespace dexmpc

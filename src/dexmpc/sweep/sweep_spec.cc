@@ -1,0 +1,212 @@
+#include "dexmpc/sweep/sweep_spec.h"
+
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+#include <toml++/toml.h>
+
+#include "dexmpc/core/error.h"
+
+namespace dexmpc {
+namespace {
+
+// A parameter: its command-line option, the factor from the spec's unit to the option's, and the
+// experiments it applies to ("" for all).
+struct ParameterInfo {
+  const char* name;
+  const char* option;
+  double to_option;
+  const char* experiment;
+  double min, max;  // what the option accepts, in the spec's unit
+  bool integer = false;  // drawn only as a fixed value or a choice of integers
+};
+
+constexpr ParameterInfo kParameters[] = {
+    {"object_mass_kg", "--object-mass", 1, "", 1e-3, 10},
+    {"object_radius_delta_mm", "--object-radius-delta", 1e-3, "", -20, 20},
+    {"fingertip_friction", "--fingertip-friction", 1, "", 0, 10},
+    {"mocap_noise_mm", "--mocap-noise", 1e-3, "", 0, 10},
+    {"mocap_latency_ms", "--mocap-latency", 1e-3, "", 0, 200},
+    {"planner_latency_ms", "--latency", 1e-3, "", 0, 1000},
+    {"pd_gain_scale", "--pd-gain-scale", 1, "", 1e-3, 100},
+    {"object_push_n", "--object-push-force", 1, "push", 0, 100},
+    {"object_push_azimuth_deg", "--object-push-azimuth", 1, "push", -1e4, 1e4},
+    {"object_push_elevation_deg", "--object-push-elevation", 1, "push", -90, 90},
+    {"object_push_time_s", "--object-push-time", 1, "push", 1, 1e3},
+    {"arm_push_n", "--arm-push-force", 1, "push", 0, 100},
+    {"arm_push_azimuth_deg", "--arm-push-azimuth", 1, "push", -1e4, 1e4},
+    {"arm_push_elevation_deg", "--arm-push-elevation", 1, "push", -90, 90},
+    {"arm_push_time_s", "--arm-push-time", 1, "push", 1, 1e3},
+    {"arm_push_arm", "--arm-push-arm", 1, "push", 0, 64, true},
+};
+
+const ParameterInfo* FindParameter(const std::string& name) {
+  for (const ParameterInfo& p : kParameters) {
+    if (name == p.name) return &p;
+  }
+  return nullptr;
+}
+
+// SplitMix64's finalizer: a bijective mix of 64 bits.
+std::uint64_t Mix(std::uint64_t x) {
+  x += 0x9e3779b97f4a7c15ull;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
+  return x ^ (x >> 31);
+}
+
+std::uint64_t HashName(const std::string& s) {
+  std::uint64_t h = 0xcbf29ce484222325ull;  // FNV-1a
+  for (unsigned char c : s) h = (h ^ c) * 0x100000001b3ull;
+  return h;
+}
+
+// A uniform number in [0, 1) for (seed, run, parameter).
+double Uniform(std::uint64_t seed, int run, const std::string& name) {
+  const std::uint64_t bits = Mix(Mix(seed) ^ Mix(static_cast<std::uint64_t>(run) + 1) ^ HashName(name));
+  return static_cast<double>(bits >> 11) * 0x1.0p-53;
+}
+
+std::string Where(const toml::node& node) {
+  const toml::source_region& r = node.source();
+  return "line " + std::to_string(r.begin.line);
+}
+
+double Number(const toml::node& node, const std::string& path, const std::string& key) {
+  if (auto v = node.value<double>()) return *v;
+  throw InputError(path, key, "must be a number (" + Where(node) + ")");
+}
+
+void CheckValue(const std::string& path, const ParameterInfo& info, double v) {
+  if (!(v >= info.min && v <= info.max)) {
+    std::ostringstream s;
+    s << "value " << v << " is outside [" << info.min << ", " << info.max << "]";
+    throw InputError(path, std::string("parameters.") + info.name, s.str());
+  }
+}
+
+SweepParameter ReadParameter(const std::string& path, const std::string& name, const toml::node& node) {
+  const std::string key = "parameters." + name;
+  const ParameterInfo* info = FindParameter(name);
+  if (!info) {
+    std::string known;
+    for (const ParameterInfo& p : kParameters) known += (known.empty() ? "" : ", ") + std::string(p.name);
+    throw InputError(path, key, "unknown parameter (known: " + known + ")");
+  }
+  SweepParameter p;
+  p.name = name;
+  if (const toml::array* range = node.as_array()) {
+    if (range->size() != 2) throw InputError(path, key, "a range is [low, high] (" + Where(node) + ")");
+    p.low = Number(*range->get(0), path, key);
+    p.high = Number(*range->get(1), path, key);
+    if (p.low > p.high) throw InputError(path, key, "low end above the high end (" + Where(node) + ")");
+  } else if (const toml::table* t = node.as_table()) {
+    const toml::array* choice = (*t)["choice"].as_array();
+    if (!choice || choice->empty() || t->size() != 1) {
+      throw InputError(path, key, "a table must be { choice = [v1, v2, ...] } (" + Where(node) + ")");
+    }
+    for (const toml::node& v : *choice) p.choice.push_back(Number(v, path, key));
+  } else {
+    p.low = p.high = Number(node, path, key);
+  }
+  if (info->integer) {
+    if (p.choice.empty() && p.low != p.high) throw InputError(path, key, "an integer: a fixed value or { choice = [...] }");
+    for (double v : p.choice.empty() ? std::vector<double>{p.low} : p.choice) {
+      if (v != std::floor(v)) throw InputError(path, key, "must be an integer");
+    }
+  }
+  for (double v : p.choice) CheckValue(path, *info, v);
+  if (p.choice.empty()) {
+    CheckValue(path, *info, p.low);
+    CheckValue(path, *info, p.high);
+  }
+  return p;
+}
+
+}  // namespace
+
+std::vector<std::string> SweepParameterNames() {
+  std::vector<std::string> names;
+  for (const ParameterInfo& p : kParameters) names.push_back(p.name);
+  return names;
+}
+
+SweepSpec ReadSweepSpec(const std::string& path) {
+  toml::table file;
+  try {
+    file = toml::parse_file(path);
+  } catch (const toml::parse_error& e) {
+    const toml::source_region& r = e.source();
+    const std::string what(e.description());
+    if (r.begin.line == 0) throw InputError(path, "", what);
+    throw InputError(path, "line " + std::to_string(r.begin.line), what);
+  }
+  SweepSpec spec;
+  spec.path = path;
+  for (const auto& [key, node] : file) {
+    const std::string k(key.str());
+    if (k == "experiment") {
+      if (!node.is_string()) throw InputError(path, k, "must be a string");
+      spec.experiment = *node.value<std::string>();
+    } else if (k == "runs") {
+      const auto v = node.value<int64_t>();
+      if (!v || *v < 1 || *v > 100000) throw InputError(path, k, "must be an integer in [1, 100000]");
+      spec.runs = static_cast<int>(*v);
+    } else if (k == "seed") {
+      const auto v = node.value<int64_t>();
+      if (!v || *v < 0) throw InputError(path, k, "must be a non-negative integer");
+      spec.seed = static_cast<std::uint64_t>(*v);
+    } else if (k == "timeout_s") {
+      spec.timeout_s = Number(node, path, k);
+      if (!(spec.timeout_s > 0)) throw InputError(path, k, "must be positive");
+    } else if (k == "args") {
+      const toml::array* args = node.as_array();
+      if (!args) throw InputError(path, k, "must be an array of strings");
+      for (const toml::node& a : *args) {
+        if (!a.is_string()) throw InputError(path, k, "must be an array of strings (" + Where(a) + ")");
+        spec.args.push_back(*a.value<std::string>());
+      }
+    } else if (k == "parameters") {
+      const toml::table* params = node.as_table();
+      if (!params) throw InputError(path, k, "must be a table");
+      for (const auto& [name, value] : *params) spec.parameters.push_back(ReadParameter(path, std::string(name.str()), value));
+    } else {
+      throw InputError(path, k, "unknown key (known: experiment, runs, seed, timeout_s, args, parameters)");
+    }
+  }
+  if (spec.experiment.empty()) throw InputError(path, "experiment", "missing");
+  if (spec.runs == 0) throw InputError(path, "runs", "missing");
+  for (const SweepParameter& p : spec.parameters) {
+    const ParameterInfo* info = FindParameter(p.name);
+    if (info->experiment[0] != '\0' && spec.experiment != info->experiment) {
+      throw InputError(path, "parameters." + p.name,
+                       std::string("applies to the ") + info->experiment + " experiment only, not " + spec.experiment);
+    }
+  }
+  return spec;
+}
+
+std::vector<double> DrawRun(const SweepSpec& spec, int run) {
+  std::vector<double> values;
+  for (const SweepParameter& p : spec.parameters) {
+    const double u = Uniform(spec.seed, run, p.name);
+    if (!p.choice.empty()) {
+      const size_t i = std::min(p.choice.size() - 1, static_cast<size_t>(u * p.choice.size()));
+      values.push_back(p.choice[i]);
+    } else {
+      values.push_back(p.low + u * (p.high - p.low));
+    }
+  }
+  return values;
+}
+
+std::vector<std::string> ParameterArguments(const std::string& name, double value) {
+  const ParameterInfo* info = FindParameter(name);
+  if (!info) throw InputError("", name, "unknown sweep parameter");
+  char text[64];
+  std::snprintf(text, sizeof text, "%.9g", value * info->to_option);
+  return {info->option, text};
+}
+
+}  // namespace dexmpc

@@ -1,0 +1,94 @@
+#include "dexmpc/world/world_variation.h"
+
+#include <string>
+
+#include "dexmpc/core/error.h"
+#include "dexmpc/core/model.h"
+
+namespace dexmpc {
+namespace {
+
+// A solid cylinder's principal inertia (x, y about a diameter; z about the axis).
+void CylinderInertia(double mass, double radius, double half_height, double out[3]) {
+  const double h = 2 * half_height;
+  out[0] = out[1] = mass * (3 * radius * radius + h * h) / 12;
+  out[2] = mass * radius * radius / 2;
+}
+
+// The object's main cylinder: its largest cylinder geom by volume.
+int MainCylinder(const mjModel* m, int body, const std::string& path) {
+  int best = -1;
+  double volume = 0;
+  for (int g = m->body_geomadr[body]; g < m->body_geomadr[body] + m->body_geomnum[body]; ++g) {
+    if (m->geom_type[g] != mjGEOM_CYLINDER) continue;
+    const double v = m->geom_size[3 * g] * m->geom_size[3 * g] * m->geom_size[3 * g + 1];
+    if (v > volume) volume = v, best = g;
+  }
+  if (best < 0) throw InputError(path, "<body name=\"object\">", "has no cylinder geom to vary");
+  return best;
+}
+
+void VaryObject(mjModel* m, const std::string& path, const WorldVariation& v) {
+  const int body = RequireId(m, mjOBJ_BODY, "object", path);
+  const int main = MainCylinder(m, body, path);
+  const double radius = m->geom_size[3 * main], half_height = m->geom_size[3 * main + 1];
+  const double mass = m->body_mass[body];
+  const double new_mass = std::isnan(v.object_mass) ? mass : v.object_mass;
+  if (!(new_mass > 0)) throw InputError(path, "<body name=\"object\">", "a varied mass must be positive");
+  for (int g = m->body_geomadr[body]; g < m->body_geomadr[body] + m->body_geomnum[body]; ++g) {
+    if (m->geom_type[g] != mjGEOM_CYLINDER && m->geom_type[g] != mjGEOM_CAPSULE &&
+        m->geom_type[g] != mjGEOM_SPHERE) {
+      continue;
+    }
+    double* size = m->geom_size + 3 * g;
+    if (size[0] + v.object_radius_delta <= 0.001) {
+      throw InputError(path, "<geom name=\"" + std::string(mj_id2name(m, mjOBJ_GEOM, g) ? mj_id2name(m, mjOBJ_GEOM, g) : "") + "\">",
+                       "a radius change of " + std::to_string(v.object_radius_delta) + " m leaves it under 1 mm");
+    }
+    size[0] += v.object_radius_delta;
+    // the broad phase's bounding sphere
+    if (m->geom_type[g] == mjGEOM_CYLINDER) m->geom_rbound[g] = std::sqrt(size[0] * size[0] + size[1] * size[1]);
+    if (m->geom_type[g] == mjGEOM_CAPSULE) m->geom_rbound[g] = size[0] + size[1];
+    if (m->geom_type[g] == mjGEOM_SPHERE) m->geom_rbound[g] = size[0];
+  }
+  // scale the model's inertia by the ratio of the solid cylinders', so an inertia that is not a
+  // cylinder's keeps its shape
+  double before[3], after[3];
+  CylinderInertia(mass, radius, half_height, before);
+  CylinderInertia(new_mass, radius + v.object_radius_delta, half_height, after);
+  for (int k = 0; k < 3; ++k) m->body_inertia[3 * body + k] *= after[k] / before[k];
+  m->body_mass[body] = new_mass;
+}
+
+bool IsFingertip(const mjModel* m, int geom) {
+  const char* name = mj_id2name(m, mjOBJ_GEOM, geom);
+  if (!name) return false;
+  const std::string n(name);
+  return n.rfind("arm", 0) == 0 && n.size() > 4 && n.compare(n.size() - 4, 4, "_tip") == 0;
+}
+
+void VaryFriction(mjModel* m, const std::string& path, double friction) {
+  if (!(friction >= 0)) throw InputError(path, "fingertip friction", "must be >= 0");
+  const int object = RequireId(m, mjOBJ_BODY, "object", path);
+  const auto on_object = [&](int geom) { return m->geom_bodyid[geom] == object; };
+  int pairs = 0;
+  for (int p = 0; p < m->npair; ++p) {
+    const int a = m->pair_geom1[p], b = m->pair_geom2[p];
+    if (!(IsFingertip(m, a) && on_object(b)) && !(IsFingertip(m, b) && on_object(a))) continue;
+    m->pair_friction[5 * p] = m->pair_friction[5 * p + 1] = friction;
+    ++pairs;
+  }
+  if (pairs == 0) throw InputError(path, "<contact>", "no <pair> of a fingertip geom (arm{i}_tip) and the object to vary");
+}
+
+}  // namespace
+
+void ApplyWorldVariation(mjModel* m, const std::string& path, const WorldVariation& v) {
+  if (v.empty()) return;
+  if (!std::isnan(v.object_mass) || v.object_radius_delta != 0) VaryObject(m, path, v);
+  if (!std::isnan(v.fingertip_friction)) VaryFriction(m, path, v.fingertip_friction);
+  DataPtr d = MakeData(m);
+  mj_setConst(m, d.get());
+}
+
+}  // namespace dexmpc
