@@ -25,6 +25,14 @@ void AddPlantOptions(CLI::App* cmd, PlantOptions* o) {
       ->check(CLI::Range(0.0, 0.2));
   cmd->add_option("--mocap-noise", o->mocap_noise, "noise of the simulated motion capture per coordinate, std (m)")
       ->check(CLI::Range(0.0, 0.01));
+  cmd->add_option("--estimator-latency", o->estimator_latency,
+                  "the motion capture's delay the estimator assumes (s; `dexmpc calibrate latency` measures it)")
+      ->check(CLI::Range(0.0, 0.2));
+  cmd->add_option("--estimator-marker-noise", o->estimator_marker_noise,
+                  "the marker noise per coordinate the estimator assumes, std (m)")
+      ->check(CLI::Range(1e-5, 0.01));
+  cmd->add_flag("!--no-mass-identification", o->identify_mass,
+                "plan with the model's object mass instead of the one the estimator identifies in the fingers");
   cmd->add_option("--object-mass", o->variation.object_mass, "the world's object mass (kg; default: the world model's)")
       ->check(CLI::PositiveNumber);
   cmd->add_option("--object-radius-delta", o->variation.object_radius_delta,
@@ -54,6 +62,9 @@ std::unique_ptr<Plant> MakePlant(const Task& task, const PlantOptions& o) {
   settings.mocap.latency = o.mocap_latency;
   settings.mocap.marker_noise = o.mocap_noise;
   settings.world = o.variation;
+  settings.estimator.assumed_latency = o.estimator_latency;
+  settings.estimator.labeling.marker_noise = o.estimator_marker_noise;
+  settings.estimator.identify_mass = o.identify_mass;
   settings.latency_log = o.latency_log;
   settings.phantom.seed = o.seed;
   return std::make_unique<RobotPlant>(task, o.world.empty() ? task.world_path : o.world, settings);

@@ -6,6 +6,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "dexmpc/estimation/state_estimator.h"
 #include "dexmpc/experiments/plant.h"
 #include "dexmpc/task/task.h"
 #include "dexmpc/world/world_variation.h"
@@ -24,6 +25,10 @@ struct PlantOptions {
   double mocap_latency = 0.011;    // the simulated motion capture's delay (s)
   double mocap_noise = 0.0003;     // its noise per marker coordinate, standard deviation (m)
   WorldVariation variation;        // the world's object and friction against its model's
+  // what the estimator assumes of the cameras (a user's calibration): their delay and noise
+  double estimator_latency = StateEstimatorSettings{}.assumed_latency;
+  double estimator_marker_noise = StateEstimatorSettings{}.labeling.marker_noise;
+  bool identify_mass = true;  // the estimator identifies the held object's mass for the planner
   std::string latency_log;         // record a log for `dexmpc calibrate latency`
   // sphere-cylinder collision of every model in the process, planner and world alike:
   // "mujoco" (MuJoCo 2.2.2's MPR) or "analytic" (core/sphere_cylinder_collision.h)

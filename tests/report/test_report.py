@@ -48,7 +48,7 @@ def quat_mul(a, b):
             w1 * z2 + x1 * y2 - y1 * x2 + z1 * w2)
 
 
-def write_log(logdir, estimate=True, events=True):
+def write_log(logdir, estimate=True, events=True, mass=False):
     """A log in the format of docs/log-format.md with known curves; returns its columns."""
     times = [round(k * DT, 10) for k in range(int(round(T_END / DT)) + 1)]
     header = ["time", "target_x", "target_y", "target_z", "object_x", "object_y", "object_z",
@@ -56,6 +56,8 @@ def write_log(logdir, estimate=True, events=True):
     if estimate:
         header += ["est_object_x", "est_object_y", "est_object_z",
                    "est_object_qw", "est_object_qx", "est_object_qy", "est_object_qz"]
+        if mass:
+            header += ["est_object_mass"]
     header += ["plan_object_z", "cost_total", "cost_planar", "cost_tilt", "cost_height",
                "cost_control"]
     header += [f"ctrl_{i}" for i in range(12)]
@@ -85,6 +87,9 @@ def write_log(logdir, estimate=True, events=True):
                 row["est_object_" + a] = row["object_" + a] + off
             for a, v in zip(("qw", "qx", "qy", "qz"), qe):
                 row["est_object_" + a] = v
+            if mass:
+                # identified from 1 s on: rising towards the world's 0.3 kg
+                row["est_object_mass"] = math.nan if t < 1 else 0.3 - 0.1 * math.exp(-(t - 1))
         for i in range(12):
             row[f"ctrl_{i}"] = 0.1 * i
         for i in range(4):
@@ -128,8 +133,10 @@ def write_log(logdir, estimate=True, events=True):
             for t, text in EVENTS:
                 f.write(f'{t}, "{text}"\n')
     with open(os.path.join(logdir, "summary.json"), "w") as f:
-        json.dump({"experiment": "lift-drop", "hold_rms_mm": 2.1, "updates": N_PLANS,
-                   "passed": True}, f)
+        summary = {"experiment": "lift-drop", "hold_rms_mm": 2.1, "updates": N_PLANS, "passed": True}
+        if mass:
+            summary["object_mass_kg"] = 0.3
+        json.dump(summary, f)
     return cols, plans
 
 
@@ -272,6 +279,25 @@ class PlotDataTest(LogTestCase):
                                        1000 * off, atol=1e-9)
         np.testing.assert_allclose(line_by_gid(fig, "orientation").get_ydata(), EST_TILT_DEG,
                                    atol=1e-6)
+
+
+class MassPlotTest(unittest.TestCase):
+    def test_identified_mass_is_plotted_against_the_worlds(self):
+        directory = tempfile.mkdtemp(prefix="dexmpc-report-test-")
+        self.addCleanup(shutil.rmtree, directory)
+        cols, _ = write_log(directory, mass=True)
+        fig = report.plot_estimation(report.load_log(directory))
+        self.assertEqual(len(fig.axes), 3)
+        mass = line_by_gid(fig, "mass")
+        np.testing.assert_array_equal(mass.get_xdata(), cols["time"])
+        np.testing.assert_array_equal(mass.get_ydata(), np.array(cols["est_object_mass"], dtype=float))
+        np.testing.assert_array_equal(line_by_gid(fig, "world_mass").get_ydata(), [0.3, 0.3])
+
+    def test_no_mass_panel_without_the_column(self):
+        directory = tempfile.mkdtemp(prefix="dexmpc-report-test-")
+        self.addCleanup(shutil.rmtree, directory)
+        write_log(directory)
+        self.assertEqual(len(report.plot_estimation(report.load_log(directory)).axes), 2)
 
 
 class NoEstimateTest(LogTestCase):

@@ -505,7 +505,12 @@ def plot_estimation(log):
     if not log.has_estimate:
         return None
     t, dp, dist, angle = estimation_errors(log.run)
-    fig, (ax_p, ax_q) = _figure(2, sharex=True)
+    mass = log.run.col("est_object_mass") if log.run.has("est_object_mass") else None
+    with_mass = mass is not None and np.isfinite(mass).any()
+    if with_mass:
+        fig, (ax_p, ax_q, ax_m) = _figure(3, sharex=True)
+    else:
+        fig, (ax_p, ax_q) = _figure(2, sharex=True)
     for k, axis in enumerate("xyz"):
         ax_p.plot(t, dp[:, k], linewidth=0.7, alpha=0.7, gid=f"position_{axis}",
                   label=f"{axis} error")
@@ -514,8 +519,18 @@ def plot_estimation(log):
     ax_q.plot(t, angle, color="tab:red", linewidth=1.4, gid="orientation",
               label="orientation error")
     ax_q.set_ylabel("orientation error (deg)")
-    ax_q.set_xlabel("time (s)")
-    for ax in (ax_p, ax_q):
+    axes = [ax_p, ax_q]
+    if with_mass:
+        # the held object's mass as the estimator identified it, and the world's
+        ax_m.plot(t, mass, color="tab:purple", linewidth=1.4, gid="mass", label="identified mass")
+        world_mass = log.summary.get("object_mass_kg") if isinstance(log.summary, dict) else None
+        if isinstance(world_mass, (int, float)):
+            ax_m.axhline(world_mass, color="black", linestyle="--", linewidth=1, gid="world_mass",
+                         label="world's mass")
+        ax_m.set_ylabel("held object mass (kg)")
+        axes.append(ax_m)
+    axes[-1].set_xlabel("time (s)")
+    for ax in axes:
         _mark_events(ax, log.events, label=ax is ax_p)
         ax.grid(True, alpha=0.3)
         _legend(ax)

@@ -22,6 +22,7 @@ void Agent::SetState(const PlannerState& state) {
     working_ = state;
   } else {
     latest_.time = state.time;
+    latest_.object_mass = state.object_mass;
     std::copy(state.state.begin(), state.state.end(), latest_.state.begin());
     std::copy(state.mocap_pos.begin(), state.mocap_pos.end(), latest_.mocap_pos.begin());
     std::copy(state.mocap_quat.begin(), state.mocap_quat.end(), latest_.mocap_quat.begin());
@@ -44,6 +45,7 @@ void Agent::PlanOnce(double state_time) {
   {
     std::lock_guard<std::mutex> lock(state_mutex_);
     working_.time = latest_.time;
+    working_.object_mass = latest_.object_mass;
     std::copy(latest_.state.begin(), latest_.state.end(), working_.state.begin());
     std::copy(latest_.mocap_pos.begin(), latest_.mocap_pos.end(), working_.mocap_pos.begin());
     std::copy(latest_.mocap_quat.begin(), latest_.mocap_quat.end(), working_.mocap_quat.begin());

@@ -8,6 +8,7 @@
 
 #include "dexmpc/core/error.h"
 #include "dexmpc/core/model.h"
+#include "dexmpc/robot/phantom_kinematics.h"
 #include "dexmpc/core/state.h"
 #include "dexmpc/estimation/rotation.h"
 
@@ -173,6 +174,11 @@ StateEstimator::StateEstimator(const mjModel* m, const StateEstimatorSettings& s
       tip_sites_.push_back(site);
     }
   }
+  arm_torques_.assign(arms_.size(), JointArray{});
+  has_torques_.assign(arms_.size(), false);
+  if (settings_.identify_mass && !tip_sites_.empty()) {
+    held_mass_.emplace(m_, num_arms(), settings_.tip_site_suffix, settings_.held_object);
+  }
 }
 
 double StateEstimator::CaptureTime(const MocapFrame& frame) const {
@@ -190,6 +196,19 @@ InputStatus StateEstimator::AddEncoders(int arm, const EncoderSample& sample) {
   status_.arms[arm].last_input = result;
   status_.arms[arm].has_sample = arms_[arm].filter.has_sample();
   return result;
+}
+
+InputStatus StateEstimator::AddArmTorques(int arm, double time, const JointArray& phantom_torques) {
+  if (arm < 0 || arm >= num_arms()) {
+    throw std::out_of_range("StateEstimator::AddArmTorques: arm " + std::to_string(arm) + " of " +
+                            std::to_string(num_arms()));
+  }
+  if (!std::isfinite(time) || !std::all_of(phantom_torques.begin(), phantom_torques.end(), [](double v) { return std::isfinite(v); })) {
+    return InputStatus::kNonFinite;
+  }
+  arm_torques_[arm] = ToModelTorques(phantom_torques);
+  has_torques_[arm] = true;
+  return InputStatus::kAccepted;
 }
 
 InputStatus StateEstimator::AddMocapFrame(const MocapFrame& frame) {
@@ -459,6 +478,8 @@ bool StateEstimator::Estimate(double now, PlannerState* out) {
     QuatToMj(base.filter.orientation(), out->mocap_quat.data() + 4 * base.mocap);
   }
   if (ready && !tip_sites_.empty()) FuseFingertips(now, out);  // sites only with fusion on
+  out->object_mass = NAN;
+  if (ready && held_mass_) IdentifyMass(now, out);
   status_.ready = ready;
   return ready;
 }
@@ -482,6 +503,7 @@ void StateEstimator::FuseFingertips(double now, PlannerState* out) {
               std::abs(r.z()) <= settings_.tip_contact_height;
   }
   centroid /= static_cast<double>(tip_sites_.size());
+  tips_on_object_ = contact;
   const Eigen::Vector3d offset = position - centroid;
   if (!contact || (tip_offset_valid_ && (offset - tip_offset_).norm() > settings_.tip_max_jump)) {
     tip_offset_valid_ = false;
@@ -496,6 +518,15 @@ void StateEstimator::FuseFingertips(double now, PlannerState* out) {
   tip_offset_valid_ = true;
   tip_offset_time_ = now;
   position = centroid + tip_offset_;
+}
+
+void StateEstimator::IdentifyMass(double now, PlannerState* out) {
+  const double height = out->state[object_qpos_ + 2];
+  if (std::isnan(rest_height_)) rest_height_ = height;
+  const bool all_torques = std::all_of(has_torques_.begin(), has_torques_.end(), [](bool b) { return b; });
+  const bool held = all_torques && tips_on_object_ && height >= rest_height_ + settings_.held_min_lift;
+  held_mass_->Update(now, out->state.data(), arm_torques_, held);
+  out->object_mass = held_mass_->mass();
 }
 
 }  // namespace dexmpc

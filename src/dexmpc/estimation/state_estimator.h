@@ -49,6 +49,7 @@
 #include "dexmpc/core/model.h"
 #include "dexmpc/estimation/arm_state_filter.h"
 #include "dexmpc/estimation/base_filter.h"
+#include "dexmpc/estimation/held_object_mass.h"
 #include "dexmpc/estimation/input_status.h"
 #include "dexmpc/estimation/marker_labeling.h"
 #include "dexmpc/estimation/object_filter.h"
@@ -104,6 +105,13 @@ struct StateEstimatorSettings {
   double tip_contact_height = 0.045;     // m, above or below the object's centre
   double tip_max_jump = 0.003;           // m
   std::string tip_site_suffix = "_tip";  // fingertip sites: arm{i} + suffix
+  // Identification of the held object's mass (held_object_mass.h) from the arms' torques
+  // (AddArmTorques), while every fingertip lies on the object's side as above and the object is
+  // at least held_min_lift above where it was first seen. Needs the fingertip sites. Off: the
+  // estimate leaves PlannerState::object_mass NaN (the model's mass).
+  bool identify_mass = true;
+  double held_min_lift = 0.01;  // m
+  HeldObjectMassSettings held_object;
 };
 
 struct ObjectEstimatorStatus {
@@ -160,6 +168,9 @@ class StateEstimator {
 
   // An arm's encoder sample (1 kHz). Throws std::out_of_range for an arm that does not exist.
   InputStatus AddEncoders(int arm, const EncoderSample& sample);
+  // The torques an arm's driver applied at `time` (Phantom joints and signs, as a driver reports
+  // them), for the held object's mass. A non-finite command is dropped (kNonFinite).
+  InputStatus AddArmTorques(int arm, double time, const JointArray& phantom_torques);
 
   // A motion-capture frame (240 Hz): labels it, fits the poses, updates the filters. A frame
   // with any non-finite time or coordinate is dropped whole (kNonFinite), as is one whose
@@ -168,7 +179,8 @@ class StateEstimator {
   InputStatus AddMocapFrame(const MocapFrame& frame);
 
   // Fills out (sized by out->Allocate(m)) for time `now`: time, state (qpos, qvel, act),
-  // and the bases' mocap poses; other mocap entries are left as they are. Returns
+  // the bases' mocap poses and the held object's identified mass (NaN until identified); other
+  // mocap entries are left as they are. Returns
   // status().ready. A non-finite `now` leaves out unchanged and returns false. Throws
   // std::invalid_argument when out is not sized for the model.
   bool Estimate(double now, PlannerState* out);
@@ -182,6 +194,8 @@ class StateEstimator {
   // A base's estimated pose (nominal until seen).
   const BaseFilter& base(int arm) const { return bases_.at(arm).filter; }
   const ArmStateFilter& arm(int arm) const { return arms_.at(arm).filter; }
+  // The held object's mass identification (nullptr when off or without fingertip sites).
+  const HeldObjectMass* held_object_mass() const { return held_mass_ ? &*held_mass_ : nullptr; }
 
   // The marker layouts the estimator looks for (object first, then bases with markers).
   const MarkerLabeler& labeler() const { return labeler_; }
@@ -215,7 +229,9 @@ class StateEstimator {
                       double radius, const std::optional<RigidPose>& prior, BodyLabels* out);
 
   // Replaces the object's position in out by the fingertips' centroid plus the low-passed offset.
+  // Leaves kinematics_ at the estimated arm state and tips_on_object_ set.
   void FuseFingertips(double now, PlannerState* out);
+  void IdentifyMass(double now, PlannerState* out);
 
   const mjModel* m_;
   StateEstimatorSettings settings_;
@@ -232,6 +248,12 @@ class StateEstimator {
   bool tip_offset_valid_ = false;
   double tip_offset_time_ = 0;
   Eigen::Vector3d tip_offset_ = Eigen::Vector3d::Zero();  // object position minus tips' centroid
+  bool tips_on_object_ = false;  // every fingertip on the object's side at the last Estimate
+  // the held object's mass (identify_mass)
+  std::optional<HeldObjectMass> held_mass_;
+  std::vector<JointArray> arm_torques_;  // model convention, per arm
+  std::vector<bool> has_torques_;
+  double rest_height_ = NAN;  // the object's height when first estimated
 
   // per-frame scratch, sized at construction.
   std::vector<BodyLabels> labels_;

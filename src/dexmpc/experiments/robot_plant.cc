@@ -188,6 +188,10 @@ void RobotPlant::Step(const Policy* policy) {
   }
   controller_.Step(&phantom_, targets_);
   phantom_.Actuate();
+  // the drivers report the torques they applied (the estimator identifies the held mass)
+  if (settings_.estimate) {
+    for (int arm = 0; arm < world_.num_arms(); ++arm) estimator_.AddArmTorques(arm, t, phantom_.status(arm).torque);
+  }
   const int steps = static_cast<int>(std::lround(phantom_.sample_period() / world_.timestep()));
   for (int i = 0; i < steps; ++i) {
     world_.Step();

@@ -21,6 +21,7 @@ struct RunSample {
   bool has_estimate = false;
   double est_pos[3] = {0, 0, 0};
   double est_quat[4] = {1, 0, 0, 0};
+  double est_object_mass = NAN;  // identified mass of the held object (kg), NaN: none yet
   double plan_object_z = NAN;
 };
 

@@ -60,6 +60,12 @@ void EstimationFigures(const ClosedLoop& loop, double t0, double t1, Json* json)
   json->Number("estimate_position_rms_mm", rms * 1e3)
       .Number("estimate_orientation_rms_deg", orms * 180 / M_PI)
       .Bool("estimate_within_1mm", rms < 0.001);
+  // the held object's identified mass at the end against the world's
+  const mjModel* world = loop.plant()->world_model();
+  const int object = mj_name2id(world, mjOBJ_BODY, "object");
+  if (object >= 0 && !samples.empty()) {
+    json->Number("object_mass_kg", world->body_mass[object]).Number("identified_mass_kg", samples.back().est_object_mass);
+  }
 }
 
 // Scenarios share the lift: the task's target is the lifted pose; "down" is 5 cm below it.

@@ -2,6 +2,7 @@
 // (targets and arm bases), as the estimator gives them.
 #pragma once
 
+#include <cmath>
 #include <vector>
 
 #include <mujoco/mujoco.h>
@@ -13,6 +14,8 @@ struct PlannerState {
   std::vector<double> state;       // StateDim(m): qpos, qvel, act
   std::vector<double> mocap_pos;   // 3 * nmocap
   std::vector<double> mocap_quat;  // 4 * nmocap
+  // The mass of the model's body "object" as the estimator identified it (kg); NaN: the model's.
+  double object_mass = NAN;
 
   // Sizes the vectors for m, filled from the model's defaults (qpos0, zero velocity, the
   // mocap bodies' poses in the model).

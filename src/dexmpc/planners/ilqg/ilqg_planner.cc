@@ -52,6 +52,11 @@ IlqgPlanner::IlqgPlanner(const Task& task, const IlqgSettings& settings, int thr
     }
   }
   backward_.Allocate(nx, m->nu, n);
+  object_body_ = mj_name2id(m, mjOBJ_BODY, "object");
+  if (object_body_ >= 0) {
+    object_mass0_ = m->body_mass[object_body_];
+    mju_copy3(object_inertia0_, m->body_inertia + 3 * object_body_);
+  }
   gains_.assign(n * m->nu * nx, 0.0);
   mu_ = settings_.regularization_init;
 }
@@ -63,6 +68,17 @@ void IlqgPlanner::SetState(const PlannerState& state) {
   std::copy(state.mocap_quat.begin(), state.mocap_quat.end(), state_.mocap_quat.begin());
   for (DataPtr& d : data_) state_.ApplyMocap(d.get());
   has_state_ = true;
+  // the identified mass of the object, in every model copy (the inertia keeps its shape)
+  if (object_body_ >= 0 && object_mass0_ > 0 && std::isfinite(state.object_mass) && state.object_mass > 0 &&
+      state.object_mass != model_->body_mass[object_body_]) {
+    const double scale = state.object_mass / object_mass0_;
+    const auto set_mass = [&](mjModel* model) {
+      model->body_mass[object_body_] = state.object_mass;
+      for (int k = 0; k < 3; ++k) model->body_inertia[3 * object_body_ + k] = scale * object_inertia0_[k];
+    };
+    set_mass(model_.get());
+    for (ModelPtr& model : worker_models_) set_mass(model.get());
+  }
 }
 
 void IlqgPlanner::Reset() {

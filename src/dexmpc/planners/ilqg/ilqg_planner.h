@@ -24,6 +24,8 @@ class IlqgPlanner : public Planner {
   // on `threads` workers (including the calling thread). All memory is taken here.
   IlqgPlanner(const Task& task, const IlqgSettings& settings, int threads);
 
+  // Also sets the mass of the model's body "object" (and scales its inertia) when the state
+  // carries an identified one (PlannerState::object_mass).
   void SetState(const PlannerState& state) override;
   IterationReport Iterate() override;
   void GetPolicy(Policy* policy) const override;
@@ -32,6 +34,8 @@ class IlqgPlanner : public Planner {
   int iterations_per_update() const override { return settings_.iterations; }
 
   const mjModel* model() const { return model_.get(); }
+  // The mass the planner gives the body "object" (the model's until a state sets another).
+  double object_mass() const { return object_body_ >= 0 ? model_->body_mass[object_body_] : NAN; }
   const IlqgSettings& settings() const { return settings_; }
   const Trajectory& nominal() const { return *nominal_; }
   const BackwardPass& backward_pass() const { return backward_; }
@@ -67,6 +71,10 @@ class IlqgPlanner : public Planner {
 
   PlannerState state_;
   bool has_state_ = false;
+  // the body "object" (or -1) and its mass and inertia in the task's model
+  int object_body_ = -1;
+  double object_mass0_ = 0;
+  double object_inertia0_[3] = {0, 0, 0};
   std::vector<double> warmstart0_;  // solver warm start for the first knot
 
   // the plan of the last iteration (the warm start of the next)
