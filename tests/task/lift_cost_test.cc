@@ -77,5 +77,25 @@ TEST(LiftCost, EqualsHandComputationOfTheEquations) {
   }
 }
 
+// The damped variant is the lift task plus w_v |v|^2 on the object's velocity.
+TEST(LiftCost, DampedVariantAddsTheObjectsSquaredSpeed) {
+  const Task plain = LoadTask(kLift);
+  const Task damped = LoadTask(std::string(DEXMPC_SOURCE_DIR) + "/models/phantom_lift/task_damped.xml");
+  ASSERT_EQ(damped.cost.num_terms(), plain.cost.num_terms() + 1);
+  EXPECT_EQ(Weight(damped.cost, "velocity"), 1.0);
+  EXPECT_EQ(damped.world_path, plain.world_path);
+  const mjModel* m = damped.model.get();
+  CostEvaluator damped_cost(m, damped.cost);
+  CostEvaluator plain_cost(plain.model.get(), plain.cost);
+  std::vector<double> x(StateDim(m)), u(m->nu, 0.1);
+  damped.InitialState(x.data());
+  const int dof = m->nq + m->jnt_dofadr[mj_name2id(m, mjOBJ_JOINT, "object")];
+  const double v[3] = {0.1, -0.2, 0.3};
+  for (int k = 0; k < 3; ++k) x[dof + k] = v[k];
+  x[dof + 3] = 1.0;  // turning about x: no linear velocity at the centre
+  const double expected = 0.01 + 0.04 + 0.09;
+  EXPECT_NEAR(damped_cost.Value(x.data(), u.data()) - plain_cost.Value(x.data(), u.data()), expected, 1e-12);
+}
+
 }  // namespace
 }  // namespace dexmpc

@@ -263,9 +263,12 @@ class Push : public LiftScenarioBase {
   double duration() const override { return std::max(10.0, p_.arm_time + 3.0); }
   void Script(double t, ClosedLoop& loop) override {
     Remember(loop);
-    const mjModel* m = loop.plant()->world_model();
-    const int object = RequireId(m, mjOBJ_BODY, "object", "world model");
-    const int shin = RequireId(m, mjOBJ_BODY, "arm" + std::to_string(p_.arm) + "_shin", "world model");
+    if (object_ < 0) {  // found once: the loop runs this every control period
+      const mjModel* m = loop.plant()->world_model();
+      object_ = RequireId(m, mjOBJ_BODY, "object", "world model");
+      shin_ = RequireId(m, mjOBJ_BODY, "arm" + std::to_string(p_.arm) + "_shin", "world model");
+    }
+    const int object = object_, shin = shin_;
     const double half = 0.5 * loop.plant()->control_period();
     double push[3], arm_push[3];
     const double none[3] = {0, 0, 0};
@@ -310,6 +313,7 @@ class Push : public LiftScenarioBase {
 
  private:
   PushSettings p_;
+  int object_ = -1, shin_ = -1;  // world bodies
 };
 
 }  // namespace

@@ -42,7 +42,8 @@ void VaryObject(mjModel* m, const std::string& path, const WorldVariation& v) {
     }
     double* size = m->geom_size + 3 * g;
     if (size[0] + v.object_radius_delta <= 0.001) {
-      throw InputError(path, "<geom name=\"" + std::string(mj_id2name(m, mjOBJ_GEOM, g) ? mj_id2name(m, mjOBJ_GEOM, g) : "") + "\">",
+      const char* name = mj_id2name(m, mjOBJ_GEOM, g);
+      throw InputError(path, "<geom name=\"" + std::string(name ? name : "") + "\">",
                        "a radius change of " + std::to_string(v.object_radius_delta) + " m leaves it under 1 mm");
     }
     size[0] += v.object_radius_delta;
