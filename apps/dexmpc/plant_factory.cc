@@ -39,7 +39,7 @@ void AddPlantOptions(CLI::App* cmd, PlantOptions* o) {
                   "added to the world's object radius, lip included (m)")
       ->check(CLI::Range(-0.02, 0.02));
   cmd->add_option("--fingertip-friction", o->variation.fingertip_friction,
-                  "sliding friction of the world's fingertip contacts (default: the world model's)")
+                  "sliding friction of the world's fingertip-object contacts (default: the world model's)")
       ->check(CLI::Range(0.0, 10.0));
   cmd->add_option("--latency-log", o->latency_log, "record encoders and mocap for `dexmpc calibrate latency`");
   cmd->add_option("--world", o->world, "world model (default: the task's task:world)");

@@ -153,6 +153,10 @@ TEST(StateEstimator, ModelErrorsNameTheProblem) {
   EXPECT_THROW(StateEstimator(model.m.get(), s), std::invalid_argument);  // 2 calibrations, 4 arms
   StateEstimator estimator(model.m.get());
   EXPECT_THROW(estimator.AddEncoders(4, EncoderSample{}), std::out_of_range);
+  EXPECT_THROW(estimator.AddArmTorques(4, 0.0, JointArray{}), std::out_of_range);
+  EXPECT_EQ(estimator.AddArmTorques(0, 0.0, JointArray{0, NAN, 0}), InputStatus::kNonFinite);
+  EXPECT_EQ(estimator.AddArmTorques(0, NAN, JointArray{}), InputStatus::kNonFinite);
+  EXPECT_EQ(estimator.AddArmTorques(0, 0.0, JointArray{0.1, 0, 0}), InputStatus::kAccepted);
   PlannerState wrong;
   EXPECT_THROW(estimator.Estimate(0.0, &wrong), std::invalid_argument);
 }

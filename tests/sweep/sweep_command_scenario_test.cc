@@ -39,7 +39,8 @@ int Shell(const std::string& command) { return std::system(command.c_str()); }
 class SweepCommandTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    root_ = fs::temp_directory_path() / "dexmpc_sweep_command_test";
+    root_ = fs::temp_directory_path() /
+           (std::string("dexmpc_sweep_command_test_") + ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::remove_all(root_);
     fs::create_directories(root_);
     spec_ = (root_ / "small.toml").string();

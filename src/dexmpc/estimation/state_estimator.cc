@@ -8,9 +8,9 @@
 
 #include "dexmpc/core/error.h"
 #include "dexmpc/core/model.h"
-#include "dexmpc/robot/phantom_kinematics.h"
 #include "dexmpc/core/state.h"
 #include "dexmpc/estimation/rotation.h"
+#include "dexmpc/robot/phantom_kinematics.h"
 
 namespace dexmpc {
 namespace {

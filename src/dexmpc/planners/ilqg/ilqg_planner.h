@@ -25,7 +25,7 @@ class IlqgPlanner : public Planner {
   IlqgPlanner(const Task& task, const IlqgSettings& settings, int threads);
 
   // Also sets the mass of the model's body "object" (and scales its inertia) when the state
-  // carries an identified one (PlannerState::object_mass).
+  // carries an identified one (PlannerState::object_mass); a NaN keeps the mass in force.
   void SetState(const PlannerState& state) override;
   IterationReport Iterate() override;
   void GetPolicy(Policy* policy) const override;
