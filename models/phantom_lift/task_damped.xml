@@ -1,8 +1,9 @@
 <!-- The lift task with one more term, cv, the object's squared speed (weight 1). It keeps the
      plans from asking for object motion the real fingers cannot deliver before the next plan:
-     with 25-40 ms planner latency the plain task's plans shake the object loose. It buys margin
-     and costs speed: the lift settles in about 1.8 s instead of 0.6 and the estimate reads a
-     little worse (docs/sweep.md: "Levers"). Everything else is task.xml. -->
+     with 30-40 ms planner latency the plain task's plans shake the object loose. For a slow
+     planner only: it holds more lifts above 32.5 ms of latency and fewer below 25 ms, as the lift
+     settles in about 1.8 s instead of 0.6 (docs/sweep.md: "Levers"). Everything else is
+     task.xml. -->
 <mujoco model="phantom_lift_damped">
   <include file="task.xml"/>
 
