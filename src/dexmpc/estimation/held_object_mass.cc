@@ -29,7 +29,6 @@ HeldObjectMass::HeldObjectMass(const mjModel* m, int num_arms, const std::string
     std::array<int, kArmJoints> dof{};
     for (int j = 0; j < kArmJoints; ++j) dof[j] = m->jnt_dofadr[RequireId(m, mjOBJ_JOINT, prefix + "_" + kJoints[j], "planning model")];
     dofs_.push_back(dof);
-    tips_.push_back(RequireId(m, mjOBJ_SITE, prefix + tip_suffix, "planning model"));
     const int geom = RequireId(m, mjOBJ_GEOM, prefix + tip_suffix, "planning model");
     if (m->geom_type[geom] != mjGEOM_SPHERE) {
       throw InputError("planning model", "<geom name=\"" + prefix + tip_suffix + "\">", "must be a sphere");

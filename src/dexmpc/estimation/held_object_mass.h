@@ -19,8 +19,10 @@
 // down or let go.
 #pragma once
 
+#include <array>
 #include <cmath>
 #include <span>
+#include <string>
 #include <vector>
 
 #include <Eigen/Core>
@@ -40,9 +42,9 @@ struct HeldObjectMassSettings {
 
 class HeldObjectMass {
  public:
-  // planning: the model whose arms (hinges arm{i}_yaw, _thigh, _shin, fingertip sites
-  // arm{i}<tip_suffix> and sphere geoms of the same names, i = 0 .. num_arms - 1) carry the
-  // object. Throws InputError when an element is missing or a setting is out of range.
+  // planning: the model whose arms (hinges arm{i}_yaw, _thigh, _shin and fingertip sphere geoms
+  // arm{i}<tip_suffix>, i = 0 .. num_arms - 1) carry the object (free joint "object"). Throws
+  // InputError when an element is missing or a setting is out of range.
   HeldObjectMass(const mjModel* planning, int num_arms, const std::string& tip_suffix,
                  const HeldObjectMassSettings& settings);
 
@@ -65,9 +67,8 @@ class HeldObjectMass {
   HeldObjectMassSettings settings_;
   double gravity_;
   std::vector<std::array<int, kArmJoints>> dofs_;  // per arm
-  std::vector<int> tips_;         // fingertip sites
-  std::vector<int> tip_geoms_;
-  std::vector<double> tip_radius_;  // their spheres' radii
+  std::vector<int> tip_geoms_;      // fingertip spheres
+  std::vector<double> tip_radius_;  // their radii
   std::vector<double> jacobian_;  // 3 x nv
   std::vector<double> gravity_torques_;  // nv
   bool holding_ = false;
