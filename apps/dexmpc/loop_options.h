@@ -16,7 +16,7 @@ namespace dexmpc {
 
 struct LoopOptions {
   std::string mode = "lockstep";  // lockstep or realtime
-  double latency = 0.02;          // lockstep: seconds from a plan's state to its use
+  double latency = AgentSettings{}.latency;  // lockstep: seconds from a plan's state to its use
   int threads = 2;                // planner threads
   int iterations = 0;             // iLQG iterations per update; 0: the task's
   std::string video;              // an mp4 of the world with the plan's trace

@@ -9,6 +9,7 @@
 #include "dexmpc/estimation/state_estimator.h"
 #include "dexmpc/experiments/plant.h"
 #include "dexmpc/task/task.h"
+#include "dexmpc/world/simulated_mocap.h"
 #include "dexmpc/world/world_variation.h"
 
 namespace dexmpc {
@@ -22,8 +23,9 @@ struct PlantOptions {
   double feedforward = 0;          // fraction of the plan's torques the PD controller adds
   double contact_feedforward = 1;  // fraction of the plan's contact torques it adds
   std::string state = "estimate";  // the planner's state: "estimate" (sensors) or "truth"
-  double mocap_latency = 0.011;    // the simulated motion capture's delay (s)
-  double mocap_noise = 0.0003;     // its noise per marker coordinate, standard deviation (m)
+  // the simulated motion capture's delay (s) and noise per marker coordinate, std (m)
+  double mocap_latency = SimulatedMocapSettings{}.latency;
+  double mocap_noise = SimulatedMocapSettings{}.marker_noise;
   WorldVariation variation;        // the world's object and friction against its model's
   // what the estimator assumes of the cameras (a user's calibration): their delay and noise
   double estimator_latency = StateEstimatorSettings{}.assumed_latency;
