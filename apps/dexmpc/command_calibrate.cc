@@ -1,15 +1,22 @@
 // dexmpc calibrate latency LOG: the motion capture's delay behind the encoders.
+// dexmpc calibrate kinematics: the arms' encoder offsets, cable ratios, fingertips and mountings
+// from an exploration run on the simulated platform (docs/calibration.md).
 #include <cstdio>
 #include <memory>
+#include <numbers>
 
 #include "apps/dexmpc/commands.h"
+#include "apps/dexmpc/plant_factory.h"
+#include "dexmpc/calibration/arm_chain.h"
+#include "dexmpc/calibration/kinematic_fit.h"
+#include "dexmpc/core/timer.h"
 #include "dexmpc/estimation/latency_calibration.h"
+#include "dexmpc/experiments/calibration_run.h"
 
 namespace dexmpc {
+namespace {
 
-void AddCalibrateCommand(CLI::App& app) {
-  auto* cmd = app.add_subcommand("calibrate", "Calibrate from recorded logs");
-  cmd->require_subcommand(1);
+void AddLatencyCommand(CLI::App* cmd) {
   auto log = std::make_shared<std::string>();
   auto* latency = cmd->add_subcommand(
       "latency", "Cross-correlate mocap against encoder-derived fingertip motion (log from run --latency-log)");
@@ -23,6 +30,81 @@ void AddCalibrateCommand(CLI::App& app) {
     std::printf("mocap latency %.2f ms (peak correlation %.3f, %d of %d frames matched)\n", c.estimate.delay * 1e3,
                 c.estimate.peak_correlation, c.num_matched, c.num_frames);
   });
+}
+
+void AddKinematicsCommand(CLI::App* cmd) {
+  struct Options {
+    std::string task = std::string(DEXMPC_SOURCE_DIR) + "/models/phantom_lift/task.xml";
+    std::string out = "out/calibration.toml";
+    PlantOptions plant;
+    double duration = ExplorationSettings{}.duration;
+    double latency = -1;  // < 0: fitted
+  };
+  auto o = std::make_shared<Options>();
+  auto* kinematics = cmd->add_subcommand(
+      "kinematics", "Drive every arm through an exploration run and fit its kinematic errors (docs/calibration.md)");
+  kinematics->add_option("--task", o->task, "task file: its planning model is calibrated, in its world");
+  kinematics->add_option("--out", o->out, "the calibration file to write (TOML)");
+  kinematics->add_option("--duration", o->duration, "length of the exploration run (s)")->check(CLI::Range(5.0, 600.0));
+  kinematics->add_option("--assume-mocap-latency", o->latency,
+                         "hold the motion capture's delay at this value (s; from `calibrate latency`) instead of fitting it")
+      ->check(CLI::Range(0.0, 0.2));
+  kinematics->add_option("--world", o->plant.world, "world model (default: the task's task:world)");
+  kinematics->add_option("--seed", o->plant.seed, "seed of the simulated world (its hidden errors and sensor noise)");
+  kinematics->add_option("--hidden-errors", o->plant.hidden_errors, "the world's hidden errors: default or none")
+      ->check(CLI::IsMember({"default", "none"}));
+  kinematics->add_option("--mocap-latency", o->plant.mocap_latency, "delay of the simulated motion capture (s)")
+      ->check(CLI::Range(0.0, 0.2));
+  kinematics->add_option("--mocap-noise", o->plant.mocap_noise, "noise of the simulated motion capture, std (m)")
+      ->check(CLI::Range(0.0, 0.01));
+  kinematics->callback([o] {
+    const Task task = LoadTask(o->task);
+    CalibrationRunSettings run_settings;
+    run_settings.phantom.seed = o->plant.seed;
+    run_settings.phantom.random_hidden_errors = o->plant.hidden_errors == "default";
+    run_settings.mocap.seed = o->plant.seed;
+    run_settings.mocap.latency = o->plant.mocap_latency;
+    run_settings.mocap.marker_noise = o->plant.mocap_noise;
+    run_settings.exploration.duration = o->duration;
+    const std::string world = o->plant.world.empty() ? task.world_path : o->plant.world;
+    Stopwatch timer;
+    const CalibrationRun run = RecordCalibrationRun(task, world, run_settings);
+    const double record_s = timer.ElapsedMs() / 1e3;
+    KinematicFitSettings fit_settings;
+    if (o->latency >= 0) {
+      fit_settings.fit_latency = false;
+      fit_settings.initial_latency = o->latency;
+    }
+    std::vector<ArmCalibration> nominal;
+    for (int i = 0; i < CountArms(task.model.get()); ++i) nominal.push_back(PlatformCalibration(i));
+    timer.Restart();
+    const KinematicCalibration c = FitKinematics(task.model.get(), task.path, run.log, nominal, fit_settings);
+    const double fit_s = timer.ElapsedMs() / 1e3;
+    WriteKinematicCalibration(o->out, c);
+    std::printf("exploration %.0f s (%zu mocap frames) recorded in %.1f s, fitted in %.2f s (%d iterations); "
+                "mocap latency %.2f ms (%s)\n",
+                run.log.end_time - run.log.start_time, run.log.frames.size(), record_s, fit_s, c.iterations,
+                c.mocap_latency * 1e3, c.latency_fitted ? "fitted" : "given");
+    constexpr double kDeg = 180 / std::numbers::pi;
+    std::printf("arm   fingertip error (validation, mm): before  after  kinematic   offsets (deg)       ratio scales\n");
+    for (const ArmKinematicCalibration& a : c.arms) {
+      std::printf("%-5s %40.2f %6.2f %10.2f   %6.2f %6.2f %6.2f   %.4f %.4f %.4f\n", a.name.c_str(),
+                  a.nominal_validation_rms * 1e3, a.validation_rms * 1e3, a.validation_kinematic_rms * 1e3,
+                  a.encoder_offset[0] * kDeg, a.encoder_offset[1] * kDeg, a.encoder_offset[2] * kDeg, a.ratio_scale[0],
+                  a.ratio_scale[1], a.ratio_scale[2]);
+      for (const std::string& w : a.warnings) std::printf("  warning: %s\n", w.c_str());
+    }
+    std::printf("calibration written to %s\n", o->out.c_str());
+  });
+}
+
+}  // namespace
+
+void AddCalibrateCommand(CLI::App& app) {
+  auto* cmd = app.add_subcommand("calibrate", "Calibrate the platform: kinematics (exploration run) or latency (log)");
+  cmd->require_subcommand(1);
+  AddLatencyCommand(cmd);
+  AddKinematicsCommand(cmd);
 }
 
 }  // namespace dexmpc

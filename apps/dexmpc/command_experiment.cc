@@ -48,7 +48,7 @@ void AddExperimentCommand(CLI::App& app) {
   AddPushOptions(cmd, &o->scenario.push);
   cmd->callback([o] {
     const std::string log = o->log.empty() ? "out/" + o->name : o->log;
-    const Task task = LoadTask(o->task);
+    const Task task = LoadCalibratedTask(o->task, o->plant);
     std::unique_ptr<Scenario> scenario = MakeScenario(o->name, o->scenario);
     LoopAgent agent = MakeLoopAgent(task, o->loop);
     std::unique_ptr<Plant> plant = MakePlant(task, o->plant);

@@ -26,7 +26,7 @@ void AddRunCommand(CLI::App& app) {
   AddLoopOptions(cmd, &o->loop);
   AddPlantOptions(cmd, &o->plant);
   cmd->callback([o] {
-    const Task task = LoadTask(o->task);
+    const Task task = LoadCalibratedTask(o->task, o->plant);
     LoopAgent agent = MakeLoopAgent(task, o->loop);
     std::unique_ptr<Plant> plant = MakePlant(task, o->plant);
     ClosedLoopSettings loop_settings;

@@ -30,7 +30,7 @@ void AddViewCommand(CLI::App& app) {
   cmd->add_flag("--paused", o->viewer.start_paused, "start paused");
   AddPlantOptions(cmd, &o->plant);
   cmd->callback([o] {
-    const Task task = LoadTask(o->task);
+    const Task task = LoadCalibratedTask(o->task, o->plant);
     const IlqgSettings settings = ReadIlqgSettings(task.model.get(), task.path);
     auto make = [&]() {
       LoopParts parts;

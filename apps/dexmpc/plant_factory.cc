@@ -1,5 +1,7 @@
 #include "apps/dexmpc/plant_factory.h"
 
+#include "dexmpc/calibration/arm_chain.h"
+#include "dexmpc/calibration/kinematic_calibration.h"
 #include "dexmpc/core/error.h"
 #include "dexmpc/core/sphere_cylinder_collision.h"
 #include "dexmpc/experiments/robot_plant.h"
@@ -42,8 +44,30 @@ void AddPlantOptions(CLI::App* cmd, PlantOptions* o) {
                   "sliding friction of the world's fingertip-object contacts (default: the world model's)")
       ->check(CLI::Range(0.0, 10.0));
   cmd->add_option("--latency-log", o->latency_log, "record encoders and mocap for `dexmpc calibrate latency`");
+  cmd->add_option("--hidden-errors", o->hidden_errors,
+                  "the world's hidden kinematic errors: default (drawn from --seed) or none (a diagnostic)")
+      ->check(CLI::IsMember({"default", "none"}));
+  AddCalibrationOption(cmd, o);
   cmd->add_option("--world", o->world, "world model (default: the task's task:world)");
   cmd->add_option("--seed", o->seed, "seed of the simulated world's random sources");
+}
+
+void AddCalibrationOption(CLI::App* cmd, PlantOptions* o) {
+  cmd->add_option("--calibration", o->calibration,
+                  "kinematic calibration file (from `dexmpc calibrate kinematics`; default: the task's "
+                  "task:calibration), or none");
+}
+
+std::string CalibrationFile(const Task& task, const PlantOptions& o) {
+  if (o.calibration == "none") return "";
+  return o.calibration.empty() ? task.calibration_path : o.calibration;
+}
+
+Task LoadCalibratedTask(const std::string& path, const PlantOptions& o) {
+  Task task = LoadTask(path);
+  const std::string file = CalibrationFile(task, o);
+  if (!file.empty()) ApplyToModel(ReadKinematicCalibration(file), task.model.get(), file);
+  return task;
 }
 
 std::unique_ptr<Plant> MakePlant(const Task& task, const PlantOptions& o) {
@@ -67,6 +91,10 @@ std::unique_ptr<Plant> MakePlant(const Task& task, const PlantOptions& o) {
   settings.estimator.identify_mass = o.identify_mass;
   settings.latency_log = o.latency_log;
   settings.phantom.seed = o.seed;
+  settings.phantom.random_hidden_errors = o.hidden_errors == "default";
+  if (const std::string file = CalibrationFile(task, o); !file.empty()) {
+    settings.encoder_calibration = EncoderCalibrations(ReadKinematicCalibration(file), CountArms(task.model.get()), file);
+  }
   return std::make_unique<RobotPlant>(task, o.world.empty() ? task.world_path : o.world, settings);
 }
 

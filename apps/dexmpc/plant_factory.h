@@ -32,13 +32,27 @@ struct PlantOptions {
   double estimator_marker_noise = StateEstimatorSettings{}.labeling.marker_noise;
   bool identify_mass = true;  // the estimator identifies the held object's mass for the planner
   std::string latency_log;         // record a log for `dexmpc calibrate latency`
+  // the world's hidden kinematic errors (docs/calibration.md): "default" (drawn from the seed) or
+  // "none" (a diagnostic)
+  std::string hidden_errors = "default";
+  // a kinematic calibration file; empty: the task's task:calibration, if any; "none": none
+  std::string calibration;
   // sphere-cylinder collision of every model in the process, planner and world alike:
   // "mujoco" (MuJoCo 2.2.2's MPR) or "analytic" (core/sphere_cylinder_collision.h)
   std::string sphere_cylinder = "mujoco";
 };
 
 void AddPlantOptions(CLI::App* cmd, PlantOptions* options);
-// Also installs options.sphere_cylinder, before anything steps.
+// Adds --calibration alone (commands without a plant).
+void AddCalibrationOption(CLI::App* cmd, PlantOptions* options);
+
+// The kinematic calibration file in force: options.calibration, else the task's; "" for none.
+std::string CalibrationFile(const Task& task, const PlantOptions& options);
+// Loads a task and applies the calibration in force to its planning model (fingertips and
+// turntables), before anything copies the model.
+Task LoadCalibratedTask(const std::string& path, const PlantOptions& options);
+// Also installs options.sphere_cylinder, before anything steps. The encoders are decoded with the
+// calibration in force (pass a task from LoadCalibratedTask).
 std::unique_ptr<Plant> MakePlant(const Task& task, const PlantOptions& options);
 
 }  // namespace dexmpc

@@ -37,9 +37,16 @@ namespace {
 
 const std::string kWorld = std::string(DEXMPC_SOURCE_DIR) + "/models/phantom_lift/world.xml";
 
+// The driver's tests but those of the hidden errors run without them.
+SimulatedPhantomSettings NoHiddenErrors() {
+  SimulatedPhantomSettings settings;
+  settings.random_hidden_errors = false;
+  return settings;
+}
+
 // The world, the drivers and the PD loop, stepped in the order of a real robot tick.
 struct Rig {
-  explicit Rig(const SimulatedPhantomSettings& settings = {})
+  explicit Rig(const SimulatedPhantomSettings& settings = NoHiddenErrors())
       : world(kWorld), robot(&world, settings), controller(PositionController::ForPlatform(world.num_arms())),
         targets(world.num_arms()) {}
 
@@ -93,11 +100,11 @@ JointArray HomeOf(const SimulatedWorld& world, int arm) {
 
 // ---- encoders ----------------------------------------------------------------------------
 
-TEST(SimulatedPhantom, EncodersReadTheTrueAnglePlusTheHiddenOffset) {
-  SimulatedPhantomSettings settings;
+TEST(SimulatedPhantom, EncodersReadTheTrueAngleLessTheJigError) {
+  SimulatedPhantomSettings settings = NoHiddenErrors();
   for (int i = 0; i < 4; ++i) {
     HiddenErrors e;
-    e.zero_offset = {150.3 - 40 * i, -75.6 + 10 * i, 20.0 * i};
+    e.jig_error = {0.023 - 0.006 * i, -0.012 + 0.0015 * i, 0.003 * i};
     settings.hidden_errors.push_back(e);
   }
   Rig rig(settings);
@@ -118,9 +125,9 @@ TEST(SimulatedPhantom, EncodersReadTheTrueAnglePlusTheHiddenOffset) {
       const JointArray truth = ToPhantomJoints(rig.world.ArmPositions(i));
       for (int j = 0; j < 3; ++j) {
         const double count = 1 / nominal[j].CountsPerRadian();
-        const double expected = truth[j] + settings.hidden_errors[i].zero_offset[j] * count;
-        EXPECT_LE(read[j], expected + 1e-12);
-        EXPECT_GT(read[j], expected - count);
+        const double expected = truth[j] - settings.hidden_errors[i].jig_error[j];
+        EXPECT_LE(read[j], expected + 1e-9);
+        EXPECT_GT(read[j], expected - count - 1e-9);
       }
     }
     rig.world.Step();
@@ -128,10 +135,11 @@ TEST(SimulatedPhantom, EncodersReadTheTrueAnglePlusTheHiddenOffset) {
 }
 
 TEST(SimulatedPhantom, CableRatioErrorScalesTheReading) {
-  SimulatedPhantomSettings settings;
+  SimulatedPhantomSettings settings = NoHiddenErrors();
   settings.hidden_errors.assign(4, HiddenErrors{});
   settings.hidden_errors[3].cable_ratio_error = {0.01, -0.01, 0.005};
   Rig rig(settings);
+  rig.world.SetArmState(3, {0.3, 0.9, 2.1}, {0, 0, 0});  // half a radian from the jig
   rig.robot.Sense();
   EncoderSample sample;
   ASSERT_TRUE(rig.robot.ReadEncoders(3, &sample));
@@ -139,34 +147,63 @@ TEST(SimulatedPhantom, CableRatioErrorScalesTheReading) {
   const JointArray truth = ToPhantomJoints(rig.world.ArmPositions(3));
   for (int j = 0; j < 3; ++j) {
     const double count = 1 / rig.robot.nominal_calibration(3)[j].CountsPerRadian();
-    EXPECT_NEAR(read[j], truth[j] * (1 + settings.hidden_errors[3].cable_ratio_error[j]), 1.01 * count);
+    const double jig = settings.jig[j];
+    EXPECT_NEAR(read[j], jig + (truth[j] - jig) * (1 + settings.hidden_errors[3].cable_ratio_error[j]), 1.01 * count);
   }
-  // the nominal reading of a 1 % ratio error is off by 1 % of the angle: many counts here
+  // the nominal reading of a 1 % ratio error is off by 1 % of the angle from the jig: many counts
   EXPECT_GT(std::abs(read[1] - truth[1]), 10 / rig.robot.nominal_calibration(3)[1].CountsPerRadian());
 }
 
 TEST(SimulatedPhantom, RandomHiddenErrorsAreSeededAndBounded) {
-  SimulatedPhantomSettings settings;
+  SimulatedPhantomSettings settings = NoHiddenErrors();
   settings.random_hidden_errors = true;
   settings.seed = 5;
   SimulatedWorld world(kWorld);
   SimulatedPhantom a(&world, settings), b(&world, settings);
   settings.seed = 6;
   SimulatedPhantom c(&world, settings);
+  const HiddenErrorBounds& bounds = settings.hidden_error_bounds;
   for (int i = 0; i < 4; ++i) {
-    EXPECT_EQ(a.hidden_errors(i).zero_offset, b.hidden_errors(i).zero_offset);
+    EXPECT_EQ(a.hidden_errors(i).jig_error, b.hidden_errors(i).jig_error);
     EXPECT_EQ(a.hidden_errors(i).cable_ratio_error, b.hidden_errors(i).cable_ratio_error);
-    EXPECT_NE(a.hidden_errors(i).zero_offset, c.hidden_errors(i).zero_offset);
+    EXPECT_EQ(a.hidden_errors(i).tip_offset, b.hidden_errors(i).tip_offset);
+    EXPECT_NE(a.hidden_errors(i).jig_error, c.hidden_errors(i).jig_error);
     for (int j = 0; j < 3; ++j) {
-      EXPECT_LE(std::abs(a.hidden_errors(i).zero_offset[j]), settings.random_offset_counts);
-      EXPECT_LE(std::abs(a.hidden_errors(i).cable_ratio_error[j]), settings.random_ratio_error);
+      EXPECT_LE(std::abs(a.hidden_errors(i).jig_error[j]), bounds.jig_error);
+      EXPECT_LE(std::abs(a.hidden_errors(i).cable_ratio_error[j]), bounds.cable_ratio_error);
     }
+    EXPECT_LE(a.hidden_errors(i).tip_offset.norm(), bounds.tip_offset);
+    EXPECT_LE(a.hidden_errors(i).tip_rotation.norm(), bounds.tip_rotation);
+    EXPECT_GT(a.hidden_errors(i).tip_offset.norm(), 0);
   }
-  EXPECT_NE(a.hidden_errors(0).zero_offset, a.hidden_errors(1).zero_offset);
+  EXPECT_NE(a.hidden_errors(0).jig_error, a.hidden_errors(1).jig_error);
+}
+
+TEST(SimulatedPhantom, HiddenErrorsAreOnByDefaultAndMountTheFingertipsOnTheWorld) {
+  SimulatedWorld world(kWorld);
+  const WorldArm& arm = world.arm(2);
+  const Eigen::Vector3d marker = Eigen::Map<const Eigen::Vector3d>(world.model()->site_pos + 3 * arm.tip_marker);
+  SimulatedPhantom robot(&world);  // the default settings
+  const HiddenErrors& e = robot.hidden_errors(2);
+  ASSERT_GT(e.tip_offset.norm(), 0);
+  ASSERT_GT(std::abs(e.jig_error[0]), 0);
+  const double angle = e.tip_rotation.norm();
+  const Eigen::Matrix3d r = Eigen::AngleAxisd(angle, e.tip_rotation / angle).toRotationMatrix();
+  const Eigen::Vector3d centre = arm.nominal_tip_pos;
+  const mjModel* m = world.model();
+  EXPECT_LT((Eigen::Map<const Eigen::Vector3d>(m->site_pos + 3 * arm.tip_marker) -
+             (centre + e.tip_offset + r * (marker - centre))).norm(), 1e-15);
+  EXPECT_LT((Eigen::Map<const Eigen::Vector3d>(m->geom_pos + 3 * arm.tip_geom) - (centre + e.tip_offset)).norm(), 1e-15);
+  EXPECT_LT((Eigen::Map<const Eigen::Vector3d>(m->site_pos + 3 * arm.tip_site) - (centre + e.tip_offset)).norm(), 1e-15);
+  // a second driver on the same world mounts against the model's geometry, not on top
+  SimulatedPhantomSettings none;
+  none.random_hidden_errors = false;
+  SimulatedPhantom clean(&world, none);
+  EXPECT_LT((Eigen::Map<const Eigen::Vector3d>(m->site_pos + 3 * arm.tip_marker) - marker).norm(), 1e-15);
 }
 
 TEST(SimulatedPhantom, SamplesAtTheRobotRate) {
-  SimulatedPhantomSettings settings;
+  SimulatedPhantomSettings settings = NoHiddenErrors();
   settings.sample_period = 0.002;
   Rig rig(settings);
   EXPECT_DOUBLE_EQ(rig.robot.sample_period(), 0.002);
@@ -219,7 +256,7 @@ TEST(SimulatedPhantom, RejectsNonFiniteCommands) {
 
 // The yaw joint driven at full torque across its range; returns the peak yaw speed.
 double FullTorqueYawSweep(double velocity_limit, bool* hit_hard_limit) {
-  SimulatedPhantomSettings settings;
+  SimulatedPhantomSettings settings = NoHiddenErrors();
   settings.velocity_limit = velocity_limit;
   Rig rig(settings);
   rig.MoveObjectAway();
@@ -352,7 +389,7 @@ TEST(SimulatedPhantom, WatchdogAgesFutureStampsFromReceipt) {
 }
 
 TEST(SimulatedPhantom, TheRobotTickDoesNotAllocate) {
-  SimulatedPhantomSettings settings;
+  SimulatedPhantomSettings settings = NoHiddenErrors();
   settings.random_hidden_errors = true;
   Rig rig(settings);
   for (int i = 0; i < 4; ++i) rig.targets[i].position = HomeOf(rig.world, i);
@@ -445,7 +482,7 @@ TrackingResult TrackSinusoids(const SimulatedPhantomSettings& settings, double s
 }
 
 TEST(SimulatedPhantom, PdTracksSinusoidsOnEveryJoint) {
-  const TrackingResult r = TrackSinusoids({}, 4.0);
+  const TrackingResult r = TrackSinusoids(NoHiddenErrors(), 4.0);
   std::printf("PD tracking of 5 deg, 0.5-1 Hz sinusoids: RMS %.5f rad (%.3f deg), max %.5f rad\n",
               r.rms, r.rms * 180 / std::numbers::pi, r.max_abs);
   std::printf("loop speed: %.0f ticks per CPU second (%.0fx real time), %.0f per wall second; "
@@ -458,11 +495,11 @@ TEST(SimulatedPhantom, PdTracksSinusoidsOnEveryJoint) {
   EXPECT_GT(r.steps_per_cpu_second, 3000);
 }
 
-TEST(SimulatedPhantom, HiddenOffsetsShiftWhereThePdHolds) {
-  // the controller drives the reading to the target, so the true angle is off by the offset
-  SimulatedPhantomSettings settings;
+TEST(SimulatedPhantom, HiddenJigErrorsShiftWhereThePdHolds) {
+  // the controller drives the reading to the target, so the true angle is off by the jig error
+  SimulatedPhantomSettings settings = NoHiddenErrors();
   settings.hidden_errors.assign(4, HiddenErrors{});
-  settings.hidden_errors[0].zero_offset = {300, -200, 100};
+  settings.hidden_errors[0].jig_error = {0.03, -0.02, 0.01};
   const auto hold = [](const SimulatedPhantomSettings& s) {
     Rig rig(s);
     rig.MoveObjectAway();
@@ -470,12 +507,12 @@ TEST(SimulatedPhantom, HiddenOffsetsShiftWhereThePdHolds) {
     for (int k = 0; k < 1500; ++k) rig.Tick(true);
     return ToPhantomJoints(rig.world.ArmPositions(0));
   };
-  const JointArray clean = hold({});
+  const JointArray clean = hold(NoHiddenErrors());
   const JointArray biased = hold(settings);
   const ArmCalibration nominal = PlatformCalibration(0);
   for (int j = 0; j < 3; ++j) {
     const double count = 1 / nominal[j].CountsPerRadian();
-    EXPECT_NEAR(biased[j] - clean[j], -settings.hidden_errors[0].zero_offset[j] * count, 3 * count) << j;
+    EXPECT_NEAR(biased[j] - clean[j], settings.hidden_errors[0].jig_error[j], 3 * count) << j;
   }
 }
 

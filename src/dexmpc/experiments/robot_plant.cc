@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <stdexcept>
 #include <string>
 
 #include "dexmpc/core/error.h"
@@ -22,15 +23,25 @@ SimulatedMocapSettings MocapSettings(const RobotPlantSettings& s) {
   return mocap;
 }
 
-PositionController MakeController(int arms, double gain_scale) {
+PositionController MakeController(int arms, double gain_scale, const std::vector<ArmCalibration>& calibration) {
+  if (!calibration.empty() && static_cast<int>(calibration.size()) != arms) {
+    throw std::invalid_argument("RobotPlantSettings: encoder_calibration must be empty or have one entry per arm");
+  }
   std::vector<PdSettings> settings;
   for (int i = 0; i < arms; ++i) {
     PdSettings s = PlatformPdSettings(i);
+    if (!calibration.empty()) s.calibration = calibration[i];
     for (double& kd : s.kd) kd *= gain_scale;
     s.feedforward_scale = 1;  // the plant composes the feedforward torque
     settings.push_back(s);
   }
   return PositionController(std::move(settings));
+}
+
+StateEstimatorSettings EstimatorSettings(const RobotPlantSettings& s) {
+  StateEstimatorSettings estimator = s.estimator;
+  if (!s.encoder_calibration.empty()) estimator.calibration = s.encoder_calibration;
+  return estimator;
 }
 
 }  // namespace
@@ -39,10 +50,10 @@ RobotPlant::RobotPlant(const Task& task, const std::string& world_path, const Ro
     : planning_(task.model.get()),
       world_(world_path, settings.world),
       phantom_(&world_, settings.phantom),
-      controller_(MakeController(world_.num_arms(), settings.pd_gain_scale)),
+      controller_(MakeController(world_.num_arms(), settings.pd_gain_scale, settings.encoder_calibration)),
       settings_(settings),
       mocap_(world_.model(), world_.data(), MocapSettings(settings)),
-      estimator_(task.model.get(), settings.estimator) {
+      estimator_(task.model.get(), EstimatorSettings(settings)) {
   const mjModel* m = planning_;
   const int arms = world_.num_arms();
   for (int arm = 0; arm < arms; ++arm) {
@@ -76,7 +87,8 @@ RobotPlant::RobotPlant(const Task& task, const std::string& world_path, const Ro
   target_mocap_ = FindTargetMocap(world_.model());
   tip_sites_ = FindTipSites(world_.model());
   if (!settings_.latency_log.empty()) {
-    latency_recorder_ = std::make_unique<LatencyLogRecorder>(task.model.get(), 0);
+    latency_recorder_ = std::make_unique<LatencyLogRecorder>(task.model.get(), 0, LatencyLogTime::kArrival,
+                                                             controller_.arm(0).settings().calibration);
   }
   phantom_.Sense();
   ReadArms();

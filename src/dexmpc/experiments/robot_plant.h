@@ -24,6 +24,9 @@ namespace dexmpc {
 struct RobotPlantSettings {
   WorldVariation world;              // the world's object and friction against its model's
   SimulatedPhantomSettings phantom;  // the drivers (torque limits, watchdog, hidden errors)
+  // the encoders' decoding per arm, for the PD controllers and the estimator (a kinematic
+  // calibration's EncoderCalibrations); empty: the nominal PlatformCalibration
+  std::vector<ArmCalibration> encoder_calibration;
   double pd_gain_scale = 1;          // scales Kd (and with it Kp = 10 Kd) of every joint
   double feedforward = 0;            // fraction of the plan's torques added to the PD torques
   // fraction of the plan's contact torques (minus J_cᵀ f_c on the arm joints) added

@@ -29,6 +29,8 @@ ArmCalibration PlatformCalibration(int arm) {
   return arm == 3 ? Premium15Calibration() : Premium10Calibration();
 }
 
+JointArray PhantomJigPose() { return {0.0, 0.4, 1.6}; }
+
 double CountsToAngle(int32_t counts, const EncoderCalibration& calibration) {
   return (static_cast<double>(counts) - calibration.zero_counts) / calibration.CountsPerRadian();
 }

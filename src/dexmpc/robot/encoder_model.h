@@ -33,6 +33,11 @@ ArmCalibration Premium15Calibration();  // cable ratios 13.3 / 11.2 / 11.2
 // The paper's platform: arms 0-2 are Premium 1.0, arm 3 is a Premium 1.5.
 ArmCalibration PlatformCalibration(int arm);
 
+// The jig pose (Phantom joints, rad): where an arm is held, by hand on its jig, when its driver
+// zeroes the encoders, so that a nominal calibration reads these angles there. Model joints
+// (0, 0.4, 2.0): the thigh 23 degrees up, the shin 115 degrees down from it.
+JointArray PhantomJigPose();
+
 // Angle (rad) of a count.
 double CountsToAngle(int32_t counts, const EncoderCalibration& calibration);
 

@@ -30,6 +30,13 @@ Task LoadTask(const std::string& path) {
     }
     task.keyframe = *key;
   }
+  if (const auto calibration = FindText(task.model.get(), "task:calibration")) {
+    task.calibration_path = ResolveBeside(path, *calibration);
+    if (!std::filesystem::exists(task.calibration_path)) {
+      throw InputError(path, "<text name=\"task:calibration\">",
+                       "the calibration file '" + task.calibration_path + "' does not exist");
+    }
+  }
   return task;
 }
 

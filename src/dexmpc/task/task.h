@@ -14,6 +14,9 @@ struct Task {
   Cost cost;
   std::string world_path;  // <text name="task:world">, relative to the task file; else the task
   std::string keyframe;    // <text name="task:keyframe">: the initial state's keyframe; else 0
+  // <text name="task:calibration">: a kinematic calibration file (docs/calibration.md), relative
+  // to the task file; empty: none. Loading it is the caller's (LoadTask only checks it exists).
+  std::string calibration_path;
 
   // The initial state: the keyframe named by task:keyframe, or the model's first keyframe, or
   // qpos0 at rest. Writes StateDim(model) values.

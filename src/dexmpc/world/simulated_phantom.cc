@@ -13,22 +13,35 @@ double Clamp(double value, double limit) { return std::clamp(value, -limit, limi
 
 }  // namespace
 
-HiddenErrors RandomHiddenErrors(std::mt19937* rng, double max_offset, double max_ratio_error) {
-  std::uniform_real_distribution<double> offset(-max_offset, max_offset);
-  std::uniform_real_distribution<double> ratio(-max_ratio_error, max_ratio_error);
+HiddenErrors RandomHiddenErrors(std::mt19937* rng, const HiddenErrorBounds& bounds) {
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  std::uniform_real_distribution<double> fraction(0.0, 1.0);
+  std::normal_distribution<double> normal;
+  const auto vector_up_to = [&](double length) {
+    Eigen::Vector3d direction;
+    do {
+      direction = Eigen::Vector3d(normal(*rng), normal(*rng), normal(*rng));
+    } while (direction.norm() < 1e-9);
+    return Eigen::Vector3d(direction.normalized() * length * fraction(*rng));
+  };
   HiddenErrors errors;
   for (int j = 0; j < kArmJoints; ++j) {
-    errors.zero_offset[j] = offset(*rng);
-    errors.cable_ratio_error[j] = ratio(*rng);
+    errors.jig_error[j] = bounds.jig_error * unit(*rng);
+    errors.cable_ratio_error[j] = bounds.cable_ratio_error * unit(*rng);
   }
+  errors.tip_offset = vector_up_to(bounds.tip_offset);
+  errors.tip_rotation = vector_up_to(bounds.tip_rotation);
   return errors;
 }
 
-ArmCalibration TrueCalibration(const ArmCalibration& nominal, const HiddenErrors& errors) {
+ArmCalibration TrueCalibration(const ArmCalibration& nominal, const HiddenErrors& errors, const JointArray& jig) {
+  // counts = floor((p - jig - jig_error) * cpr_true) + jig * cpr_nominal + zero_nominal
   ArmCalibration calibration = nominal;
   for (int j = 0; j < kArmJoints; ++j) {
+    const double cpr_nominal = nominal[j].CountsPerRadian();
     calibration[j].cable_ratio *= 1 + errors.cable_ratio_error[j];
-    calibration[j].zero_counts += errors.zero_offset[j];
+    calibration[j].zero_counts +=
+        jig[j] * cpr_nominal - (jig[j] + errors.jig_error[j]) * calibration[j].CountsPerRadian();
   }
   return calibration;
 }
@@ -55,12 +68,13 @@ SimulatedPhantom::SimulatedPhantom(SimulatedWorld* world, const SimulatedPhantom
   for (int i = 0; i < n; ++i) {
     ArmState& arm = arms_[i];
     arm.nominal = settings.calibration.empty() ? PlatformCalibration(i) : settings.calibration[i];
-    if (settings.random_hidden_errors) {
-      arm.hidden = RandomHiddenErrors(&rng, settings.random_offset_counts, settings.random_ratio_error);
-    } else if (!settings.hidden_errors.empty()) {
+    if (!settings.hidden_errors.empty()) {
       arm.hidden = settings.hidden_errors[i];
+    } else if (settings.random_hidden_errors) {
+      arm.hidden = RandomHiddenErrors(&rng, settings.hidden_error_bounds);
     }
-    arm.true_calibration = TrueCalibration(arm.nominal, arm.hidden);
+    arm.true_calibration = TrueCalibration(arm.nominal, arm.hidden, settings.jig);
+    world_->MountFingertip(i, arm.hidden.tip_offset, arm.hidden.tip_rotation);
     for (int j = 0; j < kArmJoints; ++j) {
       const int joint = world_->arm(i).joint[j];
       arm.limited[j] = m->jnt_limited[joint];

@@ -23,9 +23,12 @@
 // waits for wall-clock time. No allocation after construction.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <random>
 #include <vector>
+
+#include <Eigen/Core>
 
 #include "dexmpc/robot/arm_joints.h"
 #include "dexmpc/robot/encoder_model.h"
@@ -34,29 +37,47 @@
 
 namespace dexmpc {
 
-// Encoder errors of one arm that only the world knows.
+// The kinematic errors of one arm that only the world knows (docs/calibration.md).
+//
+// Encoders: the driver zeroes them with the arm held on its jig (PhantomJigPose), by hand, so the
+// arm is really at jig + jig_error there; the cables' true ratios are nominal * (1 + error). The
+// nominal calibration then reads
+//   p_read = jig + (p_true - jig - jig_error) * (1 + cable_ratio_error)      (Phantom joints)
+// Fingertip: the fingertip (its sphere and its marker) is mounted displaced by tip_offset and
+// rotated by tip_rotation about the sphere's nominal centre, in the shin's frame. The world
+// model's fingertip geom, tip site and tip marker carry it; the planning model does not.
 struct HiddenErrors {
-  JointArray zero_offset{};        // counts added to every reading
-  JointArray cable_ratio_error{};  // relative: the true ratio is nominal * (1 + error)
+  JointArray jig_error{};          // rad, Phantom joints
+  JointArray cable_ratio_error{};  // relative
+  Eigen::Vector3d tip_offset = Eigen::Vector3d::Zero();    // m, shin frame
+  Eigen::Vector3d tip_rotation = Eigen::Vector3d::Zero();  // rotation vector (rad), shin frame
 };
 
-// Uniform errors: offsets in [-max_offset, max_offset] counts, ratio errors in
-// [-max_ratio_error, max_ratio_error].
-HiddenErrors RandomHiddenErrors(std::mt19937* rng, double max_offset, double max_ratio_error);
+// Bounds of drawn hidden errors: encoder errors uniform in [-bound, bound] per joint; the tip's
+// offset and rotation with a uniform direction and a length uniform in [0, bound].
+struct HiddenErrorBounds {
+  double jig_error = 2.0 * M_PI / 180;     // rad
+  double cable_ratio_error = 0.02;         // relative
+  double tip_offset = 0.003;               // m
+  double tip_rotation = 3.0 * M_PI / 180;  // rad
+};
 
-// The calibration the encoders really have: nominal with the hidden errors applied.
-ArmCalibration TrueCalibration(const ArmCalibration& nominal, const HiddenErrors& errors);
+HiddenErrors RandomHiddenErrors(std::mt19937* rng, const HiddenErrorBounds& bounds);
+
+// The calibration the encoders really have after zeroing on the jig: decoding a count with it
+// gives the true angle.
+ArmCalibration TrueCalibration(const ArmCalibration& nominal, const HiddenErrors& errors, const JointArray& jig);
 
 struct SimulatedPhantomSettings {
   double sample_period = 0.001;  // encoder sampling period (s); rounded to whole world steps
   // nominal calibration per arm; empty: PlatformCalibration(arm)
   std::vector<ArmCalibration> calibration;
-  // hidden errors per arm; empty: none (all zero)
+  JointArray jig = PhantomJigPose();  // where the encoders were zeroed (Phantom joints, rad)
+  // hidden errors per arm; empty: drawn (random_hidden_errors) or none
   std::vector<HiddenErrors> hidden_errors;
-  bool random_hidden_errors = false;  // draw every arm's hidden errors (replaces hidden_errors)
-  uint32_t seed = 1;                  // seeds the draw
-  double random_offset_counts = 200;  // bound of the drawn zero offsets (counts)
-  double random_ratio_error = 0.01;   // bound of the drawn relative cable-ratio errors
+  bool random_hidden_errors = true;  // with hidden_errors empty: draw every arm's from the seed
+  uint32_t seed = 1;                 // seeds the draw
+  HiddenErrorBounds hidden_error_bounds;
 
   // motor torque limit at each Phantom joint (N m): 0.14 N m continuous at the motor x cable
   // ratio ~10
@@ -86,8 +107,9 @@ struct ArmDriveStatus {
 
 class SimulatedPhantom : public Robot {
  public:
-  // The world must outlive the driver. Throws std::invalid_argument for settings whose per-arm
-  // lists are neither empty nor one per arm, or a non-positive sample period.
+  // The world must outlive the driver; the driver mounts the fingertips on it with their hidden
+  // errors (SimulatedWorld::MountFingertip). Throws std::invalid_argument for settings whose
+  // per-arm lists are neither empty nor one per arm, or a non-positive sample period.
   SimulatedPhantom(SimulatedWorld* world, const SimulatedPhantomSettings& settings = {});
 
   int num_arms() const override { return world_->num_arms(); }

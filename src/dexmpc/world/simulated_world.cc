@@ -37,6 +37,15 @@ WorldArm FindArm(const mjModel* m, int i, const std::string& path) {
   }
   arm.turntable_on_base = parent == arm.base_body;
   arm.tip_site = RequireId(m, mjOBJ_SITE, prefix + "tip", path);
+  arm.tip_geom = mj_name2id(m, mjOBJ_GEOM, (prefix + "tip").c_str());
+  arm.tip_marker = mj_name2id(m, mjOBJ_SITE, (prefix + "tip_marker").c_str());
+  arm.nominal_tip_pos = Eigen::Map<const Eigen::Vector3d>(m->site_pos + 3 * arm.tip_site);
+  if (arm.tip_geom >= 0) {
+    arm.nominal_geom_pos = Eigen::Map<const Eigen::Vector3d>(m->geom_pos + 3 * arm.tip_geom);
+    const mjtNum* q = m->geom_quat + 4 * arm.tip_geom;
+    arm.nominal_geom_quat = Eigen::Quaterniond(q[0], q[1], q[2], q[3]);
+  }
+  if (arm.tip_marker >= 0) arm.nominal_marker_pos = Eigen::Map<const Eigen::Vector3d>(m->site_pos + 3 * arm.tip_marker);
   return arm;
 }
 
@@ -134,6 +143,24 @@ void SimulatedWorld::MoveBase(int i, const Eigen::Vector3d& pos, const Eigen::Qu
     mju_copy3(m_->body_pos + 3 * a.turntable_body, p);
     mju_copy4(m_->body_quat + 4 * a.turntable_body, wxyz);
   }
+  mj_forward(m_.get(), d_.get());
+}
+
+void SimulatedWorld::MountFingertip(int i, const Eigen::Vector3d& offset, const Eigen::Vector3d& rotation) {
+  const WorldArm& a = arms_.at(i);
+  const double angle = rotation.norm();
+  const Eigen::Matrix3d r =
+      angle > 0 ? Eigen::AngleAxisd(angle, rotation / angle).toRotationMatrix() : Eigen::Matrix3d::Identity();
+  const Eigen::Vector3d centre = a.nominal_tip_pos;
+  const auto mount = [&](const Eigen::Vector3d& p) -> Eigen::Vector3d { return centre + offset + r * (p - centre); };
+  Eigen::Map<Eigen::Vector3d>(m_->site_pos + 3 * a.tip_site) = mount(a.nominal_tip_pos);
+  if (a.tip_geom >= 0) {
+    Eigen::Map<Eigen::Vector3d>(m_->geom_pos + 3 * a.tip_geom) = mount(a.nominal_geom_pos);
+    const Eigen::Quaterniond q = (Eigen::Quaterniond(r) * a.nominal_geom_quat).normalized();
+    mjtNum* out = m_->geom_quat + 4 * a.tip_geom;
+    out[0] = q.w(), out[1] = q.x(), out[2] = q.y(), out[3] = q.z();
+  }
+  if (a.tip_marker >= 0) Eigen::Map<Eigen::Vector3d>(m_->site_pos + 3 * a.tip_marker) = mount(a.nominal_marker_pos);
   mj_forward(m_.get(), d_.get());
 }
 

@@ -29,6 +29,13 @@ struct WorldArm {
   int turntable_body = -1;  // arm{i}_turntable: the chain's root, at the base's pose
   bool turntable_on_base = false;  // the turntable is a child of the base (else of the world)
   int tip_site = -1;        // arm{i}_tip
+  int tip_geom = -1;        // arm{i}_tip: the fingertip sphere (-1: none)
+  int tip_marker = -1;      // arm{i}_tip_marker (-1: none)
+  // the model's own fingertip geometry (shin frame), that MountFingertip displaces
+  Eigen::Vector3d nominal_tip_pos = Eigen::Vector3d::Zero();
+  Eigen::Vector3d nominal_geom_pos = Eigen::Vector3d::Zero();
+  Eigen::Quaterniond nominal_geom_quat = Eigen::Quaterniond::Identity();
+  Eigen::Vector3d nominal_marker_pos = Eigen::Vector3d::Zero();
 };
 
 class SimulatedWorld {
@@ -75,6 +82,11 @@ class SimulatedWorld {
   // that is a child of the world gets the pose as its body_pos/body_quat in this world's model.
   // quat is normalised.
   void MoveBase(int arm, const Eigen::Vector3d& pos, const Eigen::Quaterniond& quat);
+
+  // Mounts an arm's fingertip (its sphere geom, tip site and tip marker) displaced by `offset`
+  // and rotated by the rotation vector `rotation` about the tip site's nominal position, both in
+  // the shin's frame, against the model's own geometry (not cumulative), then mj_forward.
+  void MountFingertip(int arm, const Eigen::Vector3d& offset, const Eigen::Vector3d& rotation);
 
   // Pushes a body: a force (N) and torque (N m), world frame, at its centre of mass
   // (xfrc_applied), during the next steps until `duration` seconds have passed. A new push of a

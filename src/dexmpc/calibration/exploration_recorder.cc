@@ -1,0 +1,53 @@
+#include "dexmpc/calibration/exploration_recorder.h"
+
+#include <stdexcept>
+
+#include "dexmpc/calibration/arm_chain.h"
+#include "dexmpc/robot/phantom_kinematics.h"
+
+namespace dexmpc {
+
+ExplorationRecorder::ExplorationRecorder(const mjModel* planning, Robot* robot, MotionCapture* mocap,
+                                         std::vector<PdSettings> pd, const ExplorationSettings& settings)
+    : planning_(planning), robot_(robot), mocap_(mocap), controller_(std::move(pd)), settings_(settings),
+      targets_(robot->num_arms()) {
+  if (controller_.num_arms() != robot->num_arms() || CountArms(planning) != robot->num_arms()) {
+    throw std::invalid_argument("ExplorationRecorder: the robot, the PD settings and the model have different arms");
+  }
+  log_.encoders.resize(robot->num_arms());
+  frame_.Reserve(mocap->max_points());
+}
+
+bool ExplorationRecorder::Tick() {
+  const double now = robot_->time();
+  const int arms = robot_->num_arms();
+  if (!started_) {
+    // start from where every arm is: wait for a sample of each
+    std::vector<JointArray> start(arms);
+    for (int i = 0; i < arms; ++i) {
+      EncoderSample sample;
+      if (!robot_->ReadEncoders(i, &sample)) return true;
+      start[i] = ToModelJoints(CountsToAngles(sample.counts, controller_.arm(i).settings().calibration));
+    }
+    for (int i = 0; i < arms; ++i) {
+      trajectories_.emplace_back(ReadArmChain(planning_, i, ""), start[i], settings_);
+    }
+    started_ = true;
+    log_.start_time = now;
+    log_.sweep_start = now + trajectories_.front().sweep_start();
+  }
+  const double t = now - log_.start_time;
+  for (int i = 0; i < arms; ++i) {
+    EncoderSample sample;
+    if (robot_->ReadEncoders(i, &sample) && (log_.encoders[i].empty() || sample.time > log_.encoders[i].back().time)) {
+      log_.encoders[i].push_back(sample);
+    }
+    trajectories_[i].Target(t, &targets_[i].position, &targets_[i].velocity);
+  }
+  controller_.Step(robot_, targets_);
+  while (mocap_->Poll(now, &frame_)) log_.frames.push_back(frame_);
+  log_.end_time = now;
+  return t < settings_.duration;
+}
+
+}  // namespace dexmpc

@@ -1,0 +1,53 @@
+// Records a kinematic-calibration run through the driver interfaces: each arm is driven along
+// its exploration trajectory by its PD position controller while every encoder sample and every
+// motion-capture frame is kept. It sees only what a real platform gives (Robot, MotionCapture);
+// the caller advances the robot's clock (a simulated world, or real time).
+#pragma once
+
+#include <vector>
+
+#include <mujoco/mujoco.h>
+
+#include "dexmpc/calibration/exploration.h"
+#include "dexmpc/robot/position_controller.h"
+#include "dexmpc/robot/robot.h"
+#include "dexmpc/sensors/motion_capture.h"
+
+namespace dexmpc {
+
+struct ExplorationLog {
+  std::vector<std::vector<EncoderSample>> encoders;  // per arm, in time order
+  std::vector<MocapFrame> frames;                    // in order of arrival
+  double start_time = 0;   // robot time of the first tick (s)
+  double sweep_start = 0;  // robot time at which the sweeps began (s)
+  double end_time = 0;     // robot time of the last tick (s)
+};
+
+class ExplorationRecorder {
+ public:
+  // planning: the planning model (its arms' chains shape the trajectories); pd: one per arm
+  // (with the nominal calibration: the one being calibrated). All must outlive the recorder.
+  ExplorationRecorder(const mjModel* planning, Robot* robot, MotionCapture* mocap, std::vector<PdSettings> pd,
+                      const ExplorationSettings& settings = {});
+
+  // One robot tick at robot->time(): reads and keeps the encoders, sends each arm's PD command
+  // towards its target, keeps the frames that arrived. False once the exploration is over (the
+  // arms are then held at the trajectory's end).
+  bool Tick();
+
+  const ExplorationLog& log() const { return log_; }
+
+ private:
+  const mjModel* planning_;
+  Robot* robot_;
+  MotionCapture* mocap_;
+  PositionController controller_;
+  ExplorationSettings settings_;
+  std::vector<ExplorationTrajectory> trajectories_;  // made on the first tick, from where the arms are
+  std::vector<JointTarget> targets_;
+  MocapFrame frame_;
+  ExplorationLog log_;
+  bool started_ = false;
+};
+
+}  // namespace dexmpc

@@ -1,0 +1,39 @@
+#include "dexmpc/experiments/calibration_run.h"
+
+#include "dexmpc/robot/pd_controller.h"
+#include "dexmpc/world/simulated_world.h"
+
+namespace dexmpc {
+
+CalibrationRun RecordCalibrationRun(const Task& task, const std::string& world_path, const CalibrationRunSettings& s) {
+  SimulatedWorld world(world_path, s.world);
+  SimulatedPhantom phantom(&world, s.phantom);
+  SimulatedMocapSettings mocap_settings = s.mocap;
+  for (int i = 0; i < world.num_arms(); ++i) mocap_settings.extra_sites.push_back("arm" + std::to_string(i) + "_tip_marker");
+  SimulatedMocap mocap(world.model(), world.data(), mocap_settings);
+  for (const CalibrationRunSettings::Occlusion& o : s.occlusions) mocap.Occlude(o.start, o.end, o.prefix);
+  // the object, if any, far from every arm
+  const int object = mj_name2id(world.model(), mjOBJ_JOINT, "object");
+  if (object >= 0 && world.model()->jnt_type[object] == mjJNT_FREE) {
+    double* q = world.mutable_data()->qpos + world.model()->jnt_qposadr[object];
+    q[0] = 1.5, q[1] = 1.5;
+    mj_forward(world.model(), world.mutable_data());
+  }
+  std::vector<PdSettings> pd;
+  for (int i = 0; i < world.num_arms(); ++i) pd.push_back(PlatformPdSettings(i));
+  ExplorationRecorder recorder(task.model.get(), &phantom, &mocap, pd, s.exploration);
+  mocap.Capture(world.time());
+  for (bool more = true; more;) {
+    phantom.Sense();
+    more = recorder.Tick();
+    phantom.Actuate();
+    world.Step();
+    mocap.Capture(world.time());
+  }
+  CalibrationRun run;
+  run.log = recorder.log();
+  for (int i = 0; i < world.num_arms(); ++i) run.hidden_errors.push_back(phantom.hidden_errors(i));
+  return run;
+}
+
+}  // namespace dexmpc

@@ -1,0 +1,110 @@
+// The templated forward kinematics of calibration against MuJoCo's.
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "dexmpc/calibration/arm_chain.h"
+#include "dexmpc/calibration/kinematic_calibration.h"
+#include "dexmpc/core/error.h"
+#include "dexmpc/core/model.h"
+#include "dexmpc/robot/phantom_kinematics.h"
+
+namespace dexmpc {
+namespace {
+
+const std::string kPlanning = std::string(DEXMPC_SOURCE_DIR) + "/models/phantom/planning.xml";
+
+// A calibration with random parameters of the size calibration finds.
+KinematicCalibration RandomCalibration(const mjModel* m, std::mt19937* rng) {
+  std::uniform_real_distribution<double> u(-1, 1);
+  KinematicCalibration c;
+  for (int i = 0; i < CountArms(m); ++i) {
+    const ArmChain chain = ReadArmChain(m, i, kPlanning);
+    ArmKinematicCalibration a;
+    a.name = chain.name;
+    a.jig = PhantomJigPose();
+    for (int j = 0; j < 3; ++j) {
+      a.encoder_offset[j] = 0.035 * u(*rng);
+      a.ratio_scale[j] = 1 + 0.02 * u(*rng);
+    }
+    a.tip_marker = chain.tip_marker + 0.003 * Eigen::Vector3d(u(*rng), u(*rng), u(*rng));
+    a.fingertip = chain.tip + 0.003 * Eigen::Vector3d(u(*rng), u(*rng), u(*rng));
+    a.base_offset = 0.003 * Eigen::Vector3d(u(*rng), u(*rng), u(*rng));
+    a.base_tilt = 0.03 * Eigen::Vector2d(u(*rng), u(*rng));
+    c.arms.push_back(a);
+  }
+  return c;
+}
+
+// Both sites of every arm by ShinPointInWorld and by mj_kinematics, at random joints; with a
+// calibration, the model carries it and the templated kinematics take its parameters.
+void ExpectKinematicsAgree(const KinematicCalibration* calibration) {
+  ModelPtr m = LoadModel(kPlanning);
+  const std::vector<ArmChain> nominal = [&] {
+    std::vector<ArmChain> chains;
+    for (int i = 0; i < CountArms(m.get()); ++i) chains.push_back(ReadArmChain(m.get(), i, kPlanning));
+    return chains;
+  }();
+  if (calibration) ApplyToModel(*calibration, m.get(), "test");
+  DataPtr d = MakeData(m.get());
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(0, 1);
+  for (int trial = 0; trial < 100; ++trial) {
+    for (int i = 0; i < CountArms(m.get()); ++i) {
+      for (int j = 0; j < 3; ++j) {
+        const char* names[3] = {"_yaw", "_thigh", "_shin"};
+        const int joint = mj_name2id(m.get(), mjOBJ_JOINT, (nominal[i].name + names[j]).c_str());
+        const double low = m->jnt_range[2 * joint], high = m->jnt_range[2 * joint + 1];
+        d->qpos[m->jnt_qposadr[joint]] = low + (high - low) * u(rng);
+      }
+    }
+    mj_kinematics(m.get(), d.get());
+    for (int i = 0; i < CountArms(m.get()); ++i) {
+      const ArmChain& chain = nominal[i];
+      double theta[3];
+      for (int j = 0; j < 3; ++j) {
+        const char* names[3] = {"_yaw", "_thigh", "_shin"};
+        theta[j] = d->qpos[m->jnt_qposadr[mj_name2id(m.get(), mjOBJ_JOINT, (chain.name + names[j]).c_str())]];
+      }
+      BaseCorrection<double> base;
+      Eigen::Vector3d marker = chain.tip_marker, tip = chain.tip;
+      if (calibration) {
+        const ArmKinematicCalibration& a = calibration->arms[i];
+        base.offset = a.base_offset;
+        base.tilt_x = a.base_tilt.x();
+        base.tilt_y = a.base_tilt.y();
+        marker = a.tip_marker;
+        tip = a.fingertip;
+      }
+      const int marker_site = mj_name2id(m.get(), mjOBJ_SITE, (chain.name + "_tip_marker").c_str());
+      const int tip_site = mj_name2id(m.get(), mjOBJ_SITE, (chain.name + "_tip").c_str());
+      const Eigen::Vector3d mujoco_marker = Eigen::Map<const Eigen::Vector3d>(d->site_xpos + 3 * marker_site);
+      const Eigen::Vector3d mujoco_tip = Eigen::Map<const Eigen::Vector3d>(d->site_xpos + 3 * tip_site);
+      EXPECT_LT((ShinPointInWorld<double>(chain, base, theta, marker) - mujoco_marker).norm(), 1e-9) << chain.name;
+      EXPECT_LT((ShinPointInWorld<double>(chain, base, theta, tip) - mujoco_tip).norm(), 1e-9) << chain.name;
+    }
+  }
+}
+
+TEST(ArmChain, TemplatedKinematicsEqualMuJoCos) { ExpectKinematicsAgree(nullptr); }
+
+TEST(ArmChain, TemplatedKinematicsEqualMuJoCosWithACalibrationApplied) {
+  ModelPtr m = LoadModel(kPlanning);
+  std::mt19937 rng(7);
+  const KinematicCalibration c = RandomCalibration(m.get(), &rng);
+  ExpectKinematicsAgree(&c);
+}
+
+TEST(ArmChain, MissingElementsAreNamed) {
+  ModelPtr m = LoadModel(kPlanning);
+  EXPECT_EQ(CountArms(m.get()), 4);
+  try {
+    ReadArmChain(m.get(), 4, kPlanning);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("arm4_base"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace dexmpc

@@ -1,0 +1,151 @@
+// The calibration file: what is written is read back; bad files and files of another model fail
+// with the file, the key and the problem.
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <sstream>
+
+#include <gtest/gtest.h>
+
+#include "dexmpc/calibration/arm_chain.h"
+#include "dexmpc/calibration/kinematic_calibration.h"
+#include "dexmpc/core/error.h"
+#include "dexmpc/core/model.h"
+
+namespace dexmpc {
+namespace {
+
+const std::string kPlanning = std::string(DEXMPC_SOURCE_DIR) + "/models/phantom/planning.xml";
+
+class CalibrationFile : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = std::filesystem::temp_directory_path() /
+           ("dexmpc_calibration_file_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    std::filesystem::create_directories(dir_);
+  }
+  void TearDown() override { std::filesystem::remove_all(dir_); }
+  std::string Path(const std::string& name) const { return (dir_ / name).string(); }
+  std::string Write(const std::string& name, const std::string& text) const {
+    std::ofstream(Path(name)) << text;
+    return Path(name);
+  }
+  static KinematicCalibration Sample(int arms) {
+    KinematicCalibration c;
+    c.model = "models/phantom/planning.xml";
+    c.mocap_latency = 0.0112;
+    c.mocap_latency_std = 1.5e-5;
+    c.latency_fitted = true;
+    c.iterations = 7;
+    for (int i = 0; i < arms; ++i) {
+      ArmKinematicCalibration a;
+      a.name = "arm" + std::to_string(i);
+      a.jig = {0, 0.4, 1.6};
+      a.encoder_offset = {0.01 * i, -0.02, 0};
+      a.encoder_offset_std = {1e-4, 2e-4, 0};
+      a.ratio_scale = {1.01, 0.99, 1.0 + 0.001 * i};
+      a.ratio_scale_std = {1e-4, 1e-4, 2e-4};
+      a.tip_marker = {0.1401234567, -0.0012, 0.0451};
+      a.tip_marker_std = {3e-5, 2e-5, 3e-5};
+      a.fingertip = {0.1401234567, -0.0012, 0.0301};
+      a.base_offset = {1e-5, -2e-5, 3e-5};
+      a.base_tilt = {1e-5, -1e-5};
+      a.residual_rms = 5.2e-4;
+      a.validation_rms = 5.3e-4;
+      a.validation_kinematic_rms = 1e-5;
+      a.fit_observations = 11000;
+      a.fixed = {"encoder_offset[shin]: \"held\" at 0"};
+      a.warnings = {};
+      c.arms.push_back(a);
+    }
+    return c;
+  }
+  std::filesystem::path dir_;
+};
+
+std::string ErrorOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST_F(CalibrationFile, WhatIsWrittenIsReadBack) {
+  const KinematicCalibration c = Sample(4);
+  WriteKinematicCalibration(Path("c.toml"), c);
+  const KinematicCalibration r = ReadKinematicCalibration(Path("c.toml"));
+  EXPECT_EQ(r.model, c.model);
+  EXPECT_NEAR(r.mocap_latency, c.mocap_latency, 1e-12);
+  EXPECT_TRUE(r.latency_fitted);
+  EXPECT_EQ(r.iterations, 7);
+  ASSERT_EQ(r.arms.size(), 4u);
+  for (int i = 0; i < 4; ++i) {
+    const ArmKinematicCalibration &a = c.arms[i], &b = r.arms[i];
+    EXPECT_EQ(b.name, a.name);
+    for (int j = 0; j < 3; ++j) {
+      EXPECT_NEAR(b.encoder_offset[j], a.encoder_offset[j], 1e-10);
+      EXPECT_NEAR(b.ratio_scale[j], a.ratio_scale[j], 1e-9);
+      EXPECT_NEAR(b.jig[j], a.jig[j], 1e-10);
+    }
+    EXPECT_LT((b.tip_marker - a.tip_marker).norm(), 1e-12);
+    EXPECT_LT((b.fingertip - a.fingertip).norm(), 1e-12);
+    EXPECT_LT((b.base_offset - a.base_offset).norm(), 1e-14);
+    EXPECT_EQ(b.fit_observations, 11000);
+    EXPECT_EQ(b.fixed, a.fixed);
+  }
+}
+
+TEST_F(CalibrationFile, BadFilesNameTheKeyAndTheProblem) {
+  WriteKinematicCalibration(Path("good.toml"), Sample(1));
+  std::stringstream good;
+  good << std::ifstream(Path("good.toml")).rdbuf();
+  const auto edited = [&](const std::string& from, const std::string& to) {
+    std::string text = good.str();
+    const size_t at = text.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    return Write("bad.toml", text.replace(at, from.size(), to));
+  };
+  std::string e = ErrorOf([&] { ReadKinematicCalibration(edited("version = 1", "version = 9")); });
+  EXPECT_NE(e.find("bad.toml: version: is 9"), std::string::npos) << e;
+  e = ErrorOf([&] { ReadKinematicCalibration(edited("ratio_scale = [1.01", "ratio_scale = [7")); });
+  EXPECT_NE(e.find("arm[0].ratio_scale: must lie in (0.5, 2)"), std::string::npos) << e;
+  e = ErrorOf([&] { ReadKinematicCalibration(edited("tip_marker_mm = [", "tip_marker_mm = [1, ")); });
+  EXPECT_NE(e.find("arm[0].tip_marker_mm: must be a list of 3 numbers"), std::string::npos) << e;
+  e = ErrorOf([&] { ReadKinematicCalibration(edited("name = \"arm0\"\n", "")); });
+  EXPECT_NE(e.find("arm[0].name: missing"), std::string::npos) << e;
+  e = ErrorOf([&] { ReadKinematicCalibration(edited("outliers = 0", "outliers = [")); });
+  EXPECT_NE(e.find("bad.toml: line "), std::string::npos) << e;
+  e = ErrorOf([&] { ReadKinematicCalibration(Write("empty.toml", "version = 1\n")); });
+  EXPECT_NE(e.find("empty.toml: model: missing"), std::string::npos) << e;
+  e = ErrorOf([&] { ReadKinematicCalibration(Path("absent.toml")); });
+  EXPECT_NE(e.find("absent.toml"), std::string::npos) << e;
+}
+
+TEST_F(CalibrationFile, ACalibrationOfAnotherModelIsRefused) {
+  ModelPtr m = LoadModel(kPlanning);
+  std::string e = ErrorOf([&] { ApplyToModel(Sample(3), m.get(), "three.toml"); });
+  EXPECT_NE(e.find("three.toml: arm: has 3 arms; the model has 4"), std::string::npos) << e;
+  KinematicCalibration renamed = Sample(4);
+  renamed.arms[2].name = "finger2";
+  e = ErrorOf([&] { EncoderCalibrations(renamed, 4, "renamed.toml"); });
+  EXPECT_NE(e.find("renamed.toml: arm: has no arm named arm2"), std::string::npos) << e;
+}
+
+TEST_F(CalibrationFile, ApplyingItMovesThePlanningModelsFingertipsAndDecoding) {
+  ModelPtr m = LoadModel(kPlanning);
+  const KinematicCalibration c = Sample(4);
+  ApplyToModel(c, m.get(), "c.toml");
+  const int geom = mj_name2id(m.get(), mjOBJ_GEOM, "arm1_tip");
+  const int marker = mj_name2id(m.get(), mjOBJ_SITE, "arm1_tip_marker");
+  EXPECT_LT((Eigen::Map<const Eigen::Vector3d>(m->geom_pos + 3 * geom) - c.arms[1].fingertip).norm(), 1e-15);
+  EXPECT_LT((Eigen::Map<const Eigen::Vector3d>(m->site_pos + 3 * marker) - c.arms[1].tip_marker).norm(), 1e-15);
+  const std::vector<ArmCalibration> decoding = EncoderCalibrations(c, 4, "c.toml");
+  ASSERT_EQ(decoding.size(), 4u);
+  EXPECT_NEAR(decoding[3][2].cable_ratio, PlatformCalibration(3)[2].cable_ratio * c.arms[3].ratio_scale[2], 1e-12);
+}
+
+}  // namespace
+}  // namespace dexmpc

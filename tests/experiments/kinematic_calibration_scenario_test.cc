@@ -1,0 +1,157 @@
+// Kinematic calibration on the simulated platform: on five seeds of hidden errors, an exploration
+// run through the drivers and the motion capture (noise, delay, occlusions, spurious points) and
+// its fit find the errors.
+#include <cmath>
+#include <numbers>
+
+#include <gtest/gtest.h>
+
+#include "dexmpc/calibration/arm_chain.h"
+#include "dexmpc/calibration/kinematic_fit.h"
+#include "dexmpc/core/error.h"
+#include "dexmpc/experiments/calibration_run.h"
+#include "dexmpc/robot/phantom_kinematics.h"
+
+namespace dexmpc {
+namespace {
+
+const std::string kTask = std::string(DEXMPC_SOURCE_DIR) + "/models/phantom_lift/task.xml";
+constexpr double kDeg = std::numbers::pi / 180;
+
+std::vector<ArmCalibration> Nominal() {
+  std::vector<ArmCalibration> nominal;
+  for (int i = 0; i < 4; ++i) nominal.push_back(PlatformCalibration(i));
+  return nominal;
+}
+
+// The true marker in the calibration's frame: the shin's jig error turns it about the shin's axis
+// (the calibration holds the shin's offset at 0 and carries that turn in tip_marker).
+Eigen::Vector3d TrueMarkerAsCalibrated(const ArmChain& chain, const HiddenErrors& e) {
+  const double angle = e.tip_rotation.norm();
+  const Eigen::Matrix3d mount =
+      angle > 0 ? Eigen::AngleAxisd(angle, e.tip_rotation / angle).toRotationMatrix() : Eigen::Matrix3d::Identity();
+  const Eigen::Vector3d marker = chain.tip + e.tip_offset + mount * (chain.tip_marker - chain.tip);
+  const ArmChainLink& shin = chain.link[2];
+  return shin.anchor + AxisRotation<double>(shin.axis, e.jig_error[2]) * (marker - shin.anchor);
+}
+
+// The true fingertip centre in the calibration's frame, likewise.
+Eigen::Vector3d TrueFingertipAsCalibrated(const ArmChain& chain, const HiddenErrors& e) {
+  const ArmChainLink& shin = chain.link[2];
+  const Eigen::Vector3d tip = chain.tip + e.tip_offset;
+  return shin.anchor + AxisRotation<double>(shin.axis, e.jig_error[2]) * (tip - shin.anchor);
+}
+
+TEST(KinematicCalibration, FindsTheHiddenErrorsOfFiveSeeds) {
+  const Task task = LoadTask(kTask);
+  for (unsigned seed = 1; seed <= 5; ++seed) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    CalibrationRunSettings settings;
+    settings.phantom.seed = seed;
+    settings.mocap.seed = seed;
+    const CalibrationRun run = RecordCalibrationRun(task, task.world_path, settings);
+    const KinematicCalibration c = FitKinematics(task.model.get(), task.path, run.log, Nominal());
+    EXPECT_LE(c.iterations, 10);
+    EXPECT_NEAR(c.mocap_latency, settings.mocap.latency, 0.3e-3);
+    ASSERT_EQ(c.arms.size(), 4u);
+    for (int i = 0; i < 4; ++i) {
+      const ArmKinematicCalibration& a = c.arms[i];
+      const HiddenErrors& e = run.hidden_errors[i];
+      const ArmChain chain = ReadArmChain(task.model.get(), i, kTask);
+      SCOPED_TRACE(a.name);
+      for (int j = 0; j < 2; ++j) EXPECT_NEAR(a.encoder_offset[j], e.jig_error[j], 0.05 * kDeg) << j;
+      for (int j = 0; j < 3; ++j) EXPECT_NEAR(a.ratio_scale[j], 1 + e.cable_ratio_error[j], 1e-3) << j;
+      EXPECT_LT((a.tip_marker - TrueMarkerAsCalibrated(chain, e)).norm(), 0.3e-3);
+      // the sphere's centre carries what one marker cannot show, the mounting's tilt: at most
+      // 3 degrees over the 15 mm from marker to centre
+      EXPECT_LT((a.fingertip - TrueFingertipAsCalibrated(chain, e)).norm(), 1.0e-3);
+      EXPECT_LT(a.validation_kinematic_rms, 0.5e-3);
+      EXPECT_LT(a.validation_rms, 0.7e-3);  // the mocap's noise, 0.3 mm a coordinate, is 0.52 mm in 3-D
+      EXPECT_GT(a.nominal_validation_rms, 2 * a.validation_rms);
+      EXPECT_TRUE(a.warnings.empty()) << a.warnings.front();
+      EXPECT_GT(a.validation_observations, 1000);
+      // the standard deviations are small and not zero where fitted
+      EXPECT_GT(a.encoder_offset_std[0], 0);
+      EXPECT_LT(a.encoder_offset_std[0], 0.05 * kDeg);
+    }
+  }
+}
+
+TEST(KinematicCalibration, TheFingertipErrorFromTheTruthIsUnderHalfAMillimetre) {
+  // the fitted kinematics against the world's true marker, noise-free, over the validation part
+  const Task task = LoadTask(kTask);
+  CalibrationRunSettings settings;
+  settings.phantom.seed = 9;
+  settings.mocap.seed = 9;
+  const CalibrationRun run = RecordCalibrationRun(task, task.world_path, settings);
+  const KinematicCalibration c = FitKinematics(task.model.get(), task.path, run.log, Nominal());
+  ModelPtr calibrated = LoadModel(kTask);
+  ApplyToModel(c, calibrated.get(), "fitted");
+  const std::vector<ArmCalibration> decoding = EncoderCalibrations(c, 4, "fitted");
+  for (int i = 0; i < 4; ++i) {
+    const ArmChain fitted = ReadArmChain(calibrated.get(), i, kTask);
+    const ArmChain nominal = ReadArmChain(task.model.get(), i, kTask);
+    const HiddenErrors& e = run.hidden_errors[i];
+    const ArmCalibration truth = TrueCalibration(PlatformCalibration(i), e, PhantomJigPose());
+    double sum = 0, worst = 0;
+    int n = 0;
+    const double validation_start = run.log.end_time - 0.2 * (run.log.end_time - run.log.sweep_start);
+    for (const EncoderSample& sample : run.log.encoders[i]) {
+      if (sample.time < validation_start) continue;
+      // the true marker: the true angles (up to a count) through the mounted fingertip
+      const JointArray p_true = CountsToAngles(sample.counts, truth);
+      const JointArray p_fit = CountsToAngles(sample.counts, decoding[i]);
+      const JointArray t_true = ToModelJoints(p_true), t_fit = ToModelJoints(p_fit);
+      const double angle = e.tip_rotation.norm();
+      const Eigen::Matrix3d mount = Eigen::AngleAxisd(angle, e.tip_rotation / angle).toRotationMatrix();
+      const Eigen::Vector3d true_marker = nominal.tip + e.tip_offset + mount * (nominal.tip_marker - nominal.tip);
+      const Eigen::Vector3d seen = ShinPointInWorld<double>(nominal, {}, t_true.data(), true_marker);
+      const Eigen::Vector3d predicted = ShinPointInWorld<double>(fitted, {}, t_fit.data(), fitted.tip_marker);
+      const double error = (seen - predicted).norm();
+      sum += error * error, worst = std::max(worst, error), ++n;
+    }
+    ASSERT_GT(n, 5000);
+    EXPECT_LT(std::sqrt(sum / n), 0.5e-3) << i;
+    EXPECT_LT(worst, 1.0e-3) << i;
+  }
+}
+
+TEST(KinematicCalibration, BadRunsAreRefusedOrWarnedAbout) {
+  const Task task = LoadTask(kTask);
+  const auto error_of = [&](const CalibrationRunSettings& s) -> std::string {
+    const CalibrationRun run = RecordCalibrationRun(task, task.world_path, s);
+    try {
+      FitKinematics(task.model.get(), task.path, run.log, Nominal());
+    } catch (const InputError& e) {
+      return e.what();
+    }
+    return "";
+  };
+  CalibrationRunSettings short_run;
+  short_run.exploration.duration = 8;
+  std::string e = error_of(short_run);
+  EXPECT_NE(e.find("duration: the run's sweep lasted"), std::string::npos) << e;
+
+  CalibrationRunSettings occluded;
+  occluded.exploration.duration = 20;
+  occluded.occlusions.push_back({0, 100, "arm2_tip_marker"});
+  e = error_of(occluded);
+  EXPECT_NE(e.find("arm2_tip_marker: labeled in 0 of"), std::string::npos) << e;
+
+  // a yaw that does not move: its ratio cannot be found, and the calibration says so
+  CalibrationRunSettings still;
+  still.exploration.duration = 20;
+  still.exploration.yaw_amplitude = 0;
+  const CalibrationRun run = RecordCalibrationRun(task, task.world_path, still);
+  const KinematicCalibration c = FitKinematics(task.model.get(), task.path, run.log, Nominal());
+  for (const ArmKinematicCalibration& a : c.arms) {
+    ASSERT_FALSE(a.warnings.empty());
+    EXPECT_NE(a.warnings.front().find(a.name + " yaw: moved"), std::string::npos) << a.warnings.front();
+    EXPECT_NE(a.warnings.front().find("ratio_scale is held at 1"), std::string::npos);
+    EXPECT_EQ(a.ratio_scale[0], 1.0);
+    EXPECT_EQ(a.ratio_scale_std[0], 0.0);
+  }
+}
+
+}  // namespace
+}  // namespace dexmpc
