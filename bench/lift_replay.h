@@ -10,9 +10,14 @@
 
 #include <string>
 
+#include "dexmpc/experiments/robot_plant.h"
 #include "dexmpc/task/task.h"
 
 namespace dexmpc {
+
+// The benchmarks' plant: the world without its hidden kinematic errors (an exactly calibrated
+// robot), as the reference recording was made.
+RobotPlantSettings CalibratedRobot();
 
 // Runs that lift-drop on the task's world and writes the planner's states to path.
 void RecordLiftStates(const Task& task, const std::string& path);

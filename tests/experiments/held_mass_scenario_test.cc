@@ -29,6 +29,7 @@ LiftRun Lift(bool identify) {
   IlqgPlanner planner(task, ReadIlqgSettings(task.model.get(), task.path), 2);
   Agent agent(&planner, AgentSettings{});
   RobotPlantSettings plant_settings;
+  plant_settings.phantom.random_hidden_errors = false;  // the figures of an exactly calibrated robot
   plant_settings.world.object_mass = kWorldMass;
   plant_settings.estimator.identify_mass = identify;
   RobotPlant plant(task, task.world_path, plant_settings);

@@ -11,10 +11,17 @@ namespace {
 
 const std::string kLift = std::string(DEXMPC_SOURCE_DIR) + "/models/phantom_lift/task.xml";
 
+// The plant of an exactly calibrated robot (the world's hidden kinematic errors off).
+RobotPlantSettings Calibrated() {
+  RobotPlantSettings settings;
+  settings.phantom.random_hidden_errors = false;
+  return settings;
+}
+
 std::vector<RunSample> RunWorld(const Task& task, double duration, int threads = 2) {
   IlqgPlanner planner(task, ReadIlqgSettings(task.model.get(), task.path), threads);
   Agent agent(&planner, AgentSettings{});
-  RobotPlant plant(task, task.world_path, RobotPlantSettings{});
+  RobotPlant plant(task, task.world_path, Calibrated());
   ClosedLoopSettings settings;
   settings.duration = duration;
   ClosedLoop loop(task, &plant, &agent, settings);
@@ -24,7 +31,7 @@ std::vector<RunSample> RunWorld(const Task& task, double duration, int threads =
 
 TEST(RobotPlant, ObservesTheArmsThroughTheEncoders) {
   const Task task = LoadTask(kLift);
-  RobotPlant plant(task, task.world_path, RobotPlantSettings{});
+  RobotPlant plant(task, task.world_path, Calibrated());
   PlannerState state;
   state.Allocate(task.model.get());
   plant.Observe(&state);
@@ -80,7 +87,7 @@ TEST(RobotPlant, FeedsThePlannedContactTorquesForward) {
   force[thigh] = -0.02;
   JointArray torque[2];
   for (int with = 0; with < 2; ++with) {
-    RobotPlantSettings settings;
+    RobotPlantSettings settings = Calibrated();
     settings.contact_feedforward = with;
     RobotPlant plant(task, task.world_path, settings);
     PlannerState state;
@@ -97,7 +104,7 @@ TEST(RobotPlant, FeedsThePlannedContactTorquesForward) {
 
 TEST(RobotPlant, PlannerSeesTheEstimateNotTheWorld) {
   const Task task = LoadTask(kLift);
-  RobotPlant plant(task, task.world_path, RobotPlantSettings{});
+  RobotPlant plant(task, task.world_path, Calibrated());
   PlannerState state;
   state.Allocate(task.model.get());
   for (int i = 0; i < 200; ++i) plant.Step(nullptr);  // 0.2 s: the mocap has delivered frames

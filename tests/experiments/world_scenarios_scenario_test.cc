@@ -18,7 +18,15 @@ namespace {
 
 const std::string kLift = std::string(DEXMPC_SOURCE_DIR) + "/models/phantom_lift/task.xml";
 
-ScenarioResult RunOnWorld(const std::string& name, const RobotPlantSettings& plant_settings = {}) {
+// The controller's figures on an exactly calibrated robot: the world's hidden kinematic errors off
+// (calibration has its own closed-loop test, calibrated_loop_scenario_test.cc).
+RobotPlantSettings Calibrated() {
+  RobotPlantSettings settings;
+  settings.phantom.random_hidden_errors = false;
+  return settings;
+}
+
+ScenarioResult RunOnWorld(const std::string& name, const RobotPlantSettings& plant_settings = Calibrated()) {
   const Task task = LoadTask(kLift);
   std::unique_ptr<Scenario> scenario = MakeScenario(name);
   IlqgPlanner planner(task, ReadIlqgSettings(task.model.get(), task.path), 2);
@@ -76,7 +84,7 @@ void ExpectPushFigures(const ScenarioResult& r) {
 
 // Issue 4's loop: the arms from the encoders, the object's and bases' true poses.
 RobotPlantSettings TrueObjectPose() {
-  RobotPlantSettings settings;
+  RobotPlantSettings settings = Calibrated();
   settings.estimate = false;
   return settings;
 }

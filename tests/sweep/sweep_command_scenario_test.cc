@@ -46,7 +46,7 @@ class SweepCommandTest : public ::testing::Test {
     spec_ = (root_ / "small.toml").string();
     // three short runs: a large planner latency keeps them quick (not a test of control)
     std::ofstream(spec_) << "experiment = \"lift-drop\"\nruns = 3\nseed = 40\ntimeout_s = 600\n"
-                            "args = [\"--threads\", \"1\", \"--latency\", \"0.05\"]\n"
+                            "args = [\"--threads\", \"1\", \"--latency\", \"0.05\", \"--hidden-errors\", \"none\"]\n"
                             "[parameters]\nobject_mass_kg = [0.15, 0.3]\nmocap_noise_mm = [0, 0.5]\n";
   }
   fs::path root_;
