@@ -9,17 +9,11 @@
 
 namespace dexmpc {
 
-RobotPlantSettings CalibratedRobot() {
-  RobotPlantSettings settings;
-  settings.phantom.random_hidden_errors = false;
-  return settings;
-}
-
 void RecordLiftStates(const Task& task, const std::string& path) {
   IlqgPlanner planner(task, ReadIlqgSettings(task.model.get(), task.path), 1);
   RecordingPlanner recorder(&planner);
   Agent agent(&recorder, AgentSettings{});
-  RobotPlant plant(task, task.world_path, CalibratedRobot());  // seed 1, estimated state
+  RobotPlant plant(task, task.world_path, ExactlyCalibratedRobot());  // seed 1, estimated state
   std::unique_ptr<Scenario> scenario = MakeScenario("lift-drop");
   ClosedLoopSettings settings;
   settings.duration = scenario->duration();

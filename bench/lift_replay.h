@@ -4,20 +4,16 @@
 //
 // bench/reference/lift_states.csv (format: planners/state_recording.h) is a lockstep `lift-drop`
 // on the world model with `dexmpc experiment`'s defaults (estimated state, noise seed 1, 20 ms
-// latency): one row per planner update, every 20 ms of the 12 s script. Tests read it too, as a
-// set of real grasp states.
+// latency) on a robot without hidden kinematic errors (ExactlyCalibratedRobot): one row per
+// planner update, every 20 ms of the 12 s script. Tests read it too, as a set of real grasp
+// states.
 #pragma once
 
 #include <string>
 
-#include "dexmpc/experiments/robot_plant.h"
 #include "dexmpc/task/task.h"
 
 namespace dexmpc {
-
-// The benchmarks' plant: the world without its hidden kinematic errors (an exactly calibrated
-// robot), as the reference recording was made.
-RobotPlantSettings CalibratedRobot();
 
 // Runs that lift-drop on the task's world and writes the planner's states to path.
 void RecordLiftStates(const Task& task, const std::string& path);

@@ -222,7 +222,7 @@ void BM_RealTimeLoop(benchmark::State& bench) {
     AgentSettings agent_settings;
     agent_settings.mode = AgentMode::kRealTime;
     Agent agent(&planner, agent_settings);
-    RobotPlant plant(f.task, f.task.world_path, CalibratedRobot());
+    RobotPlant plant(f.task, f.task.world_path, ExactlyCalibratedRobot());
     ClosedLoopSettings settings;
     settings.duration = 5;
     ClosedLoop loop(f.task, &plant, &agent, settings);

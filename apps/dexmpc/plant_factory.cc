@@ -1,5 +1,7 @@
 #include "apps/dexmpc/plant_factory.h"
 
+#include <cstdio>
+
 #include "dexmpc/calibration/arm_chain.h"
 #include "dexmpc/calibration/kinematic_calibration.h"
 #include "dexmpc/core/error.h"
@@ -94,6 +96,12 @@ std::unique_ptr<Plant> MakePlant(const Task& task, const PlantOptions& o) {
   settings.phantom.random_hidden_errors = o.hidden_errors == "default";
   if (const std::string file = CalibrationFile(task, o); !file.empty()) {
     settings.encoder_calibration = EncoderCalibrations(ReadKinematicCalibration(file), CountArms(task.model.get()), file);
+  } else if (settings.phantom.random_hidden_errors) {
+    std::fprintf(stderr,
+                 "dexmpc: warning: the world's arms carry hidden kinematic errors (seed %u) and no calibration is "
+                 "loaded: run `dexmpc calibrate kinematics --seed %u --out FILE` and pass --calibration FILE "
+                 "(or --hidden-errors none)\n",
+                 o.seed, o.seed);
   }
   return std::make_unique<RobotPlant>(task, o.world.empty() ? task.world_path : o.world, settings);
 }

@@ -1,17 +1,12 @@
 // The closed loop on the world with its default hidden kinematic errors: calibrated, lift-drop
 // and track come within 1.2x of their figures on a robot without the errors (the same seed, so
 // the same noise); uncalibrated, lift-drop drops the object.
-#include <cstdlib>
-#include <memory>
-
 #include <gtest/gtest.h>
 
 #include "dexmpc/calibration/arm_chain.h"
 #include "dexmpc/calibration/kinematic_fit.h"
 #include "dexmpc/experiments/calibration_run.h"
-#include "dexmpc/experiments/robot_plant.h"
-#include "dexmpc/experiments/scenario.h"
-#include "dexmpc/planners/ilqg/ilqg_planner.h"
+#include "../common/world_loop.h"
 
 namespace dexmpc {
 namespace {
@@ -32,25 +27,7 @@ ScenarioResult RunExperiment(const std::string& name, const std::string& calibra
     ApplyToModel(c, task.model.get(), "fitted");
     plant_settings.encoder_calibration = EncoderCalibrations(c, CountArms(task.model.get()), "fitted");
   }
-  std::unique_ptr<Scenario> scenario = MakeScenario(name);
-  IlqgPlanner planner(task, ReadIlqgSettings(task.model.get(), task.path), 2);
-  Agent agent(&planner, AgentSettings{});
-  RobotPlant plant(task, task.world_path, plant_settings);
-  ClosedLoopSettings settings;
-  settings.duration = scenario->duration();
-  ClosedLoop loop(task, &plant, &agent, settings);
-  loop.Run([&](double t, ClosedLoop& l) { scenario->Script(t, l); });
-  return scenario->Summarize(loop);
-}
-
-double Figure(const ScenarioResult& r, const std::string& key) {
-  const std::string quoted = "\"" + key + "\": ";
-  const size_t at = r.json.find(quoted);
-  if (at == std::string::npos) {
-    ADD_FAILURE() << key << " missing from " << r.json;
-    return NAN;
-  }
-  return std::strtod(r.json.c_str() + at + quoted.size(), nullptr);
+  return RunScenarioOnWorld(task, name, plant_settings);
 }
 
 TEST(CalibratedLoop, LiftDropHoldsAsWithoutTheErrors) {

@@ -28,8 +28,7 @@ LiftRun Lift(bool identify) {
   std::unique_ptr<Scenario> scenario = MakeScenario("lift-drop");
   IlqgPlanner planner(task, ReadIlqgSettings(task.model.get(), task.path), 2);
   Agent agent(&planner, AgentSettings{});
-  RobotPlantSettings plant_settings;
-  plant_settings.phantom.random_hidden_errors = false;  // the figures of an exactly calibrated robot
+  RobotPlantSettings plant_settings = ExactlyCalibratedRobot();
   plant_settings.world.object_mass = kWorldMass;
   plant_settings.estimator.identify_mass = identify;
   RobotPlant plant(task, task.world_path, plant_settings);

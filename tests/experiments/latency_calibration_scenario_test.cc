@@ -19,8 +19,7 @@ double FoundLatency(double latency) {
   {
     IlqgPlanner planner(task, ReadIlqgSettings(task.model.get(), task.path), 2);
     Agent agent(&planner, AgentSettings{});
-    RobotPlantSettings settings;
-    settings.phantom.random_hidden_errors = false;
+    RobotPlantSettings settings = ExactlyCalibratedRobot();
     settings.mocap.latency = latency;
     settings.latency_log = log;
     RobotPlant plant(task, task.world_path, settings);

@@ -11,17 +11,10 @@ namespace {
 
 const std::string kLift = std::string(DEXMPC_SOURCE_DIR) + "/models/phantom_lift/task.xml";
 
-// The plant of an exactly calibrated robot (the world's hidden kinematic errors off).
-RobotPlantSettings Calibrated() {
-  RobotPlantSettings settings;
-  settings.phantom.random_hidden_errors = false;
-  return settings;
-}
-
 std::vector<RunSample> RunWorld(const Task& task, double duration, int threads = 2) {
   IlqgPlanner planner(task, ReadIlqgSettings(task.model.get(), task.path), threads);
   Agent agent(&planner, AgentSettings{});
-  RobotPlant plant(task, task.world_path, Calibrated());
+  RobotPlant plant(task, task.world_path, ExactlyCalibratedRobot());
   ClosedLoopSettings settings;
   settings.duration = duration;
   ClosedLoop loop(task, &plant, &agent, settings);
@@ -31,7 +24,7 @@ std::vector<RunSample> RunWorld(const Task& task, double duration, int threads =
 
 TEST(RobotPlant, ObservesTheArmsThroughTheEncoders) {
   const Task task = LoadTask(kLift);
-  RobotPlant plant(task, task.world_path, Calibrated());
+  RobotPlant plant(task, task.world_path, ExactlyCalibratedRobot());
   PlannerState state;
   state.Allocate(task.model.get());
   plant.Observe(&state);
@@ -87,7 +80,7 @@ TEST(RobotPlant, FeedsThePlannedContactTorquesForward) {
   force[thigh] = -0.02;
   JointArray torque[2];
   for (int with = 0; with < 2; ++with) {
-    RobotPlantSettings settings = Calibrated();
+    RobotPlantSettings settings = ExactlyCalibratedRobot();
     settings.contact_feedforward = with;
     RobotPlant plant(task, task.world_path, settings);
     PlannerState state;
@@ -104,7 +97,7 @@ TEST(RobotPlant, FeedsThePlannedContactTorquesForward) {
 
 TEST(RobotPlant, PlannerSeesTheEstimateNotTheWorld) {
   const Task task = LoadTask(kLift);
-  RobotPlant plant(task, task.world_path, Calibrated());
+  RobotPlant plant(task, task.world_path, ExactlyCalibratedRobot());
   PlannerState state;
   state.Allocate(task.model.get());
   for (int i = 0; i < 200; ++i) plant.Step(nullptr);  // 0.2 s: the mocap has delivered frames

@@ -9,9 +9,7 @@
 
 #include <gtest/gtest.h>
 
-#include "dexmpc/experiments/robot_plant.h"
-#include "dexmpc/experiments/scenario.h"
-#include "dexmpc/planners/ilqg/ilqg_planner.h"
+#include "../common/world_loop.h"
 
 namespace dexmpc {
 namespace {
@@ -20,34 +18,8 @@ const std::string kLift = std::string(DEXMPC_SOURCE_DIR) + "/models/phantom_lift
 
 // The controller's figures on an exactly calibrated robot: the world's hidden kinematic errors off
 // (calibration has its own closed-loop test, calibrated_loop_scenario_test.cc).
-RobotPlantSettings Calibrated() {
-  RobotPlantSettings settings;
-  settings.phantom.random_hidden_errors = false;
-  return settings;
-}
-
-ScenarioResult RunOnWorld(const std::string& name, const RobotPlantSettings& plant_settings = Calibrated()) {
-  const Task task = LoadTask(kLift);
-  std::unique_ptr<Scenario> scenario = MakeScenario(name);
-  IlqgPlanner planner(task, ReadIlqgSettings(task.model.get(), task.path), 2);
-  Agent agent(&planner, AgentSettings{});  // lockstep, 20 ms latency
-  RobotPlant plant(task, task.world_path, plant_settings);
-  ClosedLoopSettings settings;
-  settings.duration = scenario->duration();
-  ClosedLoop loop(task, &plant, &agent, settings);
-  loop.Run([&](double t, ClosedLoop& l) { scenario->Script(t, l); });
-  return scenario->Summarize(loop);
-}
-
-// A number of the summary's one-line JSON; fails the test when the key is missing.
-double Figure(const ScenarioResult& r, const std::string& key) {
-  const std::string quoted = "\"" + key + "\": ";
-  const size_t at = r.json.find(quoted);
-  if (at == std::string::npos) {
-    ADD_FAILURE() << key << " missing from " << r.json;
-    return NAN;
-  }
-  return std::strtod(r.json.c_str() + at + quoted.size(), nullptr);
+ScenarioResult RunOnWorld(const std::string& name, const RobotPlantSettings& plant_settings = ExactlyCalibratedRobot()) {
+  return RunScenarioOnWorld(LoadTask(kLift), name, plant_settings);
 }
 
 // The estimate's error against the world's truth over the run: the motion-capture issue's target,
@@ -84,7 +56,7 @@ void ExpectPushFigures(const ScenarioResult& r) {
 
 // Issue 4's loop: the arms from the encoders, the object's and bases' true poses.
 RobotPlantSettings TrueObjectPose() {
-  RobotPlantSettings settings = Calibrated();
+  RobotPlantSettings settings = ExactlyCalibratedRobot();
   settings.estimate = false;
   return settings;
 }

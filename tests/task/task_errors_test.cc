@@ -104,5 +104,18 @@ TEST(TaskErrors, MissingFile) {
   EXPECT_EQ(e.file(), "/nonexistent/task.xml");
 }
 
+TEST(TaskErrors, CalibrationIsResolvedBesideTheTaskAndMustExist) {
+  const std::string cost = R"(<text name="cost:a" data="sensor=pos; norm=quadratic; weight=1"/>)";
+  const std::string path = WriteTask("calibrated", cost, R"(<text name="task:calibration" data="arms.toml"/>)");
+  const std::string beside = (std::filesystem::path(path).parent_path() / "arms.toml").string();
+  std::filesystem::remove(beside);
+  const InputError e = LoadError(path);
+  EXPECT_EQ(e.element(), "<text name=\"task:calibration\">");
+  EXPECT_NE(e.problem().find("arms.toml' does not exist"), std::string::npos) << e.what();
+  std::ofstream(beside) << "version = 1\n";
+  EXPECT_EQ(LoadTask(path).calibration_path, beside);
+  EXPECT_TRUE(LoadTask(WriteTask("uncalibrated", cost)).calibration_path.empty());
+}
+
 }  // namespace
 }  // namespace dexmpc

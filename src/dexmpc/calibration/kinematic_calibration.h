@@ -70,7 +70,8 @@ std::vector<ArmCalibration> EncoderCalibrations(const KinematicCalibration& cali
 
 // Writes the fingertips (geom and site arm{i}_tip, site arm{i}_tip_marker) and the turntables'
 // mounting (body_pos, body_quat of arm{i}_turntable) into a model whose arms are the
-// calibration's, e.g. a task's planning model before a planner copies it. Throws InputError naming
+// calibration's, e.g. a task's planning model before a planner copies it. Once, to a model as
+// loaded: the mounting is taken against the model's own. Throws InputError naming
 // `path` (the calibration file) when an arm of either is missing from the other.
 void ApplyToModel(const KinematicCalibration& calibration, mjModel* m, const std::string& path);
 

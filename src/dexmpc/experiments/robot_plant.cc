@@ -46,6 +46,12 @@ StateEstimatorSettings EstimatorSettings(const RobotPlantSettings& s) {
 
 }  // namespace
 
+RobotPlantSettings ExactlyCalibratedRobot() {
+  RobotPlantSettings settings;
+  settings.phantom.random_hidden_errors = false;
+  return settings;
+}
+
 RobotPlant::RobotPlant(const Task& task, const std::string& world_path, const RobotPlantSettings& settings)
     : planning_(task.model.get()),
       world_(world_path, settings.world),

@@ -40,6 +40,10 @@ struct RobotPlantSettings {
   std::string latency_log;
 };
 
+// The settings of a robot without hidden kinematic errors, as if exactly calibrated: for tests and
+// benchmarks of the controller that must not depend on calibration.
+RobotPlantSettings ExactlyCalibratedRobot();
+
 class RobotPlant : public Plant {
  public:
   // world_path: the world model (e.g. the task's task:world). Throws InputError when the world

@@ -23,8 +23,8 @@
 // waits for wall-clock time. No allocation after construction.
 #pragma once
 
-#include <cmath>
 #include <cstdint>
+#include <numbers>
 #include <random>
 #include <vector>
 
@@ -56,10 +56,10 @@ struct HiddenErrors {
 // Bounds of drawn hidden errors: encoder errors uniform in [-bound, bound] per joint; the tip's
 // offset and rotation with a uniform direction and a length uniform in [0, bound].
 struct HiddenErrorBounds {
-  double jig_error = 2.0 * M_PI / 180;     // rad
-  double cable_ratio_error = 0.02;         // relative
-  double tip_offset = 0.003;               // m
-  double tip_rotation = 3.0 * M_PI / 180;  // rad
+  double jig_error = 2.0 * std::numbers::pi / 180;     // rad
+  double cable_ratio_error = 0.02;                      // relative
+  double tip_offset = 0.003;                            // m
+  double tip_rotation = 3.0 * std::numbers::pi / 180;  // rad
 };
 
 HiddenErrors RandomHiddenErrors(std::mt19937* rng, const HiddenErrorBounds& bounds);

@@ -1,0 +1,42 @@
+// An experiment on the world model through the robot plant, for the closed-loop tests: the
+// scenario's script and summary, the task's planner on two threads, lockstep at 20 ms latency.
+#pragma once
+
+#include <cmath>
+#include <cstdlib>
+#include <memory>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "dexmpc/experiments/robot_plant.h"
+#include "dexmpc/experiments/scenario.h"
+#include "dexmpc/planners/ilqg/ilqg_planner.h"
+
+namespace dexmpc {
+
+inline ScenarioResult RunScenarioOnWorld(const Task& task, const std::string& name,
+                                         const RobotPlantSettings& plant_settings) {
+  std::unique_ptr<Scenario> scenario = MakeScenario(name);
+  IlqgPlanner planner(task, ReadIlqgSettings(task.model.get(), task.path), 2);
+  Agent agent(&planner, AgentSettings{});
+  RobotPlant plant(task, task.world_path, plant_settings);
+  ClosedLoopSettings settings;
+  settings.duration = scenario->duration();
+  ClosedLoop loop(task, &plant, &agent, settings);
+  loop.Run([&](double t, ClosedLoop& l) { scenario->Script(t, l); });
+  return scenario->Summarize(loop);
+}
+
+// A number of the summary's one-line JSON; fails the test when the key is missing.
+inline double Figure(const ScenarioResult& r, const std::string& key) {
+  const std::string quoted = "\"" + key + "\": ";
+  const size_t at = r.json.find(quoted);
+  if (at == std::string::npos) {
+    ADD_FAILURE() << key << " missing from " << r.json;
+    return NAN;
+  }
+  return std::strtod(r.json.c_str() + at + quoted.size(), nullptr);
+}
+
+}  // namespace dexmpc
