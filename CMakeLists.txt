@@ -33,6 +33,8 @@ find_package(GTest QUIET)
 find_package(benchmark QUIET)
 find_package(tomlplusplus REQUIRED)   # sweep specs (Debian's libtomlplusplus-dev)
 find_package(nlohmann_json REQUIRED)  # run summaries (Debian's nlohmann-json3-dev)
+find_package(ZLIB REQUIRED)           # the wire protocol's CRC-32 (Debian's zlib1g-dev)
+find_path(ASIO_INCLUDE_DIR asio.hpp REQUIRED)  # standalone Asio, header-only (Debian's libasio-dev)
 
 # One static library per part of the data flow, from the files of its folder:
 # src/dexmpc/<area>/**.cc -> dexmpc_<area>.
@@ -64,6 +66,10 @@ dexmpc_area(estimation dexmpc_robot dexmpc_sensors dexmpc_task)
 dexmpc_area(calibration dexmpc_estimation Ceres::ceres tomlplusplus::tomlplusplus)
 dexmpc_area(render dexmpc_planners glfw OpenGL::GL)
 dexmpc_area(experiments dexmpc_agent dexmpc_estimation dexmpc_calibration dexmpc_world dexmpc_render)
+# the processes' wire protocol and UDP transport (no MuJoCo: the fuzz target builds it alone)
+dexmpc_area(net ZLIB::ZLIB Threads::Threads)
+target_include_directories(dexmpc_net SYSTEM PUBLIC ${ASIO_INCLUDE_DIR})
+target_compile_definitions(dexmpc_net PUBLIC ASIO_STANDALONE ASIO_NO_DEPRECATED)
 # margin sweeps: specs, job lists, the gathered table (runs experiments as separate processes)
 dexmpc_area(sweep dexmpc_core tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
 
@@ -121,6 +127,21 @@ if(DEXMPC_TESTS AND GTest_FOUND AND DEXMPC_SYSTEM_PYTHON AND DEXMPC_SANITIZE STR
            COMMAND ${DEXMPC_SYSTEM_PYTHON} -B -m unittest discover -s ${PROJECT_SOURCE_DIR}/tests/report -p "test_*.py" -v
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   set_tests_properties(report_test PROPERTIES LABELS unit ENVIRONMENT MPLBACKEND=Agg TIMEOUT 300)
+endif()
+
+# The libFuzzer target of the wire decoder (fuzz/decode_fuzzer.cc): a clang build of its own.
+option(DEXMPC_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
+if(DEXMPC_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "DEXMPC_FUZZ needs clang: -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang")
+  endif()
+  target_compile_options(dexmpc_net PRIVATE -fsanitize=fuzzer-no-link,address,undefined)
+  add_executable(decode_fuzzer ${PROJECT_SOURCE_DIR}/fuzz/decode_fuzzer.cc)
+  target_link_libraries(decode_fuzzer PRIVATE dexmpc_net)
+  target_compile_options(decode_fuzzer PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_link_options(decode_fuzzer PRIVATE -fsanitize=fuzzer,address,undefined)
+  enable_testing()
+  add_test(NAME decode_fuzzer COMMAND decode_fuzzer -runs=1000000 -max_len=5000 -seed=1)
 endif()
 
 option(DEXMPC_BENCHMARKS "Build the benchmarks" ON)

@@ -13,6 +13,8 @@ packages=(
   python3 python3-matplotlib   # plots (Debian's python3, /usr/bin/python3)
   libtomlplusplus-dev nlohmann-json3-dev   # sweep specs (TOML), run summaries (JSON)
   parallel                     # GNU parallel: the sweeps' job engine
+  libasio-dev zlib1g-dev       # the processes' UDP transport (standalone Asio), CRC-32
+  clang libfuzzer-14-dev       # the wire decoder's libFuzzer target
 )
 
 missing=()

@@ -2,7 +2,8 @@
 # The test command: installs what it needs, builds and runs every test.
 #   1. release build: all tests, the closed-loop scenarios included;
 #   2. ASan + UBSan build: the unit tests;
-#   3. TSan build: the threading tests (names ending in _thread_test).
+#   3. TSan build: the threading tests (names ending in _thread_test);
+#   4. clang libFuzzer build: a million inputs at the wire decoder (fuzz/decode_fuzzer.cc).
 # Tests that open a window or render run under xvfb-run (a virtual X display).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -29,3 +30,9 @@ mapfile -t thread_tests < <(ninja -C build/tsan -t targets all | grep -o '^[a-z0
 cmake --build build/tsan -j "$jobs" --target "${thread_tests[@]}"
 TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1" \
   ctest --test-dir build/tsan --output-on-failure -L thread --timeout 1500
+
+echo "== libFuzzer build: the wire decoder"
+cmake -S . -B build/fuzz -G Ninja -DCMAKE_BUILD_TYPE=Release -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
+  -DDEXMPC_FUZZ=ON -DDEXMPC_TESTS=OFF -DDEXMPC_BENCHMARKS=OFF
+cmake --build build/fuzz --target decode_fuzzer
+ctest --test-dir build/fuzz --output-on-failure --timeout 600

@@ -1,0 +1,174 @@
+// The messages the processes exchange over UDP, and their one wire layout (docs/protocol.md has
+// every byte offset).
+//
+// A datagram is a 32-byte header and one payload, little-endian, no padding:
+//
+//   offset size  field
+//        0    4  magic "DXMP"
+//        4    2  protocol version (kProtocolVersion)
+//        6    2  message type (MessageType)
+//        8    2  sender id
+//       10    2  session: drawn by the sender at start-up; a new session restarts its sequence
+//       12    4  sequence number (per sender, +1 per datagram sent)
+//       16    8  the sender's monotonic clock when sent (s, IEEE-754 double)
+//       24    4  payload length (bytes)
+//       28    4  CRC-32 (zlib's) of bytes 0-27 and the payload
+//
+// Decode accepts a datagram only when every check passes (DecodeStatus says which failed) and
+// every number in it is finite; nothing is allocated and no input crashes it.
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <string_view>
+#include <variant>
+
+namespace dexmpc::net {
+
+inline constexpr uint32_t kMagic = 0x504D5844;  // "DXMP" in little-endian byte order
+inline constexpr uint16_t kProtocolVersion = 1;
+inline constexpr size_t kHeaderSize = 32;
+
+// The largest counts a payload may carry.
+inline constexpr int kMaxArmsPerMessage = 8;
+inline constexpr int kMaxPolicyKnots = 64;
+inline constexpr int kMaxMocapPoints = 64;
+inline constexpr int kMaxStateSize = 64;  // nq and nv each
+inline constexpr int kMaxEventText = 256;
+
+enum class MessageType : uint16_t {
+  kEncoderSamples = 1,   // robot driver -> hub
+  kMotorCommand = 2,     // a torque command for one arm (diagnostics, external controllers)
+  kSetpoint = 3,         // one PD setpoint of one arm
+  kPolicySetpoints = 4,  // control -> driver: a plan's setpoints of one arm over its horizon
+  kMocapFrame = 5,       // mocap -> hub: unlabeled points
+  kEstimatedState = 6,   // hub -> control
+  kHeartbeat = 7,        // every process, to everyone it talks to
+  kEvent = 8,            // a coded event with a short text
+};
+
+// ---- payloads ----
+
+struct ArmEncoderSample {
+  uint16_t arm = 0;
+  std::array<int32_t, 3> counts{};  // Phantom joints
+  double time = 0;                  // the driver's clock (s)
+};
+struct EncoderSamples {
+  int count = 0;
+  std::array<ArmEncoderSample, kMaxArmsPerMessage> arms{};
+};
+
+struct MotorCommand {
+  uint16_t arm = 0;
+  double time = 0;
+  std::array<double, 3> torque{};  // N m, Phantom joints
+};
+
+struct JointSetpoint {
+  std::array<double, 3> position{}, velocity{}, torque{};  // model joints: rad, rad/s, N m
+};
+
+struct Setpoint {
+  uint16_t arm = 0;
+  double time = 0;  // the time it is for (sender's clock)
+  JointSetpoint value;
+};
+
+// A plan's setpoints for one arm at start_time + k knot_dt, k = 0 .. knots - 1.
+struct PolicySetpoints {
+  uint16_t arm = 0;
+  int knots = 0;
+  double start_time = 0;
+  double knot_dt = 0;  // > 0
+  std::array<JointSetpoint, kMaxPolicyKnots> knot{};
+};
+
+struct MocapPoints {
+  double capture_time = 0;
+  uint32_t frame_number = 0;
+  int count = 0;
+  std::array<std::array<double, 3>, kMaxMocapPoints> points{};  // m, world frame
+};
+
+struct EstimatedState {
+  double time = 0;
+  double object_mass = 0;  // kg; 0: the model's
+  uint32_t flags = 0;      // bit 0: the estimate is valid; bit 1: the fingertip fusion is active
+  int nq = 0, nv = 0;
+  std::array<double, kMaxStateSize> qpos{}, qvel{};
+};
+
+struct Heartbeat {
+  uint32_t status = 0;  // 0: running; other values are the sender's own
+};
+
+struct Event {
+  uint32_t code = 0;
+  int length = 0;
+  std::array<char, kMaxEventText> text{};
+
+  std::string_view view() const { return {text.data(), static_cast<size_t>(length)}; }
+};
+
+using Payload = std::variant<EncoderSamples, MotorCommand, Setpoint, PolicySetpoints, MocapPoints, EstimatedState,
+                             Heartbeat, Event>;
+
+MessageType TypeOf(const Payload& payload);
+
+struct Header {
+  MessageType type = MessageType::kHeartbeat;
+  uint16_t sender = 0;
+  uint16_t session = 0;
+  uint32_t sequence = 0;
+  double timestamp = 0;
+  uint32_t payload_length = 0;
+};
+
+// The payload sizes of the fixed layouts, and of the variable ones for a count.
+inline constexpr size_t kEncoderSamplesFixedSize = 8, kArmEncoderSampleSize = 24;
+inline constexpr size_t kMotorCommandSize = 40;
+inline constexpr size_t kJointSetpointSize = 72;
+inline constexpr size_t kSetpointSize = 16 + kJointSetpointSize;
+inline constexpr size_t kPolicySetpointsFixedSize = 24;
+inline constexpr size_t kMocapPointsFixedSize = 16, kMocapPointSize = 24;
+inline constexpr size_t kEstimatedStateFixedSize = 24;
+inline constexpr size_t kHeartbeatSize = 8;
+inline constexpr size_t kEventFixedSize = 8;
+static_assert(kHeaderSize == 4 + 2 + 2 + 2 + 2 + 4 + 8 + 4 + 4);
+static_assert(kArmEncoderSampleSize == 2 + 2 + 3 * 4 + 8);
+static_assert(kMotorCommandSize == 2 + 2 + 4 + 8 + 3 * 8);
+static_assert(kJointSetpointSize == 9 * 8);
+static_assert(kPolicySetpointsFixedSize == 2 + 2 + 4 + 8 + 8);
+static_assert(kMocapPointsFixedSize == 8 + 4 + 4 && kMocapPointSize == 3 * 8);
+static_assert(kEstimatedStateFixedSize == 8 + 8 + 2 + 2 + 4);
+// The largest datagram: a policy of kMaxPolicyKnots knots.
+inline constexpr size_t kMaxDatagramSize = kHeaderSize + kPolicySetpointsFixedSize + kMaxPolicyKnots * kJointSetpointSize;
+static_assert(kMaxDatagramSize == 4664);
+
+// Writes the datagram of a header (its type and payload_length are set from the payload) and a
+// payload into buffer; returns its size, or 0 when the buffer is too small or the payload's
+// counts are out of range.
+size_t Encode(const Header& header, const Payload& payload, std::span<uint8_t> buffer);
+
+enum class DecodeStatus : uint8_t {
+  kOk = 0,
+  kTooShort,     // shorter than the header
+  kBadMagic,
+  kBadVersion,
+  kBadLength,    // the header's payload length is not what arrived
+  kBadChecksum,
+  kUnknownType,
+  kBadPayload,   // the payload's size does not match its type and counts, or a count is too large
+  kNonFinite,    // a number in it is NaN or infinite
+};
+inline constexpr int kDecodeStatusCount = 9;
+std::string_view DecodeStatusName(DecodeStatus status);
+
+// Checks and reads a datagram. On kOk both outputs are set; otherwise *header is set as far as it
+// was read and *payload is unchanged.
+DecodeStatus Decode(std::span<const uint8_t> datagram, Header* header, Payload* payload);
+
+}  // namespace dexmpc::net
