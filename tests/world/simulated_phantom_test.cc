@@ -179,6 +179,28 @@ TEST(SimulatedPhantom, RandomHiddenErrorsAreSeededAndBounded) {
   EXPECT_NE(a.hidden_errors(0).jig_error, a.hidden_errors(1).jig_error);
 }
 
+TEST(SimulatedPhantom, ZeroingOnTheJigMakesTheNominalReadingTheJigPose) {
+  SimulatedPhantomSettings settings = NoHiddenErrors();
+  HiddenErrors e;
+  e.jig_error = {0.02, -0.015, 0.01};
+  e.cable_ratio_error = {0.01, 0.01, -0.02};
+  settings.hidden_errors.assign(4, e);
+  Rig rig(settings);
+  const JointArray jig = {0.1, 0.5, 1.4};
+  ASSERT_TRUE(rig.robot.ZeroEncoders(1, jig));
+  // the hand put the arm on its jig, off by the hidden jig error
+  const JointArray truth = ToPhantomJoints(rig.world.ArmPositions(1));
+  rig.robot.Sense();
+  EncoderSample sample;
+  ASSERT_TRUE(rig.robot.ReadEncoders(1, &sample));
+  const JointArray read = CountsToAngles(sample.counts, rig.robot.nominal_calibration(1));
+  for (int j = 0; j < 3; ++j) {
+    EXPECT_NEAR(truth[j], jig[j] + e.jig_error[j], 1e-12) << j;
+    EXPECT_NEAR(read[j], jig[j], 1.01 / rig.robot.nominal_calibration(1)[j].CountsPerRadian()) << j;
+  }
+  EXPECT_EQ(rig.world.ArmVelocities(1), (JointArray{0, 0, 0}));
+}
+
 TEST(SimulatedPhantom, HiddenErrorsAreOnByDefaultAndMountTheFingertipsOnTheWorld) {
   SimulatedWorld world(kWorld);
   const WorldArm& arm = world.arm(2);

@@ -33,19 +33,34 @@ bool ExplorationRecorder::Tick() {
       trajectories_.emplace_back(ReadArmChain(planning_, i, ""), start[i], settings_);
     }
     started_ = true;
+    start_time_ = now;
     log_.start_time = now;
     log_.sweep_start = now + trajectories_.front().sweep_start();
   }
-  const double t = now - log_.start_time;
+  const double t = now - start_time_;
+  if (!zeroed_ && t >= settings_.to_jig + 0.5 * settings_.hold) {
+    // what was recorded before counted from another zero: the log starts here
+    for (int i = 0; i < arms; ++i) {
+      robot_->ZeroEncoders(i, PhantomJigPose());
+      controller_.arm(i).Reset();  // the reading jumped
+      log_.encoders[i].clear();
+    }
+    log_.frames.clear();
+    log_.start_time = zero_time_ = now;
+    zeroed_ = true;
+  }
   for (int i = 0; i < arms; ++i) {
     EncoderSample sample;
-    if (robot_->ReadEncoders(i, &sample) && (log_.encoders[i].empty() || sample.time > log_.encoders[i].back().time)) {
+    const double newest = log_.encoders[i].empty() ? zero_time_ : log_.encoders[i].back().time;
+    if (robot_->ReadEncoders(i, &sample) && zeroed_ && sample.time > newest) {
       log_.encoders[i].push_back(sample);
     }
     trajectories_[i].Target(t, &targets_[i].position, &targets_[i].velocity);
   }
   controller_.Step(robot_, targets_);
-  while (mocap_->Poll(now, &frame_)) log_.frames.push_back(frame_);
+  while (mocap_->Poll(now, &frame_)) {
+    if (zeroed_) log_.frames.push_back(frame_);
+  }
   log_.end_time = now;
   return t < settings_.duration;
 }

@@ -18,7 +18,7 @@ namespace dexmpc {
 struct ExplorationLog {
   std::vector<std::vector<EncoderSample>> encoders;  // per arm, in time order
   std::vector<MocapFrame> frames;                    // in order of arrival
-  double start_time = 0;   // robot time of the first tick (s)
+  double start_time = 0;   // robot time the encoders were zeroed on the jig: the log's start (s)
   double sweep_start = 0;  // robot time at which the sweeps began (s)
   double end_time = 0;     // robot time of the last tick (s)
 };
@@ -31,8 +31,9 @@ class ExplorationRecorder {
                       const ExplorationSettings& settings = {});
 
   // One robot tick at robot->time(): reads and keeps the encoders, sends each arm's PD command
-  // towards its target, keeps the frames that arrived. False once the exploration is over (the
-  // arms are then held at the trajectory's end).
+  // towards its target, keeps the frames that arrived; halfway through the hold at the jig pose
+  // it zeroes every arm's encoders there (Robot::ZeroEncoders: the arm is put on its jig). False
+  // once the exploration is over (the arms are then held at the trajectory's end).
   bool Tick();
 
   const ExplorationLog& log() const { return log_; }
@@ -48,6 +49,9 @@ class ExplorationRecorder {
   MocapFrame frame_;
   ExplorationLog log_;
   bool started_ = false;
+  bool zeroed_ = false;
+  double start_time_ = 0;  // robot time of the first tick
+  double zero_time_ = 0;   // robot time the encoders were zeroed
 };
 
 }  // namespace dexmpc

@@ -42,6 +42,12 @@ class Robot {
   // the times.
   virtual bool ReadEncoders(int arm, EncoderSample* out) = 0;
 
+  // The arm is held at `angles` (Phantom joints, rad), by hand on its jig: the driver resets the
+  // arm's encoder counters so that the nominal calibration reads `angles` there from the next
+  // sample on (as the Phantom's own reset does). False when it cannot. A kinematic calibration
+  // holds until the encoders are zeroed again.
+  virtual bool ZeroEncoders(int arm, const JointArray& angles) = 0;
+
   // Replaces the arm's command. The driver applies the newest command until a newer one arrives;
   // when the newest is older than the driver's watchdog timeout it ignores it and damps the arm to
   // rest. Commands with a non-finite torque are rejected (the previous one stays in force).

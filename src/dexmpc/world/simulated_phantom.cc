@@ -91,6 +91,15 @@ bool SimulatedPhantom::ReadEncoders(int arm, EncoderSample* out) {
   return true;
 }
 
+bool SimulatedPhantom::ZeroEncoders(int i, const JointArray& angles) {
+  ArmState& arm = arms_.at(i);
+  JointArray held;
+  for (int j = 0; j < kArmJoints; ++j) held[j] = angles[j] + arm.hidden.jig_error[j];
+  world_->SetArmState(i, ToModelJoints(held), {0, 0, 0});
+  arm.true_calibration = TrueCalibration(arm.nominal, arm.hidden, angles);
+  return true;
+}
+
 void SimulatedPhantom::SendCommand(int arm, const MotorCommand& command) {
   ArmState& state = arms_.at(arm);
   for (double tau : command.torque) {
