@@ -40,6 +40,8 @@ std::vector<Payload> Examples() {
   state.nv = 18;
   for (int i = 0; i < 19; ++i) state.qpos[i] = 0.1 * i - 0.5;
   for (int i = 0; i < 18; ++i) state.qvel[i] = -0.3 * i;
+  state.nmocap = 5;
+  for (int b = 0; b < 5; ++b) state.mocap[b] = {0.1 * b, 0.2, 0, 1, 0, 0, 0};
   Heartbeat heartbeat{7};
   Event event;
   event.code = 42;

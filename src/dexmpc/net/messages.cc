@@ -75,9 +75,15 @@ void WritePayload(ByteWriter* w, const EstimatedState& p) {
   w->F64(p.object_mass);
   w->U16(static_cast<uint16_t>(p.nq));
   w->U16(static_cast<uint16_t>(p.nv));
+  w->U16(static_cast<uint16_t>(p.nmocap));
+  w->U16(0);
   w->U32(p.flags);
+  w->U32(0);
   for (int i = 0; i < p.nq; ++i) w->F64(p.qpos[i]);
   for (int i = 0; i < p.nv; ++i) w->F64(p.qvel[i]);
+  for (int b = 0; b < p.nmocap; ++b) {
+    for (double x : p.mocap[b]) w->F64(x);
+  }
 }
 void WritePayload(ByteWriter* w, const Heartbeat& p) {
   w->U32(p.status);
@@ -95,7 +101,8 @@ bool CountsInRange(const Payload& payload) {
     bool operator()(const PolicySetpoints& p) const { return p.knots >= 0 && p.knots <= kMaxPolicyKnots; }
     bool operator()(const MocapPoints& p) const { return p.count >= 0 && p.count <= kMaxMocapPoints; }
     bool operator()(const EstimatedState& p) const {
-      return p.nq >= 0 && p.nq <= kMaxStateSize && p.nv >= 0 && p.nv <= kMaxStateSize;
+      return p.nq >= 0 && p.nq <= kMaxStateSize && p.nv >= 0 && p.nv <= kMaxStateSize && p.nmocap >= 0 &&
+             p.nmocap <= kMaxMocapBodies;
     }
     bool operator()(const Event& p) const { return p.length >= 0 && p.length <= kMaxEventText; }
     bool operator()(const MotorCommand&) const { return true; }
@@ -185,16 +192,23 @@ DecodeStatus ReadPayload(ByteReader* r, size_t size, EstimatedState* p) {
   if (size < kEstimatedStateFixedSize) return DecodeStatus::kBadPayload;
   p->time = r->F64();
   p->object_mass = r->F64();
-  const uint16_t nq = r->U16(), nv = r->U16();
+  const uint16_t nq = r->U16(), nv = r->U16(), nmocap = r->U16();
+  if (!Reserved(r, 2)) return DecodeStatus::kBadPayload;
   p->flags = r->U32();
-  if (nq > kMaxStateSize || nv > kMaxStateSize || size != kEstimatedStateFixedSize + 8 * (nq + nv)) {
+  if (!Reserved(r, 4)) return DecodeStatus::kBadPayload;
+  if (nq > kMaxStateSize || nv > kMaxStateSize || nmocap > kMaxMocapBodies ||
+      size != kEstimatedStateFixedSize + 8 * (nq + nv) + kMocapPoseSize * nmocap) {
     return DecodeStatus::kBadPayload;
   }
   p->nq = nq;
   p->nv = nv;
+  p->nmocap = nmocap;
   bool finite = std::isfinite(p->time) && std::isfinite(p->object_mass);
   for (int i = 0; i < nq; ++i) finite &= std::isfinite(p->qpos[i] = r->F64());
   for (int i = 0; i < nv; ++i) finite &= std::isfinite(p->qvel[i] = r->F64());
+  for (int b = 0; b < nmocap; ++b) {
+    for (double& x : p->mocap[b]) finite &= std::isfinite(x = r->F64());
+  }
   return finite ? DecodeStatus::kOk : DecodeStatus::kNonFinite;
 }
 DecodeStatus ReadPayload(ByteReader* r, size_t size, Heartbeat* p) {

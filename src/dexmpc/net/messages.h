@@ -36,6 +36,7 @@ inline constexpr int kMaxArmsPerMessage = 8;
 inline constexpr int kMaxPolicyKnots = 64;
 inline constexpr int kMaxMocapPoints = 64;
 inline constexpr int kMaxStateSize = 64;  // nq and nv each
+inline constexpr int kMaxMocapBodies = 16;
 inline constexpr int kMaxEventText = 256;
 
 enum class MessageType : uint16_t {
@@ -97,8 +98,9 @@ struct EstimatedState {
   double time = 0;
   double object_mass = 0;  // kg; 0: the model's
   uint32_t flags = 0;      // bit 0: the estimate is valid; bit 1: the fingertip fusion is active
-  int nq = 0, nv = 0;
+  int nq = 0, nv = 0, nmocap = 0;
   std::array<double, kMaxStateSize> qpos{}, qvel{};
+  std::array<std::array<double, 7>, kMaxMocapBodies> mocap{};  // per mocap body: x y z, qw qx qy qz
 };
 
 struct Heartbeat {
@@ -134,7 +136,7 @@ inline constexpr size_t kJointSetpointSize = 72;
 inline constexpr size_t kSetpointSize = 16 + kJointSetpointSize;
 inline constexpr size_t kPolicySetpointsFixedSize = 24;
 inline constexpr size_t kMocapPointsFixedSize = 16, kMocapPointSize = 24;
-inline constexpr size_t kEstimatedStateFixedSize = 24;
+inline constexpr size_t kEstimatedStateFixedSize = 32, kMocapPoseSize = 56;
 inline constexpr size_t kHeartbeatSize = 8;
 inline constexpr size_t kEventFixedSize = 8;
 static_assert(kHeaderSize == 4 + 2 + 2 + 2 + 2 + 4 + 8 + 4 + 4);
@@ -143,10 +145,13 @@ static_assert(kMotorCommandSize == 2 + 2 + 4 + 8 + 3 * 8);
 static_assert(kJointSetpointSize == 9 * 8);
 static_assert(kPolicySetpointsFixedSize == 2 + 2 + 4 + 8 + 8);
 static_assert(kMocapPointsFixedSize == 8 + 4 + 4 && kMocapPointSize == 3 * 8);
-static_assert(kEstimatedStateFixedSize == 8 + 8 + 2 + 2 + 4);
+static_assert(kEstimatedStateFixedSize == 8 + 8 + 2 + 2 + 2 + 2 + 4 + 4 && kMocapPoseSize == 7 * 8);
 // The largest datagram: a policy of kMaxPolicyKnots knots.
 inline constexpr size_t kMaxDatagramSize = kHeaderSize + kPolicySetpointsFixedSize + kMaxPolicyKnots * kJointSetpointSize;
 static_assert(kMaxDatagramSize == 4664);
+static_assert(kHeaderSize + kEstimatedStateFixedSize + 8 * 2 * kMaxStateSize + kMocapPoseSize * kMaxMocapBodies <=
+              kMaxDatagramSize);
+static_assert(kHeaderSize + kMocapPointsFixedSize + kMocapPointSize * kMaxMocapPoints <= kMaxDatagramSize);
 
 // Writes the datagram of a header (its type and payload_length are set from the payload) and a
 // payload into buffer; returns its size, or 0 when the buffer is too small or the payload's
