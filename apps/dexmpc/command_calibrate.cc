@@ -7,7 +7,7 @@
 
 #include "apps/dexmpc/commands.h"
 #include "apps/dexmpc/plant_factory.h"
-#include "dexmpc/calibration/arm_chain.h"
+#include "dexmpc/robot/arm_chain.h"
 #include "dexmpc/calibration/kinematic_fit.h"
 #include "dexmpc/core/timer.h"
 #include "dexmpc/estimation/latency_calibration.h"

@@ -2,7 +2,7 @@
 
 #include <cstdio>
 
-#include "dexmpc/calibration/arm_chain.h"
+#include "dexmpc/robot/arm_chain.h"
 #include "dexmpc/calibration/kinematic_calibration.h"
 #include "dexmpc/core/error.h"
 #include "dexmpc/core/sphere_cylinder_collision.h"

@@ -3,7 +3,7 @@
 
 #include <gtest/gtest.h>
 
-#include "dexmpc/calibration/arm_chain.h"
+#include "dexmpc/robot/arm_chain.h"
 #include "dexmpc/calibration/kinematic_calibration.h"
 #include "dexmpc/core/error.h"
 #include "dexmpc/core/model.h"

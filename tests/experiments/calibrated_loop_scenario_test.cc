@@ -3,7 +3,7 @@
 // the same noise); uncalibrated, lift-drop drops the object.
 #include <gtest/gtest.h>
 
-#include "dexmpc/calibration/arm_chain.h"
+#include "dexmpc/robot/arm_chain.h"
 #include "dexmpc/calibration/kinematic_fit.h"
 #include "dexmpc/experiments/calibration_run.h"
 #include "../common/world_loop.h"

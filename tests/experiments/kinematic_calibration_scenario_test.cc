@@ -6,7 +6,7 @@
 
 #include <gtest/gtest.h>
 
-#include "dexmpc/calibration/arm_chain.h"
+#include "dexmpc/robot/arm_chain.h"
 #include "dexmpc/calibration/kinematic_fit.h"
 #include "dexmpc/core/error.h"
 #include "dexmpc/experiments/calibration_run.h"

@@ -14,7 +14,7 @@
 //      every arm on the same path the fingertips stay 90 degrees apart around the platform.
 #pragma once
 
-#include "dexmpc/calibration/arm_chain.h"
+#include "dexmpc/robot/arm_chain.h"
 #include "dexmpc/robot/arm_joints.h"
 
 namespace dexmpc {

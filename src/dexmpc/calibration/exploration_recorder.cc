@@ -2,7 +2,7 @@
 
 #include <stdexcept>
 
-#include "dexmpc/calibration/arm_chain.h"
+#include "dexmpc/robot/arm_chain.h"
 #include "dexmpc/robot/phantom_kinematics.h"
 
 namespace dexmpc {

@@ -8,7 +8,7 @@
 
 #include <toml++/toml.h>
 
-#include "dexmpc/calibration/arm_chain.h"
+#include "dexmpc/robot/arm_chain.h"
 #include "dexmpc/core/error.h"
 #include "dexmpc/core/model.h"
 

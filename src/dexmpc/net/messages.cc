@@ -274,6 +274,12 @@ size_t Encode(const Header& header, const Payload& payload, std::span<uint8_t> b
   return kHeaderSize + body.size();
 }
 
+bool PeekType(std::span<const uint8_t> datagram, MessageType* type) {
+  if (datagram.size() < kHeaderSize) return false;
+  *type = static_cast<MessageType>(datagram[6] | datagram[7] << 8);
+  return true;
+}
+
 DecodeStatus Decode(std::span<const uint8_t> datagram, Header* header, Payload* payload) {
   if (datagram.size() < kHeaderSize) return DecodeStatus::kTooShort;
   ByteReader head(datagram.first(kHeaderSize));

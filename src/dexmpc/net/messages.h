@@ -172,6 +172,10 @@ enum class DecodeStatus : uint8_t {
 inline constexpr int kDecodeStatusCount = 9;
 std::string_view DecodeStatusName(DecodeStatus status);
 
+// The type a datagram says it is (offset 6), unchecked, for routing it to its receiver (which
+// decodes and checks it); false when it is shorter than a header.
+bool PeekType(std::span<const uint8_t> datagram, MessageType* type);
+
 // Checks and reads a datagram. On kOk both outputs are set; otherwise *header is set as far as it
 // was read and *payload is unchanged.
 DecodeStatus Decode(std::span<const uint8_t> datagram, Header* header, Payload* payload);

@@ -1,5 +1,5 @@
 // The kinematic chain of one Phantom arm, read from a model, and its forward kinematics templated
-// on the scalar type (double, or ceres::Jet for automatic derivatives).
+// on the scalar type (double, or ceres::Jet for automatic derivatives, in kinematic calibration).
 //
 // The chain, as the model generator writes it: the base (a mocap body arm{i}_base at its pose in
 // the world) -> arm{i}_turntable (hinge arm{i}_yaw) -> arm{i}_thigh (hinge arm{i}_thigh) ->
@@ -39,6 +39,7 @@ struct ArmChain {
   std::array<ArmChainLink, kArmJoints> link;  // turntable, thigh, shin
   Eigen::Vector3d tip = Eigen::Vector3d::Zero();         // site arm{i}_tip, shin frame
   Eigen::Vector3d tip_marker = Eigen::Vector3d::Zero();  // site arm{i}_tip_marker, shin frame
+  std::array<int, kArmJoints> qpos_adr{}, dof_adr{};     // the joints' addresses in the model
 };
 
 // Reads arm `arm`'s chain from a model (path names the file in errors). Throws InputError naming

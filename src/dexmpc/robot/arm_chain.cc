@@ -1,4 +1,4 @@
-#include "dexmpc/calibration/arm_chain.h"
+#include "dexmpc/robot/arm_chain.h"
 
 #include "dexmpc/core/error.h"
 #include "dexmpc/core/model.h"
@@ -46,6 +46,8 @@ ArmChain ReadArmChain(const mjModel* m, int arm, const std::string& path) {
     link.rot = QuatToMatrix(m->body_quat + 4 * body);
     link.axis = Eigen::Map<const Eigen::Vector3d>(m->jnt_axis + 3 * joint).normalized();
     link.anchor = Eigen::Map<const Eigen::Vector3d>(m->jnt_pos + 3 * joint);
+    chain.qpos_adr[k] = m->jnt_qposadr[joint];
+    chain.dof_adr[k] = m->jnt_dofadr[joint];
     parent = body;
   }
   for (const char* name : {"tip", "tip_marker"}) {

@@ -1,0 +1,47 @@
+#include "dexmpc/distributed/device_robot.h"
+
+#include <algorithm>
+
+namespace dexmpc {
+
+DeviceRobot::DeviceRobot(std::vector<int> arms, net::DatagramSink* sink, int world_peer, uint16_t sender_id,
+                         uint16_t session, double sample_period)
+    : arms_(std::move(arms)), sink_(sink), world_peer_(world_peer), sender_id_(sender_id), session_(session),
+      sample_period_(sample_period), has_sample_(arms_.size(), false), samples_(arms_.size()),
+      buffer_(net::kMaxDatagramSize) {}
+
+void DeviceRobot::Receive(std::span<const uint8_t> datagram, double now) {
+  if (!filter_.Accept(datagram, now, &header_, &payload_)) return;
+  const auto* samples = std::get_if<net::EncoderSamples>(&payload_);
+  if (!samples) return;
+  for (int k = 0; k < samples->count; ++k) {
+    const net::ArmEncoderSample& s = samples->arms[k];
+    const auto it = std::find(arms_.begin(), arms_.end(), s.arm);
+    if (it == arms_.end()) continue;
+    const size_t i = static_cast<size_t>(it - arms_.begin());
+    samples_[i] = {s.time, s.counts};
+    has_sample_[i] = true;
+    time_ = std::max(time_, s.time);
+  }
+}
+
+bool DeviceRobot::ReadEncoders(int arm, EncoderSample* out) {
+  if (!has_sample_.at(arm)) return false;
+  *out = samples_[arm];
+  return true;
+}
+
+void DeviceRobot::SendCommand(int arm, const MotorCommand& command) {
+  net::MotorCommand message;
+  message.arm = static_cast<uint16_t>(arms_.at(arm));
+  message.time = command.time;
+  message.torque = command.torque;
+  net::Header header;
+  header.sender = sender_id_;
+  header.session = session_;
+  header.sequence = sequence_++;
+  header.timestamp = time_;
+  if (const size_t n = net::Encode(header, message, buffer_)) sink_->Send(world_peer_, std::span(buffer_).first(n));
+}
+
+}  // namespace dexmpc

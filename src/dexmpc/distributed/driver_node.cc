@@ -1,0 +1,66 @@
+#include "dexmpc/distributed/driver_node.h"
+
+#include <stdexcept>
+
+#include "dexmpc/distributed/arm_setpoints.h"
+
+namespace dexmpc {
+
+DriverNode::DriverNode(Robot* robot, std::vector<PdSettings> pd, const DriverNodeSettings& settings)
+    : robot_(robot), settings_(settings), filter_(settings.max_age), buffer_(net::kMaxDatagramSize) {
+  if (static_cast<int>(pd.size()) != robot->num_arms() || static_cast<int>(settings.arms.size()) != robot->num_arms() ||
+      robot->num_arms() > net::kMaxArmsPerMessage) {
+    throw std::invalid_argument("DriverNode: one PdSettings and one platform arm per robot arm (at most 8)");
+  }
+  for (const PdSettings& s : pd) arms_.push_back(Arm{PdController(s)});
+}
+
+void DriverNode::Receive(std::span<const uint8_t> datagram, double now) {
+  if (!filter_.Accept(datagram, now, &header_, &payload_)) return;
+  const auto* setpoints = std::get_if<net::PolicySetpoints>(&payload_);
+  if (!setpoints) return;
+  for (size_t i = 0; i < arms_.size(); ++i) {
+    if (settings_.arms[i] != setpoints->arm) continue;
+    Arm& arm = arms_[i];
+    arm.setpoints = *setpoints;
+    arm.has_setpoints = true;
+    arm.received = now;
+    ++status_.setpoints;
+    return;
+  }
+  ++status_.foreign_setpoints;
+}
+
+void DriverNode::Tick(net::DatagramSink* sink) {
+  ++status_.ticks;
+  samples_.count = 0;
+  for (size_t i = 0; i < arms_.size(); ++i) {
+    Arm& arm = arms_[i];
+    EncoderSample sample;
+    if (!robot_->ReadEncoders(static_cast<int>(i), &sample)) continue;
+    arm.damping = !arm.has_setpoints || sample.time - arm.received > settings_.setpoint_timeout;
+    MotorCommand command;
+    if (!arm.damping) {
+      command = arm.pd.Update(sample, SetpointAt(arm.setpoints, sample.time));
+    } else {
+      arm.pd.Update(sample, JointTarget{});  // keeps the velocity estimate current
+      command.time = sample.time;
+      for (int j = 0; j < kArmJoints; ++j) command.torque[j] = -settings_.damping[j] * arm.pd.velocities()[j];
+      ++status_.damped_ticks;
+    }
+    robot_->SendCommand(static_cast<int>(i), command);
+    net::ArmEncoderSample& s = samples_.arms[samples_.count++];
+    s.arm = static_cast<uint16_t>(settings_.arms[i]);
+    s.counts = sample.counts;
+    s.time = sample.time;
+  }
+  if (samples_.count == 0) return;
+  net::Header header;
+  header.sender = settings_.sender_id;
+  header.session = settings_.session;
+  header.sequence = sequence_++;
+  header.timestamp = robot_->time();
+  if (const size_t n = net::Encode(header, samples_, buffer_)) sink->Send(settings_.hub_peer, std::span(buffer_).first(n));
+}
+
+}  // namespace dexmpc

@@ -1,0 +1,92 @@
+#include "dexmpc/distributed/hub_node.h"
+
+#include <cmath>
+#include <stdexcept>
+
+#include "dexmpc/core/state.h"
+
+namespace dexmpc {
+namespace {
+
+StateEstimatorSettings WithoutMassIdentification(StateEstimatorSettings s) {
+  s.identify_mass = false;
+  return s;
+}
+
+}  // namespace
+
+HubNode::HubNode(const mjModel* planning, const HubNodeSettings& settings)
+    : m_(planning), settings_(settings), estimator_(planning, WithoutMassIdentification(settings.estimator)),
+      filter_(settings.max_age), buffer_(net::kMaxDatagramSize) {
+  if (m_->nq > net::kMaxStateSize || m_->nv > net::kMaxStateSize || m_->nmocap > net::kMaxMocapBodies || m_->na > 0) {
+    throw std::invalid_argument("HubNode: the planning model's state does not fit the state message");
+  }
+  frame_.Reserve(net::kMaxMocapPoints);
+  state_.Allocate(m_);
+}
+
+void HubNode::Receive(std::span<const uint8_t> datagram, double now) {
+  if (!filter_.Accept(datagram, now, &header_, &payload_)) return;
+  if (const auto* samples = std::get_if<net::EncoderSamples>(&payload_)) {
+    for (int k = 0; k < samples->count; ++k) {
+      const net::ArmEncoderSample& s = samples->arms[k];
+      if (s.arm >= estimator_.num_arms()) {
+        ++status_.rejected_inputs;
+        continue;
+      }
+      const InputStatus status = estimator_.AddEncoders(s.arm, EncoderSample{s.time, s.counts});
+      status_.rejected_inputs += status != InputStatus::kAccepted;
+      ++status_.encoder_samples;
+    }
+  } else if (const auto* points = std::get_if<net::MocapPoints>(&payload_)) {
+    frame_.capture_time = points->capture_time;
+    frame_.arrival_time = now;
+    frame_.frame_number = static_cast<int>(points->frame_number);
+    frame_.points.clear();
+    for (int i = 0; i < points->count; ++i) {
+      frame_.points.emplace_back(points->points[i][0], points->points[i][1], points->points[i][2]);
+    }
+    status_.rejected_inputs += estimator_.AddMocapFrame(frame_) != InputStatus::kAccepted;
+    ++status_.frames;
+  }
+}
+
+void HubNode::Tick(double now, net::DatagramSink* sink) {
+  const bool ready = estimator_.Estimate(now, &state_);
+  message_.time = state_.time;
+  message_.object_mass = std::isfinite(state_.object_mass) ? state_.object_mass : 0.0;
+  message_.flags = ready ? 1u : 0u;
+  message_.nq = m_->nq;
+  message_.nv = m_->nv;
+  message_.nmocap = m_->nmocap;
+  for (int i = 0; i < m_->nq; ++i) message_.qpos[i] = state_.state[i];
+  for (int i = 0; i < m_->nv; ++i) message_.qvel[i] = state_.state[m_->nq + i];
+  for (int b = 0; b < m_->nmocap; ++b) {
+    for (int k = 0; k < 3; ++k) message_.mocap[b][k] = state_.mocap_pos[3 * b + k];
+    for (int k = 0; k < 4; ++k) message_.mocap[b][3 + k] = state_.mocap_quat[4 * b + k];
+  }
+  net::Header header;
+  header.sender = settings_.sender_id;
+  header.session = settings_.session;
+  header.sequence = sequence_++;
+  header.timestamp = now;
+  if (const size_t n = net::Encode(header, message_, buffer_)) {
+    sink->Send(settings_.control_peer, std::span(buffer_).first(n));
+    ++status_.states;
+  }
+}
+
+bool ToPlannerState(const mjModel* m, const net::EstimatedState& message, PlannerState* state) {
+  if (message.nq != m->nq || message.nv != m->nv || message.nmocap != m->nmocap || m->na > 0) return false;
+  state->time = message.time;
+  for (int i = 0; i < m->nq; ++i) state->state[i] = message.qpos[i];
+  for (int i = 0; i < m->nv; ++i) state->state[m->nq + i] = message.qvel[i];
+  for (int b = 0; b < m->nmocap; ++b) {
+    for (int k = 0; k < 3; ++k) state->mocap_pos[3 * b + k] = message.mocap[b][k];
+    for (int k = 0; k < 4; ++k) state->mocap_quat[4 * b + k] = message.mocap[b][3 + k];
+  }
+  state->object_mass = message.object_mass > 0 ? message.object_mass : NAN;
+  return true;
+}
+
+}  // namespace dexmpc

@@ -1,0 +1,66 @@
+// The estimation hub's process loop (`dexmpc hub`), without its sockets: it fuses the drivers'
+// encoder streams and the motion capture's frames (estimation/state_estimator.h) and sends the
+// state to the control process at its own rate.
+//
+// A frame's arrival time is when the hub received it (its clock). The held object's mass is not
+// identified here: the drivers do not report their applied torques over the network yet.
+#pragma once
+
+#include <span>
+#include <vector>
+
+#include <mujoco/mujoco.h>
+
+#include "dexmpc/estimation/state_estimator.h"
+#include "dexmpc/net/datagram_sink.h"
+#include "dexmpc/net/receive_filter.h"
+
+namespace dexmpc {
+
+struct HubNodeSettings {
+  StateEstimatorSettings estimator;
+  int control_peer = 4;  // where the state goes
+  uint16_t sender_id = 4, session = 1;
+  double max_age = 0.1;  // the receive filter's (s)
+};
+
+struct HubNodeStatus {
+  uint64_t encoder_samples = 0, frames = 0, states = 0;
+  uint64_t rejected_inputs = 0;  // inputs the estimator refused (InputStatus not ok)
+};
+
+class HubNode {
+ public:
+  // planning: the planning model (must outlive the node). Throws like StateEstimator.
+  HubNode(const mjModel* planning, const HubNodeSettings& settings = {});
+
+  // A datagram from a driver (encoder samples) or the mocap (a frame), received at `now`.
+  void Receive(std::span<const uint8_t> datagram, double now);
+
+  // Estimates the state at `now` and sends it (flag bit 0: the estimate is ready).
+  void Tick(double now, net::DatagramSink* sink);
+
+  const StateEstimator& estimator() const { return estimator_; }
+  const HubNodeStatus& status() const { return status_; }
+  const net::ReceiveCounters& counters() const { return filter_.counters(); }
+
+ private:
+  const mjModel* m_;
+  HubNodeSettings settings_;
+  StateEstimator estimator_;
+  net::ReceiveFilter filter_;
+  net::Header header_;
+  net::Payload payload_;
+  MocapFrame frame_;
+  PlannerState state_;
+  net::EstimatedState message_;
+  std::vector<uint8_t> buffer_;
+  uint32_t sequence_ = 0;
+  HubNodeStatus status_;
+};
+
+// The planner's state from an estimated-state message (sized by state->Allocate(m)); false when
+// the message's sizes are not the model's.
+bool ToPlannerState(const mjModel* m, const net::EstimatedState& message, PlannerState* state);
+
+}  // namespace dexmpc

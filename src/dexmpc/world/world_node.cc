@@ -1,0 +1,75 @@
+#include "dexmpc/world/world_node.h"
+
+#include <stdexcept>
+
+namespace dexmpc {
+
+WorldNode::WorldNode(SimulatedWorld* world, SimulatedPhantom* phantom, SimulatedMocap* mocap,
+                     const WorldNodeSettings& settings)
+    : world_(world), phantom_(phantom), mocap_(mocap), settings_(settings), filter_(settings.max_age),
+      buffer_(net::kMaxDatagramSize) {
+  if (settings.drivers.size() != settings.driver_peers.size()) {
+    throw std::invalid_argument("WorldNodeSettings: one peer per driver");
+  }
+  for (const std::vector<int>& arms : settings.drivers) {
+    if (static_cast<int>(arms.size()) > net::kMaxArmsPerMessage) throw std::invalid_argument("WorldNodeSettings: too many arms");
+    for (int arm : arms) {
+      if (arm < 0 || arm >= world->num_arms()) throw std::invalid_argument("WorldNodeSettings: no arm " + std::to_string(arm));
+    }
+  }
+  frame_.Reserve(mocap->max_points());
+}
+
+void WorldNode::Receive(std::span<const uint8_t> datagram, double now) {
+  if (!filter_.Accept(datagram, now, &header_, &payload_)) return;
+  const auto* command = std::get_if<net::MotorCommand>(&payload_);
+  if (!command || command->arm >= phantom_->num_arms()) return;
+  phantom_->SendCommand(command->arm, MotorCommand{command->time, command->torque});
+  ++status_.commands;
+}
+
+net::Header WorldNode::MakeHeader() {
+  net::Header header;
+  header.sender = settings_.sender_id;
+  header.session = settings_.session;
+  header.sequence = Next();
+  header.timestamp = world_->time();
+  return header;
+}
+
+void WorldNode::Step(net::DatagramSink* sink) {
+  phantom_->Sense();
+  EncoderSample sample;
+  if (phantom_->ReadEncoders(0, &sample) && sample.time != last_sample_time_) {
+    last_sample_time_ = sample.time;
+    for (size_t d = 0; d < settings_.drivers.size(); ++d) {
+      samples_.count = 0;
+      for (int arm : settings_.drivers[d]) {
+        if (!phantom_->ReadEncoders(arm, &sample)) continue;
+        samples_.arms[samples_.count++] = {static_cast<uint16_t>(arm), sample.counts, sample.time};
+      }
+      if (const size_t n = net::Encode(MakeHeader(), samples_, buffer_)) {
+        sink->Send(settings_.driver_peers[d], std::span(buffer_).first(n));
+      }
+    }
+  }
+  phantom_->Actuate();
+  world_->Step();
+  ++status_.steps;
+  mocap_->Capture(world_->time());
+  while (mocap_->Poll(world_->time(), &frame_)) {
+    points_.capture_time = frame_.capture_time;
+    points_.frame_number = static_cast<uint32_t>(frame_.frame_number);
+    points_.count = std::min(frame_.num_points(), net::kMaxMocapPoints);
+    status_.truncated_frames += frame_.num_points() > net::kMaxMocapPoints;
+    for (int i = 0; i < points_.count; ++i) {
+      for (int k = 0; k < 3; ++k) points_.points[i][k] = frame_.points[i][k];
+    }
+    if (const size_t n = net::Encode(MakeHeader(), points_, buffer_)) {
+      sink->Send(settings_.mocap_peer, std::span(buffer_).first(n));
+      ++status_.frames;
+    }
+  }
+}
+
+}  // namespace dexmpc

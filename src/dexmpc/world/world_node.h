@@ -1,0 +1,68 @@
+// The simulated world's process loop (`dexmpc world`), without its sockets: it stands in for the
+// Phantom devices and the cameras. Each world step it latches the encoders and sends each
+// driver its arms' samples, takes the drivers' motor commands, steps the world, and sends the
+// motion capture's frames to the mocap process. On real hardware this process does not exist:
+// the drivers talk to their arms and the tracker is the cameras'.
+#pragma once
+
+#include <span>
+#include <vector>
+
+#include "dexmpc/net/datagram_sink.h"
+#include "dexmpc/net/receive_filter.h"
+#include "dexmpc/world/simulated_mocap.h"
+#include "dexmpc/world/simulated_phantom.h"
+#include "dexmpc/world/simulated_world.h"
+
+namespace dexmpc {
+
+struct WorldNodeSettings {
+  std::vector<std::vector<int>> drivers = {{0, 1}, {2, 3}};  // the arms of each driver
+  std::vector<int> driver_peers = {1, 2};                    // where each driver's samples go
+  int mocap_peer = 3;                                        // where the frames go
+  uint16_t sender_id = 0, session = 1;
+  double max_age = 0.1;  // the receive filter's (s)
+};
+
+struct WorldNodeStatus {
+  uint64_t steps = 0, commands = 0, frames = 0;
+  uint64_t truncated_frames = 0;  // frames with more points than a datagram holds
+};
+
+class WorldNode {
+ public:
+  // All three must outlive the node. Throws std::invalid_argument for a driver list and peer
+  // list of different sizes, or an arm the world does not have.
+  WorldNode(SimulatedWorld* world, SimulatedPhantom* phantom, SimulatedMocap* mocap, const WorldNodeSettings& settings);
+
+  // A datagram from a driver (motor commands), received at world time `now`.
+  void Receive(std::span<const uint8_t> datagram, double now);
+
+  // One world step: encoders to the drivers (when a new sample is latched), the newest commands
+  // to the motors, the step, the frames to the mocap process.
+  void Step(net::DatagramSink* sink);
+
+  const WorldNodeStatus& status() const { return status_; }
+  const net::ReceiveCounters& counters() const { return filter_.counters(); }
+
+ private:
+  uint32_t Next() { return sequence_++; }
+  net::Header MakeHeader();
+
+  SimulatedWorld* world_;
+  SimulatedPhantom* phantom_;
+  SimulatedMocap* mocap_;
+  WorldNodeSettings settings_;
+  net::ReceiveFilter filter_;
+  net::Header header_;
+  net::Payload payload_;
+  net::EncoderSamples samples_;
+  net::MocapPoints points_;
+  MocapFrame frame_;
+  std::vector<uint8_t> buffer_;
+  double last_sample_time_ = -1;
+  uint32_t sequence_ = 0;
+  WorldNodeStatus status_;
+};
+
+}  // namespace dexmpc
