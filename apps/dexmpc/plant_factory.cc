@@ -6,14 +6,26 @@
 #include "dexmpc/calibration/kinematic_calibration.h"
 #include "dexmpc/core/error.h"
 #include "dexmpc/core/sphere_cylinder_collision.h"
+#include "dexmpc/experiments/distributed_plant.h"
 #include "dexmpc/experiments/robot_plant.h"
 #include "dexmpc/experiments/torque_plant.h"
 
 namespace dexmpc {
 
 void AddPlantOptions(CLI::App* cmd, PlantOptions* o) {
-  cmd->add_option("--plant", o->plant, "world: the world model through the robot and its PD controller; planning: the planning model as its own world")
-      ->check(CLI::IsMember({"world", "planning"}));
+  cmd->add_option("--plant", o->plant,
+                  "world: the world model through the robot and its PD controller; planning: the planning model as its "
+                  "own world; distributed: the world through the distributed system's nodes, in one process")
+      ->check(CLI::IsMember({"world", "planning", "distributed"}));
+  cmd->add_option("--link-loss", o->network.loss, "--plant distributed: each network link loses this fraction")
+      ->check(CLI::Range(0.0, 1.0));
+  cmd->add_option("--link-jitter", o->network.jitter, "--plant distributed: and delays each datagram by up to this (s)")
+      ->check(CLI::Range(0.0, 0.1));
+  cmd->add_option("--link-duplication", o->network.duplication, "--plant distributed: and duplicates this fraction")
+      ->check(CLI::Range(0.0, 1.0));
+  cmd->add_option("--link-reordering", o->network.reordering,
+                  "--plant distributed: and holds this fraction back 2 ms (reordering)")
+      ->check(CLI::Range(0.0, 1.0));
   cmd->add_option("--pd-gain-scale", o->pd_gain_scale, "scale of the PD gains")->check(CLI::PositiveNumber);
   cmd->add_option("--feedforward", o->feedforward, "fraction of the plan's torques added to the PD torques")
       ->check(CLI::Range(0.0, 1.0));
@@ -103,7 +115,15 @@ std::unique_ptr<Plant> MakePlant(const Task& task, const PlantOptions& o) {
                  "(or --hidden-errors none)\n",
                  o.seed, o.seed);
   }
-  return std::make_unique<RobotPlant>(task, o.world.empty() ? task.world_path : o.world, settings);
+  const std::string world = o.world.empty() ? task.world_path : o.world;
+  if (o.plant == "distributed") {
+    DistributedPlantSettings distributed;
+    distributed.robot = settings;
+    distributed.network = o.network;
+    distributed.network.seed = o.seed;
+    return std::make_unique<DistributedPlant>(task, world, distributed);
+  }
+  return std::make_unique<RobotPlant>(task, world, settings);
 }
 
 }  // namespace dexmpc

@@ -7,6 +7,7 @@
 #include <CLI/CLI.hpp>
 
 #include "dexmpc/estimation/state_estimator.h"
+#include "dexmpc/net/fault_injector.h"
 #include "dexmpc/experiments/plant.h"
 #include "dexmpc/task/task.h"
 #include "dexmpc/world/simulated_mocap.h"
@@ -16,7 +17,10 @@ namespace dexmpc {
 
 struct PlantOptions {
   std::string plant = "world";  // "world": the world model through the robot; "planning": the
-                                // planning model as its own world, controls applied as planned
+                                // planning model as its own world, controls applied as planned;
+                                // "distributed": the world through the distributed system's
+                                // nodes on an in-memory network (experiments/distributed_plant.h)
+  net::FaultSettings network;   // --plant distributed: the faults of its network links
   std::string world;               // world model file (default: the task's)
   unsigned seed = 1;               // seeds every random source of the simulated world
   double pd_gain_scale = 1;        // scales the PD gains of every joint

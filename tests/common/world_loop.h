@@ -1,5 +1,6 @@
-// An experiment on the world model through the robot plant, for the closed-loop tests: the
-// scenario's script and summary, the task's planner on two threads, lockstep at 20 ms latency.
+// An experiment on a plant (the world model through the robot plant, by default), for the
+// closed-loop tests: the scenario's script and summary, the task's planner on two threads,
+// lockstep at 20 ms latency.
 #pragma once
 
 #include <cmath>
@@ -15,17 +16,21 @@
 
 namespace dexmpc {
 
-inline ScenarioResult RunScenarioOnWorld(const Task& task, const std::string& name,
-                                         const RobotPlantSettings& plant_settings) {
+inline ScenarioResult RunScenario(const Task& task, const std::string& name, Plant* plant) {
   std::unique_ptr<Scenario> scenario = MakeScenario(name);
   IlqgPlanner planner(task, ReadIlqgSettings(task.model.get(), task.path), 2);
   Agent agent(&planner, AgentSettings{});
-  RobotPlant plant(task, task.world_path, plant_settings);
   ClosedLoopSettings settings;
   settings.duration = scenario->duration();
-  ClosedLoop loop(task, &plant, &agent, settings);
+  ClosedLoop loop(task, plant, &agent, settings);
   loop.Run([&](double t, ClosedLoop& l) { scenario->Script(t, l); });
   return scenario->Summarize(loop);
+}
+
+inline ScenarioResult RunScenarioOnWorld(const Task& task, const std::string& name,
+                                         const RobotPlantSettings& plant_settings) {
+  RobotPlant plant(task, task.world_path, plant_settings);
+  return RunScenario(task, name, &plant);
 }
 
 // A number of the summary's one-line JSON; fails the test when the key is missing.

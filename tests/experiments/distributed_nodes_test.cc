@@ -10,7 +10,7 @@
 #include "dexmpc/distributed/device_robot.h"
 #include "dexmpc/distributed/driver_node.h"
 #include "dexmpc/distributed/hub_node.h"
-#include "dexmpc/net/fault_injector.h"
+#include "dexmpc/net/memory_bus.h"
 #include "dexmpc/robot/arm_chain.h"
 #include "dexmpc/robot/phantom_kinematics.h"
 #include "dexmpc/task/task.h"
@@ -22,56 +22,23 @@ namespace {
 const std::string kLift = std::string(DEXMPC_SOURCE_DIR) + "/models/phantom_lift/task.xml";
 enum Peer { kWorld = 0, kDriverA = 1, kDriverB = 2, kHub = 3, kControl = 4, kPeers = 5 };
 
-// One fault injector per link (sender, receiver), on the shared clock. The links between the
-// world and the drivers stand for the drivers' own connection to their arms, not the network:
-// they stay perfect.
-class Bus {
- public:
-  explicit Bus(const net::FaultSettings& faults) {
-    for (int from = 0; from < kPeers; ++from) {
-      for (int to = 0; to < kPeers; ++to) {
-        const bool device = (from == kWorld && to != kHub) || to == kWorld;
-        net::FaultSettings f = device ? net::FaultSettings{} : faults;
-        f.seed = faults.seed + kPeers * from + to;
-        f.capacity = 64;
-        links_.emplace_back(f);
-      }
-      ports_.emplace_back(this, from);
-    }
-  }
-  // What peer `from` sends with.
-  net::DatagramSink* port(int from) { return &ports_.at(from); }
-  size_t Pop(int to, std::span<uint8_t> out) {
-    for (int from = 0; from < kPeers; ++from) {
-      if (const size_t n = links_[kPeers * from + to].Pop(now, out)) return n;
-    }
-    return 0;
-  }
-  double now = 0;
-
- private:
-  struct Port : net::DatagramSink {
-    Port(Bus* bus, int from) : bus(bus), from(from) {}
-    void Send(int to, std::span<const uint8_t> datagram) override {
-      bus->links_.at(kPeers * from + to).Push(datagram, bus->now);
-    }
-    Bus* bus;
-    int from;
-  };
-  std::vector<net::FaultInjector> links_;
-  std::vector<Port> ports_;
-};
-
 struct Platform {
   explicit Platform(const net::FaultSettings& faults)
       : task(LoadTask(kLift)), world(task.world_path), phantom(&world, NoErrors()),
-        mocap(world.model(), world.data(), SimulatedMocapSettings{}), bus(faults),
+        mocap(world.model(), world.data(), SimulatedMocapSettings{}), bus(kPeers),
         world_node(&world, &phantom, &mocap, WorldSettings()),
         robot_a({0, 1}, bus.port(kDriverA), kWorld, 1), robot_b({2, 3}, bus.port(kDriverB), kWorld, 2),
         driver_a(&robot_a, {PlatformPdSettings(0), PlatformPdSettings(1)}, DriverSettings({0, 1}, 1)),
         driver_b(&robot_b, {PlatformPdSettings(2), PlatformPdSettings(3)}, DriverSettings({2, 3}, 2)),
         hub(task.model.get(), HubSettings()), buffer(net::kMaxDatagramSize) {
     for (int i = 0; i < 4; ++i) home.push_back(world.ArmPositions(i));
+    // the network's links (not the drivers' links to their arms, through the world)
+    if (faults.any()) {
+      for (auto [from, to] : {std::pair{kControl, kDriverA}, {kControl, kDriverB}, {kDriverA, kHub}, {kDriverB, kHub},
+                              {kWorld, kHub}, {kHub, kControl}}) {
+        bus.SetFaults(from, to, faults);
+      }
+    }
   }
   static SimulatedPhantomSettings NoErrors() {
     SimulatedPhantomSettings s;
@@ -155,7 +122,7 @@ struct Platform {
   SimulatedWorld world;
   SimulatedPhantom phantom;
   SimulatedMocap mocap;
-  Bus bus;
+  net::MemoryBus bus;
   WorldNode world_node;
   DeviceRobot robot_a, robot_b;
   DriverNode driver_a, driver_b;

@@ -37,7 +37,7 @@ net::Header WorldNode::MakeHeader() {
   return header;
 }
 
-void WorldNode::Step(net::DatagramSink* sink) {
+void WorldNode::SendEncoders(net::DatagramSink* sink) {
   phantom_->Sense();
   EncoderSample sample;
   if (phantom_->ReadEncoders(0, &sample) && sample.time != last_sample_time_) {
@@ -53,6 +53,9 @@ void WorldNode::Step(net::DatagramSink* sink) {
       }
     }
   }
+}
+
+void WorldNode::Advance(net::DatagramSink* sink) {
   phantom_->Actuate();
   world_->Step();
   ++status_.steps;

@@ -38,9 +38,15 @@ class WorldNode {
   // A datagram from a driver (motor commands), received at world time `now`.
   void Receive(std::span<const uint8_t> datagram, double now);
 
-  // One world step: encoders to the drivers (when a new sample is latched), the newest commands
-  // to the motors, the step, the frames to the mocap process.
-  void Step(net::DatagramSink* sink);
+  // One world step: SendEncoders, then Advance.
+  void Step(net::DatagramSink* sink) {
+    SendEncoders(sink);
+    Advance(sink);
+  }
+  // Latches the encoders and, when a new sample is due, sends each driver its arms' samples.
+  void SendEncoders(net::DatagramSink* sink);
+  // The newest commands to the motors, the world step, the frames to the mocap process.
+  void Advance(net::DatagramSink* sink);
 
   const WorldNodeStatus& status() const { return status_; }
   const net::ReceiveCounters& counters() const { return filter_.counters(); }

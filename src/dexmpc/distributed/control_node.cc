@@ -1,0 +1,61 @@
+#include "dexmpc/distributed/control_node.h"
+
+#include <stdexcept>
+
+#include "dexmpc/distributed/hub_node.h"
+
+namespace dexmpc {
+
+ControlNode::ControlNode(const mjModel* planning, const ControlNodeSettings& settings)
+    : m_(planning), settings_(settings), filter_(settings.max_age), buffer_(net::kMaxDatagramSize) {
+  const int arms = CountArms(planning);
+  if (static_cast<int>(settings.driver_peers.size()) != arms) {
+    throw std::invalid_argument("ControlNodeSettings: driver_peers must name one peer per arm");
+  }
+  for (int i = 0; i < arms; ++i) chains_.push_back(ReadArmChain(planning, i, ""));
+}
+
+void ControlNode::Receive(std::span<const uint8_t> datagram, double now) {
+  if (!filter_.Accept(datagram, now, &header_, &payload_)) return;
+  const auto* state = std::get_if<net::EstimatedState>(&payload_);
+  if (!state || !(state->flags & 1u)) return;
+  if (state->nq != m_->nq || state->nv != m_->nv || state->nmocap != m_->nmocap) {
+    ++status_.mismatched_states;
+    return;
+  }
+  if (has_state_ && state->time < state_.time) return;
+  state_ = *state;
+  has_state_ = true;
+  ++status_.states;
+}
+
+bool ControlNode::fresh(double now) {
+  const bool fresh = has_state_ && now - state_.time <= settings_.state_timeout;
+  if (was_fresh_ && !fresh) ++status_.stale_periods;
+  was_fresh_ = fresh;
+  return fresh;
+}
+
+bool ControlNode::Observe(PlannerState* state) const {
+  return has_state_ && ToPlannerState(m_, state_, state);
+}
+
+void ControlNode::Publish(const Policy& policy, double now, net::DatagramSink* sink) {
+  if (policy.empty() || (published_ && policy.update() == last_update_) || !fresh(now)) return;
+  for (size_t arm = 0; arm < chains_.size(); ++arm) {
+    if (!MakeArmSetpoints(m_, policy, static_cast<int>(arm), chains_[arm], settings_.feedforward, &setpoints_)) return;
+    net::Header header;
+    header.sender = settings_.sender_id;
+    header.session = settings_.session;
+    header.sequence = sequence_++;
+    header.timestamp = now;
+    if (const size_t n = net::Encode(header, setpoints_, buffer_)) {
+      sink->Send(settings_.driver_peers[arm], std::span(buffer_).first(n));
+    }
+  }
+  published_ = true;
+  last_update_ = policy.update();
+  ++status_.plans;
+}
+
+}  // namespace dexmpc

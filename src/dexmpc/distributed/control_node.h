@@ -1,0 +1,77 @@
+// The control process's network side (`dexmpc control`), without its sockets and its agent: it
+// takes the hub's state and sends each new plan's setpoints to the arms' drivers.
+//
+// The state is fresh while the newest accepted one is at most state_timeout old (its own time
+// against `now`). When it is not, the node sends no setpoints (the drivers then damp the arms
+// after their own timeout) and says so (fresh() turns false, stale_periods counts each start of
+// one); the caller stops planning from it. A new state makes it fresh again.
+#pragma once
+
+#include <span>
+#include <vector>
+
+#include <mujoco/mujoco.h>
+
+#include "dexmpc/distributed/arm_setpoints.h"
+#include "dexmpc/net/datagram_sink.h"
+#include "dexmpc/net/receive_filter.h"
+#include "dexmpc/planners/planner_state.h"
+#include "dexmpc/planners/policy.h"
+#include "dexmpc/robot/arm_chain.h"
+
+namespace dexmpc {
+
+struct ControlNodeSettings {
+  std::vector<int> driver_peers = {1, 1, 2, 2};  // per arm: where its setpoints go
+  FeedforwardSettings feedforward;
+  double state_timeout = 0.02;  // s
+  uint16_t sender_id = 5, session = 1;
+  double max_age = 0.1;         // the receive filter's (s)
+};
+
+struct ControlNodeStatus {
+  uint64_t states = 0;          // accepted
+  uint64_t plans = 0;           // plans whose setpoints were sent
+  uint64_t stale_periods = 0;   // times the state went stale
+  uint64_t mismatched_states = 0;  // states whose sizes are not the model's
+};
+
+class ControlNode {
+ public:
+  // planning: the planning model (must outlive the node). Throws InputError for a model without
+  // the arms' chains, std::invalid_argument for a peer list that is not one per arm.
+  ControlNode(const mjModel* planning, const ControlNodeSettings& settings = {});
+
+  // A datagram from the hub (the estimated state), received at `now`.
+  void Receive(std::span<const uint8_t> datagram, double now);
+
+  // Whether the newest state is fresh at `now` (counts the start of a stale period).
+  bool fresh(double now);
+  bool has_state() const { return has_state_; }
+  // The newest state as the planner's (sized by state->Allocate(planning)); false before one.
+  bool Observe(PlannerState* state) const;
+
+  // Sends the policy's setpoints to the drivers if it is a new plan and the state is fresh.
+  void Publish(const Policy& policy, double now, net::DatagramSink* sink);
+
+  const ControlNodeStatus& status() const { return status_; }
+  const net::ReceiveCounters& counters() const { return filter_.counters(); }
+
+ private:
+  const mjModel* m_;
+  ControlNodeSettings settings_;
+  std::vector<ArmChain> chains_;
+  net::ReceiveFilter filter_;
+  net::Header header_;
+  net::Payload payload_;
+  net::EstimatedState state_;
+  bool has_state_ = false, was_fresh_ = false;
+  bool published_ = false;
+  uint64_t last_update_ = 0;
+  net::PolicySetpoints setpoints_;
+  std::vector<uint8_t> buffer_;
+  uint32_t sequence_ = 0;
+  ControlNodeStatus status_;
+};
+
+}  // namespace dexmpc

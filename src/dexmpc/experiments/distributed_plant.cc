@@ -1,0 +1,163 @@
+#include "dexmpc/experiments/distributed_plant.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "dexmpc/experiments/torque_plant.h"
+
+namespace dexmpc {
+namespace {
+
+constexpr int kArmsPerDriver = 2;
+// the peers on the bus: the world, the drivers 1 .. D, the hub, the control node
+constexpr int kWorld = 0;
+int DriverPeer(int d) { return 1 + d; }
+int NumDrivers(int arms) { return (arms + kArmsPerDriver - 1) / kArmsPerDriver; }
+int HubPeer(int drivers) { return 1 + drivers; }
+int ControlPeer(int drivers) { return 2 + drivers; }
+
+std::vector<int> ArmsOf(int driver, int arms) {
+  std::vector<int> out;
+  for (int a = driver * kArmsPerDriver; a < std::min(arms, (driver + 1) * kArmsPerDriver); ++a) out.push_back(a);
+  return out;
+}
+
+WorldNodeSettings WorldSettings(int arms) {
+  WorldNodeSettings s;
+  s.drivers.clear();
+  s.driver_peers.clear();
+  for (int d = 0; d < NumDrivers(arms); ++d) {
+    s.drivers.push_back(ArmsOf(d, arms));
+    s.driver_peers.push_back(DriverPeer(d));
+  }
+  s.mocap_peer = HubPeer(NumDrivers(arms));  // the cameras' frames, straight to the hub
+  return s;
+}
+
+HubNodeSettings HubSettings(const DistributedPlantSettings& s, int drivers) {
+  HubNodeSettings hub;
+  hub.estimator = s.robot.estimator;
+  // the frames are timed by the tracker's own stamps (its clock is the world's here), which the
+  // network's jitter does not move
+  hub.estimator.mocap_timing = MocapTiming::kCaptureTime;
+  if (!s.robot.encoder_calibration.empty()) hub.estimator.calibration = s.robot.encoder_calibration;
+  hub.control_peer = ControlPeer(drivers);
+  return hub;
+}
+
+ControlNodeSettings ControlSettings(const DistributedPlantSettings& s, int arms) {
+  ControlNodeSettings c;
+  c.driver_peers.clear();
+  for (int a = 0; a < arms; ++a) c.driver_peers.push_back(DriverPeer(a / kArmsPerDriver));
+  c.feedforward = {s.robot.feedforward, s.robot.contact_feedforward};
+  return c;
+}
+
+}  // namespace
+
+DistributedPlant::DistributedPlant(const Task& task, const std::string& world_path, const DistributedPlantSettings& s)
+    : planning_(task.model.get()),
+      world_(world_path, s.robot.world),
+      phantom_(&world_, s.robot.phantom),
+      mocap_(world_.model(), world_.data(), s.robot.mocap),
+      bus_(ControlPeer(NumDrivers(world_.num_arms())) + 1),
+      world_node_(&world_, &phantom_, &mocap_, WorldSettings(world_.num_arms())),
+      hub_(task.model.get(), HubSettings(s, NumDrivers(world_.num_arms()))),
+      control_(task.model.get(), ControlSettings(s, world_.num_arms())),
+      buffer_(net::kMaxDatagramSize),
+      applied_(task.model->nu, 0.0) {
+  const int arms = world_.num_arms(), drivers = NumDrivers(arms);
+  if (!s.robot.encoder_calibration.empty() && static_cast<int>(s.robot.encoder_calibration.size()) != arms) {
+    throw std::invalid_argument("DistributedPlantSettings: encoder_calibration must be empty or one per arm");
+  }
+  for (int d = 0; d < drivers; ++d) {
+    const std::vector<int> mine = ArmsOf(d, arms);
+    std::vector<PdSettings> pd;
+    for (int a : mine) {
+      PdSettings p = PlatformPdSettings(a);
+      for (double& kd : p.kd) kd *= s.robot.pd_gain_scale;
+      p.feedforward_scale = 1;  // the setpoints' torques are the feedforward, composed by control
+      if (!s.robot.encoder_calibration.empty()) p.calibration = s.robot.encoder_calibration[a];
+      pd.push_back(p);
+    }
+    DriverNodeSettings ds;
+    ds.arms = mine;
+    ds.hub_peer = HubPeer(drivers);
+    ds.sender_id = static_cast<uint16_t>(DriverPeer(d));
+    robots_.push_back(std::make_unique<DeviceRobot>(mine, bus_.port(DriverPeer(d)), kWorld,
+                                                    static_cast<uint16_t>(DriverPeer(d)), 1, phantom_.sample_period()));
+    drivers_.push_back(std::make_unique<DriverNode>(robots_.back().get(), pd, ds));
+  }
+  // the network's links take the faults; the drivers' links to their arms stay perfect
+  if (s.network.any()) {
+    for (int d = 0; d < drivers; ++d) {
+      bus_.SetFaults(ControlPeer(drivers), DriverPeer(d), s.network);
+      bus_.SetFaults(DriverPeer(d), HubPeer(drivers), s.network);
+    }
+    bus_.SetFaults(kWorld, HubPeer(drivers), s.network);
+    bus_.SetFaults(HubPeer(drivers), ControlPeer(drivers), s.network);
+  }
+  object_body_ = FindObjectBody(world_.model());
+  target_mocap_ = FindTargetMocap(world_.model());
+  tip_sites_ = FindTipSites(world_.model());
+  // the state at time 0: the encoders through the drivers and the hub to the control node
+  mocap_.Capture(world_.time());
+  bus_.now = world_.time();
+  world_node_.SendEncoders(bus_.port(kWorld));
+  Exchange();
+}
+
+void DistributedPlant::Exchange() {
+  const int drivers = num_drivers();
+  net::MessageType type;
+  for (int d = 0; d < drivers; ++d) {
+    for (size_t n; (n = bus_.Pop(DriverPeer(d), buffer_)) > 0;) {
+      const std::span<const uint8_t> datagram = std::span(buffer_).first(n);
+      if (net::PeekType(datagram, &type) && type == net::MessageType::kEncoderSamples) {
+        robots_[d]->Receive(datagram, bus_.now);
+      } else {
+        drivers_[d]->Receive(datagram, bus_.now);
+      }
+    }
+    drivers_[d]->Tick(bus_.port(DriverPeer(d)));
+  }
+  for (size_t n; (n = bus_.Pop(HubPeer(drivers), buffer_)) > 0;) hub_.Receive(std::span(buffer_).first(n), bus_.now);
+  hub_.Tick(bus_.now, bus_.port(HubPeer(drivers)));
+  for (size_t n; (n = bus_.Pop(ControlPeer(drivers), buffer_)) > 0;) {
+    control_.Receive(std::span(buffer_).first(n), bus_.now);
+  }
+}
+
+void DistributedPlant::Observe(PlannerState* state) { control_.Observe(state); }
+
+void DistributedPlant::Step(const Policy* policy) {
+  bus_.now = world_.time();
+  if (policy && !policy->empty()) {
+    control_.Publish(*policy, bus_.now, bus_.port(ControlPeer(num_drivers())));
+    policy->Action(planning_, bus_.now, nullptr, applied_.data(), nullptr);
+  }
+  for (size_t n; (n = bus_.Pop(kWorld, buffer_)) > 0;) world_node_.Receive(std::span(buffer_).first(n), bus_.now);
+  const int steps = static_cast<int>(std::lround(phantom_.sample_period() / world_.timestep()));
+  for (int i = 0; i < steps; ++i) world_node_.Advance(bus_.port(kWorld));
+  bus_.now = world_.time();
+  world_node_.SendEncoders(bus_.port(kWorld));
+  Exchange();
+}
+
+void DistributedPlant::SetTarget(const double pos[3]) {
+  if (target_mocap_ >= 0) mju_copy3(world_.mutable_data()->mocap_pos + 3 * target_mocap_, pos);
+}
+
+WorldTruth DistributedPlant::Truth() const { return ReadTruth(world_.data(), object_body_, tip_sites_); }
+
+void DistributedPlant::MoveBase(int arm, const double pos[3], const double quat[4]) {
+  world_.MoveBase(arm, Eigen::Vector3d(pos[0], pos[1], pos[2]), Eigen::Quaterniond(quat[0], quat[1], quat[2], quat[3]));
+}
+
+void DistributedPlant::ApplyForce(int body, const double force[3]) {
+  // a push lasting until changed: the scripts end it with a zero force
+  world_.Push(body, Eigen::Vector3d(force[0], force[1], force[2]), Eigen::Vector3d::Zero(), 1e9);
+}
+
+}  // namespace dexmpc

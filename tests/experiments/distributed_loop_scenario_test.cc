@@ -1,0 +1,47 @@
+// The experiments on the distributed system's nodes (experiments/distributed_plant.h), in
+// lockstep: the same figures as in one process over a perfect network, and the object held
+// within a centimetre with 10 % loss and 5 ms jitter on every network link.
+#include <gtest/gtest.h>
+
+#include "../common/world_loop.h"
+#include "dexmpc/experiments/distributed_plant.h"
+
+namespace dexmpc {
+namespace {
+
+const std::string kLift = std::string(DEXMPC_SOURCE_DIR) + "/models/phantom_lift/task.xml";
+
+ScenarioResult RunDistributed(const std::string& name, const net::FaultSettings& network) {
+  const Task task = LoadTask(kLift);
+  DistributedPlantSettings settings;
+  settings.robot = ExactlyCalibratedRobot();
+  settings.network = network;
+  DistributedPlant plant(task, task.world_path, settings);
+  ScenarioResult result = RunScenario(task, name, &plant);
+  // every driver heard most of its setpoints (two arms, 600 plans), nothing was refused
+  for (int d = 0; d < plant.num_drivers(); ++d) EXPECT_GT(plant.driver(d).status().setpoints, 500u);
+  EXPECT_EQ(plant.hub().status().rejected_inputs, 0u);
+  EXPECT_EQ(plant.control().status().mismatched_states, 0u);
+  return result;
+}
+
+TEST(DistributedLoop, LiftDropMeetsItsFiguresOverAPerfectNetwork) {
+  const ScenarioResult r = RunDistributed("lift-drop", {});
+  EXPECT_TRUE(r.passed) << r.json;
+  EXPECT_LT(Figure(r, "hold1_rms_mm"), 5.0) << r.json;
+  EXPECT_LT(Figure(r, "hold2_rms_mm"), 5.0) << r.json;
+  EXPECT_LT(Figure(r, "estimate_position_rms_mm"), 1.0) << r.json;
+}
+
+TEST(DistributedLoop, LiftDropHoldsWithinACentimetreThroughLossAndJitter) {
+  net::FaultSettings network;
+  network.loss = 0.1;
+  network.jitter = 0.005;
+  const ScenarioResult r = RunDistributed("lift-drop", network);
+  EXPECT_NE(r.json.find("\"never_dropped\": true"), std::string::npos) << r.json;
+  EXPECT_LT(Figure(r, "hold1_rms_mm"), 10.0) << r.json;
+  EXPECT_LT(Figure(r, "hold2_rms_mm"), 10.0) << r.json;
+}
+
+}  // namespace
+}  // namespace dexmpc
