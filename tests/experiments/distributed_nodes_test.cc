@@ -144,7 +144,8 @@ void ExpectHoldsAndEstimates(Platform* p) {
   // the hub's state: the arms as the encoders give them, fresh
   ASSERT_EQ(p->state.nq, p->task.model->nq);
   EXPECT_EQ(p->state.flags & 1u, 1u);
-  EXPECT_NEAR(p->state.time, p->world.time(), 0.007);  // up to 5 ms of jitter on the way
+  // the arms' newest samples: two links of up to 5 ms of jitter (drivers -> hub -> control)
+  EXPECT_NEAR(p->state.time, p->world.time(), 0.012);
   for (int i = 0; i < 4; ++i) {
     const ArmChain chain = ReadArmChain(p->task.model.get(), i, kLift);
     const JointArray q = p->world.ArmPositions(i);

@@ -1,5 +1,6 @@
 #include "dexmpc/distributed/hub_node.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -23,6 +24,7 @@ HubNode::HubNode(const mjModel* planning, const HubNodeSettings& settings)
   }
   frame_.Reserve(net::kMaxMocapPoints);
   state_.Allocate(m_);
+  newest_sample_.assign(estimator_.num_arms(), -INFINITY);
 }
 
 void HubNode::Receive(std::span<const uint8_t> datagram, double now) {
@@ -36,6 +38,7 @@ void HubNode::Receive(std::span<const uint8_t> datagram, double now) {
       }
       const InputStatus status = estimator_.AddEncoders(s.arm, EncoderSample{s.time, s.counts});
       status_.rejected_inputs += status != InputStatus::kAccepted;
+      if (status == InputStatus::kAccepted) newest_sample_[s.arm] = std::max(newest_sample_[s.arm], s.time);
       ++status_.encoder_samples;
     }
   } else if (const auto* points = std::get_if<net::MocapPoints>(&payload_)) {
@@ -52,7 +55,10 @@ void HubNode::Receive(std::span<const uint8_t> datagram, double now) {
 }
 
 void HubNode::Tick(double now, net::DatagramSink* sink) {
-  const bool ready = estimator_.Estimate(now, &state_);
+  double time = now;
+  for (double t : newest_sample_) time = std::min(time, t);
+  if (!std::isfinite(time)) time = now;  // an arm without samples yet
+  const bool ready = estimator_.Estimate(time, &state_);
   message_.time = state_.time;
   message_.object_mass = std::isfinite(state_.object_mass) ? state_.object_mass : 0.0;
   message_.flags = ready ? 1u : 0u;

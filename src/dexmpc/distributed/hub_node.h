@@ -2,7 +2,10 @@
 // encoder streams and the motion capture's frames (estimation/state_estimator.h) and sends the
 // state to the control process at its own rate.
 //
-// A frame's arrival time is when the hub received it (its clock). The held object's mass is not
+// A frame's arrival time is when the hub received it (its clock). The state is estimated at the
+// time of the newest encoder samples of every arm (the oldest of the arms' newest), not at the
+// hub's `now`: the arms are then where their encoders say, not extrapolated across the network's
+// delay, and the object's filter is predicted to the same time. The held object's mass is not
 // identified here: the drivers do not report their applied torques over the network yet.
 #pragma once
 
@@ -37,7 +40,8 @@ class HubNode {
   // A datagram from a driver (encoder samples) or the mocap (a frame), received at `now`.
   void Receive(std::span<const uint8_t> datagram, double now);
 
-  // Estimates the state at `now` and sends it (flag bit 0: the estimate is ready).
+  // Estimates the state (at the arms' newest samples, at most `now`) and sends it (flag bit 0:
+  // the estimate is ready).
   void Tick(double now, net::DatagramSink* sink);
 
   const StateEstimator& estimator() const { return estimator_; }
@@ -55,6 +59,7 @@ class HubNode {
   PlannerState state_;
   net::EstimatedState message_;
   std::vector<uint8_t> buffer_;
+  std::vector<double> newest_sample_;  // per arm (-inf: none yet)
   uint32_t sequence_ = 0;
   HubNodeStatus status_;
 };
