@@ -49,6 +49,32 @@ TEST(ReceiveFilter, KeepsNewInOrderFreshDatagramsAndCountsTheRest) {
   EXPECT_EQ(c.dropped(), 5u);
 }
 
+TEST(ReceiveFilter, TwoArmsDatagramsMayOvertakeEachOther) {
+  ReceiveFilter filter;
+  Header h;
+  Payload p;
+  std::vector<uint8_t> buffer(kMaxDatagramSize);
+  const auto setpoints = [&](uint16_t arm, uint32_t sequence) {
+    Header header;
+    header.sender = 5;
+    header.sequence = sequence;
+    header.timestamp = 1.0;
+    PolicySetpoints s;
+    s.arm = arm;
+    s.knots = 1;
+    s.knot_dt = 0.01;
+    return std::vector<uint8_t>(buffer.begin(), buffer.begin() + Encode(header, s, buffer));
+  };
+  EXPECT_TRUE(filter.Accept(setpoints(1, 11), 1.0, &h, &p));  // arm 1's overtook arm 0's
+  EXPECT_TRUE(filter.Accept(setpoints(0, 10), 1.0, &h, &p));
+  EXPECT_FALSE(filter.Accept(setpoints(0, 8), 1.0, &h, &p));   // but within arm 0, order holds
+  EXPECT_FALSE(filter.Accept(setpoints(1, 11), 1.0, &h, &p));
+  EXPECT_EQ(filter.counters().out_of_order, 1u);
+  EXPECT_EQ(filter.counters().duplicate, 1u);
+  EXPECT_EQ(StreamOf(Heartbeat{}), 0);
+  EXPECT_EQ(StreamOf(MotorCommand{.arm = 3}), 4);
+}
+
 TEST(ReceiveFilter, SequenceNumbersWrapAround) {
   ReceiveFilter filter;
   Header h;

@@ -7,7 +7,7 @@
 namespace dexmpc {
 
 ControlNode::ControlNode(const mjModel* planning, const ControlNodeSettings& settings)
-    : m_(planning), settings_(settings), filter_(settings.max_age), buffer_(net::kMaxDatagramSize) {
+    : m_(planning), settings_(settings), filter_(settings.max_age), sender_(settings.sender_id, settings.session) {
   const int arms = CountArms(planning);
   if (static_cast<int>(settings.driver_peers.size()) != arms) {
     throw std::invalid_argument("ControlNodeSettings: driver_peers must name one peer per arm");
@@ -44,14 +44,7 @@ void ControlNode::Publish(const Policy& policy, double now, net::DatagramSink* s
   if (policy.empty() || (published_ && policy.update() == last_update_) || !fresh(now)) return;
   for (size_t arm = 0; arm < chains_.size(); ++arm) {
     if (!MakeArmSetpoints(m_, policy, static_cast<int>(arm), chains_[arm], settings_.feedforward, &setpoints_)) return;
-    net::Header header;
-    header.sender = settings_.sender_id;
-    header.session = settings_.session;
-    header.sequence = sequence_++;
-    header.timestamp = now;
-    if (const size_t n = net::Encode(header, setpoints_, buffer_)) {
-      sink->Send(settings_.driver_peers[arm], std::span(buffer_).first(n));
-    }
+    sender_.Send(sink, settings_.driver_peers[arm], now, setpoints_);
   }
   published_ = true;
   last_update_ = policy.update();

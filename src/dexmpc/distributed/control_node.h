@@ -14,6 +14,7 @@
 
 #include "dexmpc/distributed/arm_setpoints.h"
 #include "dexmpc/net/datagram_sink.h"
+#include "dexmpc/net/message_sender.h"
 #include "dexmpc/net/receive_filter.h"
 #include "dexmpc/planners/planner_state.h"
 #include "dexmpc/planners/policy.h"
@@ -69,8 +70,7 @@ class ControlNode {
   bool published_ = false;
   uint64_t last_update_ = 0;
   net::PolicySetpoints setpoints_;
-  std::vector<uint8_t> buffer_;
-  uint32_t sequence_ = 0;
+  net::MessageSender sender_;
   ControlNodeStatus status_;
 };
 

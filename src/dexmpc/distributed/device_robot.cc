@@ -6,9 +6,8 @@ namespace dexmpc {
 
 DeviceRobot::DeviceRobot(std::vector<int> arms, net::DatagramSink* sink, int world_peer, uint16_t sender_id,
                          uint16_t session, double sample_period)
-    : arms_(std::move(arms)), sink_(sink), world_peer_(world_peer), sender_id_(sender_id), session_(session),
-      sample_period_(sample_period), has_sample_(arms_.size(), false), samples_(arms_.size()),
-      buffer_(net::kMaxDatagramSize) {}
+    : arms_(std::move(arms)), sink_(sink), world_peer_(world_peer), sample_period_(sample_period),
+      has_sample_(arms_.size(), false), samples_(arms_.size()), sender_(sender_id, session) {}
 
 void DeviceRobot::Receive(std::span<const uint8_t> datagram, double now) {
   if (!filter_.Accept(datagram, now, &header_, &payload_)) return;
@@ -36,12 +35,7 @@ void DeviceRobot::SendCommand(int arm, const MotorCommand& command) {
   message.arm = static_cast<uint16_t>(arms_.at(arm));
   message.time = command.time;
   message.torque = command.torque;
-  net::Header header;
-  header.sender = sender_id_;
-  header.session = session_;
-  header.sequence = sequence_++;
-  header.timestamp = time_;
-  if (const size_t n = net::Encode(header, message, buffer_)) sink_->Send(world_peer_, std::span(buffer_).first(n));
+  sender_.Send(sink_, world_peer_, time_, message);
 }
 
 }  // namespace dexmpc

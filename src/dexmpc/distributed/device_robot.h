@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "dexmpc/net/datagram_sink.h"
+#include "dexmpc/net/message_sender.h"
 #include "dexmpc/net/receive_filter.h"
 #include "dexmpc/robot/robot.h"
 
@@ -34,7 +35,6 @@ class DeviceRobot : public Robot {
   std::vector<int> arms_;
   net::DatagramSink* sink_;
   int world_peer_;
-  uint16_t sender_id_, session_;
   double sample_period_;
   double time_ = 0;
   std::vector<bool> has_sample_;
@@ -42,8 +42,7 @@ class DeviceRobot : public Robot {
   net::ReceiveFilter filter_;
   net::Header header_;
   net::Payload payload_;
-  std::vector<uint8_t> buffer_;
-  uint32_t sequence_ = 0;
+  net::MessageSender sender_;
 };
 
 }  // namespace dexmpc

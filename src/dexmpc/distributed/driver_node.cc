@@ -7,7 +7,7 @@
 namespace dexmpc {
 
 DriverNode::DriverNode(Robot* robot, std::vector<PdSettings> pd, const DriverNodeSettings& settings)
-    : robot_(robot), settings_(settings), filter_(settings.max_age), buffer_(net::kMaxDatagramSize) {
+    : robot_(robot), settings_(settings), filter_(settings.max_age), sender_(settings.sender_id, settings.session) {
   if (static_cast<int>(pd.size()) != robot->num_arms() || static_cast<int>(settings.arms.size()) != robot->num_arms() ||
       robot->num_arms() > net::kMaxArmsPerMessage) {
     throw std::invalid_argument("DriverNode: one PdSettings and one platform arm per robot arm (at most 8)");
@@ -54,13 +54,7 @@ void DriverNode::Tick(net::DatagramSink* sink) {
     s.counts = sample.counts;
     s.time = sample.time;
   }
-  if (samples_.count == 0) return;
-  net::Header header;
-  header.sender = settings_.sender_id;
-  header.session = settings_.session;
-  header.sequence = sequence_++;
-  header.timestamp = robot_->time();
-  if (const size_t n = net::Encode(header, samples_, buffer_)) sink->Send(settings_.hub_peer, std::span(buffer_).first(n));
+  if (samples_.count > 0) sender_.Send(sink, settings_.hub_peer, robot_->time(), samples_);
 }
 
 }  // namespace dexmpc

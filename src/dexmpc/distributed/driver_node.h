@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "dexmpc/net/datagram_sink.h"
+#include "dexmpc/net/message_sender.h"
 #include "dexmpc/net/receive_filter.h"
 #include "dexmpc/robot/pd_controller.h"
 #include "dexmpc/robot/robot.h"
@@ -75,8 +76,7 @@ class DriverNode {
   net::Header header_;
   net::Payload payload_;
   net::EncoderSamples samples_;
-  std::vector<uint8_t> buffer_;
-  uint32_t sequence_ = 0;
+  net::MessageSender sender_;
   DriverNodeStatus status_;
 };
 

@@ -18,7 +18,7 @@ StateEstimatorSettings WithoutMassIdentification(StateEstimatorSettings s) {
 
 HubNode::HubNode(const mjModel* planning, const HubNodeSettings& settings)
     : m_(planning), settings_(settings), estimator_(planning, WithoutMassIdentification(settings.estimator)),
-      filter_(settings.max_age), buffer_(net::kMaxDatagramSize) {
+      filter_(settings.max_age), sender_(settings.sender_id, settings.session) {
   if (m_->nq > net::kMaxStateSize || m_->nv > net::kMaxStateSize || m_->nmocap > net::kMaxMocapBodies || m_->na > 0) {
     throw std::invalid_argument("HubNode: the planning model's state does not fit the state message");
   }
@@ -71,15 +71,7 @@ void HubNode::Tick(double now, net::DatagramSink* sink) {
     for (int k = 0; k < 3; ++k) message_.mocap[b][k] = state_.mocap_pos[3 * b + k];
     for (int k = 0; k < 4; ++k) message_.mocap[b][3 + k] = state_.mocap_quat[4 * b + k];
   }
-  net::Header header;
-  header.sender = settings_.sender_id;
-  header.session = settings_.session;
-  header.sequence = sequence_++;
-  header.timestamp = now;
-  if (const size_t n = net::Encode(header, message_, buffer_)) {
-    sink->Send(settings_.control_peer, std::span(buffer_).first(n));
-    ++status_.states;
-  }
+  status_.states += sender_.Send(sink, settings_.control_peer, now, message_);
 }
 
 bool ToPlannerState(const mjModel* m, const net::EstimatedState& message, PlannerState* state) {

@@ -16,6 +16,7 @@
 
 #include "dexmpc/estimation/state_estimator.h"
 #include "dexmpc/net/datagram_sink.h"
+#include "dexmpc/net/message_sender.h"
 #include "dexmpc/net/receive_filter.h"
 
 namespace dexmpc {
@@ -58,9 +59,8 @@ class HubNode {
   MocapFrame frame_;
   PlannerState state_;
   net::EstimatedState message_;
-  std::vector<uint8_t> buffer_;
+  net::MessageSender sender_;
   std::vector<double> newest_sample_;  // per arm (-inf: none yet)
-  uint32_t sequence_ = 0;
   HubNodeStatus status_;
 };
 

@@ -4,7 +4,6 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "dexmpc/experiments/torque_plant.h"
 
 namespace dexmpc {
 namespace {
@@ -66,7 +65,8 @@ DistributedPlant::DistributedPlant(const Task& task, const std::string& world_pa
       hub_(task.model.get(), HubSettings(s, NumDrivers(world_.num_arms()))),
       control_(task.model.get(), ControlSettings(s, world_.num_arms())),
       buffer_(net::kMaxDatagramSize),
-      applied_(task.model->nu, 0.0) {
+      applied_(task.model->nu, 0.0),
+      access_(&world_) {
   const int arms = world_.num_arms(), drivers = NumDrivers(arms);
   if (!s.robot.encoder_calibration.empty() && static_cast<int>(s.robot.encoder_calibration.size()) != arms) {
     throw std::invalid_argument("DistributedPlantSettings: encoder_calibration must be empty or one per arm");
@@ -98,9 +98,6 @@ DistributedPlant::DistributedPlant(const Task& task, const std::string& world_pa
     bus_.SetFaults(kWorld, HubPeer(drivers), s.network);
     bus_.SetFaults(HubPeer(drivers), ControlPeer(drivers), s.network);
   }
-  object_body_ = FindObjectBody(world_.model());
-  target_mocap_ = FindTargetMocap(world_.model());
-  tip_sites_ = FindTipSites(world_.model());
   // the state at time 0: the encoders through the drivers and the hub to the control node
   mocap_.Capture(world_.time());
   bus_.now = world_.time();
@@ -143,21 +140,6 @@ void DistributedPlant::Step(const Policy* policy) {
   bus_.now = world_.time();
   world_node_.SendEncoders(bus_.port(kWorld));
   Exchange();
-}
-
-void DistributedPlant::SetTarget(const double pos[3]) {
-  if (target_mocap_ >= 0) mju_copy3(world_.mutable_data()->mocap_pos + 3 * target_mocap_, pos);
-}
-
-WorldTruth DistributedPlant::Truth() const { return ReadTruth(world_.data(), object_body_, tip_sites_); }
-
-void DistributedPlant::MoveBase(int arm, const double pos[3], const double quat[4]) {
-  world_.MoveBase(arm, Eigen::Vector3d(pos[0], pos[1], pos[2]), Eigen::Quaterniond(quat[0], quat[1], quat[2], quat[3]));
-}
-
-void DistributedPlant::ApplyForce(int body, const double force[3]) {
-  // a push lasting until changed: the scripts end it with a zero force
-  world_.Push(body, Eigen::Vector3d(force[0], force[1], force[2]), Eigen::Vector3d::Zero(), 1e9);
 }
 
 }  // namespace dexmpc

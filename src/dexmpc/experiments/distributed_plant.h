@@ -22,6 +22,7 @@
 #include "dexmpc/distributed/hub_node.h"
 #include "dexmpc/experiments/plant.h"
 #include "dexmpc/experiments/robot_plant.h"
+#include "dexmpc/experiments/world_access.h"
 #include "dexmpc/net/memory_bus.h"
 #include "dexmpc/task/task.h"
 #include "dexmpc/world/world_node.h"
@@ -45,10 +46,10 @@ class DistributedPlant : public Plant {
   void Observe(PlannerState* state) override;
   void Step(const Policy* policy) override;
   const double* applied_controls() const override { return applied_.data(); }
-  void SetTarget(const double pos[3]) override;
-  WorldTruth Truth() const override;
-  void MoveBase(int arm, const double pos[3], const double quat[4]) override;
-  void ApplyForce(int body, const double force[3]) override;
+  void SetTarget(const double pos[3]) override { access_.SetTarget(pos); }
+  WorldTruth Truth() const override { return access_.Truth(); }
+  void MoveBase(int arm, const double pos[3], const double quat[4]) override { access_.MoveBase(arm, pos, quat); }
+  void ApplyForce(int body, const double force[3]) override { access_.ApplyForce(body, force); }
   bool has_estimator() const override { return true; }
   const mjModel* world_model() const override { return world_.model(); }
   const mjData* world_data() const override { return world_.data(); }
@@ -76,8 +77,7 @@ class DistributedPlant : public Plant {
   ControlNode control_;
   std::vector<uint8_t> buffer_;
   std::vector<double> applied_;
-  int object_body_ = -1, target_mocap_ = -1;
-  std::vector<int> tip_sites_;
+  SimulatedWorldAccess access_;
 };
 
 }  // namespace dexmpc

@@ -59,7 +59,8 @@ RobotPlant::RobotPlant(const Task& task, const std::string& world_path, const Ro
       controller_(MakeController(world_.num_arms(), settings.pd_gain_scale, settings.encoder_calibration)),
       settings_(settings),
       mocap_(world_.model(), world_.data(), MocapSettings(settings)),
-      estimator_(task.model.get(), EstimatorSettings(settings)) {
+      estimator_(task.model.get(), EstimatorSettings(settings)),
+      access_(&world_) {
   const mjModel* m = planning_;
   const int arms = world_.num_arms();
   for (int arm = 0; arm < arms; ++arm) {
@@ -89,9 +90,6 @@ RobotPlant::RobotPlant(const Task& task, const std::string& world_path, const Ro
   plan_qvel_.assign(m->nv, 0.0);
   plan_contact_.assign(m->nv, 0.0);
   applied_.assign(m->nu, 0.0);
-  object_body_ = FindObjectBody(world_.model());
-  target_mocap_ = FindTargetMocap(world_.model());
-  tip_sites_ = FindTipSites(world_.model());
   if (!settings_.latency_log.empty()) {
     latency_recorder_ = std::make_unique<LatencyLogRecorder>(task.model.get(), 0, LatencyLogTime::kArrival,
                                                              controller_.arm(0).settings().calibration);
@@ -222,21 +220,6 @@ void RobotPlant::Step(const Policy* policy) {
   } else {
     ReadArms();
   }
-}
-
-void RobotPlant::SetTarget(const double pos[3]) {
-  if (target_mocap_ >= 0) mju_copy3(world_.mutable_data()->mocap_pos + 3 * target_mocap_, pos);
-}
-
-WorldTruth RobotPlant::Truth() const { return ReadTruth(world_.data(), object_body_, tip_sites_); }
-
-void RobotPlant::MoveBase(int arm, const double pos[3], const double quat[4]) {
-  world_.MoveBase(arm, Eigen::Vector3d(pos[0], pos[1], pos[2]), Eigen::Quaterniond(quat[0], quat[1], quat[2], quat[3]));
-}
-
-void RobotPlant::ApplyForce(int body, const double force[3]) {
-  // a push lasting until changed: the scripts end it with a zero force
-  world_.Push(body, Eigen::Vector3d(force[0], force[1], force[2]), Eigen::Vector3d::Zero(), 1e9);
 }
 
 }  // namespace dexmpc

@@ -13,6 +13,7 @@
 #include "dexmpc/estimation/latency_calibration.h"
 #include "dexmpc/estimation/state_estimator.h"
 #include "dexmpc/experiments/plant.h"
+#include "dexmpc/experiments/world_access.h"
 #include "dexmpc/robot/position_controller.h"
 #include "dexmpc/task/task.h"
 #include "dexmpc/world/simulated_mocap.h"
@@ -56,10 +57,10 @@ class RobotPlant : public Plant {
   void Observe(PlannerState* state) override;
   void Step(const Policy* policy) override;
   const double* applied_controls() const override { return applied_.data(); }
-  void SetTarget(const double pos[3]) override;
-  WorldTruth Truth() const override;
-  void MoveBase(int arm, const double pos[3], const double quat[4]) override;
-  void ApplyForce(int body, const double force[3]) override;
+  void SetTarget(const double pos[3]) override { access_.SetTarget(pos); }
+  WorldTruth Truth() const override { return access_.Truth(); }
+  void MoveBase(int arm, const double pos[3], const double quat[4]) override { access_.MoveBase(arm, pos, quat); }
+  void ApplyForce(int body, const double force[3]) override { access_.ApplyForce(body, force); }
   bool has_estimator() const override { return settings_.estimate; }
   const mjModel* world_model() const override { return world_.model(); }
   const mjData* world_data() const override { return world_.data(); }
@@ -94,8 +95,7 @@ class RobotPlant : public Plant {
   // the arms as the encoders give them (model convention)
   std::vector<JointArray> arm_angles_, arm_velocities_, last_angles_;
   double last_sample_time_ = -1;
-  int object_body_ = -1, target_mocap_ = -1;
-  std::vector<int> tip_sites_;
+  SimulatedWorldAccess access_;
 };
 
 }  // namespace dexmpc

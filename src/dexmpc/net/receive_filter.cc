@@ -1,5 +1,7 @@
 #include "dexmpc/net/receive_filter.h"
 
+#include <algorithm>
+
 namespace dexmpc::net {
 
 uint64_t ReceiveCounters::malformed_total() const {
@@ -8,8 +10,16 @@ uint64_t ReceiveCounters::malformed_total() const {
   return total;
 }
 
+int StreamOf(const Payload& payload) {
+  int arm = -1;
+  if (const auto* p = std::get_if<PolicySetpoints>(&payload)) arm = p->arm;
+  if (const auto* p = std::get_if<Setpoint>(&payload)) arm = p->arm;
+  if (const auto* p = std::get_if<MotorCommand>(&payload)) arm = p->arm;
+  return arm < 0 ? 0 : 1 + std::min(arm, kMaxStreams - 2);
+}
+
 void ReceiveFilter::SetClockOffset(uint16_t sender, double offset) {
-  if (sender < kMaxSenders) senders_[sender].clock_offset = offset;
+  if (sender < kMaxSenders) clock_offset_[sender] = offset;
 }
 
 bool ReceiveFilter::Accept(std::span<const uint8_t> datagram, double now, Header* header, Payload* payload) {
@@ -25,7 +35,7 @@ bool ReceiveFilter::Accept(std::span<const uint8_t> datagram, double now, Header
     ++counters_.unknown_sender;
     return false;
   }
-  Sender& s = senders_[h.sender];
+  Sender& s = senders_[h.sender][StreamOf(p)];
   if (s.known && s.session != h.session) {
     ++counters_.restarts;
     s.known = false;
@@ -43,7 +53,7 @@ bool ReceiveFilter::Accept(std::span<const uint8_t> datagram, double now, Header
       return false;
     }
   }
-  if (now - (h.timestamp + s.clock_offset) > max_age_) {
+  if (now - (h.timestamp + clock_offset_[h.sender]) > max_age_) {
     ++counters_.stale;
     return false;
   }

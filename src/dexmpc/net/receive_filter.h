@@ -5,7 +5,9 @@
 //   (older than the newest accepted from its sender) -> stale (sent longer than max_age before it
 //   was received, the sender's clock mapped onto the receiver's by its clock offset) -> accepted.
 // Senders are told apart by their id (up to kMaxSenders); sessions let a restarted sender start
-// its sequence again. No allocation.
+// its sequence again. Order is kept per stream: the datagrams of one arm (setpoints, motor
+// commands: StreamOf) are one stream of their sender, everything else another, so a sender's
+// datagrams for two arms may overtake each other without either being dropped. No allocation.
 #pragma once
 
 #include <array>
@@ -27,6 +29,11 @@ struct ReceiveCounters {
   uint64_t malformed_total() const;
   uint64_t dropped() const { return received - accepted; }
 };
+
+// The stream a payload belongs to: 1 + its arm (capped at kMaxStreams - 1) for per-arm messages,
+// 0 for the others.
+inline constexpr int kMaxStreams = 9;
+int StreamOf(const Payload& payload);
 
 class ReceiveFilter {
  public:
@@ -51,10 +58,10 @@ class ReceiveFilter {
     uint16_t session = 0;
     uint32_t newest = 0;      // the newest accepted sequence number
     uint64_t window = 0;      // bit k: newest - k was accepted
-    double clock_offset = 0;
   };
   double max_age_;
-  std::array<Sender, kMaxSenders> senders_{};
+  std::array<std::array<Sender, kMaxStreams>, kMaxSenders> senders_{};
+  std::array<double, kMaxSenders> clock_offset_{};
   ReceiveCounters counters_;
 };
 

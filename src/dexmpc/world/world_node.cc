@@ -7,7 +7,7 @@ namespace dexmpc {
 WorldNode::WorldNode(SimulatedWorld* world, SimulatedPhantom* phantom, SimulatedMocap* mocap,
                      const WorldNodeSettings& settings)
     : world_(world), phantom_(phantom), mocap_(mocap), settings_(settings), filter_(settings.max_age),
-      buffer_(net::kMaxDatagramSize) {
+      sender_(settings.sender_id, settings.session) {
   if (settings.drivers.size() != settings.driver_peers.size()) {
     throw std::invalid_argument("WorldNodeSettings: one peer per driver");
   }
@@ -28,15 +28,6 @@ void WorldNode::Receive(std::span<const uint8_t> datagram, double now) {
   ++status_.commands;
 }
 
-net::Header WorldNode::MakeHeader() {
-  net::Header header;
-  header.sender = settings_.sender_id;
-  header.session = settings_.session;
-  header.sequence = Next();
-  header.timestamp = world_->time();
-  return header;
-}
-
 void WorldNode::SendEncoders(net::DatagramSink* sink) {
   phantom_->Sense();
   EncoderSample sample;
@@ -48,9 +39,7 @@ void WorldNode::SendEncoders(net::DatagramSink* sink) {
         if (!phantom_->ReadEncoders(arm, &sample)) continue;
         samples_.arms[samples_.count++] = {static_cast<uint16_t>(arm), sample.counts, sample.time};
       }
-      if (const size_t n = net::Encode(MakeHeader(), samples_, buffer_)) {
-        sink->Send(settings_.driver_peers[d], std::span(buffer_).first(n));
-      }
+      sender_.Send(sink, settings_.driver_peers[d], world_->time(), samples_);
     }
   }
 }
@@ -68,10 +57,7 @@ void WorldNode::Advance(net::DatagramSink* sink) {
     for (int i = 0; i < points_.count; ++i) {
       for (int k = 0; k < 3; ++k) points_.points[i][k] = frame_.points[i][k];
     }
-    if (const size_t n = net::Encode(MakeHeader(), points_, buffer_)) {
-      sink->Send(settings_.mocap_peer, std::span(buffer_).first(n));
-      ++status_.frames;
-    }
+    status_.frames += sender_.Send(sink, settings_.mocap_peer, world_->time(), points_);
   }
 }
 

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "dexmpc/net/datagram_sink.h"
+#include "dexmpc/net/message_sender.h"
 #include "dexmpc/net/receive_filter.h"
 #include "dexmpc/world/simulated_mocap.h"
 #include "dexmpc/world/simulated_phantom.h"
@@ -52,9 +53,6 @@ class WorldNode {
   const net::ReceiveCounters& counters() const { return filter_.counters(); }
 
  private:
-  uint32_t Next() { return sequence_++; }
-  net::Header MakeHeader();
-
   SimulatedWorld* world_;
   SimulatedPhantom* phantom_;
   SimulatedMocap* mocap_;
@@ -65,9 +63,8 @@ class WorldNode {
   net::EncoderSamples samples_;
   net::MocapPoints points_;
   MocapFrame frame_;
-  std::vector<uint8_t> buffer_;
+  net::MessageSender sender_;
   double last_sample_time_ = -1;
-  uint32_t sequence_ = 0;
   WorldNodeStatus status_;
 };
 
