@@ -1,6 +1,6 @@
 // The experiments on the distributed system's nodes (experiments/distributed_plant.h), in
-// lockstep: the same figures as in one process over a perfect network, and the object held
-// within a centimetre with 10 % loss and 5 ms jitter on every network link.
+// lockstep: the same figures as in one process, over a perfect network and with 10 % loss and
+// 5 ms jitter on every network link (the issue asks for the object within a centimetre).
 #include <gtest/gtest.h>
 
 #include "../common/world_loop.h"
@@ -33,14 +33,25 @@ TEST(DistributedLoop, LiftDropMeetsItsFiguresOverAPerfectNetwork) {
   EXPECT_LT(Figure(r, "estimate_position_rms_mm"), 1.0) << r.json;
 }
 
-TEST(DistributedLoop, LiftDropHoldsWithinACentimetreThroughLossAndJitter) {
+net::FaultSettings BadNetwork() {
   net::FaultSettings network;
   network.loss = 0.1;
   network.jitter = 0.005;
-  const ScenarioResult r = RunDistributed("lift-drop", network);
+  return network;
+}
+
+TEST(DistributedLoop, LiftDropMeetsItsFiguresThroughLossAndJitter) {
+  const ScenarioResult r = RunDistributed("lift-drop", BadNetwork());
+  EXPECT_TRUE(r.passed) << r.json;
   EXPECT_NE(r.json.find("\"never_dropped\": true"), std::string::npos) << r.json;
-  EXPECT_LT(Figure(r, "hold1_rms_mm"), 10.0) << r.json;
-  EXPECT_LT(Figure(r, "hold2_rms_mm"), 10.0) << r.json;
+  EXPECT_LT(Figure(r, "hold1_rms_mm"), 5.0) << r.json;
+  EXPECT_LT(Figure(r, "hold2_rms_mm"), 5.0) << r.json;
+}
+
+TEST(DistributedLoop, TrackFollowsThroughLossAndJitter) {
+  const ScenarioResult r = RunDistributed("track", BadNetwork());
+  EXPECT_TRUE(r.passed) << r.json;
+  EXPECT_LT(Figure(r, "error_rms_mm"), 5.0) << r.json;
 }
 
 }  // namespace
