@@ -313,8 +313,8 @@ KinematicCalibration FitKinematics(const mjModel* m, const std::string& model_pa
             new MarkerResidual{&arms[a], arrival, o.point});
         // the first pass's residuals are millimetres, where a robust loss of the noise's scale
         // converges slowly (like least absolute values): plain least squares on its wide-gate labels
-        problem->AddResidualBlock(cost, pass == 0 ? nullptr : &huber, params[a].offset, params[a].scale, params[a].marker, params[a].base,
-                                  &latency);
+        problem->AddResidualBlock(cost, pass == 0 ? nullptr : &huber, params[a].offset, params[a].scale,
+                                  params[a].marker, params[a].base, &latency);
         ++fitted;
       }
       if (fitted < s.min_observations) {
