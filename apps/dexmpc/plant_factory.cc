@@ -2,13 +2,13 @@
 
 #include <cstdio>
 
-#include "dexmpc/robot/arm_chain.h"
 #include "dexmpc/calibration/kinematic_calibration.h"
 #include "dexmpc/core/error.h"
 #include "dexmpc/core/sphere_cylinder_collision.h"
 #include "dexmpc/experiments/distributed_plant.h"
 #include "dexmpc/experiments/robot_plant.h"
 #include "dexmpc/experiments/torque_plant.h"
+#include "dexmpc/robot/arm_chain.h"
 
 namespace dexmpc {
 
@@ -87,6 +87,9 @@ Task LoadCalibratedTask(const std::string& path, const PlantOptions& o) {
 std::unique_ptr<Plant> MakePlant(const Task& task, const PlantOptions& o) {
   UseSphereCylinderCollider(o.sphere_cylinder == "analytic" ? SphereCylinderCollider::kAnalytic
                                                             : SphereCylinderCollider::kMuJoCo);
+  if (o.plant != "distributed" && o.network.any()) {
+    throw InputError("", "--link-loss, --link-jitter, --link-duplication, --link-reordering", "need --plant distributed");
+  }
   if (o.plant == "planning") {
     if (!o.variation.empty()) throw InputError("", "--plant planning", "the world variations need --plant world");
     return std::make_unique<TorquePlant>(task);
@@ -117,6 +120,8 @@ std::unique_ptr<Plant> MakePlant(const Task& task, const PlantOptions& o) {
   }
   const std::string world = o.world.empty() ? task.world_path : o.world;
   if (o.plant == "distributed") {
+    if (o.state != "estimate") throw InputError("", "--plant distributed", "plans from the hub's estimate: no --state truth");
+    if (!o.latency_log.empty()) throw InputError("", "--plant distributed", "--latency-log needs --plant world");
     DistributedPlantSettings distributed;
     distributed.robot = settings;
     distributed.network = o.network;
