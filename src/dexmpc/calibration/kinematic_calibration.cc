@@ -19,11 +19,12 @@ constexpr int kFormatVersion = 1;
 constexpr double kDeg = std::numbers::pi / 180;
 constexpr double kMm = 1e-3;
 
-// ---- writing: by hand, so that every number keeps its digits ----
+// ---- writing: by hand, every number with 17 significant digits, so that what is read back is
+// what was written but for the rounding of its unit's conversion ----
 
 std::string Number(double v) {
   char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.10g", v);
+  std::snprintf(buffer, sizeof buffer, "%.17g", v);
   return buffer;
 }
 
