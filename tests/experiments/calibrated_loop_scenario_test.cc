@@ -47,7 +47,9 @@ double ErrorRms(const std::string& name, unsigned seed, Robot robot) {
     plant_settings.encoder_calibration = EncoderCalibrations(c, CountArms(task.model.get()), "fitted");
   }
   const ScenarioResult r = RunScenarioOnWorld(task, name, plant_settings);
-  if (robot != Robot::kUncalibrated) EXPECT_TRUE(r.passed) << "seed " << seed << ": " << r.json;
+  if (robot != Robot::kUncalibrated) {
+    EXPECT_TRUE(r.passed) << "seed " << seed << ": " << r.json;
+  }
   return Figure(r, "error_rms_mm");
 }
 

@@ -36,11 +36,10 @@ WorldNodeSettings WorldSettings(int arms) {
 
 HubNodeSettings HubSettings(const DistributedPlantSettings& s, int drivers) {
   HubNodeSettings hub;
-  hub.estimator = s.robot.estimator;
+  hub.estimator = PlantEstimatorSettings(s.robot);
   // the frames are timed by the tracker's own stamps (its clock is the world's here), which the
   // network's jitter does not move
   hub.estimator.mocap_timing = MocapTiming::kCaptureTime;
-  if (!s.robot.encoder_calibration.empty()) hub.estimator.calibration = s.robot.encoder_calibration;
   hub.control_peer = ControlPeer(drivers);
   return hub;
 }
@@ -74,13 +73,8 @@ DistributedPlant::DistributedPlant(const Task& task, const std::string& world_pa
   for (int d = 0; d < drivers; ++d) {
     const std::vector<int> mine = ArmsOf(d, arms);
     std::vector<PdSettings> pd;
-    for (int a : mine) {
-      PdSettings p = PlatformPdSettings(a);
-      for (double& kd : p.kd) kd *= s.robot.pd_gain_scale;
-      p.feedforward_scale = 1;  // the setpoints' torques are the feedforward, composed by control
-      if (!s.robot.encoder_calibration.empty()) p.calibration = s.robot.encoder_calibration[a];
-      pd.push_back(p);
-    }
+    // the setpoints' torques are the feedforward, composed by the control node
+    for (int a : mine) pd.push_back(PlantPdSettings(s.robot, a));
     DriverNodeSettings ds;
     ds.arms = mine;
     ds.hub_peer = HubPeer(drivers);

@@ -23,28 +23,30 @@ SimulatedMocapSettings MocapSettings(const RobotPlantSettings& s) {
   return mocap;
 }
 
-PositionController MakeController(int arms, double gain_scale, const std::vector<ArmCalibration>& calibration) {
-  if (!calibration.empty() && static_cast<int>(calibration.size()) != arms) {
+PositionController MakeController(int arms, const RobotPlantSettings& s) {
+  if (!s.encoder_calibration.empty() && static_cast<int>(s.encoder_calibration.size()) != arms) {
     throw std::invalid_argument("RobotPlantSettings: encoder_calibration must be empty or have one entry per arm");
   }
   std::vector<PdSettings> settings;
-  for (int i = 0; i < arms; ++i) {
-    PdSettings s = PlatformPdSettings(i);
-    if (!calibration.empty()) s.calibration = calibration[i];
-    for (double& kd : s.kd) kd *= gain_scale;
-    s.feedforward_scale = 1;  // the plant composes the feedforward torque
-    settings.push_back(s);
-  }
+  for (int i = 0; i < arms; ++i) settings.push_back(PlantPdSettings(s, i));
   return PositionController(std::move(settings));
 }
 
-StateEstimatorSettings EstimatorSettings(const RobotPlantSettings& s) {
+}  // namespace
+
+PdSettings PlantPdSettings(const RobotPlantSettings& s, int arm) {
+  PdSettings pd = PlatformPdSettings(arm);
+  if (!s.encoder_calibration.empty()) pd.calibration = s.encoder_calibration.at(arm);
+  for (double& kd : pd.kd) kd *= s.pd_gain_scale;
+  pd.feedforward_scale = 1;  // the plant composes the feedforward torque
+  return pd;
+}
+
+StateEstimatorSettings PlantEstimatorSettings(const RobotPlantSettings& s) {
   StateEstimatorSettings estimator = s.estimator;
   if (!s.encoder_calibration.empty()) estimator.calibration = s.encoder_calibration;
   return estimator;
 }
-
-}  // namespace
 
 RobotPlantSettings ExactlyCalibratedRobot() {
   RobotPlantSettings settings;
@@ -56,10 +58,10 @@ RobotPlant::RobotPlant(const Task& task, const std::string& world_path, const Ro
     : planning_(task.model.get()),
       world_(world_path, settings.world),
       phantom_(&world_, settings.phantom),
-      controller_(MakeController(world_.num_arms(), settings.pd_gain_scale, settings.encoder_calibration)),
+      controller_(MakeController(world_.num_arms(), settings)),
       settings_(settings),
       mocap_(world_.model(), world_.data(), MocapSettings(settings)),
-      estimator_(task.model.get(), EstimatorSettings(settings)),
+      estimator_(task.model.get(), PlantEstimatorSettings(settings)),
       access_(&world_) {
   const mjModel* m = planning_;
   const int arms = world_.num_arms();

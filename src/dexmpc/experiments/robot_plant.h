@@ -41,6 +41,13 @@ struct RobotPlantSettings {
   std::string latency_log;
 };
 
+// One arm's PD controller as the world plants run it: the platform's gains scaled by
+// pd_gain_scale, the encoders' calibration, and the feedforward composed by the plant (its
+// targets' torques are added whole: feedforward_scale 1).
+PdSettings PlantPdSettings(const RobotPlantSettings& settings, int arm);
+// The estimator's settings with the encoders' calibration.
+StateEstimatorSettings PlantEstimatorSettings(const RobotPlantSettings& settings);
+
 // The settings of a robot without hidden kinematic errors, as if exactly calibrated: for tests and
 // benchmarks of the controller that must not depend on calibration.
 RobotPlantSettings ExactlyCalibratedRobot();

@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "dexmpc/core/error.h"
+#include "dexmpc/robot/arm_chain.h"
 
 namespace dexmpc {
 namespace {
@@ -55,9 +56,7 @@ SimulatedWorld::SimulatedWorld(const std::string& model_path, const WorldVariati
     : path_(model_path), m_(LoadModel(model_path)) {
   ApplyWorldVariation(m_.get(), path_, variation);
   d_ = MakeData(m_.get());
-  for (int i = 0; mj_name2id(m_.get(), mjOBJ_JOINT, ("arm" + std::to_string(i) + "_yaw").c_str()) >= 0; ++i) {
-    arms_.push_back(FindArm(m_.get(), i, path_));
-  }
+  for (int i = 0; i < CountArms(m_.get()); ++i) arms_.push_back(FindArm(m_.get(), i, path_));
   if (arms_.empty()) throw InputError(path_, "<joint name=\"arm0_yaw\">", "not found: the world has no arm");
   home_key_ = mj_name2id(m_.get(), mjOBJ_KEY, "home");
   if (home_key_ < 0 && m_->nkey > 0) home_key_ = 0;
