@@ -72,11 +72,13 @@ dexmpc_area(distributed dexmpc_net dexmpc_estimation dexmpc_agent)
 dexmpc_area(calibration dexmpc_estimation Ceres::ceres tomlplusplus::tomlplusplus)
 dexmpc_area(render dexmpc_planners glfw OpenGL::GL)
 dexmpc_area(experiments dexmpc_agent dexmpc_estimation dexmpc_calibration dexmpc_distributed dexmpc_world dexmpc_render)
+# the distributed system's processes: config, UDP links, clocks, each process's loop, the launcher
+dexmpc_area(processes dexmpc_experiments tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
 # margin sweeps: specs, job lists, the gathered table (runs experiments as separate processes)
 dexmpc_area(sweep dexmpc_core tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
 
 add_library(dexmpc INTERFACE)
-target_link_libraries(dexmpc INTERFACE dexmpc_experiments)
+target_link_libraries(dexmpc INTERFACE dexmpc_experiments dexmpc_processes)
 
 file(GLOB app_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/dexmpc/*.cc)
 add_executable(dexmpc_cli ${app_sources})
@@ -86,6 +88,8 @@ target_include_directories(dexmpc_cli PRIVATE ${PROJECT_SOURCE_DIR})
 
 # Tests: every tests/<area>/<name>_test.cc is one executable linked to dexmpc_<area>.
 # Names ending in _scenario_test are closed-loop runs (label "scenario": release build only);
+# names ending in _realtime_test run the distributed system's processes in real time (label
+# "realtime", one at a time);
 # names ending in _thread_test also run under ThreadSanitizer (label "unit_thread"); names ending
 # in _display_test need an X display (label "unit_display").
 option(DEXMPC_TESTS "Build the tests" ON)
@@ -116,7 +120,14 @@ if(DEXMPC_TESTS AND GTest_FOUND)
       elseif(name MATCHES "_display_test$")
         set(labels unit_display)  # opens windows or GL contexts: needs an X display (xvfb-run)
       endif()
-      gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST PROPERTIES LABELS "${labels}"
+      set(serial FALSE)
+      if(name MATCHES "_realtime_test$")
+        # the distributed system's processes in real time: release build only, never beside
+        # another test (they would take its cores)
+        set(labels realtime)
+        set(serial TRUE)
+      endif()
+      gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST PROPERTIES LABELS "${labels}" RUN_SERIAL ${serial}
                            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60)
     endforeach()
   endforeach()

@@ -58,7 +58,7 @@ void AddExperimentCommand(CLI::App& app) {
     ClosedLoop loop(task, plant.get(), agent.agent.get(), settings);
     std::unique_ptr<VideoRecorder> video;
     if (!o->loop.video.empty()) {
-      video = std::make_unique<VideoRecorder>(o->loop.video, plant->world_model(), task.model.get());
+      video = std::make_unique<VideoRecorder>(o->loop.video, plant->simulation()->world_model(), task.model.get());
       loop.SetFrameSink(video.get());
     }
     loop.Run([&](double t, ClosedLoop& l) { scenario->Script(t, l); });

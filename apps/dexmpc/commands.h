@@ -13,5 +13,7 @@ void AddReportCommand(CLI::App& app);
 void AddViewCommand(CLI::App& app);
 void AddCalibrateCommand(CLI::App& app);
 void AddSweepCommand(CLI::App& app);
+// world, robotd, mocapd, hub, control, launch (command_processes.cc)
+void AddProcessCommands(CLI::App& app);
 
 }  // namespace dexmpc

@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
   dexmpc::AddViewCommand(app);
   dexmpc::AddCalibrateCommand(app);
   dexmpc::AddSweepCommand(app);
+  dexmpc::AddProcessCommands(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -3,12 +3,14 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
 #include "dexmpc/estimation/state_estimator.h"
 #include "dexmpc/net/fault_injector.h"
 #include "dexmpc/experiments/plant.h"
+#include "dexmpc/experiments/robot_plant.h"
 #include "dexmpc/task/task.h"
 #include "dexmpc/world/simulated_mocap.h"
 #include "dexmpc/world/world_variation.h"
@@ -47,6 +49,12 @@ struct PlantOptions {
 };
 
 void AddPlantOptions(CLI::App* cmd, PlantOptions* options);
+// The simulated world's options alone (object, cameras, hidden errors, seed, world file) and the
+// controller's (PD, feedforward, estimator, calibration, collider): the processes' commands.
+void AddWorldOptions(CLI::App* cmd, PlantOptions* options);
+void AddControllerOptions(CLI::App* cmd, PlantOptions* options);
+// Those two groups' values as command-line arguments (`launch` passes them to every process).
+std::vector<std::string> ProcessArguments(const PlantOptions& options);
 // Adds --calibration alone (commands without a plant).
 void AddCalibrationOption(CLI::App* cmd, PlantOptions* options);
 
@@ -58,5 +66,8 @@ Task LoadCalibratedTask(const std::string& path, const PlantOptions& options);
 // Also installs options.sphere_cylinder, before anything steps. The encoders are decoded with the
 // calibration in force (pass a task from LoadCalibratedTask).
 std::unique_ptr<Plant> MakePlant(const Task& task, const PlantOptions& options);
+// The settings of the world plants (and of the processes) from the options; warns when the world's
+// arms carry hidden errors and no calibration is loaded.
+RobotPlantSettings MakeRobotPlantSettings(const Task& task, const PlantOptions& options);
 
 }  // namespace dexmpc

@@ -108,5 +108,37 @@ TEST(AgentThread, LockstepPlanBecomesUsableAfterTheLatency) {
   }
 }
 
+// A held agent starts no plan, in either mode; let go, it plans again.
+TEST(AgentThread, AHeldAgentStartsNoPlan) {
+  StampPlanner planner;
+  AgentSettings settings;
+  settings.latency = 0.01;
+  Agent lockstep(&planner, settings);
+  PlannerState state;
+  state.state.assign(4, 0.0);
+  lockstep.SetState(state);
+  lockstep.Hold(true);
+  for (int step = 0; step < 10; ++step) EXPECT_FALSE(lockstep.Tick(step * 0.005));
+  EXPECT_EQ(lockstep.policy(), nullptr);
+  lockstep.Hold(false);
+  for (int step = 10; step < 13; ++step) lockstep.Tick(step * 0.005);
+  EXPECT_NE(lockstep.policy(), nullptr);
+
+  settings.mode = AgentMode::kRealTime;
+  Agent real_time(&planner, settings);
+  real_time.SetState(state);
+  real_time.Hold(true);
+  real_time.Start();
+  std::this_thread::sleep_for(std::chrono::milliseconds(30));
+  EXPECT_EQ(real_time.policy(), nullptr);
+  real_time.Hold(false);
+  const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  while (!real_time.policy() && std::chrono::steady_clock::now() < give_up) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  EXPECT_NE(real_time.policy(), nullptr);
+  real_time.Stop();
+}
+
 }  // namespace
 }  // namespace dexmpc

@@ -28,7 +28,7 @@ TEST(RobotPlant, ObservesTheArmsThroughTheEncoders) {
   PlannerState state;
   state.Allocate(task.model.get());
   plant.Observe(&state);
-  const mjData* d = plant.world_data();
+  const mjData* d = plant.simulation()->world_data();
   const double count = 1.3e-4;  // about one encoder count at the joint
   for (int i = 0; i < 12; ++i) EXPECT_NEAR(state.state[i], d->qpos[i], 2 * count) << "joint " << i;
   // quantized: the planner's view is not the world's float
@@ -102,14 +102,14 @@ TEST(RobotPlant, PlannerSeesTheEstimateNotTheWorld) {
   state.Allocate(task.model.get());
   for (int i = 0; i < 200; ++i) plant.Step(nullptr);  // 0.2 s: the mocap has delivered frames
   // move the object in the world: the planner learns of it only through the cameras' delay
-  mjData* world = plant.mutable_world_data();
-  const int object_qpos = plant.world_model()->jnt_qposadr[mj_name2id(plant.world_model(), mjOBJ_JOINT, "object")];
+  mjData* world = plant.simulation()->mutable_world_data();
+  const int object_qpos = plant.simulation()->world_model()->jnt_qposadr[mj_name2id(plant.simulation()->world_model(), mjOBJ_JOINT, "object")];
   plant.Observe(&state);
   const double before = state.state[object_qpos];
   EXPECT_NEAR(before, world->qpos[object_qpos], 0.002);
   EXPECT_NE(before, world->qpos[object_qpos]);  // noisy markers, not the world's number
   world->qpos[object_qpos] += 0.03;
-  mj_forward(plant.world_model(), world);
+  mj_forward(plant.simulation()->world_model(), world);
   plant.Observe(&state);
   EXPECT_NEAR(state.state[object_qpos], before, 0.002);  // not seen yet
   for (int i = 0; i < 100; ++i) plant.Step(nullptr);

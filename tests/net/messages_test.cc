@@ -48,7 +48,10 @@ std::vector<Payload> Examples() {
   const char text[] = "control: no fresh state for 20 ms";
   event.length = sizeof text - 1;
   std::memcpy(event.text.data(), text, event.length);
-  return {encoders, command, setpoint, policy, frame, state, heartbeat, event};
+  WorldState world{state};
+  world.state.flags = 0;
+  WorldCommand push{WorldCommandCode::kApplyForce, 12, {1.0, -0.5, 0.25, 0, 0, 0, 0}};
+  return {encoders, command, setpoint, policy, frame, state, heartbeat, event, world, push};
 }
 
 std::vector<uint8_t> EncodeOne(const Payload& payload, uint32_t sequence = 5) {
@@ -156,6 +159,9 @@ TEST(Messages, EachBreakageHasItsStatus) {
   EXPECT_EQ(status(Reseal(bytes)), DecodeStatus::kBadPayload);
   bytes = EncodeOne(Examples()[4]);  // a mocap frame of 15 points
   bytes[kHeaderSize + 12] = 200;     // more than kMaxMocapPoints
+  EXPECT_EQ(status(Reseal(bytes)), DecodeStatus::kBadPayload);
+  bytes = EncodeOne(Examples()[9]);  // a world command
+  bytes[kHeaderSize] = 5;            // no such code
   EXPECT_EQ(status(Reseal(bytes)), DecodeStatus::kBadPayload);
   EXPECT_EQ(status(Reseal(good)), DecodeStatus::kOk);
 

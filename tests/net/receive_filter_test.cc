@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "dexmpc/net/receive_filter.h"
+#include "../common/broken_datagrams.h"
 
 namespace dexmpc::net {
 namespace {
@@ -98,8 +99,6 @@ TEST(ReceiveFilter, AClockOffsetMapsTheSendersTime) {
 
 // A million datagrams of five kinds of damage at the receiver: no crash, every one counted.
 TEST(ReceiveFilter, AMillionBrokenDatagramsAreAllCounted) {
-  std::mt19937 rng(2026);
-  std::uniform_int_distribution<int> byte(0, 255), kind(0, 5);
   std::vector<std::vector<uint8_t>> valid;
   for (uint32_t k = 0; k < 64; ++k) {
     std::vector<uint8_t> buffer(kMaxDatagramSize);
@@ -116,43 +115,16 @@ TEST(ReceiveFilter, AMillionBrokenDatagramsAreAllCounted) {
   ReceiveFilter filter;
   Header h;
   Payload p;
-  std::vector<uint8_t> d;
   constexpr int kDatagrams = 1000000;
   uint64_t accepted = 0;
-  for (int i = 0; i < kDatagrams; ++i) {
-    const std::vector<uint8_t>& base = valid[i % valid.size()];
-    switch (kind(rng)) {
-      case 0:  // random bytes of random length
-        d.resize(std::uniform_int_distribution<size_t>(0, 200)(rng));
-        for (uint8_t& b : d) b = static_cast<uint8_t>(byte(rng));
-        if (d.size() >= 4 && i % 2) std::memcpy(d.data(), "DXMP", 4);
-        break;
-      case 1:  // truncated
-        d.assign(base.begin(), base.begin() + std::uniform_int_distribution<size_t>(0, base.size() - 1)(rng));
-        break;
-      case 2:  // one bit flipped
-        d = base;
-        d[std::uniform_int_distribution<size_t>(0, d.size() - 1)(rng)] ^= static_cast<uint8_t>(1 << (i % 8));
-        break;
-      case 3:  // another version
-        d = base;
-        d[4] = static_cast<uint8_t>(2 + i % 200);
-        break;
-      case 4:  // a wrong checksum
-        d = base;
-        d[28 + i % 4] ^= 0x5A;
-        break;
-      default:  // intact: accepted once, then a duplicate or out of order
-        d = base;
-        break;
-    }
-    accepted += filter.Accept(d, 1.0, &h, &p);
-  }
+  const size_t valid_count = valid.size();
+  testing::BrokenDatagrams broken(2026, std::move(valid));
+  for (int i = 0; i < kDatagrams; ++i) accepted += filter.Accept(broken.Next(), 1.0, &h, &p);
   const ReceiveCounters& c = filter.counters();
   EXPECT_EQ(c.received, static_cast<uint64_t>(kDatagrams));
   EXPECT_EQ(c.accepted, accepted);
   EXPECT_EQ(c.received, c.accepted + c.malformed_total() + c.duplicate + c.out_of_order + c.stale + c.unknown_sender);
-  EXPECT_LE(c.accepted, valid.size());  // each intact one once
+  EXPECT_LE(c.accepted, valid_count);  // each intact one once
   for (int s = 1; s < kDecodeStatusCount; ++s) {
     const auto status = static_cast<DecodeStatus>(s);
     if (status == DecodeStatus::kUnknownType || status == DecodeStatus::kNonFinite || status == DecodeStatus::kBadPayload) continue;

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <numbers>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -54,6 +55,17 @@ TEST(SimulatedWorld, TorquesReachTheMotors) {
   for (int k = 0; k < 20; ++k) world.Step();
   EXPECT_GT(world.ArmVelocities(2)[0], 0.1);
   EXPECT_NEAR(world.time(), 0.02, 1e-12);
+}
+
+TEST(SimulatedWorld, StandingStillTimeGoesOnAndNothingMoves) {
+  SimulatedWorld world(kWorld);
+  const std::vector<double> qpos(world.data()->qpos, world.data()->qpos + world.model()->nq);
+  world.SetArmTorques(2, {0.1, -0.2, 0.3});
+  for (int k = 0; k < 50; ++k) world.StandStill();
+  EXPECT_NEAR(world.time(), 0.05, 1e-12);
+  for (int i = 0; i < world.model()->nq; ++i) EXPECT_EQ(world.data()->qpos[i], qpos[i]) << i;
+  world.Step();  // the torques act once it steps
+  EXPECT_NE(world.ArmVelocities(2)[0], 0.0);
 }
 
 TEST(SimulatedWorld, MovingABaseMovesTheArm) {

@@ -66,7 +66,7 @@ void Agent::PlanOnce(double state_time) {
 }
 
 bool Agent::Tick(double t) {
-  if (settings_.mode != AgentMode::kLockstep) return false;
+  if (settings_.mode != AgentMode::kLockstep || held_.load()) return false;
   {
     std::lock_guard<std::mutex> lock(state_mutex_);
     if (!has_state_) return false;
@@ -100,7 +100,7 @@ void Agent::ThreadLoop() {
         state_time = latest_.time;
       }
     }
-    if (state_time < 0) {
+    if (state_time < 0 || held_.load()) {
       std::this_thread::sleep_for(std::chrono::milliseconds(1));
       continue;
     }

@@ -50,6 +50,12 @@ class Agent {
   // one is ready). Returns true when a plan was published. Real time: does nothing.
   bool Tick(double t);
 
+  // Holds planning (true) or lets it go on (false): while held no new plan is started, so no plan
+  // comes from a state the caller no longer trusts (a control process whose state went stale);
+  // the plan in force stays published.
+  void Hold(bool held) { held_.store(held); }
+  bool held() const { return held_.load(); }
+
   // Real time: starts and stops the planner thread.
   void Start();
   void Stop();
@@ -88,6 +94,7 @@ class Agent {
   // real time
   std::thread thread_;
   std::atomic<bool> running_{false};
+  std::atomic<bool> held_{false};
 };
 
 }  // namespace dexmpc

@@ -13,6 +13,7 @@ ControlNode::ControlNode(const mjModel* planning, const ControlNodeSettings& set
     throw std::invalid_argument("ControlNodeSettings: driver_peers must name one peer per arm");
   }
   for (int i = 0; i < arms; ++i) chains_.push_back(ReadArmChain(planning, i, ""));
+  setpoints_.resize(arms);
 }
 
 void ControlNode::Receive(std::span<const uint8_t> datagram, double now) {
@@ -37,18 +38,29 @@ bool ControlNode::fresh(double now) {
 }
 
 bool ControlNode::Observe(PlannerState* state) const {
-  return has_state_ && ToPlannerState(m_, state_, state);
+  if (!has_state_ || !ToPlannerState(m_, state_, state)) return false;
+  state->time -= origin_;
+  return true;
 }
 
 void ControlNode::Publish(const Policy& policy, double now, net::DatagramSink* sink) {
-  if (policy.empty() || (published_ && policy.update() == last_update_) || !fresh(now)) return;
-  for (size_t arm = 0; arm < chains_.size(); ++arm) {
-    if (!MakeArmSetpoints(m_, policy, static_cast<int>(arm), chains_[arm], settings_.feedforward, &setpoints_)) return;
-    sender_.Send(sink, settings_.driver_peers[arm], now, setpoints_);
+  if (policy.empty() || !fresh(now)) return;
+  const bool is_new = !published_ || policy.update() != last_update_;
+  if (!is_new && now - last_sent_ < settings_.resend_period) return;
+  if (is_new) {
+    for (size_t arm = 0; arm < chains_.size(); ++arm) {
+      net::PolicySetpoints& s = setpoints_[arm];
+      if (!MakeArmSetpoints(m_, policy, static_cast<int>(arm), chains_[arm], settings_.feedforward, &s)) return;
+      s.start_time += origin_;
+    }
+    published_ = true;
+    last_update_ = policy.update();
+    ++status_.plans;
+  } else {
+    ++status_.resends;
   }
-  published_ = true;
-  last_update_ = policy.update();
-  ++status_.plans;
+  for (size_t arm = 0; arm < chains_.size(); ++arm) sender_.Send(sink, settings_.driver_peers[arm], now, setpoints_[arm]);
+  last_sent_ = now;
 }
 
 }  // namespace dexmpc

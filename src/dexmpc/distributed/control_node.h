@@ -1,12 +1,21 @@
 // The control process's network side (`dexmpc control`), without its sockets and its agent: it
-// takes the hub's state and sends each new plan's setpoints to the arms' drivers.
+// takes the hub's state and sends each new plan's setpoints to the arms' drivers. When no new plan
+// has come for resend_period it sends the newest again: a driver then hears from a live
+// controller every resend_period even when the planner is slow, and a lost datagram is made good
+// before the driver's timeout (its 50 ms would otherwise take three losses in a row of a plan
+// every 15 ms; with resends, five).
 //
 // The state is fresh while the newest accepted one is at most state_timeout old (its own time
 // against `now`). When it is not, the node sends no setpoints (the drivers then damp the arms
 // after their own timeout) and says so (fresh() turns false, stale_periods counts each start of
 // one); the caller stops planning from it. A new state makes it fresh again.
+//
+// Times: `now` and the states' are the platform's (the arms' clock, as the hub stamps them). The
+// planner may count from its own start instead: with a time origin set, Observe gives the
+// state's time less the origin and Publish adds it to the policy's times.
 #pragma once
 
+#include <cmath>
 #include <span>
 #include <vector>
 
@@ -26,6 +35,7 @@ struct ControlNodeSettings {
   std::vector<int> driver_peers = {1, 1, 2, 2};  // per arm: where its setpoints go
   FeedforwardSettings feedforward;
   double state_timeout = 0.02;  // s
+  double resend_period = 0.01;  // s
   uint16_t sender_id = 5, session = 1;
   double max_age = 0.1;         // the receive filter's (s)
 };
@@ -33,6 +43,7 @@ struct ControlNodeSettings {
 struct ControlNodeStatus {
   uint64_t states = 0;          // accepted
   uint64_t plans = 0;           // plans whose setpoints were sent
+  uint64_t resends = 0;         // times the newest plan's setpoints were sent again
   uint64_t stale_periods = 0;   // times the state went stale
   uint64_t mismatched_states = 0;  // states whose sizes are not the model's
 };
@@ -52,8 +63,13 @@ class ControlNode {
   // The newest state as the planner's (sized by state->Allocate(planning)); false before one.
   bool Observe(PlannerState* state) const;
 
-  // Sends the policy's setpoints to the drivers if it is a new plan and the state is fresh.
+  // Sends the policy's setpoints to the drivers if it is a new plan (or again, resend_period after
+  // the last sending) and the state is fresh.
   void Publish(const Policy& policy, double now, net::DatagramSink* sink);
+
+  void set_time_origin(double origin) { origin_ = origin; }
+  // The newest state's time (the platform's; -inf before one).
+  double state_time() const { return has_state_ ? state_.time : -INFINITY; }
 
   const ControlNodeStatus& status() const { return status_; }
   const net::ReceiveCounters& counters() const { return filter_.counters(); }
@@ -68,8 +84,10 @@ class ControlNode {
   net::EstimatedState state_;
   bool has_state_ = false, was_fresh_ = false;
   bool published_ = false;
+  double origin_ = 0;
   uint64_t last_update_ = 0;
-  net::PolicySetpoints setpoints_;
+  std::vector<net::PolicySetpoints> setpoints_;  // per arm: the newest plan's
+  double last_sent_ = -INFINITY;
   net::MessageSender sender_;
   ControlNodeStatus status_;
 };

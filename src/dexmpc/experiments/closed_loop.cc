@@ -4,6 +4,7 @@
 #include <chrono>
 #include <thread>
 
+#include "dexmpc/core/error.h"
 #include "dexmpc/core/state.h"
 #include "dexmpc/experiments/torque_plant.h"
 
@@ -32,7 +33,17 @@ ClosedLoop::ClosedLoop(const Task& task, Plant* plant, Agent* agent, ClosedLoopS
 
 void ClosedLoop::SetTarget(const double pos[3]) {
   mju_copy3(target_, pos);
-  plant_->SetTarget(pos);
+  if (SimulationAccess* sim = plant_->simulation()) sim->SetTarget(pos);
+}
+
+SimulationAccess& ClosedLoop::simulation(const char* who) {
+  SimulationAccess* sim = plant_->simulation();
+  if (!sim) throw InputError("", who, "needs a simulated world (this plant has none)");
+  return *sim;
+}
+
+const SimulationAccess& ClosedLoop::simulation(const char* who) const {
+  return const_cast<ClosedLoop*>(this)->simulation(who);
 }
 
 void ClosedLoop::Event(const std::string& text) {
@@ -44,7 +55,7 @@ void ClosedLoop::Sample(const Policy* policy) {
   RunSample s;
   s.time = plant_->time();
   mju_copy3(s.target, target_);
-  s.truth = plant_->Truth();
+  if (const SimulationAccess* sim = plant_->simulation()) s.truth = sim->Truth();
   if (object_qpos_ >= 0) {
     s.has_estimate = true;
     mju_copy3(s.est_pos, state_.state.data() + object_qpos_);
@@ -102,8 +113,8 @@ void ClosedLoop::Step(const Script& script) {
     Sample(policy_);
     next_sample_ += settings_.log_period;
   }
-  if (sink_ && t + 1e-9 >= next_frame_) {
-    sink_->Frame(plant_->world_data(), policy_, target_);
+  if (sink_ && plant_->simulation() && t + 1e-9 >= next_frame_) {
+    sink_->Frame(plant_->simulation()->world_data(), policy_, target_);
     next_frame_ += sink_->frame_period();
   }
   plant_->Step(policy_);

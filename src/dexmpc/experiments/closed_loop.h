@@ -57,7 +57,8 @@ class ClosedLoop {
   void End();
   bool done() const;
 
-  // Frames of the world go to sink (not owned) at its frame period; nullptr: none.
+  // Frames of the world go to sink (not owned) at its frame period (a simulated world's only);
+  // nullptr: none.
   void SetFrameSink(FrameSink* sink) { sink_ = sink; }
   // The newest plan in force (nullptr before the first).
   const Policy* policy() const { return policy_; }
@@ -69,6 +70,10 @@ class ClosedLoop {
 
   Plant* plant() { return plant_; }
   const Plant* plant() const { return plant_; }
+  // The simulated world behind the plant, for scripts and figures. Throws InputError naming
+  // `who` when the plant has none (a robot without a simulation cannot be pushed by a script).
+  SimulationAccess& simulation(const char* who);
+  const SimulationAccess& simulation(const char* who) const;
   const std::vector<RunSample>& samples() const { return samples_; }
   const std::vector<AgentUpdate>& updates() const { return updates_; }
   RunLog* log() { return log_.get(); }

@@ -11,8 +11,8 @@ LoopViewerSource::LoopViewerSource(std::function<LoopParts()> make, const mjMode
 
 void LoopViewerSource::Advance(double seconds) {
   const double end = parts_.plant->time() + seconds;
-  mjData* d = parts_.plant->mutable_world_data();
-  const mjModel* m = parts_.plant->world_model();
+  mjData* d = parts_.loop->simulation("viewer").mutable_world_data();
+  const mjModel* m = parts_.loop->simulation("viewer").world_model();
   while (parts_.plant->time() < end - 1e-9 && !parts_.loop->done()) {
     // the mouse's push on the selected body, reapplied each step
     if (perturb_.select > 0 && perturb_.active) {
@@ -50,8 +50,8 @@ void LoopViewerSource::MoveTarget(double dx, double dy, double dz) {
 void LoopViewerSource::ApplyPerturbation(const mjvPerturb& perturb) {
   perturb_ = perturb;
   if (!(perturb_.select > 0 && perturb_.active)) {
-    mjData* d = parts_.plant->mutable_world_data();
-    mju_zero(d->xfrc_applied, 6 * parts_.plant->world_model()->nbody);
+    mjData* d = parts_.loop->simulation("viewer").mutable_world_data();
+    mju_zero(d->xfrc_applied, 6 * parts_.loop->simulation("viewer").world_model()->nbody);
   }
 }
 

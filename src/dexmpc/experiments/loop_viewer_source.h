@@ -24,8 +24,8 @@ class LoopViewerSource : public ViewerSource {
   // make builds the parts (the loop's duration bounds the session). planning: the planning model.
   LoopViewerSource(std::function<LoopParts()> make, const mjModel* planning);
 
-  const mjModel* model() const override { return parts_.plant->world_model(); }
-  const mjData* data() const override { return parts_.plant->world_data(); }
+  const mjModel* model() const override { return parts_.loop->simulation("viewer").world_model(); }
+  const mjData* data() const override { return parts_.loop->simulation("viewer").world_data(); }
   void Advance(double seconds) override;
   void Reset() override;
   void AddPlanTrace(mjvScene* scene) override;

@@ -64,14 +64,8 @@ class RobotPlant : public Plant {
   void Observe(PlannerState* state) override;
   void Step(const Policy* policy) override;
   const double* applied_controls() const override { return applied_.data(); }
-  void SetTarget(const double pos[3]) override { access_.SetTarget(pos); }
-  WorldTruth Truth() const override { return access_.Truth(); }
-  void MoveBase(int arm, const double pos[3], const double quat[4]) override { access_.MoveBase(arm, pos, quat); }
-  void ApplyForce(int body, const double force[3]) override { access_.ApplyForce(body, force); }
   bool has_estimator() const override { return settings_.estimate; }
-  const mjModel* world_model() const override { return world_.model(); }
-  const mjData* world_data() const override { return world_.data(); }
-  mjData* mutable_world_data() override { return world_.mutable_data(); }
+  SimulationAccess* simulation() override { return &access_; }
 
   SimulatedWorld& world() { return world_; }
   SimulatedPhantom& phantom() { return phantom_; }

@@ -61,8 +61,9 @@ void EstimationFigures(const ClosedLoop& loop, double t0, double t1, Json* json)
       .Number("estimate_orientation_rms_deg", orms * 180 / M_PI)
       .Bool("estimate_within_1mm", rms < 0.001);
   // the held object's identified mass at the end against the world's
-  const mjModel* world = loop.plant()->world_model();
-  const int object = mj_name2id(world, mjOBJ_BODY, "object");
+  const SimulationAccess* sim = loop.plant()->simulation();
+  const mjModel* world = sim ? sim->world_model() : nullptr;
+  const int object = world ? mj_name2id(world, mjOBJ_BODY, "object") : -1;
   if (object >= 0 && !samples.empty()) {
     json->Number("object_mass_kg", world->body_mass[object]).Number("identified_mass_kg", samples.back().est_object_mass);
   }
@@ -187,7 +188,7 @@ class MoveBases : public LiftScenarioBase {
   double duration() const override { return 9.0; }
   void Script(double t, ClosedLoop& loop) override {
     Remember(loop);
-    const mjModel* m = loop.plant()->world_model();
+    const mjModel* m = loop.simulation(name()).world_model();
     if (!bases_saved_) {
       for (int arm = 0; arm < 2; ++arm) {
         const int body = mj_name2id(m, mjOBJ_BODY, ("arm" + std::to_string(arm) + "_base").c_str());
@@ -211,7 +212,7 @@ class MoveBases : public LiftScenarioBase {
       const double axis[3] = {0, 0, 1};
       mju_axisAngle2Quat(turn, axis, side * 10 * M_PI / 180 * f);
       mju_mulQuat(quat, turn, base_quat_[arm]);
-      loop.plant()->MoveBase(arm, pos, quat);
+      loop.simulation(name()).MoveBase(arm, pos, quat);
     }
   }
   ScenarioResult Summarize(const ClosedLoop& loop) const override {
@@ -264,7 +265,7 @@ class Push : public LiftScenarioBase {
   void Script(double t, ClosedLoop& loop) override {
     Remember(loop);
     if (object_ < 0) {  // found once: the loop runs this every control period
-      const mjModel* m = loop.plant()->world_model();
+      const mjModel* m = loop.simulation(name()).world_model();
       object_ = RequireId(m, mjOBJ_BODY, "object", "world model");
       shin_ = RequireId(m, mjOBJ_BODY, "arm" + std::to_string(p_.arm) + "_shin", "world model");
     }
@@ -276,17 +277,17 @@ class Push : public LiftScenarioBase {
     Direction(p_.arm_azimuth_deg, p_.arm_elevation_deg, p_.arm_force, arm_push);
     char text[96];
     if (std::abs(t - p_.object_time) < half) {
-      loop.plant()->ApplyForce(object, push);
+      loop.simulation(name()).ApplyForce(object, push);
       std::snprintf(text, sizeof text, "push object %.3g N", p_.object_force);
       loop.Event(text);
     }
-    if (std::abs(t - p_.object_time - p_.length) < half) loop.plant()->ApplyForce(object, none);
+    if (std::abs(t - p_.object_time - p_.length) < half) loop.simulation(name()).ApplyForce(object, none);
     if (std::abs(t - p_.arm_time) < half) {
-      loop.plant()->ApplyForce(shin, arm_push);
+      loop.simulation(name()).ApplyForce(shin, arm_push);
       std::snprintf(text, sizeof text, "push arm%d %.3g N", p_.arm, p_.arm_force);
       loop.Event(text);
     }
-    if (std::abs(t - p_.arm_time - p_.length) < half) loop.plant()->ApplyForce(shin, none);
+    if (std::abs(t - p_.arm_time - p_.length) < half) loop.simulation(name()).ApplyForce(shin, none);
   }
   ScenarioResult Summarize(const ClosedLoop& loop) const override {
     const auto& s = loop.samples();

@@ -10,7 +10,7 @@
 
 namespace dexmpc {
 
-class TorquePlant : public Plant {
+class TorquePlant : public Plant, public SimulationAccess {
  public:
   // Copies the task's model; starts from the task's initial state.
   explicit TorquePlant(const Task& task);
@@ -20,6 +20,8 @@ class TorquePlant : public Plant {
   void Observe(PlannerState* state) override;
   void Step(const Policy* policy) override;
   const double* applied_controls() const override { return d_->ctrl; }
+  SimulationAccess* simulation() override { return this; }
+
   void SetTarget(const double pos[3]) override;
   WorldTruth Truth() const override;
   void MoveBase(int arm, const double pos[3], const double quat[4]) override;

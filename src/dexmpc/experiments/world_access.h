@@ -1,25 +1,27 @@
-// What scripts, logs and viewers need of a simulated world, and never the controller: the truth
-// to log and score, the target shown in it, the scripted base moves and pushes. The plants that
-// run on a SimulatedWorld (RobotPlant, DistributedPlant) answer those calls with this.
+// The simulation access (simulation_access.h) of a SimulatedWorld: the plants that run on one
+// (RobotPlant, DistributedPlant) and the world process hand this out.
 #pragma once
 
 #include <vector>
 
-#include "dexmpc/experiments/plant.h"
+#include "dexmpc/experiments/simulation_access.h"
 #include "dexmpc/world/simulated_world.h"
 
 namespace dexmpc {
 
-class SimulatedWorldAccess {
+class SimulatedWorldAccess : public SimulationAccess {
  public:
   // The world must outlive this.
   explicit SimulatedWorldAccess(SimulatedWorld* world);
 
-  void SetTarget(const double pos[3]);
-  WorldTruth Truth() const;
-  void MoveBase(int arm, const double pos[3], const double quat[4]);
+  void SetTarget(const double pos[3]) override;
+  WorldTruth Truth() const override;
+  void MoveBase(int arm, const double pos[3], const double quat[4]) override;
   // A push lasting until changed: the scripts end it with a zero force.
-  void ApplyForce(int body, const double force[3]);
+  void ApplyForce(int body, const double force[3]) override;
+  const mjModel* world_model() const override { return world_->model(); }
+  const mjData* world_data() const override { return world_->data(); }
+  mjData* mutable_world_data() override { return world_->mutable_data(); }
 
  private:
   SimulatedWorld* world_;

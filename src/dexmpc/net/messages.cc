@@ -95,6 +95,14 @@ void WritePayload(ByteWriter* w, const Event& p) {
   w->Bytes(p.text.data(), static_cast<size_t>(p.length));
 }
 
+void WritePayload(ByteWriter* w, const WorldState& p) { WritePayload(w, p.state); }
+void WritePayload(ByteWriter* w, const WorldCommand& p) {
+  w->U16(static_cast<uint16_t>(p.code));
+  w->U16(0);
+  w->I32(p.index);
+  for (double x : p.values) w->F64(x);
+}
+
 bool CountsInRange(const Payload& payload) {
   struct Visitor {
     bool operator()(const EncoderSamples& p) const { return p.count >= 0 && p.count <= kMaxArmsPerMessage; }
@@ -108,6 +116,10 @@ bool CountsInRange(const Payload& payload) {
     bool operator()(const MotorCommand&) const { return true; }
     bool operator()(const Setpoint&) const { return true; }
     bool operator()(const Heartbeat&) const { return true; }
+    bool operator()(const WorldState& p) const { return (*this)(p.state); }
+    bool operator()(const WorldCommand& p) const {
+      return p.code >= WorldCommandCode::kSetTarget && p.code <= WorldCommandCode::kStart;
+    }
   };
   return std::visit(Visitor{}, payload);
 }
@@ -226,6 +238,21 @@ DecodeStatus ReadPayload(ByteReader* r, size_t size, Event* p) {
   return DecodeStatus::kOk;
 }
 
+DecodeStatus ReadPayload(ByteReader* r, size_t size, WorldState* p) { return ReadPayload(r, size, &p->state); }
+DecodeStatus ReadPayload(ByteReader* r, size_t size, WorldCommand* p) {
+  if (size != kWorldCommandSize) return DecodeStatus::kBadPayload;
+  const uint16_t code = r->U16();
+  if (!Reserved(r, 2)) return DecodeStatus::kBadPayload;
+  if (code < static_cast<uint16_t>(WorldCommandCode::kSetTarget) || code > static_cast<uint16_t>(WorldCommandCode::kStart)) {
+    return DecodeStatus::kBadPayload;
+  }
+  p->code = static_cast<WorldCommandCode>(code);
+  p->index = r->I32();
+  bool finite = true;
+  for (double& x : p->values) finite &= std::isfinite(x = r->F64());
+  return finite ? DecodeStatus::kOk : DecodeStatus::kNonFinite;
+}
+
 template <typename T>
 DecodeStatus ReadInto(ByteReader* r, size_t size, Payload* out) {
   T value;
@@ -239,7 +266,7 @@ DecodeStatus ReadInto(ByteReader* r, size_t size, Payload* out) {
 MessageType TypeOf(const Payload& payload) {
   return static_cast<MessageType>(payload.index() + 1);
 }
-static_assert(std::variant_size_v<Payload> == 8, "TypeOf: one message type per alternative, in order");
+static_assert(std::variant_size_v<Payload> == 10, "TypeOf: one message type per alternative, in order");
 
 std::string_view DecodeStatusName(DecodeStatus status) {
   switch (status) {
@@ -308,6 +335,8 @@ DecodeStatus Decode(std::span<const uint8_t> datagram, Header* header, Payload* 
     case MessageType::kEstimatedState: return ReadInto<EstimatedState>(&r, body.size(), payload);
     case MessageType::kHeartbeat: return ReadInto<Heartbeat>(&r, body.size(), payload);
     case MessageType::kEvent: return ReadInto<Event>(&r, body.size(), payload);
+    case MessageType::kWorldState: return ReadInto<WorldState>(&r, body.size(), payload);
+    case MessageType::kWorldCommand: return ReadInto<WorldCommand>(&r, body.size(), payload);
   }
   return DecodeStatus::kUnknownType;
 }

@@ -48,6 +48,9 @@ enum class MessageType : uint16_t {
   kEstimatedState = 6,   // hub -> control
   kHeartbeat = 7,        // every process, to everyone it talks to
   kEvent = 8,            // a coded event with a short text
+  // the simulation's, between the world process and the process running the experiment's script
+  kWorldState = 9,       // world -> control: the world's true state, for logs and figures
+  kWorldCommand = 10,    // control -> world: a scripted event (target shown, base moved, push)
 };
 
 // ---- payloads ----
@@ -115,8 +118,23 @@ struct Event {
   std::string_view view() const { return {text.data(), static_cast<size_t>(length)}; }
 };
 
+// The world's true state, laid out as an estimated state (time: the world's).
+struct WorldState {
+  EstimatedState state;
+};
+
+// kStart: the experiment begins (the world stops standing still); the others are Simulation-
+// Access's calls
+enum class WorldCommandCode : uint16_t { kSetTarget = 1, kMoveBase = 2, kApplyForce = 3, kStart = 4 };
+struct WorldCommand {
+  WorldCommandCode code = WorldCommandCode::kSetTarget;
+  int32_t index = 0;  // kMoveBase: the arm; kApplyForce: the world model's body id
+  // kSetTarget: x y z; kMoveBase: x y z, qw qx qy qz; kApplyForce: fx fy fz (the rest zero)
+  std::array<double, 7> values{};
+};
+
 using Payload = std::variant<EncoderSamples, MotorCommand, Setpoint, PolicySetpoints, MocapPoints, EstimatedState,
-                             Heartbeat, Event>;
+                             Heartbeat, Event, WorldState, WorldCommand>;
 
 MessageType TypeOf(const Payload& payload);
 
@@ -139,6 +157,7 @@ inline constexpr size_t kMocapPointsFixedSize = 16, kMocapPointSize = 24;
 inline constexpr size_t kEstimatedStateFixedSize = 32, kMocapPoseSize = 56;
 inline constexpr size_t kHeartbeatSize = 8;
 inline constexpr size_t kEventFixedSize = 8;
+inline constexpr size_t kWorldCommandSize = 64;
 static_assert(kHeaderSize == 4 + 2 + 2 + 2 + 2 + 4 + 8 + 4 + 4);
 static_assert(kArmEncoderSampleSize == 2 + 2 + 3 * 4 + 8);
 static_assert(kMotorCommandSize == 2 + 2 + 4 + 8 + 3 * 8);
@@ -146,6 +165,7 @@ static_assert(kJointSetpointSize == 9 * 8);
 static_assert(kPolicySetpointsFixedSize == 2 + 2 + 4 + 8 + 8);
 static_assert(kMocapPointsFixedSize == 8 + 4 + 4 && kMocapPointSize == 3 * 8);
 static_assert(kEstimatedStateFixedSize == 8 + 8 + 2 + 2 + 2 + 2 + 4 + 4 && kMocapPoseSize == 7 * 8);
+static_assert(kWorldCommandSize == 2 + 2 + 4 + 7 * 8);
 // The largest datagram: a policy of kMaxPolicyKnots knots.
 inline constexpr size_t kMaxDatagramSize = kHeaderSize + kPolicySetpointsFixedSize + kMaxPolicyKnots * kJointSetpointSize;
 static_assert(kMaxDatagramSize == 4664);

@@ -2,6 +2,7 @@
 
 #include <poll.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include <asio.hpp>
@@ -75,9 +76,11 @@ size_t UdpSocket::Receive(std::span<uint8_t> buffer) {
 }
 
 bool UdpSocket::WaitReadable(double timeout_s) {
+  // ppoll: a loop at 1 kHz waits fractions of a millisecond
   pollfd fd{impl_->socket.native_handle(), POLLIN, 0};
-  const int ms = timeout_s <= 0 ? 0 : static_cast<int>(std::ceil(timeout_s * 1e3));
-  return ::poll(&fd, 1, ms) > 0 && (fd.revents & POLLIN);
+  const double t = std::max(0.0, timeout_s);
+  timespec timeout{static_cast<time_t>(t), static_cast<long>((t - std::floor(t)) * 1e9)};
+  return ::ppoll(&fd, 1, &timeout, nullptr) > 0 && (fd.revents & POLLIN);
 }
 
 }  // namespace dexmpc::net

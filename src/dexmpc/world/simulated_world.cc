@@ -105,6 +105,11 @@ void SimulatedWorld::Step() {
   mj_step(m_.get(), d_.get());
 }
 
+void SimulatedWorld::StandStill() {
+  d_->time += m_->opt.timestep;
+  mju_zero(d_->qvel, m_->nv);
+}
+
 JointArray SimulatedWorld::ArmPositions(int i) const {
   const WorldArm& a = arms_.at(i);
   return {d_->qpos[a.qpos_adr[0]], d_->qpos[a.qpos_adr[1]], d_->qpos[a.qpos_adr[2]]};

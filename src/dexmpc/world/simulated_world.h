@@ -52,6 +52,9 @@ class SimulatedWorld {
 
   // Advances one world timestep: applies the pushes in force, then mj_step.
   void Step();
+  // Advances time by one timestep with everything held where it is (a world that waits for its
+  // experiment to begin: the sensors see it, nothing moves).
+  void StandStill();
 
   double time() const { return d_->time; }
   double timestep() const { return m_->opt.timestep; }

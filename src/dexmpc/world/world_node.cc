@@ -45,8 +45,12 @@ void WorldNode::SendEncoders(net::DatagramSink* sink) {
 }
 
 void WorldNode::Advance(net::DatagramSink* sink) {
-  phantom_->Actuate();
-  world_->Step();
+  if (still_) {
+    world_->StandStill();
+  } else {
+    phantom_->Actuate();
+    world_->Step();
+  }
   ++status_.steps;
   mocap_->Capture(world_->time());
   while (mocap_->Poll(world_->time(), &frame_)) {

@@ -49,6 +49,11 @@ class WorldNode {
   // The newest commands to the motors, the world step, the frames to the mocap process.
   void Advance(net::DatagramSink* sink);
 
+  // While standing still the world's time goes on, its sensors report, and nothing moves (the
+  // commands are taken and not applied): the world process waits so for its experiment to begin.
+  void StandStill(bool still) { still_ = still; }
+  bool standing_still() const { return still_; }
+
   const WorldNodeStatus& status() const { return status_; }
   const net::ReceiveCounters& counters() const { return filter_.counters(); }
 
@@ -65,6 +70,7 @@ class WorldNode {
   MocapFrame frame_;
   net::MessageSender sender_;
   double last_sample_time_ = -1;
+  bool still_ = false;
   WorldNodeStatus status_;
 };
 

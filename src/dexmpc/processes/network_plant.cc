@@ -1,0 +1,124 @@
+#include "dexmpc/processes/network_plant.h"
+
+#include <cstdio>
+
+#include "dexmpc/processes/process_clock.h"
+#include "dexmpc/robot/arm_chain.h"
+#include "dexmpc/processes/process_report.h"
+
+namespace dexmpc {
+namespace {
+
+ControlNodeSettings NodeSettings(const mjModel* planning, const NetworkPlantSettings& s, uint16_t session) {
+  const ProcessConfig& c = s.config;
+  CheckArms(c, CountArms(planning));
+  ControlNodeSettings n;
+  n.driver_peers.clear();
+  for (int arm = 0; c.DriverOf(arm) >= 0; ++arm) n.driver_peers.push_back(c.driver_peer(c.DriverOf(arm)));
+  n.feedforward = s.feedforward;
+  n.state_timeout = c.state_timeout;
+  n.sender_id = static_cast<uint16_t>(c.control_peer());
+  n.session = session;
+  n.max_age = c.max_age;
+  return n;
+}
+
+}  // namespace
+
+NetworkPlant::NetworkPlant(const Task& task, const NetworkPlantSettings& s)
+    : planning_(task.model.get()),
+      settings_(s),
+      link_(s.config.control, s.config.peers(), s.config.faults, {s.config.world_peer()}),
+      control_(task.model.get(), NodeSettings(task.model.get(), s, NewSession())),
+      buffer_(net::kMaxDatagramSize),
+      applied_(task.model->nu, 0.0) {
+  if (s.world) {
+    RemoteWorldSettings w = *s.world;
+    w.world_peer = s.config.world_peer();
+    w.sender_id = static_cast<uint16_t>(s.config.control_peer());
+    w.session = NewSession();
+    w.max_age = s.config.max_age;
+    world_ = std::make_unique<RemoteWorld>(w, &link_);
+  }
+}
+
+double NetworkPlant::PlatformNow() const { return hub_clock_.ToSender(MonotonicNow()); }
+
+void NetworkPlant::Drain() {
+  const double local = MonotonicNow();
+  for (size_t n; (n = link_.Receive(local, buffer_)) > 0;) {
+    const std::span<const uint8_t> datagram = std::span(buffer_).first(n);
+    net::MessageType type;
+    if (!net::PeekType(datagram, &type)) continue;
+    if (type == net::MessageType::kWorldState) {
+      if (world_ && hub_clock_.valid()) world_->Receive(datagram, hub_clock_.ToSender(local));
+      continue;
+    }
+    if (net::Decode(datagram, &header_, &payload_) == net::DecodeStatus::kOk &&
+        header_.sender == settings_.config.hub_peer()) {
+      hub_clock_.Add(header_.timestamp, local);
+    }
+    if (hub_clock_.valid()) control_.Receive(datagram, hub_clock_.ToSender(local));
+  }
+}
+
+bool NetworkPlant::Connect(double timeout_s, StopSignal* stop) {
+  const double give_up = MonotonicNow() + timeout_s;
+  while (MonotonicNow() < give_up && !stop->requested()) {
+    link_.Wait(0.01);
+    Drain();
+    if (control_.has_state() && control_.fresh(PlatformNow()) && (!world_ || world_->has_state())) {
+      origin_ = PlatformNow();
+      control_.set_time_origin(origin_);
+      fresh_ = true;
+      return true;
+    }
+  }
+  return false;
+}
+
+void NetworkPlant::Observe(PlannerState* state) {
+  Drain();
+  const bool fresh = control_.fresh(PlatformNow());
+  if (fresh != fresh_) {
+    if (!fresh) ++stale_reports_;
+    std::fprintf(stderr,
+                 fresh ? "control: the state is fresh again at %.3f s: planning resumes\n"
+                       : "control: no fresh state for %.0f ms at %.3f s: planning stops, no setpoints are sent\n",
+                 fresh ? time() : 1e3 * settings_.config.state_timeout, time());
+  }
+  fresh_ = fresh;
+  control_.Observe(state);
+}
+
+void NetworkPlant::Step(const Policy* policy) {
+  const double now = PlatformNow();
+  if (world_ && !started_) {
+    world_->Start(now);
+    started_ = true;
+  }
+  if (policy && !policy->empty()) {
+    control_.Publish(*policy, now, &link_);
+    policy->Action(planning_, now - origin_, nullptr, applied_.data(), nullptr);
+  }
+  loop_.Tick(MonotonicNow());
+  ++steps_;
+}
+
+nlohmann::json NetworkPlant::Report() const {
+  const ControlNodeStatus& st = control_.status();
+  net::ReceiveCounters receive = control_.counters();
+  if (world_) receive = Sum(receive, world_->counters());
+  return {{"loop", LoopJson(loop_.Figures())},
+          {"states", st.states},
+          {"plans_sent", st.plans},
+          {"plan_resends", st.resends},
+          {"stale_periods", st.stale_periods},
+          {"mismatched_states", st.mismatched_states},
+          {"hub_clock_offset_ms", 1e3 * hub_clock_.offset()},
+          {"world_states", world_ ? world_->states() : 0},
+          {"receive", ReceiveJson(receive)},
+          {"link", LinkJson(link_)}};
+}
+
+}  // namespace dexmpc

@@ -1,0 +1,66 @@
+#include "dexmpc/processes/process_report.h"
+
+#include <sys/resource.h>
+
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+
+namespace dexmpc {
+
+nlohmann::json LoopJson(const LoopFigures& f) {
+  return {{"ticks", f.ticks}, {"rate_hz", f.rate_hz}, {"period_p50_ms", f.p50_ms}, {"period_p99_ms", f.p99_ms},
+          {"period_max_ms", f.max_ms}};
+}
+
+nlohmann::json ReceiveJson(const net::ReceiveCounters& c) {
+  nlohmann::json malformed = nlohmann::json::object();
+  for (int s = 1; s < net::kDecodeStatusCount; ++s) {
+    if (c.malformed[s] > 0) malformed[std::string(net::DecodeStatusName(static_cast<net::DecodeStatus>(s)))] = c.malformed[s];
+  }
+  return {{"received", c.received},         {"accepted", c.accepted},     {"dropped", c.dropped()},
+          {"malformed", c.malformed_total()}, {"malformed_by_cause", malformed}, {"duplicate", c.duplicate},
+          {"out_of_order", c.out_of_order},  {"stale", c.stale},           {"unknown_sender", c.unknown_sender},
+          {"restarts", c.restarts}};
+}
+
+nlohmann::json LinkJson(const UdpLink& link) {
+  nlohmann::json j = {{"sent", link.sent()}, {"send_failures", link.send_failures()}};
+  if (const net::FaultCounters* f = link.fault_counters()) {
+    j["injected"] = {{"lost", f->lost}, {"duplicated", f->duplicated}, {"reordered", f->reordered},
+                     {"overflowed", f->overflowed}};
+  }
+  return j;
+}
+
+double CpuSeconds() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return usage.ru_utime.tv_sec + usage.ru_stime.tv_sec + 1e-6 * (usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
+}
+
+net::ReceiveCounters Sum(const net::ReceiveCounters& a, const net::ReceiveCounters& b) {
+  net::ReceiveCounters s;
+  s.received = a.received + b.received;
+  s.accepted = a.accepted + b.accepted;
+  for (int i = 0; i < net::kDecodeStatusCount; ++i) s.malformed[i] = a.malformed[i] + b.malformed[i];
+  s.duplicate = a.duplicate + b.duplicate;
+  s.out_of_order = a.out_of_order + b.out_of_order;
+  s.stale = a.stale + b.stale;
+  s.unknown_sender = a.unknown_sender + b.unknown_sender;
+  s.restarts = a.restarts + b.restarts;
+  return s;
+}
+
+void WriteProcessReport(const std::string& path, const nlohmann::json& report) {
+  if (path.empty()) return;
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp);
+    if (!out) throw std::runtime_error(path + ": cannot write the process report");
+    out << report.dump(2) << "\n";
+  }
+  std::filesystem::rename(tmp, path);
+}
+
+}  // namespace dexmpc

@@ -1,0 +1,68 @@
+// The distributed system as separate processes on the loopback, in real time (label "realtime":
+// run alone, never beside another test). Every run is bounded by `timeout`.
+//   - lift-drop over a bad network (10 % loss and 5 ms jitter at every receiver) holds the object
+//     within 1 cm RMS, and every process reports its loop and its drops;
+//   - the control process killed while it holds the object set down (6 s into lift-drop): the
+//     drivers damp within 60 ms, the world stays finite; a new control process started a second
+//     later runs lift-drop again from where the object stands and meets its figures. (Killed
+//     while the object is lifted, the limp fingers drop it from 5 cm and it may topple, which no
+//     controller of this task recovers: docs/distributed.md.)
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+namespace dexmpc {
+namespace {
+
+const std::string kDexmpc = std::string(DEXMPC_BINARY_DIR) + "/dexmpc";
+const std::string kConfig = std::string(DEXMPC_SOURCE_DIR) + "/configs/faulty_network.toml";
+
+nlohmann::json Launch(const std::string& name, const std::string& extra, int* status) {
+  const std::string log = (std::filesystem::temp_directory_path() / ("dexmpc_launch_" + name)).string();
+  std::filesystem::remove_all(log);
+  const std::string command = "timeout -s INT 150 " + kDexmpc + " launch lift-drop --config " + kConfig +
+                              " --hidden-errors none --no-report --log " + log + " " + extra + " > " + log + ".out 2>&1";
+  *status = std::system(command.c_str());
+  std::ifstream in(log + "/summary.json");
+  EXPECT_TRUE(in) << command;
+  return in ? nlohmann::json::parse(in) : nlohmann::json::object();
+}
+
+TEST(Launch, LiftDropHoldsOverABadNetwork) {
+  int status;
+  const nlohmann::json s = Launch("faults", "", &status);
+  ASSERT_EQ(status, 0) << s.dump(2);
+  EXPECT_TRUE(s["never_dropped"].get<bool>()) << s.dump(2);
+  EXPECT_LT(s["error_rms_mm"].get<double>(), 10.0) << s.dump(2);
+  // every process reported; the faults were injected and counted
+  for (const char* p : {"world", "robotd0", "robotd1", "mocapd", "hub", "control"}) {
+    ASSERT_TRUE(s["processes"][p].is_object()) << p;
+    EXPECT_GT(s["processes"][p]["loop"]["ticks"].get<uint64_t>(), 1000u) << p;
+  }
+  const nlohmann::json& hub = s["processes"]["hub"];
+  EXPECT_GT(hub["link"]["injected"]["lost"].get<uint64_t>(), 1000u);
+  EXPECT_GT(s["processes"]["control"]["plans_sent"].get<uint64_t>(), 100u);
+  EXPECT_EQ(s["processes"]["control"]["stale_periods"].get<uint64_t>(), 0u);
+}
+
+TEST(Launch, AKilledControllerIsDampedAndARestartedOneLiftsAgain) {
+  int status;
+  const nlohmann::json s = Launch("restart", "--kill-control-at 6 --restart-control-after 1", &status);
+  ASSERT_EQ(status, 0) << s.dump(2);
+  const nlohmann::json& killed = s["control_killed"];
+  ASSERT_TRUE(killed.is_object()) << s.dump(2);
+  EXPECT_TRUE(killed["every_driver_damped"].get<bool>()) << killed.dump(2);
+  EXPECT_LT(killed["damped_within_ms"].get<double>(), 60.0) << killed.dump(2);
+  EXPECT_TRUE(s["processes"]["world"]["state_finite"].get<bool>());
+  // the new controller's run (the summary's figures): the drivers saw it as a restarted sender,
+  // and it lifted the object again and held it
+  EXPECT_GE(s["processes"]["robotd0"]["receive"]["restarts"].get<uint64_t>(), 1u);
+  EXPECT_TRUE(s["never_dropped"].get<bool>()) << s.dump(2);
+  EXPECT_LT(s["error_rms_mm"].get<double>(), 10.0) << s.dump(2);
+}
+
+}  // namespace
+}  // namespace dexmpc

@@ -1,0 +1,110 @@
+// The processes' config file: the defaults are the paper's set on loopback; every key is read;
+// a misspelt key, a wrong value and an inconsistent set are errors naming the file and the key.
+#include <filesystem>
+#include <fstream>
+
+#include <gtest/gtest.h>
+
+#include "dexmpc/core/error.h"
+#include "dexmpc/processes/process_config.h"
+
+namespace dexmpc {
+namespace {
+
+std::string Write(const std::string& text) {
+  static int n = 0;
+  const std::string path =
+      (std::filesystem::temp_directory_path() / ("dexmpc_config_" + std::to_string(getpid()) + "_" + std::to_string(n++) + ".toml")).string();
+  std::ofstream(path) << text;
+  return path;
+}
+
+// The message of the InputError reading `text` throws ("" when none).
+std::string ErrorOf(const std::string& text) {
+  const std::string path = Write(text);
+  try {
+    ReadProcessConfig(path);
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+    return e.what();
+  }
+  return "";
+}
+
+TEST(ProcessConfig, TheDefaultsAreThePapersSetOnLoopback) {
+  const ProcessConfig c;
+  EXPECT_EQ(c.num_drivers(), 2);
+  EXPECT_EQ(c.robotd_arms, (std::vector<std::vector<int>>{{0, 1}, {2, 3}}));
+  EXPECT_EQ(c.world.host, "127.0.0.1");
+  EXPECT_EQ(c.peers().size(), 6u);
+  EXPECT_EQ(c.peers()[c.hub_peer()].port, c.hub.port);
+  EXPECT_EQ(c.peers()[c.control_peer()].port, c.control.port);
+  EXPECT_EQ(c.DriverOf(3), 1);
+  EXPECT_EQ(c.DriverOf(4), -1);
+  EXPECT_NO_THROW(CheckArms(c, 4));
+  EXPECT_THROW(CheckArms(c, 5), InputError);  // arm 4 has no driver
+  EXPECT_THROW(CheckArms(c, 3), InputError);  // arm 3 is not the platform's
+}
+
+TEST(ProcessConfig, EveryKeyIsRead) {
+  const ProcessConfig c = ReadProcessConfig(Write(R"(
+[network]
+host = "127.0.0.2"
+max_age_ms = 50
+[ports]
+world = 41000
+robotd = [41001, 41002, 41003]
+mocapd = 41004
+hub = 41005
+control = 41006
+[robotd]
+arms = [[0], [1, 2], [3]]
+setpoint_timeout_ms = 40
+[hub]
+rate_hz = 500
+[control]
+state_timeout_ms = 25
+[faults]
+loss = 0.1
+jitter_ms = 5
+duplication = 0.01
+reordering = 0.02
+seed = 7
+[launch]
+startup_timeout_s = 12
+)"));
+  EXPECT_EQ(c.num_drivers(), 3);
+  EXPECT_EQ(c.robotd[2].port, 41003);
+  EXPECT_EQ(c.robotd[2].host, "127.0.0.2");
+  EXPECT_EQ(c.control.ToString(), "127.0.0.2:41006");
+  EXPECT_EQ(c.robotd_arms[1], (std::vector<int>{1, 2}));
+  EXPECT_DOUBLE_EQ(c.max_age, 0.05);
+  EXPECT_DOUBLE_EQ(c.setpoint_timeout, 0.04);
+  EXPECT_DOUBLE_EQ(c.state_timeout, 0.025);
+  EXPECT_DOUBLE_EQ(c.hub_rate, 500);
+  EXPECT_DOUBLE_EQ(c.faults.loss, 0.1);
+  EXPECT_DOUBLE_EQ(c.faults.jitter, 0.005);
+  EXPECT_DOUBLE_EQ(c.faults.duplication, 0.01);
+  EXPECT_DOUBLE_EQ(c.faults.reordering, 0.02);
+  EXPECT_EQ(c.faults.seed, 7u);
+  EXPECT_DOUBLE_EQ(c.startup_timeout, 12);
+  EXPECT_EQ(c.DriverOf(2), 1);
+}
+
+TEST(ProcessConfig, BadFilesAreErrorsNamingTheKey) {
+  EXPECT_NE(ErrorOf("[ports]\nwrold = 4\n").find("ports.wrold: unknown key"), std::string::npos);
+  EXPECT_NE(ErrorOf("[port]\nworld = 4\n").find("port: unknown section"), std::string::npos);
+  EXPECT_NE(ErrorOf("[ports]\nworld = 70000\n").find("ports.world"), std::string::npos);
+  EXPECT_NE(ErrorOf("[ports]\nworld = \"x\"\n").find("ports.world"), std::string::npos);
+  EXPECT_NE(ErrorOf("[faults]\nloss = 1.5\n").find("faults.loss"), std::string::npos);
+  EXPECT_NE(ErrorOf("[hub]\nrate_hz = nan\n").find("hub.rate_hz"), std::string::npos);
+  EXPECT_NE(ErrorOf("[robotd]\narms = [[0, 1, 2], [3]]\n").find("robotd.arms"), std::string::npos);
+  EXPECT_NE(ErrorOf("[robotd]\narms = [[0], [1], [2, 3]]\n").find("ports.robotd"), std::string::npos);
+  EXPECT_NE(ErrorOf("[ports]\nhub = 47200\n").find("given twice"), std::string::npos);
+  EXPECT_NE(ErrorOf("[ports\nworld = 1\n").find("line 1"), std::string::npos);
+  EXPECT_NE(ErrorOf("network = 3\n").find("network"), std::string::npos);
+  EXPECT_THROW(ReadProcessConfig("/nonexistent/dexmpc.toml"), InputError);
+}
+
+}  // namespace
+}  // namespace dexmpc
