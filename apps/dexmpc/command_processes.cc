@@ -24,6 +24,7 @@
 #include "dexmpc/processes/network_plant.h"
 #include "dexmpc/processes/process_clock.h"
 #include "dexmpc/processes/process_report.h"
+#include "dexmpc/processes/scheduling.h"
 #include "dexmpc/processes/world_process.h"
 
 namespace dexmpc {
@@ -36,16 +37,29 @@ struct ProcessOptions {
   std::string task = std::string(DEXMPC_SOURCE_DIR) + "/models/phantom_lift/task.xml";
   std::string report;
   double duration = INFINITY;
+  int rt_priority = 0;
   PlantOptions plant;
 };
 
-void AddProcessOptions(CLI::App* cmd, ProcessOptions* o) {
+// What every process of a set and `launch` share.
+void AddSetOptions(CLI::App* cmd, ProcessOptions* o) {
   cmd->add_option("--config", o->config, "the processes' config file (docs/distributed.md; default: loopback)");
   cmd->add_option("--task", o->task, "task file");
-  cmd->add_option("--report", o->report, "write the process's report (JSON) here when it ends");
-  cmd->add_option("--duration", o->duration, "end after this many seconds")->check(CLI::PositiveNumber);
   AddWorldOptions(cmd, &o->plant);
   AddControllerOptions(cmd, &o->plant);
+}
+
+void AddProcessOptions(CLI::App* cmd, ProcessOptions* o) {
+  AddSetOptions(cmd, o);
+  cmd->add_option("--report", o->report, "write the process's report (JSON) here when it ends");
+  cmd->add_option("--duration", o->duration, "end after this many seconds")->check(CLI::PositiveNumber);
+}
+
+// The loop processes (not the control: its planner would take the cores from them).
+void AddPriorityOption(CLI::App* cmd, ProcessOptions* o) {
+  cmd->add_option("--rt-priority", o->rt_priority,
+                  "run the loop under SCHED_FIFO at this priority (1-99; needs the privilege; 0: normal)")
+      ->check(CLI::Range(0, 99));
 }
 
 ProcessConfig Config(const ProcessOptions& o) { return o.config.empty() ? ProcessConfig{} : ReadProcessConfig(o.config); }
@@ -82,8 +96,10 @@ void AddWorldProcess(CLI::App& app) {
   auto o = std::make_shared<ProcessOptions>();
   auto* cmd = app.add_subcommand("world", "The simulated world in real time: the arms and the cameras of the set");
   AddProcessOptions(cmd, o.get());
+  AddPriorityOption(cmd, o.get());
   cmd->callback([o] {
     StopSignal stop;
+    UseRealTimePriority(o->rt_priority, "world");
     UseCollider(o->plant);
     const Task task = LoadCalibratedTask(o->task, o->plant);
     const RobotPlantSettings robot = MakeRobotPlantSettings(task, o->plant);
@@ -105,8 +121,10 @@ void AddDriverProcess(CLI::App& app) {
   auto* cmd = app.add_subcommand("robotd", "A robot driver: up to two arms' PD loops, safety and encoder stream");
   cmd->add_option("--arms", *arms, "the arms it drives, as in the config's robotd.arms (e.g. 0,1)")->required();
   AddProcessOptions(cmd, o.get());
+  AddPriorityOption(cmd, o.get());
   cmd->callback([o, arms] {
     StopSignal stop;
+    UseRealTimePriority(o->rt_priority, "robotd");
     const Task task = LoadCalibratedTask(o->task, o->plant);
     const RobotPlantSettings robot = MakeRobotPlantSettings(task, o->plant);
     DriverProcessSettings s;
@@ -132,8 +150,10 @@ void AddMocapProcess(CLI::App& app) {
   auto o = std::make_shared<ProcessOptions>();
   auto* cmd = app.add_subcommand("mocapd", "The motion capture: the cameras' frames to the hub");
   AddProcessOptions(cmd, o.get());
+  AddPriorityOption(cmd, o.get());
   cmd->callback([o] {
     StopSignal stop;
+    UseRealTimePriority(o->rt_priority, "mocapd");
     MocapProcessSettings s;
     s.config = Config(*o);
     s.duration = o->duration;
@@ -146,8 +166,10 @@ void AddHubProcess(CLI::App& app) {
   auto o = std::make_shared<ProcessOptions>();
   auto* cmd = app.add_subcommand("hub", "The estimation hub: encoders and mocap in, the state to the controller");
   AddProcessOptions(cmd, o.get());
+  AddPriorityOption(cmd, o.get());
   cmd->callback([o] {
     StopSignal stop;
+    UseRealTimePriority(o->rt_priority, "hub");
     const Task task = LoadCalibratedTask(o->task, o->plant);
     const RobotPlantSettings robot = MakeRobotPlantSettings(task, o->plant);
     HubProcessSettings s;
@@ -171,7 +193,9 @@ void AddControlProcess(CLI::App& app) {
   o->loop.threads = 1;
   auto* cmd = app.add_subcommand("control", "The controller: the agent and planner, plans to the drivers");
   cmd->add_option("task", o->process.task, "task file (or --task)");
-  cmd->add_option("--experiment", o->experiment, "run this experiment's script (default: none, for --duration)")
+  cmd->add_option("--experiment", o->experiment,
+                  "run this experiment's script and figures (default: none: the task alone for --duration, 60 s "
+                  "unless given)")
       ->check(CLI::IsMember(ScenarioNames()));
   cmd->add_option("--log", o->log, "log directory (default: none)");
   cmd->add_option("--started-file", o->started_file, "write the host clock's time of the run's start here");
@@ -251,6 +275,7 @@ void AddLaunch(CLI::App& app) {
     double kill_control_at = NAN, restart_after = NAN;
     bool no_report = false;
     int nice = 10;
+    int rt_priority = 20;
   };
   auto o = std::make_shared<Options>();
   o->loop.threads = 1;
@@ -265,8 +290,11 @@ void AddLaunch(CLI::App& app) {
   cmd->add_option("--restart-control-after", o->restart_after, "and start a new one this long after (s)")
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--control-nice", o->nice, "the control process's --nice (0: as the others)")->check(CLI::Range(0, 19));
+  cmd->add_option("--rt-priority", o->rt_priority,
+                  "the world's, drivers', mocap's and hub's --rt-priority (SCHED_FIFO; 0: normal priority)")
+      ->check(CLI::Range(0, 99));
   cmd->add_flag("--no-report", o->no_report, "skip the plots");
-  AddProcessOptions(cmd, &o->process);
+  AddSetOptions(cmd, &o->process);
   cmd->callback([o] {
     StopSignal stop;
     LaunchSettings s;
@@ -278,11 +306,15 @@ void AddLaunch(CLI::App& app) {
     s.duration = MakeScenario(o->experiment)->duration();
     s.config_path = o->process.config;
     s.config = Config(o->process);
-    const Task task = LoadCalibratedTask(o->process.task, o->process.plant);  // fails here, not in six processes
+    // a bad task or calibration fails here, not in six processes; and the warning of hidden
+    // errors without a calibration is said here too
+    const Task task = LoadCalibratedTask(o->process.task, o->process.plant);
+    MakeRobotPlantSettings(task, o->process.plant);
     CheckArms(s.config, CountArms(task.model.get()));
     s.task_path = o->process.task;
     s.process_arguments = ProcessArguments(o->process.plant);
     s.control_arguments = {"--threads", std::to_string(o->loop.threads), "--nice", std::to_string(o->nice)};
+    s.loop_arguments = {"--rt-priority", std::to_string(o->rt_priority)};
     if (o->loop.iterations > 0) s.control_arguments.insert(s.control_arguments.end(), {"--iterations", std::to_string(o->loop.iterations)});
     s.log_dir = o->log.empty() ? "out/launch-" + o->experiment : o->log;
     s.kill_control_at = o->kill_control_at;

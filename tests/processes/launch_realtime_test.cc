@@ -64,5 +64,25 @@ TEST(Launch, AKilledControllerIsDampedAndARestartedOneLiftsAgain) {
   EXPECT_LT(s["error_rms_mm"].get<double>(), 10.0) << s.dump(2);
 }
 
+// Ctrl-C (SIGINT to launch) stops every process cleanly: each writes its report, and launch says
+// why it stopped and exits 130.
+TEST(Launch, SigintStopsEveryProcessCleanly) {
+  const std::string log = (std::filesystem::temp_directory_path() / "dexmpc_launch_sigint").string();
+  std::filesystem::remove_all(log);
+  const std::string command = "(timeout 120 " + kDexmpc + " launch lift-drop --config " + kConfig +
+                              " --hidden-errors none --no-report --log " + log + " > " + log +
+                              ".out 2>&1 & pid=$!; sleep 6; kill -INT $pid; wait $pid; exit $?)";
+  const int status = std::system(command.c_str());
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 130);
+  std::ifstream in(log + "/summary.json");
+  ASSERT_TRUE(in);
+  const nlohmann::json s = nlohmann::json::parse(in);
+  EXPECT_EQ(s["failure"], "stopped by a signal");
+  for (const char* p : {"world", "robotd0", "robotd1", "mocapd", "hub", "control"}) {
+    EXPECT_TRUE(s["processes"][p].is_object()) << p << " wrote no report";
+  }
+}
+
 }  // namespace
 }  // namespace dexmpc

@@ -68,6 +68,7 @@ int Launch(const LaunchSettings& s, StopSignal* stop, nlohmann::json* summary) {
   if (!s.config_path.empty()) common.insert(common.end(), {"--config", s.config_path});
   common.insert(common.end(), s.process_arguments.begin(), s.process_arguments.end());
   auto args = [&](std::vector<std::string> head, const std::string& report) {
+    if (head.front() != "control") head.insert(head.end(), s.loop_arguments.begin(), s.loop_arguments.end());
     head.insert(head.begin(), s.program);
     head.insert(head.end(), common.begin(), common.end());
     head.insert(head.end(), {"--report", (dir / (report + ".json")).string()});

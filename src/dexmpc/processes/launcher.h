@@ -27,6 +27,7 @@ struct LaunchSettings {
   std::string task_path;
   std::vector<std::string> process_arguments;  // to every process (world and controller options)
   std::vector<std::string> control_arguments;  // to the control process (the planner's options)
+  std::vector<std::string> loop_arguments;     // to the others (their scheduling)
   std::string log_dir;
   // The restart test: the control process is killed (SIGKILL) this long after its run started
   // (NaN: never), and a new one starts restart_after later (NaN: none) with its log in

@@ -11,7 +11,10 @@ void LoopStats::Tick(double time) {
     first_ = time;
   } else {
     const double period = time - last_;
-    max_ = std::max(max_, period);
+    if (period > max_) {
+      max_ = period;
+      max_at_ = time - first_;
+    }
     const auto bin = static_cast<size_t>(std::max(0.0, period) / kBin);
     ++bins_[std::min(bin, bins_.size() - 1)];
   }
@@ -26,6 +29,7 @@ LoopFigures LoopStats::Figures() const {
   const uint64_t periods = ticks_ - 1;
   f.rate_hz = last_ > first_ ? periods / (last_ - first_) : 0;
   f.max_ms = max_ * 1e3;
+  f.max_at_s = max_at_;
   // a quantile is the upper edge of the bin it falls in
   auto quantile = [&](double q) {
     const auto rank = static_cast<uint64_t>(q * periods);

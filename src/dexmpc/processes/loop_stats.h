@@ -12,6 +12,7 @@ struct LoopFigures {
   uint64_t ticks = 0;
   double rate_hz = 0;  // ticks per second between the first and the last
   double p50_ms = 0, p99_ms = 0, max_ms = 0;  // of the periods between ticks
+  double max_at_s = 0;  // when the longest period ended, from the first tick
 };
 
 class LoopStats {
@@ -25,7 +26,7 @@ class LoopStats {
   static constexpr double kBin = 10e-6;
   std::vector<uint64_t> bins_;
   uint64_t ticks_ = 0;
-  double first_ = 0, last_ = 0, max_ = 0;
+  double first_ = 0, last_ = 0, max_ = 0, max_at_ = 0;
 };
 
 }  // namespace dexmpc

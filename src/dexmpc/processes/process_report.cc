@@ -10,7 +10,7 @@ namespace dexmpc {
 
 nlohmann::json LoopJson(const LoopFigures& f) {
   return {{"ticks", f.ticks}, {"rate_hz", f.rate_hz}, {"period_p50_ms", f.p50_ms}, {"period_p99_ms", f.p99_ms},
-          {"period_max_ms", f.max_ms}};
+          {"period_max_ms", f.max_ms}, {"period_max_at_s", f.max_at_s}};
 }
 
 nlohmann::json ReceiveJson(const net::ReceiveCounters& c) {

@@ -95,7 +95,7 @@ int RunWorldProcess(const WorldProcessSettings& s, StopSignal* stop) {
       if (net::PeekType(datagram, &type) && type == net::MessageType::kWorldCommand) {
         if (!script_filter.Accept(datagram, world.time(), &header, &payload)) continue;
         const auto& command = std::get<net::WorldCommand>(payload);
-        if (node.standing_still() && command.code == net::WorldCommandCode::kStart) {
+        if (node.standing_still()) {  // the script's first event, or its start
           std::printf("world: the experiment starts at %.3f s\n", world.time());
           std::fflush(stdout);
         }
