@@ -34,6 +34,7 @@ find_package(benchmark QUIET)
 find_package(tomlplusplus REQUIRED)   # sweep specs (Debian's libtomlplusplus-dev)
 find_package(nlohmann_json REQUIRED)  # run summaries (Debian's nlohmann-json3-dev)
 find_package(ZLIB REQUIRED)           # the wire protocol's CRC-32 (Debian's zlib1g-dev)
+find_package(PNG REQUIRED)            # screenshots (Debian's libpng-dev)
 find_path(ASIO_INCLUDE_DIR asio.hpp REQUIRED)  # standalone Asio, header-only (Debian's libasio-dev)
 
 # One static library per part of the data flow, from the files of its folder:
@@ -70,8 +71,9 @@ dexmpc_area(estimation dexmpc_robot dexmpc_sensors dexmpc_task)
 dexmpc_area(distributed dexmpc_net dexmpc_estimation dexmpc_agent)
 # kinematic calibration: the exploration run through the driver interfaces, its fit (Ceres), the file
 dexmpc_area(calibration dexmpc_estimation Ceres::ceres tomlplusplus::tomlplusplus)
-dexmpc_area(render dexmpc_planners glfw OpenGL::GL)
-dexmpc_area(experiments dexmpc_agent dexmpc_estimation dexmpc_calibration dexmpc_distributed dexmpc_world dexmpc_render)
+dexmpc_area(render dexmpc_planners glfw OpenGL::GL PNG::PNG)
+dexmpc_area(experiments dexmpc_agent dexmpc_estimation dexmpc_calibration dexmpc_distributed dexmpc_world dexmpc_render
+            nlohmann_json::nlohmann_json)
 # the distributed system's processes: config, UDP links, clocks, each process's loop, the launcher
 dexmpc_area(processes dexmpc_experiments tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
 # margin sweeps: specs, job lists, the gathered table (runs experiments as separate processes)

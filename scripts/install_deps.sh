@@ -9,6 +9,7 @@ packages=(
   libeigen3-dev libceres-dev   # linear algebra; calibration least squares
   libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev
   libglfw3-dev xvfb xauth libgl1-mesa-dri   # viewer and headless rendering
+  libpng-dev                   # screenshots (PNG)
   ffmpeg                       # videos
   python3 python3-matplotlib   # plots (Debian's python3, /usr/bin/python3)
   libtomlplusplus-dev nlohmann-json3-dev   # sweep specs (TOML), run summaries (JSON)

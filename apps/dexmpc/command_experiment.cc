@@ -63,10 +63,10 @@ void AddExperimentCommand(CLI::App& app) {
     }
     loop.Run([&](double t, ClosedLoop& l) { scenario->Script(t, l); });
     const ScenarioResult result = scenario->Summarize(loop);
-    loop.log()->WriteSummary(result.json);
+    loop.log()->WriteSummary(result.figures.dump(2));
     loop.log()->Close();  // the report reads the files
     if (video) video->Close();
-    std::printf("%s\n", result.json.c_str());
+    std::printf("%s\n", result.text().c_str());
     PrintRealTimeReport(loop);
     std::printf("%s: %s; log in %s\n", o->name.c_str(), result.passed ? "targets met" : "targets NOT met", log.c_str());
     if (!o->no_report && RunReport(log) != 0) throw std::runtime_error("the report failed for " + log);

@@ -257,8 +257,8 @@ void AddControlProcess(CLI::App& app) {
     report["max_lag_ms"] = loop.real_time_report().max_lag_ms;
     if (scenario && loop.log()) {
       const ScenarioResult result = scenario->Summarize(loop);
-      loop.log()->WriteSummary(result.json);
-      std::printf("%s\n", result.json.c_str());
+      loop.log()->WriteSummary(result.figures.dump(2));
+      std::printf("%s\n", result.text().c_str());
     }
     if (loop.log()) loop.log()->Close();
     WriteProcessReport(p.report, report);

@@ -33,15 +33,13 @@ inline ScenarioResult RunScenarioOnWorld(const Task& task, const std::string& na
   return RunScenario(task, name, &plant);
 }
 
-// A number of the summary's one-line JSON; fails the test when the key is missing.
+// A number of the summary's figures (NaN for null); fails the test when the key is missing.
 inline double Figure(const ScenarioResult& r, const std::string& key) {
-  const std::string quoted = "\"" + key + "\": ";
-  const size_t at = r.json.find(quoted);
-  if (at == std::string::npos) {
-    ADD_FAILURE() << key << " missing from " << r.json;
+  if (!r.figures.contains(key)) {
+    ADD_FAILURE() << key << " missing from " << r.text();
     return NAN;
   }
-  return std::strtod(r.json.c_str() + at + quoted.size(), nullptr);
+  return r.figures[key].is_number() ? r.figures[key].get<double>() : NAN;
 }
 
 }  // namespace dexmpc

@@ -15,6 +15,8 @@
 #include <gtest/gtest.h>
 #include <Eigen/Geometry>
 
+#include "../common/random_geometry.h"
+
 namespace dexmpc {
 namespace {
 
@@ -55,17 +57,8 @@ std::vector<MarkerLayout> AllLayouts() {
   return layouts;
 }
 
-Eigen::Matrix3d RandomRotation(std::mt19937& rng) {
-  std::normal_distribution<double> normal(0.0, 1.0);
-  Eigen::Quaterniond q(normal(rng), normal(rng), normal(rng), normal(rng));
-  q.normalize();
-  return q.toRotationMatrix();
-}
-
-Eigen::Vector3d UniformVector(std::mt19937& rng, double half_width) {
-  std::uniform_real_distribution<double> uniform(-half_width, half_width);
-  return Eigen::Vector3d(uniform(rng), uniform(rng), uniform(rng));
-}
+using testing::RandomRotation;
+using testing::UniformVector;
 
 // One synthetic frame: the measured points and, for each body and marker, the
 // column that holds it (kMissingMarker if it was removed).

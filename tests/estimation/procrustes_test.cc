@@ -10,22 +10,15 @@
 #include <Eigen/Geometry>
 #include <Eigen/SVD>
 
+#include "../common/random_geometry.h"
+
 namespace dexmpc {
 namespace {
 
 constexpr double kNoise = 0.0003;  // 0.3 mm, the mocap noise level
 
-Eigen::Matrix3d RandomRotation(std::mt19937& rng) {
-  std::normal_distribution<double> normal(0.0, 1.0);
-  Eigen::Quaterniond q(normal(rng), normal(rng), normal(rng), normal(rng));
-  q.normalize();
-  return q.toRotationMatrix();
-}
-
-Eigen::Vector3d UniformVector(std::mt19937& rng, double half_width) {
-  std::uniform_real_distribution<double> uniform(-half_width, half_width);
-  return Eigen::Vector3d(uniform(rng), uniform(rng), uniform(rng));
-}
+using testing::RandomRotation;
+using testing::UniformVector;
 
 Eigen::Matrix3Xd Transform(const Eigen::Matrix3d& rotation, const Eigen::Vector3d& position,
                            const Eigen::Matrix3Xd& points) {

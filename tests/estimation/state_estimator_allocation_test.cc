@@ -23,7 +23,7 @@ TEST(StateEstimatorAllocation, RunsWithoutAllocating) {
   mocap.Hide(2.0, 2.05, "object_marker");
   StateEstimator estimator(m.get());
   PlannerState estimate;
-  SizeState(m.get(), &estimate);
+  estimate.Allocate(m.get());
   MocapFrame frame;
   frame.Reserve(64);
   long allocations = 0;

@@ -24,7 +24,6 @@ using testing_support::kArms;
 using testing_support::kTask;
 using testing_support::Nominal;
 using testing_support::Script;
-using testing_support::SizeState;
 using testing_support::SyntheticMocap;
 using testing_support::SyntheticMocapSettings;
 using testing_support::Truth;
@@ -56,7 +55,7 @@ template <typename Evaluate>
 void Simulate(const Model& model, StateEstimator* estimator, SyntheticMocap* mocap, const Script& script,
               double duration, Evaluate evaluate) {
   PlannerState estimate;
-  SizeState(model.m.get(), &estimate);
+  estimate.Allocate(model.m.get());
   MocapFrame frame;
   const int steps = static_cast<int>(std::lround(duration / 0.001));
   for (int k = 0; k <= steps; ++k) {
@@ -125,7 +124,7 @@ TEST(StateEstimator, FindsTheModelsArmsObjectAndBases) {
   }
   // nothing seen yet: not ready, the bases at the model's poses, the object at qpos0
   PlannerState s;
-  SizeState(model.m.get(), &s);
+  s.Allocate(model.m.get());
   EXPECT_FALSE(estimator.Estimate(0.0, &s));
   EXPECT_EQ(estimator.status().object.age, std::numeric_limits<double>::infinity());
   for (int i = 0; i < 4; ++i) {
@@ -438,7 +437,7 @@ TEST(StateEstimator, UsesTheCaptureClockWhenConfigured) {
   StateEstimator estimator(model.m.get(), settings);
   Errors errors;
   PlannerState estimate;
-  SizeState(model.m.get(), &estimate);
+  estimate.Allocate(model.m.get());
   MocapFrame frame;
   for (int k = 0; k <= 4000; ++k) {
     const double t = 0.001 * k;
@@ -472,8 +471,8 @@ TEST(StateEstimator, RejectsNonFiniteInput) {
   ASSERT_TRUE(mocap.Poll(0.6, &frame));
   ASSERT_EQ(estimator.AddMocapFrame(frame), InputStatus::kAccepted);
   PlannerState before, after;
-  SizeState(model.m.get(), &before);
-  SizeState(model.m.get(), &after);
+  before.Allocate(model.m.get());
+  after.Allocate(model.m.get());
   ASSERT_TRUE(estimator.Estimate(0.6, &before));
   const int accepted = estimator.status().frames_accepted;
 
@@ -525,7 +524,7 @@ TEST(StateEstimator, LeavesOtherMocapBodiesAndJointsAlone) {
   StateEstimator estimator(model.m.get());
   Simulate(model, &estimator, &mocap, script, 0.3, [](double, const Truth&, const PlannerState&) {});
   PlannerState s;
-  SizeState(model.m.get(), &s);
+  s.Allocate(model.m.get());
   const int target = model.m->body_mocapid[mj_name2id(model.m.get(), mjOBJ_BODY, "target")];
   ASSERT_GE(target, 0);
   s.mocap_pos[3 * target + 2] = 0.123;

@@ -20,7 +20,7 @@
 
 #include "dexmpc/core/model.h"
 #include "dexmpc/core/state.h"
-#include "dexmpc/planners/planner_state.h"
+#include "dexmpc/core/planner_state.h"
 #include "dexmpc/robot/encoder_model.h"
 #include "dexmpc/robot/phantom_kinematics.h"
 #include "dexmpc/robot/robot.h"
@@ -40,13 +40,6 @@ struct Truth {
   std::array<Eigen::Quaterniond, kArms> base_quat{};
 };
 using Script = std::function<Truth(double)>;
-
-// PlannerState::Allocate lives in dexmpc_planners, which estimation does not link.
-inline void SizeState(const mjModel* m, PlannerState* s) {
-  s->state.assign(StateDim(m), 0.0);
-  s->mocap_pos.assign(3 * m->nmocap, 0.0);
-  s->mocap_quat.assign(4 * m->nmocap, 0.0);
-}
 
 inline double Smoothstep(double x) {
   x = std::clamp(x, 0.0, 1.0);

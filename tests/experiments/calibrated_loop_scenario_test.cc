@@ -48,7 +48,7 @@ double ErrorRms(const std::string& name, unsigned seed, Robot robot) {
   }
   const ScenarioResult r = RunScenarioOnWorld(task, name, plant_settings);
   if (robot != Robot::kUncalibrated) {
-    EXPECT_TRUE(r.passed) << "seed " << seed << ": " << r.json;
+    EXPECT_TRUE(r.passed) << "seed " << seed << ": " << r.text();
   }
   return Figure(r, "error_rms_mm");
 }

@@ -27,10 +27,10 @@ ScenarioResult RunDistributed(const std::string& name, const net::FaultSettings&
 
 TEST(DistributedLoop, LiftDropMeetsItsFiguresOverAPerfectNetwork) {
   const ScenarioResult r = RunDistributed("lift-drop", {});
-  EXPECT_TRUE(r.passed) << r.json;
-  EXPECT_LT(Figure(r, "hold1_rms_mm"), 5.0) << r.json;
-  EXPECT_LT(Figure(r, "hold2_rms_mm"), 5.0) << r.json;
-  EXPECT_LT(Figure(r, "estimate_position_rms_mm"), 1.0) << r.json;
+  EXPECT_TRUE(r.passed) << r.text();
+  EXPECT_LT(Figure(r, "hold1_rms_mm"), 5.0) << r.text();
+  EXPECT_LT(Figure(r, "hold2_rms_mm"), 5.0) << r.text();
+  EXPECT_LT(Figure(r, "estimate_position_rms_mm"), 1.0) << r.text();
 }
 
 net::FaultSettings BadNetwork() {
@@ -42,16 +42,16 @@ net::FaultSettings BadNetwork() {
 
 TEST(DistributedLoop, LiftDropMeetsItsFiguresThroughLossAndJitter) {
   const ScenarioResult r = RunDistributed("lift-drop", BadNetwork());
-  EXPECT_TRUE(r.passed) << r.json;
-  EXPECT_NE(r.json.find("\"never_dropped\": true"), std::string::npos) << r.json;
-  EXPECT_LT(Figure(r, "hold1_rms_mm"), 5.0) << r.json;
-  EXPECT_LT(Figure(r, "hold2_rms_mm"), 5.0) << r.json;
+  EXPECT_TRUE(r.passed) << r.text();
+  EXPECT_TRUE(r.figures["never_dropped"].get<bool>()) << r.text();
+  EXPECT_LT(Figure(r, "hold1_rms_mm"), 5.0) << r.text();
+  EXPECT_LT(Figure(r, "hold2_rms_mm"), 5.0) << r.text();
 }
 
 TEST(DistributedLoop, TrackFollowsThroughLossAndJitter) {
   const ScenarioResult r = RunDistributed("track", BadNetwork());
-  EXPECT_TRUE(r.passed) << r.json;
-  EXPECT_LT(Figure(r, "error_rms_mm"), 5.0) << r.json;
+  EXPECT_TRUE(r.passed) << r.text();
+  EXPECT_LT(Figure(r, "error_rms_mm"), 5.0) << r.text();
 }
 
 }  // namespace

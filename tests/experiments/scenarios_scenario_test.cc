@@ -1,4 +1,5 @@
-// The paper's experiments on the planning model as its own world (lockstep): their figures.
+// The paper's experiments on the planning model as its own world (lockstep): they meet their
+// targets (judged in one place, the scenario's `passed`).
 #include <gtest/gtest.h>
 
 #include "dexmpc/core/error.h"
@@ -24,13 +25,12 @@ ScenarioResult RunScenario(const std::string& name) {
 
 TEST(Scenarios, LiftDropHoldsBothTimes) {
   const ScenarioResult r = RunScenario("lift-drop");
-  EXPECT_TRUE(r.passed) << r.json;
-  EXPECT_NE(r.json.find("\"never_dropped\": true"), std::string::npos) << r.json;
+  EXPECT_TRUE(r.passed) << r.text();
 }
 
 TEST(Scenarios, TrackFollowsTheCircle) {
   const ScenarioResult r = RunScenario("track");
-  EXPECT_TRUE(r.passed) << r.json;
+  EXPECT_TRUE(r.passed) << r.text();
 }
 
 TEST(Scenarios, UnknownNameIsAnError) { EXPECT_THROW(MakeScenario("juggle"), InputError); }

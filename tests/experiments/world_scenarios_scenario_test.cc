@@ -23,36 +23,15 @@ ScenarioResult RunOnWorld(const std::string& name, const RobotPlantSettings& pla
 }
 
 // The estimate's error against the world's truth over the run: the motion-capture issue's target,
-// 1 mm RMS for the position.
+// 1 mm RMS for the position (not among the figures behind `passed`, which judge the control).
 void ExpectEstimateWithinAMillimetre(const ScenarioResult& r) {
-  EXPECT_LT(Figure(r, "estimate_position_rms_mm"), 1.0) << r.json;
-  EXPECT_LT(Figure(r, "estimate_orientation_rms_deg"), 2.0) << r.json;
-  EXPECT_NE(r.json.find("\"estimate_within_1mm\": true"), std::string::npos) << r.json;
+  EXPECT_LT(Figure(r, "estimate_position_rms_mm"), 1.0) << r.text();
+  EXPECT_LT(Figure(r, "estimate_orientation_rms_deg"), 2.0) << r.text();
 }
 
-// The control figures of each experiment (issue 4), on either state.
-void ExpectLiftDropFigures(const ScenarioResult& r) {
-  EXPECT_TRUE(r.passed) << r.json;
-  EXPECT_LT(Figure(r, "hold1_rms_mm"), 5.0) << r.json;
-  EXPECT_LT(Figure(r, "hold2_rms_mm"), 5.0) << r.json;
-  EXPECT_NE(r.json.find("\"never_dropped\": true"), std::string::npos) << r.json;
-}
-
-void ExpectTrackFigures(const ScenarioResult& r) {
-  EXPECT_TRUE(r.passed) << r.json;
-  EXPECT_LT(Figure(r, "track_planar_rms_mm"), 10.0) << r.json;
-}
-
-void ExpectMoveBasesFigures(const ScenarioResult& r) {
-  EXPECT_TRUE(r.passed) << r.json;
-  EXPECT_LE(Figure(r, "recovered_after_s"), 2.0) << r.json;
-}
-
-void ExpectPushFigures(const ScenarioResult& r) {
-  EXPECT_TRUE(r.passed) << r.json;
-  EXPECT_LE(Figure(r, "object_push_recovered_after_s"), 2.0) << r.json;
-  EXPECT_LE(Figure(r, "arm_push_recovered_after_s"), 2.0) << r.json;
-}
+// The control figures of each experiment (issue 4), on either state: their targets are the
+// scenario's own (scenario.cc), judged once, in `passed`.
+void ExpectTargetsMet(const ScenarioResult& r) { EXPECT_TRUE(r.passed) << r.text(); }
 
 // Issue 4's loop: the arms from the encoders, the object's and bases' true poses.
 RobotPlantSettings TrueObjectPose() {
@@ -63,42 +42,42 @@ RobotPlantSettings TrueObjectPose() {
 
 TEST(WorldScenarios, LiftDropHoldsBothTimesOnEstimatedState) {
   const ScenarioResult r = RunOnWorld("lift-drop");
-  ExpectLiftDropFigures(r);
+  ExpectTargetsMet(r);
   ExpectEstimateWithinAMillimetre(r);
 }
 
 TEST(WorldScenarios, LiftDropHoldsBothTimesOnTheTrueObjectPose) {
-  ExpectLiftDropFigures(RunOnWorld("lift-drop", TrueObjectPose()));
+  ExpectTargetsMet(RunOnWorld("lift-drop", TrueObjectPose()));
 }
 
 TEST(WorldScenarios, TrackFollowsTheCircleOnEstimatedState) {
   const ScenarioResult r = RunOnWorld("track");
-  ExpectTrackFigures(r);
+  ExpectTargetsMet(r);
   ExpectEstimateWithinAMillimetre(r);
 }
 
 TEST(WorldScenarios, TrackFollowsTheCircleOnTheTrueObjectPose) {
-  ExpectTrackFigures(RunOnWorld("track", TrueObjectPose()));
+  ExpectTargetsMet(RunOnWorld("track", TrueObjectPose()));
 }
 
 TEST(WorldScenarios, MovedBasesAreLearnedOnEstimatedState) {
   const ScenarioResult r = RunOnWorld("move-bases");
-  ExpectMoveBasesFigures(r);
+  ExpectTargetsMet(r);
   ExpectEstimateWithinAMillimetre(r);
 }
 
 TEST(WorldScenarios, MovedBasesRecoverOnTheTrueBasePoses) {
-  ExpectMoveBasesFigures(RunOnWorld("move-bases", TrueObjectPose()));
+  ExpectTargetsMet(RunOnWorld("move-bases", TrueObjectPose()));
 }
 
 TEST(WorldScenarios, RecoversFromPushesOnEstimatedState) {
   const ScenarioResult r = RunOnWorld("push");
-  ExpectPushFigures(r);
+  ExpectTargetsMet(r);
   ExpectEstimateWithinAMillimetre(r);
 }
 
 TEST(WorldScenarios, RecoversFromPushesOnTheTrueObjectPose) {
-  ExpectPushFigures(RunOnWorld("push", TrueObjectPose()));
+  ExpectTargetsMet(RunOnWorld("push", TrueObjectPose()));
 }
 
 }  // namespace

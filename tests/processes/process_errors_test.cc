@@ -31,9 +31,10 @@ std::string WriteConfig(const std::string& name, const std::string& text) {
 
 TEST(ProcessErrors, ABadConfigStopsEveryProcessWithItsKey) {
   const std::string config = WriteConfig("bad", "[hub]\nrate = 1000\n");
-  for (const char* process : {"world", "robotd --arms 0,1", "mocapd", "hub", "control", "launch lift-drop"}) {
+  for (const char* process : {"world --duration 1", "robotd --arms 0,1 --duration 1", "mocapd --duration 1",
+                              "hub --duration 1", "control --duration 1", "launch lift-drop"}) {
     std::string out;
-    EXPECT_NE(RunDexmpc(std::string(process) + " --config " + config + " --hidden-errors none --duration 1", &out), 0) << process;
+    EXPECT_NE(RunDexmpc(std::string(process) + " --config " + config + " --hidden-errors none", &out), 0) << process;
     EXPECT_NE(out.find(config), std::string::npos) << process << ": " << out;
     EXPECT_NE(out.find("hub.rate: unknown key"), std::string::npos) << process << ": " << out;
   }

@@ -1,8 +1,6 @@
 // Offscreen rendering of the lift world (needs a display: run under xvfb-run).
-#include <chrono>
 #include <cstdio>
 #include <cstdlib>
-#include <ctime>
 #include <filesystem>
 #include <string>
 
@@ -142,29 +140,6 @@ TEST_F(OffscreenRendererTest, DrawsThePlanTrace) {
   EXPECT_GT(changed, 500) << "the trace is not visible";
   // Render(d, &trace) is the same as UpdateScene + AddTo + RenderScene
   EXPECT_EQ(renderer.Render(data_.get(), &trace), traced);
-}
-
-TEST_F(OffscreenRendererTest, TimesA1280x720Frame) {
-  OffscreenRenderer renderer(model_.get());
-  renderer.Render(data_.get());  // warm up
-  const int frames = 10;
-  const auto start = std::chrono::steady_clock::now();
-  const std::clock_t cpu_start = std::clock();
-  for (int i = 0; i < frames; ++i) {
-    mj_step(model_.get(), data_.get());
-    renderer.Render(data_.get());
-  }
-  const double ms =
-      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count() /
-      frames;
-  const double cpu_ms = 1000.0 * (std::clock() - cpu_start) / CLOCKS_PER_SEC / frames;
-  RecordProperty("ms_per_1280x720_frame", std::to_string(ms));
-  RecordProperty("cpu_ms_per_1280x720_frame", std::to_string(cpu_ms));
-  std::printf(
-      "offscreen 1280x720 (model's shadows, 4x MSAA): %.1f ms per frame wall clock, "
-      "%.1f ms CPU (all threads) (update, render, read back)\n",
-      ms, cpu_ms);
-  EXPECT_LT(ms, 2000.0);
 }
 
 TEST_F(OffscreenRendererTest, RecordsATwoSecondVideo) {

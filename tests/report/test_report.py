@@ -271,9 +271,7 @@ class PlotDataTest(LogTestCase):
         self.assertIsNotNone(fig)
         position = line_by_gid(fig, "position")
         np.testing.assert_array_equal(position.get_xdata(), self.cols["time"])
-        expected_mm = 1000 * math.hypot(*EST_OFFSET_M)
-        self.assertAlmostEqual(expected_mm, 5.0)
-        np.testing.assert_allclose(position.get_ydata(), expected_mm, atol=1e-9)
+        np.testing.assert_allclose(position.get_ydata(), 1000 * math.hypot(*EST_OFFSET_M), atol=1e-9)
         for axis, off in zip("xyz", EST_OFFSET_M):
             np.testing.assert_allclose(line_by_gid(fig, f"position_{axis}").get_ydata(),
                                        1000 * off, atol=1e-9)

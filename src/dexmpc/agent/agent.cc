@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "dexmpc/core/timer.h"
+#include "dexmpc/core/time_slack.h"
 
 namespace dexmpc {
 
@@ -17,16 +18,8 @@ Agent::~Agent() { Stop(); }
 
 void Agent::SetState(const PlannerState& state) {
   std::lock_guard<std::mutex> lock(state_mutex_);
-  if (!has_state_) {
-    latest_ = state;  // first call sizes the buffers
-    working_ = state;
-  } else {
-    latest_.time = state.time;
-    latest_.object_mass = state.object_mass;
-    std::copy(state.state.begin(), state.state.end(), latest_.state.begin());
-    std::copy(state.mocap_pos.begin(), state.mocap_pos.end(), latest_.mocap_pos.begin());
-    std::copy(state.mocap_quat.begin(), state.mocap_quat.end(), latest_.mocap_quat.begin());
-  }
+  if (!has_state_) state.CopyTo(&working_);  // the first call sizes the planner thread's copy
+  state.CopyTo(&latest_);
   has_state_ = true;
 }
 
@@ -44,11 +37,7 @@ void Agent::TakeUpdates(std::vector<AgentUpdate>* out) {
 void Agent::PlanOnce(double state_time) {
   {
     std::lock_guard<std::mutex> lock(state_mutex_);
-    working_.time = latest_.time;
-    working_.object_mass = latest_.object_mass;
-    std::copy(latest_.state.begin(), latest_.state.end(), working_.state.begin());
-    std::copy(latest_.mocap_pos.begin(), latest_.mocap_pos.end(), working_.mocap_pos.begin());
-    std::copy(latest_.mocap_quat.begin(), latest_.mocap_quat.end(), working_.mocap_quat.begin());
+    latest_.CopyTo(&working_);
   }
   planner_->SetState(working_);
   pending_.state_time = state_time;
@@ -72,9 +61,7 @@ bool Agent::Tick(double t) {
     if (!has_state_) return false;
   }
   bool published = false;
-  // a small tolerance keeps float sums of timesteps from slipping a tick
-  constexpr double kSlack = 1e-9;
-  if (busy_ && t + kSlack >= ready_time_) {
+  if (busy_ && t + kTimeSlack >= ready_time_) {
     pending_.publish_time = t;
     exchange_.Publish();
     Record(pending_);

@@ -25,7 +25,7 @@
 #include "dexmpc/net/datagram_sink.h"
 #include "dexmpc/net/message_sender.h"
 #include "dexmpc/net/receive_filter.h"
-#include "dexmpc/planners/planner_state.h"
+#include "dexmpc/core/planner_state.h"
 #include "dexmpc/planners/policy.h"
 #include "dexmpc/robot/arm_chain.h"
 

@@ -53,7 +53,7 @@
 #include "dexmpc/estimation/input_status.h"
 #include "dexmpc/estimation/marker_labeling.h"
 #include "dexmpc/estimation/object_filter.h"
-#include "dexmpc/planners/planner_state.h"
+#include "dexmpc/core/planner_state.h"
 #include "dexmpc/robot/encoder_model.h"
 #include "dexmpc/robot/robot.h"
 #include "dexmpc/sensors/motion_capture.h"

@@ -7,6 +7,7 @@
 #include "dexmpc/core/error.h"
 #include "dexmpc/core/state.h"
 #include "dexmpc/experiments/torque_plant.h"
+#include "dexmpc/core/time_slack.h"
 
 namespace dexmpc {
 
@@ -90,7 +91,7 @@ void ClosedLoop::Begin() {
   fresh_.reserve(1024);
 }
 
-bool ClosedLoop::done() const { return plant_->time() >= start_time_ + settings_.duration - 1e-9; }
+bool ClosedLoop::done() const { return plant_->time() >= start_time_ + settings_.duration - kTimeSlack; }
 
 void ClosedLoop::Step(const Script& script) {
   const bool real_time = agent_->settings().mode == AgentMode::kRealTime;
@@ -109,11 +110,11 @@ void ClosedLoop::Step(const Script& script) {
     last_logged_plan_ = policy_->update();
     log_->WritePlan(*policy_, t);
   }
-  if (t + 1e-9 >= next_sample_) {
+  if (t + kTimeSlack >= next_sample_) {
     Sample(policy_);
     next_sample_ += settings_.log_period;
   }
-  if (sink_ && plant_->simulation() && t + 1e-9 >= next_frame_) {
+  if (sink_ && plant_->simulation() && t + kTimeSlack >= next_frame_) {
     sink_->Frame(plant_->simulation()->world_data(), policy_, target_);
     next_frame_ += sink_->frame_period();
   }

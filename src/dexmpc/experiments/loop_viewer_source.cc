@@ -1,4 +1,5 @@
 #include "dexmpc/experiments/loop_viewer_source.h"
+#include "dexmpc/core/time_slack.h"
 
 #include <cstdio>
 
@@ -13,7 +14,7 @@ void LoopViewerSource::Advance(double seconds) {
   const double end = parts_.plant->time() + seconds;
   mjData* d = parts_.loop->simulation("viewer").mutable_world_data();
   const mjModel* m = parts_.loop->simulation("viewer").world_model();
-  while (parts_.plant->time() < end - 1e-9 && !parts_.loop->done()) {
+  while (parts_.plant->time() < end - kTimeSlack && !parts_.loop->done()) {
     // the mouse's push on the selected body, reapplied each step
     if (perturb_.select > 0 && perturb_.active) {
       mju_zero(d->xfrc_applied, 6 * m->nbody);

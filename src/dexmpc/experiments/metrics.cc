@@ -1,4 +1,5 @@
 #include "dexmpc/experiments/metrics.h"
+#include "dexmpc/core/time_slack.h"
 
 #include <cmath>
 
@@ -33,10 +34,10 @@ double EstimateOrientationError(const RunSample& s) {
 double SettleTime(const std::vector<RunSample>& samples, double from, double tolerance, double hold) {
   double candidate = NAN;
   for (const RunSample& s : samples) {
-    if (s.time < from - 1e-9) continue;
+    if (s.time < from - kTimeSlack) continue;
     if (std::abs(HeightError(s)) < tolerance) {
       if (std::isnan(candidate)) candidate = s.time;
-      if (s.time - candidate >= hold - 1e-9) return candidate;
+      if (s.time - candidate >= hold - kTimeSlack) return candidate;
     } else {
       candidate = NAN;
     }

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <vector>
 
+#include "dexmpc/core/time_slack.h"
 #include "dexmpc/experiments/run_log.h"
 
 namespace dexmpc {
@@ -31,7 +32,7 @@ void WindowStats(const std::vector<RunSample>& samples, double t0, double t1, F&
   double sum = 0, peak = 0;
   int n = 0;
   for (const RunSample& s : samples) {
-    if (s.time < t0 - 1e-9 || s.time >= t1 - 1e-9) continue;
+    if (s.time < t0 - kTimeSlack || s.time >= t1 - kTimeSlack) continue;
     const double v = f(s);
     sum += v * v;
     peak = std::max(peak, std::abs(v));

@@ -9,7 +9,7 @@
 
 #include <mujoco/mujoco.h>
 
-#include "dexmpc/planners/planner_state.h"
+#include "dexmpc/core/planner_state.h"
 #include "dexmpc/planners/policy.h"
 #include "dexmpc/experiments/simulation_access.h"
 

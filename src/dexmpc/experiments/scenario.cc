@@ -8,29 +8,23 @@
 #include "dexmpc/core/error.h"
 #include "dexmpc/core/model.h"
 #include "dexmpc/experiments/metrics.h"
+#include "dexmpc/core/time_slack.h"
 
 namespace dexmpc {
 namespace {
 
-// A JSON object written field by field.
-class Json {
+// The figures of a run, key by key (a value that is not finite is written as null).
+class Figures {
  public:
-  explicit Json(const char* experiment) { text_ = std::string("{\"experiment\": \"") + experiment + "\""; }
-  Json& Number(const char* key, double value) {
-    char buffer[64];
-    if (std::isfinite(value)) {
-      std::snprintf(buffer, sizeof buffer, "%.6g", value);
-    } else {
-      std::snprintf(buffer, sizeof buffer, "null");
-    }
-    text_ += std::string(", \"") + key + "\": " + buffer;
+  explicit Figures(const char* experiment) : figures_({{"experiment", experiment}}) {}
+  Figures& Number(const char* key, double value) {
+    figures_[key] = std::isfinite(value) ? nlohmann::json(value) : nlohmann::json(nullptr);
     return *this;
   }
-  Json& Bool(const char* key, bool value) {
-    text_ += std::string(", \"") + key + "\": " + (value ? "true" : "false");
+  Figures& Bool(const char* key, bool value) {
+    figures_[key] = value;
     return *this;
   }
-  std::string str() const { return text_ + "}"; }
   // The figures every experiment ends with (scenario.h); a real-time run adds how it kept up.
   ScenarioResult Finish(const ClosedLoop& loop, double error_rms, bool passed) {
     const RealTimeReport& rt = loop.real_time_report();
@@ -40,18 +34,18 @@ class Json {
           .Number("max_lag_ms", rt.max_lag_ms);
     }
     Number("error_rms_mm", error_rms * 1e3).Bool("passed", passed);
-    return {str(), passed};
+    return {figures_, passed};
   }
 
  private:
-  std::string text_;
+  nlohmann::json figures_;
 };
 
 // Adds the estimation figures (world truth against the estimator's view of the object) and
 // whether they meet the motion-capture issue's target, position RMS under 1 mm; none when the
 // planner saw the true state. They are not among the scenario's pass figures, which judge the
 // control.
-void EstimationFigures(const ClosedLoop& loop, double t0, double t1, Json* json) {
+void EstimationFigures(const ClosedLoop& loop, double t0, double t1, Figures* json) {
   if (!loop.plant()->has_estimator()) return;
   const std::vector<RunSample>& samples = loop.samples();
   double rms, max, orms, omax;
@@ -78,7 +72,7 @@ class LiftScenarioBase : public Scenario {
     initialized_ = true;
   }
   void SetTargetOnce(ClosedLoop& loop, double t, double at, const double pos[3], const char* text) {
-    if (t + 1e-9 >= at && t < at + 0.5 * loop.plant()->control_period() + 1e-9) {
+    if (t + kTimeSlack >= at && t < at + 0.5 * loop.plant()->control_period() + kTimeSlack) {
       loop.SetTarget(pos);
       loop.Event(text);
     }
@@ -94,23 +88,25 @@ class LiftDrop : public LiftScenarioBase {
   const char* description() const override {
     return "lift to +5 cm, hold 3 s, set down, lift again and hold 3 s";
   }
-  double duration() const override { return 12.0; }
+  // the script's times (s): up, down, up again; each hold is judged from kSettle after its lift
+  static constexpr double kUp = 0.0, kDown = 5.0, kUpAgain = 7.0, kSettle = 2.0, kHoldAgain = 5.0;
+  double duration() const override { return kUpAgain + kHoldAgain; }
   void Script(double t, ClosedLoop& loop) override {
     Remember(loop);
     const double down[3] = {lifted_[0], lifted_[1], lifted_[2] - 0.05};
-    SetTargetOnce(loop, t, 0.0, lifted_, "target up 5 cm");
-    SetTargetOnce(loop, t, 5.0, down, "target down 5 cm");
-    SetTargetOnce(loop, t, 7.0, lifted_, "target up 5 cm");
+    SetTargetOnce(loop, t, kUp, lifted_, "target up 5 cm");
+    SetTargetOnce(loop, t, kDown, down, "target down 5 cm");
+    SetTargetOnce(loop, t, kUpAgain, lifted_, "target up 5 cm");
   }
   ScenarioResult Summarize(const ClosedLoop& loop) const override {
     const auto& s = loop.samples();
     double rms1, max1, rms2, max2, tilt_rms, tilt_max;
-    WindowStats(s, 2.0, 5.0, HeightError, &rms1, &max1);
-    WindowStats(s, 9.0, 12.0, HeightError, &rms2, &max2);
-    WindowStats(s, 2.0, 5.0, Tilt, &tilt_rms, &tilt_max);
-    const double settle = SettleTime(s, 0.0, 0.01, 1.0);
+    WindowStats(s, kUp + kSettle, kDown, HeightError, &rms1, &max1);
+    WindowStats(s, kUpAgain + kSettle, duration(), HeightError, &rms2, &max2);
+    WindowStats(s, kUp + kSettle, kDown, Tilt, &tilt_rms, &tilt_max);
+    const double settle = SettleTime(s, kUp, 0.01, 1.0);
     const bool held = max1 < 0.02 && max2 < 0.02;
-    Json json(name());
+    Figures json(name());
     json.Number("settle_s", settle)
         .Number("hold1_rms_mm", rms1 * 1e3)
         .Number("hold1_max_mm", max1 * 1e3)
@@ -144,7 +140,7 @@ class Track : public LiftScenarioBase {
     double planar_rms, planar_max, height_rms, height_max;
     WindowStats(s, kStart, duration(), PlanarError, &planar_rms, &planar_max);
     WindowStats(s, kStart, duration(), HeightError, &height_rms, &height_max);
-    Json json(name());
+    Figures json(name());
     json.Number("track_planar_rms_mm", planar_rms * 1e3)
         .Number("track_planar_max_mm", planar_max * 1e3)
         .Number("track_height_rms_mm", height_rms * 1e3);
@@ -199,7 +195,7 @@ class MoveBases : public LiftScenarioBase {
       bases_saved_ = true;
     }
     if (t < kStart || t > kStart + kDuration + 0.01) return;
-    if (t < kStart + 1e-9 + loop.plant()->control_period() * 0.5) loop.Event("bases start moving");
+    if (t < kStart + kTimeSlack + loop.plant()->control_period() * 0.5) loop.Event("bases start moving");
     const double f = std::min(1.0, (t - kStart) / kDuration);
     for (int arm = 0; arm < 2; ++arm) {
       // slide 2 cm sideways (tangentially) and turn 10 degrees about the vertical
@@ -220,7 +216,7 @@ class MoveBases : public LiftScenarioBase {
     const double recovered = RecoveryTime(s, kStart, 0.01);
     double rms, max;
     WindowStats(s, kStart, duration(), TargetError, &rms, &max);
-    Json json(name());
+    Figures json(name());
     // seconds after the move until the error stays within 1 cm; 0: it never left
     const double after = SecondsToRecover(recovered, kStart + kDuration);
     json.Number("recovered_after_s", after).Number("error_max_mm", max * 1e3);
@@ -301,7 +297,7 @@ class Push : public LiftScenarioBase {
     // seconds after each push ended until the error stays within 1 cm; 0: it never left
     const double object_after = SecondsToRecover(object_back, p_.object_time + p_.length);
     const double arm_after = SecondsToRecover(arm_recovery, p_.arm_time + p_.length);
-    Json json(name());
+    Figures json(name());
     json.Number("object_push_recovered_after_s", object_after)
         .Number("object_push_error_max_mm", max * 1e3)
         .Number("arm_push_recovered_after_s", arm_after)

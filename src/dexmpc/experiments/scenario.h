@@ -5,16 +5,20 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "dexmpc/experiments/closed_loop.h"
 
 namespace dexmpc {
 
 struct ScenarioResult {
-  // one JSON object: {"experiment": NAME, ...figures, "error_rms_mm": E, "passed": P}, where E is
-  // the experiment's headline error (lift-drop: the worse hold; track: planar; move-bases and
-  // push: 3D distance to the target from the first disturbance on) and P is `passed`
-  std::string json;
+  // {"experiment": NAME, ...figures, "error_rms_mm": E, "passed": P}, where E is the experiment's
+  // headline error (lift-drop: the worse hold; track: planar; move-bases and push: 3D distance
+  // to the target from the first disturbance on) and P is `passed`; a figure that is not a
+  // number (a recovery that never came) is null
+  nlohmann::json figures;
   bool passed = false;  // the figures meet the scenario's targets
+  std::string text() const { return figures.dump(); }
 };
 
 // The pushes of the `push` experiment. A direction is an azimuth in the horizontal plane

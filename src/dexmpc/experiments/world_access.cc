@@ -21,7 +21,7 @@ void SimulatedWorldAccess::MoveBase(int arm, const double pos[3], const double q
 }
 
 void SimulatedWorldAccess::ApplyForce(int body, const double force[3]) {
-  world_->Push(body, Eigen::Vector3d(force[0], force[1], force[2]), Eigen::Vector3d::Zero(), 1e9);
+  world_->Push(body, Eigen::Vector3d(force[0], force[1], force[2]), Eigen::Vector3d::Zero(), SimulatedWorld::kUntilReplaced);
 }
 
 }  // namespace dexmpc

@@ -1,7 +1,7 @@
 // The interface every planner implements, so the agent can run any of them.
 #pragma once
 
-#include "dexmpc/planners/planner_state.h"
+#include "dexmpc/core/planner_state.h"
 #include "dexmpc/planners/policy.h"
 
 namespace dexmpc {
@@ -24,6 +24,9 @@ struct IterationReport {
   int line_search_rollouts = 0;  // candidates the line search rolled out
   double regularization = 0;   // mu after the iteration
   bool improved = false;
+  // knots by which the last plan's gains were shifted to follow a warm start that stayed the plan
+  // (no step accepted); 0 otherwise
+  int gains_shift = 0;
 };
 
 class Planner {

@@ -110,4 +110,12 @@ void Policy::PlannedState(const mjModel* m, double t, double* qpos, double* qvel
   for (int i = 0; i < nv_; ++i) qvel[i] = (1 - w) * x0[nq_ + i] + w * x1[nq_ + i];
 }
 
+void ShiftKnotsEarlier(double* values, int knots, int width, int shift) {
+  if (shift <= 0) return;
+  for (int t = 0; t < knots; ++t) {
+    const int from = std::min(t + shift, knots - 1);
+    std::copy_n(values + static_cast<size_t>(from) * width, width, values + static_cast<size_t>(t) * width);
+  }
+}
+
 }  // namespace dexmpc

@@ -65,4 +65,9 @@ class Policy {
   std::vector<double> states_, controls_, gains_, contact_forces_;
 };
 
+// Moves the values of `knots` knots (`width` each, knot-major) `shift` knots earlier: knot t takes
+// knot t + shift's, the last knot's repeating at the end; shift <= 0 changes nothing. What a plan
+// shifted to a later start does to values given per knot (its feedback gains).
+void ShiftKnotsEarlier(double* values, int knots, int width, int shift);
+
 }  // namespace dexmpc

@@ -11,6 +11,7 @@
 #include "dexmpc/processes/process_report.h"
 #include "dexmpc/processes/udp_link.h"
 #include "dexmpc/world/world_node.h"
+#include "dexmpc/core/time_slack.h"
 
 namespace dexmpc {
 namespace {
@@ -85,7 +86,7 @@ int RunWorldProcess(const WorldProcessSettings& s, StopSignal* stop) {
               c.world.ToString().c_str(), world.num_arms());
   std::fflush(stdout);
   const double start = MonotonicNow();
-  while (!stop->requested() && world.time() < s.duration - 1e-9) {
+  while (!stop->requested() && world.time() < s.duration - kTimeSlack) {
     // the world's time on the wall clock: the next period starts when it is due
     SleepUntil(start + world.time());
     loop.Tick(MonotonicNow());

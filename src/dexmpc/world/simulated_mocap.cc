@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "dexmpc/core/error.h"
+#include "dexmpc/core/time_slack.h"
 
 namespace dexmpc {
 namespace {
@@ -124,7 +125,7 @@ void SimulatedMocap::Capture(double world_time) {
   const double span = world_time - previous_time_;
   while (true) {
     const double t = start_time_ + static_cast<double>(next_index_) * period_;
-    if (t > world_time + 1e-9) break;
+    if (t > world_time + kTimeSlack) break;
     const double w = span > 0 ? std::clamp((t - previous_time_) / span, 0.0, 1.0) : 1.0;
     MakeFrame(t, w);
     ++next_index_;

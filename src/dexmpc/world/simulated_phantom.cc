@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "dexmpc/robot/phantom_kinematics.h"
+#include "dexmpc/core/time_slack.h"
 
 namespace dexmpc {
 namespace {
@@ -140,7 +141,7 @@ JointArray SimulatedPhantom::Drive(int i) {
 
   // 1. the command, or the watchdog's damping
   // (a nanosecond of slack: the world's clock is a sum of timesteps)
-  status.watchdog = !arm.has_command || time() - arm.command_stamp > s.watchdog_timeout + 1e-9;
+  status.watchdog = !arm.has_command || time() - arm.command_stamp > s.watchdog_timeout + kTimeSlack;
   JointArray tau;
   for (int j = 0; j < kArmJoints; ++j) {
     tau[j] = status.watchdog ? -s.watchdog_damping[j] * p_dot[j] : arm.command.torque[j];

@@ -5,6 +5,7 @@
 // model copy, so that scenarios can move the arms' bases at run time.
 #pragma once
 
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -93,7 +94,8 @@ class SimulatedWorld {
 
   // Pushes a body: a force (N) and torque (N m), world frame, at its centre of mass
   // (xfrc_applied), during the next steps until `duration` seconds have passed. A new push of a
-  // body replaces its previous one.
+  // body replaces its previous one; kUntilReplaced: until then.
+  static constexpr double kUntilReplaced = std::numeric_limits<double>::infinity();
   void Push(int body, const Eigen::Vector3d& force, const Eigen::Vector3d& torque, double duration);
   bool pushing(int body) const { return pushes_.at(body).active; }
 

@@ -62,10 +62,7 @@ IlqgPlanner::IlqgPlanner(const Task& task, const IlqgSettings& settings, int thr
 }
 
 void IlqgPlanner::SetState(const PlannerState& state) {
-  state_.time = state.time;
-  std::copy(state.state.begin(), state.state.end(), state_.state.begin());
-  std::copy(state.mocap_pos.begin(), state.mocap_pos.end(), state_.mocap_pos.begin());
-  std::copy(state.mocap_quat.begin(), state.mocap_quat.end(), state_.mocap_quat.begin());
+  state.CopyTo(&state_);
   for (DataPtr& d : data_) state_.ApplyMocap(d.get());
   has_state_ = true;
   // the identified mass of the object, in every model copy (the inertia keeps its shape)
@@ -286,7 +283,16 @@ IterationReport IlqgPlanner::Iterate() {
       IncreaseRegularization();
       mu_ = std::min(mu_, settings_.regularization_max);
     }
-    if (!has_plan_) std::fill(gains_.begin(), gains_.end(), 0.0);
+    if (!has_plan_) {
+      std::fill(gains_.begin(), gains_.end(), 0.0);
+    } else {
+      // the plan in force is the warm start: the last plan shifted to the new start time; its
+      // gains shift with it (knot t takes those of the last plan's knot at its time, the last
+      // knot's repeating), rather than stay on the knots they were computed for
+      const int shift = static_cast<int>(std::lround((nominal_->start_time - last_policy_.start_time()) / nominal_->timestep));
+      report.gains_shift = shift;
+      ShiftKnotsEarlier(gains_.data(), n, nu * nx, shift);
+    }
   }
   // the plan in force: the accepted rollout, or the warm start; never a diverged one
   if (!nominal_->diverged) {

@@ -1,4 +1,4 @@
-#include "dexmpc/planners/planner_state.h"
+#include "dexmpc/core/planner_state.h"
 
 #include "dexmpc/core/state.h"
 
@@ -15,6 +15,14 @@ void PlannerState::Allocate(const mjModel* m) {
     mju_copy3(mocap_pos.data() + 3 * id, m->body_pos + 3 * b);
     mju_copy4(mocap_quat.data() + 4 * id, m->body_quat + 4 * b);
   }
+}
+
+void PlannerState::CopyTo(PlannerState* out) const {
+  out->time = time;
+  out->object_mass = object_mass;
+  out->state.assign(state.begin(), state.end());
+  out->mocap_pos.assign(mocap_pos.begin(), mocap_pos.end());
+  out->mocap_quat.assign(mocap_quat.begin(), mocap_quat.end());
 }
 
 void PlannerState::ApplyMocap(mjData* d) const {

@@ -23,6 +23,10 @@ struct PlannerState {
 
   // Copies the mocap poses into d.
   void ApplyMocap(mjData* d) const;
+
+  // Copies every field into *out; allocates nothing when out's sizes are this one's already (an
+  // out of other sizes is resized).
+  void CopyTo(PlannerState* out) const;
 };
 
 }  // namespace dexmpc
