@@ -21,7 +21,8 @@ namespace dexmpc {
 class IlqgPlanner : public Planner {
  public:
   // Plans over a copy of the task's model (its timestep and mpr_tolerance set from settings),
-  // on `threads` workers (including the calling thread). All memory is taken here.
+  // on `threads` workers (including the calling thread). All memory is taken here. The task's
+  // cost is borrowed, not copied: the task must outlive the planner.
   IlqgPlanner(const Task& task, const IlqgSettings& settings, int threads);
 
   // Also sets the mass of the model's body "object" (and scales its inertia) when the state
@@ -59,7 +60,7 @@ class IlqgPlanner : public Planner {
   void DecreaseRegularization();
 
   ModelPtr model_;
-  const Cost& cost_;
+  const Cost& cost_;  // the task's (borrowed: see the constructor)
   IlqgSettings settings_;
   ThreadPool pool_;
   // one model copy and one mjData per worker: mjd_transitionFD in MuJoCo 2.2.2 may write to the
