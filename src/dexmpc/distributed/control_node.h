@@ -68,8 +68,6 @@ class ControlNode {
   void Publish(const Policy& policy, double now, net::DatagramSink* sink);
 
   void set_time_origin(double origin) { origin_ = origin; }
-  // The newest state's time (the platform's; -inf before one).
-  double state_time() const { return has_state_ ? state_.time : -INFINITY; }
 
   const ControlNodeStatus& status() const { return status_; }
   const net::ReceiveCounters& counters() const { return filter_.counters(); }

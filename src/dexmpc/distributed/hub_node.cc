@@ -62,16 +62,22 @@ void HubNode::Tick(double now, net::DatagramSink* sink) {
   message_.time = state_.time;
   message_.object_mass = std::isfinite(state_.object_mass) ? state_.object_mass : 0.0;
   message_.flags = ready ? 1u : 0u;
-  message_.nq = m_->nq;
-  message_.nv = m_->nv;
-  message_.nmocap = m_->nmocap;
-  for (int i = 0; i < m_->nq; ++i) message_.qpos[i] = state_.state[i];
-  for (int i = 0; i < m_->nv; ++i) message_.qvel[i] = state_.state[m_->nq + i];
-  for (int b = 0; b < m_->nmocap; ++b) {
-    for (int k = 0; k < 3; ++k) message_.mocap[b][k] = state_.mocap_pos[3 * b + k];
-    for (int k = 0; k < 4; ++k) message_.mocap[b][3 + k] = state_.mocap_quat[4 * b + k];
-  }
+  FillStateMessage(m_, state_.state.data(), state_.state.data() + m_->nq, state_.mocap_pos.data(),
+                   state_.mocap_quat.data(), &message_);
   status_.states += sender_.Send(sink, settings_.control_peer, now, message_);
+}
+
+void FillStateMessage(const mjModel* m, const double* qpos, const double* qvel, const double* mocap_pos,
+                      const double* mocap_quat, net::EstimatedState* message) {
+  message->nq = m->nq;
+  message->nv = m->nv;
+  message->nmocap = m->nmocap;
+  for (int i = 0; i < m->nq; ++i) message->qpos[i] = qpos[i];
+  for (int i = 0; i < m->nv; ++i) message->qvel[i] = qvel[i];
+  for (int b = 0; b < m->nmocap; ++b) {
+    for (int k = 0; k < 3; ++k) message->mocap[b][k] = mocap_pos[3 * b + k];
+    for (int k = 0; k < 4; ++k) message->mocap[b][3 + k] = mocap_quat[4 * b + k];
+  }
 }
 
 bool ToPlannerState(const mjModel* m, const net::EstimatedState& message, PlannerState* state) {

@@ -64,6 +64,11 @@ class HubNode {
   HubNodeStatus status_;
 };
 
+// A state message's sizes and values for model m: qpos (nq), qvel (nv), the mocap bodies' poses
+// (3 and 4 per body); time, mass and flags are the caller's.
+void FillStateMessage(const mjModel* m, const double* qpos, const double* qvel, const double* mocap_pos,
+                      const double* mocap_quat, net::EstimatedState* message);
+
 // The planner's state from an estimated-state message (sized by state->Allocate(m)); false when
 // the message's sizes are not the model's.
 bool ToPlannerState(const mjModel* m, const net::EstimatedState& message, PlannerState* state);

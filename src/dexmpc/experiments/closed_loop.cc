@@ -43,10 +43,6 @@ SimulationAccess& ClosedLoop::simulation(const char* who) {
   return *sim;
 }
 
-const SimulationAccess& ClosedLoop::simulation(const char* who) const {
-  return const_cast<ClosedLoop*>(this)->simulation(who);
-}
-
 void ClosedLoop::Event(const std::string& text) {
   if (log_) log_->WriteEvent(plant_->time(), text);
 }

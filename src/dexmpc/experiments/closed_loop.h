@@ -73,7 +73,6 @@ class ClosedLoop {
   // The simulated world behind the plant, for scripts and figures. Throws InputError naming
   // `who` when the plant has none (a robot without a simulation cannot be pushed by a script).
   SimulationAccess& simulation(const char* who);
-  const SimulationAccess& simulation(const char* who) const;
   const std::vector<RunSample>& samples() const { return samples_; }
   const std::vector<AgentUpdate>& updates() const { return updates_; }
   RunLog* log() { return log_.get(); }

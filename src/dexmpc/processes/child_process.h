@@ -20,7 +20,6 @@ class ChildProcess {
 
   const std::string& name() const { return name_; }
   const std::string& log_path() const { return log_path_; }
-  pid_t pid() const { return pid_; }
 
   // Whether it still runs (reaps it when it has ended).
   bool Running();

@@ -38,7 +38,6 @@ int RunDriverProcess(const DriverProcessSettings& s, StopSignal* stop) {
   std::vector<double> onsets;
   onsets.reserve(kMaxOnsets);
   uint64_t damping_onsets = 0;
-  double last_setpoint_local = NAN;
   bool was_damping = true;
   std::printf("robotd %d: arms", s.driver);
   for (int a : arms) std::printf(" %d", a);
@@ -71,9 +70,7 @@ int RunDriverProcess(const DriverProcessSettings& s, StopSignal* stop) {
         }
         was_damping = damping;
       } else if (device_clock.valid()) {
-        const uint64_t accepted = node.status().setpoints;
         node.Receive(datagram, device_clock.ToSender(local));
-        if (node.status().setpoints > accepted) last_setpoint_local = local;
       }
     }
   }
@@ -88,10 +85,8 @@ int RunDriverProcess(const DriverProcessSettings& s, StopSignal* stop) {
                                 {"setpoints", st.setpoints},
                                 {"foreign_setpoints", st.foreign_setpoints},
                                 {"damping_onsets", damping_onsets},
-                                // the host's monotonic clock (s): when the arms began damping, and the
-                                // newest setpoints' arrival
+                                // the host's monotonic clock (s): when the arms began damping
                                 {"damping_onsets_s", onsets},
-                                {"last_setpoints_s", std::isfinite(last_setpoint_local) ? last_setpoint_local : -1.0},
                                 {"device_clock_offset_ms", 1e3 * device_clock.offset()},
                                 {"receive", ReceiveJson(Sum(node.counters(), robot.counters()))},
                                 {"link", LinkJson(link)}});

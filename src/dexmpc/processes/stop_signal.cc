@@ -26,6 +26,4 @@ bool StopSignal::requested() {
   return impl_->signal != 0;
 }
 
-int StopSignal::signal() const { return impl_->signal; }
-
 }  // namespace dexmpc

@@ -15,7 +15,6 @@ class StopSignal {
 
   // True once either signal has arrived (handles any that are waiting; never blocks).
   bool requested();
-  int signal() const;  // the one that arrived (0: none)
 
  private:
   struct Impl;

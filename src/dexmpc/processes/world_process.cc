@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "dexmpc/core/error.h"
+#include "dexmpc/distributed/hub_node.h"
 #include "dexmpc/experiments/world_access.h"
 #include "dexmpc/net/message_sender.h"
 #include "dexmpc/processes/loop_stats.h"
@@ -24,20 +25,6 @@ void Apply(const net::WorldCommand& c, SimulatedWorldAccess* access, const mjMod
       if (c.index >= 0 && c.index < m->nbody) access->ApplyForce(c.index, c.values.data());
       break;
     case net::WorldCommandCode::kStart: break;
-  }
-}
-
-void FillState(const mjModel* m, const mjData* d, net::EstimatedState* s) {
-  s->time = d->time;
-  s->flags = 1;
-  s->nq = m->nq;
-  s->nv = m->nv;
-  s->nmocap = m->nmocap;
-  for (int i = 0; i < m->nq; ++i) s->qpos[i] = d->qpos[i];
-  for (int i = 0; i < m->nv; ++i) s->qvel[i] = d->qvel[i];
-  for (int b = 0; b < m->nmocap; ++b) {
-    for (int k = 0; k < 3; ++k) s->mocap[b][k] = d->mocap_pos[3 * b + k];
-    for (int k = 0; k < 4; ++k) s->mocap[b][3 + k] = d->mocap_quat[4 * b + k];
   }
 }
 
@@ -113,7 +100,10 @@ int RunWorldProcess(const WorldProcessSettings& s, StopSignal* stop) {
       finite &= std::isfinite(world.data()->qvel[i]);
       max_speed = std::fmax(max_speed, std::fabs(world.data()->qvel[i]));
     }
-    FillState(m, world.data(), &truth.state);
+    const mjData* d = world.data();
+    truth.state.time = d->time;
+    truth.state.flags = 1;
+    FillStateMessage(m, d->qpos, d->qvel, d->mocap_pos, d->mocap_quat, &truth.state);
     truth_sender.Send(&link, c.control_peer(), world.time(), truth);
   }
   const LoopFigures f = loop.Figures();
