@@ -18,13 +18,22 @@ EncoderSample SampleAt(double time, const JointArray& phantom_angles, const ArmC
   return {time, AnglesToCounts(phantom_angles, c)};
 }
 
+// What the controller reads of those angles: the middle of their counts (encoder_filter.h).
+JointArray Reading(const JointArray& phantom_angles, const ArmCalibration& c) {
+  const CountArray counts = AnglesToCounts(phantom_angles, c);
+  JointArray read;
+  for (int j = 0; j < kArmJoints; ++j) read[j] = (counts[j] - c[j].zero_counts + 0.5) / c[j].CountsPerRadian();
+  return read;
+}
+
+JointArray Plus(const JointArray& a, const JointArray& b) { return {a[0] + b[0], a[1] + b[1], a[2] + b[2]}; }
+
 TEST(PdController, ZeroErrorGivesZeroTorque) {
   PdController pd;
   const ArmCalibration& c = pd.settings().calibration;
-  // exact multiples of a count, so the reading is exact
   const JointArray p = {100 / c[0].CountsPerRadian(), 3000 / c[1].CountsPerRadian(), 9000 / c[2].CountsPerRadian()};
   JointTarget target;
-  target.position = ToModelJoints(p);
+  target.position = ToModelJoints(Reading(p, c));  // the target is where the encoders say it is
   const MotorCommand command = pd.Update(SampleAt(0.5, p, c), target);
   EXPECT_DOUBLE_EQ(command.time, 0.5);
   for (int j = 0; j < kArmJoints; ++j) EXPECT_NEAR(command.torque[j], 0, 1e-12);
@@ -35,22 +44,25 @@ TEST(PdController, PositionErrorInPhantomJoints) {
   settings.kd = {0.2, 0.3, 0.05};
   PdController pd(settings);
   const JointArray p = {0, 0, 0};
+  // targets relative to the reading (half a count from p)
+  const JointArray here = ToModelJoints(Reading(p, settings.calibration));
   JointTarget target;
   // the model shin 0.1 rad ahead with the thigh in place: only the Phantom shin is off
-  target.position = {0, 0, 0.1};
+  target.position = Plus(here, {0, 0, 0.1});
   MotorCommand command = pd.Update(SampleAt(0, p, settings.calibration), target);
   EXPECT_NEAR(command.torque[0], 0, 1e-12);
   EXPECT_NEAR(command.torque[1], 0, 1e-12);
   EXPECT_NEAR(command.torque[2], 10 * 0.05 * 0.1, 1e-12);
   // the model thigh 0.1 ahead, shin relative angle kept: the Phantom shin must follow it
   pd.Reset();
-  target.position = {0, 0.1, 0.1};
+  target.position = Plus(here, {0, 0.1, 0.1});
   command = pd.Update(SampleAt(0, p, settings.calibration), target);
   EXPECT_NEAR(command.torque[1], 10 * 0.3 * 0.1, 1e-12);
   EXPECT_NEAR(command.torque[2], 0, 1e-12);
   // velocity target, same mapping; feedforward scaled and transformed by Tᵀ
   pd.Reset();
   target = {};
+  target.position = here;
   target.velocity = {0.5, 0.0, 1.0};
   target.torque = {0.1, 0.2, 0.3};
   PdSettings ff = settings;
@@ -95,7 +107,11 @@ TEST(PdController, FilterCutoffSetsTheLag) {
   const double dt = 0.0005;
   JointTarget target;
   const int steps = static_cast<int>(std::round(tau / dt));
-  for (int k = 0; k <= steps; ++k) pd.Update(SampleAt(k * dt, {1.0 * k * dt, 0, 0}, settings.calibration), target);
+  // at rest for two samples (the velocity starts at their difference, 0), then 1 rad/s
+  pd.Update(SampleAt(0, {0, 0, 0}, settings.calibration), target);
+  for (int k = 0; k <= steps; ++k) {
+    pd.Update(SampleAt((k + 1) * dt, {1.0 * k * dt, 0, 0}, settings.calibration), target);
+  }
   EXPECT_NEAR(pd.velocities()[0], 1 - std::exp(-steps * dt / tau), 0.01);
 }
 
@@ -136,7 +152,9 @@ TEST(PositionController, CommandsEveryArmWithASample) {
   EXPECT_EQ(controller.Step(&robot, targets), 2);
   EXPECT_EQ(robot.sent, (std::vector<int>{0, 2}));
   EXPECT_DOUBLE_EQ(robot.last.time, 1.0);
-  EXPECT_NEAR(robot.last.torque[0], 10 * PlatformPdSettings(2).kd[0] * 0.1, 1e-12);
+  // the arm reads half a count from 0
+  const double read = 0.5 / PlatformPdSettings(2).calibration[0].CountsPerRadian();
+  EXPECT_NEAR(robot.last.torque[0], 10 * PlatformPdSettings(2).kd[0] * (0.1 - read), 1e-12);
   std::vector<JointTarget> wrong(2);
   EXPECT_THROW(controller.Step(&robot, wrong), std::invalid_argument);
 }

@@ -50,7 +50,7 @@
 #include "dexmpc/estimation/arm_state_filter.h"
 #include "dexmpc/estimation/base_filter.h"
 #include "dexmpc/estimation/held_object_mass.h"
-#include "dexmpc/estimation/input_status.h"
+#include "dexmpc/core/input_status.h"
 #include "dexmpc/estimation/marker_labeling.h"
 #include "dexmpc/estimation/object_filter.h"
 #include "dexmpc/core/planner_state.h"

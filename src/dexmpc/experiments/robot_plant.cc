@@ -85,9 +85,12 @@ RobotPlant::RobotPlant(const Task& task, const std::string& world_path, const Ro
     world_object_dof_ = world_.model()->jnt_dofadr[world_object];
   }
   targets_.resize(arms);
+  for (int arm = 0; arm < arms; ++arm) {
+    arm_encoders_.emplace_back(controller_.arm(arm).settings().calibration,
+                               EncoderFilterSettings{.velocity_cutoff_hz = settings_.velocity_cutoff_hz});
+  }
   arm_angles_.assign(arms, JointArray{});
   arm_velocities_.assign(arms, JointArray{});
-  last_angles_.assign(arms, JointArray{});
   plan_qpos_.assign(m->nq, 0.0);
   plan_qvel_.assign(m->nv, 0.0);
   plan_contact_.assign(m->nv, 0.0);
@@ -108,26 +111,15 @@ RobotPlant::RobotPlant(const Task& task, const std::string& world_path, const Ro
 }
 
 void RobotPlant::ReadArms() {
-  // encoder counts -> Phantom angles (nominal calibration) -> model joints, and filtered velocities
+  // encoder counts -> Phantom angles and filtered velocities (encoder_filter.h) -> model joints
   EncoderSample sample;
-  bool fresh = false;
-  double time = last_sample_time_;
   for (int arm = 0; arm < world_.num_arms(); ++arm) {
     if (!phantom_.ReadEncoders(arm, &sample)) continue;
-    const JointArray angles = ToModelJoints(CountsToAngles(sample.counts, controller_.arm(arm).settings().calibration));
-    if (last_sample_time_ >= 0 && sample.time > last_sample_time_) {
-      const double dt = sample.time - last_sample_time_;
-      const double a = 1 - std::exp(-2 * M_PI * settings_.velocity_cutoff_hz * dt);
-      for (int j = 0; j < 3; ++j) {
-        const double raw = (angles[j] - arm_angles_[arm][j]) / dt;
-        arm_velocities_[arm][j] += a * (raw - arm_velocities_[arm][j]);
-      }
-    }
-    arm_angles_[arm] = angles;
-    time = sample.time;
-    fresh = true;
+    EncoderFilter& encoders = arm_encoders_[arm];
+    encoders.Add(sample);
+    arm_angles_[arm] = ToModelJoints(encoders.angles());
+    arm_velocities_[arm] = ToModelJoints(encoders.velocities());
   }
-  if (fresh) last_sample_time_ = time;
 }
 
 void RobotPlant::FeedEstimator() {

@@ -14,6 +14,7 @@
 #include "dexmpc/estimation/state_estimator.h"
 #include "dexmpc/experiments/plant.h"
 #include "dexmpc/experiments/world_access.h"
+#include "dexmpc/robot/encoder_filter.h"
 #include "dexmpc/robot/position_controller.h"
 #include "dexmpc/task/task.h"
 #include "dexmpc/world/simulated_mocap.h"
@@ -94,8 +95,8 @@ class RobotPlant : public Plant {
   std::vector<double> plan_qpos_, plan_qvel_, plan_contact_, work_;
   std::vector<double> applied_;
   // the arms as the encoders give them (model convention)
-  std::vector<JointArray> arm_angles_, arm_velocities_, last_angles_;
-  double last_sample_time_ = -1;
+  std::vector<EncoderFilter> arm_encoders_;  // the true-state path's decoding (estimate = false)
+  std::vector<JointArray> arm_angles_, arm_velocities_;  // model joints
   SimulatedWorldAccess access_;
 };
 

@@ -15,7 +15,8 @@ PdSettings PlatformPdSettings(int arm) {
   return settings;
 }
 
-PdController::PdController(const PdSettings& settings) : settings_(settings) {
+PdController::PdController(const PdSettings& settings)
+    : settings_(settings), encoders_(settings.calibration, EncoderFilterSettings{.velocity_cutoff_hz = settings.velocity_cutoff_hz}) {
   for (int j = 0; j < kArmJoints; ++j) {
     if (!(settings.kd[j] >= 0)) throw std::invalid_argument("PdSettings: kd must be >= 0");
     if (!(settings.calibration[j].CountsPerRadian() > 0)) {
@@ -25,34 +26,12 @@ PdController::PdController(const PdSettings& settings) : settings_(settings) {
   if (!(settings.kp_ratio >= 0)) throw std::invalid_argument("PdSettings: kp_ratio must be >= 0");
 }
 
-void PdController::Reset() {
-  has_sample_ = false;
-  last_time_ = 0;
-  angles_ = {};
-  velocities_ = {};
-}
+void PdController::Reset() { encoders_.Reset(); }
 
 MotorCommand PdController::Update(const EncoderSample& sample, const JointTarget& target) {
-  const JointArray angles = CountsToAngles(sample.counts, settings_.calibration);
-  if (!has_sample_) {
-    angles_ = angles;
-    velocities_ = {};
-    last_time_ = sample.time;
-    has_sample_ = true;
-  } else if (sample.time > last_time_) {
-    // finite difference, then a first-order low-pass (exact discretisation for this dt)
-    const double dt = sample.time - last_time_;
-    const double alpha = settings_.velocity_cutoff_hz > 0
-                             ? 1.0 - std::exp(-2 * std::numbers::pi * settings_.velocity_cutoff_hz * dt)
-                             : 1.0;
-    for (int j = 0; j < kArmJoints; ++j) {
-      const double raw = (angles[j] - angles_[j]) / dt;
-      velocities_[j] += alpha * (raw - velocities_[j]);
-    }
-    angles_ = angles;
-    last_time_ = sample.time;
-  }
-
+  encoders_.Add(sample);
+  const JointArray& angles = encoders_.angles();
+  const JointArray& velocities = encoders_.velocities();
   const JointArray p_des = ToPhantomJoints(target.position);
   const JointArray v_des = ToPhantomJoints(target.velocity);
   const JointArray tau_ff = ToPhantomTorques(target.torque);
@@ -61,14 +40,14 @@ MotorCommand PdController::Update(const EncoderSample& sample, const JointTarget
   for (int j = 0; j < kArmJoints; ++j) {
     const double kd = settings_.kd[j];
     const double kp = settings_.kp_ratio * kd;
-    command.torque[j] = kp * (p_des[j] - angles_[j]) + kd * (v_des[j] - velocities_[j]) +
+    command.torque[j] = kp * (p_des[j] - angles[j]) + kd * (v_des[j] - velocities[j]) +
                         settings_.feedforward_scale * tau_ff[j];
   }
   return command;
 }
 
-JointArray PdController::model_angles() const { return ToModelJoints(angles_); }
+JointArray PdController::model_angles() const { return ToModelJoints(angles()); }
 
-JointArray PdController::model_velocities() const { return ToModelJoints(velocities_); }
+JointArray PdController::model_velocities() const { return ToModelJoints(velocities()); }
 
 }  // namespace dexmpc

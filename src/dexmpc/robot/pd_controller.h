@@ -1,14 +1,16 @@
 // The low-level PD position controller of one arm, run at the robot rate (~1 kHz).
 //
 // The plan gives desired model-joint positions, velocities and (optionally) torques; they are
-// transformed to Phantom joints and compared with the encoder angles (nominal calibration) and
-// encoder velocities (finite differences, first-order low-pass):
+// transformed to Phantom joints and compared with the encoder angles and velocities of an
+// EncoderFilter (encoder_filter.h: the calibration, finite differences, a low-pass at
+// velocity_cutoff_hz):
 //   τp = Kp (p_des - p) + Kd (ṗ_des - ṗ) + feedforward_scale * Tᵀ τm_plan,   Kp = kp_ratio * Kd
 // The output is a MotorCommand in the Phantom convention, stamped with the encoder sample's time.
 // It does not saturate: the driver does (and adds its safety terms). No allocation.
 #pragma once
 
 #include "dexmpc/robot/arm_joints.h"
+#include "dexmpc/robot/encoder_filter.h"
 #include "dexmpc/robot/encoder_model.h"
 #include "dexmpc/robot/robot.h"
 
@@ -41,29 +43,26 @@ class PdController {
   explicit PdController(const PdSettings& settings = {});
 
   // Updates the estimates from a sample and returns the command for the target. A sample whose
-  // time is not after the previous one's is not differentiated again (the velocity estimate is
-  // kept); the first sample after construction or Reset() gives zero velocity.
+  // time is not after the previous one's is not differentiated again (the estimates are kept);
+  // the first sample after construction or Reset() gives zero velocity.
   MotorCommand Update(const EncoderSample& sample, const JointTarget& target);
 
   // Forgets the previous sample and the velocity estimate.
   void Reset();
 
   // The latest estimates, Phantom convention.
-  const JointArray& angles() const { return angles_; }
-  const JointArray& velocities() const { return velocities_; }
+  const JointArray& angles() const { return encoders_.angles(); }
+  const JointArray& velocities() const { return encoders_.velocities(); }
   // The same in the model convention, for estimators and logs.
   JointArray model_angles() const;
   JointArray model_velocities() const;
 
-  bool has_sample() const { return has_sample_; }
+  bool has_sample() const { return encoders_.has_sample(); }
   const PdSettings& settings() const { return settings_; }
 
  private:
   PdSettings settings_;
-  bool has_sample_ = false;
-  double last_time_ = 0;
-  JointArray angles_{};
-  JointArray velocities_{};
+  EncoderFilter encoders_;
 };
 
 }  // namespace dexmpc

@@ -1,4 +1,4 @@
-// What became of one sensor input given to an estimator.
+// What became of one sensor input given to an estimator or a filter.
 #pragma once
 
 #include <string_view>
