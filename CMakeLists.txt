@@ -59,6 +59,8 @@ dexmpc_area(net ZLIB::ZLIB Threads::Threads)
 target_include_directories(dexmpc_net SYSTEM PUBLIC ${ASIO_INCLUDE_DIR})
 target_compile_definitions(dexmpc_net PUBLIC ASIO_STANDALONE ASIO_NO_DEPRECATED)
 dexmpc_area(numeric Eigen3::Eigen)
+# dexmpc's TOML files (configs, sweep specs, calibrations): one reader, one kind of error
+dexmpc_area(config dexmpc_core tomlplusplus::tomlplusplus)
 dexmpc_area(task dexmpc_core)
 dexmpc_area(planners dexmpc_task dexmpc_numeric)
 dexmpc_area(agent dexmpc_planners)
@@ -70,14 +72,14 @@ dexmpc_area(estimation dexmpc_robot dexmpc_sensors dexmpc_task)
 # the distributed system's controller-side nodes (driver, hub, control), without their sockets
 dexmpc_area(distributed dexmpc_net dexmpc_estimation dexmpc_agent)
 # kinematic calibration: the exploration run through the driver interfaces, its fit (Ceres), the file
-dexmpc_area(calibration dexmpc_estimation Ceres::ceres tomlplusplus::tomlplusplus)
-dexmpc_area(render dexmpc_planners glfw OpenGL::GL PNG::PNG)
+dexmpc_area(calibration dexmpc_estimation dexmpc_config Ceres::ceres)
+dexmpc_area(render dexmpc_planners dexmpc_robot glfw OpenGL::GL PNG::PNG)
 dexmpc_area(experiments dexmpc_agent dexmpc_estimation dexmpc_calibration dexmpc_distributed dexmpc_world dexmpc_render
             nlohmann_json::nlohmann_json)
 # the distributed system's processes: config, UDP links, clocks, each process's loop, the launcher
-dexmpc_area(processes dexmpc_experiments tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
+dexmpc_area(processes dexmpc_experiments dexmpc_config nlohmann_json::nlohmann_json)
 # margin sweeps: specs, job lists, the gathered table (runs experiments as separate processes)
-dexmpc_area(sweep dexmpc_core tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
+dexmpc_area(sweep dexmpc_config nlohmann_json::nlohmann_json)
 
 add_library(dexmpc INTERFACE)
 target_link_libraries(dexmpc INTERFACE dexmpc_experiments dexmpc_processes)

@@ -28,8 +28,7 @@ void BM_RecordExplorationRun(benchmark::State& bench) {
 BENCHMARK(BM_RecordExplorationRun)->Unit(benchmark::kSecond)->Iterations(1);
 
 void BM_FitFourArms(benchmark::State& bench) {
-  std::vector<ArmCalibration> nominal;
-  for (int i = 0; i < 4; ++i) nominal.push_back(PlatformCalibration(i));
+  const std::vector<ArmCalibration> nominal = NominalCalibrations(FindArms(LiftTask().model.get(), kTask));
   const CalibrationRun& run = Run();
   KinematicCalibration c;
   for (auto _ : bench) c = FitKinematics(LiftTask().model.get(), kTask, run.log, nominal);

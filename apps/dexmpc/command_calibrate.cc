@@ -75,8 +75,7 @@ void AddKinematicsCommand(CLI::App* cmd) {
       fit_settings.fit_latency = false;
       fit_settings.initial_latency = o->latency;
     }
-    std::vector<ArmCalibration> nominal;
-    for (int i = 0; i < CountArms(task.model.get()); ++i) nominal.push_back(PlatformCalibration(i));
+    const std::vector<ArmCalibration> nominal = NominalCalibrations(FindArms(task.model.get(), task.path));
     timer.Restart();
     const KinematicCalibration c = FitKinematics(task.model.get(), task.path, run.log, nominal, fit_settings);
     const double fit_s = timer.ElapsedMs() / 1e3;

@@ -139,7 +139,8 @@ void AddDriverProcess(CLI::App& app) {
       throw InputError(s.config.path.empty() ? "(default config)" : s.config.path, "robotd.arms",
                        "no driver drives arms " + *arms);
     }
-    for (int arm : mine) s.pd.push_back(PlantPdSettings(robot, arm));
+    const std::vector<ModelArm> planning_arms = FindArms(task.model.get(), task.path);
+    for (int arm : mine) s.pd.push_back(PlantPdSettings(robot, planning_arms.at(arm)));
     s.duration = o->duration;
     s.report = o->report;
     Exit(RunDriverProcess(s, &stop));

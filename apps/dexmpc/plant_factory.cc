@@ -131,7 +131,7 @@ RobotPlantSettings MakeRobotPlantSettings(const Task& task, const PlantOptions& 
   settings.phantom.seed = o.seed;
   settings.phantom.random_hidden_errors = o.hidden_errors == "default";
   if (const std::string file = CalibrationFile(task, o); !file.empty()) {
-    settings.encoder_calibration = EncoderCalibrations(ReadKinematicCalibration(file), CountArms(task.model.get()), file);
+    settings.encoder_calibration = EncoderCalibrations(ReadKinematicCalibration(file), FindArms(task.model.get(), task.path), file);
   } else if (settings.phantom.random_hidden_errors) {
     std::fprintf(stderr,
                  "dexmpc: warning: the world's arms carry hidden kinematic errors (seed %u) and no calibration is "

@@ -179,4 +179,11 @@
   <keyframe>
     <key name="home" qpos="0 0.459515 2.1189 0 0.459515 2.1189 0 0.459515 2.1189 0 0.372323 1.98258 0 0 0.06 1 0 0 0"/>
   </keyframe>
+  <custom>
+    <!-- each arm's Phantom model: its nominal encoder calibration and PD gains -->
+    <text name="phantom:arm0" data="premium_1.0"/>
+    <text name="phantom:arm1" data="premium_1.0"/>
+    <text name="phantom:arm2" data="premium_1.0"/>
+    <text name="phantom:arm3" data="premium_1.5"/>
+  </custom>
 </mujoco>

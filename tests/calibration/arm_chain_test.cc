@@ -18,10 +18,9 @@ const std::string kPlanning = std::string(DEXMPC_SOURCE_DIR) + "/models/phantom/
 KinematicCalibration RandomCalibration(const mjModel* m, std::mt19937* rng) {
   std::uniform_real_distribution<double> u(-1, 1);
   KinematicCalibration c;
-  for (int i = 0; i < CountArms(m); ++i) {
-    const ArmChain chain = ReadArmChain(m, i, kPlanning);
+  for (const ArmChain& chain : ReadArmChains(m, kPlanning)) {
     ArmKinematicCalibration a;
-    a.name = chain.name;
+    a.name = chain.arm.name;
     a.jig = PhantomJigPose();
     for (int j = 0; j < 3; ++j) {
       a.encoder_offset[j] = 0.035 * u(*rng);
@@ -40,32 +39,24 @@ KinematicCalibration RandomCalibration(const mjModel* m, std::mt19937* rng) {
 // calibration, the model carries it and the templated kinematics take its parameters.
 void ExpectKinematicsAgree(const KinematicCalibration* calibration) {
   ModelPtr m = LoadModel(kPlanning);
-  const std::vector<ArmChain> nominal = [&] {
-    std::vector<ArmChain> chains;
-    for (int i = 0; i < CountArms(m.get()); ++i) chains.push_back(ReadArmChain(m.get(), i, kPlanning));
-    return chains;
-  }();
+  const std::vector<ArmChain> nominal = ReadArmChains(m.get(), kPlanning);
   if (calibration) ApplyToModel(*calibration, m.get(), "test");
   DataPtr d = MakeData(m.get());
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> u(0, 1);
   for (int trial = 0; trial < 100; ++trial) {
-    for (int i = 0; i < CountArms(m.get()); ++i) {
+    for (const ArmChain& chain : nominal) {
       for (int j = 0; j < 3; ++j) {
-        const char* names[3] = {"_yaw", "_thigh", "_shin"};
-        const int joint = mj_name2id(m.get(), mjOBJ_JOINT, (nominal[i].name + names[j]).c_str());
+        const int joint = chain.arm.joint[j];
         const double low = m->jnt_range[2 * joint], high = m->jnt_range[2 * joint + 1];
         d->qpos[m->jnt_qposadr[joint]] = low + (high - low) * u(rng);
       }
     }
     mj_kinematics(m.get(), d.get());
-    for (int i = 0; i < CountArms(m.get()); ++i) {
+    for (size_t i = 0; i < nominal.size(); ++i) {
       const ArmChain& chain = nominal[i];
       double theta[3];
-      for (int j = 0; j < 3; ++j) {
-        const char* names[3] = {"_yaw", "_thigh", "_shin"};
-        theta[j] = d->qpos[m->jnt_qposadr[mj_name2id(m.get(), mjOBJ_JOINT, (chain.name + names[j]).c_str())]];
-      }
+      for (int j = 0; j < 3; ++j) theta[j] = d->qpos[chain.arm.qpos_adr[j]];
       BaseCorrection<double> base;
       Eigen::Vector3d marker = chain.tip_marker, tip = chain.tip;
       if (calibration) {
@@ -76,12 +67,11 @@ void ExpectKinematicsAgree(const KinematicCalibration* calibration) {
         marker = a.tip_marker;
         tip = a.fingertip;
       }
-      const int marker_site = mj_name2id(m.get(), mjOBJ_SITE, (chain.name + "_tip_marker").c_str());
-      const int tip_site = mj_name2id(m.get(), mjOBJ_SITE, (chain.name + "_tip").c_str());
+      const int marker_site = chain.arm.tip_marker, tip_site = chain.arm.tip_site;
       const Eigen::Vector3d mujoco_marker = Eigen::Map<const Eigen::Vector3d>(d->site_xpos + 3 * marker_site);
       const Eigen::Vector3d mujoco_tip = Eigen::Map<const Eigen::Vector3d>(d->site_xpos + 3 * tip_site);
-      EXPECT_LT((ShinPointInWorld<double>(chain, base, theta, marker) - mujoco_marker).norm(), 1e-9) << chain.name;
-      EXPECT_LT((ShinPointInWorld<double>(chain, base, theta, tip) - mujoco_tip).norm(), 1e-9) << chain.name;
+      EXPECT_LT((ShinPointInWorld<double>(chain, base, theta, marker) - mujoco_marker).norm(), 1e-9) << chain.arm.name;
+      EXPECT_LT((ShinPointInWorld<double>(chain, base, theta, tip) - mujoco_tip).norm(), 1e-9) << chain.arm.name;
     }
   }
 }
@@ -95,14 +85,19 @@ TEST(ArmChain, TemplatedKinematicsEqualMuJoCosWithACalibrationApplied) {
   ExpectKinematicsAgree(&c);
 }
 
-TEST(ArmChain, MissingElementsAreNamed) {
+TEST(ArmChain, NeedsTheTipMarkerAndATurntableOnTheBase) {
   ModelPtr m = LoadModel(kPlanning);
-  EXPECT_EQ(CountArms(m.get()), 4);
-  try {
-    ReadArmChain(m.get(), 4, kPlanning);
-    FAIL();
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("arm4_base"), std::string::npos) << e.what();
+  const std::vector<ModelArm> arms = FindArms(m.get(), kPlanning);
+  ModelArm no_marker = arms[1], loose = arms[2];
+  no_marker.tip_marker = -1;
+  loose.turntable_on_base = false;
+  for (const auto& [arm, element] : {std::pair{no_marker, "arm1_tip_marker"}, std::pair{loose, "arm2_turntable"}}) {
+    try {
+      ReadArmChain(m.get(), arm, kPlanning);
+      ADD_FAILURE() << element;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(element), std::string::npos) << e.what();
+    }
   }
 }
 

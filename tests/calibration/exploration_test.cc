@@ -16,14 +16,11 @@ const std::string kPlanning = std::string(DEXMPC_SOURCE_DIR) + "/models/phantom/
 
 TEST(Exploration, SweepsEveryJointWithinItsRangeAboveTheFloorWithTheTipsApart) {
   ModelPtr m = LoadModel(kPlanning);
-  const int arms = CountArms(m.get());
-  std::vector<ArmChain> chains;
+  const std::vector<ArmChain> chains = ReadArmChains(m.get(), kPlanning);
+  const int arms = static_cast<int>(chains.size());
   std::vector<ExplorationTrajectory> trajectories;
   const JointArray start = {0.1, 0.6, 2.2};
-  for (int i = 0; i < arms; ++i) {
-    chains.push_back(ReadArmChain(m.get(), i, kPlanning));
-    trajectories.emplace_back(chains.back(), start);
-  }
+  for (const ArmChain& chain : chains) trajectories.emplace_back(chain, start);
   const ExplorationTrajectory& first = trajectories.front();
   JointArray q, v;
   first.Target(0, &q, &v);
@@ -37,7 +34,7 @@ TEST(Exploration, SweepsEveryJointWithinItsRangeAboveTheFloorWithTheTipsApart) {
     for (int i = 0; i < arms; ++i) {
       trajectories[i].Target(t, &q, &v);
       for (int j = 0; j < 3; ++j) {
-        const int joint = m->dof_jntid[chains[i].dof_adr[j]];
+        const int joint = m->dof_jntid[chains[i].arm.dof_adr[j]];
         EXPECT_GE(q[j], m->jnt_range[2 * joint]) << i << " " << j << " t " << t;
         EXPECT_LE(q[j], m->jnt_range[2 * joint + 1]) << i << " " << j << " t " << t;
         EXPECT_LT(std::abs(v[j]), 1.5) << i << " " << j << " t " << t;
@@ -62,7 +59,7 @@ TEST(Exploration, RefusesPartsLongerThanTheRun) {
   ModelPtr m = LoadModel(kPlanning);
   ExplorationSettings s;
   s.duration = 4;
-  EXPECT_THROW(ExplorationTrajectory(ReadArmChain(m.get(), 0, kPlanning), {0, 0.4, 2.0}, s), std::invalid_argument);
+  EXPECT_THROW(ExplorationTrajectory(ReadArmChains(m.get(), kPlanning)[0], {0, 0.4, 2.0}, s), std::invalid_argument);
 }
 
 }  // namespace

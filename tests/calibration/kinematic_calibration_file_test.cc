@@ -12,6 +12,8 @@
 #include "dexmpc/calibration/kinematic_calibration.h"
 #include "dexmpc/core/error.h"
 #include "dexmpc/core/model.h"
+#include "../common/platform_arms.h"
+#include "../common/input_error.h"
 
 namespace dexmpc {
 namespace {
@@ -64,14 +66,7 @@ class CalibrationFile : public ::testing::Test {
   std::filesystem::path dir_;
 };
 
-std::string ErrorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
+using testing::InputErrorOf;
 
 TEST_F(CalibrationFile, WhatIsWrittenIsReadBack) {
   const KinematicCalibration c = Sample(4);
@@ -108,29 +103,29 @@ TEST_F(CalibrationFile, BadFilesNameTheKeyAndTheProblem) {
     EXPECT_NE(at, std::string::npos) << from;
     return Write("bad.toml", text.replace(at, from.size(), to));
   };
-  std::string e = ErrorOf([&] { ReadKinematicCalibration(edited("version = 1", "version = 9")); });
+  std::string e = InputErrorOf([&] { ReadKinematicCalibration(edited("version = 1", "version = 9")); });
   EXPECT_NE(e.find("bad.toml: version: is 9"), std::string::npos) << e;
-  e = ErrorOf([&] { ReadKinematicCalibration(edited("ratio_scale = [1.01", "ratio_scale = [7")); });
+  e = InputErrorOf([&] { ReadKinematicCalibration(edited("ratio_scale = [1.01", "ratio_scale = [7")); });
   EXPECT_NE(e.find("arm[0].ratio_scale: must lie in (0.5, 2)"), std::string::npos) << e;
-  e = ErrorOf([&] { ReadKinematicCalibration(edited("tip_marker_mm = [", "tip_marker_mm = [1, ")); });
+  e = InputErrorOf([&] { ReadKinematicCalibration(edited("tip_marker_mm = [", "tip_marker_mm = [1, ")); });
   EXPECT_NE(e.find("arm[0].tip_marker_mm: must be a list of 3 numbers"), std::string::npos) << e;
-  e = ErrorOf([&] { ReadKinematicCalibration(edited("name = \"arm0\"\n", "")); });
+  e = InputErrorOf([&] { ReadKinematicCalibration(edited("name = \"arm0\"\n", "")); });
   EXPECT_NE(e.find("arm[0].name: missing"), std::string::npos) << e;
-  e = ErrorOf([&] { ReadKinematicCalibration(edited("outliers = 0", "outliers = [")); });
+  e = InputErrorOf([&] { ReadKinematicCalibration(edited("outliers = 0", "outliers = [")); });
   EXPECT_NE(e.find("bad.toml: line "), std::string::npos) << e;
-  e = ErrorOf([&] { ReadKinematicCalibration(Write("empty.toml", "version = 1\n")); });
+  e = InputErrorOf([&] { ReadKinematicCalibration(Write("empty.toml", "version = 1\n")); });
   EXPECT_NE(e.find("empty.toml: model: missing"), std::string::npos) << e;
-  e = ErrorOf([&] { ReadKinematicCalibration(Path("absent.toml")); });
+  e = InputErrorOf([&] { ReadKinematicCalibration(Path("absent.toml")); });
   EXPECT_NE(e.find("absent.toml"), std::string::npos) << e;
 }
 
 TEST_F(CalibrationFile, ACalibrationOfAnotherModelIsRefused) {
   ModelPtr m = LoadModel(kPlanning);
-  std::string e = ErrorOf([&] { ApplyToModel(Sample(3), m.get(), "three.toml"); });
+  std::string e = InputErrorOf([&] { ApplyToModel(Sample(3), m.get(), "three.toml"); });
   EXPECT_NE(e.find("three.toml: arm: has 3 arms; the model has 4"), std::string::npos) << e;
   KinematicCalibration renamed = Sample(4);
   renamed.arms[2].name = "finger2";
-  e = ErrorOf([&] { EncoderCalibrations(renamed, 4, "renamed.toml"); });
+  e = InputErrorOf([&] { EncoderCalibrations(renamed, FindArms(m.get(), kPlanning), "renamed.toml"); });
   EXPECT_NE(e.find("renamed.toml: arm: has no arm named arm2"), std::string::npos) << e;
 }
 
@@ -142,9 +137,9 @@ TEST_F(CalibrationFile, ApplyingItMovesThePlanningModelsFingertipsAndDecoding) {
   const int marker = mj_name2id(m.get(), mjOBJ_SITE, "arm1_tip_marker");
   EXPECT_LT((Eigen::Map<const Eigen::Vector3d>(m->geom_pos + 3 * geom) - c.arms[1].fingertip).norm(), 1e-15);
   EXPECT_LT((Eigen::Map<const Eigen::Vector3d>(m->site_pos + 3 * marker) - c.arms[1].tip_marker).norm(), 1e-15);
-  const std::vector<ArmCalibration> decoding = EncoderCalibrations(c, 4, "c.toml");
+  const std::vector<ArmCalibration> decoding = EncoderCalibrations(c, FindArms(m.get(), kPlanning), "c.toml");
   ASSERT_EQ(decoding.size(), 4u);
-  EXPECT_NEAR(decoding[3][2].cable_ratio, PlatformCalibration(3)[2].cable_ratio * c.arms[3].ratio_scale[2], 1e-12);
+  EXPECT_NEAR(decoding[3][2].cable_ratio, testing::PlatformCalibration(3)[2].cable_ratio * c.arms[3].ratio_scale[2], 1e-12);
 }
 
 }  // namespace

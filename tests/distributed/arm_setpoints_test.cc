@@ -30,10 +30,10 @@ TEST(ArmSetpoints, GiveThePolicysTargetsAtAnyTime) {
   std::vector<double> qpos(m->nq), qvel(m->nv), ctrl(m->nu), contact(m->nv);
   std::mt19937 rng(5);
   std::uniform_real_distribution<double> when(policy.start_time() - 0.01, policy.end_time() + 0.01);
-  for (int arm = 0; arm < 4; ++arm) {
-    const ArmChain chain = ReadArmChain(m, arm, kLift);
+  for (const ModelArm& arm : FindArms(m, kLift)) {
     net::PolicySetpoints setpoints;
-    ASSERT_TRUE(MakeArmSetpoints(m, policy, arm, chain, feedforward, &setpoints));
+    ASSERT_TRUE(MakeArmSetpoints(m, policy, arm, feedforward, &setpoints));
+    EXPECT_EQ(setpoints.arm, arm.index);
     EXPECT_EQ(setpoints.knots, policy.horizon() + 1);
     for (int trial = 0; trial < 50; ++trial) {
       const double t = when(rng);
@@ -42,16 +42,16 @@ TEST(ArmSetpoints, GiveThePolicysTargetsAtAnyTime) {
       policy.Action(m, t, nullptr, ctrl.data(), nullptr);
       policy.PlannedContactForce(t, contact.data());
       for (int j = 0; j < 3; ++j) {
-        EXPECT_NEAR(target.position[j], qpos[chain.qpos_adr[j]], 1e-12);
-        EXPECT_NEAR(target.velocity[j], qvel[chain.dof_adr[j]], 1e-12);
-        const double torque = feedforward.feedforward * ctrl[3 * arm + j] - contact[chain.dof_adr[j]];
-        EXPECT_NEAR(target.torque[j], torque, 1e-9) << "arm " << arm << " joint " << j << " t " << t;
+        EXPECT_NEAR(target.position[j], qpos[arm.qpos_adr[j]], 1e-12);
+        EXPECT_NEAR(target.velocity[j], qvel[arm.dof_adr[j]], 1e-12);
+        const double torque = feedforward.feedforward * ctrl[arm.actuator[j]] - contact[arm.dof_adr[j]];
+        EXPECT_NEAR(target.torque[j], torque, 1e-9) << arm.name << " joint " << j << " t " << t;
       }
     }
   }
   Policy empty;
   net::PolicySetpoints untouched;
-  EXPECT_FALSE(MakeArmSetpoints(m, empty, 0, ReadArmChain(m, 0, kLift), feedforward, &untouched));
+  EXPECT_FALSE(MakeArmSetpoints(m, empty, FindArms(m, kLift)[0], feedforward, &untouched));
 }
 
 }  // namespace

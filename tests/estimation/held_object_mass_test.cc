@@ -73,7 +73,7 @@ class HeldObjectMassTest : public ::testing::Test {
 
 TEST_F(HeldObjectMassTest, FindsTheCarriedMassAfterTheHoldingTime) {
   HeldObjectMassSettings settings;
-  HeldObjectMass mass(m_, 4, "_tip", settings);
+  HeldObjectMass mass(m_, FindArms(m_, "planning"), settings);
   EXPECT_TRUE(std::isnan(mass.mass()));
   // a world object of 0.35 kg against the model's 0.2; the torques carry a 1 kHz ripple
   const std::vector<JointArray> torques = Torques(0.35);
@@ -104,14 +104,16 @@ TEST_F(HeldObjectMassTest, FindsTheCarriedMassAfterTheHoldingTime) {
 }
 
 TEST_F(HeldObjectMassTest, ClampsAndRejectsBadSettings) {
-  HeldObjectMass mass(m_, 4, "_tip", {});
+  HeldObjectMass mass(m_, FindArms(m_, "planning"), {});
   // pulling down instead of carrying: clamped at min_mass
   for (int k = 0; k <= 1000; ++k) mass.Update(0.001 * k, d_->qpos, Torques(-1.0), true);
   EXPECT_EQ(mass.mass(), HeldObjectMassSettings{}.min_mass);
   HeldObjectMassSettings bad;
   bad.cutoff_hz = 0;
-  EXPECT_THROW(HeldObjectMass(m_, 4, "_tip", bad), InputError);
-  EXPECT_THROW(HeldObjectMass(m_, 5, "_tip", {}), InputError);  // no arm4
+  EXPECT_THROW(HeldObjectMass(m_, FindArms(m_, "planning"), bad), InputError);
+  std::vector<ModelArm> without_tip = FindArms(m_, "planning");
+  without_tip[2].tip_geom = -1;
+  EXPECT_THROW(HeldObjectMass(m_, without_tip, {}), InputError);
 }
 
 }  // namespace

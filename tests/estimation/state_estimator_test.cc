@@ -38,7 +38,7 @@ struct Model {
     return m->body_mocapid[mj_name2id(m.get(), mjOBJ_BODY, ("arm" + std::to_string(arm) + "_base").c_str())];
   }
   int ArmQpos(int arm, int j) const {
-    return m->jnt_qposadr[mj_name2id(m.get(), mjOBJ_JOINT, SyntheticMocap::JointName(arm, j).c_str())];
+    return FindArms(m.get(), "planning model").at(arm).qpos_adr[j];
   }
 };
 
@@ -99,7 +99,7 @@ void Accumulate(const Model& model, const Script& script, double t, const Truth&
     JointArray q;
     for (int j = 0; j < 3; ++j) q[j] = s.state[model.ArmQpos(arm, j)];
     const JointArray p = ToPhantomJoints(q), p_true = ToPhantomJoints(truth.arms[arm]);
-    const ArmCalibration c = PlatformCalibration(arm);
+    const ArmCalibration c = testing::PlatformCalibration(arm);
     for (int j = 0; j < 3; ++j) {
       e->max_counts = std::max(e->max_counts, std::abs(p[j] - p_true[j]) * c[j].CountsPerRadian());
     }

@@ -25,6 +25,7 @@
 #include "dexmpc/robot/phantom_kinematics.h"
 #include "dexmpc/robot/robot.h"
 #include "dexmpc/sensors/motion_capture.h"
+#include "../common/platform_arms.h"
 
 namespace dexmpc::testing_support {
 
@@ -57,12 +58,13 @@ inline double RampedTime(double tau, double ramp) {
 inline Truth Nominal(const mjModel* m) {
   Truth t;
   const int key = mj_name2id(m, mjOBJ_KEY, "home");
+  const std::vector<ModelArm> arms = FindArms(m, kTask);
   for (int i = 0; i < kArms; ++i) {
-    const int body = mj_name2id(m, mjOBJ_BODY, ("arm" + std::to_string(i) + "_base").c_str());
+    const int body = arms.at(i).base_body;
     t.base_pos[i] = Eigen::Vector3d(m->body_pos + 3 * body);
     const double* q = m->body_quat + 4 * body;
     t.base_quat[i] = Eigen::Quaterniond(q[0], q[1], q[2], q[3]);
-    for (int j = 0; j < 3; ++j) t.arms[i][j] = key >= 0 ? m->key_qpos[key * m->nq + 3 * i + j] : 0.0;
+    for (int j = 0; j < 3; ++j) t.arms[i][j] = key >= 0 ? m->key_qpos[key * m->nq + arms[i].qpos_adr[j]] : 0.0;
   }
   return t;
 }
@@ -97,7 +99,7 @@ inline Script LiftAndCircle(const mjModel* m, const Eigen::Vector3d& tilt_axis =
 inline EncoderSample Encoders(const Truth& truth, int arm, double t) {
   EncoderSample sample;
   sample.time = t;
-  sample.counts = AnglesToCounts(ToPhantomJoints(truth.arms[arm]), PlatformCalibration(arm));
+  sample.counts = AnglesToCounts(ToPhantomJoints(truth.arms[arm]), testing::PlatformCalibration(arm));
   return sample;
 }
 
@@ -116,7 +118,8 @@ struct SyntheticMocapSettings {
 // Frames of the planning model's marker sites for a scripted truth.
 class SyntheticMocap {
  public:
-  SyntheticMocap(const mjModel* m, const SyntheticMocapSettings& s) : m_(m), d_(MakeData(m)), s_(s), rng_(s.seed) {
+  SyntheticMocap(const mjModel* m, const SyntheticMocapSettings& s)
+      : m_(m), d_(MakeData(m)), s_(s), rng_(s.seed), arms_(FindArms(m, kTask)) {
     for (int i = 0; i < m->nsite; ++i) {
       const std::string name = mj_id2name(m, mjOBJ_SITE, i) ? mj_id2name(m, mjOBJ_SITE, i) : "";
       const bool tip = name.find("tip_marker") != std::string::npos;
@@ -132,9 +135,8 @@ class SyntheticMocap {
   void Pose(const Truth& truth) {
     mju_copy(d_->qpos, m_->qpos0, m_->nq);
     for (int i = 0; i < kArms; ++i) {
-      for (int j = 0; j < 3; ++j) d_->qpos[m_->jnt_qposadr[mj_name2id(m_, mjOBJ_JOINT, JointName(i, j).c_str())]] = truth.arms[i][j];
-      const int body = mj_name2id(m_, mjOBJ_BODY, ("arm" + std::to_string(i) + "_base").c_str());
-      const int mocap = m_->body_mocapid[body];
+      for (int j = 0; j < 3; ++j) d_->qpos[arms_.at(i).qpos_adr[j]] = truth.arms[i][j];
+      const int mocap = arms_[i].base_mocap;
       Eigen::Map<Eigen::Vector3d>(d_->mocap_pos + 3 * mocap) = truth.base_pos[i];
       const Eigen::Quaterniond q = truth.base_quat[i].normalized();
       d_->mocap_quat[4 * mocap] = q.w();
@@ -200,11 +202,6 @@ class SyntheticMocap {
     pending_.pop_front();
     return true;
   }
-  static std::string JointName(int arm, int j) {
-    static const char* kNames[3] = {"yaw", "thigh", "shin"};
-    return "arm" + std::to_string(arm) + "_" + kNames[j];
-  }
-
  private:
   struct Window {
     double start, end;
@@ -214,6 +211,7 @@ class SyntheticMocap {
   DataPtr d_;
   SyntheticMocapSettings s_;
   std::mt19937 rng_;
+  std::vector<ModelArm> arms_;
   std::vector<int> sites_;
   std::vector<std::string> names_;
   std::vector<int> occluded_;

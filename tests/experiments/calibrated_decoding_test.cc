@@ -6,6 +6,7 @@
 
 #include "dexmpc/calibration/kinematic_calibration.h"
 #include "dexmpc/world/simulated_phantom.h"
+#include "../common/platform_arms.h"
 
 namespace dexmpc {
 namespace {
@@ -13,9 +14,9 @@ namespace {
 TEST(EncoderCalibrationFor, TheHiddenErrorsAsACalibrationDecodeTheTrueAngles) {
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> u(-0.6, 0.6);
-  for (int arm = 0; arm < 4; ++arm) {
+  for (int arm = 0; arm < static_cast<int>(testing::PlatformArms().size()); ++arm) {
     const HiddenErrors errors = RandomHiddenErrors(&rng, HiddenErrorBounds{});
-    const ArmCalibration nominal = PlatformCalibration(arm);
+    const ArmCalibration nominal = testing::PlatformCalibration(arm);
     const ArmCalibration truth = TrueCalibration(nominal, errors, PhantomJigPose());
     ArmKinematicCalibration found;
     found.jig = PhantomJigPose();

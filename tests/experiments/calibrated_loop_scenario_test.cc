@@ -26,8 +26,7 @@ const KinematicCalibration& CalibrationOf(unsigned seed) {
     run_settings.phantom.seed = seed;
     run_settings.mocap.seed = seed;
     const CalibrationRun run = RecordCalibrationRun(task, task.world_path, run_settings);
-    std::vector<ArmCalibration> nominal;
-    for (int i = 0; i < CountArms(task.model.get()); ++i) nominal.push_back(PlatformCalibration(i));
+    const std::vector<ArmCalibration> nominal = NominalCalibrations(FindArms(task.model.get(), task.path));
     calibrations[seed] = FitKinematics(task.model.get(), task.path, run.log, nominal);
   }
   return calibrations[seed];
@@ -44,7 +43,7 @@ double ErrorRms(const std::string& name, unsigned seed, Robot robot) {
   if (robot == Robot::kCalibrated) {
     const KinematicCalibration& c = CalibrationOf(seed);
     ApplyToModel(c, task.model.get(), "fitted");
-    plant_settings.encoder_calibration = EncoderCalibrations(c, CountArms(task.model.get()), "fitted");
+    plant_settings.encoder_calibration = EncoderCalibrations(c, FindArms(task.model.get(), task.path), "fitted");
   }
   const ScenarioResult r = RunScenarioOnWorld(task, name, plant_settings);
   if (robot != Robot::kUncalibrated) {

@@ -15,6 +15,7 @@
 #include "dexmpc/robot/phantom_kinematics.h"
 #include "dexmpc/task/task.h"
 #include "dexmpc/world/world_node.h"
+#include "../common/platform_arms.h"
 
 namespace dexmpc {
 namespace {
@@ -28,8 +29,8 @@ struct Platform {
         mocap(world.model(), world.data(), SimulatedMocapSettings{}), bus(kPeers),
         world_node(&world, &phantom, &mocap, WorldSettings()),
         robot_a({0, 1}, bus.port(kDriverA), kWorld, 1), robot_b({2, 3}, bus.port(kDriverB), kWorld, 2),
-        driver_a(&robot_a, {PlatformPdSettings(0), PlatformPdSettings(1)}, DriverSettings({0, 1}, 1)),
-        driver_b(&robot_b, {PlatformPdSettings(2), PlatformPdSettings(3)}, DriverSettings({2, 3}, 2)),
+        driver_a(&robot_a, {testing::PlatformPdSettings(0), testing::PlatformPdSettings(1)}, DriverSettings({0, 1}, 1)),
+        driver_b(&robot_b, {testing::PlatformPdSettings(2), testing::PlatformPdSettings(3)}, DriverSettings({2, 3}, 2)),
         hub(task.model.get(), HubSettings()), buffer(net::kMaxDatagramSize) {
     for (int i = 0; i < 4; ++i) home.push_back(world.ArmPositions(i));
     // the network's links (not the drivers' links to their arms, through the world)
@@ -146,10 +147,9 @@ void ExpectHoldsAndEstimates(Platform* p) {
   EXPECT_EQ(p->state.flags & 1u, 1u);
   // the arms' newest samples: two links of up to 5 ms of jitter (drivers -> hub -> control)
   EXPECT_NEAR(p->state.time, p->world.time(), 0.012);
-  for (int i = 0; i < 4; ++i) {
-    const ArmChain chain = ReadArmChain(p->task.model.get(), i, kLift);
-    const JointArray q = p->world.ArmPositions(i);
-    for (int j = 0; j < 3; ++j) EXPECT_NEAR(p->state.qpos[chain.qpos_adr[j]], q[j], 0.01) << i << " " << j;
+  for (const ModelArm& arm : FindArms(p->task.model.get(), kLift)) {
+    const JointArray q = p->world.ArmPositions(arm.index);
+    for (int j = 0; j < 3; ++j) EXPECT_NEAR(p->state.qpos[arm.qpos_adr[j]], q[j], 0.01) << arm.name << " " << j;
   }
 }
 

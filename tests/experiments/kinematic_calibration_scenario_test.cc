@@ -11,6 +11,7 @@
 #include "dexmpc/core/error.h"
 #include "dexmpc/experiments/calibration_run.h"
 #include "dexmpc/robot/phantom_kinematics.h"
+#include "../common/platform_arms.h"
 
 namespace dexmpc {
 namespace {
@@ -18,11 +19,7 @@ namespace {
 const std::string kTask = std::string(DEXMPC_SOURCE_DIR) + "/models/phantom_lift/task.xml";
 constexpr double kDeg = std::numbers::pi / 180;
 
-std::vector<ArmCalibration> Nominal() {
-  std::vector<ArmCalibration> nominal;
-  for (int i = 0; i < 4; ++i) nominal.push_back(PlatformCalibration(i));
-  return nominal;
-}
+std::vector<ArmCalibration> Nominal() { return NominalCalibrations(testing::PlatformArms()); }
 
 // The true marker in the calibration's frame: the shin's jig error turns it about the shin's axis
 // (the calibration holds the shin's offset at 0 and carries that turn in tip_marker).
@@ -54,10 +51,11 @@ TEST(KinematicCalibration, FindsTheHiddenErrorsOfFiveSeeds) {
     EXPECT_LE(c.iterations, 10);
     EXPECT_NEAR(c.mocap_latency, settings.mocap.latency, 0.3e-3);
     ASSERT_EQ(c.arms.size(), 4u);
+    const std::vector<ArmChain> chains = ReadArmChains(task.model.get(), kTask);
     for (int i = 0; i < 4; ++i) {
       const ArmKinematicCalibration& a = c.arms[i];
       const HiddenErrors& e = run.hidden_errors[i];
-      const ArmChain chain = ReadArmChain(task.model.get(), i, kTask);
+      const ArmChain& chain = chains[i];
       SCOPED_TRACE(a.name);
       for (int j = 0; j < 2; ++j) EXPECT_NEAR(a.encoder_offset[j], e.jig_error[j], 0.05 * kDeg) << j;
       for (int j = 0; j < 3; ++j) EXPECT_NEAR(a.ratio_scale[j], 1 + e.cable_ratio_error[j], 1e-3) << j;
@@ -87,12 +85,14 @@ TEST(KinematicCalibration, TheFingertipErrorFromTheTruthIsUnderHalfAMillimetre) 
   const KinematicCalibration c = FitKinematics(task.model.get(), task.path, run.log, Nominal());
   ModelPtr calibrated = LoadModel(kTask);
   ApplyToModel(c, calibrated.get(), "fitted");
-  const std::vector<ArmCalibration> decoding = EncoderCalibrations(c, 4, "fitted");
+  const std::vector<ArmCalibration> decoding = EncoderCalibrations(c, testing::PlatformArms(), "fitted");
+  const std::vector<ArmChain> fitted_chains = ReadArmChains(calibrated.get(), kTask);
+  const std::vector<ArmChain> nominal_chains = ReadArmChains(task.model.get(), kTask);
   for (int i = 0; i < 4; ++i) {
-    const ArmChain fitted = ReadArmChain(calibrated.get(), i, kTask);
-    const ArmChain nominal = ReadArmChain(task.model.get(), i, kTask);
+    const ArmChain& fitted = fitted_chains[i];
+    const ArmChain& nominal = nominal_chains[i];
     const HiddenErrors& e = run.hidden_errors[i];
-    const ArmCalibration truth = TrueCalibration(PlatformCalibration(i), e, PhantomJigPose());
+    const ArmCalibration truth = TrueCalibration(testing::PlatformCalibration(i), e, PhantomJigPose());
     double sum = 0, worst = 0;
     int n = 0;
     const double validation_start = run.log.end_time - 0.2 * (run.log.end_time - run.log.sweep_start);

@@ -44,13 +44,11 @@ TEST(RobotPlant, RunsInLockstepToTheBit) {
   ASSERT_EQ(a.size(), b.size());
   ASSERT_GT(a.size(), 40u);
   for (size_t i = 0; i < a.size(); ++i) {
-    for (int t = 0; t < 4; ++t) {
-      for (int k = 0; k < 3; ++k) ASSERT_EQ(a[i].truth.tips[t][k], b[i].truth.tips[t][k]) << i;
-    }
+    ASSERT_EQ(a[i].truth.tips.size(), 4u);
+    ASSERT_EQ(a[i].truth.tips, b[i].truth.tips) << i;
   }
   // the plans move the fingertips towards the object
-  const double* tip0 = a.front().truth.tips[0];
-  const double* tip1 = a.back().truth.tips[0];
+  const std::array<double, 3> tip0 = a.front().truth.tips[0], tip1 = a.back().truth.tips[0];
   EXPECT_LT(std::hypot(tip1[0], tip1[1]), std::hypot(tip0[0], tip0[1]) - 0.01);
 }
 

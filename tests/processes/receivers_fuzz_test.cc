@@ -14,6 +14,7 @@
 #include "dexmpc/robot/phantom_kinematics.h"
 #include "dexmpc/task/task.h"
 #include "dexmpc/world/world_node.h"
+#include "../common/platform_arms.h"
 
 namespace dexmpc {
 namespace {
@@ -84,7 +85,7 @@ TEST(ReceiversFuzz, AMillionBrokenDatagramsAtEachReceiverAreAllCounted) {
        }),
        [&](const std::vector<uint8_t>& d) { robot.Receive(d, 0.0); }, robot.counters());
 
-  DriverNode driver(&robot, {PlatformPdSettings(0), PlatformPdSettings(1)});
+  DriverNode driver(&robot, {testing::PlatformPdSettings(0), testing::PlatformPdSettings(1)});
   Fuzz(3, Valid([](uint32_t k) {
          net::PolicySetpoints p;
          p.arm = static_cast<uint16_t>(k % 2);

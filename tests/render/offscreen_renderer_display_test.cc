@@ -66,7 +66,7 @@ TEST_F(OffscreenRendererTest, FollowsTheStateAndTheCamera) {
   const int centre = CountOrange(renderer.Render(data_.get()).data(), 320, 240).count;
   ASSERT_GT(centre, 0);
   // the object moved out of view: no orange left
-  data_->qpos[12] = 5.0;
+  data_->qpos[model_->jnt_qposadr[mj_name2id(model_.get(), mjOBJ_JOINT, "object")]] = 5.0;
   mj_forward(model_.get(), data_.get());
   EXPECT_EQ(CountOrange(renderer.Render(data_.get()).data(), 320, 240).count, 0);
   // back, but the camera looks elsewhere

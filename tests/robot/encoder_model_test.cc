@@ -18,8 +18,8 @@ TEST(EncoderModel, NominalResolution) {
   EXPECT_NEAR(1 / one[1].CountsPerRadian(), 1.534e-4, 1e-7);
   EXPECT_NEAR(1 / one_five[0].CountsPerRadian(), 1.153e-4, 1e-7);
   EXPECT_NEAR(1 / one_five[2].CountsPerRadian(), 1.370e-4, 1e-7);
-  EXPECT_DOUBLE_EQ(PlatformCalibration(3)[0].cable_ratio, 13.3);
-  EXPECT_DOUBLE_EQ(PlatformCalibration(0)[0].cable_ratio, 10.0);
+  EXPECT_DOUBLE_EQ(NominalCalibration(PhantomModel::kPremium15)[0].cable_ratio, 13.3);
+  EXPECT_DOUBLE_EQ(NominalCalibration(PhantomModel::kPremium10)[0].cable_ratio, 10.0);
 }
 
 TEST(EncoderModel, FloorQuantizationAndOffset) {

@@ -146,24 +146,31 @@ class FakeRobot : public Robot {
 
 TEST(PositionController, CommandsEveryArmWithASample) {
   FakeRobot robot;
-  PositionController controller = PositionController::ForPlatform(3);
+  PositionController controller = PositionController::ForArms(std::vector<ModelArm>(3));
   std::vector<JointTarget> targets(3);
   targets[2].position = {0.1, 0, 0};
   EXPECT_EQ(controller.Step(&robot, targets), 2);
   EXPECT_EQ(robot.sent, (std::vector<int>{0, 2}));
   EXPECT_DOUBLE_EQ(robot.last.time, 1.0);
   // the arm reads half a count from 0
-  const double read = 0.5 / PlatformPdSettings(2).calibration[0].CountsPerRadian();
-  EXPECT_NEAR(robot.last.torque[0], 10 * PlatformPdSettings(2).kd[0] * (0.1 - read), 1e-12);
+  const PdSettings premium10 = NominalPdSettings(PhantomModel::kPremium10);
+  const double read = 0.5 / premium10.calibration[0].CountsPerRadian();
+  EXPECT_NEAR(robot.last.torque[0], 10 * premium10.kd[0] * (0.1 - read), 1e-12);
   std::vector<JointTarget> wrong(2);
   EXPECT_THROW(controller.Step(&robot, wrong), std::invalid_argument);
 }
 
-TEST(PositionController, PlatformDefaults) {
-  EXPECT_DOUBLE_EQ(PlatformPdSettings(3).calibration[0].cable_ratio, 13.3);
-  EXPECT_GT(PlatformPdSettings(3).kd[1], PlatformPdSettings(0).kd[1]);
-  EXPECT_DOUBLE_EQ(PlatformPdSettings(0).kp_ratio, 10);
-  EXPECT_DOUBLE_EQ(PlatformPdSettings(0).feedforward_scale, 0);
+TEST(PositionController, DefaultsByPhantomModel) {
+  const PdSettings premium10 = NominalPdSettings(PhantomModel::kPremium10);
+  const PdSettings premium15 = NominalPdSettings(PhantomModel::kPremium15);
+  EXPECT_DOUBLE_EQ(premium15.calibration[0].cable_ratio, 13.3);
+  EXPECT_GT(premium15.kd[1], premium10.kd[1]);
+  EXPECT_DOUBLE_EQ(premium10.kp_ratio, 10);
+  EXPECT_DOUBLE_EQ(premium10.feedforward_scale, 0);
+  // by the model's arms: the platform's arm 3 is its Premium 1.5
+  ModelArm arm;
+  arm.phantom = PhantomModel::kPremium15;
+  EXPECT_EQ(NominalPdSettings(std::vector<ModelArm>{ModelArm{}, arm})[1].kd, premium15.kd);
 }
 
 }  // namespace

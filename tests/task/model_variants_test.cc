@@ -70,9 +70,12 @@ TEST(ModelVariants, CommittedModelsMatchTheGenerator) {
   const std::string command = "python3 " + std::string(DEXMPC_SOURCE_DIR) +
                               "/tools/models/generate_phantom.py " + out.string();
   ASSERT_EQ(std::system(command.c_str()), 0) << command;
-  for (const char* name : {"planning.xml", "world.xml"}) {
-    EXPECT_EQ(Read((out / name).string()), Read(kDir + name))
-        << name << " differs from the generator's output: run tools/models/generate_phantom.py";
+  for (const char* platform : {"phantom", "phantom3"}) {
+    for (const char* name : {"planning.xml", "world.xml"}) {
+      const std::string file = std::string(platform) + "/" + name;
+      EXPECT_EQ(Read((out / file).string()), Read(std::string(DEXMPC_SOURCE_DIR) + "/models/" + file))
+          << file << " differs from the generator's output: run tools/models/generate_phantom.py";
+    }
   }
 }
 

@@ -18,6 +18,7 @@
 #include "dexmpc/robot/position_controller.h"
 #include "dexmpc/world/simulated_phantom.h"
 #include "dexmpc/world/simulated_world.h"
+#include "../common/platform_arms.h"
 
 // counts the C++ heap allocations of this test program (GCC cannot see that new uses malloc)
 static std::atomic<long> g_allocations{0};
@@ -47,7 +48,7 @@ SimulatedPhantomSettings NoHiddenErrors() {
 // The world, the drivers and the PD loop, stepped in the order of a real robot tick.
 struct Rig {
   explicit Rig(const SimulatedPhantomSettings& settings = NoHiddenErrors())
-      : world(kWorld), robot(&world, settings), controller(PositionController::ForPlatform(world.num_arms())),
+      : world(kWorld), robot(&world, settings), controller(PositionController::ForArms(FindArms(world.model(), kWorld))),
         targets(world.num_arms()) {}
 
   // the object far from every fingertip
@@ -256,13 +257,13 @@ TEST(SimulatedPhantom, SaturatesAtTheMotorLimit) {
   EXPECT_EQ(status.saturated, (std::array<bool, 3>{true, true, true}));
   // the model motors get τm = T⁻ᵀ τp
   const WorldArm& arm = rig.world.arm(0);
-  EXPECT_DOUBLE_EQ(rig.world.data()->ctrl[arm.motor[0]], 1.4);
-  EXPECT_DOUBLE_EQ(rig.world.data()->ctrl[arm.motor[1]], -2.8);
-  EXPECT_DOUBLE_EQ(rig.world.data()->ctrl[arm.motor[2]], 1.4);
+  EXPECT_DOUBLE_EQ(rig.world.data()->ctrl[arm.actuator[0]], 1.4);
+  EXPECT_DOUBLE_EQ(rig.world.data()->ctrl[arm.actuator[1]], -2.8);
+  EXPECT_DOUBLE_EQ(rig.world.data()->ctrl[arm.actuator[2]], 1.4);
   // an unsaturated command passes unchanged
   EXPECT_EQ(rig.robot.status(1).torque, (JointArray{0.3, -0.2, 0.1}));
   const WorldArm& arm1 = rig.world.arm(1);
-  EXPECT_NEAR(rig.world.data()->ctrl[arm1.motor[1]], -0.3, 1e-15);
+  EXPECT_NEAR(rig.world.data()->ctrl[arm1.actuator[1]], -0.3, 1e-15);
   // arms without a command are damped: at rest, no torque
   EXPECT_TRUE(rig.robot.status(2).watchdog);
 }
@@ -531,7 +532,7 @@ TEST(SimulatedPhantom, HiddenJigErrorsShiftWhereThePdHolds) {
   };
   const JointArray clean = hold(NoHiddenErrors());
   const JointArray biased = hold(settings);
-  const ArmCalibration nominal = PlatformCalibration(0);
+  const ArmCalibration nominal = testing::PlatformCalibration(0);
   for (int j = 0; j < 3; ++j) {
     const double count = 1 / nominal[j].CountsPerRadian();
     EXPECT_NEAR(biased[j] - clean[j], settings.hidden_errors[0].jig_error[j], 3 * count) << j;

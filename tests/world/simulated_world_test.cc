@@ -47,9 +47,9 @@ TEST(SimulatedWorld, TorquesReachTheMotors) {
   SimulatedWorld world(kWorld);
   world.SetArmTorques(2, {0.1, -0.2, 0.3});
   const WorldArm& arm = world.arm(2);
-  EXPECT_DOUBLE_EQ(world.data()->ctrl[arm.motor[0]], 0.1);
-  EXPECT_DOUBLE_EQ(world.data()->ctrl[arm.motor[1]], -0.2);
-  EXPECT_DOUBLE_EQ(world.data()->ctrl[arm.motor[2]], 0.3);
+  EXPECT_DOUBLE_EQ(world.data()->ctrl[arm.actuator[0]], 0.1);
+  EXPECT_DOUBLE_EQ(world.data()->ctrl[arm.actuator[1]], -0.2);
+  EXPECT_DOUBLE_EQ(world.data()->ctrl[arm.actuator[2]], 0.3);
   // a yaw torque turns the yaw joint that way
   world.SetArmTorques(2, {0.05, 0, 0});
   for (int k = 0; k < 20; ++k) world.Step();

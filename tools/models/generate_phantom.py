@@ -1,31 +1,55 @@
 #!/usr/bin/env python3
-"""Writes the Phantom platform's two MJCF variants from one description.
+"""Writes the Phantom platforms' two MJCF variants from one description.
 
-models/phantom/planning.xml: the model the planner optimises over (every link 1 kg, large
+For each platform P (a layout of arms around the object):
+models/P/planning.xml: the model the planner optimises over (every link 1 kg, large
 armature and damping, soft contacts that let a fingertip sink ~10 mm, 10 ms step).
-models/phantom/world.xml: the stand-in for reality (light links, motor inertia, stiff
+models/P/world.xml: the stand-in for reality (light links, motor inertia, stiff
 contacts, 1 ms step). Both share every length and frame, so the same joint angles give the
 same fingertip positions in both.
 
-Run `python3 tools/models/generate_phantom.py` after changing this file; a test checks that
-the committed models equal this script's output. Standard library only.
+  python3 tools/models/generate_phantom.py [OUT]
+      the committed platforms (PLATFORMS) into OUT/P/ (default: models/)
+  python3 tools/models/generate_phantom.py OUT --arm KIND,DISTANCE,DIRECTION [--arm ...]
+      one platform of your own into OUT/: an arm per --arm, its Phantom model (premium_1.0,
+      premium_1.5), its base's distance from the object axis (m) and direction seen from the
+      object (degrees)
+
+Run it after changing this file; a test checks that the committed models equal its output.
+The arms' names and elements are what dexmpc's arm registry reads (src/dexmpc/robot/
+arm_registry.h). Standard library only.
 """
 
+import argparse
 import itertools
 import math
 import pathlib
 import sys
 
-# ---- the platform: four arms around the object --------------------------------------------
+# ---- the platforms: arms around the object -------------------------------------------------
 
-# (name, thigh length, shin length, shoulder height, base distance from the object axis,
-#  direction of the base as seen from the object, degrees)
-ARMS = [
-    ("arm0", 0.14, 0.14, 0.160, 0.220, 0.0),      # Premium 1.0
-    ("arm1", 0.14, 0.14, 0.160, 0.220, 90.0),     # Premium 1.0
-    ("arm2", 0.14, 0.14, 0.160, 0.220, 180.0),    # Premium 1.0
-    ("arm3", 0.209, 0.170, 0.175, 0.295, 270.0),  # Premium 1.5
-]
+# per Phantom model: thigh length, shin length, shoulder height (m)
+KINDS = {
+    "premium_1.0": (0.14, 0.14, 0.160),
+    "premium_1.5": (0.209, 0.170, 0.175),
+}
+# per platform, per arm: (Phantom model, base distance from the object axis, direction of the
+# base as seen from the object, degrees)
+PLATFORMS = {
+    # the paper's: three Premium 1.0 and a Premium 1.5, a quarter turn apart
+    "phantom": [
+        ("premium_1.0", 0.220, 0.0),
+        ("premium_1.0", 0.220, 90.0),
+        ("premium_1.0", 0.220, 180.0),
+        ("premium_1.5", 0.295, 270.0),
+    ],
+    # three Premium 1.0, a third of a turn apart
+    "phantom3": [
+        ("premium_1.0", 0.220, 90.0),
+        ("premium_1.0", 0.220, 210.0),
+        ("premium_1.0", 0.220, 330.0),
+    ],
+}
 FINGER_LENGTH = 0.03     # the L-shaped fingertip: a rod normal to the shin, in the arm's plane
 TIP_RADIUS = 0.012       # silicone-covered ball
 OBJECT_RADIUS = 0.035
@@ -185,12 +209,12 @@ def home_pose(arm):
     return [0.0, thigh, shin]
 
 
-def object_xml():
+def object_xml(arms):
     markers = "\n".join(
         f'      <site name="object_marker{i}" class="marker" pos="{fmt(x, y, OBJECT_HALF_HEIGHT + 0.003)}"/>'
         for i, (x, y) in enumerate(OBJECT_MARKERS))
     grasps = []
-    for name, _, _, _, _, direction in ARMS:
+    for name, _, _, _, _, direction in arms:
         a = math.radians(direction)
         r = OBJECT_RADIUS + TIP_RADIUS - GRASP_DEPTH
         grasps.append(f'      <site name="object_grasp{name[3:]}" pos="{fmt(r * math.cos(a), r * math.sin(a), GRASP_HEIGHT)}" size="0.003" rgba="0 1 0 0.5"/>')
@@ -208,25 +232,32 @@ def object_xml():
     </body>"""
 
 
-def contact_xml():
+def contact_xml(arms):
     pairs = ['    <pair name="object_floor" geom1="object_body" geom2="floor" class="floor_contact"/>']
-    for name, *_ in ARMS:
+    for name, *_ in arms:
         pairs.append(f'    <pair name="{name}_side" geom1="{name}_tip" geom2="object_side" class="finger_contact"/>')
         pairs.append(f'    <pair name="{name}_lip" geom1="{name}_tip" geom2="object_lip" class="lip_contact"/>')
         pairs.append(f'    <pair name="{name}_floor" geom1="{name}_tip" geom2="floor" class="floor_contact"/>')
     return "\n".join(pairs)
 
 
-def model_xml(variant):
+def expand(layout):
+    """The arms of a layout as (name, thigh, shin, shoulder height, distance, direction)."""
+    return [(f"arm{i}", *KINDS[kind], distance, direction) for i, (kind, distance, direction) in enumerate(layout)]
+
+
+def model_xml(platform, variant, layout):
     v = VARIANTS[variant]
-    arms = "".join(arm_xml(arm, v) for arm in ARMS)
+    arms_ = expand(layout)
+    kinds = "\n".join(f'    <text name="phantom:arm{i}" data="{kind}"/>' for i, (kind, _, _) in enumerate(layout))
+    arms = "".join(arm_xml(arm, v) for arm in arms_)
     actuators = "\n".join(
         f'    <motor name="{arm[0]}_{j}" joint="{arm[0]}_{j}" ctrlrange="{-v["ctrl_range"]:.6g} {v["ctrl_range"]:.6g}"/>'
-        for arm in ARMS for j in ("yaw", "thigh", "shin"))
-    home_arms = " ".join(fmt(*home_pose(arm)) for arm in ARMS)
+        for arm in arms_ for j in ("yaw", "thigh", "shin"))
+    home_arms = " ".join(fmt(*home_pose(arm)) for arm in arms_)
     home = f"{home_arms} 0 0 {OBJECT_HALF_HEIGHT:.6g} 1 0 0 0"
     return f"""<!-- Generated by tools/models/generate_phantom.py ({variant} variant): do not edit by hand. -->
-<mujoco model="phantom_{variant}">
+<mujoco model="{platform}_{variant}">
   <compiler angle="degree" autolimits="true"/>
   <option timestep="{v['timestep']:.6g}" integrator="Euler" cone="elliptic" impratio="{v['impratio']:.6g}">
     <flag warmstart="enable"/>
@@ -252,10 +283,10 @@ def model_xml(variant):
   </asset>
   <worldbody>
     <light pos="0 -0.4 1.2" dir="0 0.3 -1" diffuse="0.8 0.8 0.8"/>
-    <geom name="floor" type="plane" size="0.6 0.6 0.01" material="grid"/>{arms}{object_xml()}
+    <geom name="floor" type="plane" size="0.6 0.6 0.01" material="grid"/>{arms}{object_xml(arms_)}
   </worldbody>
   <contact>
-{contact_xml()}
+{contact_xml(arms_)}
   </contact>
   <actuator>
 {actuators}
@@ -263,17 +294,44 @@ def model_xml(variant):
   <keyframe>
     <key name="home" qpos="{home}"/>
   </keyframe>
+  <custom>
+    <!-- each arm's Phantom model: its nominal encoder calibration and PD gains -->
+{kinds}
+  </custom>
 </mujoco>
 """
 
 
-def main():
-    check_marker_layouts()
-    root = pathlib.Path(__file__).resolve().parents[2] / "models" / "phantom"
-    out = pathlib.Path(sys.argv[1]) if len(sys.argv) > 1 else root
+def parse_arm(text):
+    try:
+        kind, distance, direction = text.split(",")
+        if kind not in KINDS:
+            raise ValueError(f"unknown Phantom model {kind!r} (known: {', '.join(KINDS)})")
+        return kind, float(distance), float(direction)
+    except ValueError as e:
+        raise argparse.ArgumentTypeError(f"--arm {text}: {e} (expected KIND,DISTANCE,DIRECTION)")
+
+
+def write_platform(out, platform, layout):
     out.mkdir(parents=True, exist_ok=True)
     for variant in VARIANTS:
-        (out / f"{variant}.xml").write_text(model_xml(variant))
+        (out / f"{variant}.xml").write_text(model_xml(platform, variant, layout))
+
+
+def main():
+    check_marker_layouts()
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("out", nargs="?", type=pathlib.Path,
+                        default=pathlib.Path(__file__).resolve().parents[2] / "models")
+    parser.add_argument("--arm", action="append", type=parse_arm, default=[],
+                        help="KIND,DISTANCE,DIRECTION of one arm of your own platform (repeat per arm)")
+    parser.add_argument("--name", default="phantom_custom", help="your platform's model name")
+    args = parser.parse_args()
+    if args.arm:
+        write_platform(args.out, args.name, args.arm)
+        return
+    for platform, layout in PLATFORMS.items():
+        write_platform(args.out / platform, platform, layout)
 
 
 if __name__ == "__main__":

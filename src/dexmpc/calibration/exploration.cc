@@ -32,7 +32,7 @@ ExplorationTrajectory::ExplorationTrajectory(const ArmChain& chain, const JointA
   thigh_ = chain.link[2].pos.norm();
   shin_ = std::abs(chain.tip.x());
   height_ = chain.link[0].pos.z() + chain.link[1].pos.z();
-  if (!(thigh_ > 0 && shin_ > 0)) throw std::invalid_argument(chain.name + ": the chain has no thigh or shin length");
+  if (!(thigh_ > 0 && shin_ > 0)) throw std::invalid_argument(chain.arm.name + ": the chain has no thigh or shin length");
   if (!(sweep_start() < settings.duration)) {
     throw std::invalid_argument("ExplorationSettings: to_jig + hold + to_sweep must be shorter than duration");
   }
@@ -41,7 +41,7 @@ ExplorationTrajectory::ExplorationTrajectory(const ArmChain& chain, const JointA
     for (double z : {kMinHeight, kMaxHeight}) {
       const double d = std::hypot(r * (thigh_ + shin_), z - height_);
       if (d >= thigh_ + shin_ || d <= std::abs(thigh_ - shin_)) {
-        throw std::invalid_argument(chain.name + ": the exploration box is out of the arm's reach");
+        throw std::invalid_argument(chain.arm.name + ": the exploration box is out of the arm's reach");
       }
     }
   }

@@ -29,9 +29,8 @@ bool ExplorationRecorder::Tick() {
       if (!robot_->ReadEncoders(i, &sample)) return true;
       start[i] = ToModelJoints(CountsToAngles(sample.counts, controller_.arm(i).settings().calibration));
     }
-    for (int i = 0; i < arms; ++i) {
-      trajectories_.emplace_back(ReadArmChain(planning_, i, ""), start[i], settings_);
-    }
+    const std::vector<ArmChain> chains = ReadArmChains(planning_, "planning model");
+    for (int i = 0; i < arms; ++i) trajectories_.emplace_back(chains[i], start[i], settings_);
     started_ = true;
     start_time_ = now;
     log_.start_time = now;

@@ -19,6 +19,7 @@
 #include <mujoco/mujoco.h>
 
 #include "dexmpc/robot/arm_joints.h"
+#include "dexmpc/robot/arm_registry.h"
 #include "dexmpc/robot/encoder_model.h"
 
 namespace dexmpc {
@@ -62,10 +63,10 @@ struct KinematicCalibration {
 // and the offset folded into cable_ratio and zero_counts.
 ArmCalibration EncoderCalibrationFor(const ArmCalibration& nominal, const ArmKinematicCalibration& arm);
 
-// Per arm of a model with `num_arms` arms, by name: nominal (PlatformCalibration) with the
+// Per arm of a model, by name: its nominal calibration (by its Phantom model) with the
 // calibration applied. Throws InputError (naming `path`) when the calibration's arms are not the
 // model's.
-std::vector<ArmCalibration> EncoderCalibrations(const KinematicCalibration& calibration, int num_arms,
+std::vector<ArmCalibration> EncoderCalibrations(const KinematicCalibration& calibration, const std::vector<ModelArm>& arms,
                                                 const std::string& path);
 
 // Writes the fingertips (geom and site arm{i}_tip, site arm{i}_tip_marker) and the turntables'

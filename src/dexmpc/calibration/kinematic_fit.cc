@@ -102,8 +102,8 @@ struct Observation {
 void MeasureBases(const mjModel* m, const ExplorationLog& log, double gate, std::vector<ArmContext>* arms,
                   std::vector<Eigen::Vector3d>* base_markers) {
   for (ArmContext& arm : *arms) {
-    const std::string prefix = arm.chain.name + "_base_marker";
-    const int base_body = mj_name2id(m, mjOBJ_BODY, (arm.chain.name + "_base").c_str());
+    const std::string prefix = arm.chain.arm.name + "_base_marker";
+    const int base_body = arm.chain.arm.base_body;
     std::vector<Eigen::Vector3d> local, sum;
     std::vector<int> count;
     for (int s = 0; s < m->nsite; ++s) {
@@ -239,7 +239,8 @@ Eigen::Vector3d Fingertip(const ArmChain& chain, const Eigen::Vector3d& marker) 
 
 KinematicCalibration FitKinematics(const mjModel* m, const std::string& model_path, const ExplorationLog& log,
                                    const std::vector<ArmCalibration>& nominal, const KinematicFitSettings& s) {
-  const int n = CountArms(m);
+  const std::vector<ArmChain> chains = ReadArmChains(m, model_path);
+  const int n = static_cast<int>(chains.size());
   if (static_cast<int>(log.encoders.size()) != n || static_cast<int>(nominal.size()) != n) {
     throw InputError(model_path, "arm", "the log or the nominal calibrations have another number of arms than the model");
   }
@@ -254,9 +255,9 @@ KinematicCalibration FitKinematics(const mjModel* m, const std::string& model_pa
   std::vector<ArmContext> arms(n);
   for (int a = 0; a < n; ++a) {
     ArmContext& arm = arms[a];
-    arm.chain = ReadArmChain(m, a, model_path);
+    arm.chain = chains[a];
     arm.jig = PhantomJigPose();
-    if (log.encoders[a].size() < 2) throw InputError("", arm.chain.name, "the log has no encoder samples of this arm");
+    if (log.encoders[a].size() < 2) throw InputError("", arm.chain.arm.name, "the log has no encoder samples of this arm");
     for (const EncoderSample& sample : log.encoders[a]) {
       arm.series.time.push_back(sample.time);
       arm.series.read.push_back(CountsToAngles(sample.counts, nominal[a]));
@@ -276,7 +277,7 @@ KinematicCalibration FitKinematics(const mjModel* m, const std::string& model_pa
   std::vector<std::array<bool, kArmJoints>> held(n);
   for (int a = 0; a < n; ++a) {
     ArmKinematicCalibration& out = result.arms[a];
-    out.name = arms[a].chain.name;
+    out.name = arms[a].chain.arm.name;
     out.jig = arms[a].jig;
     const JointArray motion = Motion(arms[a].series, validation_start);
     for (int j = 0; j < kArmJoints; ++j) {
@@ -318,7 +319,7 @@ KinematicCalibration FitKinematics(const mjModel* m, const std::string& model_pa
         ++fitted;
       }
       if (fitted < s.min_observations) {
-        throw InputError("", arms[a].chain.name + "_tip_marker",
+        throw InputError("", arms[a].chain.arm.name + "_tip_marker",
                          "labeled in " + std::to_string(fitted) + " of " + std::to_string(log.frames.size()) +
                              " frames; the fit needs " + std::to_string(s.min_observations) +
                              ": was the marker occluded, or the arm not moving?");

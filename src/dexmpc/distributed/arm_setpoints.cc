@@ -7,12 +7,12 @@
 
 namespace dexmpc {
 
-bool MakeArmSetpoints(const mjModel* m, const Policy& policy, int arm, const ArmChain& chain,
+bool MakeArmSetpoints(const mjModel* m, const Policy& policy, const ModelArm& arm,
                       const FeedforwardSettings& f, net::PolicySetpoints* out) {
   const int knots = policy.horizon() + 1;
   if (policy.empty() || knots > net::kMaxPolicyKnots) return false;
   const int ns = StateDim(m);
-  out->arm = static_cast<uint16_t>(arm);
+  out->arm = static_cast<uint16_t>(arm.index);
   out->knots = knots;
   out->start_time = policy.start_time();
   out->knot_dt = policy.timestep();
@@ -24,14 +24,14 @@ bool MakeArmSetpoints(const mjModel* m, const Policy& policy, int arm, const Arm
     const double* contact = has_contact ? policy.contact_forces().data() + running * m->nv : nullptr;
     net::JointSetpoint& s = out->knot[k];
     for (int j = 0; j < kArmJoints; ++j) {
-      const int actuator = 3 * arm + j;
+      const int actuator = arm.actuator[j];
       double control = u[actuator];
       if (m->actuator_ctrllimited[actuator]) {
         control = std::clamp(control, m->actuator_ctrlrange[2 * actuator], m->actuator_ctrlrange[2 * actuator + 1]);
       }
-      s.position[j] = x[chain.qpos_adr[j]];
-      s.velocity[j] = x[m->nq + chain.dof_adr[j]];
-      s.torque[j] = f.feedforward * control - (contact ? f.contact_feedforward * contact[chain.dof_adr[j]] : 0.0);
+      s.position[j] = x[arm.qpos_adr[j]];
+      s.velocity[j] = x[m->nq + arm.dof_adr[j]];
+      s.torque[j] = f.feedforward * control - (contact ? f.contact_feedforward * contact[arm.dof_adr[j]] : 0.0);
     }
   }
   return true;

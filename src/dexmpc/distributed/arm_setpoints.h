@@ -13,7 +13,7 @@
 
 #include "dexmpc/net/messages.h"
 #include "dexmpc/planners/policy.h"
-#include "dexmpc/robot/arm_chain.h"
+#include "dexmpc/robot/arm_registry.h"
 #include "dexmpc/robot/pd_controller.h"
 
 namespace dexmpc {
@@ -23,10 +23,10 @@ struct FeedforwardSettings {
   double contact_feedforward = 1;  // fraction of the plan's contact torques
 };
 
-// The setpoints of arm `arm` (its chain in the planning model m; its motors are controls
-// 3 arm .. 3 arm + 2, clamped to their ranges). False (out unchanged) for an empty policy or one
-// longer than net::kMaxPolicyKnots knots.
-bool MakeArmSetpoints(const mjModel* m, const Policy& policy, int arm, const ArmChain& chain,
+// The setpoints of an arm of the planning model m (its joints' states, its motors' controls
+// clamped to their ranges). False (out unchanged) for an empty policy or one longer than
+// net::kMaxPolicyKnots knots.
+bool MakeArmSetpoints(const mjModel* m, const Policy& policy, const ModelArm& arm,
                       const FeedforwardSettings& feedforward, net::PolicySetpoints* out);
 
 // The target at time t (clamped to the knots' span).

@@ -7,13 +7,11 @@
 namespace dexmpc {
 
 ControlNode::ControlNode(const mjModel* planning, const ControlNodeSettings& settings)
-    : m_(planning), settings_(settings), filter_(settings.max_age), sender_(settings.sender_id, settings.session) {
-  const int arms = CountArms(planning);
-  if (static_cast<int>(settings.driver_peers.size()) != arms) {
+    : m_(planning), settings_(settings), arms_(FindArms(planning, "planning model")), filter_(settings.max_age), sender_(settings.sender_id, settings.session) {
+  if (settings.driver_peers.size() != arms_.size()) {
     throw std::invalid_argument("ControlNodeSettings: driver_peers must name one peer per arm");
   }
-  for (int i = 0; i < arms; ++i) chains_.push_back(ReadArmChain(planning, i, ""));
-  setpoints_.resize(arms);
+  setpoints_.resize(arms_.size());
 }
 
 void ControlNode::Receive(std::span<const uint8_t> datagram, double now) {
@@ -48,9 +46,9 @@ void ControlNode::Publish(const Policy& policy, double now, net::DatagramSink* s
   const bool is_new = !published_ || policy.update() != last_update_;
   if (!is_new && now - last_sent_ < settings_.resend_period) return;
   if (is_new) {
-    for (size_t arm = 0; arm < chains_.size(); ++arm) {
+    for (size_t arm = 0; arm < arms_.size(); ++arm) {
       net::PolicySetpoints& s = setpoints_[arm];
-      if (!MakeArmSetpoints(m_, policy, static_cast<int>(arm), chains_[arm], settings_.feedforward, &s)) return;
+      if (!MakeArmSetpoints(m_, policy, arms_[arm], settings_.feedforward, &s)) return;
       s.start_time += origin_;
     }
     published_ = true;
@@ -59,7 +57,7 @@ void ControlNode::Publish(const Policy& policy, double now, net::DatagramSink* s
   } else {
     ++status_.resends;
   }
-  for (size_t arm = 0; arm < chains_.size(); ++arm) sender_.Send(sink, settings_.driver_peers[arm], now, setpoints_[arm]);
+  for (size_t arm = 0; arm < arms_.size(); ++arm) sender_.Send(sink, settings_.driver_peers[arm], now, setpoints_[arm]);
   last_sent_ = now;
 }
 

@@ -75,7 +75,7 @@ class ControlNode {
  private:
   const mjModel* m_;
   ControlNodeSettings settings_;
-  std::vector<ArmChain> chains_;
+  std::vector<ModelArm> arms_;
   net::ReceiveFilter filter_;
   net::Header header_;
   net::Payload payload_;

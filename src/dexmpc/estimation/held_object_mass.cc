@@ -10,7 +10,7 @@
 
 namespace dexmpc {
 
-HeldObjectMass::HeldObjectMass(const mjModel* m, int num_arms, const std::string& tip_suffix,
+HeldObjectMass::HeldObjectMass(const mjModel* m, const std::vector<ModelArm>& arms,
                                const HeldObjectMassSettings& settings)
     : m_(m),
       d_(MakeData(m)),
@@ -23,15 +23,11 @@ HeldObjectMass::HeldObjectMass(const mjModel* m, int num_arms, const std::string
     throw InputError("", "HeldObjectMassSettings", "cutoff_hz > 0, min_held >= 0, 0 < min_mass < max_mass");
   }
   if (!(gravity_ > 0)) throw InputError("", "<option gravity>", "the held object's mass needs gravity along -z");
-  constexpr const char* kJoints[kArmJoints] = {"yaw", "thigh", "shin"};
-  for (int i = 0; i < num_arms; ++i) {
-    const std::string prefix = "arm" + std::to_string(i);
-    std::array<int, kArmJoints> dof{};
-    for (int j = 0; j < kArmJoints; ++j) dof[j] = m->jnt_dofadr[RequireId(m, mjOBJ_JOINT, prefix + "_" + kJoints[j], "planning model")];
-    dofs_.push_back(dof);
-    const int geom = RequireId(m, mjOBJ_GEOM, prefix + tip_suffix, "planning model");
-    if (m->geom_type[geom] != mjGEOM_SPHERE) {
-      throw InputError("planning model", "<geom name=\"" + prefix + tip_suffix + "\">", "must be a sphere");
+  for (const ModelArm& arm : arms) {
+    dofs_.push_back(arm.dof_adr);
+    const int geom = arm.tip_geom;
+    if (geom < 0 || m->geom_type[geom] != mjGEOM_SPHERE) {
+      throw InputError("planning model", "<geom name=\"" + arm.name + "_tip\">", "must be a sphere (the fingertip)");
     }
     tip_radius_.push_back(m->geom_size[3 * geom]);
     tip_geoms_.push_back(geom);

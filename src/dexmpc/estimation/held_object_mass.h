@@ -30,6 +30,7 @@
 
 #include "dexmpc/core/model.h"
 #include "dexmpc/robot/arm_joints.h"
+#include "dexmpc/robot/arm_registry.h"
 
 namespace dexmpc {
 
@@ -42,11 +43,10 @@ struct HeldObjectMassSettings {
 
 class HeldObjectMass {
  public:
-  // planning: the model whose arms (hinges arm{i}_yaw, _thigh, _shin and fingertip sphere geoms
-  // arm{i}<tip_suffix>, i = 0 .. num_arms - 1) carry the object (free joint "object"). Throws
-  // InputError when an element is missing or a setting is out of range.
-  HeldObjectMass(const mjModel* planning, int num_arms, const std::string& tip_suffix,
-                 const HeldObjectMassSettings& settings);
+  // planning: the model whose arms (arm_registry.h; each needs its fingertip sphere geom
+  // arm{i}_tip) carry the object (free joint "object"). Throws InputError when an element is
+  // missing or a setting is out of range.
+  HeldObjectMass(const mjModel* planning, const std::vector<ModelArm>& arms, const HeldObjectMassSettings& settings);
 
   // One update at time t. qpos: the planning model's positions, the arms' measured angles and the
   // object's estimated pose (its axis taken as vertical);

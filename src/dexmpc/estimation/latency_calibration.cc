@@ -19,7 +19,6 @@ namespace {
 constexpr char kModel[] = "planning model";
 constexpr char kHeader[] = "time,tip_x,tip_y,tip_z,marker_x,marker_y,marker_z";
 constexpr char kMagic[] = "# dexmpc latency log v1";
-constexpr std::array<const char*, kArmJoints> kJointNames = {"yaw", "thigh", "shin"};
 
 std::string Line(int number) { return "line " + std::to_string(number); }
 
@@ -45,13 +44,15 @@ void Smooth(const std::vector<double>& times, std::vector<Eigen::Vector3d>* valu
 
 TipMarkerPredictor::TipMarkerPredictor(const mjModel* m, int arm, const std::string& site)
     : m_(m), d_(MakeData(m)) {
-  const std::string prefix = "arm" + std::to_string(arm) + "_";
-  for (int j = 0; j < kArmJoints; ++j) {
-    qpos_adr_[j] = m->jnt_qposadr[RequireId(m, mjOBJ_JOINT, prefix + kJointNames[j], kModel)];
+  const std::vector<ModelArm> arms = FindArms(m, kModel);
+  if (arm < 0 || arm >= static_cast<int>(arms.size())) {
+    throw InputError(kModel, "arm " + std::to_string(arm), "not found: the model has " + std::to_string(arms.size()) + " arms");
   }
-  const int base = mj_name2id(m, mjOBJ_BODY, (prefix + "base").c_str());
-  if (base >= 0) base_mocap_ = m->body_mocapid[base];
-  site_ = RequireId(m, mjOBJ_SITE, site.empty() ? prefix + "tip_marker" : site, kModel);
+  qpos_adr_ = arms[arm].qpos_adr;
+  base_mocap_ = arms[arm].base_mocap;
+  phantom_ = arms[arm].phantom;
+  site_ = site.empty() ? arms[arm].tip_marker : RequireId(m, mjOBJ_SITE, site, kModel);
+  if (site_ < 0) throw InputError(kModel, "<site name=\"" + arms[arm].name + "_tip_marker\">", "not found");
 }
 
 Eigen::Vector3d TipMarkerPredictor::Predict(const JointArray& q, const Eigen::Vector3d& base_pos,
@@ -157,7 +158,7 @@ LatencyLog ReadLatencyLog(const std::string& path) {
 
 LatencyLogRecorder::LatencyLogRecorder(const mjModel* m, int arm, LatencyLogTime time_kind,
                                        const std::optional<ArmCalibration>& calibration)
-    : predictor_(m, arm), calibration_(calibration.value_or(PlatformCalibration(arm))) {
+    : predictor_(m, arm), calibration_(calibration.value_or(NominalCalibration(predictor_.phantom()))) {
   log_.time_kind = time_kind;
 }
 

@@ -27,6 +27,7 @@
 #include "dexmpc/robot/arm_joints.h"
 #include "dexmpc/robot/encoder_model.h"
 #include "dexmpc/robot/robot.h"
+#include "dexmpc/robot/arm_registry.h"
 #include "dexmpc/sensors/motion_capture.h"
 
 namespace dexmpc {
@@ -35,8 +36,8 @@ namespace dexmpc {
 // by the planning model's kinematics (a scratch mjData of its own).
 class TipMarkerPredictor {
  public:
-  // m: the planning model (must outlive this). site: the marker site, by default
-  // arm{arm}_tip_marker. Throws InputError naming a missing joint, body or site.
+  // m: the planning model (must outlive this). site: the marker site, by default the arm's
+  // arm{arm}_tip_marker. Throws InputError naming a missing arm, element or site.
   TipMarkerPredictor(const mjModel* m, int arm, const std::string& site = "");
 
   // The marker position with the arm at model joints q; the base at base_pos/base_quat, or at
@@ -45,12 +46,15 @@ class TipMarkerPredictor {
                           const Eigen::Quaterniond& base_quat);
   Eigen::Vector3d Predict(const JointArray& q);
 
+  PhantomModel phantom() const { return phantom_; }  // the arm's
+
  private:
   const mjModel* m_;
   DataPtr d_;
   std::array<int, kArmJoints> qpos_adr_{};
   int base_mocap_ = -1;
   int site_ = -1;
+  PhantomModel phantom_ = PhantomModel::kPremium10;
 };
 
 // Which time of a frame the log's mocap rows carry.
@@ -81,7 +85,7 @@ LatencyLog ReadLatencyLog(const std::string& path);
 class LatencyLogRecorder {
  public:
   // m: the planning model (must outlive this); calibration: of the arm's encoders, by default
-  // PlatformCalibration(arm). Throws InputError like TipMarkerPredictor.
+  // the arm's NominalCalibration. Throws InputError like TipMarkerPredictor.
   LatencyLogRecorder(const mjModel* m, int arm, LatencyLogTime time_kind = LatencyLogTime::kArrival,
                      const std::optional<ArmCalibration>& calibration = std::nullopt);
 

@@ -17,7 +17,6 @@ namespace {
 
 constexpr char kModel[] = "planning model";
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
-constexpr std::array<const char*, kArmJoints> kJointNames = {"yaw", "thigh", "shin"};
 
 std::string SiteElement(const std::string& name) { return "<site name=\"" + name + "\">"; }
 
@@ -79,47 +78,25 @@ StateEstimator::Setup StateEstimator::Inspect(const mjModel* m, const StateEstim
   CheckSettings(s);
   Setup setup;
   // arms and their bases
-  for (int i = 0;; ++i) {
-    const std::string prefix = "arm" + std::to_string(i) + "_";
-    if (mj_name2id(m, mjOBJ_JOINT, (prefix + "yaw").c_str()) < 0) break;
-    ArmCalibration calibration = PlatformCalibration(i);
-    if (!s.calibration.empty()) {
-      if (i >= static_cast<int>(s.calibration.size())) {
-        throw std::invalid_argument("StateEstimatorSettings: calibration has " +
-                                    std::to_string(s.calibration.size()) +
-                                    " arms; the model has more");
-      }
-      calibration = s.calibration[i];
-    }
-    Arm arm{{}, {}, ArmStateFilter(calibration, s.arm)};
-    for (int j = 0; j < kArmJoints; ++j) {
-      const std::string name = prefix + kJointNames[j];
-      const int joint = RequireId(m, mjOBJ_JOINT, name, kModel);
-      if (m->jnt_type[joint] != mjJNT_HINGE) {
-        throw InputError(kModel, "<joint name=\"" + name + "\">", "must be a hinge");
-      }
-      arm.qpos_adr[j] = m->jnt_qposadr[joint];
-      arm.dof_adr[j] = m->jnt_dofadr[joint];
-    }
-    setup.arms.push_back(arm);
+  const std::vector<ModelArm> arms = FindArms(m, kModel);
+  if (!s.calibration.empty() && s.calibration.size() != arms.size()) {
+    throw std::invalid_argument("StateEstimatorSettings: calibration has " + std::to_string(s.calibration.size()) +
+                                " arms, the model " + std::to_string(arms.size()));
+  }
+  for (const ModelArm& elements : arms) {
+    const ArmCalibration calibration =
+        s.calibration.empty() ? NominalCalibration(elements.phantom) : s.calibration[elements.index];
+    setup.arms.push_back(Arm{elements.qpos_adr, elements.dof_adr, elements.tip_site, ArmStateFilter(calibration, s.arm)});
 
-    Base base{-1, -1, BaseFilter(Eigen::Vector3d::Zero(), Eigen::Quaterniond::Identity(), s.base)};
-    const int body = mj_name2id(m, mjOBJ_BODY, (prefix + "base").c_str());
-    if (body >= 0 && m->body_mocapid[body] >= 0) {
-      base.mocap = m->body_mocapid[body];
-      base.filter = BaseFilter(Eigen::Vector3d(m->body_pos + 3 * body), QuatFromMj(m->body_quat + 4 * body), s.base);
-      MarkerLayout layout = FindLayout(m, prefix + "base", prefix + "base_marker", body);
-      if (layout.points.cols() > 0) {
-        base.body_index = static_cast<int>(setup.layouts.size()) + 1;  // after the object
-        setup.layouts.push_back(std::move(layout));
-      }
+    const int body = elements.base_body;
+    Base base{elements.base_mocap, -1,
+              BaseFilter(Eigen::Vector3d(m->body_pos + 3 * body), QuatFromMj(m->body_quat + 4 * body), s.base)};
+    MarkerLayout layout = FindLayout(m, elements.name + "_base", elements.name + "_base_marker", body);
+    if (layout.points.cols() > 0) {
+      base.body_index = static_cast<int>(setup.layouts.size()) + 1;  // after the object
+      setup.layouts.push_back(std::move(layout));
     }
     setup.bases.push_back(base);
-  }
-  if (setup.arms.empty()) throw InputError(kModel, "<joint name=\"arm0_yaw\">", "not found: the model has no arm");
-  if (!s.calibration.empty() && s.calibration.size() != setup.arms.size()) {
-    throw std::invalid_argument("StateEstimatorSettings: calibration has " + std::to_string(s.calibration.size()) +
-                                " arms, the model " + std::to_string(setup.arms.size()));
   }
 
   // the object
@@ -165,19 +142,12 @@ StateEstimator::StateEstimator(const mjModel* m, const StateEstimatorSettings& s
   for (auto& base : status_.bases) base.age = kInfinity;
   if (settings_.tip_fusion_cutoff_hz > 0) {
     kinematics_ = MakeData(m_);
-    for (int i = 0; i < num_arms(); ++i) {
-      const int site = mj_name2id(m_, mjOBJ_SITE, ("arm" + std::to_string(i) + settings_.tip_site_suffix).c_str());
-      if (site < 0) {
-        tip_sites_.clear();
-        break;
-      }
-      tip_sites_.push_back(site);
-    }
+    for (const Arm& arm : arms_) tip_sites_.push_back(arm.tip_site);
   }
   arm_torques_.assign(arms_.size(), JointArray{});
   has_torques_.assign(arms_.size(), false);
   if (settings_.identify_mass && !tip_sites_.empty()) {
-    held_mass_.emplace(m_, num_arms(), settings_.tip_site_suffix, settings_.held_object);
+    held_mass_.emplace(m_, FindArms(m_, kModel), settings_.held_object);
   }
 }
 

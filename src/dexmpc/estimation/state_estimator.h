@@ -91,8 +91,7 @@ struct StateEstimatorSettings {
   // unless it lies this close to another base's estimate. Must be well below the bases' spacing.
   double base_search_radius = 0.08;
   int max_points = 64;               // frame size for which nothing allocates
-  // Fingertip fusion: while every fingertip (the model's sites arm{i} + tip_site_suffix; none
-  // missing) lies on the object's side (between the two radii from its estimated axis, and within
+  // Fingertip fusion: while every fingertip (the arms' sites arm{i}_tip, arm_registry.h) lies on the object's side (between the two radii from its estimated axis, and within
   // the height band of its centre), the object's position is the fingertips' centroid
   // (planning-model kinematics of the encoder angles: no delay) plus the cameras' offset from it,
   // low-passed at this cutoff (Hz). The fast motion of a held object comes from the encoders, the
@@ -104,7 +103,6 @@ struct StateEstimatorSettings {
   double tip_contact_radius = 0.06;      // m
   double tip_contact_height = 0.045;     // m, above or below the object's centre
   double tip_max_jump = 0.003;           // m
-  std::string tip_site_suffix = "_tip";  // fingertip sites: arm{i} + suffix
   // Identification of the held object's mass (held_object_mass.h) from the arms' torques
   // (AddArmTorques), while every fingertip lies on the object's side as above and the object is
   // at least held_min_lift above where it was first seen. Needs the fingertip sites. Off: the
@@ -208,6 +206,7 @@ class StateEstimator {
   struct Arm {
     std::array<int, kArmJoints> qpos_adr{};
     std::array<int, kArmJoints> dof_adr{};
+    int tip_site = -1;
     ArmStateFilter filter;
   };
   struct Base {

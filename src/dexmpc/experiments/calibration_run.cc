@@ -1,5 +1,6 @@
 #include "dexmpc/experiments/calibration_run.h"
 
+#include "dexmpc/core/error.h"
 #include "dexmpc/robot/pd_controller.h"
 #include "dexmpc/world/simulated_world.h"
 
@@ -9,7 +10,11 @@ CalibrationRun RecordCalibrationRun(const Task& task, const std::string& world_p
   SimulatedWorld world(world_path, s.world);
   SimulatedPhantom phantom(&world, s.phantom);
   SimulatedMocapSettings mocap_settings = s.mocap;
-  for (int i = 0; i < world.num_arms(); ++i) mocap_settings.extra_sites.push_back("arm" + std::to_string(i) + "_tip_marker");
+  for (int i = 0; i < world.num_arms(); ++i) {
+    const int marker = world.arm(i).tip_marker;
+    if (marker < 0) throw InputError(world_path, world.arm(i).name, "has no tip marker: calibration needs it");
+    mocap_settings.extra_sites.push_back(mj_id2name(world.model(), mjOBJ_SITE, marker));
+  }
   SimulatedMocap mocap(world.model(), world.data(), mocap_settings);
   for (const CalibrationRunSettings::Occlusion& o : s.occlusions) mocap.Occlude(o.start, o.end, o.prefix);
   // the object, if any, far from every arm
@@ -19,8 +24,7 @@ CalibrationRun RecordCalibrationRun(const Task& task, const std::string& world_p
     q[0] = 1.5, q[1] = 1.5;
     mj_forward(world.model(), world.mutable_data());
   }
-  std::vector<PdSettings> pd;
-  for (int i = 0; i < world.num_arms(); ++i) pd.push_back(PlatformPdSettings(i));
+  const std::vector<PdSettings> pd = NominalPdSettings(FindArms(task.model.get(), task.path));
   ExplorationRecorder recorder(task.model.get(), &phantom, &mocap, pd, s.exploration);
   mocap.Capture(world.time());
   for (bool more = true; more;) {

@@ -70,11 +70,12 @@ DistributedPlant::DistributedPlant(const Task& task, const std::string& world_pa
   if (!s.robot.encoder_calibration.empty() && static_cast<int>(s.robot.encoder_calibration.size()) != arms) {
     throw std::invalid_argument("DistributedPlantSettings: encoder_calibration must be empty or one per arm");
   }
+  const std::vector<ModelArm> planning_arms = FindArms(task.model.get(), task.path);
   for (int d = 0; d < drivers; ++d) {
     const std::vector<int> mine = ArmsOf(d, arms);
     std::vector<PdSettings> pd;
     // the setpoints' torques are the feedforward, composed by the control node
-    for (int a : mine) pd.push_back(PlantPdSettings(s.robot, a));
+    for (int a : mine) pd.push_back(PlantPdSettings(s.robot, planning_arms.at(a)));
     DriverNodeSettings ds;
     ds.arms = mine;
     ds.hub_peer = HubPeer(drivers);

@@ -14,8 +14,6 @@
 namespace dexmpc {
 namespace {
 
-const char* const kJoints[3] = {"yaw", "thigh", "shin"};
-
 // The mocap settings, with the fingertip marker visible when a latency log is recorded.
 SimulatedMocapSettings MocapSettings(const RobotPlantSettings& s) {
   SimulatedMocapSettings mocap = s.mocap;
@@ -23,20 +21,30 @@ SimulatedMocapSettings MocapSettings(const RobotPlantSettings& s) {
   return mocap;
 }
 
-PositionController MakeController(int arms, const RobotPlantSettings& s) {
-  if (!s.encoder_calibration.empty() && static_cast<int>(s.encoder_calibration.size()) != arms) {
+PositionController MakeController(const std::vector<ModelArm>& arms, const RobotPlantSettings& s) {
+  if (!s.encoder_calibration.empty() && s.encoder_calibration.size() != arms.size()) {
     throw std::invalid_argument("RobotPlantSettings: encoder_calibration must be empty or have one entry per arm");
   }
   std::vector<PdSettings> settings;
-  for (int i = 0; i < arms; ++i) settings.push_back(PlantPdSettings(s, i));
+  for (const ModelArm& arm : arms) settings.push_back(PlantPdSettings(s, arm));
   return PositionController(std::move(settings));
+}
+
+// The planning model's arms, one per arm of the world.
+std::vector<ModelArm> PlanningArms(const Task& task, const SimulatedWorld& world, const std::string& world_path) {
+  std::vector<ModelArm> arms = FindArms(task.model.get(), task.path);
+  if (static_cast<int>(arms.size()) != world.num_arms()) {
+    throw InputError(world_path, "arms", "the world has " + std::to_string(world.num_arms()) + " arms, the planning model " +
+                                             task.path + " " + std::to_string(arms.size()));
+  }
+  return arms;
 }
 
 }  // namespace
 
-PdSettings PlantPdSettings(const RobotPlantSettings& s, int arm) {
-  PdSettings pd = PlatformPdSettings(arm);
-  if (!s.encoder_calibration.empty()) pd.calibration = s.encoder_calibration.at(arm);
+PdSettings PlantPdSettings(const RobotPlantSettings& s, const ModelArm& arm) {
+  PdSettings pd = NominalPdSettings(arm.phantom);
+  if (!s.encoder_calibration.empty()) pd.calibration = s.encoder_calibration.at(arm.index);
   for (double& kd : pd.kd) kd *= s.pd_gain_scale;
   pd.feedforward_scale = 1;  // the plant composes the feedforward torque
   return pd;
@@ -58,24 +66,14 @@ RobotPlant::RobotPlant(const Task& task, const std::string& world_path, const Ro
     : planning_(task.model.get()),
       world_(world_path, settings.world),
       phantom_(&world_, settings.phantom),
-      controller_(MakeController(world_.num_arms(), settings)),
+      arms_(PlanningArms(task, world_, world_path)),
+      controller_(MakeController(arms_, settings)),
       settings_(settings),
       mocap_(world_.model(), world_.data(), MocapSettings(settings)),
       estimator_(task.model.get(), PlantEstimatorSettings(settings)),
       access_(&world_) {
   const mjModel* m = planning_;
   const int arms = world_.num_arms();
-  for (int arm = 0; arm < arms; ++arm) {
-    std::array<int, 3> qpos{}, dof{};
-    for (int j = 0; j < 3; ++j) {
-      const std::string name = "arm" + std::to_string(arm) + "_" + kJoints[j];
-      const int id = RequireId(m, mjOBJ_JOINT, name, task.path);
-      qpos[j] = m->jnt_qposadr[id];
-      dof[j] = m->jnt_dofadr[id];
-    }
-    arm_qpos_.push_back(qpos);
-    arm_dof_.push_back(dof);
-  }
   const int object = mj_name2id(m, mjOBJ_JOINT, "object");
   if (object >= 0) {
     object_qpos_ = m->jnt_qposadr[object];
@@ -157,10 +155,10 @@ void RobotPlant::Observe(PlannerState* state) {
   state->time = world_.time();
   double* qpos = state->state.data();
   double* qvel = qpos + m->nq;
-  for (size_t arm = 0; arm < arm_qpos_.size(); ++arm) {
-    for (int j = 0; j < 3; ++j) {
-      qpos[arm_qpos_[arm][j]] = arm_angles_[arm][j];
-      qvel[arm_dof_[arm][j]] = arm_velocities_[arm][j];
+  for (const ModelArm& arm : arms_) {
+    for (int j = 0; j < kArmJoints; ++j) {
+      qpos[arm.qpos_adr[j]] = arm_angles_[arm.index][j];
+      qvel[arm.dof_adr[j]] = arm_velocities_[arm.index][j];
     }
   }
   if (object_qpos_ >= 0) {
@@ -170,10 +168,8 @@ void RobotPlant::Observe(PlannerState* state) {
     mju_copy(qvel + object_dof_, d->qvel + world_object_dof_, 6);
   }
   // the bases' poses, as the world has them (likewise until the estimator sees the base markers)
-  for (int arm = 0; arm < world_.num_arms(); ++arm) {
-    const int wid = FindBaseMocap(world_.model(), arm);
-    const int pid = FindBaseMocap(m, arm);
-    if (wid < 0 || pid < 0) continue;
+  for (const ModelArm& arm : arms_) {
+    const int wid = world_.arm(arm.index).base_mocap, pid = arm.base_mocap;
     mju_copy3(state->mocap_pos.data() + 3 * pid, world_.data()->mocap_pos + 3 * wid);
     mju_copy4(state->mocap_quat.data() + 4 * pid, world_.data()->mocap_quat + 4 * wid);
   }
@@ -187,12 +183,13 @@ void RobotPlant::Step(const Policy* policy) {
     policy->PlannedState(planning_, t, plan_qpos_.data(), plan_qvel_.data());
     policy->Action(planning_, t, nullptr, applied_.data(), nullptr);
     policy->PlannedContactForce(t, plan_contact_.data());
-    for (size_t arm = 0; arm < arm_qpos_.size(); ++arm) {
-      for (int j = 0; j < 3; ++j) {
-        targets_[arm].position[j] = plan_qpos_[arm_qpos_[arm][j]];
-        targets_[arm].velocity[j] = plan_qvel_[arm_dof_[arm][j]];
-        targets_[arm].torque[j] = settings_.feedforward * applied_[3 * arm + j] -
-                                  settings_.contact_feedforward * plan_contact_[arm_dof_[arm][j]];
+    for (const ModelArm& arm : arms_) {
+      JointTarget& target = targets_[arm.index];
+      for (int j = 0; j < kArmJoints; ++j) {
+        target.position[j] = plan_qpos_[arm.qpos_adr[j]];
+        target.velocity[j] = plan_qvel_[arm.dof_adr[j]];
+        target.torque[j] = settings_.feedforward * applied_[arm.actuator[j]] -
+                           settings_.contact_feedforward * plan_contact_[arm.dof_adr[j]];
       }
     }
   }

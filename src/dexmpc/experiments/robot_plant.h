@@ -45,7 +45,7 @@ struct RobotPlantSettings {
 // One arm's PD controller as the world plants run it: the platform's gains scaled by
 // pd_gain_scale, the encoders' calibration, and the feedforward composed by the plant (its
 // targets' torques are added whole: feedforward_scale 1).
-PdSettings PlantPdSettings(const RobotPlantSettings& settings, int arm);
+PdSettings PlantPdSettings(const RobotPlantSettings& settings, const ModelArm& arm);
 // The estimator's settings with the encoders' calibration.
 StateEstimatorSettings PlantEstimatorSettings(const RobotPlantSettings& settings);
 
@@ -81,6 +81,7 @@ class RobotPlant : public Plant {
   const mjModel* planning_;  // the planning model: layout of states and policies
   SimulatedWorld world_;
   SimulatedPhantom phantom_;
+  std::vector<ModelArm> arms_;  // the planning model's, one per arm of the world
   PositionController controller_;
   RobotPlantSettings settings_;
   SimulatedMocap mocap_;       // world side: sees the world's markers
@@ -88,8 +89,6 @@ class RobotPlant : public Plant {
   MocapFrame frame_;
   std::unique_ptr<LatencyLogRecorder> latency_recorder_;
   std::vector<JointTarget> targets_;
-  // per arm: qpos / qvel addresses of yaw, thigh, shin in the planning model
-  std::vector<std::array<int, 3>> arm_qpos_, arm_dof_;
   int object_qpos_ = -1, object_dof_ = -1;  // planning model
   int world_object_qpos_ = -1, world_object_dof_ = -1;
   std::vector<double> plan_qpos_, plan_qvel_, plan_contact_, work_;

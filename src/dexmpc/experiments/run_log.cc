@@ -4,6 +4,7 @@
 
 #include "dexmpc/core/error.h"
 #include "dexmpc/core/state.h"
+#include "dexmpc/robot/arm_registry.h"
 
 namespace dexmpc {
 
@@ -21,6 +22,7 @@ RunLog::RunLog(const std::string& dir, const mjModel* model, const Cost& cost, b
   if (error) throw InputError(dir_, "", "cannot create the log directory: " + error.message());
   const int object_joint = mj_name2id(model, mjOBJ_JOINT, "object");
   if (object_joint >= 0) object_qpos_ = model->jnt_qposadr[object_joint];
+  num_tips_ = CountArms(model);
   run_ = Open("run.csv");
   plans_ = Open("plans.csv");
   planner_ = Open("planner.csv");
@@ -32,7 +34,7 @@ RunLog::RunLog(const std::string& dir, const mjModel* model, const Cost& cost, b
   std::fprintf(run_, ",plan_object_z,cost_total");
   for (const CostTerm& t : cost.terms()) std::fprintf(run_, ",cost_%s", t.name.c_str());
   for (int i = 0; i < model->nu; ++i) std::fprintf(run_, ",ctrl_%d", i);
-  for (int i = 0; i < 4; ++i) std::fprintf(run_, ",tip%d_x,tip%d_y,tip%d_z", i, i, i);
+  for (int i = 0; i < num_tips_; ++i) std::fprintf(run_, ",tip%d_x,tip%d_y,tip%d_z", i, i, i);
   std::fprintf(run_, "\n");
   std::fprintf(plans_, "update,publish_time,knot,time,object_x,object_y,object_z\n");
   std::fprintf(planner_, "update,start_time,rollout_ms,derivatives_ms,backward_ms,forward_ms,total_ms,cost,alpha,regularization,line_search_rollouts\n");
@@ -70,8 +72,8 @@ void RunLog::WriteSample(const RunSample& s, const double* term_costs, double to
   std::fprintf(run_, ",%.9g,%.9g", s.plan_object_z, total_cost);
   for (int i = 0; i < nterms_; ++i) std::fprintf(run_, ",%.9g", term_costs[i]);
   for (int i = 0; i < model_->nu; ++i) std::fprintf(run_, ",%.9g", ctrl[i]);
-  for (int i = 0; i < 4; ++i) {
-    if (i < w.num_tips) {
+  for (int i = 0; i < num_tips_; ++i) {
+    if (i < static_cast<int>(w.tips.size())) {
       std::fprintf(run_, ",%.9g,%.9g,%.9g", w.tips[i][0], w.tips[i][1], w.tips[i][2]);
     } else {
       std::fprintf(run_, ",nan,nan,nan");

@@ -53,6 +53,7 @@ class RunLog {
   const mjModel* model_;
   int nterms_;
   bool with_estimate_;
+  int num_tips_ = 0;     // the planning model's arms: a fingertip's columns each
   int object_qpos_ = -1;  // qpos address of the object's free joint in the planning model
   std::FILE* run_ = nullptr;
   std::FILE* plans_ = nullptr;

@@ -8,6 +8,7 @@
 #include "dexmpc/core/error.h"
 #include "dexmpc/core/model.h"
 #include "dexmpc/experiments/metrics.h"
+#include "dexmpc/robot/arm_registry.h"
 #include "dexmpc/core/time_slack.h"
 
 namespace dexmpc {
@@ -186,9 +187,10 @@ class MoveBases : public LiftScenarioBase {
     Remember(loop);
     const mjModel* m = loop.simulation(name()).world_model();
     if (!bases_saved_) {
+      const std::vector<ModelArm> arms = FindArms(m, "the world model");
+      if (arms.size() < 2) throw InputError("the world model", name(), "moves the bases of arms 0 and 1: it needs two arms");
       for (int arm = 0; arm < 2; ++arm) {
-        const int body = mj_name2id(m, mjOBJ_BODY, ("arm" + std::to_string(arm) + "_base").c_str());
-        if (body < 0) return;
+        const int body = arms[arm].base_body;
         mju_copy3(base_pos_[arm], m->body_pos + 3 * body);
         mju_copy4(base_quat_[arm], m->body_quat + 4 * body);
       }
@@ -263,7 +265,12 @@ class Push : public LiftScenarioBase {
     if (object_ < 0) {  // found once: the loop runs this every control period
       const mjModel* m = loop.simulation(name()).world_model();
       object_ = RequireId(m, mjOBJ_BODY, "object", "world model");
-      shin_ = RequireId(m, mjOBJ_BODY, "arm" + std::to_string(p_.arm) + "_shin", "world model");
+      const std::vector<ModelArm> arms = FindArms(m, "world model");
+      if (p_.arm < 0 || p_.arm >= static_cast<int>(arms.size())) {
+        throw InputError("world model", name(), "pushes arm " + std::to_string(p_.arm) + ", and the world has " +
+                                                    std::to_string(arms.size()) + " arms");
+      }
+      shin_ = arms[p_.arm].shin_body;
     }
     const int object = object_, shin = shin_;
     const double half = 0.5 * loop.plant()->control_period();

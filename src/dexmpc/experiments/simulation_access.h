@@ -4,6 +4,9 @@
 // is null) and the loop then logs no truth and runs no scripted disturbances.
 #pragma once
 
+#include <array>
+#include <vector>
+
 #include <mujoco/mujoco.h>
 
 namespace dexmpc {
@@ -12,8 +15,7 @@ namespace dexmpc {
 struct WorldTruth {
   double object_pos[3] = {0, 0, 0};
   double object_quat[4] = {1, 0, 0, 0};
-  double tips[4][3] = {};
-  int num_tips = 0;
+  std::vector<std::array<double, 3>> tips;  // per arm, the fingertip site arm{i}_tip
   bool has_object = false;
 };
 

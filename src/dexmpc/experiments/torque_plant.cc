@@ -8,22 +8,18 @@ namespace dexmpc {
 
 int FindObjectBody(const mjModel* m) { return mj_name2id(m, mjOBJ_BODY, "object"); }
 
-int FindBaseMocap(const mjModel* m, int arm) {
-  const int body = mj_name2id(m, mjOBJ_BODY, ("arm" + std::to_string(arm) + "_base").c_str());
-  return body >= 0 ? m->body_mocapid[body] : -1;
-}
-
 int FindTargetMocap(const mjModel* m) {
   const int body = mj_name2id(m, mjOBJ_BODY, "target");
   return body >= 0 ? m->body_mocapid[body] : -1;
 }
 
-std::vector<int> FindTipSites(const mjModel* m) {
+std::vector<ModelArm> FindArmsIfAny(const mjModel* m, const std::string& path) {
+  return CountArms(m) > 0 ? FindArms(m, path) : std::vector<ModelArm>{};
+}
+
+std::vector<int> TipSites(const std::vector<ModelArm>& arms) {
   std::vector<int> tips;
-  for (int i = 0; i < 4; ++i) {
-    const int id = mj_name2id(m, mjOBJ_SITE, ("arm" + std::to_string(i) + "_tip").c_str());
-    if (id >= 0) tips.push_back(id);
-  }
+  for (const ModelArm& arm : arms) tips.push_back(arm.tip_site);
   return tips;
 }
 
@@ -34,8 +30,8 @@ WorldTruth ReadTruth(const mjData* d, int object_body, const std::vector<int>& t
     mju_copy3(truth.object_pos, d->xpos + 3 * object_body);
     mju_copy4(truth.object_quat, d->xquat + 4 * object_body);
   }
-  truth.num_tips = static_cast<int>(tips.size());
-  for (size_t i = 0; i < tips.size(); ++i) mju_copy3(truth.tips[i], d->site_xpos + 3 * tips[i]);
+  truth.tips.resize(tips.size());
+  for (size_t i = 0; i < tips.size(); ++i) mju_copy3(truth.tips[i].data(), d->site_xpos + 3 * tips[i]);
   return truth;
 }
 
@@ -48,7 +44,8 @@ TorquePlant::TorquePlant(const Task& task) : m_(CopyModel(task.model.get())), d_
   mj_forward(m_.get(), d_.get());
   object_body_ = FindObjectBody(m_.get());
   target_mocap_ = FindTargetMocap(m_.get());
-  tip_sites_ = FindTipSites(m_.get());
+  arms_ = FindArmsIfAny(m_.get(), task.path);
+  tip_sites_ = TipSites(arms_);
   Policy sizing;
   sizing.Allocate(m_.get(), 1);
   work_.assign(sizing.WorkSize(), 0.0);
@@ -80,8 +77,8 @@ void TorquePlant::SetTarget(const double pos[3]) {
 WorldTruth TorquePlant::Truth() const { return ReadTruth(d_.get(), object_body_, tip_sites_); }
 
 void TorquePlant::MoveBase(int arm, const double pos[3], const double quat[4]) {
-  const int id = FindBaseMocap(m_.get(), arm);
-  if (id < 0) return;
+  if (arm < 0 || arm >= static_cast<int>(arms_.size())) return;
+  const int id = arms_[arm].base_mocap;
   mju_copy3(d_->mocap_pos + 3 * id, pos);
   mju_copy4(d_->mocap_quat + 4 * id, quat);
 }

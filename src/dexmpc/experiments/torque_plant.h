@@ -6,6 +6,7 @@
 
 #include "dexmpc/core/model.h"
 #include "dexmpc/experiments/plant.h"
+#include "dexmpc/robot/arm_registry.h"
 #include "dexmpc/task/task.h"
 
 namespace dexmpc {
@@ -39,16 +40,17 @@ class TorquePlant : public Plant, public SimulationAccess {
   std::vector<double> state_, work_;
   int object_body_ = -1;
   int target_mocap_ = -1;
+  std::vector<ModelArm> arms_;
   std::vector<int> tip_sites_;
 };
 
-// Ids shared by plants and logs: the body "object", the mocap id of body "target", and the
-// sites arm0_tip .. arm3_tip that exist.
+// Ids shared by plants and logs: the body "object", the mocap id of body "target".
 int FindObjectBody(const mjModel* m);
-// The mocap id of arm `arm`'s base (body arm<i>_base), or -1.
-int FindBaseMocap(const mjModel* m, int arm);
 int FindTargetMocap(const mjModel* m);
-std::vector<int> FindTipSites(const mjModel* m);
+// The model's arms (FindArms), none for a model without arms (a task on another robot).
+std::vector<ModelArm> FindArmsIfAny(const mjModel* m, const std::string& path);
+// Their fingertip sites arm{i}_tip, in order.
+std::vector<int> TipSites(const std::vector<ModelArm>& arms);
 WorldTruth ReadTruth(const mjData* d, int object_body, const std::vector<int>& tips);
 
 }  // namespace dexmpc

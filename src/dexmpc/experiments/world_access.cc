@@ -7,8 +7,9 @@ namespace dexmpc {
 SimulatedWorldAccess::SimulatedWorldAccess(SimulatedWorld* world)
     : world_(world),
       object_body_(FindObjectBody(world->model())),
-      target_mocap_(FindTargetMocap(world->model())),
-      tip_sites_(FindTipSites(world->model())) {}
+      target_mocap_(FindTargetMocap(world->model())) {
+  for (int i = 0; i < world->num_arms(); ++i) tip_sites_.push_back(world->arm(i).tip_site);
+}
 
 void SimulatedWorldAccess::SetTarget(const double pos[3]) {
   if (target_mocap_ >= 0) mju_copy3(world_->mutable_data()->mocap_pos + 3 * target_mocap_, pos);

@@ -5,77 +5,22 @@
 #include <optional>
 #include <set>
 
-#include <toml++/toml.h>
-
+#include "dexmpc/config/toml_reader.h"
 #include "dexmpc/core/error.h"
 
 namespace dexmpc {
 namespace {
 
-std::string Line(const toml::node& node) { return " (line " + std::to_string(node.source().begin.line) + ")"; }
+// The value of an optional key in [lo, hi] (in the file's unit), times unit, into *out.
+void ReadScaled(TomlTable& t, const char* key, double unit, double lo, double hi, double* out) {
+  double v = 0;
+  if (t.ReadNumber(key, &v, lo, hi)) *out = v * unit;
+}
 
-// One table of the file: typed reads of its keys, and every key it has that nobody read is an
-// error (a misspelt key would otherwise be ignored silently).
-class Section {
- public:
-  Section(const std::string& path, const toml::table& root, const std::string& name) : path_(path), name_(name) {
-    if (const toml::node* node = root.get(name)) {
-      table_ = node->as_table();
-      if (!table_) throw InputError(path_, name, "must be a table [" + name + "]" + Line(*node));
-    }
-  }
-  ~Section() noexcept(false) {
-    if (!table_ || std::uncaught_exceptions() > 0) return;
-    for (const auto& [key, node] : *table_) {
-      if (!read_.count(std::string(key.str()))) {
-        throw InputError(path_, name_ + "." + std::string(key.str()), "unknown key" + Line(node));
-      }
-    }
-  }
-  const toml::node* Get(const char* key) {
-    read_.insert(key);
-    return table_ ? table_->get(key) : nullptr;
-  }
-  void Number(const char* key, double unit, double lo, double hi, double* out) {
-    const toml::node* node = Get(key);
-    if (!node) return;
-    const std::optional<double> v = node->value<double>();
-    if (!v || !std::isfinite(*v) || *v < lo || *v > hi) {
-      throw InputError(path_, Where(key), "must be a number in [" + Format(lo) + ", " + Format(hi) + "]" + Line(*node));
-    }
-    *out = *v * unit;
-  }
-  void Port(const char* key, net::Address* out) {
-    const toml::node* node = Get(key);
-    if (node) out->port = PortOf(*node, key);
-  }
-  void Ports(const char* key, std::vector<net::Address>* out) {
-    const toml::node* node = Get(key);
-    if (!node) return;
-    const toml::array* array = node->as_array();
-    if (!array || array->empty()) throw InputError(path_, Where(key), "must be a list of ports" + Line(*node));
-    out->assign(array->size(), out->empty() ? net::Address{} : out->front());
-    for (size_t i = 0; i < array->size(); ++i) (*out)[i].port = PortOf((*array)[i], key);
-  }
-  std::string Where(const char* key) const { return name_ + "." + key; }
-  const std::string& path() const { return path_; }
-
- private:
-  static std::string Format(double x) {
-    char b[32];
-    std::snprintf(b, sizeof b, "%g", x);
-    return b;
-  }
-  uint16_t PortOf(const toml::node& node, const char* key) const {
-    const std::optional<int64_t> v = node.value<int64_t>();
-    if (!v || *v < 1 || *v > 65535) throw InputError(path_, Where(key), "must be a port in [1, 65535]" + Line(node));
-    return static_cast<uint16_t>(*v);
-  }
-  const std::string& path_;
-  std::string name_;
-  const toml::table* table_ = nullptr;
-  std::set<std::string> read_;
-};
+void ReadPort(TomlTable& t, const char* key, net::Address* out) {
+  int64_t port = 0;
+  if (t.ReadInteger(key, &port, 1, 65535)) out->port = static_cast<uint16_t>(port);
+}
 
 }  // namespace
 
@@ -96,41 +41,42 @@ int ProcessConfig::DriverOf(int arm) const {
 }
 
 ProcessConfig ReadProcessConfig(const std::string& path) {
-  toml::table root;
-  try {
-    root = toml::parse_file(path);
-  } catch (const toml::parse_error& e) {
-    throw InputError(path, "", std::string(e.description()) + " (line " + std::to_string(e.source().begin.line) + ")");
-  }
-  for (const auto& [key, node] : root) {
-    static const std::set<std::string> kSections = {"network", "ports", "robotd", "hub", "control", "faults", "launch"};
-    if (!kSections.count(std::string(key.str()))) throw InputError(path, std::string(key.str()), "unknown section" + Line(node));
-  }
+  const toml::table root = ParseTomlFile(path);
+  TomlTable file(path, &root);
   ProcessConfig c;
   c.path = path;
   {
-    Section s(path, root, "network");
-    if (const toml::node* node = s.Get("host")) {
-      const std::optional<std::string> host = node->value<std::string>();
-      if (!host || host->empty()) throw InputError(path, s.Where("host"), "must be a numeric IP address" + Line(*node));
-      for (net::Address* a : {&c.world, &c.mocapd, &c.hub, &c.control}) a->host = *host;
-      for (net::Address& a : c.robotd) a.host = *host;
+    TomlTable s = file.Table("network");
+    std::string host;
+    if (s.ReadString("host", &host)) {
+      if (host.empty()) throw InputError(path, s.Key("host"), "must be a numeric IP address");
+      for (net::Address* a : {&c.world, &c.mocapd, &c.hub, &c.control}) a->host = host;
+      for (net::Address& a : c.robotd) a.host = host;
     }
-    s.Number("max_age_ms", 1e-3, 1, 10000, &c.max_age);
+    ReadScaled(s, "max_age_ms", 1e-3, 1, 10000, &c.max_age);
+    s.RejectUnreadKeys();
   }
   {
-    Section s(path, root, "ports");
-    s.Port("world", &c.world);
-    s.Ports("robotd", &c.robotd);
-    s.Port("mocapd", &c.mocapd);
-    s.Port("hub", &c.hub);
-    s.Port("control", &c.control);
+    TomlTable s = file.Table("ports");
+    ReadPort(s, "world", &c.world);
+    if (const toml::node* node = s.Find("robotd")) {
+      const toml::array* array = node->as_array();
+      if (!array || array->empty()) throw InputError(path, s.Key("robotd"), "must be a list of ports (" + TomlLine(*node) + ")");
+      c.robotd.assign(array->size(), c.robotd.empty() ? net::Address{} : c.robotd.front());
+      for (size_t i = 0; i < array->size(); ++i) c.robotd[i].port = static_cast<uint16_t>(s.IntegerOf((*array)[i], "robotd", 1, 65535));
+    }
+    ReadPort(s, "mocapd", &c.mocapd);
+    ReadPort(s, "hub", &c.hub);
+    ReadPort(s, "control", &c.control);
+    s.RejectUnreadKeys();
   }
   {
-    Section s(path, root, "robotd");
-    if (const toml::node* node = s.Get("arms")) {
+    TomlTable s = file.Table("robotd");
+    if (const toml::node* node = s.Find("arms")) {
       const toml::array* drivers = node->as_array();
-      auto bad = [&] { return InputError(path, s.Where("arms"), "must be a list of lists of one or two arms, e.g. [[0, 1], [2, 3]]" + Line(*node)); };
+      auto bad = [&] {
+        return InputError(path, s.Key("arms"), "must be a list of lists of one or two arms, e.g. [[0, 1], [2, 3]] (" + TomlLine(*node) + ")");
+      };
       if (!drivers || drivers->empty()) throw bad();
       c.robotd_arms.clear();
       for (const toml::node& d : *drivers) {
@@ -138,37 +84,42 @@ ProcessConfig ReadProcessConfig(const std::string& path) {
         if (!arms || arms->empty() || arms->size() > 2) throw bad();
         std::vector<int> list;
         for (const toml::node& a : *arms) {
-          const std::optional<int64_t> v = a.value<int64_t>();
+          const std::optional<int64_t> v = a.is_integer() ? a.value<int64_t>() : std::nullopt;
           if (!v || *v < 0 || *v > 63) throw bad();
           list.push_back(static_cast<int>(*v));
         }
         c.robotd_arms.push_back(list);
       }
     }
-    s.Number("setpoint_timeout_ms", 1e-3, 1, 1000, &c.setpoint_timeout);
+    ReadScaled(s, "setpoint_timeout_ms", 1e-3, 1, 1000, &c.setpoint_timeout);
+    s.RejectUnreadKeys();
   }
   {
-    Section s(path, root, "hub");
-    s.Number("rate_hz", 1, 10, 5000, &c.hub_rate);
+    TomlTable s = file.Table("hub");
+    ReadScaled(s, "rate_hz", 1, 10, 5000, &c.hub_rate);
+    s.RejectUnreadKeys();
   }
   {
-    Section s(path, root, "control");
-    s.Number("state_timeout_ms", 1e-3, 1, 1000, &c.state_timeout);
+    TomlTable s = file.Table("control");
+    ReadScaled(s, "state_timeout_ms", 1e-3, 1, 1000, &c.state_timeout);
+    s.RejectUnreadKeys();
   }
   {
-    Section s(path, root, "faults");
-    s.Number("loss", 1, 0, 1, &c.faults.loss);
-    s.Number("jitter_ms", 1e-3, 0, 100, &c.faults.jitter);
-    s.Number("duplication", 1, 0, 1, &c.faults.duplication);
-    s.Number("reordering", 1, 0, 1, &c.faults.reordering);
-    double seed = c.faults.seed;
-    s.Number("seed", 1, 0, 4294967295.0, &seed);
-    c.faults.seed = static_cast<uint32_t>(seed);
+    TomlTable s = file.Table("faults");
+    ReadScaled(s, "loss", 1, 0, 1, &c.faults.loss);
+    ReadScaled(s, "jitter_ms", 1e-3, 0, 100, &c.faults.jitter);
+    ReadScaled(s, "duplication", 1, 0, 1, &c.faults.duplication);
+    ReadScaled(s, "reordering", 1, 0, 1, &c.faults.reordering);
+    int64_t seed = 0;
+    if (s.ReadInteger("seed", &seed, 0, 4294967295)) c.faults.seed = static_cast<uint32_t>(seed);
+    s.RejectUnreadKeys();
   }
   {
-    Section s(path, root, "launch");
-    s.Number("startup_timeout_s", 1, 1, 600, &c.startup_timeout);
+    TomlTable s = file.Table("launch");
+    ReadScaled(s, "startup_timeout_s", 1, 1, 600, &c.startup_timeout);
+    s.RejectUnreadKeys();
   }
+  file.RejectUnreadKeys("unknown section");
   if (c.robotd.size() != c.robotd_arms.size()) {
     throw InputError(path, "ports.robotd", "needs one port per driver of robotd.arms (" +
                                               std::to_string(c.robotd_arms.size()) + ")");

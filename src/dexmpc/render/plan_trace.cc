@@ -5,6 +5,7 @@
 
 #include "dexmpc/core/state.h"
 #include "dexmpc/planners/policy.h"
+#include "dexmpc/robot/arm_registry.h"
 
 namespace dexmpc {
 namespace {
@@ -29,10 +30,8 @@ void AddSegment(mjvScene* scene, const double a[3], const double b[3], double wi
 PlanTrace::PlanTrace(const mjModel* m, const PlanTraceSettings& settings)
     : model_(m), settings_(settings), data_(MakeData(m)) {
   const std::string file = "the planning model";
-  sites_[0] = RequireId(m, mjOBJ_SITE, "object_center", file);
-  for (int i = 0; i < 4; ++i) {
-    sites_[i + 1] = RequireId(m, mjOBJ_SITE, "arm" + std::to_string(i) + "_tip", file);
-  }
+  sites_.push_back(RequireId(m, mjOBJ_SITE, "object_center", file));
+  for (const ModelArm& arm : FindArms(m, file)) sites_.push_back(arm.tip_site);
   target_body_ = mj_name2id(m, mjOBJ_BODY, "target");
   if (target_body_ >= 0) {
     const int mocap = m->body_mocapid[target_body_];
@@ -44,7 +43,7 @@ PlanTrace::PlanTrace(const mjModel* m, const PlanTraceSettings& settings)
       for (int i = 0; i < 3; ++i) target_default_[i] = data_->xpos[3 * target_body_ + i];
     }
   }
-  points_.reserve(static_cast<size_t>(settings.max_knots) * kPoints * 3);
+  points_.reserve(static_cast<size_t>(settings.max_knots) * num_points() * 3);
 }
 
 void PlanTrace::Update(const Policy& policy, const double* target_pos) {
@@ -64,15 +63,15 @@ void PlanTrace::Update(const Policy& policy, const double* target_pos) {
 
 void PlanTrace::Update(const double* states, int knots, const double* target_pos) {
   knots_ = knots > 0 && states ? knots : 0;
-  points_.resize(static_cast<size_t>(knots_) * kPoints * 3);  // no allocation within capacity
+  points_.resize(static_cast<size_t>(knots_) * num_points() * 3);  // no allocation within capacity
   const int n = StateDim(model_);
   mjData* d = data_.get();
   for (int k = 0; k < knots_; ++k) {
     SetState(model_, d, states + static_cast<size_t>(k) * n);
     mj_kinematics(model_, d);
-    for (int p = 0; p < kPoints; ++p) {
+    for (int p = 0; p < num_points(); ++p) {
       const double* x = d->site_xpos + 3 * sites_[p];
-      double* out = &points_[3 * (k * kPoints + p)];
+      double* out = &points_[3 * (k * num_points() + p)];
       out[0] = x[0];
       out[1] = x[1];
       out[2] = x[2];
@@ -90,15 +89,15 @@ void PlanTrace::Clear() {
 
 int PlanTrace::GeomCount() const {
   int count = 0;
-  if (settings_.spheres) count += knots_ * kPoints;
-  if (settings_.lines && knots_ > 1) count += (knots_ - 1) * kPoints;
+  if (settings_.spheres) count += knots_ * num_points();
+  if (settings_.lines && knots_ > 1) count += (knots_ - 1) * num_points();
   if (has_target_ && settings_.target_radius > 0) ++count;
   return count;
 }
 
 int PlanTrace::AddTo(mjvScene* scene) const {
   const int start = scene->ngeom;
-  for (int p = 0; p < kPoints; ++p) {
+  for (int p = 0; p < num_points(); ++p) {
     const float* rgba = p == 0 ? settings_.object_rgba : settings_.tip_rgba;
     for (int k = 0; k < knots_; ++k) {
       if (settings_.spheres) {

@@ -35,13 +35,14 @@ struct PlanTraceSettings {
 
 class PlanTrace {
  public:
-  // The traced points of the planning model m: site object_center, sites arm0_tip..arm3_tip,
+  // The traced points of the planning model m: site object_center, each arm's site arm{i}_tip,
   // and mocap body target (optional: no marker without it). m must outlive the trace and be
   // the model the planner uses (e.g. after base calibration). Throws InputError when a site is
   // missing.
   explicit PlanTrace(const mjModel* m, const PlanTraceSettings& settings = {});
 
-  static constexpr int kPoints = 5;  // object centre, then fingertips 0..3
+  // The traced points: the object centre, then each arm's fingertip.
+  int num_points() const { return static_cast<int>(sites_.size()); }
 
   // Computes the trace of policy's knot states (its states() on knots 0..horizon()), and the
   // target at target_pos (world frame), or, when target_pos is null, where the planning model
@@ -58,26 +59,26 @@ class PlanTrace {
   // scene is full. Returns the number added. No allocation.
   int AddTo(mjvScene* scene) const;
 
-  // The number of geoms AddTo adds to a scene with room: per knot kPoints spheres, per pair of
-  // consecutive knots kPoints segments, and 1 target marker, as enabled by the settings.
+  // The number of geoms AddTo adds to a scene with room: per knot num_points() spheres, per pair
+  // of consecutive knots num_points() segments, and 1 target marker, as enabled by the settings.
   int GeomCount() const;
 
   int knots() const { return knots_; }
-  // The traced point (0: object centre, 1..4: fingertips) on a knot, world frame.
-  const double* point(int knot, int index) const { return &points_[3 * (knot * kPoints + index)]; }
+  // The traced point (0: object centre, 1 + i: arm i's fingertip) on a knot, world frame.
+  const double* point(int knot, int index) const { return &points_[3 * (knot * num_points() + index)]; }
   const double* target() const { return target_.data(); }
 
  private:
   const mjModel* model_;
   const PlanTraceSettings settings_;
   DataPtr data_;  // the scratch data of the planning model
-  std::array<int, kPoints> sites_{};
+  std::vector<int> sites_;  // object_center, then arm{i}_tip
   int target_body_ = -1;  // -1: no target body in the model
   std::array<double, 3> target_default_{};
   std::array<double, 3> target_{};
   bool has_target_ = false;
   int knots_ = 0;
-  std::vector<double> points_;  // knots x kPoints x 3
+  std::vector<double> points_;  // knots x num_points() x 3
 };
 
 }  // namespace dexmpc

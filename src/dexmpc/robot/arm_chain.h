@@ -16,12 +16,14 @@
 #include <array>
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <mujoco/mujoco.h>
 
 #include "dexmpc/robot/arm_joints.h"
+#include "dexmpc/robot/arm_registry.h"
 
 namespace dexmpc {
 
@@ -33,22 +35,20 @@ struct ArmChainLink {
 };
 
 struct ArmChain {
-  std::string name;  // arm{i}
+  ModelArm arm;  // the arm's elements in the model (arm_registry.h)
   Eigen::Vector3d base_pos = Eigen::Vector3d::Zero();    // the base's pose in the world: the model's
   Eigen::Matrix3d base_rot = Eigen::Matrix3d::Identity(); // mocap pose until set otherwise
   std::array<ArmChainLink, kArmJoints> link;  // turntable, thigh, shin
   Eigen::Vector3d tip = Eigen::Vector3d::Zero();         // site arm{i}_tip, shin frame
   Eigen::Vector3d tip_marker = Eigen::Vector3d::Zero();  // site arm{i}_tip_marker, shin frame
-  std::array<int, kArmJoints> qpos_adr{}, dof_adr{};     // the joints' addresses in the model
 };
 
-// Reads arm `arm`'s chain from a model (path names the file in errors). Throws InputError naming
-// a missing element, a joint that is not a hinge, a body that is not its parent's child in the
-// chain order, or a turntable that does not hang from its base.
-ArmChain ReadArmChain(const mjModel* m, int arm, const std::string& path);
+// The chain of an arm of model m (path names the file in errors). Throws InputError when the arm
+// has no tip marker or its turntable does not hang from its base.
+ArmChain ReadArmChain(const mjModel* m, const ModelArm& arm, const std::string& path);
 
-// The number of arms of a model: arm0, arm1, ... as long as arm{i}_yaw exists.
-int CountArms(const mjModel* m);
+// The chains of all of the model's arms (FindArms' errors, then ReadArmChain's).
+std::vector<ArmChain> ReadArmChains(const mjModel* m, const std::string& path);
 
 template <typename T>
 using Vector3 = Eigen::Matrix<T, 3, 1>;

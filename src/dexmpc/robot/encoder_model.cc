@@ -25,8 +25,8 @@ ArmCalibration Premium15Calibration() {
   return c;
 }
 
-ArmCalibration PlatformCalibration(int arm) {
-  return arm == 3 ? Premium15Calibration() : Premium10Calibration();
+ArmCalibration NominalCalibration(PhantomModel model) {
+  return model == PhantomModel::kPremium15 ? Premium15Calibration() : Premium10Calibration();
 }
 
 JointArray PhantomJigPose() { return {0.0, 0.4, 1.6}; }

@@ -10,6 +10,7 @@
 #pragma once
 
 #include "dexmpc/robot/arm_joints.h"
+#include "dexmpc/robot/phantom_model.h"
 
 #include <array>
 
@@ -30,8 +31,9 @@ using ArmCalibration = std::array<EncoderCalibration, kArmJoints>;
 ArmCalibration Premium10Calibration();  // cable ratios 10 / 10 / 10
 ArmCalibration Premium15Calibration();  // cable ratios 13.3 / 11.2 / 11.2
 
-// The paper's platform: arms 0-2 are Premium 1.0, arm 3 is a Premium 1.5.
-ArmCalibration PlatformCalibration(int arm);
+// The nominal calibration of a Phantom model. On the paper's platform arms 0-2 are Premium 1.0
+// and arm 3 a Premium 1.5; a model file says which each of its arms is (arm_registry.h).
+ArmCalibration NominalCalibration(PhantomModel model);
 
 // The jig pose (Phantom joints, rad): where an arm is held, by hand on its jig, when its driver
 // zeroes the encoders, so that a nominal calibration reads these angles there. Model joints

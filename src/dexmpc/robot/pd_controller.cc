@@ -8,10 +8,16 @@
 
 namespace dexmpc {
 
-PdSettings PlatformPdSettings(int arm) {
+PdSettings NominalPdSettings(PhantomModel model) {
   PdSettings settings;
-  settings.calibration = PlatformCalibration(arm);
-  if (arm == 3) settings.kd = {0.9, 0.9, 0.18};
+  settings.calibration = NominalCalibration(model);
+  if (model == PhantomModel::kPremium15) settings.kd = {0.9, 0.9, 0.18};
+  return settings;
+}
+
+std::vector<PdSettings> NominalPdSettings(const std::vector<ModelArm>& arms) {
+  std::vector<PdSettings> settings;
+  for (const ModelArm& arm : arms) settings.push_back(NominalPdSettings(arm.phantom));
   return settings;
 }
 

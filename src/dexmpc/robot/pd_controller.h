@@ -9,7 +9,10 @@
 // It does not saturate: the driver does (and adds its safety terms). No allocation.
 #pragma once
 
+#include <vector>
+
 #include "dexmpc/robot/arm_joints.h"
+#include "dexmpc/robot/arm_registry.h"
 #include "dexmpc/robot/encoder_filter.h"
 #include "dexmpc/robot/encoder_model.h"
 #include "dexmpc/robot/robot.h"
@@ -26,9 +29,11 @@ struct PdSettings {
   ArmCalibration calibration = Premium10Calibration();  // nominal encoder calibration
 };
 
-// The defaults for an arm of the paper's platform: Premium 1.0 arms 0-2, Premium 1.5 arm 3
-// (its calibration, and Kd 0.9 / 0.9 / 0.18 for its heavier links).
-PdSettings PlatformPdSettings(int arm);
+// The defaults for a Phantom model: its nominal calibration, and for the Premium 1.5 Kd 0.9 /
+// 0.9 / 0.18 for its heavier links.
+PdSettings NominalPdSettings(PhantomModel model);
+// Those of each arm of a model, in order.
+std::vector<PdSettings> NominalPdSettings(const std::vector<ModelArm>& arms);
 
 // The plan's values for an arm at the current time, in the model convention.
 struct JointTarget {

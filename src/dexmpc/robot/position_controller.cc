@@ -9,10 +9,8 @@ PositionController::PositionController(std::vector<PdSettings> arms) {
   for (const PdSettings& settings : arms) arms_.emplace_back(settings);
 }
 
-PositionController PositionController::ForPlatform(int num_arms) {
-  std::vector<PdSettings> arms;
-  for (int i = 0; i < num_arms; ++i) arms.push_back(PlatformPdSettings(i));
-  return PositionController(std::move(arms));
+PositionController PositionController::ForArms(const std::vector<ModelArm>& arms) {
+  return PositionController(NominalPdSettings(arms));
 }
 
 int PositionController::Step(Robot* robot, std::span<const JointTarget> targets) {

@@ -6,6 +6,7 @@
 #include <span>
 #include <vector>
 
+#include "dexmpc/robot/arm_registry.h"
 #include "dexmpc/robot/pd_controller.h"
 #include "dexmpc/robot/robot.h"
 
@@ -16,8 +17,8 @@ class PositionController {
   // One PdSettings per arm.
   explicit PositionController(std::vector<PdSettings> arms);
 
-  // PlatformPdSettings(0 .. num_arms - 1).
-  static PositionController ForPlatform(int num_arms);
+  // NominalPdSettings of each arm's Phantom model.
+  static PositionController ForArms(const std::vector<ModelArm>& arms);
 
   // One tick: for every arm with an encoder sample, computes the command for targets[arm] and
   // sends it. Arms without a sample get no command (the driver's watchdog then takes over).

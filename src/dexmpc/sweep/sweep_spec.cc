@@ -2,10 +2,10 @@
 
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <sstream>
 
-#include <toml++/toml.h>
-
+#include "dexmpc/config/toml_reader.h"
 #include "dexmpc/core/error.h"
 
 namespace dexmpc {
@@ -68,16 +68,6 @@ double Uniform(std::uint64_t seed, int run, const std::string& name) {
   return static_cast<double>(bits >> 11) * 0x1.0p-53;
 }
 
-std::string Where(const toml::node& node) {
-  const toml::source_region& r = node.source();
-  return "line " + std::to_string(r.begin.line);
-}
-
-double Number(const toml::node& node, const std::string& path, const std::string& key) {
-  if (auto v = node.value<double>()) return *v;
-  throw InputError(path, key, "must be a number (" + Where(node) + ")");
-}
-
 void CheckValue(const std::string& path, const ParameterInfo& info, double v) {
   if (!(v >= info.min && v <= info.max)) {
     std::ostringstream s;
@@ -86,8 +76,9 @@ void CheckValue(const std::string& path, const ParameterInfo& info, double v) {
   }
 }
 
-SweepParameter ReadParameter(const std::string& path, const std::string& name, const toml::node& node) {
-  const std::string key = "parameters." + name;
+SweepParameter ReadParameter(const TomlTable& parameters, const std::string& name, const toml::node& node) {
+  const std::string& path = parameters.path();
+  const std::string key = parameters.Key(name);
   const ParameterInfo* info = FindParameter(name);
   if (!info) {
     std::string known;
@@ -97,18 +88,18 @@ SweepParameter ReadParameter(const std::string& path, const std::string& name, c
   SweepParameter p;
   p.name = name;
   if (const toml::array* range = node.as_array()) {
-    if (range->size() != 2) throw InputError(path, key, "a range is [low, high] (" + Where(node) + ")");
-    p.low = Number(*range->get(0), path, key);
-    p.high = Number(*range->get(1), path, key);
-    if (p.low > p.high) throw InputError(path, key, "low end above the high end (" + Where(node) + ")");
+    if (range->size() != 2) throw InputError(path, key, "a range is [low, high] (" + TomlLine(node) + ")");
+    p.low = parameters.NumberOf(*range->get(0), name);
+    p.high = parameters.NumberOf(*range->get(1), name);
+    if (p.low > p.high) throw InputError(path, key, "low end above the high end (" + TomlLine(node) + ")");
   } else if (const toml::table* t = node.as_table()) {
     const toml::array* choice = (*t)["choice"].as_array();
     if (!choice || choice->empty() || t->size() != 1) {
-      throw InputError(path, key, "a table must be { choice = [v1, v2, ...] } (" + Where(node) + ")");
+      throw InputError(path, key, "a table must be { choice = [v1, v2, ...] } (" + TomlLine(node) + ")");
     }
-    for (const toml::node& v : *choice) p.choice.push_back(Number(v, path, key));
+    for (const toml::node& v : *choice) p.choice.push_back(parameters.NumberOf(v, name));
   } else {
-    p.low = p.high = Number(node, path, key);
+    p.low = p.high = parameters.NumberOf(node, name);
   }
   if (info->integer) {
     if (p.choice.empty() && p.low != p.high) throw InputError(path, key, "an integer: a fixed value or { choice = [...] }");
@@ -133,50 +124,25 @@ std::vector<std::string> SweepParameterNames() {
 }
 
 SweepSpec ReadSweepSpec(const std::string& path) {
-  toml::table file;
-  try {
-    file = toml::parse_file(path);
-  } catch (const toml::parse_error& e) {
-    const toml::source_region& r = e.source();
-    const std::string what(e.description());
-    if (r.begin.line == 0) throw InputError(path, "", what);
-    throw InputError(path, "line " + std::to_string(r.begin.line), what);
-  }
+  const toml::table file = ParseTomlFile(path);
+  TomlTable top(path, &file);
   SweepSpec spec;
   spec.path = path;
-  for (const auto& [key, node] : file) {
-    const std::string k(key.str());
-    if (k == "experiment") {
-      if (!node.is_string()) throw InputError(path, k, "must be a string");
-      spec.experiment = *node.value<std::string>();
-    } else if (k == "runs") {
-      const auto v = node.value<int64_t>();
-      if (!v || *v < 1 || *v > 100000) throw InputError(path, k, "must be an integer in [1, 100000]");
-      spec.runs = static_cast<int>(*v);
-    } else if (k == "seed") {
-      const auto v = node.value<int64_t>();
-      if (!v || *v < 0) throw InputError(path, k, "must be a non-negative integer");
-      spec.seed = static_cast<std::uint64_t>(*v);
-    } else if (k == "timeout_s") {
-      spec.timeout_s = Number(node, path, k);
-      if (!(spec.timeout_s > 0)) throw InputError(path, k, "must be positive");
-    } else if (k == "args") {
-      const toml::array* args = node.as_array();
-      if (!args) throw InputError(path, k, "must be an array of strings");
-      for (const toml::node& a : *args) {
-        if (!a.is_string()) throw InputError(path, k, "must be an array of strings (" + Where(a) + ")");
-        spec.args.push_back(*a.value<std::string>());
-      }
-    } else if (k == "parameters") {
-      const toml::table* params = node.as_table();
-      if (!params) throw InputError(path, k, "must be a table");
-      for (const auto& [name, value] : *params) spec.parameters.push_back(ReadParameter(path, std::string(name.str()), value));
-    } else {
-      throw InputError(path, k, "unknown key (known: experiment, runs, seed, timeout_s, args, parameters)");
+  spec.experiment = top.RequireString("experiment");
+  spec.runs = static_cast<int>(top.RequireInteger("runs", 1, 100000));
+  int64_t seed = 0;
+  if (top.ReadInteger("seed", &seed, 0, std::numeric_limits<int64_t>::max())) spec.seed = static_cast<std::uint64_t>(seed);
+  if (top.ReadNumber("timeout_s", &spec.timeout_s) && !(spec.timeout_s > 0)) {
+    throw InputError(path, "timeout_s", "must be positive");
+  }
+  top.ReadStrings("args", &spec.args);
+  const TomlTable parameters = top.Table("parameters");
+  if (parameters.table()) {
+    for (const auto& [name, value] : *parameters.table()) {
+      spec.parameters.push_back(ReadParameter(parameters, std::string(name.str()), value));
     }
   }
-  if (spec.experiment.empty()) throw InputError(path, "experiment", "missing");
-  if (spec.runs == 0) throw InputError(path, "runs", "missing");
+  top.RejectUnreadKeys();
   for (const SweepParameter& p : spec.parameters) {
     const ParameterInfo* info = FindParameter(p.name);
     if (info->experiment[0] != '\0' && spec.experiment != info->experiment) {

@@ -68,7 +68,7 @@ SimulatedPhantom::SimulatedPhantom(SimulatedWorld* world, const SimulatedPhantom
   arms_.resize(n);
   for (int i = 0; i < n; ++i) {
     ArmState& arm = arms_[i];
-    arm.nominal = settings.calibration.empty() ? PlatformCalibration(i) : settings.calibration[i];
+    arm.nominal = settings.calibration.empty() ? NominalCalibration(world_->arm(i).phantom) : settings.calibration[i];
     if (!settings.hidden_errors.empty()) {
       arm.hidden = settings.hidden_errors[i];
     } else if (settings.random_hidden_errors) {

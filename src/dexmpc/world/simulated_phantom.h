@@ -70,7 +70,7 @@ ArmCalibration TrueCalibration(const ArmCalibration& nominal, const HiddenErrors
 
 struct SimulatedPhantomSettings {
   double sample_period = 0.001;  // encoder sampling period (s); rounded to whole world steps
-  // nominal calibration per arm; empty: PlatformCalibration(arm)
+  // nominal calibration per arm; empty: each arm's NominalCalibration
   std::vector<ArmCalibration> calibration;
   JointArray jig = PhantomJigPose();  // where the encoders were zeroed (Phantom joints, rad)
   // hidden errors per arm; empty: drawn (random_hidden_errors) or none

@@ -4,42 +4,13 @@
 #include <stdexcept>
 
 #include "dexmpc/core/error.h"
-#include "dexmpc/robot/arm_chain.h"
 
 namespace dexmpc {
 namespace {
 
-constexpr std::array<const char*, kArmJoints> kJointNames = {"yaw", "thigh", "shin"};
-
-WorldArm FindArm(const mjModel* m, int i, const std::string& path) {
-  const std::string prefix = "arm" + std::to_string(i) + "_";
+WorldArm FindArm(const mjModel* m, const ModelArm& elements) {
   WorldArm arm;
-  for (int j = 0; j < kArmJoints; ++j) {
-    const std::string name = prefix + kJointNames[j];
-    arm.joint[j] = RequireId(m, mjOBJ_JOINT, name, path);
-    if (m->jnt_type[arm.joint[j]] != mjJNT_HINGE) {
-      throw InputError(path, "<joint name=\"" + name + "\">", "must be a hinge");
-    }
-    arm.qpos_adr[j] = m->jnt_qposadr[arm.joint[j]];
-    arm.dof_adr[j] = m->jnt_dofadr[arm.joint[j]];
-    arm.motor[j] = RequireId(m, mjOBJ_ACTUATOR, name, path);
-    if (m->actuator_trntype[arm.motor[j]] != mjTRN_JOINT || m->actuator_trnid[2 * arm.motor[j]] != arm.joint[j]) {
-      throw InputError(path, "<motor name=\"" + name + "\">", "must drive joint " + name);
-    }
-  }
-  arm.base_body = RequireId(m, mjOBJ_BODY, prefix + "base", path);
-  arm.base_mocap = m->body_mocapid[arm.base_body];
-  if (arm.base_mocap < 0) throw InputError(path, "<body name=\"" + prefix + "base\">", "must be a mocap body");
-  arm.turntable_body = RequireId(m, mjOBJ_BODY, prefix + "turntable", path);
-  const int parent = m->body_parentid[arm.turntable_body];
-  if (parent != 0 && parent != arm.base_body) {
-    throw InputError(path, "<body name=\"" + prefix + "turntable\">",
-                     "must be a child of the world body or of " + prefix + "base");
-  }
-  arm.turntable_on_base = parent == arm.base_body;
-  arm.tip_site = RequireId(m, mjOBJ_SITE, prefix + "tip", path);
-  arm.tip_geom = mj_name2id(m, mjOBJ_GEOM, (prefix + "tip").c_str());
-  arm.tip_marker = mj_name2id(m, mjOBJ_SITE, (prefix + "tip_marker").c_str());
+  static_cast<ModelArm&>(arm) = elements;
   arm.nominal_tip_pos = Eigen::Map<const Eigen::Vector3d>(m->site_pos + 3 * arm.tip_site);
   if (arm.tip_geom >= 0) {
     arm.nominal_geom_pos = Eigen::Map<const Eigen::Vector3d>(m->geom_pos + 3 * arm.tip_geom);
@@ -56,8 +27,7 @@ SimulatedWorld::SimulatedWorld(const std::string& model_path, const WorldVariati
     : path_(model_path), m_(LoadModel(model_path)) {
   ApplyWorldVariation(m_.get(), path_, variation);
   d_ = MakeData(m_.get());
-  for (int i = 0; i < CountArms(m_.get()); ++i) arms_.push_back(FindArm(m_.get(), i, path_));
-  if (arms_.empty()) throw InputError(path_, "<joint name=\"arm0_yaw\">", "not found: the world has no arm");
+  for (const ModelArm& elements : FindArms(m_.get(), path_)) arms_.push_back(FindArm(m_.get(), elements));
   home_key_ = mj_name2id(m_.get(), mjOBJ_KEY, "home");
   if (home_key_ < 0 && m_->nkey > 0) home_key_ = 0;
   pushes_.resize(m_->nbody);
@@ -131,7 +101,7 @@ void SimulatedWorld::SetArmState(int i, const JointArray& positions, const Joint
 
 void SimulatedWorld::SetArmTorques(int i, const JointArray& torques) {
   const WorldArm& a = arms_.at(i);
-  for (int j = 0; j < kArmJoints; ++j) d_->ctrl[a.motor[j]] = torques[j];
+  for (int j = 0; j < kArmJoints; ++j) d_->ctrl[a.actuator[j]] = torques[j];
 }
 
 void SimulatedWorld::MoveBase(int i, const Eigen::Vector3d& pos, const Eigen::Quaterniond& quat) {

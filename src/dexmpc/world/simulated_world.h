@@ -15,24 +15,14 @@
 
 #include "dexmpc/core/model.h"
 #include "dexmpc/robot/arm_joints.h"
+#include "dexmpc/robot/arm_registry.h"
 #include "dexmpc/world/world_variation.h"
 
 namespace dexmpc {
 
-// The world model's elements of one arm i (names arm{i}_...).
-struct WorldArm {
-  std::array<int, kArmJoints> joint{};     // arm{i}_yaw, arm{i}_thigh, arm{i}_shin
-  std::array<int, kArmJoints> qpos_adr{};  // their qpos addresses
-  std::array<int, kArmJoints> dof_adr{};   // their dof addresses
-  std::array<int, kArmJoints> motor{};     // the motors of the same names
-  int base_body = -1;       // arm{i}_base (mocap: the base as seen by markers)
-  int base_mocap = -1;      // its mocap index
-  int turntable_body = -1;  // arm{i}_turntable: the chain's root, at the base's pose
-  bool turntable_on_base = false;  // the turntable is a child of the base (else of the world)
-  int tip_site = -1;        // arm{i}_tip
-  int tip_geom = -1;        // arm{i}_tip: the fingertip sphere (-1: none)
-  int tip_marker = -1;      // arm{i}_tip_marker (-1: none)
-  // the model's own fingertip geometry (shin frame), that MountFingertip displaces
+// One arm of the world model: its elements (the registry's, arm_registry.h) and the model's own
+// fingertip geometry (shin frame), that MountFingertip displaces.
+struct WorldArm : ModelArm {
   Eigen::Vector3d nominal_tip_pos = Eigen::Vector3d::Zero();
   Eigen::Vector3d nominal_geom_pos = Eigen::Vector3d::Zero();
   Eigen::Quaterniond nominal_geom_quat = Eigen::Quaterniond::Identity();
@@ -41,8 +31,8 @@ struct WorldArm {
 
 class SimulatedWorld {
  public:
-  // Loads the world model (e.g. models/phantom_lift/world.xml), finds arms arm0, arm1, ... (as
-  // long as arm{i}_yaw exists) and starts from the keyframe "home" if there is one, else the
+  // Loads the world model (e.g. models/phantom_lift/world.xml), finds its arms (FindArms) and
+  // starts from the keyframe "home" if there is one, else the
   // first keyframe, else qpos0, after applying `variation` to its model (world_variation.h).
   // Throws InputError when the model does not load, has no arm, an arm lacks one of its
   // elements, or the variation does not apply.

@@ -1,9 +1,12 @@
 #include "dexmpc/world/world_variation.h"
 
+#include <algorithm>
 #include <string>
+#include <vector>
 
 #include "dexmpc/core/error.h"
 #include "dexmpc/core/model.h"
+#include "dexmpc/robot/arm_registry.h"
 
 namespace dexmpc {
 namespace {
@@ -61,21 +64,18 @@ void VaryObject(mjModel* m, const std::string& path, const WorldVariation& v) {
   m->body_mass[body] = new_mass;
 }
 
-bool IsFingertip(const mjModel* m, int geom) {
-  const char* name = mj_id2name(m, mjOBJ_GEOM, geom);
-  if (!name) return false;
-  const std::string n(name);
-  return n.rfind("arm", 0) == 0 && n.size() > 4 && n.compare(n.size() - 4, 4, "_tip") == 0;
-}
-
 void VaryFriction(mjModel* m, const std::string& path, double friction) {
   if (!(friction >= 0)) throw InputError(path, "fingertip friction", "must be >= 0");
   const int object = RequireId(m, mjOBJ_BODY, "object", path);
   const auto on_object = [&](int geom) { return m->geom_bodyid[geom] == object; };
+  const std::vector<ModelArm> arms = FindArms(m, path);
+  const auto is_fingertip = [&](int geom) {
+    return std::any_of(arms.begin(), arms.end(), [&](const ModelArm& arm) { return arm.tip_geom == geom; });
+  };
   int pairs = 0;
   for (int p = 0; p < m->npair; ++p) {
     const int a = m->pair_geom1[p], b = m->pair_geom2[p];
-    if (!(IsFingertip(m, a) && on_object(b)) && !(IsFingertip(m, b) && on_object(a))) continue;
+    if (!(is_fingertip(a) && on_object(b)) && !(is_fingertip(b) && on_object(a))) continue;
     m->pair_friction[5 * p] = m->pair_friction[5 * p + 1] = friction;
     ++pairs;
   }

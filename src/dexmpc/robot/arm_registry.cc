@@ -1,0 +1,127 @@
+#include "dexmpc/robot/arm_registry.h"
+
+#include <algorithm>
+#include <cstdlib>
+
+#include "dexmpc/core/error.h"
+#include "dexmpc/core/model.h"
+
+namespace dexmpc {
+namespace {
+
+constexpr std::array<const char*, kArmJoints> kJointSuffixes = {"yaw", "thigh", "shin"};
+constexpr std::array<const char*, kArmJoints> kBodySuffixes = {"turntable", "thigh", "shin"};
+
+std::string Element(const char* type, const std::string& name) { return std::string("<") + type + " name=\"" + name + "\">"; }
+
+int OptionalId(const mjModel* m, mjtObj type, const std::string& name) { return mj_name2id(m, type, name.c_str()); }
+
+PhantomModel ReadKind(const mjModel* m, const std::string& arm, const std::string& path) {
+  const std::string name = "phantom:" + arm;
+  const int id = OptionalId(m, mjOBJ_TEXT, name);
+  if (id < 0) return PhantomModel::kPremium10;
+  const std::string data(m->text_data + m->text_adr[id], std::max(0, m->text_size[id] - 1));
+  const std::optional<PhantomModel> kind = ParsePhantomModel(data);
+  if (!kind) throw InputError(path, Element("text", name), "unknown Phantom model \"" + data + "\" (known: premium_1.0, premium_1.5)");
+  return *kind;
+}
+
+ModelArm ReadArm(const mjModel* m, int index, const std::string& path) {
+  ModelArm arm;
+  arm.index = index;
+  arm.name = "arm" + std::to_string(index);
+  arm.phantom = ReadKind(m, arm.name, path);
+  const std::string prefix = arm.name + "_";
+
+  arm.base_body = RequireId(m, mjOBJ_BODY, prefix + "base", path);
+  arm.base_mocap = m->body_mocapid[arm.base_body];
+  if (arm.base_mocap < 0) throw InputError(path, Element("body", prefix + "base"), "must be a mocap body");
+
+  int parent = -1;
+  for (int j = 0; j < kArmJoints; ++j) {
+    const std::string body_name = prefix + kBodySuffixes[j];
+    const int body = RequireId(m, mjOBJ_BODY, body_name, path);
+    if (j == 0) {
+      const int root = m->body_parentid[body];
+      if (root != 0 && root != arm.base_body) {
+        throw InputError(path, Element("body", body_name), "must be a child of the world body or of " + prefix + "base");
+      }
+      arm.turntable_body = body;
+      arm.turntable_on_base = root == arm.base_body;
+    } else if (m->body_parentid[body] != parent) {
+      throw InputError(path, Element("body", body_name), std::string("must be a child of ") + mj_id2name(m, mjOBJ_BODY, parent));
+    }
+    parent = body;
+
+    const std::string joint_name = prefix + kJointSuffixes[j];
+    const int joint = RequireId(m, mjOBJ_JOINT, joint_name, path);
+    if (m->jnt_type[joint] != mjJNT_HINGE || m->jnt_bodyid[joint] != body) {
+      throw InputError(path, Element("joint", joint_name), "must be a hinge of " + body_name);
+    }
+    arm.joint[j] = joint;
+    arm.qpos_adr[j] = m->jnt_qposadr[joint];
+    arm.dof_adr[j] = m->jnt_dofadr[joint];
+
+    const int motor = OptionalId(m, mjOBJ_ACTUATOR, joint_name);
+    if (motor < 0) throw InputError(path, Element("motor", joint_name), "not found: every arm joint needs a motor of its name");
+    if (m->actuator_trntype[motor] != mjTRN_JOINT || m->actuator_trnid[2 * motor] != joint) {
+      throw InputError(path, Element("motor", joint_name), "must drive joint " + joint_name);
+    }
+    arm.actuator[j] = motor;
+  }
+  arm.shin_body = parent;
+
+  arm.tip_site = RequireId(m, mjOBJ_SITE, prefix + "tip", path);
+  arm.tip_marker = OptionalId(m, mjOBJ_SITE, prefix + "tip_marker");
+  for (const int site : {arm.tip_site, arm.tip_marker}) {
+    if (site >= 0 && m->site_bodyid[site] != arm.shin_body) {
+      throw InputError(path, Element("site", mj_id2name(m, mjOBJ_SITE, site)), "must be on " + prefix + "shin");
+    }
+  }
+  arm.tip_geom = OptionalId(m, mjOBJ_GEOM, prefix + "tip");
+  return arm;
+}
+
+// The index of a joint named arm{k}_yaw, or -1.
+int YawJointIndex(const char* name) {
+  const std::string_view s(name);
+  if (s.size() < 8 || s.substr(0, 3) != "arm" || s.substr(s.size() - 4) != "_yaw") return -1;
+  const std::string_view digits = s.substr(3, s.size() - 7);
+  if (digits.empty() || !std::all_of(digits.begin(), digits.end(), [](char c) { return c >= '0' && c <= '9'; })) return -1;
+  return std::atoi(std::string(digits).c_str());
+}
+
+}  // namespace
+
+std::string ArmJointName(int arm, int j) { return "arm" + std::to_string(arm) + "_" + kJointSuffixes.at(j); }
+
+int CountArms(const mjModel* m) {
+  int n = 0;
+  while (OptionalId(m, mjOBJ_JOINT, ArmJointName(n, 0)) >= 0) ++n;
+  return n;
+}
+
+std::vector<ArmCalibration> NominalCalibrations(const std::vector<ModelArm>& arms) {
+  std::vector<ArmCalibration> calibrations;
+  for (const ModelArm& arm : arms) calibrations.push_back(NominalCalibration(arm.phantom));
+  return calibrations;
+}
+
+std::vector<ModelArm> FindArms(const mjModel* m, const std::string& path) {
+  std::vector<ModelArm> arms;
+  for (int i = 0; i < CountArms(m); ++i) arms.push_back(ReadArm(m, i, path));
+  if (arms.empty()) {
+    throw InputError(path, Element("joint", "arm0_yaw"),
+                     "not found: the model has no arm (arms are named arm0_, arm1_, ...: see arm_registry.h)");
+  }
+  for (int j = 0; j < m->njnt; ++j) {
+    const char* name = mj_id2name(m, mjOBJ_JOINT, j);
+    if (name && YawJointIndex(name) >= static_cast<int>(arms.size())) {
+      throw InputError(path, Element("joint", name),
+                       "arms are numbered from 0 without gaps, and arm" + std::to_string(arms.size()) + "_yaw is missing");
+    }
+  }
+  return arms;
+}
+
+}  // namespace dexmpc
