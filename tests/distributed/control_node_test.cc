@@ -110,7 +110,9 @@ TEST(ControlNode, AStateOfAnotherModelIsCountedAndIgnored) {
   for (size_t n; (n = f.bus.Pop(kControl, f.buffer)) > 0;) node.Receive(std::span(f.buffer).first(n), 0.0);
   EXPECT_EQ(node.status().mismatched_states, 1u);
   EXPECT_FALSE(node.has_state());
-  EXPECT_THROW(ControlNode(f.task.model.get(), ControlNodeSettings{.driver_peers = {1, 2}}), std::invalid_argument);
+  ControlNodeSettings two_peers;
+  two_peers.driver_peers = {1, 2};  // four arms
+  EXPECT_THROW(ControlNode(f.task.model.get(), two_peers), std::invalid_argument);
 }
 
 }  // namespace

@@ -199,6 +199,7 @@ TEST(StateEstimator, TracksTheLiftAndCircle) {
 // The estimate's object position error at three times of MoveTheTipsAround.
 struct Estimate {
   Eigen::Vector3d before, just_after, long_after;
+  FusionStatus fusion_just_after;  // the estimator's report at 1.01 s
 };
 
 // The fingertips' centroid of the planning model's kinematics at the given arm angles.
@@ -227,7 +228,10 @@ Estimate MoveTheTipsAround(const Model& model, const StateEstimatorSettings& set
   Estimate out;
   Simulate(model, &estimator, &mocap, script, 5.0, [&](double t, const Truth& truth, const PlannerState& s) {
     if (std::abs(t - 0.99) < 1e-9) out.before = ObjectPos(model, s) - truth.object_pos;
-    if (std::abs(t - 1.01) < 1e-9) out.just_after = ObjectPos(model, s) - truth.object_pos;
+    if (std::abs(t - 1.01) < 1e-9) {
+      out.just_after = ObjectPos(model, s) - truth.object_pos;
+      out.fusion_just_after = estimator.status().fusion;
+    }
     if (std::abs(t - 5.0) < 1e-9) out.long_after = ObjectPos(model, s) - truth.object_pos;
   });
   return out;
@@ -236,8 +240,8 @@ Estimate MoveTheTipsAround(const Model& model, const StateEstimatorSettings& set
 // Settings under which every fingertip counts as touching (home puts them 3 cm off the surface).
 StateEstimatorSettings EveryTipTouching() {
   StateEstimatorSettings settings;
-  settings.tip_contact_min_radius = 0;
-  settings.tip_contact_radius = 1.0;
+  settings.fusion.contact_min_radius = 0;
+  settings.fusion.contact_radius = 1.0;
   return settings;
 }
 
@@ -246,7 +250,7 @@ TEST(StateEstimator, FingertipsGiveTheHeldObjectsFastMotion) {
   // them at once, and the cameras pull it back within seconds (a 2 Hz offset filter).
   const Model model;
   StateEstimatorSettings settings = EveryTipTouching();
-  settings.tip_max_jump = 1.0;
+  settings.fusion.max_jump = 1.0;
   Eigen::Vector3d step;
   const Estimate e = MoveTheTipsAround(model, settings, &step);
   ASSERT_GT(step.norm(), 0.005);
@@ -256,6 +260,7 @@ TEST(StateEstimator, FingertipsGiveTheHeldObjectsFastMotion) {
   EXPECT_GT(e.just_after.dot(along), 0.6 * step.norm()) << e.just_after.transpose() << " vs " << step.transpose();
   EXPECT_LT((e.just_after - e.just_after.dot(along) * along).norm(), 0.1 * step.norm());
   EXPECT_LT(e.long_after.norm(), 0.001);
+  EXPECT_TRUE(e.fusion_just_after.enabled && e.fusion_just_after.tips_on_object && e.fusion_just_after.active);
 }
 
 TEST(StateEstimator, FingertipsThatJumpAgainstTheObjectAreIgnored) {
@@ -274,6 +279,8 @@ TEST(StateEstimator, FingertipsAwayFromTheObjectAreIgnored) {
   Eigen::Vector3d step;
   const Estimate e = MoveTheTipsAround(model, StateEstimatorSettings{}, &step);
   EXPECT_LT(e.just_after.norm(), 0.001);
+  EXPECT_TRUE(e.fusion_just_after.enabled);
+  EXPECT_FALSE(e.fusion_just_after.tips_on_object || e.fusion_just_after.active);
 }
 
 TEST(StateEstimator, LatencyCompensationMatters) {

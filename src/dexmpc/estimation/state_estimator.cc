@@ -140,13 +140,15 @@ StateEstimator::StateEstimator(const mjModel* m, const StateEstimatorSettings& s
   status_.object.age = kInfinity;
   for (auto& arm : status_.arms) arm.age = kInfinity;
   for (auto& base : status_.bases) base.age = kInfinity;
-  if (settings_.tip_fusion_cutoff_hz > 0) {
-    kinematics_ = MakeData(m_);
-    for (const Arm& arm : arms_) tip_sites_.push_back(arm.tip_site);
+  if (settings_.fusion.cutoff_hz > 0) {
+    std::vector<int> tip_sites;
+    for (const Arm& arm : arms_) tip_sites.push_back(arm.tip_site);
+    fusion_.emplace(m_, std::move(tip_sites), object_qpos_, settings_.fusion);
   }
+  status_.fusion.enabled = fusion_.has_value();
   arm_torques_.assign(arms_.size(), JointArray{});
   has_torques_.assign(arms_.size(), false);
-  if (settings_.identify_mass && !tip_sites_.empty()) {
+  if (settings_.identify_mass && fusion_) {
     held_mass_.emplace(m_, FindArms(m_, kModel), settings_.held_object);
   }
 }
@@ -447,54 +449,20 @@ bool StateEstimator::Estimate(double now, PlannerState* out) {
     Eigen::Map<Eigen::Vector3d>(out->mocap_pos.data() + 3 * base.mocap) = base.filter.position();
     QuatToMj(base.filter.orientation(), out->mocap_quat.data() + 4 * base.mocap);
   }
-  if (ready && !tip_sites_.empty()) FuseFingertips(now, out);  // sites only with fusion on
+  if (ready && fusion_) fusion_->Fuse(now, out);
+  status_.fusion.tips_on_object = ready && fusion_ && fusion_->tips_on_object();
+  status_.fusion.active = ready && fusion_ && fusion_->active();
   out->object_mass = NAN;
   if (ready && held_mass_) IdentifyMass(now, out);
   status_.ready = ready;
   return ready;
 }
 
-void StateEstimator::FuseFingertips(double now, PlannerState* out) {
-  mjData* d = kinematics_.get();
-  mju_copy(d->qpos, out->state.data(), m_->nq);
-  mju_copy(d->mocap_pos, out->mocap_pos.data(), 3 * m_->nmocap);
-  mju_copy(d->mocap_quat, out->mocap_quat.data(), 4 * m_->nmocap);
-  mj_kinematics(m_, d);
-  Eigen::Map<Eigen::Vector3d> position(out->state.data() + object_qpos_);
-  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
-  bool contact = true;
-  for (int site : tip_sites_) {
-    const Eigen::Vector3d tip(d->site_xpos + 3 * site);
-    centroid += tip;
-    // the object's axis is vertical while it is held upright; the test ignores tilt
-    const Eigen::Vector3d r = tip - position;
-    const double radial = std::hypot(r.x(), r.y());
-    contact = contact && radial >= settings_.tip_contact_min_radius && radial <= settings_.tip_contact_radius &&
-              std::abs(r.z()) <= settings_.tip_contact_height;
-  }
-  centroid /= static_cast<double>(tip_sites_.size());
-  tips_on_object_ = contact;
-  const Eigen::Vector3d offset = position - centroid;
-  if (!contact || (tip_offset_valid_ && (offset - tip_offset_).norm() > settings_.tip_max_jump)) {
-    tip_offset_valid_ = false;
-    return;
-  }
-  if (!tip_offset_valid_) {
-    tip_offset_ = offset;  // (re)start from the cameras' offset
-  } else if (now > tip_offset_time_) {
-    const double a = 1 - std::exp(-2 * M_PI * settings_.tip_fusion_cutoff_hz * (now - tip_offset_time_));
-    tip_offset_ += a * (offset - tip_offset_);
-  }
-  tip_offset_valid_ = true;
-  tip_offset_time_ = now;
-  position = centroid + tip_offset_;
-}
-
 void StateEstimator::IdentifyMass(double now, PlannerState* out) {
   const double height = out->state[object_qpos_ + 2];
   if (std::isnan(rest_height_)) rest_height_ = height;
   const bool all_torques = std::all_of(has_torques_.begin(), has_torques_.end(), [](bool b) { return b; });
-  const bool held = all_torques && tips_on_object_ && height >= rest_height_ + settings_.held_min_lift;
+  const bool held = all_torques && fusion_->tips_on_object() && height >= rest_height_ + settings_.held_min_lift;
   held_mass_->Update(now, out->state.data(), arm_torques_, held);
   out->object_mass = held_mass_->mass();
 }

@@ -46,14 +46,15 @@
 #include <Eigen/Geometry>
 #include <mujoco/mujoco.h>
 
+#include "dexmpc/core/input_status.h"
 #include "dexmpc/core/model.h"
+#include "dexmpc/core/planner_state.h"
 #include "dexmpc/estimation/arm_state_filter.h"
 #include "dexmpc/estimation/base_filter.h"
+#include "dexmpc/estimation/fingertip_fusion.h"
 #include "dexmpc/estimation/held_object_mass.h"
-#include "dexmpc/core/input_status.h"
 #include "dexmpc/estimation/marker_labeling.h"
 #include "dexmpc/estimation/object_filter.h"
-#include "dexmpc/core/planner_state.h"
 #include "dexmpc/robot/encoder_model.h"
 #include "dexmpc/robot/robot.h"
 #include "dexmpc/sensors/motion_capture.h"
@@ -91,21 +92,12 @@ struct StateEstimatorSettings {
   // unless it lies this close to another base's estimate. Must be well below the bases' spacing.
   double base_search_radius = 0.08;
   int max_points = 64;               // frame size for which nothing allocates
-  // Fingertip fusion: while every fingertip (the arms' sites arm{i}_tip, arm_registry.h) lies on the object's side (between the two radii from its estimated axis, and within
-  // the height band of its centre), the object's position is the fingertips' centroid
-  // (planning-model kinematics of the encoder angles: no delay) plus the cameras' offset from it,
-  // low-passed at this cutoff (Hz). The fast motion of a held object comes from the encoders, the
-  // slow from the cameras. An offset that jumps by more than tip_max_jump from its low-pass (a
-  // fingertip sliding on the object) turns the fusion off until the next estimate. Measured in
-  // closed loop on the world (docs/estimation.md). <= 0: off.
-  double tip_fusion_cutoff_hz = 2;
-  double tip_contact_min_radius = 0.04;  // m, from the object's axis
-  double tip_contact_radius = 0.06;      // m
-  double tip_contact_height = 0.045;     // m, above or below the object's centre
-  double tip_max_jump = 0.003;           // m
+  // The held object's position from the fingertips (fingertip_fusion.h; the arms' sites
+  // arm{i}_tip). cutoff_hz <= 0: off.
+  FingertipFusionSettings fusion;
   // Identification of the held object's mass (held_object_mass.h) from the arms' torques
-  // (AddArmTorques), while every fingertip lies on the object's side as above and the object is
-  // at least held_min_lift above where it was first seen. Needs the fingertip sites. Off: the
+  // (AddArmTorques), while every fingertip lies on the object's side (as the fusion judges it) and
+  // the object is at least held_min_lift above where it was first seen. Needs the fusion. Off: the
   // estimate leaves PlannerState::object_mass NaN (the model's mass).
   bool identify_mass = true;
   double held_min_lift = 0.01;  // m
@@ -139,9 +131,16 @@ struct ArmEstimatorStatus {
   InputStatus last_input = InputStatus::kAccepted;
 };
 
+struct FusionStatus {
+  bool enabled = false;         // the settings turn the fingertip fusion on
+  bool tips_on_object = false;  // at the last Estimate, every fingertip on the object's side
+  bool active = false;          // the last Estimate's object position is the fusion's
+};
+
 struct EstimatorStatus {
   double time = 0;              // of the last Estimate
   bool ready = false;           // every arm has encoders and the object has been seen
+  FusionStatus fusion;
   ObjectEstimatorStatus object;
   std::vector<BaseEstimatorStatus> bases;  // per arm
   std::vector<ArmEstimatorStatus> arms;
@@ -227,9 +226,6 @@ class StateEstimator {
   bool LabelAmongFree(int body, const Eigen::Ref<const Eigen::Matrix3Xd>& points, const Eigen::Vector3d* center,
                       double radius, const std::optional<RigidPose>& prior, BodyLabels* out);
 
-  // Replaces the object's position in out by the fingertips' centroid plus the low-passed offset.
-  // Leaves kinematics_ at the estimated arm state and tips_on_object_ set.
-  void FuseFingertips(double now, PlannerState* out);
   void IdentifyMass(double now, PlannerState* out);
 
   const mjModel* m_;
@@ -241,13 +237,7 @@ class StateEstimator {
   ObjectFilter object_filter_;
   EstimatorStatus status_;
   int last_frame_number_ = 0;
-  // fingertip fusion (tip_fusion_cutoff_hz > 0)
-  DataPtr kinematics_;          // the planning model's kinematics at the estimated arm state
-  std::vector<int> tip_sites_;  // per arm, or empty when a site is missing
-  bool tip_offset_valid_ = false;
-  double tip_offset_time_ = 0;
-  Eigen::Vector3d tip_offset_ = Eigen::Vector3d::Zero();  // object position minus tips' centroid
-  bool tips_on_object_ = false;  // every fingertip on the object's side at the last Estimate
+  std::optional<FingertipFusion> fusion_;  // with fusion.cutoff_hz > 0
   // the held object's mass (identify_mass)
   std::optional<HeldObjectMass> held_mass_;
   std::vector<JointArray> arm_torques_;  // model convention, per arm
