@@ -71,7 +71,8 @@ dexmpc_area(world dexmpc_robot dexmpc_sensors dexmpc_task dexmpc_net)
 dexmpc_area(estimation dexmpc_robot dexmpc_sensors dexmpc_task)
 # the distributed system's controller-side nodes (driver, hub, control), without their sockets
 dexmpc_area(distributed dexmpc_net dexmpc_estimation dexmpc_agent)
-# kinematic calibration: the exploration run through the driver interfaces, its fit (Ceres), the file
+# calibration, offline: kinematic (the exploration run through the driver interfaces, its fit with
+# Ceres, the file) and the motion capture's latency (a recorded log, cross-correlation)
 dexmpc_area(calibration dexmpc_estimation dexmpc_config Ceres::ceres)
 dexmpc_area(render dexmpc_planners dexmpc_robot glfw OpenGL::GL PNG::PNG)
 dexmpc_area(experiments dexmpc_agent dexmpc_estimation dexmpc_calibration dexmpc_distributed dexmpc_world dexmpc_render

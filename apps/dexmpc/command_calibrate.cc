@@ -10,7 +10,7 @@
 #include "dexmpc/robot/arm_chain.h"
 #include "dexmpc/calibration/kinematic_fit.h"
 #include "dexmpc/core/timer.h"
-#include "dexmpc/estimation/latency_calibration.h"
+#include "dexmpc/calibration/latency_calibration.h"
 #include "dexmpc/experiments/calibration_run.h"
 
 namespace dexmpc {

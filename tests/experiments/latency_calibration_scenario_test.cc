@@ -3,7 +3,7 @@
 
 #include <gtest/gtest.h>
 
-#include "dexmpc/estimation/latency_calibration.h"
+#include "dexmpc/calibration/latency_calibration.h"
 #include "dexmpc/experiments/closed_loop.h"
 #include "dexmpc/experiments/robot_plant.h"
 #include "dexmpc/planners/ilqg/ilqg_planner.h"

@@ -10,7 +10,7 @@
 #include <memory>
 #include <vector>
 
-#include "dexmpc/estimation/latency_calibration.h"
+#include "dexmpc/calibration/latency_calibration.h"
 #include "dexmpc/estimation/state_estimator.h"
 #include "dexmpc/experiments/plant.h"
 #include "dexmpc/experiments/world_access.h"

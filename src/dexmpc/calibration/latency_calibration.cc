@@ -1,4 +1,4 @@
-#include "dexmpc/estimation/latency_calibration.h"
+#include "dexmpc/calibration/latency_calibration.h"
 
 #include <algorithm>
 #include <cerrno>

@@ -23,7 +23,7 @@
 #include <mujoco/mujoco.h>
 
 #include "dexmpc/core/model.h"
-#include "dexmpc/estimation/latency.h"
+#include "dexmpc/calibration/latency.h"
 #include "dexmpc/robot/arm_joints.h"
 #include "dexmpc/robot/encoder_model.h"
 #include "dexmpc/robot/robot.h"

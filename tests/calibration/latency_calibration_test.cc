@@ -9,9 +9,9 @@
 #include <gtest/gtest.h>
 
 #include "dexmpc/core/error.h"
-#include "dexmpc/estimation/latency_calibration.h"
+#include "dexmpc/calibration/latency_calibration.h"
 #include "dexmpc/estimation/state_estimator.h"
-#include "synthetic_platform.h"
+#include "../estimation/synthetic_platform.h"
 
 namespace dexmpc {
 namespace {

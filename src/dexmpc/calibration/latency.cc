@@ -1,4 +1,4 @@
-#include "dexmpc/estimation/latency.h"
+#include "dexmpc/calibration/latency.h"
 
 #include <algorithm>
 #include <cmath>
