@@ -1,9 +1,11 @@
 // dexmpc info TASK: a task's model, cost terms and planner settings.
 #include <cstdio>
 #include <memory>
+#include <vector>
 
 #include "apps/dexmpc/commands.h"
 #include "dexmpc/planners/ilqg/settings.h"
+#include "dexmpc/robot/arm_registry.h"
 #include "dexmpc/task/task.h"
 
 namespace dexmpc {
@@ -20,6 +22,15 @@ void AddInfoCommand(CLI::App& app) {
     std::printf("  world model: %s\n", task.world_path.c_str());
     std::printf("  nq %d  nv %d  nu %d  na %d  nsensordata %d  nmocap %d  timestep %g s\n", m->nq, m->nv,
                 m->nu, m->na, m->nsensordata, m->nmocap, m->opt.timestep);
+    if (CountArms(m) > 0) {
+      const std::vector<ModelArm> arms = FindArms(m, task.path);
+      std::printf("arms (%zu):", arms.size());
+      for (const ModelArm& arm : arms) {
+        std::printf("  %s %s (controls %d-%d)", arm.name.c_str(), PhantomModelName(arm.phantom).c_str(), arm.actuator[0],
+                    arm.actuator[kArmJoints - 1]);
+      }
+      std::printf("\n");
+    }
     std::printf("cost terms (%d):\n", task.cost.num_terms());
     for (const CostTerm& t : task.cost.terms()) {
       std::printf("  %-10s weight %-8g norm %-12s p %-8g dim %d  [%s]\n", t.name.c_str(), t.weight,
