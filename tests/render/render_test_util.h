@@ -45,25 +45,38 @@ inline std::string Run(const std::string& command, int* status = nullptr) {
   return out;
 }
 
+// The number of frames and the size of a video's first stream, by ffprobe.
+struct VideoInfo {
+  int frames = -1, width = -1, height = -1;
+};
+inline VideoInfo Probe(const std::string& path) {
+  VideoInfo info;
+  int status = -1;
+  const std::string out =
+      Run("ffprobe -v error -count_frames -select_streams v:0 -show_entries "
+          "stream=nb_read_frames,width,height -of csv=p=0 '" +
+              path + "'",
+          &status);
+  // csv order follows the stream's field order: width,height,nb_read_frames
+  if (status == 0) std::sscanf(out.c_str(), "%d,%d,%d", &info.width, &info.height, &info.frames);
+  return info;
+}
+
 // An image decoded by ffmpeg (an independent check of the file): RGB, top row first.
 struct Image {
   int width = 0, height = 0;
   std::vector<unsigned char> rgb;
 };
 inline Image DecodeWithFfmpeg(const std::string& path) {
-  Image image;
+  const VideoInfo info = Probe(path);
+  if (info.width <= 0 || info.height <= 0) return Image{};
   int status = -1;
-  const std::string size =
-      Run("ffprobe -v error -select_streams v:0 -show_entries "
-          "stream=width,height -of csv=p=0 '" +
-              path + "'",
-          &status);
-  if (status != 0 || std::sscanf(size.c_str(), "%d,%d", &image.width, &image.height) != 2) {
-    return Image{};
-  }
   const std::string pixels =
       Run("ffmpeg -v error -i '" + path + "' -frames:v 1 -f rawvideo -pix_fmt rgb24 -", &status);
   if (status != 0) return Image{};
+  Image image;
+  image.width = info.width;
+  image.height = info.height;
   image.rgb.assign(pixels.begin(), pixels.end());
   return image;
 }
@@ -97,21 +110,5 @@ inline OrangeStats CountOrange(const unsigned char* rgb, int width, int height) 
   return s;
 }
 
-// The number of frames and the size of a video's first stream, by ffprobe.
-struct VideoInfo {
-  int frames = -1, width = -1, height = -1;
-};
-inline VideoInfo Probe(const std::string& path) {
-  VideoInfo info;
-  int status = -1;
-  const std::string out =
-      Run("ffprobe -v error -count_frames -select_streams v:0 -show_entries "
-          "stream=nb_read_frames,width,height -of csv=p=0 '" +
-              path + "'",
-          &status);
-  // csv order follows the stream's field order: width,height,nb_read_frames
-  if (status == 0) std::sscanf(out.c_str(), "%d,%d,%d", &info.width, &info.height, &info.frames);
-  return info;
-}
 
 }  // namespace dexmpc::render_test
