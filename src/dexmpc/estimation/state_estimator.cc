@@ -66,6 +66,7 @@ void CheckSettings(const StateEstimatorSettings& s) {
 }  // namespace
 
 struct StateEstimator::Setup {
+  std::vector<ModelArm> model_arms;  // the registry's
   std::vector<Arm> arms;
   std::vector<Base> bases;
   std::vector<MarkerLayout> layouts;
@@ -78,7 +79,8 @@ StateEstimator::Setup StateEstimator::Inspect(const mjModel* m, const StateEstim
   CheckSettings(s);
   Setup setup;
   // arms and their bases
-  const std::vector<ModelArm> arms = FindArms(m, kModel);
+  setup.model_arms = FindArms(m, kModel);
+  const std::vector<ModelArm>& arms = setup.model_arms;
   if (!s.calibration.empty() && s.calibration.size() != arms.size()) {
     throw std::invalid_argument("StateEstimatorSettings: calibration has " + std::to_string(s.calibration.size()) +
                                 " arms, the model " + std::to_string(arms.size()));
@@ -149,7 +151,7 @@ StateEstimator::StateEstimator(const mjModel* m, const StateEstimatorSettings& s
   arm_torques_.assign(arms_.size(), JointArray{});
   has_torques_.assign(arms_.size(), false);
   if (settings_.identify_mass && fusion_) {
-    held_mass_.emplace(m_, FindArms(m_, kModel), settings_.held_object);
+    held_mass_.emplace(m_, setup.model_arms, settings_.held_object);
   }
 }
 

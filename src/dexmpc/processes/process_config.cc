@@ -1,7 +1,6 @@
 #include "dexmpc/processes/process_config.h"
 
 #include <algorithm>
-#include <cmath>
 #include <optional>
 #include <set>
 
