@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <numeric>
 #include <optional>
 #include <random>
@@ -327,7 +328,7 @@ TEST(MarkerLabelingTest, ObjectAndBasesInOneFrameAreAllLabeled) {
     AddSpurious(rng, kWorkspaceCentre, 0.35, &frame);
     Shuffle(rng, &frame);
 
-    const std::vector<BodyLabels> labels = labeler.LabelFrame(frame.Matrix());
+    const std::vector<BodyLabels> labels = labeler.LabelFrame(frame.Matrix()).bodies;
     ASSERT_EQ(labels.size(), 5u);
     std::set<int> used;
     for (int body = 0; body < 5; ++body) {
@@ -371,7 +372,7 @@ TEST(MarkerLabelingTest, SharedPointGoesToOneBody) {
       truth[i] = static_cast<int>(frame.points.size());
       frame.points.push_back(pose.rotation * neighbour.points.col(i) + pose.position);
     }
-    const std::vector<BodyLabels> labels = labeler.LabelFrame(frame.Matrix());
+    const std::vector<BodyLabels> labels = labeler.LabelFrame(frame.Matrix()).bodies;
     ASSERT_EQ(labels[0].status, LabelStatus::kFound) << "trial " << trial;
     ASSERT_EQ(labels[1].status, LabelStatus::kFound) << "trial " << trial;
     EXPECT_EQ(labels[0].num_matched + labels[1].num_matched, 7);
@@ -423,7 +424,7 @@ TEST(MarkerLabelingTest, TwoMarkersAreTooFewAndAnEmptyFrameIsNotFound) {
 
   EXPECT_EQ(labeler.LabelBody(0, all.leftCols(1)).status, LabelStatus::kNotFound);
   EXPECT_EQ(labeler.LabelBody(0, all.leftCols(3)).status, LabelStatus::kFound);
-  EXPECT_EQ(labeler.LabelFrame(Eigen::Matrix3Xd(3, 0))[0].status, LabelStatus::kNotFound);
+  EXPECT_EQ(labeler.LabelFrame(Eigen::Matrix3Xd(3, 0)).bodies[0].status, LabelStatus::kNotFound);
 
   // with four markers required, three are too few.
   LabelingSettings strict;
@@ -470,6 +471,19 @@ TEST(MarkerLabelingTest, SymmetricLayoutIsAmbiguous) {
   EXPECT_EQ(with_prior.point_of_marker, frame.truth[0]);
 }
 
+// Queries as a tracker has them: each body's pose 5 mm and a few degrees off, as its prior and
+// the centre of its region (8 cm).
+std::vector<BodyQuery> TrackedQueries(const std::vector<RigidPose>& poses) {
+  std::vector<BodyQuery> queries;
+  for (const RigidPose& pose : poses) {
+    RigidPose prior = pose;
+    prior.position += Eigen::Vector3d(0.003, -0.003, 0.002);
+    prior.rotation = prior.rotation * Eigen::AngleAxisd(0.05, Eigen::Vector3d::UnitY()).matrix();
+    queries.push_back(BodyQuery{prior, prior.position, 0.08});
+  }
+  return queries;
+}
+
 TEST(MarkerLabelingTest, IdenticalBodiesNeedPriors) {
   const MarkerLayout base = BaseLayouts()[0];
   MarkerLabeler labeler({base, base});
@@ -479,31 +493,100 @@ TEST(MarkerLabelingTest, IdenticalBodiesNeedPriors) {
   AddBody(rng, base, RandomBasePose(rng, 1), kMissingMarker, &frame);
   Shuffle(rng, &frame);
 
-  const std::vector<BodyLabels> blind = labeler.LabelFrame(frame.Matrix());
-  EXPECT_EQ(blind[0].status, LabelStatus::kAmbiguous);
-  EXPECT_EQ(blind[1].status, LabelStatus::kAmbiguous);
+  const FrameLabels blind = labeler.LabelFrame(frame.Matrix());
+  EXPECT_EQ(blind.bodies[0].status, LabelStatus::kAmbiguous);
+  EXPECT_EQ(blind.bodies[1].status, LabelStatus::kAmbiguous);
+  EXPECT_EQ(std::count(blind.body_of_point.begin(), blind.body_of_point.end(), kNoBody), 6);
 
-  // priors 5 mm and a few degrees off still tell the two apart.
-  std::vector<std::optional<RigidPose>> priors;
-  for (const RigidPose& pose : frame.poses) {
+  std::vector<BodyQuery> queries = TrackedQueries(frame.poses);
+  const FrameLabels tracked = labeler.LabelFrame(frame.Matrix(), queries);
+  for (int body = 0; body < 2; ++body) {
+    ASSERT_EQ(tracked.bodies[body].status, LabelStatus::kFound) << body;
+    EXPECT_EQ(tracked.bodies[body].point_of_marker, frame.truth[body]);
+    for (const int point : frame.truth[body]) {
+      if (point != kMissingMarker) {
+        EXPECT_EQ(tracked.body_of_point[point], body);
+      }
+    }
+  }
+
+  // priors without regions: the first body takes its markers, the second gets the rest, with or
+  // without a prior of its own.
+  for (BodyQuery& query : queries) query.region_radius = std::numeric_limits<double>::infinity();
+  queries[1].prior.reset();
+  const FrameLabels half = labeler.LabelFrame(frame.Matrix(), queries);
+  for (int body = 0; body < 2; ++body) {
+    ASSERT_EQ(half.bodies[body].status, LabelStatus::kFound) << body;
+    EXPECT_EQ(half.bodies[body].point_of_marker, frame.truth[body]);
+  }
+}
+
+// A body moved out of its region is found anywhere among the points left; a body missing from
+// its region does not take another's markers that lie in that other's region.
+TEST(MarkerLabelingTest, RegionsTellIdenticalBodiesApart) {
+  const MarkerLayout base = BaseLayouts()[0];
+  MarkerLabeler labeler({base, base});
+  std::mt19937 rng(29);
+  for (int trial = 0; trial < 20; ++trial) {
+    Frame frame;
+    AddBody(rng, base, RandomBasePose(rng, 0), kMissingMarker, &frame);
+    AddBody(rng, base, RandomBasePose(rng, 1), kMissingMarker, &frame);
+    for (int i = 0; i < 4; ++i) AddSpurious(rng, kWorkspaceCentre, 0.35, &frame);
+    Shuffle(rng, &frame);
+
+    // body 1 was moved 30 cm since its estimate: found outside its region, without its prior.
+    std::vector<BodyQuery> queries = TrackedQueries(frame.poses);
+    queries[1].prior->position += Eigen::Vector3d(0.0, 0.3, 0.0);
+    queries[1].region_center = queries[1].prior->position;
+    const FrameLabels moved = labeler.LabelFrame(frame.Matrix(), queries);
+    for (int body = 0; body < 2; ++body) {
+      ASSERT_EQ(moved.bodies[body].status, LabelStatus::kFound) << "trial " << trial << " body " << body;
+      EXPECT_EQ(moved.bodies[body].point_of_marker, frame.truth[body]) << "trial " << trial;
+    }
+
+    // body 0's estimate is far from every marker; body 1's region holds only its origin, not its
+    // markers (too few in it). Body 0, searched anywhere first, finds body 1's markers but refuses
+    // them (they lie in body 1's region); body 1 then finds them outside its region.
+    queries = TrackedQueries(frame.poses);
+    queries[0].prior->position += Eigen::Vector3d(0.0, 0.0, 1.0);
+    queries[0].region_center = queries[0].prior->position;
+    queries[1].region_center = frame.poses[1].position;
+    queries[1].region_radius = 0.005;
+    Frame without_body0;
+    for (int i = 0; i < static_cast<int>(frame.points.size()); ++i) {
+      if (std::find(frame.truth[0].begin(), frame.truth[0].end(), i) == frame.truth[0].end()) {
+        without_body0.points.push_back(frame.points[i]);
+      }
+    }
+    const FrameLabels refused = labeler.LabelFrame(without_body0.Matrix(), queries);
+    EXPECT_NE(refused.bodies[0].status, LabelStatus::kFound) << "trial " << trial;
+    ASSERT_EQ(refused.bodies[1].status, LabelStatus::kFound) << "trial " << trial;
+    EXPECT_EQ(refused.bodies[1].num_matched, 3);
+  }
+}
+
+// A body with a marker hidden whose measured triangle matches no layout triangle (here: a
+// distance tolerance far below the noise) is found from its prior alone.
+TEST(MarkerLabelingTest, PartialBodyNearItsPriorIsFoundWithoutASeed) {
+  LabelingSettings strict;
+  strict.distance_tolerance = 0.00002;
+  MarkerLabeler labeler({LidLayout()}, strict);
+  std::mt19937 rng(30);
+  int found_without_prior = 0;
+  for (int trial = 0; trial < 50; ++trial) {
+    Frame frame;
+    const RigidPose pose = RandomObjectPose(rng);
+    AddBody(rng, labeler.layout(0), pose, trial % 4, &frame);
+    for (int i = 0; i < 6; ++i) AddSpurious(rng, pose.position, 0.15, &frame);
+    Shuffle(rng, &frame);
+    found_without_prior += labeler.LabelBody(0, frame.Matrix()).status == LabelStatus::kFound;
     RigidPose prior = pose;
-    prior.position += Eigen::Vector3d(0.003, -0.003, 0.002);
-    prior.rotation = prior.rotation * Eigen::AngleAxisd(0.05, Eigen::Vector3d::UnitY()).matrix();
-    priors.push_back(prior);
+    prior.position += Eigen::Vector3d(0.004, 0.0, -0.002);
+    const BodyLabels tracked = labeler.LabelBody(0, frame.Matrix(), prior);
+    ASSERT_EQ(tracked.status, LabelStatus::kFound) << "trial " << trial;
+    EXPECT_EQ(tracked.point_of_marker, frame.truth[0]) << "trial " << trial;
   }
-  const std::vector<BodyLabels> tracked = labeler.LabelFrame(frame.Matrix(), priors);
-  for (int body = 0; body < 2; ++body) {
-    ASSERT_EQ(tracked[body].status, LabelStatus::kFound) << body;
-    EXPECT_EQ(tracked[body].point_of_marker, frame.truth[body]);
-  }
-
-  // a prior for only one body: it is taken first and the other gets the rest.
-  priors[1].reset();
-  const std::vector<BodyLabels> half = labeler.LabelFrame(frame.Matrix(), priors);
-  for (int body = 0; body < 2; ++body) {
-    ASSERT_EQ(half[body].status, LabelStatus::kFound) << body;
-    EXPECT_EQ(half[body].point_of_marker, frame.truth[body]);
-  }
+  EXPECT_LE(found_without_prior, 5);
 }
 
 TEST(MarkerLabelingTest, PriorPoseSkipsTheSearch) {
@@ -562,8 +645,8 @@ TEST(MarkerLabelingTest, InvalidLayoutsAndSettingsThrow) {
   EXPECT_THROW(MarkerLabeler({LidLayout()}, settings), std::invalid_argument);
 
   MarkerLabeler labeler({LidLayout()});
-  const std::vector<std::optional<RigidPose>> priors(2);
-  EXPECT_THROW(labeler.LabelFrame(Eigen::Matrix3Xd(3, 0), priors), std::invalid_argument);
+  const std::vector<BodyQuery> queries(2);
+  EXPECT_THROW(labeler.LabelFrame(Eigen::Matrix3Xd(3, 0), queries), std::invalid_argument);
 }
 
 TEST(MarkerLabelingTest, StatusNamesAreDistinct) {

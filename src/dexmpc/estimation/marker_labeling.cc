@@ -115,7 +115,6 @@ MarkerLabeler::MarkerLabeler(std::vector<MarkerLayout> layouts, const LabelingSe
   distances_.reserve(kTypicalPoints * kTypicalPoints);
   available_.reserve(kTypicalPoints);
   hypotheses_.reserve(64);
-  committed_.reserve(bodies_.size());
   for (auto& pairs : edge_pairs_) pairs.reserve(16);
 }
 
@@ -126,55 +125,54 @@ BodyLabels MarkerLabeler::LabelBody(int body, const Eigen::Ref<const Eigen::Matr
   return Search(model, points, prior);
 }
 
-std::vector<BodyLabels> MarkerLabeler::LabelFrame(
-    const Eigen::Ref<const Eigen::Matrix3Xd>& points,
-    std::span<const std::optional<RigidPose>> priors) {
-  std::vector<BodyLabels> labels;
-  LabelFrame(points, priors, &labels);
+FrameLabels MarkerLabeler::LabelFrame(const Eigen::Ref<const Eigen::Matrix3Xd>& points,
+                                      std::span<const BodyQuery> queries) {
+  FrameLabels labels;
+  LabelFrame(points, queries, &labels);
   return labels;
 }
 
 void MarkerLabeler::LabelFrame(const Eigen::Ref<const Eigen::Matrix3Xd>& points,
-                               std::span<const std::optional<RigidPose>> priors,
-                               std::vector<BodyLabels>* labels) {
+                               std::span<const BodyQuery> queries, FrameLabels* labels) {
   const int num_bodies = this->num_bodies();
-  if (!priors.empty() && static_cast<int>(priors.size()) != num_bodies) {
-    throw std::invalid_argument("MarkerLabeler::LabelFrame: " + std::to_string(priors.size()) +
-                                " priors for " + std::to_string(num_bodies) + " bodies");
+  if (!queries.empty() && static_cast<int>(queries.size()) != num_bodies) {
+    throw std::invalid_argument("MarkerLabeler::LabelFrame: " + std::to_string(queries.size()) +
+                                " queries for " + std::to_string(num_bodies) + " bodies");
   }
-  const auto prior = [&priors](int b) -> const std::optional<RigidPose>& {
-    static const std::optional<RigidPose> kNone;
-    return priors.empty() ? kNone : priors[b];
+  static const BodyQuery kEverywhere;
+  const auto query = [&queries](int b) -> const BodyQuery& { return queries.empty() ? kEverywhere : queries[b]; };
+  const auto take = [labels](int b) {
+    for (const int point : labels->bodies[b].point_of_marker) {
+      if (point != kMissingMarker) labels->body_of_point[point] = b;
+    }
   };
   PrepareFrame(points);
-  labels->resize(num_bodies);
-  committed_.assign(num_bodies, 0);
-  for (int b = 0; b < num_bodies; ++b) (*labels)[b] = Search(bodies_[b], points, prior(b));
+  labels->bodies.resize(num_bodies);
+  labels->body_of_point.assign(num_points_, kNoBody);
 
-  // commit the most confident found body, take its points away from the others
-  // and search again for those that used them (or were ambiguous).
-  while (true) {
-    int best = -1;
-    for (int b = 0; b < num_bodies; ++b) {
-      if (committed_[b] || (*labels)[b].status != LabelStatus::kFound) continue;
-      if (best < 0 || Better((*labels)[b], (*labels)[best])) best = b;
+  // each body in its region, in order.
+  for (int b = 0; b < num_bodies; ++b) {
+    MarkFree(points, *labels, query(b).region_center, query(b).region_radius);
+    labels->bodies[b] = Search(bodies_[b], points, query(b).prior);
+    if (labels->bodies[b].status == LabelStatus::kFound) take(b);
+  }
+
+  // a body missing from its region (moved far) anywhere among the points left, unless it lies in
+  // another body's region.
+  for (int b = 0; b < num_bodies; ++b) {
+    if (std::isinf(query(b).region_radius) || labels->bodies[b].status == LabelStatus::kFound) continue;
+    MarkFree(points, *labels, Eigen::Vector3d::Zero(), std::numeric_limits<double>::infinity());
+    const BodyLabels found = Search(bodies_[b], points, std::nullopt);
+    if (found.status != LabelStatus::kFound) continue;
+    bool in_other_region = false;
+    for (int other = 0; other < num_bodies; ++other) {
+      const BodyQuery& region = query(other);
+      in_other_region = in_other_region || (other != b && !std::isinf(region.region_radius) &&
+                                            (found.fit.position - region.region_center).norm() <= region.region_radius);
     }
-    if (best < 0) break;
-    committed_[best] = 1;
-    for (const int point : (*labels)[best].point_of_marker) {
-      if (point != kMissingMarker) available_[point] = 0;
-    }
-    for (int b = 0; b < num_bodies; ++b) {
-      if (committed_[b]) continue;
-      const BodyLabels& current = (*labels)[b];
-      bool search_again = current.status == LabelStatus::kAmbiguous;
-      if (current.status == LabelStatus::kFound) {
-        for (const int point : current.point_of_marker) {
-          if (point != kMissingMarker && !available_[point]) search_again = true;
-        }
-      }
-      if (search_again) (*labels)[b] = Search(bodies_[b], points, prior(b));
-    }
+    if (in_other_region) continue;
+    labels->bodies[b] = found;
+    take(b);
   }
 }
 
@@ -191,6 +189,14 @@ void MarkerLabeler::PrepareFrame(const Eigen::Ref<const Eigen::Matrix3Xd>& point
   }
 }
 
+void MarkerLabeler::MarkFree(const Eigen::Ref<const Eigen::Matrix3Xd>& points, const FrameLabels& labels,
+                             const Eigen::Vector3d& center, double radius) {
+  for (int a = 0; a < num_points_; ++a) {
+    available_[a] = points.col(a).allFinite() && labels.body_of_point[a] == kNoBody &&
+                    (std::isinf(radius) || (points.col(a) - center).norm() <= radius);
+  }
+}
+
 BodyLabels MarkerLabeler::Search(const Body& body, const Eigen::Ref<const Eigen::Matrix3Xd>& points,
                                  const std::optional<RigidPose>& prior) {
   BodyLabels result;
@@ -204,14 +210,14 @@ BodyLabels MarkerLabeler::Search(const Body& body, const Eigen::Ref<const Eigen:
     return result;
   };
 
-  // a complete body near its prior pose needs no search.
-  if (prior.has_value()) {
-    Hypothesis h;
-    if (Refine(body, points, prior->rotation, prior->position, settings_.prior_gate, &h) &&
-        h.num_matched == n) {
-      result.num_hypotheses = 1;
-      return found(h);
-    }
+  // a complete body near its prior pose needs no search; a partial one competes with the
+  // searched hypotheses.
+  Hypothesis from_prior;
+  const bool has_from_prior =
+      prior.has_value() && Refine(body, points, prior->rotation, prior->position, settings_.prior_gate, &from_prior);
+  if (has_from_prior && from_prior.num_matched == n) {
+    result.num_hypotheses = 1;
+    return found(from_prior);
   }
 
   // measured pairs whose distance matches each layout edge.
@@ -280,6 +286,11 @@ BodyLabels MarkerLabeler::Search(const Body& body, const Eigen::Ref<const Eigen:
     }
   };
   collect();
+  if (has_from_prior && std::none_of(hypotheses_.begin(), hypotheses_.end(), [&](const auto& h) {
+        return h.point_of_marker == from_prior.point_of_marker;
+      })) {
+    hypotheses_.push_back(from_prior);
+  }
 
   result.num_hypotheses = static_cast<int>(hypotheses_.size());
   if (hypotheses_.empty()) {

@@ -8,12 +8,20 @@
 // markers it predicts, refitted, rid of points the other markers do not predict
 // within noise, and kept only if its residual is at noise level. The hypothesis
 // with the most markers (then the smallest residual) wins; a different one with
-// as many markers that is nearly as likely makes the body ambiguous. The search
-// is over at most 56 layout triangles and the measured pairs at their side
-// lengths, and is cut off after max_hypotheses seeds.
+// as many markers that is nearly as likely makes the body ambiguous. A prior pose
+// (the body's prediction) is one more seed: tried first, it ends the search when
+// it finds every marker, and it breaks ties. The search is over at most 56 layout
+// triangles and the measured pairs at their side lengths, and is cut off after
+// max_hypotheses seeds.
+//
+// A frame of several bodies (LabelFrame) is labeled body by body in the caller's
+// order, each among the points the ones before left, and each within its region
+// (where it is expected). A body not found in its region is looked for again among
+// all points left; the regions tell bodies with identical layouts apart.
 #pragma once
 
 #include <array>
+#include <limits>
 #include <optional>
 #include <span>
 #include <string>
@@ -113,6 +121,27 @@ struct BodyLabels {
   }
 };
 
+// What the caller knows of one body before a frame is labeled (LabelFrame).
+struct BodyQuery {
+  // The body's predicted pose (say, its filter's), as for LabelBody.
+  std::optional<RigidPose> prior;
+  // The body is first looked for among the points within region_radius of region_center. One not
+  // found there (it was moved far) is looked for among all points left, without its prior, and
+  // refused if its pose lies in another body's (finite) region (those are that body's markers, missed
+  // there). The default radius (infinite): everywhere, once.
+  Eigen::Vector3d region_center = Eigen::Vector3d::Zero();
+  double region_radius = std::numeric_limits<double>::infinity();
+};
+
+// The owner of a point no body took (FrameLabels::body_of_point).
+inline constexpr int kNoBody = -1;
+
+// The labels of every body in one frame.
+struct FrameLabels {
+  std::vector<BodyLabels> bodies;  // per body, in the labeler's order
+  std::vector<int> body_of_point;  // per column of the frame: the body that took it, or kNoBody
+};
+
 // Labels the markers of a fixed set of bodies. Keeps scratch buffers between
 // frames, so one labeler must not be used by two threads at once.
 class MarkerLabeler {
@@ -130,23 +159,24 @@ class MarkerLabeler {
   // order, possibly with other bodies' markers and spurious points; non-finite
   // columns are ignored), ignoring the other bodies. A std::vector<Vector3d> v
   // can be passed as Eigen::Map<const Eigen::Matrix3Xd>(v[0].data(), 3, v.size()). A prior pose
-  // (say, the previous frame's) lets a complete body be found without the full search and breaks
-  // ties between hypotheses; without it the full search runs. Throws std::out_of_range unless 0 <=
+  // (say, the previous frame's) lets a complete body be found without the full search, is a
+  // hypothesis of its own for a partial one (markers within prior_gate of it), and breaks ties
+  // between hypotheses; without it the full search runs. Throws std::out_of_range unless 0 <=
   // body < num_bodies().
   BodyLabels LabelBody(int body, const Eigen::Ref<const Eigen::Matrix3Xd>& points,
                        const std::optional<RigidPose>& prior = std::nullopt);
 
-  // Labels every body in one frame; each measured point goes to at most one
-  // body. Bodies are committed most confident first (most markers, then lowest
-  // residual), and the others are searched again among the points left. priors
-  // is empty or holds one optional pose per body (else std::invalid_argument).
-  std::vector<BodyLabels> LabelFrame(const Eigen::Ref<const Eigen::Matrix3Xd>& points,
-                                     std::span<const std::optional<RigidPose>> priors = {});
+  // Labels every body in one frame (columns as for LabelBody); each point goes to at most one
+  // body. Bodies are labeled in order, each among the points the ones before it left: put the
+  // most distinctive (or best predicted) first. queries is empty (nothing known: every body
+  // everywhere, without a prior) or holds one per body (else std::invalid_argument).
+  FrameLabels LabelFrame(const Eigen::Ref<const Eigen::Matrix3Xd>& points,
+                         std::span<const BodyQuery> queries = {});
 
-  // As above, writing into labels (resized to num_bodies()) to reuse its storage.
-  void LabelFrame(const Eigen::Ref<const Eigen::Matrix3Xd>& points,
-                  std::span<const std::optional<RigidPose>> priors,
-                  std::vector<BodyLabels>* labels);
+  // As above, writing into labels to reuse its storage: nothing allocates once it has held a
+  // frame as large.
+  void LabelFrame(const Eigen::Ref<const Eigen::Matrix3Xd>& points, std::span<const BodyQuery> queries,
+                  FrameLabels* labels);
 
  private:
   struct Triangle {
@@ -168,6 +198,9 @@ class MarkerLabeler {
 
   // Fills distances_ for the frame and marks every finite point available.
   void PrepareFrame(const Eigen::Ref<const Eigen::Matrix3Xd>& points);
+  // Marks available the finite points no body took, within radius of center.
+  void MarkFree(const Eigen::Ref<const Eigen::Matrix3Xd>& points, const FrameLabels& labels,
+                const Eigen::Vector3d& center, double radius);
   double Distance(int a, int b) const {
     return distances_[static_cast<size_t>(a) * num_points_ + b];
   }
@@ -199,7 +232,6 @@ class MarkerLabeler {
   std::vector<char> available_;
   std::vector<std::vector<std::pair<int, int>>> edge_pairs_;
   std::vector<Hypothesis> hypotheses_;
-  std::vector<char> committed_;
 };
 
 // Labels one body with a labeler of its own (convenient, but allocates).

@@ -131,10 +131,14 @@ StateEstimator::StateEstimator(const mjModel* m, const StateEstimatorSettings& s
       labeler_(std::move(setup.layouts), settings.labeling),
       object_filter_(setup.object_reference, settings.object) {
   const int num_bodies = labeler_.num_bodies();
-  labels_.resize(num_bodies);
+  queries_.resize(num_bodies);
+  owner_of_body_.assign(num_bodies, kObjectPoint);
+  for (size_t i = 0; i < bases_.size(); ++i) {
+    if (bases_[i].body_index >= 0) owner_of_body_[bases_[i].body_index] = kFirstBasePoint + static_cast<int>(i);
+  }
+  labels_.bodies.resize(num_bodies);
+  labels_.body_of_point.reserve(settings_.max_points);
   point_owner_.reserve(settings_.max_points);
-  subset_.resize(3, std::max(settings_.max_points, kMaxLayoutMarkers));
-  subset_index_.resize(std::max(settings_.max_points, kMaxLayoutMarkers));
   matched_.resize(3, kMaxLayoutMarkers);
   status_.arms.resize(arms_.size());
   status_.bases.resize(bases_.size());
@@ -208,54 +212,30 @@ InputStatus StateEstimator::AddMocapFrame(const MocapFrame& frame) {
   const Eigen::Map<const Eigen::Matrix3Xd> points = frame.PointMatrix();
   const int n = frame.num_points();
 
-  point_owner_.assign(n, kUnlabeledPoint);
-  const auto own = [this](const BodyLabels& labels, int owner) {
-    for (const int point : labels.point_of_marker) {
-      if (point != kMissingMarker) point_owner_[point] = owner;
-    }
-  };
-
-  // the object first, seeded with its prediction while that is fresh.
-  std::optional<RigidPose> prior;
+  // the object, predicted while its last pose is fresh, everywhere; then each base among the
+  // points near its estimate (their layouts are identical: a base is told apart by where it was).
+  queries_[0].prior.reset();
   if (object_filter_.initialized() && t - object_filter_.time() <= settings_.object_prior_max_age) {
     const ObjectPoseEstimate predicted = object_filter_.Predict(t);
-    prior = RigidPose{predicted.orientation.toRotationMatrix(), predicted.position};
+    queries_[0].prior = RigidPose{predicted.orientation.toRotationMatrix(), predicted.position};
   }
-  labels_[0] = labeler_.LabelBody(0, points, prior);
-  if (prior && settings_.complete_from_prediction) CompleteFromPrior(points, *prior, &labels_[0]);
-  if (labels_[0].status == LabelStatus::kFound) own(labels_[0], kObjectPoint);
-
-  // the bases have identical layouts, so each is looked for only among the free points near its
-  // estimate; then the ones still missing anywhere among the points left (a base moved far).
-  for (int i = 0; i < num_arms(); ++i) {
-    const Base& base = bases_[i];
+  for (const Base& base : bases_) {
     if (base.body_index < 0) continue;
-    labels_[base.body_index] = BodyLabels{};
-    const RigidPose estimate{base.filter.orientation().toRotationMatrix(), base.filter.position()};
-    if (LabelAmongFree(base.body_index, points, &base.filter.position(), settings_.base_search_radius, estimate,
-                       &labels_[base.body_index])) {
-      own(labels_[base.body_index], kFirstBasePoint + i);
-    }
+    BodyQuery& query = queries_[base.body_index];
+    query.prior = RigidPose{base.filter.orientation().toRotationMatrix(), base.filter.position()};
+    query.region_center = base.filter.position();
+    query.region_radius = settings_.base_search_radius;
   }
-  for (int i = 0; i < num_arms(); ++i) {
-    const Base& base = bases_[i];
-    if (base.body_index < 0 || labels_[base.body_index].status == LabelStatus::kFound) continue;
-    BodyLabels labels;
-    if (!LabelAmongFree(base.body_index, points, nullptr, kInfinity, std::nullopt, &labels)) continue;
-    // a pose near another base's estimate is that base's (its markers were missed there)
-    bool claimed = false;
-    for (int other = 0; other < num_arms(); ++other) {
-      claimed = claimed || (other != i && bases_[other].body_index >= 0 &&
-                            (labels.fit.position - bases_[other].filter.position()).norm() <= settings_.base_search_radius);
-    }
-    if (claimed) continue;
-    labels_[base.body_index] = labels;
-    own(labels, kFirstBasePoint + i);
+  labeler_.LabelFrame(points, queries_, &labels_);
+  point_owner_.resize(n);
+  for (int j = 0; j < n; ++j) {
+    const int body = labels_.body_of_point[j];
+    point_owner_[j] = body == kNoBody ? kUnlabeledPoint : owner_of_body_[body];
   }
 
   // the object
   ObjectEstimatorStatus& object = status_.object;
-  const BodyLabels& object_labels = labels_[0];
+  const BodyLabels& object_labels = labels_.bodies[0];
   object.last_label = object_labels.status;
   object.found_in_last_frame = object_labels.status == LabelStatus::kFound;
   object.last_num_markers = object_labels.num_matched;
@@ -284,7 +264,7 @@ InputStatus StateEstimator::AddMocapFrame(const MocapFrame& frame) {
     Base& base = bases_[i];
     BaseEstimatorStatus& base_status = status_.bases[i];
     if (base.body_index < 0) continue;
-    const BodyLabels& labels = labels_[base.body_index];
+    const BodyLabels& labels = labels_.bodies[base.body_index];
     base_status.found_in_last_frame = labels.status == LabelStatus::kFound;
     if (base_status.found_in_last_frame) {
       base.filter.Add(t, labels.fit.position, Eigen::Quaterniond(labels.fit.rotation));
@@ -294,91 +274,6 @@ InputStatus StateEstimator::AddMocapFrame(const MocapFrame& frame) {
     base_status.num_moves = base.filter.num_moves();
   }
   return InputStatus::kAccepted;
-}
-
-void StateEstimator::CompleteFromPrior(const Eigen::Ref<const Eigen::Matrix3Xd>& points, const RigidPose& prior,
-                                       BodyLabels* labels) {
-  const MarkerLayout& layout = labeler_.layout(0);
-  const int num_markers = static_cast<int>(layout.points.cols());
-  if (labels->status == LabelStatus::kFound && labels->num_matched == num_markers) return;
-  const int n = static_cast<int>(points.cols());
-  // each marker takes the nearest point within the gate of where the prediction puts it.
-  std::array<int, kMaxLayoutMarkers> point_of_marker = BodyLabels::MissingLabels();
-  int count = 0;
-  for (int i = 0; i < num_markers; ++i) {
-    const Eigen::Vector3d predicted = prior.rotation * layout.points.col(i) + prior.position;
-    double nearest = settings_.prediction_gate;
-    for (int j = 0; j < n; ++j) {
-      const double d = (points.col(j) - predicted).norm();
-      if (d > nearest) continue;
-      if (std::find(point_of_marker.begin(), point_of_marker.begin() + i, j) != point_of_marker.begin() + i) continue;
-      nearest = d;
-      point_of_marker[i] = j;
-    }
-    count += point_of_marker[i] != kMissingMarker;
-  }
-  const int matched_before = labels->status == LabelStatus::kFound ? labels->num_matched : 0;
-  // fit; drop the worst point while it lies beyond outlier_sigmas noise sigmas of the fit.
-  const double limit = settings_.labeling.outlier_sigmas * settings_.labeling.marker_noise;
-  RigidFit fit;
-  while (count >= std::max(3, matched_before + 1)) {
-    int k = 0;
-    for (int i = 0; i < num_markers; ++i) {
-      if (point_of_marker[i] == kMissingMarker) continue;
-      matched_.col(k) = layout.points.col(i);
-      subset_.col(k) = points.col(point_of_marker[i]);
-      ++k;
-    }
-    fit = FitRigidTransform(matched_.leftCols(k), subset_.leftCols(k));
-    if (!fit.ok()) return;
-    int worst = kMissingMarker;
-    double worst_residual = limit;
-    for (int i = 0; i < num_markers; ++i) {
-      if (point_of_marker[i] == kMissingMarker) continue;
-      const double r = (fit.rotation * layout.points.col(i) + fit.position - points.col(point_of_marker[i])).norm();
-      if (r > worst_residual) {
-        worst_residual = r;
-        worst = i;
-      }
-    }
-    if (worst == kMissingMarker) break;
-    point_of_marker[worst] = kMissingMarker;
-    --count;
-  }
-  if (count < std::max(3, matched_before + 1) || !fit.ok() ||
-      fit.rms_residual > settings_.labeling.max_rms_residual) {
-    return;
-  }
-  labels->status = LabelStatus::kFound;
-  labels->point_of_marker = point_of_marker;
-  labels->num_matched = count;
-  labels->fit = fit;
-}
-
-bool StateEstimator::LabelAmongFree(int body, const Eigen::Ref<const Eigen::Matrix3Xd>& points,
-                                    const Eigen::Vector3d* center, double radius,
-                                    const std::optional<RigidPose>& prior, BodyLabels* out) {
-  const int n = static_cast<int>(points.cols());
-  if (subset_.cols() < n) {  // a frame larger than max_points: grow once
-    subset_.resize(3, n);
-    subset_index_.resize(n);
-  }
-  int k = 0;
-  for (int j = 0; j < n; ++j) {
-    if (point_owner_[j] != kUnlabeledPoint) continue;
-    if (center && (points.col(j) - *center).norm() > radius) continue;
-    subset_.col(k) = points.col(j);
-    subset_index_[k] = j;
-    ++k;
-  }
-  if (k < 3) return false;
-  BodyLabels labels = labeler_.LabelBody(body, subset_.leftCols(k), prior);
-  if (labels.status != LabelStatus::kFound) return false;
-  for (int& point : labels.point_of_marker) {
-    if (point != kMissingMarker) point = subset_index_[point];
-  }
-  *out = labels;
-  return true;
 }
 
 bool StateEstimator::Estimate(double now, PlannerState* out) {

@@ -18,13 +18,11 @@
 //     until first seen). Bases have identical layouts; each is told apart by its last pose.
 // Other joints keep qpos0 and zero velocity; other mocap bodies (e.g. the target) are untouched.
 //
-// Labeling a frame (points go to at most one body):
-//   1. the object: MarkerLabeler::LabelBody over all points, seeded with the filter's prediction
-//      while it is fresh; markers it missed are then completed from the prediction
-//      (complete_from_prediction);
-//   2. each base among the free points within base_search_radius of its estimate (the layouts
-//      are identical, so a base is told apart by where it was);
-//   3. a base still missing among all free points (it was moved far), unless it turns up near
+// Labeling a frame (MarkerLabeler::LabelFrame; points go to at most one body):
+//   1. the object among all points, its prior the filter's prediction while that is fresh;
+//   2. each base among the points left within base_search_radius of its estimate, its prior
+//      the estimate (the layouts are identical, so a base is told apart by where it was);
+//   3. a base still missing among all points left (it was moved far), unless it turns up near
 //      another base's estimate.
 // The object's pose goes to the ObjectFilter with the covariance of its markers' geometry
 // (FitCovariance); bases' poses to their BaseFilters.
@@ -81,12 +79,6 @@ struct StateEstimatorSettings {
   std::string object_marker_prefix = "object_marker";  // its marker sites: prefix + 0, 1, ...
   // The object's predicted pose seeds the labeling while its last pose is younger than this (s).
   double object_prior_max_age = 0.1;
-  // The labeling's own outlier test, linearized, rejects true markers of a nearly collinear
-  // layout (the model's first lid layout: about 1 frame in 5 lost marker 3); with a fresh
-  // prediction the object's markers it missed are then taken by nearest point within
-  // prediction_gate (m) of the predicted marker and verified by the fit's residuals.
-  bool complete_from_prediction = true;
-  double prediction_gate = 0.004;
   // Bases (identical layouts) are labeled among the free points within this distance of their
   // estimates (m); one not found there is searched for among all points left, and accepted
   // unless it lies this close to another base's estimate. Must be well below the bases' spacing.
@@ -216,16 +208,6 @@ class StateEstimator {
   struct Setup;  // what the model gives: arms, bases, layouts
   static Setup Inspect(const mjModel* m, const StateEstimatorSettings& settings);
   StateEstimator(const mjModel* m, const StateEstimatorSettings& settings, Setup setup);
-  // When the labeling missed some object markers (or the object), takes for each marker the
-  // nearest point within prediction_gate of where the prior puts it, fits, drops points beyond
-  // labeling.outlier_sigmas noise sigmas of the fit, and keeps the result if it has more markers.
-  void CompleteFromPrior(const Eigen::Ref<const Eigen::Matrix3Xd>& points, const RigidPose& prior,
-                         BodyLabels* labels);
-  // Labels body `body` among the points no body took yet (and, with a center, within radius
-  // of it). True, with *out set and its labels indexing `points`, when found.
-  bool LabelAmongFree(int body, const Eigen::Ref<const Eigen::Matrix3Xd>& points, const Eigen::Vector3d* center,
-                      double radius, const std::optional<RigidPose>& prior, BodyLabels* out);
-
   void IdentifyMass(double now, PlannerState* out);
 
   const mjModel* m_;
@@ -244,11 +226,12 @@ class StateEstimator {
   std::vector<bool> has_torques_;
   double rest_height_ = NAN;  // the object's height when first estimated
 
+  std::vector<int> owner_of_body_;  // the labeler's body b owns points as owner_of_body_[b]
+
   // per-frame scratch, sized at construction.
-  std::vector<BodyLabels> labels_;
+  std::vector<BodyQuery> queries_;
+  FrameLabels labels_;
   std::vector<int> point_owner_;
-  Eigen::Matrix3Xd subset_;
-  std::vector<int> subset_index_;
   Eigen::Matrix3Xd matched_;
 };
 

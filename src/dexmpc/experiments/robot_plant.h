@@ -38,7 +38,7 @@ struct RobotPlantSettings {
   SimulatedMocapSettings mocap;      // the simulated motion capture (its seed included)
   StateEstimatorSettings estimator;  // the estimator hub
   // When set: record arm 0's encoder-predicted fingertip marker and the mocap frames (with the
-  // marker arm0_tip_marker added to the cameras' view) for `dexmpc calibrate latency`.
+  // first arm's fingertip marker added to the cameras' view) for `dexmpc calibrate latency`.
   std::string latency_log;
 };
 
