@@ -308,6 +308,46 @@ TEST(StateEstimator, LatencyCompensationMatters) {
   EXPECT_LT(compensated, 0.5 * uncompensated);
 }
 
+// Cameras noisier (0.8 mm) than the 0.3 mm the estimator assumes: it learns their noise from the
+// object's fits within 2 s and keeps finding the object (measured: every frame, 0.74 mm RMS);
+// learning nothing, its residual bound refuses a sixth of the frames and its position error
+// triples (2.1 mm RMS).
+TEST(StateEstimator, LearnsTheCamerasNoise) {
+  const Model model;
+  const Script script = testing_support::LiftAndCircle(model.m.get());
+  struct Run {
+    double found = 0, frames = 0, noise_at_2s = 0;
+    Errors errors;
+  };
+  const auto run = [&](double noise_time_constant) {
+    SyntheticMocapSettings noisy;
+    noisy.noise = 0.0008;
+    SyntheticMocap mocap(model.m.get(), noisy);
+    StateEstimatorSettings settings;
+    settings.noise_time_constant = noise_time_constant;
+    StateEstimator estimator(model.m.get(), settings);
+    Run r;
+    Simulate(model, &estimator, &mocap, script, 6.0, [&](double t, const Truth& truth, const PlannerState& s) {
+      if (std::abs(t - 2.0) < 1e-9) r.noise_at_2s = estimator.status().marker_noise;
+      if (t < 2.0) return;
+      r.found += estimator.status().object.found_in_last_frame;
+      ++r.frames;
+      Accumulate(model, script, t, truth, s, &r.errors);
+    });
+    std::printf("time constant %.1f s: noise at 2 s %.3f mm, object found in %.1f%% of frames after, %.3f mm RMS\n",
+                noise_time_constant, 1e3 * r.noise_at_2s, 100 * r.found / r.frames, 1e3 * r.errors.position_rms());
+    return r;
+  };
+  const Run learnt = run(StateEstimatorSettings{}.noise_time_constant);
+  const Run fixed = run(0.0);
+  EXPECT_NEAR(learnt.noise_at_2s, 0.0008, 0.0001);
+  EXPECT_DOUBLE_EQ(fixed.noise_at_2s, 0.0003);
+  EXPECT_GT(learnt.found / learnt.frames, 0.97);
+  EXPECT_LT(fixed.found / fixed.frames, 0.9);
+  EXPECT_LT(learnt.errors.position_rms(), 0.001);
+  EXPECT_LT(learnt.errors.position_rms(), 0.5 * fixed.errors.position_rms());
+}
+
 TEST(StateEstimator, HoldsThroughA50msOcclusion) {
   const Model model;
   const Script script = testing_support::LiftAndCircle(model.m.get());

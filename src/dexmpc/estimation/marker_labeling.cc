@@ -28,7 +28,7 @@ bool Better(const T& a, const T& b) {
 void CheckSettings(const LabelingSettings& s) {
   const auto positive = [](double value) { return std::isfinite(value) && value > 0.0; };
   if (!positive(s.distance_tolerance) || !positive(s.association_gate) ||
-      !positive(s.outlier_sigmas) || !positive(s.max_rms_residual) || !positive(s.prior_gate) ||
+      !positive(s.outlier_sigmas) || !positive(s.max_residual_sigmas) || !positive(s.prior_gate) ||
       !positive(s.marker_noise)) {
     throw std::invalid_argument("LabelingSettings: tolerances, gates and noise must be positive");
   }
@@ -116,6 +116,13 @@ MarkerLabeler::MarkerLabeler(std::vector<MarkerLayout> layouts, const LabelingSe
   available_.reserve(kTypicalPoints);
   hypotheses_.reserve(64);
   for (auto& pairs : edge_pairs_) pairs.reserve(16);
+}
+
+void MarkerLabeler::set_marker_noise(double noise) {
+  if (!std::isfinite(noise) || noise <= 0) {
+    throw std::invalid_argument("MarkerLabeler::set_marker_noise: the noise must be positive, not " + std::to_string(noise));
+  }
+  settings_.marker_noise = noise;
 }
 
 BodyLabels MarkerLabeler::LabelBody(int body, const Eigen::Ref<const Eigen::Matrix3Xd>& points,
@@ -412,7 +419,7 @@ bool MarkerLabeler::Refine(const Body& body, const Eigen::Ref<const Eigen::Matri
     if (!fit.ok()) return false;
   }
 
-  if (fit.rms_residual > settings_.max_rms_residual) return false;
+  if (fit.rms_residual > settings_.max_residual_sigmas * settings_.marker_noise) return false;
 
   hypothesis->point_of_marker = point_of_marker;
   hypothesis->num_matched = count;

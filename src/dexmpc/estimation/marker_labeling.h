@@ -63,8 +63,9 @@ struct LabelingSettings {
   // uncertainty of that pose). At 5 sigmas a true marker fails in about 1.5 of
   // 10^5 checks.
   double outlier_sigmas = 5.0;
-  // Largest RMS residual of an accepted hypothesis.
-  double max_rms_residual = 0.001;
+  // Largest RMS residual of an accepted hypothesis, in marker_noise (1 mm at 0.3 mm noise; a
+  // true 4-marker fit exceeds it about once in 10^7).
+  double max_residual_sigmas = 10.0 / 3.0;
   // Fewest matched markers for a body to count as found (at least 3).
   int min_markers = 3;
   // Two different hypotheses with the same number of markers are ambiguous
@@ -154,6 +155,9 @@ class MarkerLabeler {
   int num_bodies() const { return static_cast<int>(bodies_.size()); }
   const MarkerLayout& layout(int body) const { return bodies_.at(body).layout; }
   const LabelingSettings& settings() const { return settings_; }
+  // Sets settings().marker_noise (the outlier test, the residual bound and the ambiguity margin
+  // follow it). Throws std::invalid_argument unless it is positive and finite.
+  void set_marker_noise(double noise);
 
   // Labels one body in a frame whose columns are the measured points (in any
   // order, possibly with other bodies' markers and spurious points; non-finite

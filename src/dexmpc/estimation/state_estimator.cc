@@ -61,6 +61,10 @@ void CheckSettings(const StateEstimatorSettings& s) {
     fail("base_search_radius must be >= 0");
   }
   if (s.max_points < 1) fail("max_points must be positive");
+  if (!std::isfinite(s.noise_time_constant)) fail("noise_time_constant must be finite");
+  if (!std::isfinite(s.max_marker_noise) || s.max_marker_noise < s.labeling.marker_noise) {
+    fail("max_marker_noise must be at least labeling.marker_noise");
+  }
 }
 
 }  // namespace
@@ -143,6 +147,8 @@ StateEstimator::StateEstimator(const mjModel* m, const StateEstimatorSettings& s
   status_.arms.resize(arms_.size());
   status_.bases.resize(bases_.size());
   for (size_t i = 0; i < bases_.size(); ++i) status_.bases[i].has_markers = bases_[i].body_index >= 0;
+  noise_variance_ = settings_.labeling.marker_noise * settings_.labeling.marker_noise;
+  status_.marker_noise = settings_.labeling.marker_noise;
   status_.object.age = kInfinity;
   for (auto& arm : status_.arms) arm.age = kInfinity;
   for (auto& base : status_.bases) base.age = kInfinity;
@@ -250,12 +256,13 @@ InputStatus StateEstimator::AddMocapFrame(const MocapFrame& frame) {
     measurement.rotation = object_labels.fit.rotation;
     measurement.position = object_labels.fit.position;
     measurement.covariance = FitCovariance(matched_.leftCols(k), object_labels.fit.rotation,
-                                           object_filter_.reference_point(), settings_.labeling.marker_noise);
+                                           object_filter_.reference_point(), labeler_.settings().marker_noise);
     object.last_update = object_filter_.Add(measurement);
     if (object.last_update == ObjectFilter::Update::kRejected) ++object.num_rejected;
     object.initialized = object_filter_.initialized();
     if (object.last_update == ObjectFilter::Update::kStarted || object.last_update == ObjectFilter::Update::kUpdated) {
       object.last_pose_time = t;
+      LearnMarkerNoise(t, object_labels);
     }
   }
 
@@ -274,6 +281,24 @@ InputStatus StateEstimator::AddMocapFrame(const MocapFrame& frame) {
     base_status.num_moves = base.filter.num_moves();
   }
   return InputStatus::kAccepted;
+}
+
+void StateEstimator::LearnMarkerNoise(double t, const BodyLabels& object) {
+  if (settings_.noise_time_constant <= 0) return;
+  // n markers in 3D less the pose's 6: the residuals' degrees of freedom.
+  const int dof = 3 * object.num_matched - 6;
+  const double variance = object.fit.rms_residual * object.fit.rms_residual * object.num_matched / dof;
+  // the plain mean of the first fits, until it spans the time constant; then exponential. A fit
+  // after a long occlusion weighs as one a tenth of the time constant after the last.
+  const double tau = settings_.noise_time_constant;
+  const double dt = std::isnan(noise_time_) ? 0 : std::min(t - noise_time_, 0.1 * tau);
+  ++noise_fits_;
+  const double weight = std::max(-std::expm1(-dt / tau), 1.0 / noise_fits_);
+  noise_variance_ += weight * (variance - noise_variance_);
+  noise_time_ = t;
+  const double noise = std::clamp(std::sqrt(noise_variance_), settings_.labeling.marker_noise, settings_.max_marker_noise);
+  labeler_.set_marker_noise(noise);
+  status_.marker_noise = noise;
 }
 
 bool StateEstimator::Estimate(double now, PlannerState* out) {

@@ -69,8 +69,14 @@ struct StateEstimatorSettings {
   MocapTiming mocap_timing = MocapTiming::kArrivalMinusLatency;
   double assumed_latency = 0.011;    // capture to arrival (s), e.g. from CalibrateLatency
   double capture_clock_offset = 0;   // tracker clock minus controller clock (s), kCaptureTime
-  LabelingSettings labeling;         // marker labeling; labeling.marker_noise also sets the
-                                     // measurement covariance of the poses
+  LabelingSettings labeling;         // marker labeling; labeling.marker_noise (the least noise
+                                     // assumed) also sets the measurement covariance of the poses
+  // The cameras' noise is learnt from the object's fits (squared residuals over their degrees of
+  // freedom, averaged over noise_time_constant s), and the labeling's gates and the poses'
+  // covariance follow the larger of it and labeling.marker_noise, up to max_marker_noise (m).
+  // noise_time_constant <= 0: labeling.marker_noise throughout.
+  double noise_time_constant = 0.25;
+  double max_marker_noise = 0.0015;
   ObjectFilterSettings object;       // the object's Kalman filter
   BaseFilterSettings base;           // the bases' averaging and move detection
   ArmStateFilterSettings arm;        // encoder decoding and velocity filtering
@@ -132,6 +138,7 @@ struct FusionStatus {
 struct EstimatorStatus {
   double time = 0;              // of the last Estimate
   bool ready = false;           // every arm has encoders and the object has been seen
+  double marker_noise = 0;      // the noise the labeling assumes now (learnt, or the setting's)
   FusionStatus fusion;
   ObjectEstimatorStatus object;
   std::vector<BaseEstimatorStatus> bases;  // per arm
@@ -209,6 +216,8 @@ class StateEstimator {
   static Setup Inspect(const mjModel* m, const StateEstimatorSettings& settings);
   StateEstimator(const mjModel* m, const StateEstimatorSettings& settings, Setup setup);
   void IdentifyMass(double now, PlannerState* out);
+  // Averages the object fit's residuals into the noise estimate and sets the labeler's noise.
+  void LearnMarkerNoise(double t, const BodyLabels& object);
 
   const mjModel* m_;
   StateEstimatorSettings settings_;
@@ -225,6 +234,9 @@ class StateEstimator {
   std::vector<JointArray> arm_torques_;  // model convention, per arm
   std::vector<bool> has_torques_;
   double rest_height_ = NAN;  // the object's height when first estimated
+  double noise_variance_ = 0;  // learnt marker noise, squared (m^2)
+  double noise_time_ = NAN;    // of the last fit averaged in
+  int64_t noise_fits_ = 0;     // fits averaged in
 
   std::vector<int> owner_of_body_;  // the labeler's body b owns points as owner_of_body_[b]
 
