@@ -46,6 +46,19 @@ TEST(ProcessConfig, TheDefaultsAreThePapersSetOnLoopback) {
   EXPECT_THROW(CheckArms(c, 3), InputError);  // arm 3 is not the platform's
 }
 
+// The committed configs read, each for its own platform: the four-arm sets and the three-arm one.
+TEST(ProcessConfig, TheCommittedConfigsFitTheirPlatforms) {
+  const std::string configs = std::string(DEXMPC_SOURCE_DIR) + "/configs/";
+  for (const char* four : {"loopback.toml", "faulty_network.toml"}) {
+    EXPECT_NO_THROW(CheckArms(ReadProcessConfig(configs + four), 4)) << four;
+  }
+  const ProcessConfig three = ReadProcessConfig(configs + "three_arms.toml");
+  EXPECT_NO_THROW(CheckArms(three, 3));
+  EXPECT_THROW(CheckArms(three, 4), InputError);
+  EXPECT_EQ(three.DriverOf(2), 1);
+  EXPECT_NE(three.hub.port, ProcessConfig{}.hub.port);  // runs beside the default set
+}
+
 TEST(ProcessConfig, EveryKeyIsRead) {
   const ProcessConfig c = ReadProcessConfig(Write(R"(
 [network]
