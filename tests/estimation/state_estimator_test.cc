@@ -150,6 +150,15 @@ TEST(StateEstimator, ModelErrorsNameTheProblem) {
   s = {};
   s.calibration.resize(2);
   EXPECT_THROW(StateEstimator(model.m.get(), s), std::invalid_argument);  // 2 calibrations, 4 arms
+  s = {};
+  s.noise_time_constant = NAN;
+  EXPECT_THROW(StateEstimator(model.m.get(), s), std::invalid_argument);
+  s = {};
+  s.max_marker_noise = 0;
+  EXPECT_THROW(StateEstimator(model.m.get(), s), std::invalid_argument);
+  s = {};
+  s.labeling.marker_noise = 0.005;  // above max_marker_noise: the noise assumed is still this
+  EXPECT_DOUBLE_EQ(StateEstimator(model.m.get(), s).status().marker_noise, 0.005);
   StateEstimator estimator(model.m.get());
   EXPECT_THROW(estimator.AddEncoders(4, EncoderSample{}), std::out_of_range);
   EXPECT_THROW(estimator.AddArmTorques(4, 0.0, JointArray{}), std::out_of_range);
@@ -309,7 +318,7 @@ TEST(StateEstimator, LatencyCompensationMatters) {
 }
 
 // Cameras noisier (0.8 mm) than the 0.3 mm the estimator assumes: it learns their noise from the
-// object's fits within 2 s and keeps finding the object (measured: every frame, 0.74 mm RMS);
+// object's fits within 2 s and keeps finding the object (measured: every frame, 0.73 mm RMS);
 // learning nothing, its residual bound refuses a sixth of the frames and its position error
 // triples (2.1 mm RMS).
 TEST(StateEstimator, LearnsTheCamerasNoise) {

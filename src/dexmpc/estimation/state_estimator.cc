@@ -62,9 +62,7 @@ void CheckSettings(const StateEstimatorSettings& s) {
   }
   if (s.max_points < 1) fail("max_points must be positive");
   if (!std::isfinite(s.noise_time_constant)) fail("noise_time_constant must be finite");
-  if (!std::isfinite(s.max_marker_noise) || s.max_marker_noise < s.labeling.marker_noise) {
-    fail("max_marker_noise must be at least labeling.marker_noise");
-  }
+  if (!std::isfinite(s.max_marker_noise) || s.max_marker_noise <= 0) fail("max_marker_noise must be positive");
 }
 
 }  // namespace
@@ -296,7 +294,8 @@ void StateEstimator::LearnMarkerNoise(double t, const BodyLabels& object) {
   const double weight = std::max(-std::expm1(-dt / tau), 1.0 / noise_fits_);
   noise_variance_ += weight * (variance - noise_variance_);
   noise_time_ = t;
-  const double noise = std::clamp(std::sqrt(noise_variance_), settings_.labeling.marker_noise, settings_.max_marker_noise);
+  const double least = settings_.labeling.marker_noise;
+  const double noise = std::clamp(std::sqrt(noise_variance_), least, std::max(least, settings_.max_marker_noise));
   labeler_.set_marker_noise(noise);
   status_.marker_noise = noise;
 }

@@ -73,7 +73,8 @@ struct StateEstimatorSettings {
                                      // assumed) also sets the measurement covariance of the poses
   // The cameras' noise is learnt from the object's fits (squared residuals over their degrees of
   // freedom, averaged over noise_time_constant s), and the labeling's gates and the poses'
-  // covariance follow the larger of it and labeling.marker_noise, up to max_marker_noise (m).
+  // covariance follow the larger of it and labeling.marker_noise; what is learnt counts up to
+  // max_marker_noise (m).
   // noise_time_constant <= 0: labeling.marker_noise throughout.
   double noise_time_constant = 0.25;
   double max_marker_noise = 0.0015;
