@@ -14,6 +14,7 @@
 #include "dexmpc/core/model.h"
 #include "../common/platform_arms.h"
 #include "../common/input_error.h"
+#include "../common/temp_path.h"
 
 namespace dexmpc {
 namespace {
@@ -23,8 +24,7 @@ const std::string kPlanning = std::string(DEXMPC_SOURCE_DIR) + "/models/phantom/
 class CalibrationFile : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = std::filesystem::temp_directory_path() /
-           ("dexmpc_calibration_file_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    dir_ = testing::TestTempPath("calibration_file");
     std::filesystem::create_directories(dir_);
   }
   void TearDown() override { std::filesystem::remove_all(dir_); }

@@ -6,6 +6,7 @@
 
 #include "dexmpc/core/contact_force.h"
 #include "dexmpc/core/model.h"
+#include "../common/temp_path.h"
 
 namespace dexmpc {
 namespace {
@@ -28,7 +29,7 @@ constexpr char kModel[] = R"(
 </mujoco>)";
 
 ModelPtr LoadTestModel() {
-  const auto path = std::filesystem::temp_directory_path() / "dexmpc_contact_force_test.xml";
+  const auto path = testing::TestTempPath("contact_force", ".xml");
   std::ofstream(path) << kModel;
   return LoadModel(path.string());
 }

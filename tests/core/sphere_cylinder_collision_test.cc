@@ -8,6 +8,7 @@
 
 #include "dexmpc/core/model.h"
 #include "dexmpc/core/sphere_cylinder_collision.h"
+#include "../common/temp_path.h"
 
 namespace dexmpc {
 namespace {
@@ -38,7 +39,7 @@ constexpr double kHalfHeight = 0.005;
 class SphereCylinderCollisionTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    const auto path = std::filesystem::temp_directory_path() / "dexmpc_sphere_cylinder_test.xml";
+    const auto path = testing::TestTempPath("sphere_cylinder", ".xml");
     std::ofstream(path) << kModel;
     m_ = LoadModel(path.string());
     d_ = MakeData(m_.get());

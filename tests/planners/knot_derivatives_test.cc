@@ -9,6 +9,7 @@
 #include "dexmpc/planners/ilqg/knot_derivatives.h"
 #include "dexmpc/planners/state_recording.h"
 #include "dexmpc/task/task.h"
+#include "../common/temp_path.h"
 
 namespace dexmpc {
 namespace {
@@ -17,7 +18,7 @@ namespace {
 // and the actuator force (depends on the control only; in actuator units: the gear acts on the
 // joint, not on the force).
 std::string WriteModel() {
-  const auto path = std::filesystem::temp_directory_path() / "dexmpc_knot_derivatives.xml";
+  const auto path = testing::TestTempPath("knot_derivatives", ".xml");
   std::ofstream(path) << R"(<mujoco><option timestep="0.01"/>
   <worldbody><body><joint name="j" type="slide" damping="0.5"/><geom size="0.1" mass="2"/></body></worldbody>
   <actuator><motor name="m" joint="j" gear="3"/></actuator>

@@ -9,13 +9,14 @@
 #include "dexmpc/planners/ilqg/rollout.h"
 #include "dexmpc/planners/policy.h"
 #include "dexmpc/task/cost.h"
+#include "../common/temp_path.h"
 
 namespace dexmpc {
 namespace {
 
 // A 0.5 kg box resting on the floor.
 ModelPtr LoadBoxOnTheFloor() {
-  const auto path = std::filesystem::temp_directory_path() / "dexmpc_policy_contact_force_test.xml";
+  const auto path = testing::TestTempPath("policy_contact_force", ".xml");
   std::ofstream(path) << R"(<mujoco><option timestep="0.002"/><worldbody>
     <geom type="plane" size="1 1 0.1"/>
     <body pos="0 0 0.05"><freejoint/><geom type="box" size="0.05 0.05 0.05" mass="0.5"/></body>

@@ -8,6 +8,7 @@
 
 #include "dexmpc/core/error.h"
 #include "dexmpc/core/model.h"
+#include "../common/temp_path.h"
 
 namespace dexmpc {
 namespace {
@@ -37,9 +38,7 @@ class ArmRegistryTest : public ::testing::Test {
  protected:
   // Loads xml (written to a file of the test's own) and returns FindArms' error, or "".
   std::string ErrorOf(const std::string& xml) {
-    // a file per test: ctest runs the tests of this file in parallel processes
-    const std::string name = ::testing::UnitTest::GetInstance()->current_test_info()->name();
-    const std::string path = (std::filesystem::temp_directory_path() / ("dexmpc_arm_registry_" + name + ".xml")).string();
+    const std::string path = testing::TestTempPath("arm_registry", ".xml").string();
     std::ofstream(path) << xml;
     model_ = LoadModel(path);
     try {

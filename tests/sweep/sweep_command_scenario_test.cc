@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 
 #include "dexmpc/sweep/sweep_jobs.h"
+#include "../common/temp_path.h"
 
 namespace dexmpc {
 namespace {
@@ -39,8 +40,7 @@ int Shell(const std::string& command) { return std::system(command.c_str()); }
 class SweepCommandTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    root_ = fs::temp_directory_path() /
-           (std::string("dexmpc_sweep_command_test_") + ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    root_ = testing::TestTempPath("sweep_command");
     fs::remove_all(root_);
     fs::create_directories(root_);
     spec_ = (root_ / "small.toml").string();

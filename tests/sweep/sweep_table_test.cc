@@ -10,6 +10,7 @@
 
 #include "dexmpc/core/error.h"
 #include "dexmpc/sweep/sweep_jobs.h"
+#include "../common/temp_path.h"
 
 namespace dexmpc {
 namespace {
@@ -21,8 +22,7 @@ using ::testing::HasSubstr;
 class SweepTableTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           (std::string("dexmpc_sweep_table_test_") + ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    dir_ = testing::TestTempPath("sweep_table");
     fs::remove_all(dir_);
     fs::create_directories(dir_);
     std::ofstream(dir_ / "draws.csv") << "run,seed,object_mass_kg\n0,10,0.1\n1,11,0.2\n2,12,0.3\n3,13,0.4\n4,14,0.25\n5,15,0.35\n";

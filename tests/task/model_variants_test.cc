@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include "dexmpc/core/model.h"
+#include "../common/temp_path.h"
 
 namespace dexmpc {
 namespace {
@@ -65,7 +66,7 @@ TEST(ModelVariants, PlanningLinksWeighOneKilogramAndTheWorldsAreLight) {
 }
 
 TEST(ModelVariants, CommittedModelsMatchTheGenerator) {
-  const auto out = std::filesystem::temp_directory_path() / "dexmpc_generated_models";
+  const auto out = testing::TestTempPath("generated_models");
   std::filesystem::remove_all(out);
   const std::string command = "python3 " + std::string(DEXMPC_SOURCE_DIR) +
                               "/tools/models/generate_phantom.py " + out.string();

@@ -7,13 +7,14 @@
 
 #include "dexmpc/core/error.h"
 #include "dexmpc/task/task.h"
+#include "../common/temp_path.h"
 
 namespace dexmpc {
 namespace {
 
 // A small valid task with one sensor, in which `cost` replaces the cost terms.
 std::string WriteTask(const std::string& name, const std::string& cost, const std::string& extra = "") {
-  const auto dir = std::filesystem::temp_directory_path() / "dexmpc_task_errors";
+  const auto dir = testing::TestTempPath("task_errors");
   std::filesystem::create_directories(dir);
   const std::string path = (dir / (name + ".xml")).string();
   std::ofstream(path) << R"(<mujoco>
@@ -91,7 +92,7 @@ TEST(TaskErrors, NoCostTerm) {
 }
 
 TEST(TaskErrors, ModelThatDoesNotParse) {
-  const auto path = std::filesystem::temp_directory_path() / "dexmpc_task_errors" / "broken.xml";
+  const auto path = testing::TestTempPath("task_errors") / "broken.xml";
   std::filesystem::create_directories(path.parent_path());
   std::ofstream(path) << "<mujoco><worldbody><body></mujoco>";
   const InputError e = LoadError(path.string());
