@@ -73,6 +73,17 @@ void Simulate(const Model& model, StateEstimator* estimator, SyntheticMocap* moc
   }
 }
 
+// Simulate with an estimator of `settings` on cameras of `cameras`; evaluate(t, truth at t,
+// estimate, estimator).
+template <typename Evaluate>
+void SimulateWith(const Model& model, const Script& script, const SyntheticMocapSettings& cameras,
+                  const StateEstimatorSettings& settings, double duration, Evaluate evaluate) {
+  SyntheticMocap mocap(model.m.get(), cameras);
+  StateEstimator estimator(model.m.get(), settings);
+  Simulate(model, &estimator, &mocap, script, duration,
+           [&](double t, const Truth& truth, const PlannerState& s) { evaluate(t, truth, s, estimator); });
+}
+
 // Root mean square and largest error of the object and arms over a run.
 struct Errors {
   double position2 = 0, angle2 = 0, velocity2 = 0;
@@ -301,14 +312,13 @@ TEST(StateEstimator, LatencyCompensationMatters) {
     SyntheticMocapSettings clean;  // no noise: the lag alone
     clean.noise = 0;
     clean.occlusion_probability = 0;
-    SyntheticMocap mocap(model.m.get(), clean);
     StateEstimatorSettings settings;
     settings.assumed_latency = assumed_latency;
-    StateEstimator estimator(model.m.get(), settings);
     Errors circle;
-    Simulate(model, &estimator, &mocap, script, 5.0, [&](double t, const Truth& truth, const PlannerState& s) {
-      if (t >= 2.0) Accumulate(model, script, t, truth, s, &circle);
-    });
+    SimulateWith(model, script, clean, settings, 5.0,
+                 [&](double t, const Truth& truth, const PlannerState& s, const StateEstimator&) {
+                   if (t >= 2.0) Accumulate(model, script, t, truth, s, &circle);
+                 });
     return circle.position_rms();
   };
   const double compensated = run(0.011), uncompensated = run(0.0);
@@ -331,19 +341,18 @@ TEST(StateEstimator, LearnsTheCamerasNoise) {
   const auto run = [&](double noise_time_constant) {
     SyntheticMocapSettings noisy;
     noisy.noise = 0.0008;
-    SyntheticMocap mocap(model.m.get(), noisy);
     StateEstimatorSettings settings;
     settings.noise_time_constant = noise_time_constant;
-    StateEstimator estimator(model.m.get(), settings);
     Run r;
-    Simulate(model, &estimator, &mocap, script, 6.0, [&](double t, const Truth& truth, const PlannerState& s) {
-      if (std::abs(t - 2.0) < 1e-9) r.noise_at_2s = estimator.status().marker_noise;
-      if (t < 2.0) return;
-      r.found += estimator.status().object.found_in_last_frame;
-      ++r.frames;
-      Accumulate(model, script, t, truth, s, &r.errors);
-    });
-    std::printf("time constant %.1f s: noise at 2 s %.3f mm, object found in %.1f%% of frames after, %.3f mm RMS\n",
+    SimulateWith(model, script, noisy, settings, 6.0,
+                 [&](double t, const Truth& truth, const PlannerState& s, const StateEstimator& estimator) {
+                   if (std::abs(t - 2.0) < 1e-9) r.noise_at_2s = estimator.status().marker_noise;
+                   if (t < 2.0) return;
+                   r.found += estimator.status().object.found_in_last_frame;
+                   ++r.frames;
+                   Accumulate(model, script, t, truth, s, &r.errors);
+                 });
+    std::printf("time constant %.2f s: noise at 2 s %.3f mm, object found in %.1f%% of frames after, %.3f mm RMS\n",
                 noise_time_constant, 1e3 * r.noise_at_2s, 100 * r.found / r.frames, 1e3 * r.errors.position_rms());
     return r;
   };

@@ -110,5 +110,4 @@ inline OrangeStats CountOrange(const unsigned char* rgb, int width, int height) 
   return s;
 }
 
-
 }  // namespace dexmpc::render_test

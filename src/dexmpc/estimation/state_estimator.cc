@@ -289,7 +289,7 @@ void StateEstimator::LearnMarkerNoise(double t, const BodyLabels& object) {
   // the plain mean of the first fits, until it spans the time constant; then exponential. A fit
   // after a long occlusion weighs as one a tenth of the time constant after the last.
   const double tau = settings_.noise_time_constant;
-  const double dt = std::isnan(noise_time_) ? 0 : std::min(t - noise_time_, 0.1 * tau);
+  const double dt = noise_fits_ == 0 ? 0 : std::min(t - noise_time_, 0.1 * tau);
   ++noise_fits_;
   const double weight = std::max(-std::expm1(-dt / tau), 1.0 / noise_fits_);
   noise_variance_ += weight * (variance - noise_variance_);

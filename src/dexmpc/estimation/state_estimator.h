@@ -236,7 +236,7 @@ class StateEstimator {
   std::vector<bool> has_torques_;
   double rest_height_ = NAN;  // the object's height when first estimated
   double noise_variance_ = 0;  // learnt marker noise, squared (m^2)
-  double noise_time_ = NAN;    // of the last fit averaged in
+  double noise_time_ = 0;      // of the last fit averaged in
   int64_t noise_fits_ = 0;     // fits averaged in
 
   std::vector<int> owner_of_body_;  // the labeler's body b owns points as owner_of_body_[b]

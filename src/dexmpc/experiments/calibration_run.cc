@@ -1,6 +1,5 @@
 #include "dexmpc/experiments/calibration_run.h"
 
-#include "dexmpc/core/error.h"
 #include "dexmpc/robot/pd_controller.h"
 #include "dexmpc/world/simulated_world.h"
 
@@ -10,11 +9,7 @@ CalibrationRun RecordCalibrationRun(const Task& task, const std::string& world_p
   SimulatedWorld world(world_path, s.world);
   SimulatedPhantom phantom(&world, s.phantom);
   SimulatedMocapSettings mocap_settings = s.mocap;
-  for (int i = 0; i < world.num_arms(); ++i) {
-    const int marker = world.arm(i).tip_marker;
-    if (marker < 0) throw InputError(world_path, world.arm(i).name, "has no tip marker: calibration needs it");
-    mocap_settings.extra_sites.push_back(mj_id2name(world.model(), mjOBJ_SITE, marker));
-  }
+  for (int i = 0; i < world.num_arms(); ++i) mocap_settings.extra_sites.push_back(world.TipMarkerName(i, "calibration"));
   SimulatedMocap mocap(world.model(), world.data(), mocap_settings);
   for (const CalibrationRunSettings::Occlusion& o : s.occlusions) mocap.Occlude(o.start, o.end, o.prefix);
   // the object, if any, far from every arm

@@ -16,12 +16,9 @@ namespace {
 
 // The mocap settings, with the first arm's fingertip marker visible when a latency log is
 // recorded.
-SimulatedMocapSettings MocapSettings(const RobotPlantSettings& s, const SimulatedWorld& world, const std::string& world_path) {
+SimulatedMocapSettings MocapSettings(const RobotPlantSettings& s, const SimulatedWorld& world) {
   SimulatedMocapSettings mocap = s.mocap;
-  if (s.latency_log.empty()) return mocap;
-  const int marker = world.arm(0).tip_marker;
-  if (marker < 0) throw InputError(world_path, world.arm(0).name, "has no tip marker: a latency log needs it");
-  mocap.extra_sites.push_back(mj_id2name(world.model(), mjOBJ_SITE, marker));
+  if (!s.latency_log.empty()) mocap.extra_sites.push_back(world.TipMarkerName(0, "a latency log"));
   return mocap;
 }
 
@@ -73,7 +70,7 @@ RobotPlant::RobotPlant(const Task& task, const std::string& world_path, const Ro
       arms_(PlanningArms(task, world_, world_path)),
       controller_(MakeController(arms_, settings)),
       settings_(settings),
-      mocap_(world_.model(), world_.data(), MocapSettings(settings, world_, world_path)),
+      mocap_(world_.model(), world_.data(), MocapSettings(settings, world_)),
       estimator_(task.model.get(), PlantEstimatorSettings(settings)),
       access_(&world_) {
   const mjModel* m = planning_;

@@ -80,6 +80,12 @@ void SimulatedWorld::StandStill() {
   mju_zero(d_->qvel, m_->nv);
 }
 
+std::string SimulatedWorld::TipMarkerName(int i, const std::string& needed_for) const {
+  const WorldArm& a = arm(i);
+  if (a.tip_marker < 0) throw InputError(path_, a.name, "has no tip marker: " + needed_for + " needs it");
+  return mj_id2name(m_.get(), mjOBJ_SITE, a.tip_marker);
+}
+
 JointArray SimulatedWorld::ArmPositions(int i) const {
   const WorldArm& a = arms_.at(i);
   return {d_->qpos[a.qpos_adr[0]], d_->qpos[a.qpos_adr[1]], d_->qpos[a.qpos_adr[2]]};

@@ -59,6 +59,9 @@ class SimulatedWorld {
 
   int num_arms() const { return static_cast<int>(arms_.size()); }
   const WorldArm& arm(int i) const { return arms_.at(i); }
+  // The site name of arm i's fingertip marker, for the cameras to see it. Throws InputError
+  // naming this world's file and the arm when it has none (`needed_for` says what wants it).
+  std::string TipMarkerName(int i, const std::string& needed_for) const;
 
   // An arm's true joint positions and velocities, model convention.
   JointArray ArmPositions(int arm) const;
