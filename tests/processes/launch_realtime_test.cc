@@ -45,11 +45,14 @@ TEST(Launch, LiftDropHoldsOverABadNetwork) {
   const nlohmann::json& hub = s["processes"]["hub"];
   EXPECT_GT(hub["link"]["injected"]["lost"].get<uint64_t>(), 1000u);
   EXPECT_GT(s["processes"]["control"]["plans_sent"].get<uint64_t>(), 100u);
-  // A stale period is 20 ms without a state from the hub (1 kHz). The injected loss alone makes
-  // one about once in 1e20 periods; what makes the rare one is the host (a shared 2-core CI
-  // machine that stalls a process for 20 ms), and the drivers bridge it on the last plan. Many
-  // would mean the control process does not keep up with the hub.
-  EXPECT_LE(s["processes"]["control"]["stale_periods"].get<uint64_t>(), 3u) << s["processes"]["control"].dump(2);
+  // A stale period starts when the control process has had no state from the hub for 20 ms (the
+  // config's state_timeout). The injected loss alone makes one about once in 1e20 windows; what
+  // makes them is the host, a shared 2-core machine that stalls one of six processes for 20-40 ms
+  // (CI saw up to 9 in the run's 600 windows), and the drivers bridge each on the last plan. A
+  // control process that does not keep up with the hub goes stale in most windows: at most 5 %.
+  const nlohmann::json& control = s["processes"]["control"];
+  const uint64_t windows = control["loop"]["ticks"].get<uint64_t>() / 20;
+  EXPECT_LE(control["stale_periods"].get<uint64_t>(), windows / 20) << control.dump(2);
 }
 
 TEST(Launch, AKilledControllerIsDampedAndARestartedOneLiftsAgain) {
