@@ -1,6 +1,10 @@
-// dexmpc experiment NAME: one of the paper's experiments, with its log, summary and plots.
+// dexmpc experiment NAME|FILE: a built-in experiment or an experiment file, with its log, summary and
+// plots.
+#include <cmath>
 #include <cstdio>
 #include <memory>
+#include <string>
+#include <vector>
 
 #include "apps/dexmpc/commands.h"
 #include "apps/dexmpc/loop_options.h"
@@ -12,17 +16,43 @@
 namespace dexmpc {
 namespace {
 
-void AddPushOptions(CLI::App* cmd, PushSettings* p) {
-  cmd->add_option("--object-push-force", p->object_force, "push: force on the object (N)")->check(CLI::NonNegativeNumber);
-  cmd->add_option("--object-push-azimuth", p->object_azimuth_deg, "push: its direction, degrees from +x towards +y");
-  cmd->add_option("--object-push-elevation", p->object_elevation_deg, "push: its direction, degrees above horizontal");
-  cmd->add_option("--object-push-time", p->object_time, "push: when it starts (s)");
-  cmd->add_option("--arm-push-force", p->arm_force, "push: force on the arm's shin (N)")->check(CLI::NonNegativeNumber);
-  cmd->add_option("--arm-push-azimuth", p->arm_azimuth_deg, "push: its direction, degrees from +x towards +y");
-  cmd->add_option("--arm-push-elevation", p->arm_elevation_deg, "push: its direction, degrees above horizontal (-90: down)");
-  cmd->add_option("--arm-push-time", p->arm_time, "push: when it starts (s)");
-  cmd->add_option("--arm-push-arm", p->arm, "push: which arm")->check(CLI::NonNegativeNumber);
-  cmd->add_option("--push-length", p->length, "push: how long each push lasts (s)")->check(CLI::PositiveNumber);
+// Sets `key` of the experiment's event `event` (experiment_file.h's EventSetting).
+void AddEventOption(CLI::App* cmd, const char* flag, const char* event, const char* key, const char* help,
+                    ScenarioSettings* s) {
+  cmd->add_option_function<double>(flag, [=](double v) { s->events.push_back({event, key, v}); }, help);
+}
+
+// The push experiment's pushes (its events object-push and arm-push), as sweeps draw them.
+void AddPushOptions(CLI::App* cmd, ScenarioSettings* s) {
+  AddEventOption(cmd, "--object-push-force", "object-push", "force", "push: force on the object (N)", s);
+  AddEventOption(cmd, "--object-push-azimuth", "object-push", "azimuth_deg", "push: its direction, degrees from +x towards +y", s);
+  AddEventOption(cmd, "--object-push-elevation", "object-push", "elevation_deg", "push: its direction, degrees above horizontal", s);
+  AddEventOption(cmd, "--object-push-time", "object-push", "at", "push: when it starts (s)", s);
+  AddEventOption(cmd, "--arm-push-force", "arm-push", "force", "push: force on the arm's shin (N)", s);
+  AddEventOption(cmd, "--arm-push-azimuth", "arm-push", "azimuth_deg", "push: its direction, degrees from +x towards +y", s);
+  AddEventOption(cmd, "--arm-push-elevation", "arm-push", "elevation_deg", "push: its direction, degrees above horizontal (-90: down)", s);
+  AddEventOption(cmd, "--arm-push-time", "arm-push", "at", "push: when it starts (s)", s);
+  AddEventOption(cmd, "--arm-push-arm", "arm-push", "arm", "push: which arm", s);
+  cmd->add_option_function<double>("--push-length", [s](double v) {
+    s->events.push_back({"object-push", "length", v});
+    s->events.push_back({"arm-push", "length", v});
+  }, "push: how long each push lasts (s)");
+}
+
+// --set ID.KEY=VALUE: any event's number.
+EventSetting ParseEventSetting(const std::string& text) {
+  const size_t dot = text.find('.'), eq = text.find('=');
+  double value = 0;
+  size_t used = 0;
+  try {
+    if (dot != std::string::npos && eq != std::string::npos && dot < eq) value = std::stod(text.substr(eq + 1), &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (dot == 0 || eq == std::string::npos || dot > eq || eq == dot + 1 || used == 0 || eq + 1 + used != text.size()) {
+    throw CLI::ValidationError("--set", "'" + text + "' is not EVENT.KEY=NUMBER (e.g. object-push.force=1.5)");
+  }
+  return {text.substr(0, dot), text.substr(dot + 1, eq - dot - 1), value};
 }
 
 }  // namespace
@@ -30,7 +60,7 @@ void AddPushOptions(CLI::App* cmd, PushSettings* p) {
 void AddExperimentCommand(CLI::App& app) {
   struct Options {
     std::string name;
-    std::string task = std::string(DEXMPC_SOURCE_DIR) + "/models/phantom_lift/task.xml";
+    std::string task;
     std::string log;
     LoopOptions loop;
     PlantOptions plant;
@@ -38,18 +68,29 @@ void AddExperimentCommand(CLI::App& app) {
     bool no_report = false;
   };
   auto o = std::make_shared<Options>();
-  auto* cmd = app.add_subcommand("experiment", "Run an experiment: lift-drop, track, move-bases, push");
-  cmd->add_option("name", o->name, "experiment")->required()->check(CLI::IsMember(ScenarioNames()));
-  cmd->add_option("--task", o->task, "task file");
+  auto* cmd = app.add_subcommand("experiment", "Run an experiment: lift-drop, track, move-bases, push, or an experiment file");
+  cmd->add_option("experiment", o->name, "a built-in experiment's name or an experiment file (docs/experiment-format.md)")
+      ->required();
+  cmd->add_option("--task", o->task, "task file (default: the experiment's, else models/phantom_lift/task.xml)");
   cmd->add_option("--log", o->log, "log directory (default out/NAME)");
   cmd->add_flag("--no-report", o->no_report, "skip the plots");
   AddLoopOptions(cmd, &o->loop);
   AddPlantOptions(cmd, &o->plant);
-  AddPushOptions(cmd, &o->scenario.push);
-  cmd->callback([o] {
-    const std::string log = o->log.empty() ? "out/" + o->name : o->log;
-    const Task task = LoadCalibratedTask(o->task, o->plant);
+  AddPushOptions(cmd, &o->scenario);
+  cmd->add_option_function<std::vector<std::string>>("--set", [o](const std::vector<std::string>& all) {
+    for (const std::string& text : all) o->scenario.events.push_back(ParseEventSetting(text));
+  }, "set a number of an event of the experiment: EVENT.KEY=VALUE (the event's id and its key), repeatable");
+  cmd->callback([o, cmd] {
     std::unique_ptr<Scenario> scenario = MakeScenario(o->name, o->scenario);
+    // the experiment's own task, world, mode and latency, where the command line gives none
+    const ExperimentSetup setup = scenario->setup();
+    std::string task_path = o->task;
+    if (task_path.empty()) task_path = setup.task.empty() ? std::string(DEXMPC_SOURCE_DIR) + "/models/phantom_lift/task.xml" : setup.task;
+    if (o->plant.world.empty()) o->plant.world = setup.world;
+    if (cmd->count("--mode") == 0 && !setup.mode.empty()) o->loop.mode = setup.mode;
+    if (cmd->count("--latency") == 0 && std::isfinite(setup.planner_latency)) o->loop.latency = setup.planner_latency;
+    const std::string log = o->log.empty() ? "out/" + scenario->name() : o->log;
+    const Task task = LoadCalibratedTask(task_path, o->plant);
     LoopAgent agent = MakeLoopAgent(task, o->loop);
     std::unique_ptr<Plant> plant = MakePlant(task, o->plant);
     ClosedLoopSettings settings;
@@ -68,7 +109,7 @@ void AddExperimentCommand(CLI::App& app) {
     if (video) video->Close();
     std::printf("%s\n", result.text().c_str());
     PrintRealTimeReport(loop);
-    std::printf("%s: %s; log in %s\n", o->name.c_str(), result.passed ? "targets met" : "targets NOT met", log.c_str());
+    std::printf("%s: %s; log in %s\n", scenario->name().c_str(), result.passed ? "targets met" : "targets NOT met", log.c_str());
     if (!o->no_report && RunReport(log) != 0) throw std::runtime_error("the report failed for " + log);
   });
 }

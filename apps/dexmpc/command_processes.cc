@@ -196,8 +196,7 @@ void AddControlProcess(CLI::App& app) {
   cmd->add_option("task", o->process.task, "task file (or --task)");
   cmd->add_option("--experiment", o->experiment,
                   "run this experiment's script and figures (default: none: the task alone for --duration, 60 s "
-                  "unless given)")
-      ->check(CLI::IsMember(ScenarioNames()));
+                  "unless given): a built-in name or an experiment file");
   cmd->add_option("--log", o->log, "log directory (default: none)");
   cmd->add_option("--started-file", o->started_file, "write the host clock's time of the run's start here");
   cmd->add_flag("!--no-world-access", o->world_access,
@@ -281,7 +280,8 @@ void AddLaunch(CLI::App& app) {
   auto o = std::make_shared<Options>();
   o->loop.threads = 1;
   auto* cmd = app.add_subcommand("launch", "Run an experiment on the distributed system: every process on this host");
-  cmd->add_option("experiment", o->experiment, "experiment")->required()->check(CLI::IsMember(ScenarioNames()));
+  cmd->add_option("experiment", o->experiment, "a built-in experiment (lift-drop, track, move-bases, push) or an experiment file")
+      ->required();
   cmd->add_option("--log", o->log, "log directory (default out/launch-EXPERIMENT)");
   cmd->add_option("--threads", o->loop.threads, "the control process's planner threads")->check(CLI::PositiveNumber);
   cmd->add_option("--iterations", o->loop.iterations, "iLQG iterations per update (default: the task's)")

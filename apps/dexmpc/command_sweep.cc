@@ -72,9 +72,10 @@ void AddSweepCommand(CLI::App& app) {
     }
     if (o->spec.empty()) throw CLI::RequiredError("spec (or --gather DIR)");
     const SweepSpec spec = ReadSweepSpec(o->spec);
-    const std::vector<std::string> names = ScenarioNames();
-    if (std::find(names.begin(), names.end(), spec.experiment) == names.end()) {
-      throw InputError(o->spec, "experiment", "unknown experiment '" + spec.experiment + "'");
+    try {
+      MakeScenario(spec.experiment);  // a built-in name or an experiment file that loads
+    } catch (const InputError& e) {
+      throw InputError(o->spec, "experiment", e.what());
     }
     const std::string out = o->out.empty() ? "out/sweep-" + std::filesystem::path(o->spec).stem().string() : o->out;
     WriteSweepJobs(spec, ThisProgram(), std::filesystem::absolute(out).string());

@@ -30,7 +30,7 @@ void ExpectEstimateWithinAMillimetre(const ScenarioResult& r) {
 }
 
 // The control figures of each experiment (issue 4), on either state: their targets are the
-// scenario's own (scenario.cc), judged once, in `passed`.
+// experiment's own (its file, models/phantom_lift/experiments/), judged once, in `passed`.
 void ExpectTargetsMet(const ScenarioResult& r) { EXPECT_TRUE(r.passed) << r.text(); }
 
 // Issue 4's loop: the arms from the encoders, the object's and bases' true poses.

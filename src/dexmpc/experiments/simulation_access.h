@@ -9,6 +9,8 @@
 
 #include <mujoco/mujoco.h>
 
+#include "dexmpc/world/world_variation.h"
+
 namespace dexmpc {
 
 // The world's true state of the things a log records.
@@ -32,6 +34,9 @@ class SimulationAccess {
   // Applies a constant external force (N, world frame, at the body's centre of mass) to a body of
   // the world until changed; zero clears it.
   virtual void ApplyForce(int body, const double force[3]) = 0;
+  // Changes the world's held object or fingertip friction from now on (a scripted test of margin;
+  // the planning model keeps its own). Throws InputError when this world cannot.
+  virtual void VaryWorld(const WorldVariation& variation) = 0;
   // The world model and its state, for scripts, videos and viewers.
   virtual const mjModel* world_model() const = 0;
   virtual const mjData* world_data() const = 0;

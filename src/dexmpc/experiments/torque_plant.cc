@@ -35,7 +35,8 @@ WorldTruth ReadTruth(const mjData* d, int object_body, const std::vector<int>& t
   return truth;
 }
 
-TorquePlant::TorquePlant(const Task& task) : m_(CopyModel(task.model.get())), d_(MakeData(m_.get())) {
+TorquePlant::TorquePlant(const Task& task)
+    : m_(CopyModel(task.model.get())), d_(MakeData(m_.get())), path_(task.path) {
   state_.assign(StateDim(m_.get()), 0.0);
   task.InitialState(state_.data());
   const int key = task.keyframe.empty() ? (m_->nkey ? 0 : -1) : mj_name2id(m_.get(), mjOBJ_KEY, task.keyframe.c_str());
@@ -87,5 +88,7 @@ void TorquePlant::ApplyForce(int body, const double force[3]) {
   if (body < 0 || body >= m_->nbody) return;
   mju_copy3(d_->xfrc_applied + 6 * body, force);
 }
+
+void TorquePlant::VaryWorld(const WorldVariation& variation) { ApplyWorldVariation(m_.get(), path_, variation); }
 
 }  // namespace dexmpc

@@ -2,6 +2,7 @@
 // the plan's controls (with its feedback) are applied as they are.
 #pragma once
 
+#include <string>
 #include <vector>
 
 #include "dexmpc/core/model.h"
@@ -27,6 +28,8 @@ class TorquePlant : public Plant, public SimulationAccess {
   WorldTruth Truth() const override;
   void MoveBase(int arm, const double pos[3], const double quat[4]) override;
   void ApplyForce(int body, const double force[3]) override;
+  // On this plant's copy of the planning model (the planner's own copies keep theirs).
+  void VaryWorld(const WorldVariation& variation) override;
   const mjModel* world_model() const override { return m_.get(); }
   const mjData* world_data() const override { return d_.get(); }
   mjData* mutable_world_data() override { return d_.get(); }
@@ -37,6 +40,7 @@ class TorquePlant : public Plant, public SimulationAccess {
  private:
   ModelPtr m_;
   DataPtr d_;
+  std::string path_;  // the task's, for errors
   std::vector<double> state_, work_;
   int object_body_ = -1;
   int target_mocap_ = -1;

@@ -19,6 +19,7 @@ class SimulatedWorldAccess : public SimulationAccess {
   void MoveBase(int arm, const double pos[3], const double quat[4]) override;
   // A push lasting until changed: the scripts end it with a zero force.
   void ApplyForce(int body, const double force[3]) override;
+  void VaryWorld(const WorldVariation& variation) override { world_->Vary(variation); }
   const mjModel* world_model() const override { return world_->model(); }
   const mjData* world_data() const override { return world_->data(); }
   mjData* mutable_world_data() override { return world_->mutable_data(); }

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "dexmpc/core/error.h"
+
 namespace dexmpc {
 
 RemoteWorld::RemoteWorld(const RemoteWorldSettings& s, net::DatagramSink* sink)
@@ -53,6 +55,10 @@ void RemoteWorld::SetTarget(const double pos[3]) {
 void RemoteWorld::MoveBase(int arm, const double pos[3], const double quat[4]) {
   const double pose[7] = {pos[0], pos[1], pos[2], quat[0], quat[1], quat[2], quat[3]};
   Send(net::WorldCommandCode::kMoveBase, arm, pose);
+}
+
+void RemoteWorld::VaryWorld(const WorldVariation&) {
+  throw InputError("", "change-object", "the world runs in its own process: it cannot be changed mid-run over the network");
 }
 
 void RemoteWorld::ApplyForce(int body, const double force[3]) {

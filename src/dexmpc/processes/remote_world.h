@@ -44,6 +44,8 @@ class RemoteWorld : public SimulationAccess {
   WorldTruth Truth() const override { return access_.Truth(); }
   void MoveBase(int arm, const double pos[3], const double quat[4]) override;
   void ApplyForce(int body, const double force[3]) override;
+  // Throws InputError: the world process takes its variation when it starts, none over the network.
+  void VaryWorld(const WorldVariation& variation) override;
   const mjModel* world_model() const override { return mirror_.model(); }
   const mjData* world_data() const override { return mirror_.data(); }
   // The mirror's state: changing it changes nothing in the world.

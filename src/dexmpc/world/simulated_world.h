@@ -38,6 +38,10 @@ class SimulatedWorld {
   // elements, or the variation does not apply.
   explicit SimulatedWorld(const std::string& model_path, const WorldVariation& variation = {});
 
+  // Applies `variation` to this world's model from now on (world_variation.h), the state kept: a
+  // scripted change of the held object mid-run. Throws InputError as the constructor does.
+  void Vary(const WorldVariation& variation) { ApplyWorldVariation(m_.get(), path_, variation); }
+
   // Back to the initial state (time 0); keeps moved bases; ends pushes.
   void Reset();
 

@@ -1,0 +1,157 @@
+#include "dexmpc/experiments/experiment_timeline.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "dexmpc/core/error.h"
+#include "dexmpc/core/time_slack.h"
+#include "dexmpc/robot/arm_registry.h"
+
+namespace dexmpc {
+namespace {
+
+template <class... F>
+struct Overloaded : F... {
+  using F::operator()...;
+};
+template <class... F>
+Overloaded(F...) -> Overloaded<F...>;
+
+const char* KindOf(const EventAction& a) {
+  static const char* kKinds[] = {"target", "ramp", "circle", "lissajous", "move-base", "push", "change-object"};
+  return kKinds[a.index()];
+}
+
+}  // namespace
+
+ExperimentTimeline::ExperimentTimeline(const ExperimentSpec& spec) : spec_(spec), playing_(spec.events.size()) {}
+
+void ExperimentTimeline::Resolve(ClosedLoop& loop) {
+  mju_copy3(origin_, loop.target());
+  resolved_ = true;
+  std::vector<ModelArm> arms;
+  for (size_t i = 0; i < spec_.events.size(); ++i) {
+    const ExperimentEvent& e = spec_.events[i];
+    const bool on_world = std::holds_alternative<BaseMove>(e.action) || std::holds_alternative<Push>(e.action) ||
+                          std::holds_alternative<ObjectChange>(e.action);
+    if (!on_world) continue;
+    const std::string who = e.element + " (" + KindOf(e.action) + ")";
+    const mjModel* m = loop.simulation(who.c_str()).world_model();
+    if (arms.empty()) arms = FindArms(m, "the world model");
+    const auto arm = [&](int index) -> const ModelArm& {
+      if (index >= static_cast<int>(arms.size())) {
+        throw InputError(spec_.path, e.element + ".arm",
+                         "arm " + std::to_string(index) + ", and the world has " + std::to_string(arms.size()) + " arms");
+      }
+      return arms[index];
+    };
+    Playing& p = playing_[i];
+    if (const auto* move = std::get_if<BaseMove>(&e.action)) {
+      const int body = arm(move->arm).base_body;
+      mju_copy3(p.base_pos, m->body_pos + 3 * body);
+      mju_copy4(p.base_quat, m->body_quat + 4 * body);
+    } else if (const auto* push = std::get_if<Push>(&e.action)) {
+      if (push->arm >= 0) {
+        p.body = arm(push->arm).shin_body;
+      } else {
+        p.body = mj_name2id(m, mjOBJ_BODY, push->body.c_str());
+        if (p.body < 0) throw InputError(spec_.path, e.element + ".body", "the world model has no body '" + push->body + "'");
+      }
+    }
+  }
+}
+
+void ExperimentTimeline::Play(double t, ClosedLoop& loop) {
+  if (!resolved_) Resolve(loop);
+  for (size_t i = 0; i < spec_.events.size(); ++i) PlayEvent(spec_.events[i], playing_[i], t, loop);
+}
+
+void ExperimentTimeline::PlayEvent(const ExperimentEvent& e, Playing& p, double t, ClosedLoop& loop) {
+  const double half = 0.5 * loop.plant()->control_period();
+  // the control period nearest to a moment: events of an instant happen there, once
+  const auto at_once = [&](double at) { return t + kTimeSlack >= at && t < at + half + kTimeSlack; };
+  const auto begin = [&] {
+    if (!p.started && !e.text.empty()) loop.Event(e.text);
+    p.started = true;
+  };
+  // how far a move from `at` to `until` has come (events that last play until it reaches 1)
+  const auto progress = [&] { return std::min(1.0, (t - e.at) / (e.until - e.at)); };
+  const auto target_at = [&](const double offset[3], double out[3]) {
+    for (int k = 0; k < 3; ++k) out[k] = origin_[k] + offset[k];
+  };
+  std::visit(Overloaded{
+                 [&](const TargetStep& s) {
+                   if (!at_once(e.at)) return;
+                   double pos[3];
+                   target_at(s.offset, pos);
+                   loop.SetTarget(pos);
+                   if (!e.text.empty()) loop.Event(e.text);
+                 },
+                 [&](const TargetRamp& r) {
+                   if (t < e.at || p.finished) return;
+                   if (!p.started) mju_copy3(p.start, loop.target());
+                   begin();
+                   const double f = progress();
+                   double end[3], pos[3];
+                   target_at(r.offset, end);
+                   for (int k = 0; k < 3; ++k) pos[k] = p.start[k] + f * (end[k] - p.start[k]);
+                   loop.SetTarget(pos);
+                   p.finished = f >= 1;
+                 },
+                 [&](const TargetCircle& c) {
+                   if (t < e.at || t > e.until) return;
+                   begin();
+                   const double phase = 2 * M_PI * c.frequency * (t - e.at);
+                   double pos[3];
+                   target_at(c.offset, pos);
+                   pos[0] += c.radius * (std::cos(phase + c.phase) - std::cos(c.phase));
+                   pos[1] += c.radius * (std::sin(phase + c.phase) - std::sin(c.phase));
+                   loop.SetTarget(pos);
+                 },
+                 [&](const TargetLissajous& l) {
+                   if (t < e.at || t > e.until) return;
+                   begin();
+                   double pos[3];
+                   target_at(l.offset, pos);
+                   for (int k = 0; k < 3; ++k) {
+                     pos[k] += l.amplitude[k] * (std::sin(2 * M_PI * l.frequency[k] * (t - e.at) + l.phase[k]) - std::sin(l.phase[k]));
+                   }
+                   loop.SetTarget(pos);
+                 },
+                 [&](const BaseMove& b) {
+                   if (t < e.at || p.finished) return;
+                   begin();
+                   const double f = progress();
+                   // along the circle about the vertical through the origin, and about its own vertical
+                   double pos[3] = {p.base_pos[0], p.base_pos[1], p.base_pos[2]};
+                   const double radial = std::atan2(pos[1], pos[0]);
+                   pos[0] += -std::sin(radial) * b.slide * f;
+                   pos[1] += std::cos(radial) * b.slide * f;
+                   double turn[4], quat[4];
+                   const double axis[3] = {0, 0, 1};
+                   mju_axisAngle2Quat(turn, axis, b.turn * f);
+                   mju_mulQuat(quat, turn, p.base_quat);
+                   loop.simulation(e.element.c_str()).MoveBase(b.arm, pos, quat);
+                   p.finished = f >= 1;
+                 },
+                 [&](const Push& push) {
+                   if (std::abs(t - e.at) < half) {
+                     loop.simulation(e.element.c_str()).ApplyForce(p.body, push.force);
+                     if (!e.text.empty()) loop.Event(e.text);
+                   }
+                   const double none[3] = {0, 0, 0};
+                   if (std::abs(t - e.at - push.length) < half) loop.simulation(e.element.c_str()).ApplyForce(p.body, none);
+                 },
+                 [&](const ObjectChange& c) {
+                   if (!at_once(e.at)) return;
+                   WorldVariation v;
+                   v.object_mass = c.mass;
+                   v.fingertip_friction = c.fingertip_friction;
+                   loop.simulation(e.element.c_str()).VaryWorld(v);
+                   if (!e.text.empty()) loop.Event(e.text);
+                 },
+             },
+             e.action);
+}
+
+}  // namespace dexmpc

@@ -1,0 +1,98 @@
+// An experiment file's timeline played on a short closed loop (the planning model as its own world,
+// lockstep): ramps and Lissajous paths move the target as the format says, an object change
+// reaches the world's model mid-run, and events on what the world does not have are errors naming
+// the event.
+#include <cmath>
+#include <fstream>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "../common/temp_path.h"
+#include "dexmpc/core/error.h"
+#include "dexmpc/experiments/scenario.h"
+#include "dexmpc/experiments/torque_plant.h"
+#include "dexmpc/planners/ilqg/ilqg_planner.h"
+
+namespace dexmpc {
+namespace {
+
+const std::string kLift = std::string(DEXMPC_SOURCE_DIR) + "/models/phantom_lift/task.xml";
+const std::string kFigure = "[[figure]]\nname = \"error_rms_mm\"\nmeasure = \"rms\"\n";
+
+class ExperimentTimelineTest : public ::testing::Test {
+ protected:
+  // Runs the experiment `text` (a file's contents) on the planning model; the loop stays for checks.
+  ScenarioResult Run(const std::string& text) {
+    const std::string path = testing::TestTempPath("timeline", ".toml").string();
+    std::ofstream(path) << text;
+    std::unique_ptr<Scenario> scenario = MakeScenario(path);
+    ClosedLoopSettings settings;
+    settings.duration = scenario->duration();
+    loop_ = std::make_unique<ClosedLoop>(task_, &plant_, &agent_, settings);
+    loop_->Run([&](double t, ClosedLoop& l) { scenario->Script(t, l); });
+    return scenario->Summarize(*loop_);
+  }
+  // The logged target at the sample nearest to time t.
+  const double* TargetAt(double t) const {
+    const RunSample* best = &loop_->samples().front();
+    for (const RunSample& s : loop_->samples()) {
+      if (std::abs(s.time - t) < std::abs(best->time - t)) best = &s;
+    }
+    EXPECT_NEAR(best->time, t, 1e-6);
+    return best->target;
+  }
+
+  const Task task_ = LoadTask(kLift);
+  IlqgPlanner planner_{task_, ReadIlqgSettings(task_.model.get(), task_.path), 1};
+  Agent agent_{&planner_, AgentSettings{}};
+  TorquePlant plant_{task_};
+  std::unique_ptr<ClosedLoop> loop_;
+};
+
+TEST_F(ExperimentTimelineTest, RampsAndPathsMoveTheTargetAsTheFormatSays) {
+  Run("name = \"paths\"\nduration = 0.4\n"
+      "[[event]]\nkind = \"ramp\"\nat = 0.05\nuntil = 0.15\noffset = [0, 0, -0.02]\n"
+      "[[event]]\nkind = \"lissajous\"\nat = 0.2\nuntil = 0.35\noffset = [0, 0, -0.02]\n"
+      "amplitude = [0.01, 0.02, 0]\nfrequency = [2, 1, 0]\nphase_deg = [0, 90, 0]\n" +
+      kFigure);
+  const double* origin = TargetAt(0.0);
+  const double o[3] = {origin[0], origin[1], origin[2]};
+  EXPECT_NEAR(TargetAt(0.10)[2], o[2] - 0.01, 1e-12);  // half way down the ramp
+  EXPECT_NEAR(TargetAt(0.18)[2], o[2] - 0.02, 1e-15);  // its end, held
+  // per axis: amplitude * (sin(2 pi f t + phase) - sin(phase)) from the offset
+  const double t = 0.3 - 0.2;
+  EXPECT_NEAR(TargetAt(0.3)[0], o[0] + 0.01 * std::sin(2 * M_PI * 2 * t), 1e-12);
+  EXPECT_NEAR(TargetAt(0.3)[1], o[1] + 0.02 * (std::cos(2 * M_PI * t) - 1), 1e-12);
+  EXPECT_NEAR(TargetAt(0.3)[2], o[2] - 0.02, 1e-15);
+  EXPECT_NEAR(TargetAt(0.38)[0], TargetAt(0.35)[0], 1e-12);  // stays where the path ended
+}
+
+TEST_F(ExperimentTimelineTest, AnObjectChangeReachesTheWorldMidRun) {
+  const int object = mj_name2id(plant_.world_model(), mjOBJ_BODY, "object");
+  ASSERT_GE(object, 0);
+  const double before = plant_.world_model()->body_mass[object];
+  Run("name = \"heavier\"\nduration = 0.1\n"
+      "[[event]]\nkind = \"change-object\"\nat = 0.05\nmass_kg = 0.35\n" + kFigure);
+  EXPECT_NE(before, 0.35);
+  EXPECT_DOUBLE_EQ(plant_.world_model()->body_mass[object], 0.35);
+  EXPECT_DOUBLE_EQ(task_.model->body_mass[object], before);  // the planner's model keeps its own
+}
+
+TEST_F(ExperimentTimelineTest, EventsOnWhatTheWorldLacksNameTheEvent) {
+  const auto expect = [&](const std::string& event, const std::string& element, const std::string& problem) {
+    try {
+      Run("name = \"bad\"\nduration = 0.1\n[[event]]\nat = 0.05\n" + event + kFigure);
+      ADD_FAILURE() << "no error for " << event;
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.element(), element) << e.what();
+      EXPECT_NE(e.problem().find(problem), std::string::npos) << e.what();
+      EXPECT_NE(e.file().find("timeline"), std::string::npos) << e.what();
+    }
+  };
+  expect("kind = \"push\"\nbody = \"anvil\"\nforce = 1\nlength = 0.01\n", "event[0].body", "no body 'anvil'");
+  expect("kind = \"move-base\"\narm = 7\nuntil = 0.08\nslide = 0.01\n", "event[0].arm", "the world has 4 arms");
+}
+
+}  // namespace
+}  // namespace dexmpc
