@@ -1,6 +1,7 @@
 // Experiment files (experiment_file.h): the built-in ones load with the times and values they
 // state, settings from outside the file change their events, and a bad file is an error naming
 // the file, the element and the problem.
+#include <filesystem>
 #include <fstream>
 #include <string>
 
@@ -108,6 +109,19 @@ TEST(ExperimentFile, BadFilesNameTheElementAndTheProblem) {
   expect(kHeader + push + kFigure, "event 'q'", "no event has this id", {{"q", "force", 2}});
   // a setting is checked as the file's own value would be
   expect(kHeader + push + kFigure, "event[0].force", "finite number", {{"p", "force", -2}});
+}
+
+// Every experiment file of the tree loads: the built-in ones and the examples.
+TEST(ExperimentFile, EveryFileInTheTreeLoads) {
+  int files = 0;
+  for (const char* dir : {"models/phantom_lift/experiments", "examples/experiments"}) {
+    for (const auto& entry : std::filesystem::directory_iterator(std::string(DEXMPC_SOURCE_DIR) + "/" + dir)) {
+      if (entry.path().extension() != ".toml") continue;
+      EXPECT_NO_THROW(MakeScenario(entry.path().string())) << entry.path();
+      ++files;
+    }
+  }
+  EXPECT_GE(files, 6);
 }
 
 TEST(ExperimentFile, UnknownExperimentsAreErrors) {
