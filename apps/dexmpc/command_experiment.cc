@@ -10,6 +10,7 @@
 #include "apps/dexmpc/loop_options.h"
 #include "apps/dexmpc/plant_factory.h"
 #include "apps/dexmpc/report_runner.h"
+#include "dexmpc/core/progress_line.h"
 #include "dexmpc/experiments/scenario.h"
 #include "dexmpc/experiments/video_recorder.h"
 
@@ -102,7 +103,12 @@ void AddExperimentCommand(CLI::App& app) {
       video = std::make_unique<VideoRecorder>(o->loop.video, plant->simulation()->world_model(), task.model.get());
       loop.SetFrameSink(video.get());
     }
-    loop.Run([&](double t, ClosedLoop& l) { scenario->Script(t, l); });
+    ProgressLine progress(scenario->name(), scenario->duration());
+    loop.Run([&](double t, ClosedLoop& l) {
+      scenario->Script(t, l);
+      progress.Update(t);
+    });
+    progress.Finish();
     const ScenarioResult result = scenario->Summarize(loop);
     loop.log()->WriteSummary(result.figures.dump(2));
     loop.log()->Close();  // the report reads the files

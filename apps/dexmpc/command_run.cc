@@ -5,6 +5,7 @@
 #include "apps/dexmpc/commands.h"
 #include "apps/dexmpc/loop_options.h"
 #include "apps/dexmpc/plant_factory.h"
+#include "dexmpc/core/progress_line.h"
 #include "dexmpc/experiments/closed_loop.h"
 #include "dexmpc/experiments/video_recorder.h"
 
@@ -38,7 +39,9 @@ void AddRunCommand(CLI::App& app) {
       video = std::make_unique<VideoRecorder>(o->loop.video, plant->simulation()->world_model(), task.model.get());
       loop.SetFrameSink(video.get());
     }
-    loop.Run(nullptr);
+    ProgressLine progress("run", o->duration);
+    loop.Run([&](double t, ClosedLoop&) { progress.Update(t); });
+    progress.Finish();
     if (video) video->Close();
     const RunSample& last = loop.samples().back();
     std::printf("ran %s for %.2f s: %zu plans; object at %.4f %.4f %.4f; log in %s\n", o->task.c_str(),

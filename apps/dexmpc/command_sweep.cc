@@ -84,6 +84,8 @@ void AddSweepCommand(CLI::App& app) {
     std::string command = "parallel --will-cite --halt never --joblog " + ShellQuote(out + "/joblog.tsv");
     command += o->jobs > 0 ? " --jobs " + std::to_string(o->jobs) : " --jobs 100%";
     if (!o->sshlogin.empty()) command += " --sshlogin " + ShellQuote(o->sshlogin);
+    // on a terminal, GNU parallel's own progress bar: runs done, the estimated time left
+    if (isatty(fileno(stderr))) command += " --bar";
     command += " < " + ShellQuote(out + "/jobs.txt");
     if (std::system(command.c_str()) != 0) std::fprintf(stderr, "sweep: GNU parallel reported failed jobs (see %s/joblog.tsv)\n", out.c_str());
     Gather(out, !o->no_plots);

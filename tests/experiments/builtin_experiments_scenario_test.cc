@@ -11,6 +11,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -53,6 +54,25 @@ TEST_P(BuiltInExperiment, GivesTheSummaryItGaveAsAClass) {
   EXPECT_TRUE(summary["checks"].is_object());
   std::filesystem::remove_all(log);
   std::filesystem::remove(log.string() + ".out");
+}
+
+// --set EVENT.KEY=VALUE: a malformed one, and one for an event the experiment does not have, stop
+// the command before the run with a message that says what is wrong.
+TEST(ExperimentCommand, RefusesBadEventSettings) {
+  const auto run = [](const std::string& set, const std::string& expected) {
+    const std::filesystem::path out = testing::TestTempPath("set", ".out");
+    const std::string command = std::string(DEXMPC_BINARY_DIR) + "/dexmpc experiment push --no-report --log " +
+                                out.string() + ".log --set '" + set + "' > " + out.string() + " 2>&1";
+    EXPECT_NE(std::system(command.c_str()), 0) << command;
+    std::ifstream in(out);
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    EXPECT_NE(text.find(expected), std::string::npos) << set << ": " << text;
+    std::filesystem::remove(out);
+  };
+  run("object-push.force", "is not EVENT.KEY=NUMBER");
+  run("object-push.force=strong", "is not EVENT.KEY=NUMBER");
+  run("shove.force=1", "event 'shove': no event has this id");
+  run("object-push.force=-1", "event[0].force: must be a finite number");
 }
 
 INSTANTIATE_TEST_SUITE_P(Files, BuiltInExperiment, ::testing::Values("lift-drop", "track", "move-bases", "push"),
