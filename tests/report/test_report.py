@@ -5,6 +5,7 @@
     /usr/bin/python3 tests/report/test_report.py
 """
 
+import html.parser
 import json
 import math
 import os
@@ -48,7 +49,7 @@ def quat_mul(a, b):
             w1 * z2 + x1 * y2 - y1 * x2 + z1 * w2)
 
 
-def write_log(logdir, estimate=True, events=True, mass=False):
+def write_log(logdir, estimate=True, events=True, mass=False, checks=None):
     """A log in the format of docs/log-format.md with known curves; returns its columns."""
     times = [round(k * DT, 10) for k in range(int(round(T_END / DT)) + 1)]
     header = ["time", "target_x", "target_y", "target_z", "object_x", "object_y", "object_z",
@@ -136,6 +137,8 @@ def write_log(logdir, estimate=True, events=True, mass=False):
         summary = {"experiment": "lift-drop", "hold_rms_mm": 2.1, "updates": N_PLANS, "passed": True}
         if mass:
             summary["object_mass_kg"] = 0.3
+        if checks is not None:
+            summary.update(checks)
         json.dump(summary, f)
     return cols, plans
 
@@ -154,6 +157,45 @@ def run_report(*args):
     env = dict(os.environ, MPLBACKEND="Agg")
     return subprocess.run([sys.executable, REPORT, *args], capture_output=True, text=True,
                           env=env, timeout=300)
+
+
+class PageParser(html.parser.HTMLParser):
+    """Every start tag of report.html as (tag, attributes, classes of the enclosing divs),
+    and the text of every table cell by its class."""
+
+    def __init__(self, page):
+        super().__init__()
+        self.tags, self.cells, self._divs, self._cell = [], [], [], None
+        self.feed(page)
+        self.close()
+
+    def handle_starttag(self, tag, attrs):
+        attrs = dict(attrs)
+        self.tags.append((tag, attrs, list(self._divs)))
+        if tag == "div":
+            self._divs.append(attrs.get("class", ""))
+        elif tag == "td":
+            self._cell = [attrs.get("class", ""), ""]
+
+    def handle_endtag(self, tag):
+        if tag == "div":
+            self._divs.pop()
+        elif tag == "td" and self._cell is not None:
+            self.cells.append(tuple(self._cell))
+            self._cell = None
+
+    def handle_data(self, data):
+        if self._cell is not None:
+            self._cell[1] += data
+
+    def find(self, tag, **attrs):
+        return [t for t in self.tags if t[0] == tag
+                and all(t[1].get(k) == v for k, v in attrs.items())]
+
+
+def read_page(logdir):
+    with open(os.path.join(logdir, "report.html"), encoding="utf-8") as f:
+        return f.read()
 
 
 def line_by_gid(fig, gid):
@@ -277,6 +319,181 @@ class PlotDataTest(LogTestCase):
                                        1000 * off, atol=1e-9)
         np.testing.assert_allclose(line_by_gid(fig, "orientation").get_ydata(), EST_TILT_DEG,
                                    atol=1e-6)
+
+
+# A planner.csv of two updates, the first of two iterations, and the sums by hand: update 3
+# = rows 1 and 3 (other = 13 - 11 = 2), update 4 = row 2 (total below the phases: other 0).
+TIMELINE_CSV = """update, start_time, rollout_ms, derivatives_ms, backward_ms, forward_ms, total_ms
+3, 0.2, 1.0, 2.0, 0.5, 1.0, 6.0
+4, 0.22, 1.0, 1.0, 1.0, 1.0, 3.5
+3, 0.2, 2.0, 3.0, 0.5, 1.0, 7.0
+"""
+TIMELINE_SUMS = {"update": [3, 4], "start_time": [0.2, 0.22], "iterations": [2, 1],
+                 "rollout": [3.0, 1.0], "derivatives": [5.0, 1.0], "backward": [1.0, 1.0],
+                 "forward": [2.0, 1.0], "total": [13.0, 3.5], "other": [2.0, 0.0]}
+
+
+class TimelineTest(LogTestCase):
+    def write_planner(self, text):
+        with open(os.path.join(self.dir, "planner.csv"), "w") as f:
+            f.write(text)
+
+    def test_per_update_sums_are_the_hand_computed_ones(self):
+        self.write_planner(TIMELINE_CSV)
+        times = report.update_phase_times(report.load_log(self.dir).planner)
+        self.assertEqual(set(times), set(TIMELINE_SUMS))
+        for key, expected in TIMELINE_SUMS.items():
+            np.testing.assert_allclose(times[key], expected, err_msg=key)
+
+    def test_bands_are_stacked_sums_with_the_slowest_update_and_events(self):
+        self.write_planner(TIMELINE_CSV)
+        fig = report.plot_planner_timeline(report.load_log(self.dir))
+        ax = fig.axes[0]
+        bands = {c.get_gid(): c for c in ax.collections}
+        self.assertEqual(sorted(bands), sorted(f"phase:{b}" for b in report.TIMELINE_BANDS))
+        bottom = np.zeros(2)
+        for band in report.TIMELINE_BANDS:  # each band's upper edge is the running sum
+            top = bottom + TIMELINE_SUMS[band]
+            vertices = bands[f"phase:{band}"].get_paths()[0].vertices
+            for x, y in zip(TIMELINE_SUMS["start_time"], top):
+                self.assertTrue(np.any(np.all(np.isclose(vertices, [x, y]), axis=1)),
+                                f"{band}: no vertex at ({x}, {y})")
+            bottom = top
+        slowest = line_by_gid(fig, "slowest")
+        np.testing.assert_allclose(slowest.get_xdata(), [0.2])
+        np.testing.assert_allclose(slowest.get_ydata(), [13.0])
+        self.assertTrue(any("update 3" in t.get_text() and "13 ms" in t.get_text()
+                            for t in ax.texts))
+        events = [ln for ln in ax.get_lines() if ln.get_gid() == "event"]
+        self.assertEqual(sorted(ln.get_xdata()[0] for ln in events), [t for t, _ in EVENTS])
+
+    def test_png_is_written_and_on_the_page(self):
+        result = run_report(self.dir, "--width", "500", "--height", "300")
+        self.assertEqual(result.returncode, 0, result.stderr)
+        self.assertEqual(png_size(os.path.join(self.dir, "planner_timeline.png")), (500, 300))
+        page = PageParser(read_page(self.dir))
+        self.assertEqual(len(page.find("img", src="planner_timeline.png")), 1)
+
+    def test_no_iterations(self):
+        self.write_planner(TIMELINE_CSV.split("\n")[0] + "\n")
+        fig = report.plot_planner_timeline(report.load_log(self.dir))
+        self.assertEqual(len(fig.axes[0].collections), 0)
+        self.assertTrue(any("no iterations" in t.get_text() for t in fig.axes[0].texts))
+
+
+class VideoTest(LogTestCase):
+    def report_page(self):
+        result = run_report(self.dir, "--width", "300", "--height", "200")
+        self.assertEqual(result.returncode, 0, result.stderr)
+        return read_page(self.dir)
+
+    def touch(self, name, mtime):
+        path = os.path.join(self.dir, name)
+        open(path, "wb").close()
+        os.utime(path, (mtime, mtime))
+
+    def test_video_beside_the_fig4_bars(self):
+        self.touch("video.mp4", 1e9)
+        self.touch("newer.mp4", 2e9)  # video.mp4 comes first however old
+        page = PageParser(self.report_page())
+        videos = page.find("video")
+        self.assertEqual(len(videos), 1)
+        _, attrs, divs = videos[0]
+        self.assertEqual(attrs["src"], "video.mp4")
+        for flag in ("controls", "muted", "loop"):
+            self.assertIn(flag, attrs)
+        bars = page.find("img", src="planner_time.png")
+        self.assertEqual(len(bars), 1)
+        self.assertIn("media", divs)  # the same flex row
+        self.assertEqual(divs[:divs.index("media") + 1], bars[0][2][:divs.index("media") + 1])
+
+    def test_newest_other_mp4_without_video_mp4(self):
+        self.touch("old run.mp4", 1e9)
+        self.touch("new run.mp4", 2e9)
+        self.touch("notes.txt", 3e9)
+        self.assertEqual(report.find_video(self.dir), "new run.mp4")
+        videos = PageParser(self.report_page()).find("video")
+        self.assertEqual([v[1]["src"] for v in videos], ["new%20run.mp4"])
+
+    def test_no_video(self):
+        os.mkdir(os.path.join(self.dir, "video.mp4"))  # not a file: no video
+        self.assertIsNone(report.find_video(self.dir))
+        text = self.report_page()
+        self.assertEqual(PageParser(text).find("video"), [])
+        self.assertNotIn("<video", text)
+        self.assertIn("No video was recorded", text)
+        self.assertIn("--video LOGDIR/video.mp4", text)
+        self.assertEqual(len(PageParser(text).find("img", src="planner_time.png")), 1)
+
+
+CHECKS = {"checks": {"hold_rms_mm": {"below": 5.0, "met": True},
+                     "recovered_after_s": {"at_most": 2, "met": False}},
+          "recovered_after_s": 2.5, "passed": False}
+
+
+class ChecksTest(unittest.TestCase):
+    def setUp(self):
+        self.dir = tempfile.mkdtemp(prefix="dexmpc-report-test-")
+        self.addCleanup(shutil.rmtree, self.dir)
+
+    def page(self, checks):
+        write_log(self.dir, checks=checks)
+        result = run_report(self.dir, "--width", "300", "--height", "200")
+        self.assertEqual(result.returncode, 0, result.stderr)
+        return read_page(self.dir)
+
+    def test_met_and_not_met(self):
+        text = self.page(CHECKS)
+        cells = PageParser(text).cells
+        self.assertEqual([c for c in cells if c[0] == "met"], [("met", "met")])
+        self.assertEqual([c for c in cells if c[0] == "notmet"], [("notmet", "NOT met")])
+        texts = [c[1] for c in cells]
+        row = texts.index("hold_rms_mm")  # figure, value (top level), threshold, result
+        self.assertEqual(texts[row:row + 4], ["hold_rms_mm", "2.1", "< 5", "met"])
+        row = texts.index("recovered_after_s")
+        self.assertEqual(texts[row:row + 4], ["recovered_after_s", "2.5", "\u2264 2", "NOT met"])
+        self.assertIn("did NOT pass", text)
+        self.assertIn("1 of 2 checks met", text)
+        self.assertNotIn('"below"', text)  # not dumped as JSON in the summary table
+        self.assertNotIn(">checks<", text)
+
+    def test_passed(self):
+        checks = json.loads(json.dumps(CHECKS))
+        checks["checks"]["recovered_after_s"]["met"] = True
+        checks["passed"] = True
+        text = self.page(checks)
+        self.assertEqual(sum(1 for c in PageParser(text).cells if c[0] == "met"), 2)
+        self.assertNotIn("notmet", [c[0] for c in PageParser(text).cells])
+        self.assertIn("The run passed", text)
+
+    def test_no_checks(self):
+        text = self.page(None)
+        self.assertEqual(PageParser(text).find("table", **{"class": "checks"}), [])
+        self.assertNotIn("<h2>Checks</h2>", text)
+        self.assertIn("hold_rms_mm", text)
+
+    def test_malformed_checks(self):
+        for checks, element in (
+                ({"checks": [1, 2]}, "checks"),
+                ({"checks": {"hold1_rms_mm": {"met": True}}}, "checks.hold1_rms_mm"),
+                ({"checks": {"hold1_rms_mm": {"below": 5}}}, "checks.hold1_rms_mm"),
+                ({"checks": {"hold1_rms_mm": {"below": 5, "met": "yes"}}},
+                 "checks.hold1_rms_mm.met"),
+                ({"checks": {"hold1_rms_mm": {"below": "5", "met": True}}},
+                 "checks.hold1_rms_mm.below"),
+                ({"checks": {"hold1_rms_mm": 5}}, "checks.hold1_rms_mm"),
+                ({"checks": {}, "passed": "yes"}, "passed")):
+            with self.subTest(checks=checks):
+                write_log(self.dir, checks=checks)
+                with self.assertRaises(report.ReportError) as caught:
+                    report.load_log(self.dir)
+                self.assertIn("summary.json", str(caught.exception))
+                self.assertIn(f": {element}: ", str(caught.exception))
+        result = run_report(self.dir, "--width", "200", "--height", "100")
+        self.assertNotEqual(result.returncode, 0)
+        self.assertIn("summary.json: passed:", result.stderr)
+        self.assertNotIn("Traceback", result.stderr)
+        self.assertFalse(os.path.exists(os.path.join(self.dir, "report.html")))
 
 
 class MassPlotTest(unittest.TestCase):

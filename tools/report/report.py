@@ -9,9 +9,15 @@ optional events.csv, summary.json) and writes into LOGDIR:
     height.png        planned vs actual object height (paper Fig. 5/6)
     xy.png            XY path of the object over the target path (Fig. 7/8)
     planner_time.png  planner time per iteration phase (Fig. 4)
+    planner_timeline.png  time per phase of every planner update over the run, stacked
     cost.png          each cost term over time
     estimation.png    estimation error (only when run.csv has est_object_* columns)
-    report.html       index page: the plots, summary.json as a table, the events
+    report.html       index page: the run's video (when LOGDIR has one) beside the Fig. 4
+                      bars, the timeline, the figures against their thresholds (summary.json
+                      "checks"), summary.json as a table, the events, the other plots
+
+The video is LOGDIR/video.mp4, else the newest other *.mp4 in LOGDIR (as written by
+--video of dexmpc run/experiment); the page links it by its relative name.
 
 Each plot is a function plot_*(log) -> matplotlib Figure (or None), so that tests can
 inspect the plotted series; main() sizes and saves them.  Errors in the log are
@@ -27,6 +33,7 @@ import json
 import math
 import os
 import sys
+import urllib.parse
 import warnings
 
 import matplotlib
@@ -41,8 +48,16 @@ DEFAULT_WIDTH = 1200
 DEFAULT_HEIGHT = 700
 DEFAULT_DPI = 100
 
-PLOT_FILES = ("height.png", "xy.png", "planner_time.png", "cost.png", "estimation.png")
+PLOT_FILES = ("height.png", "xy.png", "planner_time.png", "planner_timeline.png", "cost.png",
+              "estimation.png")
 PHASES = ("rollout", "derivatives", "backward", "forward", "total")
+# The bands of the timeline, bottom to top: the four phases and the rest of the iteration.
+TIMELINE_BANDS = ("rollout", "derivatives", "backward", "forward", "other")
+PHASE_COLORS = {"rollout": "tab:blue", "derivatives": "tab:orange", "backward": "tab:green",
+                "forward": "tab:purple", "total": "0.35", "other": "0.7"}
+VIDEO_FILE = "video.mp4"
+# summary.json "checks": FIGURE -> {LIMIT_KEY: number, "met": bool}; the limit's meaning
+CHECK_LIMITS = {"below": "<", "at_most": "\u2264"}
 
 # Columns the report cannot do without.  Everything else in the contract is optional
 # for the report (but writers should still write it, see docs/log-format.md).
@@ -260,11 +275,88 @@ def load_log(logdir):
         if plans.has(name):
             plans.col(name)
     planner = read_table(join("planner.csv"), PLANNER_REQUIRED)
-    if planner.has("update"):
-        planner.col("update")
+    for name in ("update", "start_time"):
+        if planner.has(name):
+            planner.col(name)
     events = _read_events(join("events.csv")) if os.path.exists(join("events.csv")) else None
-    summary = _read_summary(join("summary.json"))
+    summary_path = join("summary.json")
+    summary = _read_summary(summary_path)
+    summary_checks(summary, summary_path)  # a malformed "checks" fails before any output
     return Log(logdir, run, plans, planner, events, summary)
+
+
+def find_video(logdir):
+    """The file name (relative to logdir) of the run's video, or None: video.mp4 when it is
+    a regular file, else the most recently modified other regular *.mp4 file (not hidden)."""
+    try:
+        names = os.listdir(logdir)
+    except OSError:
+        return None
+    if VIDEO_FILE in names and os.path.isfile(os.path.join(logdir, VIDEO_FILE)):
+        return VIDEO_FILE
+    candidates = []
+    for name in names:
+        path = os.path.join(logdir, name)
+        if name.lower().endswith(".mp4") and not name.startswith(".") and os.path.isfile(path):
+            try:
+                candidates.append((os.path.getmtime(path), name))
+            except OSError:
+                continue
+    return max(candidates)[1] if candidates else None
+
+
+def _is_number(value):
+    return isinstance(value, (int, float)) and not isinstance(value, bool)
+
+
+def summary_checks(summary, path="summary.json"):
+    """summary["checks"] as [(figure, limit_key, limit, met)] in the file's order; [] when the
+    summary has no "checks" (older logs).  A malformed entry is a ReportError naming it."""
+    if "checks" not in summary:
+        return []
+    checks = summary["checks"]
+    if not isinstance(checks, dict):
+        raise _error(path, "checks", f"expected a JSON object, found {_json_type(checks)}")
+    limits = " or ".join(f'"{k}"' for k in CHECK_LIMITS)
+    result = []
+    for figure, entry in checks.items():
+        element = f"checks.{figure}"
+        if not isinstance(entry, dict):
+            raise _error(path, element, f"expected a JSON object with {limits} and \"met\", "
+                         f"found {_json_type(entry)}")
+        keys = [k for k in CHECK_LIMITS if k in entry]
+        if len(keys) != 1:
+            raise _error(path, element, f"expected one limit, {limits}, found "
+                         + (", ".join(f'"{k}"' for k in keys) if keys else "none"))
+        limit = entry[keys[0]]
+        if not _is_number(limit):
+            raise _error(path, f"{element}.{keys[0]}",
+                         f"expected a number, found {_json_type(limit)}")
+        if "met" not in entry:
+            raise _error(path, element, 'missing "met"')
+        if not isinstance(entry["met"], bool):
+            raise _error(path, f"{element}.met",
+                         f"expected true or false, found {_json_type(entry['met'])}")
+        result.append((figure, keys[0], limit, entry["met"]))
+    if "passed" in summary and not isinstance(summary["passed"], bool):
+        raise _error(path, "passed",
+                     f"expected true or false, found {_json_type(summary['passed'])}")
+    return result
+
+
+def _json_type(value):
+    """The JSON name of a parsed value's type, for error messages."""
+    if value is None:
+        return "null"
+    if isinstance(value, bool):
+        return "a boolean"
+    if isinstance(value, (int, float)):
+        return "a number"
+    if isinstance(value, str):
+        return "a string"
+    if isinstance(value, list):
+        return "an array"
+    return "an object"
 
 
 # --------------------------------------------------------------------------- analysis
@@ -300,6 +392,37 @@ def planner_stats(planner):
         else:
             stats[phase] = (math.nan, math.nan, math.nan, math.nan, 0)
     return stats
+
+
+def update_phase_times(planner):
+    """Per planner update, in the order of the update index: {"update", "start_time",
+    "iterations", "rollout", "derivatives", "backward", "forward", "total", "other"} as
+    arrays.  Each phase (ms) is the sum over the update's iterations (non-finite values count
+    as 0); "other" is total minus the four phases, clipped at 0; "start_time" is the earliest
+    of its rows.  Without an "update" column every iteration is its own update; without
+    "start_time" that entry is None."""
+    n = len(planner)
+    if planner.has("update"):
+        updates, inverse = np.unique(planner.col("update"), return_inverse=True)
+    else:
+        updates, inverse = np.arange(float(n)), np.arange(n)
+    sums = {}
+    for phase in PHASES:
+        v = planner.col(phase + "_ms")
+        sums[phase] = np.bincount(inverse, weights=np.where(np.isfinite(v), v, 0.0),
+                                  minlength=updates.size)[:updates.size]
+    times = {"update": updates,
+             "iterations": np.bincount(inverse, minlength=updates.size)[:updates.size]}
+    if planner.has("start_time"):
+        start = np.full(updates.size, np.inf)
+        np.minimum.at(start, inverse, planner.col("start_time"))
+        times["start_time"] = start
+    else:
+        times["start_time"] = None
+    times.update(sums)
+    phases = sum(sums[p] for p in TIMELINE_BANDS[:-1])
+    times["other"] = np.clip(sums["total"] - phases, 0.0, None)
+    return times
 
 
 def _unit_quaternions(table, prefix):
@@ -430,7 +553,7 @@ def plot_planner_time(log):
     x = np.arange(len(PHASES))
     means = [stats[p][0] for p in PHASES]
     stds = [stats[p][1] for p in PHASES]
-    colors = ["tab:blue", "tab:orange", "tab:green", "tab:purple", "0.35"]
+    colors = [PHASE_COLORS[p] for p in PHASES]
     # A phase without finite samples gets an empty bar (matplotlib fails on all-NaN yerr).
     ax.bar(x, np.nan_to_num(means), yerr=np.nan_to_num(stds), capsize=6, color=colors, alpha=0.85, gid="mean",
            label="mean ± 1 std", error_kw={"gid": "std"})
@@ -452,6 +575,50 @@ def plot_planner_time(log):
     ax.set_title(_title(log, "planner time per phase"))
     ax.grid(True, axis="y", alpha=0.3)
     ax.legend(loc="upper right", fontsize=8)
+    return fig
+
+
+def plot_planner_timeline(log):
+    """Wall-clock time of every planner update, stacked by phase (summed over the update's
+    iterations; "other" is the rest of total), over the simulated time the update started
+    from; the slowest update is marked, and the events."""
+    fig, (ax,) = _figure()
+    times = update_phase_times(log.planner)
+    n = times["update"].size
+    if len(log.planner) == 0:
+        _no_data(ax, "planner.csv has no iterations")
+    elif times["start_time"] is None:
+        _no_data(ax, "planner.csv has no start_time column")
+    else:
+        x = times["start_time"]
+        bands = [times[b] for b in TIMELINE_BANDS]
+        polys = ax.stackplot(x, bands, colors=[PHASE_COLORS[b] for b in TIMELINE_BANDS],
+                             labels=TIMELINE_BANDS, alpha=0.85, linewidth=0)
+        for poly, band in zip(polys, TIMELINE_BANDS):
+            poly.set_gid(f"phase:{band}")
+        top = sum(bands)  # = max(total, sum of the phases)
+        k = int(np.nanargmax(top)) if np.isfinite(top).any() else 0
+        ax.plot([x[k]], [top[k]], linestyle="none", marker="v", markersize=8, color="tab:red",
+                zorder=5, gid="slowest", label="slowest update")
+        right = x[k] > np.nanmean(ax.get_xlim())  # label towards the middle: never clipped
+        ax.annotate(f"{top[k]:.3g} ms at {x[k]:.3f} s", xy=(x[k], top[k]),
+                    xytext=(-7 if right else 7, 3), textcoords="offset points",
+                    ha="right" if right else "left", fontsize=8, color="tab:red", zorder=5)
+        ax.set_ylim(0, max(top[k], 1e-9) * 1.3)  # room for the mark's and the events' labels
+        # outside the axes, under the legend: never over the data or the events' labels
+        ax.text(1.01, 0.0, f"{n} updates\n{len(log.planner)} iterations\n"
+                f"median update {float(np.nanmedian(top)):.3g} ms\n"
+                f"slowest: update {times['update'][k]:g}\nat {x[k]:.3f} s, {top[k]:.3g} ms",
+                transform=ax.transAxes, va="bottom", ha="left", fontsize=8, gid="info")
+        _mark_events(ax, log.events)
+        handles, labels = ax.get_legend_handles_labels()
+        rank = {band: -k for k, band in enumerate(TIMELINE_BANDS)}  # bands top first, as stacked
+        order = sorted(range(len(labels)), key=lambda i: (rank.get(labels[i], 1), i))
+        _legend(ax, handles=[handles[i] for i in order], labels=[labels[i] for i in order])
+    ax.set_xlabel("simulated time the update started from (s)")
+    ax.set_ylabel("wall-clock time per update (ms)")
+    ax.set_title(_title(log, "planner time per update, by phase"))
+    ax.grid(True, alpha=0.3)
     return fig
 
 
@@ -539,7 +706,8 @@ def plot_estimation(log):
 
 
 PLOTS = (("height.png", plot_height), ("xy.png", plot_xy),
-         ("planner_time.png", plot_planner_time), ("cost.png", plot_cost),
+         ("planner_time.png", plot_planner_time),
+         ("planner_timeline.png", plot_planner_timeline), ("cost.png", plot_cost),
          ("estimation.png", plot_estimation))
 
 
@@ -581,31 +749,128 @@ def _format_value(value):
     return json.dumps(value, sort_keys=True)
 
 
-def write_html(log, written, path):
-    """The index page; `written` is the list of PNG file names that were produced."""
+def _image_html(name, heading, caption, level="h2"):
+    """A plot as a linked image under its heading, with its caption (empty: none)."""
+    e = html.escape
+    src = e(urllib.parse.quote(name))
+    out = [f"<{level}>{e(heading)}</{level}>",
+           f'<p><a href="{src}"><img src="{src}" alt="{e(heading)}"></a></p>']
+    if caption:
+        out.append(f"<p>{e(caption)}</p>")
+    return out
+
+
+def _video_html(video):
+    """The run's video (a file name relative to the page), or how to record one."""
+    if video is None:
+        return ["<h2>Video</h2>",
+                '<p class="novideo">No video was recorded for this run. To get one, give '
+                "<code>dexmpc experiment</code> or <code>dexmpc run</code> the option "
+                "<code>--video FILE.mp4</code>, e.g. <code>--video LOGDIR/video.mp4</code> "
+                "(under <code>xvfb-run -a</code> on a headless machine), and rerun the "
+                "report: it shows <code>video.mp4</code> (else the newest <code>*.mp4</code>) "
+                "of the log directory here.</p>"]
+    e = html.escape
+    src = e(urllib.parse.quote(video))
+    return ["<h2>Video</h2>",
+            f'<video controls muted loop preload="metadata" src="{src}">'
+            f'Your browser cannot play the video: <a href="{src}">{e(video)}</a>.</video>',
+            f'<p><a href="{src}">{e(video)}</a>: the world as simulated, with the plan\'s trace '
+            "(yellow: the object's planned path; blue: the fingertips').</p>"]
+
+
+def _format_limit(limit):
+    return f"{limit:g}" if isinstance(limit, float) else str(limit)
+
+
+def _checks_html(log):
+    """The figures against their thresholds (summary.json "checks"); [] without them."""
+    if "checks" not in log.summary:
+        return []
+    e = html.escape
+    checks = summary_checks(log.summary)
+    met = sum(1 for *_, ok in checks if ok)
+    passed = log.summary.get("passed")
+    if passed is True:
+        verdict = '<p class="passed"><strong>The run passed</strong>'
+    elif passed is False:
+        verdict = '<p class="failed"><strong>The run did NOT pass</strong>'
+    else:
+        verdict = "<p>summary.json does not say whether the run passed"
+    out = ["<h2>Checks</h2>", f"{verdict}: {met} of {len(checks)} checks met.</p>"]
+    if checks:
+        out.append('<table class="checks"><tr><th>figure</th><th>value</th><th>threshold</th>'
+                   "<th>result</th></tr>")
+        for figure, kind, limit, ok in checks:
+            value = _format_value(log.summary[figure]) if figure in log.summary else "missing"
+            result = '<td class="met">met</td>' if ok else '<td class="notmet">NOT met</td>'
+            out.append(f'<tr><td>{e(figure)}</td><td class="num">{e(value)}</td>'
+                       f'<td class="num">{e(CHECK_LIMITS[kind])} {e(_format_limit(limit))}</td>'
+                       f"{result}</tr>")
+        out.append("</table>")
+    return out
+
+
+def write_html(log, written, path, video=None):
+    """The index page; `written` is the list of PNG file names that were produced and
+    `video` the video's file name relative to the page (None: no video)."""
     e = html.escape
     title = log.summary.get("experiment")
     title = f"dexmpc report: {title}" if isinstance(title, str) and title else "dexmpc report"
     out = ["<!DOCTYPE html>", '<html lang="en"><head><meta charset="utf-8">',
            f"<title>{e(title)}</title>",
            "<style>body{font-family:sans-serif;margin:2em;max-width:1300px}"
-           "img{max-width:100%;border:1px solid #ccc}"
+           "img,video{max-width:100%;border:1px solid #ccc}video{width:100%;background:#000}"
+           ".media{display:flex;flex-wrap:wrap;gap:1em;align-items:flex-start}"
+           ".media>div{flex:1 1 480px;min-width:0}"
            "table{border-collapse:collapse}td,th{border:1px solid #ccc;padding:2px 8px;"
-           "text-align:left}td.num{text-align:right;font-family:monospace}</style>",
+           "text-align:left}td.num{text-align:right;font-family:monospace}"
+           "td.met{background:#c6efce;color:#006100}"
+           "td.notmet{background:#ffc7ce;color:#9c0006;font-weight:bold}"
+           "p.failed{color:#9c0006}</style>",
            "</head><body>", f"<h1>{e(title)}</h1>",
            f"<p>Log directory: <code>{e(os.path.abspath(log.logdir))}</code>; "
            f"{len(log.run)} logged ticks, {len(plan_segments(log.plans))} published plans, "
            f"{len(log.planner)} planner iterations.</p>"]
 
+    # The run: its video beside the paper's Fig. 4 bars (wrapping on narrow screens), then
+    # the time of every update, so that a slow moment can be found in the video.
+    out.append('<div class="media"><div class="video">')
+    out += _video_html(video)
+    out.append('</div><div class="fig4">')
+    if "planner_time.png" in written:
+        out += _image_html("planner_time.png", "Planner time per iteration phase (Fig. 4)",
+                           "Bars: mean with one standard deviation; triangles: min and max.")
+    out.append("</div></div>")
+    if "planner_timeline.png" in written:
+        out += _image_html("planner_timeline.png", "Planner time per update over the run",
+                           "Each update's wall-clock time, stacked by phase and summed over "
+                           "its iterations (other: the rest of the iterations' total), at the "
+                           "simulated time the update started from; red triangle: the slowest "
+                           "update; dotted verticals: events.")
+    if len(log.planner):
+        out.append("<h3>Planner time (ms per iteration)</h3>")
+        out.append("<table><tr><th>phase</th><th>mean</th><th>std</th><th>min</th>"
+                   "<th>max</th><th>n</th></tr>")
+        for phase, (mean, std, lo, hi, n) in planner_stats(log.planner).items():
+            out.append(f"<tr><td>{phase}</td>" + "".join(
+                f'<td class="num">{v:.3f}</td>' for v in (mean, std, lo, hi))
+                + f'<td class="num">{n}</td></tr>')
+        out.append("</table>")
+
+    out += _checks_html(log)
+
     out.append("<h2>Summary</h2>")
-    if log.summary:
+    rows = [(k, v) for k, v in log.summary.items() if k != "checks"]  # checks: above
+    if rows:
         out.append("<table><tr><th>metric</th><th>value</th></tr>")
-        for key, value in log.summary.items():
+        for key, value in rows:
             out.append(f'<tr><td>{e(str(key))}</td><td class="num">{e(_format_value(value))}'
                        "</td></tr>")
         out.append("</table>")
     else:
-        out.append("<p>summary.json is empty.</p>")
+        out.append("<p>summary.json is empty.</p>" if not log.summary
+                   else "<p>summary.json has no metrics besides the checks.</p>")
 
     out.append("<h2>Events</h2>")
     if log.events:
@@ -622,29 +887,16 @@ def write_html(log, written, path):
                  "plan over its horizon, dots where it was published; dashed orange: the "
                  "plan in force; dotted verticals: events."),
                 ("xy.png", "Object path in the horizontal plane", ""),
-                ("planner_time.png", "Planner time per iteration phase",
-                 "Bars: mean with one standard deviation; triangles: min and max."),
                 ("cost.png", "Cost terms", ""),
                 ("estimation.png", "Estimation error", ""))
     for name, heading, caption in sections:
-        out.append(f"<h2>{e(heading)}</h2>")
         if name in written:
-            out.append(f'<p><a href="{e(name)}"><img src="{e(name)}" alt="{e(heading)}"></a></p>')
-            if caption:
-                out.append(f"<p>{e(caption)}</p>")
+            out += _image_html(name, heading, caption)
         elif name == "estimation.png":
+            out.append(f"<h2>{e(heading)}</h2>")
             out.append("<p>No estimation plot: run.csv has no est_object_* columns "
                        "(the run used the true state).</p>")
 
-    if len(log.planner):
-        out.append("<h3>Planner time (ms per iteration)</h3>")
-        out.append("<table><tr><th>phase</th><th>mean</th><th>std</th><th>min</th>"
-                   "<th>max</th><th>n</th></tr>")
-        for phase, (mean, std, lo, hi, n) in planner_stats(log.planner).items():
-            out.append(f"<tr><td>{phase}</td>" + "".join(
-                f'<td class="num">{v:.3f}</td>' for v in (mean, std, lo, hi))
-                + f'<td class="num">{n}</td></tr>')
-        out.append("</table>")
     if log.has_estimate:
         _, _, dist, angle = estimation_errors(log.run)
         def stats(a):  # (RMS, max) over the ticks that have an estimate
@@ -686,7 +938,7 @@ def generate(logdir, width=DEFAULT_WIDTH, height=DEFAULT_HEIGHT, dpi=DEFAULT_DPI
         written.append(name)
         paths.append(path)
     html_path = os.path.join(logdir, "report.html")
-    write_html(log, written, html_path)
+    write_html(log, written, html_path, find_video(logdir))
     paths.append(html_path)
     return paths
 
