@@ -141,6 +141,7 @@ void AddDriverProcess(CLI::App& app) {
     }
     const std::vector<ModelArm> planning_arms = FindArms(task.model.get(), task.path);
     for (int arm : mine) s.pd.push_back(PlantPdSettings(robot, planning_arms.at(arm)));
+    s.plan_blend = robot.plan_blend;
     s.duration = o->duration;
     s.report = o->report;
     Exit(RunDriverProcess(s, &stop));

@@ -63,6 +63,9 @@ void AddControllerOptions(CLI::App* cmd, PlantOptions* o) {
   cmd->add_option("--contact-feedforward", o->contact_feedforward,
                   "fraction of the plan's contact torques added to the PD torques")
       ->check(CLI::Range(0.0, 2.0));
+  cmd->add_option("--plan-blend", o->plan_blend,
+                  "blend plan switches at the PD controllers over this fraction of the time between plans (0: none)")
+      ->check(CLI::Range(0.0, 4.0));
   cmd->add_option("--sphere-cylinder", o->sphere_cylinder,
                   "sphere-cylinder collision of the planner and the world: mujoco (MPR) or analytic (exact)")
       ->check(CLI::IsMember({"mujoco", "analytic"}));
@@ -84,7 +87,8 @@ std::vector<std::string> ProcessArguments(const PlantOptions& o) {
   std::vector<std::string> a = {"--mocap-latency", number(o.mocap_latency), "--mocap-noise", number(o.mocap_noise),
                                 "--hidden-errors", o.hidden_errors, "--seed", std::to_string(o.seed),
                                 "--pd-gain-scale", number(o.pd_gain_scale), "--feedforward", number(o.feedforward),
-                                "--contact-feedforward", number(o.contact_feedforward), "--sphere-cylinder",
+                                "--contact-feedforward", number(o.contact_feedforward), "--plan-blend",
+                                number(o.plan_blend), "--sphere-cylinder",
                                 o.sphere_cylinder, "--estimator-latency", number(o.estimator_latency),
                                 "--estimator-marker-noise", number(o.estimator_marker_noise)};
   const WorldVariation& v = o.variation;
@@ -119,6 +123,7 @@ RobotPlantSettings MakeRobotPlantSettings(const Task& task, const PlantOptions& 
   settings.pd_gain_scale = o.pd_gain_scale;
   settings.feedforward = o.feedforward;
   settings.contact_feedforward = o.contact_feedforward;
+  settings.plan_blend = o.plan_blend;
   settings.estimate = o.state == "estimate";
   settings.mocap.seed = o.seed;
   settings.mocap.latency = o.mocap_latency;

@@ -16,10 +16,13 @@
 
 namespace dexmpc {
 
-inline ScenarioResult RunScenario(const Task& task, const std::string& name, Plant* plant) {
+inline ScenarioResult RunScenario(const Task& task, const std::string& name, Plant* plant,
+                                  double latency = AgentSettings{}.latency) {
   std::unique_ptr<Scenario> scenario = MakeScenario(name);
   IlqgPlanner planner(task, ReadIlqgSettings(task.model.get(), task.path), 2);
-  Agent agent(&planner, AgentSettings{});
+  AgentSettings agent_settings;
+  agent_settings.latency = latency;
+  Agent agent(&planner, agent_settings);
   ClosedLoopSettings settings;
   settings.duration = scenario->duration();
   ClosedLoop loop(task, plant, &agent, settings);
@@ -28,9 +31,10 @@ inline ScenarioResult RunScenario(const Task& task, const std::string& name, Pla
 }
 
 inline ScenarioResult RunScenarioOnWorld(const Task& task, const std::string& name,
-                                         const RobotPlantSettings& plant_settings) {
+                                         const RobotPlantSettings& plant_settings,
+                                         double latency = AgentSettings{}.latency) {
   RobotPlant plant(task, task.world_path, plant_settings);
-  return RunScenario(task, name, &plant);
+  return RunScenario(task, name, &plant, latency);
 }
 
 // A number of the summary's figures (NaN for null); fails the test when the key is missing.

@@ -1,6 +1,7 @@
 // The built-in experiments run from their files through the command line (`dexmpc experiment NAME
-// --hidden-errors none`, lockstep, seed 1, one planner thread, which gives the bits of two) give
-// the summaries the paper's experiments gave when they were C++ classes: every figure of
+// --hidden-errors none`, lockstep, seed 1, one planner thread, which gives the bits of two, and
+// the controller of that time: no plan blending) give the summaries the paper's experiments gave
+// when they were C++ classes: every figure of
 // tests/experiments/golden/NAME.json, recorded from those classes. (move-bases' was recorded again
 // when it became a file: the class re-applied the bases' final pose for 10 ms after the move, and
 // each application re-ran mj_forward, which moves MuJoCo's warm start; seeds 1-6 pass either way,
@@ -35,7 +36,7 @@ TEST_P(BuiltInExperiment, GivesTheSummaryItGaveAsAClass) {
   const std::filesystem::path log = testing::TestTempPath("builtin");
   std::filesystem::remove_all(log);
   const std::string command = std::string(DEXMPC_BINARY_DIR) + "/dexmpc experiment " + name +
-                              " --hidden-errors none --threads 1 --no-report --log " + log.string() + " > " +
+                              " --hidden-errors none --threads 1 --plan-blend 0 --no-report --log " + log.string() + " > " +
                               log.string() + ".out 2>&1";
   ASSERT_EQ(std::system(command.c_str()), 0) << command;
   const nlohmann::json summary = ReadJson(log / "summary.json");

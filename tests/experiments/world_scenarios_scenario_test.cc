@@ -46,6 +46,14 @@ TEST(WorldScenarios, LiftDropHoldsBothTimesOnEstimatedState) {
   ExpectEstimateWithinAMillimetre(r);
 }
 
+// A slow planner: plans 35 ms apart, each from a state 35 ms old. With the plan switches blended
+// at the PD controllers (robot/plan_switch_blend.h, the default) lift-drop holds (seeds 1-12: 12
+// of 12, against 3 of 12 with the switches at once: docs/sweep.md).
+TEST(WorldScenarios, LiftDropHoldsAtThirtyFiveMillisecondsOfPlannerLatency) {
+  const ScenarioResult r = RunScenarioOnWorld(LoadTask(kLift), "lift-drop", ExactlyCalibratedRobot(), 0.035);
+  ExpectTargetsMet(r);
+}
+
 TEST(WorldScenarios, LiftDropHoldsBothTimesOnTheTrueObjectPose) {
   ExpectTargetsMet(RunOnWorld("lift-drop", TrueObjectPose()));
 }

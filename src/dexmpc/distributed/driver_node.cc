@@ -12,7 +12,10 @@ DriverNode::DriverNode(Robot* robot, std::vector<PdSettings> pd, const DriverNod
       robot->num_arms() > net::kMaxArmsPerMessage) {
     throw std::invalid_argument("DriverNode: one PdSettings and one platform arm per robot arm (at most 8)");
   }
-  for (const PdSettings& s : pd) arms_.push_back(Arm{PdController(s)});
+  for (const PdSettings& s : pd) {
+    arms_.push_back(Arm{PdController(s)});
+    arms_.back().blend = PlanSwitchBlend(settings.plan_blend);
+  }
 }
 
 void DriverNode::Receive(std::span<const uint8_t> datagram, double now) {
@@ -22,6 +25,7 @@ void DriverNode::Receive(std::span<const uint8_t> datagram, double now) {
   for (size_t i = 0; i < arms_.size(); ++i) {
     if (settings_.arms[i] != setpoints->arm) continue;
     Arm& arm = arms_[i];
+    arm.new_plan = arm.new_plan || !arm.has_setpoints || setpoints->start_time != arm.setpoints.start_time;
     arm.setpoints = *setpoints;
     arm.has_setpoints = true;
     arm.received = now;
@@ -41,7 +45,11 @@ void DriverNode::Tick(net::DatagramSink* sink) {
     arm.damping = !arm.has_setpoints || sample.time - arm.received > settings_.setpoint_timeout;
     MotorCommand command;
     if (!arm.damping) {
-      command = arm.pd.Update(sample, SetpointAt(arm.setpoints, sample.time));
+      const JointTarget target = SetpointAt(arm.setpoints, sample.time);
+      if (arm.new_plan) arm.blend.Switch(sample.time, arm.plan_target, target);
+      arm.new_plan = false;
+      arm.plan_target = target;
+      command = arm.pd.Update(sample, arm.blend.Apply(sample.time, target));
     } else {
       arm.pd.Update(sample, JointTarget{});  // keeps the velocity estimate current
       command.time = sample.time;

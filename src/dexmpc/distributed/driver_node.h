@@ -6,8 +6,9 @@
 //   1. each arm's newest encoder sample from the robot (its Robot: the Phantom driver, or the
 //      simulated world's device link);
 //   2. its target: the newest setpoints accepted for it (net::PolicySetpoints) evaluated at the
-//      sample's time, when they arrived within setpoint_timeout (robot clock); otherwise the arm
-//      is damped to rest, tau = -damping * (Phantom joint velocity), and counted;
+//      sample's time, a new plan's blended in (plan_switch_blend.h), when they arrived within
+//      setpoint_timeout (robot clock); otherwise the arm is damped to rest,
+//      tau = -damping * (Phantom joint velocity), and counted;
 //   3. the PD command (pd_controller.h) is sent to the robot, which adds its own safety
 //      (saturation, velocity and joint limits, its watchdog);
 //   4. one encoder-samples datagram with the tick's samples, to the hub.
@@ -22,6 +23,7 @@
 #include "dexmpc/net/message_sender.h"
 #include "dexmpc/net/receive_filter.h"
 #include "dexmpc/robot/pd_controller.h"
+#include "dexmpc/robot/plan_switch_blend.h"
 #include "dexmpc/robot/robot.h"
 
 namespace dexmpc {
@@ -35,6 +37,7 @@ struct DriverNodeSettings {
   uint16_t sender_id = 1;                  // in the datagrams it sends
   uint16_t session = 1;
   double max_age = 0.1;                    // the receive filter's (s)
+  double plan_blend = kDefaultPlanBlend;   // plan switches blended (robot/plan_switch_blend.h)
 };
 
 struct DriverNodeStatus {
@@ -68,6 +71,9 @@ class DriverNode {
     double received = 0;  // robot time the newest setpoints were accepted
     net::PolicySetpoints setpoints;
     bool damping = true;
+    bool new_plan = false;    // setpoints of a plan not yet in force (a resent one is not new)
+    JointTarget plan_target;  // the plan's own last target, before blending
+    PlanSwitchBlend blend;
   };
   Robot* robot_;
   DriverNodeSettings settings_;

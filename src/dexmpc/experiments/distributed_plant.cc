@@ -80,6 +80,7 @@ DistributedPlant::DistributedPlant(const Task& task, const std::string& world_pa
     ds.arms = mine;
     ds.hub_peer = HubPeer(drivers);
     ds.sender_id = static_cast<uint16_t>(DriverPeer(d));
+    ds.plan_blend = s.robot.plan_blend;
     robots_.push_back(std::make_unique<DeviceRobot>(mine, bus_.port(DriverPeer(d)), kWorld,
                                                     static_cast<uint16_t>(DriverPeer(d)), 1, phantom_.sample_period()));
     drivers_.push_back(std::make_unique<DriverNode>(robots_.back().get(), pd, ds));

@@ -84,6 +84,8 @@ RobotPlant::RobotPlant(const Task& task, const std::string& world_path, const Ro
     world_object_dof_ = world_.model()->jnt_dofadr[world_object];
   }
   targets_.resize(arms);
+  plan_targets_.resize(arms);
+  blends_.assign(arms, PlanSwitchBlend(settings_.plan_blend));
   for (int arm = 0; arm < arms; ++arm) {
     arm_encoders_.emplace_back(controller_.arm(arm).settings().calibration,
                                EncoderFilterSettings{.velocity_cutoff_hz = settings_.velocity_cutoff_hz});
@@ -184,14 +186,20 @@ void RobotPlant::Step(const Policy* policy) {
     policy->PlannedState(planning_, t, plan_qpos_.data(), plan_qvel_.data());
     policy->Action(planning_, t, nullptr, applied_.data(), nullptr);
     policy->PlannedContactForce(t, plan_contact_.data());
+    const bool new_plan = policy->update() != plan_update_;
+    plan_update_ = policy->update();
     for (const ModelArm& arm : arms_) {
-      JointTarget& target = targets_[arm.index];
+      JointTarget target;
       for (int j = 0; j < kArmJoints; ++j) {
         target.position[j] = plan_qpos_[arm.qpos_adr[j]];
         target.velocity[j] = plan_qvel_[arm.dof_adr[j]];
         target.torque[j] = settings_.feedforward * applied_[arm.actuator[j]] -
                            settings_.contact_feedforward * plan_contact_[arm.dof_adr[j]];
       }
+      PlanSwitchBlend& blend = blends_[arm.index];
+      if (new_plan) blend.Switch(t, plan_targets_[arm.index], target);
+      plan_targets_[arm.index] = target;
+      targets_[arm.index] = blend.Apply(t, target);
     }
   }
   controller_.Step(&phantom_, targets_);

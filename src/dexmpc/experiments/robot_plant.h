@@ -17,6 +17,7 @@
 #include "dexmpc/robot/encoder_filter.h"
 #include "dexmpc/robot/position_controller.h"
 #include "dexmpc/task/task.h"
+#include "dexmpc/robot/plan_switch_blend.h"
 #include "dexmpc/world/simulated_mocap.h"
 #include "dexmpc/world/simulated_phantom.h"
 #include "dexmpc/world/simulated_world.h"
@@ -33,6 +34,9 @@ struct RobotPlantSettings {
   double feedforward = 0;            // fraction of the plan's torques added to the PD torques
   // fraction of the plan's contact torques (minus J_cᵀ f_c on the arm joints) added
   double contact_feedforward = 1;
+  // plan switches blended over this fraction of the time the last plan was in force (0: none;
+  // robot/plan_switch_blend.h)
+  double plan_blend = kDefaultPlanBlend;
   double velocity_cutoff_hz = 30;    // low-pass of the encoder velocities (estimate = false)
   bool estimate = true;              // the planner's state from encoders + mocap (else truth)
   SimulatedMocapSettings mocap;      // the simulated motion capture (its seed included)
@@ -89,6 +93,9 @@ class RobotPlant : public Plant {
   MocapFrame frame_;
   std::unique_ptr<LatencyLogRecorder> latency_recorder_;
   std::vector<JointTarget> targets_;
+  std::vector<JointTarget> plan_targets_;  // the plan's own, before blending
+  std::vector<PlanSwitchBlend> blends_;
+  uint64_t plan_update_ = 0;  // the update of the plan in force
   int object_qpos_ = -1, object_dof_ = -1;  // planning model
   int world_object_qpos_ = -1, world_object_dof_ = -1;
   std::vector<double> plan_qpos_, plan_qvel_, plan_contact_, work_;

@@ -27,6 +27,7 @@ int RunDriverProcess(const DriverProcessSettings& s, StopSignal* stop) {
   ns.sender_id = id;
   ns.session = session;
   ns.max_age = c.max_age;
+  ns.plan_blend = s.plan_blend;
   DriverNode node(&robot, s.pd, ns);
   ClockSync device_clock;  // the arms' (the platform's) clock
   net::Header header;

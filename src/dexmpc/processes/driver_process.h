@@ -12,6 +12,7 @@
 #include "dexmpc/processes/process_config.h"
 #include "dexmpc/processes/stop_signal.h"
 #include "dexmpc/robot/pd_controller.h"
+#include "dexmpc/robot/plan_switch_blend.h"
 
 namespace dexmpc {
 
@@ -19,6 +20,7 @@ struct DriverProcessSettings {
   ProcessConfig config;
   int driver = 0;            // which of the config's drivers (its port and arms)
   std::vector<PdSettings> pd;  // one per arm of the driver, in its order
+  double plan_blend = kDefaultPlanBlend;  // DriverNodeSettings::plan_blend
   double duration = INFINITY;  // s of the process's clock, then it ends
   std::string report;
 };
