@@ -6,7 +6,7 @@
 #include <numbers>
 
 #include "apps/dexmpc/commands.h"
-#include "apps/dexmpc/plant_factory.h"
+#include "apps/dexmpc/plant_options.h"
 #include "dexmpc/robot/arm_chain.h"
 #include "dexmpc/calibration/kinematic_fit.h"
 #include "dexmpc/core/timer.h"

@@ -4,7 +4,7 @@
 
 #include "apps/dexmpc/commands.h"
 #include "apps/dexmpc/loop_options.h"
-#include "apps/dexmpc/plant_factory.h"
+#include "apps/dexmpc/plant_options.h"
 #include "apps/dexmpc/report_runner.h"
 #include "dexmpc/experiments/scenario.h"
 #include "dexmpc/experiments/video_recorder.h"

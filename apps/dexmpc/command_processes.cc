@@ -12,7 +12,7 @@
 
 #include "apps/dexmpc/commands.h"
 #include "apps/dexmpc/loop_options.h"
-#include "apps/dexmpc/plant_factory.h"
+#include "apps/dexmpc/plant_options.h"
 #include "apps/dexmpc/report_runner.h"
 #include "dexmpc/core/error.h"
 #include "dexmpc/core/sphere_cylinder_collision.h"

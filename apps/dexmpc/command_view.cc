@@ -3,7 +3,7 @@
 #include <memory>
 
 #include "apps/dexmpc/commands.h"
-#include "apps/dexmpc/plant_factory.h"
+#include "apps/dexmpc/plant_options.h"
 #include "dexmpc/experiments/loop_viewer_source.h"
 #include "dexmpc/planners/ilqg/ilqg_planner.h"
 #include "dexmpc/render/viewer.h"

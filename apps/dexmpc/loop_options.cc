@@ -12,18 +12,6 @@ void AddLoopOptions(CLI::App* cmd, LoopOptions* o) {
   cmd->add_option("--video", o->video, "write an mp4 of the world with the plan's trace (needs a display: xvfb-run)");
 }
 
-LoopAgent MakeLoopAgent(const Task& task, const LoopOptions& o) {
-  IlqgSettings settings = ReadIlqgSettings(task.model.get(), task.path);
-  if (o.iterations > 0) settings.iterations = o.iterations;
-  LoopAgent result;
-  result.planner = std::make_unique<IlqgPlanner>(task, settings, o.threads);
-  AgentSettings agent_settings;
-  agent_settings.mode = o.mode == "realtime" ? AgentMode::kRealTime : AgentMode::kLockstep;
-  agent_settings.latency = o.latency;
-  result.agent = std::make_unique<Agent>(result.planner.get(), agent_settings);
-  return result;
-}
-
 void PrintRealTimeReport(const ClosedLoop& loop) {
   const RealTimeReport& rt = loop.real_time_report();
   if (rt.wall_seconds <= 0) return;

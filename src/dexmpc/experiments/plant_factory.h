@@ -1,16 +1,16 @@
-// The plant a command runs against, from its options.
+// The plant a run drives, from its options: the task with the kinematic calibration in force, and
+// the world plant (RobotPlant), the planning model as its own world (TorquePlant) or the
+// distributed nodes on an in-memory network (DistributedPlant). The command line's options fill
+// PlantOptions (apps/dexmpc/plant_options.h); the Python module fills it from keywords.
 #pragma once
 
 #include <memory>
 #include <string>
-#include <vector>
-
-#include <CLI/CLI.hpp>
 
 #include "dexmpc/estimation/state_estimator.h"
-#include "dexmpc/net/fault_injector.h"
 #include "dexmpc/experiments/plant.h"
 #include "dexmpc/experiments/robot_plant.h"
+#include "dexmpc/net/fault_injector.h"
 #include "dexmpc/task/task.h"
 #include "dexmpc/world/simulated_mocap.h"
 #include "dexmpc/world/world_variation.h"
@@ -22,7 +22,7 @@ struct PlantOptions {
                                 // planning model as its own world, controls applied as planned;
                                 // "distributed": the world through the distributed system's
                                 // nodes on an in-memory network (experiments/distributed_plant.h)
-  net::FaultSettings network;   // --plant distributed: the faults of its network links
+  net::FaultSettings network;   // plant "distributed": the faults of its network links
   std::string world;               // world model file (default: the task's)
   unsigned seed = 1;               // seeds every random source of the simulated world
   double pd_gain_scale = 1;        // scales the PD gains of every joint
@@ -48,23 +48,14 @@ struct PlantOptions {
   std::string sphere_cylinder = "mujoco";
 };
 
-void AddPlantOptions(CLI::App* cmd, PlantOptions* options);
-// The simulated world's options alone (object, cameras, hidden errors, seed, world file) and the
-// controller's (PD, feedforward, estimator, calibration, collider): the processes' commands.
-void AddWorldOptions(CLI::App* cmd, PlantOptions* options);
-void AddControllerOptions(CLI::App* cmd, PlantOptions* options);
-// Those two groups' values as command-line arguments (`launch` passes them to every process).
-std::vector<std::string> ProcessArguments(const PlantOptions& options);
-// Adds --calibration alone (commands without a plant).
-void AddCalibrationOption(CLI::App* cmd, PlantOptions* options);
-
 // The kinematic calibration file in force: options.calibration, else the task's; "" for none.
 std::string CalibrationFile(const Task& task, const PlantOptions& options);
 // Loads a task and applies the calibration in force to its planning model (fingertips and
 // turntables), before anything copies the model.
 Task LoadCalibratedTask(const std::string& path, const PlantOptions& options);
 // Also installs options.sphere_cylinder, before anything steps. The encoders are decoded with the
-// calibration in force (pass a task from LoadCalibratedTask).
+// calibration in force (pass a task from LoadCalibratedTask). Throws InputError (naming the
+// command line's options) for options that do not fit the plant.
 std::unique_ptr<Plant> MakePlant(const Task& task, const PlantOptions& options);
 // The settings of the world plants (and of the processes) from the options; warns when the world's
 // arms carry hidden errors and no calibration is loaded.

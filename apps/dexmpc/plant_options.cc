@@ -1,15 +1,7 @@
-#include "apps/dexmpc/plant_factory.h"
+#include "apps/dexmpc/plant_options.h"
 
 #include <cmath>
 #include <cstdio>
-
-#include "dexmpc/calibration/kinematic_calibration.h"
-#include "dexmpc/core/error.h"
-#include "dexmpc/core/sphere_cylinder_collision.h"
-#include "dexmpc/experiments/distributed_plant.h"
-#include "dexmpc/experiments/robot_plant.h"
-#include "dexmpc/experiments/torque_plant.h"
-#include "dexmpc/robot/arm_chain.h"
 
 namespace dexmpc {
 
@@ -100,70 +92,6 @@ void AddCalibrationOption(CLI::App* cmd, PlantOptions* o) {
   cmd->add_option("--calibration", o->calibration,
                   "kinematic calibration file (from `dexmpc calibrate kinematics`; default: the task's "
                   "task:calibration), or none");
-}
-
-std::string CalibrationFile(const Task& task, const PlantOptions& o) {
-  if (o.calibration == "none") return "";
-  return o.calibration.empty() ? task.calibration_path : o.calibration;
-}
-
-Task LoadCalibratedTask(const std::string& path, const PlantOptions& o) {
-  Task task = LoadTask(path);
-  const std::string file = CalibrationFile(task, o);
-  if (!file.empty()) ApplyToModel(ReadKinematicCalibration(file), task.model.get(), file);
-  return task;
-}
-
-RobotPlantSettings MakeRobotPlantSettings(const Task& task, const PlantOptions& o) {
-  RobotPlantSettings settings;
-  settings.pd_gain_scale = o.pd_gain_scale;
-  settings.feedforward = o.feedforward;
-  settings.contact_feedforward = o.contact_feedforward;
-  settings.estimate = o.state == "estimate";
-  settings.mocap.seed = o.seed;
-  settings.mocap.latency = o.mocap_latency;
-  settings.mocap.marker_noise = o.mocap_noise;
-  settings.world = o.variation;
-  settings.estimator.assumed_latency = o.estimator_latency;
-  settings.estimator.labeling.marker_noise = o.estimator_marker_noise;
-  settings.estimator.identify_mass = o.identify_mass;
-  settings.latency_log = o.latency_log;
-  settings.phantom.seed = o.seed;
-  settings.phantom.random_hidden_errors = o.hidden_errors == "default";
-  if (const std::string file = CalibrationFile(task, o); !file.empty()) {
-    settings.encoder_calibration = EncoderCalibrations(ReadKinematicCalibration(file), FindArms(task.model.get(), task.path), file);
-  } else if (settings.phantom.random_hidden_errors) {
-    std::fprintf(stderr,
-                 "dexmpc: warning: the world's arms carry hidden kinematic errors (seed %u) and no calibration is "
-                 "loaded: run `dexmpc calibrate kinematics --seed %u --out FILE` and pass --calibration FILE "
-                 "(or --hidden-errors none)\n",
-                 o.seed, o.seed);
-  }
-  return settings;
-}
-
-std::unique_ptr<Plant> MakePlant(const Task& task, const PlantOptions& o) {
-  UseSphereCylinderCollider(o.sphere_cylinder == "analytic" ? SphereCylinderCollider::kAnalytic
-                                                            : SphereCylinderCollider::kMuJoCo);
-  if (o.plant != "distributed" && o.network.any()) {
-    throw InputError("", "--link-loss, --link-jitter, --link-duplication, --link-reordering", "need --plant distributed");
-  }
-  if (o.plant == "planning") {
-    if (!o.variation.empty()) throw InputError("", "--plant planning", "the world variations need --plant world");
-    return std::make_unique<TorquePlant>(task);
-  }
-  const RobotPlantSettings settings = MakeRobotPlantSettings(task, o);
-  const std::string world = o.world.empty() ? task.world_path : o.world;
-  if (o.plant == "distributed") {
-    if (o.state != "estimate") throw InputError("", "--plant distributed", "plans from the hub's estimate: no --state truth");
-    if (!o.latency_log.empty()) throw InputError("", "--plant distributed", "--latency-log needs --plant world");
-    DistributedPlantSettings distributed;
-    distributed.robot = settings;
-    distributed.network = o.network;
-    distributed.network.seed = o.seed;
-    return std::make_unique<DistributedPlant>(task, world, distributed);
-  }
-  return std::make_unique<RobotPlant>(task, world, settings);
 }
 
 }  // namespace dexmpc

@@ -1,0 +1,17 @@
+#include "dexmpc/experiments/loop_agent.h"
+
+namespace dexmpc {
+
+LoopAgent MakeLoopAgent(const Task& task, const LoopOptions& o) {
+  IlqgSettings settings = ReadIlqgSettings(task.model.get(), task.path);
+  if (o.iterations > 0) settings.iterations = o.iterations;
+  LoopAgent result;
+  result.planner = std::make_unique<IlqgPlanner>(task, settings, o.threads);
+  AgentSettings agent_settings;
+  agent_settings.mode = o.mode == "realtime" ? AgentMode::kRealTime : AgentMode::kLockstep;
+  agent_settings.latency = o.latency;
+  result.agent = std::make_unique<Agent>(result.planner.get(), agent_settings);
+  return result;
+}
+
+}  // namespace dexmpc
