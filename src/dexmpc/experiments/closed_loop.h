@@ -66,6 +66,9 @@ class ClosedLoop {
   // The target position of the task's mocap body "target" (planner and world display).
   void SetTarget(const double pos[3]);
   const double* target() const { return target_; }
+  // The state the planner was last given (the plant's observation, with the target); the model's
+  // defaults before the first step.
+  const PlannerState& state() const { return state_; }
   void Event(const std::string& text);
 
   Plant* plant() { return plant_; }
