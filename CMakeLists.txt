@@ -37,6 +37,26 @@ find_package(ZLIB REQUIRED)           # the wire protocol's CRC-32 (Debian's zli
 find_package(PNG REQUIRED)            # screenshots (Debian's libpng-dev)
 find_path(ASIO_INCLUDE_DIR asio.hpp REQUIRED)  # standalone Asio, header-only (Debian's libasio-dev)
 
+# The Python module dexmpc (python/): pybind11 (Debian's python3-pybind11) for /usr/bin/python3,
+# the interpreter with Debian's numpy; optional, and never in sanitizer builds (a sanitized module
+# does not load into python3). The static libraries link into it, so they are built as PIC.
+find_program(DEXMPC_SYSTEM_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
+option(DEXMPC_PYTHON_MODULE "Build the Python module (needs pybind11)" ON)
+set(DEXMPC_PYTHON FALSE)
+if(DEXMPC_PYTHON_MODULE AND DEXMPC_SANITIZE STREQUAL "" AND DEXMPC_SYSTEM_PYTHON)
+  set(Python_EXECUTABLE ${DEXMPC_SYSTEM_PYTHON})
+  find_package(Python 3 QUIET COMPONENTS Interpreter Development.Module)
+  if(Python_FOUND)
+    find_package(pybind11 CONFIG QUIET)
+  endif()
+  if(pybind11_FOUND)
+    set(DEXMPC_PYTHON TRUE)
+    set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+  else()
+    message(STATUS "pybind11 (python3-pybind11) or Python's headers (python3-dev) not found: no Python module")
+  endif()
+endif()
+
 # One static library per part of the data flow, from the files of its folder:
 # src/dexmpc/<area>/**.cc -> dexmpc_<area>.
 function(dexmpc_area area)
@@ -139,12 +159,36 @@ if(DEXMPC_TESTS AND GTest_FOUND)
 endif()
 
 # The report generator's tests (Python with Debian's matplotlib: /usr/bin/python3 only).
-find_program(DEXMPC_SYSTEM_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
 if(DEXMPC_TESTS AND GTest_FOUND AND DEXMPC_SYSTEM_PYTHON AND DEXMPC_SANITIZE STREQUAL "")
   add_test(NAME report_test
            COMMAND ${DEXMPC_SYSTEM_PYTHON} -B -m unittest discover -s ${PROJECT_SOURCE_DIR}/tests/report -p "test_*.py" -v
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   set_tests_properties(report_test PROPERTIES LABELS unit ENVIRONMENT MPLBACKEND=Agg TIMEOUT 300)
+endif()
+
+# The Python module: build/<type>/python/dexmpc.*.so (PYTHONPATH=build/release/python). Its tests
+# (pytest, Debian's python3-pytest): one test per tests/python/test_*.py, against the built module
+# and the built dexmpc program.
+if(DEXMPC_PYTHON)
+  file(GLOB python_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/python/*.cc)
+  pybind11_add_module(dexmpc_python_module MODULE NO_EXTRAS ${python_sources})  # no LTO: quicker links
+  set_target_properties(dexmpc_python_module PROPERTIES OUTPUT_NAME dexmpc LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/python)
+  target_include_directories(dexmpc_python_module PRIVATE ${PROJECT_SOURCE_DIR})
+  target_link_libraries(dexmpc_python_module PRIVATE dexmpc_experiments)
+  execute_process(COMMAND ${DEXMPC_SYSTEM_PYTHON} -c "import pytest" RESULT_VARIABLE pytest_missing OUTPUT_QUIET ERROR_QUIET)
+  if(DEXMPC_TESTS AND GTest_FOUND AND NOT pytest_missing)
+    file(GLOB python_tests CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tests/python/test_*.py)
+    foreach(test ${python_tests})
+      get_filename_component(name ${test} NAME_WE)
+      add_test(NAME python_${name}
+               COMMAND ${DEXMPC_SYSTEM_PYTHON} -B -m pytest -p no:cacheprovider -q ${test}
+               WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+      set_tests_properties(python_${name} PROPERTIES LABELS unit TIMEOUT 300
+                           ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;DEXMPC_BINARY=$<TARGET_FILE:dexmpc_cli>;MPLBACKEND=Agg")
+    endforeach()
+  elseif(DEXMPC_TESTS AND GTest_FOUND)
+    message(STATUS "pytest (python3-pytest) not found: the Python module's tests are not registered")
+  endif()
 endif()
 
 # The libFuzzer target of the wire decoder (fuzz/decode_fuzzer.cc): a clang build of its own.

@@ -12,6 +12,8 @@ packages=(
   libpng-dev                   # screenshots (PNG)
   ffmpeg                       # videos
   python3 python3-matplotlib   # plots (Debian's python3, /usr/bin/python3)
+  python3-dev python3-pybind11 python3-numpy   # the Python module (python/): pybind11 bindings, numpy arrays
+  python3-pytest               # the Python module's tests (tests/python)
   libtomlplusplus-dev nlohmann-json3-dev   # sweep specs (TOML), run summaries (JSON)
   parallel                     # GNU parallel: the sweeps' job engine
   libasio-dev zlib1g-dev       # the processes' UDP transport (standalone Asio), CRC-32
