@@ -1,0 +1,69 @@
+"""dexmpc.run_loop: a Python callback drives the closed loop of `dexmpc run` (lockstep, the world
+plant), and what it does reaches the log."""
+
+import numpy as np
+import pytest
+
+import dexmpc
+from conftest import LIFT_TASK
+
+DURATION = 1.0
+MOVE_AT = 0.5
+RAISE = np.array([0.01, -0.02, 0.03])
+
+
+def test_a_callback_that_moves_the_target_moves_the_logged_target(tmp_path):
+    seen = []
+    start = {}
+
+    def script(time, loop):
+        if not start:
+            start["target"] = loop.target
+        if time >= MOVE_AT and "moved" not in start:
+            loop.set_target(start["target"] + RAISE)
+            loop.event("moved, by Python")
+            start["moved"] = time
+        seen.append((time, loop.time, loop.estimate["object_pos"].copy(), loop.truth["object_pos"].copy()))
+
+    result = dexmpc.run_loop(LIFT_TASK, DURATION, script, log=str(tmp_path), hidden_errors="none")
+
+    times = np.array([s[0] for s in seen])
+    assert np.array_equal(times, [s[1] for s in seen])
+    assert times[0] == 0 and times[-1] < DURATION and np.all(np.diff(times) > 0)
+    assert result["plans"] > 0 and result["log"] == str(tmp_path)
+
+    log = dexmpc.load_log(str(tmp_path))
+    run = log["run"]
+    target = np.stack([run["target_x"], run["target_y"], run["target_z"]], axis=1)
+    before, after = run["time"] < MOVE_AT - 1e-9, run["time"] >= MOVE_AT + 0.005
+    assert before.any() and after.any()
+    assert np.allclose(target[before], start["target"], rtol=1e-8, atol=0)
+    assert np.allclose(target[after], start["target"] + RAISE, rtol=1e-8, atol=0)
+    assert log["events"]["event"] == ["moved, by Python"]
+    assert abs(log["events"]["time"][0] - MOVE_AT) < 0.002
+    # the returned samples are the logged ones (run.csv keeps 9 digits, times 6 decimals)
+    assert np.allclose(result["samples"]["target"], target, rtol=1e-8, atol=0)
+    assert np.allclose(result["samples"]["time"], run["time"], rtol=0, atol=1e-6)
+    # the estimate the callback reads follows the world's object within a few millimetres
+    late = [s for s in seen if s[0] > 0.2]
+    assert max(np.linalg.norm(s[2] - s[3]) for s in late) < 0.01
+
+
+def test_an_exception_in_the_callback_ends_the_run():
+    kept = []
+
+    def script(time, loop):
+        kept.append(loop)
+        if time >= 0.05:
+            raise RuntimeError("stop here")
+
+    with pytest.raises(RuntimeError, match="stop here"):
+        dexmpc.run_loop(LIFT_TASK, DURATION, script, hidden_errors="none")
+    with pytest.raises(ValueError, match="the run is over"):
+        kept[-1].time
+
+
+def test_a_loop_without_callback_runs_the_task():
+    result = dexmpc.run_loop(dexmpc.Task(LIFT_TASK), 0.3, hidden_errors="none", plant="planning", threads=1)
+    assert result["log"] is None and result["plans"] > 0
+    assert result["samples"]["time"].shape == (30,)
