@@ -38,12 +38,13 @@ find_package(PNG REQUIRED)            # screenshots (Debian's libpng-dev)
 find_path(ASIO_INCLUDE_DIR asio.hpp REQUIRED)  # standalone Asio, header-only (Debian's libasio-dev)
 
 # The Python module dexmpc (python/): pybind11 (Debian's python3-pybind11) for /usr/bin/python3,
-# the interpreter with Debian's numpy; optional, and never in sanitizer builds (a sanitized module
-# does not load into python3). The static libraries link into it, so they are built as PIC.
+# the interpreter with Debian's numpy; optional, and never in sanitizer or fuzzing builds (a
+# sanitized module does not load into python3). The static libraries link into it, so they are
+# built as PIC.
 find_program(DEXMPC_SYSTEM_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
 option(DEXMPC_PYTHON_MODULE "Build the Python module (needs pybind11)" ON)
 set(DEXMPC_PYTHON FALSE)
-if(DEXMPC_PYTHON_MODULE AND DEXMPC_SANITIZE STREQUAL "" AND DEXMPC_SYSTEM_PYTHON)
+if(DEXMPC_PYTHON_MODULE AND DEXMPC_SANITIZE STREQUAL "" AND NOT DEXMPC_FUZZ AND DEXMPC_SYSTEM_PYTHON)
   set(Python_EXECUTABLE ${DEXMPC_SYSTEM_PYTHON})
   find_package(Python 3 QUIET COMPONENTS Interpreter Development.Module)
   if(Python_FOUND)
@@ -51,7 +52,9 @@ if(DEXMPC_PYTHON_MODULE AND DEXMPC_SANITIZE STREQUAL "" AND DEXMPC_SYSTEM_PYTHON
   endif()
   if(pybind11_FOUND)
     set(DEXMPC_PYTHON TRUE)
+    # PIC, but compiled as the executables are (-fPIE): nothing interposes dexmpc's functions
     set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+    add_compile_options(-fno-semantic-interposition)
   else()
     message(STATUS "pybind11 (python3-pybind11) or Python's headers (python3-dev) not found: no Python module")
   endif()
