@@ -6,12 +6,15 @@ set -euo pipefail
 packages=(
   g++ cmake ninja-build
   libmujoco-dev libqhull-dev   # MuJoCo 2.2.2; its CMake package needs qhull's headers
+  libmujoco-samples            # MuJoCo's programs (mujoco-simulate), which the README shows
   libeigen3-dev libceres-dev   # linear algebra; calibration least squares
   libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev
   libglfw3-dev xvfb xauth libgl1-mesa-dri   # viewer and headless rendering
   libpng-dev                   # screenshots (PNG)
   ffmpeg                       # videos
   python3 python3-matplotlib   # plots (Debian's python3, /usr/bin/python3)
+  python3-dev python3-pybind11 python3-numpy   # the Python module (python/): pybind11 bindings, numpy arrays
+  python3-pytest               # the Python module's tests (tests/python)
   libtomlplusplus-dev nlohmann-json3-dev   # sweep specs (TOML), run summaries (JSON)
   parallel                     # GNU parallel: the sweeps' job engine
   libasio-dev zlib1g-dev       # the processes' UDP transport (standalone Asio), CRC-32

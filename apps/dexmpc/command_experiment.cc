@@ -8,11 +8,11 @@
 
 #include "apps/dexmpc/commands.h"
 #include "apps/dexmpc/loop_options.h"
-#include "apps/dexmpc/plant_factory.h"
+#include "apps/dexmpc/plant_options.h"
 #include "apps/dexmpc/report_runner.h"
 #include "dexmpc/core/progress_line.h"
+#include "dexmpc/experiments/experiment_run.h"
 #include "dexmpc/experiments/scenario.h"
-#include "dexmpc/experiments/video_recorder.h"
 
 namespace dexmpc {
 namespace {
@@ -81,42 +81,21 @@ void AddExperimentCommand(CLI::App& app) {
   cmd->add_option_function<std::vector<std::string>>("--set", [o](const std::vector<std::string>& all) {
     for (const std::string& text : all) o->scenario.events.push_back(ParseEventSetting(text));
   }, "set a number of an event of the experiment: EVENT.KEY=VALUE (the event's id and its key), repeatable");
-  cmd->callback([o, cmd] {
+  cmd->callback([o] {
     std::unique_ptr<Scenario> scenario = MakeScenario(o->name, o->scenario);
-    // the experiment's own task, world, mode and latency, where the command line gives none
-    const ExperimentSetup setup = scenario->setup();
-    std::string task_path = o->task;
-    if (task_path.empty()) task_path = setup.task.empty() ? std::string(DEXMPC_SOURCE_DIR) + "/models/phantom_lift/task.xml" : setup.task;
-    if (o->plant.world.empty()) o->plant.world = setup.world;
-    if (cmd->count("--mode") == 0 && !setup.mode.empty()) o->loop.mode = setup.mode;
-    if (cmd->count("--latency") == 0 && std::isfinite(setup.planner_latency)) o->loop.latency = setup.planner_latency;
-    const std::string log = o->log.empty() ? "out/" + scenario->name() : o->log;
-    const Task task = LoadCalibratedTask(task_path, o->plant);
-    LoopAgent agent = MakeLoopAgent(task, o->loop);
-    std::unique_ptr<Plant> plant = MakePlant(task, o->plant);
-    ClosedLoopSettings settings;
-    settings.duration = scenario->duration();
-    settings.log_dir = log;
-    ClosedLoop loop(task, plant.get(), agent.agent.get(), settings);
-    std::unique_ptr<VideoRecorder> video;
-    if (!o->loop.video.empty()) {
-      video = std::make_unique<VideoRecorder>(o->loop.video, plant->simulation()->world_model(), task.model.get());
-      loop.SetFrameSink(video.get());
-    }
+    ExperimentRunSettings run;
+    run.task = o->task;
+    run.plant = o->plant;
+    run.loop = o->loop;
+    run.log = o->log.empty() ? "out/" + scenario->name() : o->log;
     ProgressLine progress(scenario->name(), scenario->duration());
-    loop.Run([&](double t, ClosedLoop& l) {
-      scenario->Script(t, l);
-      progress.Update(t);
-    });
+    const ExperimentRunResult r = RunExperiment(*scenario, run, [&](double t) { progress.Update(t); });
     progress.Finish();
-    const ScenarioResult result = scenario->Summarize(loop);
-    loop.log()->WriteSummary(result.figures.dump(2));
-    loop.log()->Close();  // the report reads the files
-    if (video) video->Close();
-    std::printf("%s\n", result.text().c_str());
-    PrintRealTimeReport(loop);
-    std::printf("%s: %s; log in %s\n", scenario->name().c_str(), result.passed ? "targets met" : "targets NOT met", log.c_str());
-    if (!o->no_report && RunReport(log) != 0) throw std::runtime_error("the report failed for " + log);
+    std::printf("%s\n", r.result.text().c_str());
+    PrintRealTimeReport(r.real_time);
+    std::printf("%s: %s; log in %s\n", scenario->name().c_str(), r.result.passed ? "targets met" : "targets NOT met",
+                r.log.c_str());
+    if (!o->no_report && RunReport(r.log) != 0) throw std::runtime_error("the report failed for " + r.log);
   });
 }
 

@@ -34,7 +34,9 @@ TEST(ClockSync, ADriftingClockIsFollowedWithinTheWindow) {
   for (int k = 0; k < 20000; ++k) {
     const double local = 0.001 * k;
     sync.Add(local - (local < 10 ? 5.0 : 5.01) - 0.0001, local);
-    if (local > 9.0 && local < 10.0) EXPECT_NEAR(sync.offset(), 5.0001, 1e-9);
+    if (local > 9.0 && local < 10.0) {
+      EXPECT_NEAR(sync.offset(), 5.0001, 1e-9);
+    }
   }
   EXPECT_NEAR(sync.offset(), 5.0101, 1e-9);
 }

@@ -12,10 +12,7 @@ DriverNode::DriverNode(Robot* robot, std::vector<PdSettings> pd, const DriverNod
       robot->num_arms() > net::kMaxArmsPerMessage) {
     throw std::invalid_argument("DriverNode: one PdSettings and one platform arm per robot arm (at most 8)");
   }
-  for (const PdSettings& s : pd) {
-    arms_.push_back(Arm{PdController(s)});
-    arms_.back().blend = PlanSwitchBlend(settings.plan_blend);
-  }
+  for (const PdSettings& s : pd) arms_.emplace_back(s, settings.plan_blend);
 }
 
 void DriverNode::Receive(std::span<const uint8_t> datagram, double now) {

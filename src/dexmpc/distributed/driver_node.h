@@ -66,6 +66,7 @@ class DriverNode {
 
  private:
   struct Arm {
+    Arm(const PdSettings& pd_settings, double plan_blend) : pd(pd_settings), blend(plan_blend) {}
     PdController pd;
     bool has_setpoints = false;
     double received = 0;  // robot time the newest setpoints were accepted

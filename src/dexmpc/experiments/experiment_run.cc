@@ -1,0 +1,50 @@
+#include "dexmpc/experiments/experiment_run.h"
+
+#include <cmath>
+#include <memory>
+
+#include "dexmpc/experiments/video_recorder.h"
+
+namespace dexmpc {
+
+ExperimentRunSettings ResolveExperimentSettings(const Scenario& scenario, ExperimentRunSettings s) {
+  const ExperimentSetup setup = scenario.setup();
+  if (s.task.empty()) s.task = setup.task.empty() ? std::string(DEXMPC_SOURCE_DIR) + "/models/phantom_lift/task.xml" : setup.task;
+  if (s.plant.world.empty()) s.plant.world = setup.world;
+  if (s.loop.mode.empty()) s.loop.mode = setup.mode;
+  if (std::isnan(s.loop.latency)) s.loop.latency = setup.planner_latency;
+  return s;
+}
+
+ExperimentRunResult RunExperiment(Scenario& scenario, const ExperimentRunSettings& given,
+                                  const std::function<void(double)>& each_period) {
+  const ExperimentRunSettings s = ResolveExperimentSettings(scenario, given);
+  const Task task = LoadCalibratedTask(s.task, s.plant);
+  LoopAgent agent = MakeLoopAgent(task, s.loop);
+  std::unique_ptr<Plant> plant = MakePlant(task, s.plant);
+  ClosedLoopSettings loop_settings;
+  loop_settings.duration = scenario.duration();
+  loop_settings.log_dir = s.log;
+  ClosedLoop loop(task, plant.get(), agent.agent.get(), loop_settings);
+  std::unique_ptr<VideoRecorder> video;
+  if (!s.loop.video.empty()) {
+    video = std::make_unique<VideoRecorder>(s.loop.video, plant->simulation()->world_model(), task.model.get());
+    loop.SetFrameSink(video.get());
+  }
+  loop.Run([&](double t, ClosedLoop& l) {
+    scenario.Script(t, l);
+    if (each_period) each_period(t);
+  });
+  ExperimentRunResult out;
+  out.result = scenario.Summarize(loop);
+  out.real_time = loop.real_time_report();
+  out.log = s.log;
+  if (loop.log()) {
+    loop.log()->WriteSummary(out.result.figures.dump(2));
+    loop.log()->Close();  // a report reads the files
+  }
+  if (video) video->Close();
+  return out;
+}
+
+}  // namespace dexmpc
