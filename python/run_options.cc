@@ -59,6 +59,8 @@ const std::vector<Option>& Options() {
        [](const py::handle& v, RunOptions* o) { o->plant.feedforward = Cast<double>(v, "feedforward"); }},
       {"contact_feedforward", "fraction of the plan's contact torques added (default 1)",
        [](const py::handle& v, RunOptions* o) { o->plant.contact_feedforward = Cast<double>(v, "contact_feedforward"); }},
+      {"plan_blend", "plan switches blended over this fraction of the time between plans (default 1; 0: at once)",
+       [](const py::handle& v, RunOptions* o) { o->plant.plan_blend = AtLeast(v, "plan_blend", 0); }},
       {"sphere_cylinder", "'mujoco' (default) or 'analytic': the fingertip-lip collision of every model in the process",
        [](const py::handle& v, RunOptions* o) {
          o->plant.sphere_cylinder = Choice(v, "sphere_cylinder", {"mujoco", "analytic"});

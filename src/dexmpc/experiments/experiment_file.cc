@@ -255,6 +255,22 @@ void ApplySettings(const std::string& path, const std::vector<EventSetting>& set
   }
 }
 
+// Calls read(table, "KEY[i]") for each table of the file's array of tables [[KEY]], none when the
+// file has no KEY. Throws when KEY is not an array of tables.
+template <class Read>
+void ForEachTable(TomlTable& top, const char* key, Read&& read) {
+  const toml::node* node = top.Find(key);
+  if (!node) return;
+  const toml::array* array = node->as_array();
+  if (!array) throw InputError(top.path(), key, std::string("must be an array of tables [[") + key + "]]");
+  for (size_t i = 0; i < array->size(); ++i) {
+    const std::string element = std::string(key) + "[" + std::to_string(i) + "]";
+    TomlTable t(top.path(), (*array)[i].as_table(), element);
+    if (!t.table()) throw InputError(top.path(), element, "must be a table");
+    read(t, element);
+  }
+}
+
 std::string Beside(const std::string& file, const std::string& path) {
   namespace fs = std::filesystem;
   const fs::path p(path);
@@ -283,17 +299,10 @@ ExperimentSpec LoadExperimentFile(const std::string& path, const std::vector<Eve
   top.ReadNumber("duration_after_events", &after_events, 0, 3600);
 
   KnownTimes times;
-  if (const toml::node* node = top.Find("event")) {
-    const toml::array* events = node->as_array();
-    if (!events) throw InputError(path, "event", "must be an array of tables [[event]]");
-    for (size_t i = 0; i < events->size(); ++i) {
-      const std::string element = "event[" + std::to_string(i) + "]";
-      TomlTable t(path, (*events)[i].as_table(), element);
-      if (!t.table()) throw InputError(path, element, "must be a table");
-      spec.events.push_back(ReadEvent(t, element, times));
-      times.Add(spec.events.back());
-    }
-  }
+  ForEachTable(top, "event", [&](TomlTable& t, const std::string& element) {
+    spec.events.push_back(ReadEvent(t, element, times));
+    times.Add(spec.events.back());
+  });
   for (const ExperimentEvent& e : spec.events) spec.duration = std::max(spec.duration, e.at + after_events);
   for (ExperimentEvent& e : spec.events) {
     if (std::isinf(e.until)) e.until = spec.duration;  // a path without an end runs to the run's
@@ -304,37 +313,24 @@ ExperimentSpec LoadExperimentFile(const std::string& path, const std::vector<Eve
   }
   times.SetEnd(spec.duration);
 
-  const toml::node* figures = top.Find("figure");
-  if (!figures || !figures->as_array() || figures->as_array()->empty()) {
-    throw InputError(path, "figure", "missing: an experiment is judged by its [[figure]]s");
-  }
-  for (size_t i = 0; i < figures->as_array()->size(); ++i) {
-    const std::string element = "figure[" + std::to_string(i) + "]";
-    TomlTable t(path, (*figures->as_array())[i].as_table(), element);
-    if (!t.table()) throw InputError(path, element, "must be a table");
+  ForEachTable(top, "figure", [&](TomlTable& t, const std::string& element) {
     spec.figures.push_back(ReadFigure(t, element, times, spec.duration, spec.figures));
-  }
+  });
+  if (spec.figures.empty()) throw InputError(path, "figure", "missing: an experiment is judged by its [[figure]]s");
   if (std::none_of(spec.figures.begin(), spec.figures.end(), [](const FigureSpec& f) { return f.name == "error_rms_mm"; })) {
     throw InputError(path, "figure", "none is named error_rms_mm (the headline error that sweeps read)");
   }
 
-  if (const toml::node* node = top.Find("flag")) {
-    const toml::array* flags = node->as_array();
-    if (!flags) throw InputError(path, "flag", "must be an array of tables [[flag]]");
-    for (size_t i = 0; i < flags->size(); ++i) {
-      const std::string element = "flag[" + std::to_string(i) + "]";
-      TomlTable t(path, (*flags)[i].as_table(), element);
-      if (!t.table()) throw InputError(path, element, "must be a table");
-      FlagSpec f{element, t.RequireString("name"), t.RequireStrings("met")};
-      for (const std::string& name : f.figures) {
-        const auto g = std::find_if(spec.figures.begin(), spec.figures.end(), [&](const FigureSpec& x) { return x.name == name; });
-        if (g == spec.figures.end()) throw InputError(path, t.Key("met"), "'" + name + "' is not a figure");
-        if (g->threshold == Threshold::kNone) throw InputError(path, t.Key("met"), "'" + name + "' has no threshold to meet");
-      }
-      t.RejectUnreadKeys();
-      spec.flags.push_back(std::move(f));
+  ForEachTable(top, "flag", [&](TomlTable& t, const std::string& element) {
+    FlagSpec f{element, t.RequireString("name"), t.RequireStrings("met")};
+    for (const std::string& name : f.figures) {
+      const auto g = std::find_if(spec.figures.begin(), spec.figures.end(), [&](const FigureSpec& x) { return x.name == name; });
+      if (g == spec.figures.end()) throw InputError(path, t.Key("met"), "'" + name + "' is not a figure");
+      if (g->threshold == Threshold::kNone) throw InputError(path, t.Key("met"), "'" + name + "' has no threshold to meet");
     }
-  }
+    t.RejectUnreadKeys();
+    spec.flags.push_back(std::move(f));
+  });
   top.RejectUnreadKeys();
   return spec;
 }
