@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <iterator>
 #include <map>
 
 #include "dexmpc/config/toml_reader.h"
@@ -13,6 +14,10 @@ namespace dexmpc {
 namespace {
 
 constexpr double kDegree = M_PI / 180;
+
+// EventAction's alternatives in order, as files spell them.
+constexpr const char* kEventKinds[] = {"target", "ramp", "circle", "lissajous", "move-base", "push", "change-object"};
+static_assert(std::size(kEventKinds) == std::variant_size_v<EventAction>);
 
 // The times events and figures may name: "ID.start", "ID.end" of an event read before, and "end"
 // (the run's).
@@ -141,8 +146,9 @@ EventAction ReadAction(TomlTable& t, const std::string& kind, std::string* defau
     *default_text = "the object changes";
     return c;
   }
-  throw InputError(t.path(), t.Key("kind"),
-                   "unknown event '" + kind + "' (known: target, ramp, circle, lissajous, move-base, push, change-object)");
+  std::string known;
+  for (size_t i = 0; i < std::variant_size_v<EventAction>; ++i) known += (i ? ", " : "") + std::string(kEventKinds[i]);
+  throw InputError(t.path(), t.Key("kind"), "unknown event '" + kind + "' (known: " + known + ")");
 }
 
 ExperimentEvent ReadEvent(TomlTable& t, const std::string& element, const KnownTimes& times) {
@@ -278,6 +284,8 @@ std::string Beside(const std::string& file, const std::string& path) {
 }
 
 }  // namespace
+
+const char* EventKind(const EventAction& action) { return kEventKinds[action.index()]; }
 
 ExperimentSpec LoadExperimentFile(const std::string& path, const std::vector<EventSetting>& settings) {
   toml::table file = ParseTomlFile(path);

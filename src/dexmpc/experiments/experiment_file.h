@@ -59,6 +59,9 @@ struct ObjectChange {
 
 using EventAction = std::variant<TargetStep, TargetRamp, TargetCircle, TargetLissajous, BaseMove, Push, ObjectChange>;
 
+// An action's kind, as a file spells it ("target", "push", ...).
+const char* EventKind(const EventAction& action);
+
 struct ExperimentEvent {
   std::string element;  // "event[i]", for errors
   std::string id;       // optional: figures' windows and settings refer to it

@@ -17,11 +17,6 @@ struct Overloaded : F... {
 template <class... F>
 Overloaded(F...) -> Overloaded<F...>;
 
-const char* KindOf(const EventAction& a) {
-  static const char* kKinds[] = {"target", "ramp", "circle", "lissajous", "move-base", "push", "change-object"};
-  return kKinds[a.index()];
-}
-
 }  // namespace
 
 ExperimentTimeline::ExperimentTimeline(const ExperimentSpec& spec) : spec_(spec), playing_(spec.events.size()) {}
@@ -35,7 +30,7 @@ void ExperimentTimeline::Resolve(ClosedLoop& loop) {
     const bool on_world = std::holds_alternative<BaseMove>(e.action) || std::holds_alternative<Push>(e.action) ||
                           std::holds_alternative<ObjectChange>(e.action);
     if (!on_world) continue;
-    const std::string who = e.element + " (" + KindOf(e.action) + ")";
+    const std::string who = e.element + " (" + EventKind(e.action) + ")";
     const mjModel* m = loop.simulation(who.c_str()).world_model();
     if (arms.empty()) arms = FindArms(m, "the world model");
     const auto arm = [&](int index) -> const ModelArm& {
