@@ -44,6 +44,17 @@ TEST(PlanSwitchBlend, ASwitchDuringABlendStartsFromWhatWasShown) {
   EXPECT_NEAR(blend.Apply(0.03, Target(0.05, 0)).position[0], 0.01, 1e-15);
 }
 
+// After a reset (no plan in force: the driver damped its arm) the next plan is taken as it is,
+// however far the last one was.
+TEST(PlanSwitchBlend, APlanAfterAResetIsTakenAsItIs) {
+  PlanSwitchBlend blend(1.0);
+  blend.Switch(0.0, Target(0, 0), Target(0, 0));
+  blend.Reset();
+  blend.Switch(2.0, Target(0.3, 0), Target(0.1, 0));
+  EXPECT_EQ(blend.Apply(2.0, Target(0.1, 0)).position[0], 0.1);
+  EXPECT_EQ(blend.blend_seconds(), 0.0);
+}
+
 TEST(PlanSwitchBlend, ZeroFractionSwitchesAtOnceAndANegativeOneIsRefused) {
   PlanSwitchBlend none(0.0);
   none.Switch(0.0, Target(0, 0), Target(0, 0));

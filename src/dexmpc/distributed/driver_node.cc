@@ -49,6 +49,7 @@ void DriverNode::Tick(net::DatagramSink* sink) {
       command = arm.pd.Update(sample, arm.blend.Apply(sample.time, target));
     } else {
       arm.pd.Update(sample, JointTarget{});  // keeps the velocity estimate current
+      arm.blend.Reset();  // the next plan replaces no plan: nothing to blend from
       command.time = sample.time;
       for (int j = 0; j < kArmJoints; ++j) command.torque[j] = -settings_.damping[j] * arm.pd.velocities()[j];
       ++status_.damped_ticks;

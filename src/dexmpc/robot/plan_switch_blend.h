@@ -23,6 +23,9 @@ class PlanSwitchBlend {
   // target), `new_target` the new plan's at t. The first plan is taken as it is.
   void Switch(double t, const JointTarget& old_target, const JointTarget& new_target);
 
+  // No plan in force any more (an arm damped without setpoints): the next plan is taken as it is.
+  void Reset() { has_plan_ = false; }
+
   // The target at time t: the plan's, with what remains of the last switch's offset.
   JointTarget Apply(double t, const JointTarget& plan) const;
 
