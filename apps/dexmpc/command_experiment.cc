@@ -1,6 +1,5 @@
 // dexmpc experiment NAME|FILE: a built-in experiment or an experiment file, with its log, summary and
 // plots.
-#include <cmath>
 #include <cstdio>
 #include <memory>
 #include <string>

@@ -62,7 +62,7 @@ void Direction(double azimuth_deg, double elevation_deg, double magnitude, doubl
   out[2] = magnitude * std::sin(el);
 }
 
-// The kinds that last from `at` to `until`, and whether `until` may be left to the run's end.
+// The kinds that last from `at` to `until` (the others end at `at`, a push after its length).
 bool HasDuration(const EventAction& a) {
   return std::holds_alternative<TargetRamp>(a) || std::holds_alternative<TargetCircle>(a) ||
          std::holds_alternative<TargetLissajous>(a) || std::holds_alternative<BaseMove>(a);
