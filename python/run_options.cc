@@ -67,6 +67,8 @@ const std::vector<Option>& Options() {
        }},
       {"identify_mass", "the estimator identifies the held object's mass for the planner (default True)",
        [](const py::handle& v, RunOptions* o) { o->plant.identify_mass = Cast<bool>(v, "identify_mass"); }},
+      {"identify_radius", "the estimator identifies the held object's radius for the planner (default True)",
+       [](const py::handle& v, RunOptions* o) { o->plant.identify_radius = Cast<bool>(v, "identify_radius"); }},
       {"mocap_latency", "the simulated motion capture's delay (s)",
        [](const py::handle& v, RunOptions* o) { o->plant.mocap_latency = AtLeast(v, "mocap_latency", 0); }},
       {"mocap_noise", "its noise per coordinate, std (m)",

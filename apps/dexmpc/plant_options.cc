@@ -23,6 +23,8 @@ void AddPlantOptions(CLI::App* cmd, PlantOptions* o) {
       ->check(CLI::IsMember({"estimate", "truth"}));
   cmd->add_flag("!--no-mass-identification", o->identify_mass,
                 "plan with the model's object mass instead of the one the estimator identifies in the fingers");
+  cmd->add_flag("!--no-radius-identification", o->identify_radius,
+                "plan with the model's object radius instead of the one the estimator identifies in the fingers");
   cmd->add_option("--latency-log", o->latency_log, "record encoders and mocap for `dexmpc calibrate latency`");
   AddWorldOptions(cmd, o);
   AddControllerOptions(cmd, o);

@@ -35,6 +35,7 @@ std::vector<Payload> Examples() {
   EstimatedState state;
   state.time = 9.5;
   state.object_mass = 0.21;
+  state.object_radius_change = 0.0025;
   state.flags = 3;
   state.nq = 19;
   state.nv = 18;

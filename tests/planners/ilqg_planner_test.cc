@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include "dexmpc/core/object_radius.h"
 #include "dexmpc/planners/ilqg/ilqg_planner.h"
 
 namespace dexmpc {
@@ -137,6 +138,52 @@ TEST(IlqgPlanner, DerivativeSkipInterpolatesBetweenEvaluatedKnots) {
   EXPECT_NEAR((b[2].A - 0.5 * (b[0].A + b[4].A)).norm(), 0.0, 1e-12);
   EXPECT_NEAR((b[3].B - (0.25 * b[0].B + 0.75 * b[4].B)).norm(), 0.0, 1e-12);
   EXPECT_NEAR((b[2].cxx - 0.5 * (b[0].cxx + b[4].cxx)).norm(), 0.0, 1e-12);
+}
+
+// An identified radius change (PlannerState::object_radius_change) reaches every worker's model:
+// the planner plans, to the bit, as one built on a model whose object has that radius; NaN keeps
+// the change in force, and one that would leave a geom under 1 mm is not taken.
+TEST(IlqgPlanner, PlansWithTheIdentifiedRadiusChange) {
+  const std::string path = kModels + "phantom_lift/task.xml";
+  const Task task = LoadTask(path);
+  Task grown = LoadTask(path);
+  const ObjectRadius radius(grown.model.get(), path);
+  radius.Apply(grown.model.get(), 0.0025);
+  const IlqgSettings settings = ReadIlqgSettings(task.model.get(), task.path);
+  IlqgPlanner told(task, settings, 2), built(grown, settings, 2);
+  EXPECT_EQ(told.object_radius_change(), 0);
+  // the object 1 mm from arm 0's fingertip: the grown object touches it
+  PlannerState state = InitialState(task);
+  {
+    const DataPtr d = MakeData(task.model.get());
+    mju_copy(d->qpos, state.state.data(), task.model->nq);
+    mj_kinematics(task.model.get(), d.get());
+    const double* tip = d->site_xpos + 3 * mj_name2id(task.model.get(), mjOBJ_SITE, "arm0_tip");
+    const double out = std::hypot(tip[0], tip[1]), gap = 0.035 + 0.012 + 0.001;
+    const int object = task.model->jnt_qposadr[mj_name2id(task.model.get(), mjOBJ_JOINT, "object")];
+    state.state[object] = tip[0] * (1 - gap / out);
+    state.state[object + 1] = tip[1] * (1 - gap / out);
+    state.state[object + 2] = std::max(0.06, tip[2] - 0.02);
+  }
+  const PlannerState moved = state;
+  built.SetState(moved);
+  state.object_radius_change = 0.0025;
+  told.SetState(state);
+  EXPECT_EQ(told.object_radius_change(), 0.0025);
+  EXPECT_EQ(told.model()->geom_size[3 * radius.main_cylinder()], 0.035 + 0.0025);
+  state.object_radius_change = NAN;
+  told.SetState(state);
+  state.object_radius_change = -0.05;  // the lip and the body under 1 mm
+  told.SetState(state);
+  EXPECT_EQ(told.object_radius_change(), 0.0025);
+  // and the change matters: the model's own object plans otherwise
+  IlqgPlanner plain(task, settings, 2);
+  plain.SetState(moved);
+  for (int i = 0; i < 4; ++i) {
+    const IterationReport a = told.Iterate(), b = built.Iterate(), c = plain.Iterate();
+    ASSERT_EQ(a.cost, b.cost) << "iteration " << i;
+    EXPECT_NE(a.cost, c.cost) << "iteration " << i;
+  }
 }
 
 TEST(IlqgPlanner, NonFiniteStateGivesNoPlanAndNoCrash) {

@@ -49,7 +49,7 @@ def quat_mul(a, b):
             w1 * z2 + x1 * y2 - y1 * x2 + z1 * w2)
 
 
-def write_log(logdir, estimate=True, events=True, mass=False, checks=None):
+def write_log(logdir, estimate=True, events=True, mass=False, radius=False, checks=None):
     """A log in the format of docs/log-format.md with known curves; returns its columns."""
     times = [round(k * DT, 10) for k in range(int(round(T_END / DT)) + 1)]
     header = ["time", "target_x", "target_y", "target_z", "object_x", "object_y", "object_z",
@@ -59,6 +59,8 @@ def write_log(logdir, estimate=True, events=True, mass=False, checks=None):
                    "est_object_qw", "est_object_qx", "est_object_qy", "est_object_qz"]
         if mass:
             header += ["est_object_mass"]
+        if radius:
+            header += ["est_object_radius_change"]
     header += ["plan_object_z", "cost_total", "cost_planar", "cost_tilt", "cost_height",
                "cost_control"]
     header += [f"ctrl_{i}" for i in range(12)]
@@ -91,6 +93,9 @@ def write_log(logdir, estimate=True, events=True, mass=False, checks=None):
             if mass:
                 # identified from 1 s on: rising towards the world's 0.3 kg
                 row["est_object_mass"] = math.nan if t < 1 else 0.3 - 0.1 * math.exp(-(t - 1))
+            if radius:
+                # identified from 1.2 s on: 2.5 mm, less a step
+                row["est_object_radius_change"] = math.nan if t < 1.2 else 0.0025 - 0.0005 * (t < 2)
         for i in range(12):
             row[f"ctrl_{i}"] = 0.1 * i
         for i in range(4):
@@ -137,6 +142,8 @@ def write_log(logdir, estimate=True, events=True, mass=False, checks=None):
         summary = {"experiment": "lift-drop", "hold_rms_mm": 2.1, "updates": N_PLANS, "passed": True}
         if mass:
             summary["object_mass_kg"] = 0.3
+        if radius:
+            summary["object_radius_change_mm"] = 2.5
         if checks is not None:
             summary.update(checks)
         json.dump(summary, f)
@@ -507,6 +514,19 @@ class MassPlotTest(unittest.TestCase):
         np.testing.assert_array_equal(mass.get_xdata(), cols["time"])
         np.testing.assert_array_equal(mass.get_ydata(), np.array(cols["est_object_mass"], dtype=float))
         np.testing.assert_array_equal(line_by_gid(fig, "world_mass").get_ydata(), [0.3, 0.3])
+
+    def test_identified_radius_change_is_plotted_in_mm_against_the_worlds(self):
+        directory = tempfile.mkdtemp(prefix="dexmpc-report-test-")
+        self.addCleanup(shutil.rmtree, directory)
+        cols, _ = write_log(directory, mass=True, radius=True)
+        fig = report.plot_estimation(report.load_log(directory))
+        self.assertEqual(len(fig.axes), 4)
+        change = line_by_gid(fig, "radius_change")
+        self.assertIs(change.axes, fig.axes[3])
+        np.testing.assert_allclose(change.get_ydata(),
+                                   1e3 * np.array(cols["est_object_radius_change"], dtype=float))
+        np.testing.assert_array_equal(line_by_gid(fig, "world_radius_change").get_ydata(), [2.5, 2.5])
+        self.assertIs(line_by_gid(fig, "mass").axes, fig.axes[2])
 
     def test_no_mass_panel_without_the_column(self):
         directory = tempfile.mkdtemp(prefix="dexmpc-report-test-")

@@ -674,10 +674,13 @@ def plot_estimation(log):
     t, dp, dist, angle = estimation_errors(log.run)
     mass = log.run.col("est_object_mass") if log.run.has("est_object_mass") else None
     with_mass = mass is not None and np.isfinite(mass).any()
-    if with_mass:
-        fig, (ax_p, ax_q, ax_m) = _figure(3, sharex=True)
-    else:
-        fig, (ax_p, ax_q) = _figure(2, sharex=True)
+    radius = (log.run.col("est_object_radius_change") if log.run.has("est_object_radius_change")
+              else None)
+    with_radius = radius is not None and np.isfinite(radius).any()
+    fig, panels = _figure(2 + int(with_mass) + int(with_radius), sharex=True)
+    ax_p, ax_q = panels[0], panels[1]
+    ax_m = panels[2] if with_mass else None
+    ax_r = panels[-1] if with_radius else None
     for k, axis in enumerate("xyz"):
         ax_p.plot(t, dp[:, k], linewidth=0.7, alpha=0.7, gid=f"position_{axis}",
                   label=f"{axis} error")
@@ -696,6 +699,17 @@ def plot_estimation(log):
                          label="world's mass")
         ax_m.set_ylabel("held object mass (kg)")
         axes.append(ax_m)
+    if with_radius:
+        # the held object's radius change from the planning model's, identified and the world's
+        ax_r.plot(t, 1e3 * radius, color="tab:green", linewidth=1.4, gid="radius_change",
+                  label="identified radius change")
+        world_change = (log.summary.get("object_radius_change_mm")
+                        if isinstance(log.summary, dict) else None)
+        if isinstance(world_change, (int, float)):
+            ax_r.axhline(world_change, color="black", linestyle="--", linewidth=1,
+                         gid="world_radius_change", label="world's")
+        ax_r.set_ylabel("radius change (mm)")
+        axes.append(ax_r)
     axes[-1].set_xlabel("time (s)")
     for ax in axes:
         _mark_events(ax, log.events, label=ax is ax_p)

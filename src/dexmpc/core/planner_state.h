@@ -16,6 +16,9 @@ struct PlannerState {
   std::vector<double> mocap_quat;  // 4 * nmocap
   // The mass of the model's body "object" as the estimator identified it (kg); NaN: the model's.
   double object_mass = NAN;
+  // The change of the object's radius from the model's (m; core/object_radius.h) as the estimator
+  // identified it; NaN: the model's radius.
+  double object_radius_change = NAN;
 
   // Sizes the vectors for m, filled from the model's defaults (qpos0, zero velocity, the
   // mocap bodies' poses in the model).

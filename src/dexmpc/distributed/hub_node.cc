@@ -61,6 +61,7 @@ void HubNode::Tick(double now, net::DatagramSink* sink) {
   const bool ready = estimator_.Estimate(time, &state_);
   message_.time = state_.time;
   message_.object_mass = std::isfinite(state_.object_mass) ? state_.object_mass : 0.0;
+  message_.object_radius_change = std::isfinite(state_.object_radius_change) ? state_.object_radius_change : 0.0;
   message_.flags = ready ? 1u : 0u;
   FillStateMessage(m_, state_.state.data(), state_.state.data() + m_->nq, state_.mocap_pos.data(),
                    state_.mocap_quat.data(), &message_);
@@ -90,6 +91,7 @@ bool ToPlannerState(const mjModel* m, const net::EstimatedState& message, Planne
     for (int k = 0; k < 4; ++k) state->mocap_quat[4 * b + k] = message.mocap[b][3 + k];
   }
   state->object_mass = message.object_mass > 0 ? message.object_mass : NAN;
+  state->object_radius_change = message.object_radius_change;
   return true;
 }
 

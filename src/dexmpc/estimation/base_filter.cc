@@ -25,7 +25,7 @@ BaseFilter::Update BaseFilter::Add(double time, const Eigen::Vector3d& position,
   const auto restart = [&] {
     position_ = position;
     orientation_ = q;
-    time_ = time;
+    time_ = start_time_ = time;
     num_averaged_ = 1;
     off_count_ = 0;
     return Update::kStarted;

@@ -42,6 +42,7 @@ class BaseFilter {
   const Eigen::Quaterniond& orientation() const { return orientation_; }
   bool seen() const { return seen_; }
   double time() const { return time_; }  // of the last pose averaged in (or restarted from)
+  double start_time() const { return start_time_; }  // of the last (re)start
   int num_moves() const { return num_moves_; }  // moves confirmed after the first sighting
   bool move_suspected() const { return off_count_ > 0; }
 
@@ -51,6 +52,7 @@ class BaseFilter {
   Eigen::Quaterniond orientation_;
   bool seen_ = false;
   double time_ = 0;
+  double start_time_ = 0;
   int num_averaged_ = 0;
   int num_moves_ = 0;
   int off_count_ = 0;

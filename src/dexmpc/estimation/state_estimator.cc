@@ -8,6 +8,7 @@
 
 #include "dexmpc/core/error.h"
 #include "dexmpc/core/model.h"
+#include "dexmpc/core/object_radius.h"
 #include "dexmpc/core/state.h"
 #include "dexmpc/estimation/rotation.h"
 #include "dexmpc/robot/phantom_kinematics.h"
@@ -160,6 +161,10 @@ StateEstimator::StateEstimator(const mjModel* m, const StateEstimatorSettings& s
   has_torques_.assign(arms_.size(), false);
   if (settings_.identify_mass && fusion_) {
     held_mass_.emplace(m_, setup.model_arms, settings_.held_object);
+  }
+  // (an object without a cylinder has no radius to identify)
+  if (settings_.identify_radius && fusion_ && ObjectRadius::Find(m_)) {
+    held_radius_.emplace(m_, setup.model_arms, settings_.held_radius);
   }
 }
 
@@ -374,18 +379,28 @@ bool StateEstimator::Estimate(double now, PlannerState* out) {
   status_.fusion.tips_on_object = ready && fusion_ && fusion_->tips_on_object();
   status_.fusion.active = ready && fusion_ && fusion_->active();
   out->object_mass = NAN;
-  if (ready && held_mass_) IdentifyMass(now, out);
+  out->object_radius_change = NAN;
+  if (ready && (held_mass_ || held_radius_)) IdentifyHeldObject(now, out);
   status_.ready = ready;
   return ready;
 }
 
-void StateEstimator::IdentifyMass(double now, PlannerState* out) {
+void StateEstimator::IdentifyHeldObject(double now, PlannerState* out) {
   const double height = out->state[object_qpos_ + 2];
   if (std::isnan(rest_height_)) rest_height_ = height;
-  const bool all_torques = std::all_of(has_torques_.begin(), has_torques_.end(), [](bool b) { return b; });
-  const bool held = all_torques && fusion_->tips_on_object() && height >= rest_height_ + settings_.held_min_lift;
-  held_mass_->Update(now, out->state.data(), arm_torques_, held);
-  out->object_mass = held_mass_->mass();
+  const bool held = fusion_->tips_on_object() && height >= rest_height_ + settings_.held_min_lift;
+  if (held_mass_) {
+    const bool all_torques = std::all_of(has_torques_.begin(), has_torques_.end(), [](bool b) { return b; });
+    held_mass_->Update(now, out->state.data(), arm_torques_, held && all_torques);
+    out->object_mass = held_mass_->mass();
+  }
+  if (held_radius_) {
+    const bool bases_settled = std::all_of(bases_.begin(), bases_.end(), [&](const Base& base) {
+      return base.body_index < 0 || (base.filter.seen() && now - base.filter.start_time() >= settings_.radius_base_settle);
+    });
+    held_radius_->Update(now, out->state.data(), out->state.data() + m_->nq, held && bases_settled);
+    out->object_radius_change = held_radius_->change();
+  }
 }
 
 }  // namespace dexmpc

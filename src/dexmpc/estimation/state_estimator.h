@@ -51,6 +51,7 @@
 #include "dexmpc/estimation/base_filter.h"
 #include "dexmpc/estimation/fingertip_fusion.h"
 #include "dexmpc/estimation/held_object_mass.h"
+#include "dexmpc/estimation/held_object_radius.h"
 #include "dexmpc/estimation/marker_labeling.h"
 #include "dexmpc/estimation/object_filter.h"
 #include "dexmpc/robot/encoder_model.h"
@@ -101,6 +102,17 @@ struct StateEstimatorSettings {
   bool identify_mass = true;
   double held_min_lift = 0.01;  // m
   HeldObjectMassSettings held_object;
+  // Identification of the held object's radius (held_object_radius.h) from the fingertips'
+  // distance to its axis, while held as above (torques not needed). Needs the fusion. Off: the
+  // estimate leaves PlannerState::object_radius_change NaN (the model's radius), as it does for an
+  // object without a cylinder (core/object_radius.h).
+  // Read only while every base with markers is settled: seen, and at least radius_base_settle
+  // seconds since its estimate last restarted on a move (a fingertip on a base estimated a
+  // millimetre off reads the object a millimetre off). A suspected move is not waited for: under
+  // 0.7 mm of camera noise bases are suspected so often that nothing was read.
+  bool identify_radius = true;
+  double radius_base_settle = 1.0;  // s
+  HeldObjectRadiusSettings held_radius;
 };
 
 struct ObjectEstimatorStatus {
@@ -176,8 +188,8 @@ class StateEstimator {
   InputStatus AddMocapFrame(const MocapFrame& frame);
 
   // Fills out (sized by out->Allocate(m)) for time `now`: time, state (qpos, qvel, act),
-  // the bases' mocap poses and the held object's identified mass (NaN until identified); other
-  // mocap entries are left as they are. Returns
+  // the bases' mocap poses and the held object's identified mass and radius change (NaN until
+  // identified); other mocap entries are left as they are. Returns
   // status().ready. A non-finite `now` leaves out unchanged and returns false. Throws
   // std::invalid_argument when out is not sized for the model.
   bool Estimate(double now, PlannerState* out);
@@ -193,6 +205,8 @@ class StateEstimator {
   const ArmStateFilter& arm(int arm) const { return arms_.at(arm).filter; }
   // The held object's mass identification (nullptr when off or without fingertip sites).
   const HeldObjectMass* held_object_mass() const { return held_mass_ ? &*held_mass_ : nullptr; }
+  // The held object's radius identification (nullptr when off or without fingertip sites).
+  const HeldObjectRadius* held_object_radius() const { return held_radius_ ? &*held_radius_ : nullptr; }
 
   // The marker layouts the estimator looks for (object first, then bases with markers).
   const MarkerLabeler& labeler() const { return labeler_; }
@@ -216,7 +230,8 @@ class StateEstimator {
   struct Setup;  // what the model gives: arms, bases, layouts
   static Setup Inspect(const mjModel* m, const StateEstimatorSettings& settings);
   StateEstimator(const mjModel* m, const StateEstimatorSettings& settings, Setup setup);
-  void IdentifyMass(double now, PlannerState* out);
+  // The held object's mass and radius, while the fingers hold it off the floor.
+  void IdentifyHeldObject(double now, PlannerState* out);
   // Averages the object fit's residuals into the noise estimate and sets the labeler's noise.
   void LearnMarkerNoise(double t, const BodyLabels& object);
 
@@ -232,6 +247,7 @@ class StateEstimator {
   std::optional<FingertipFusion> fusion_;  // with fusion.cutoff_hz > 0
   // the held object's mass (identify_mass)
   std::optional<HeldObjectMass> held_mass_;
+  std::optional<HeldObjectRadius> held_radius_;  // identify_radius
   std::vector<JointArray> arm_torques_;  // model convention, per arm
   std::vector<bool> has_torques_;
   double rest_height_ = NAN;  // the object's height when first estimated

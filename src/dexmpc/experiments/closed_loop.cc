@@ -58,6 +58,7 @@ void ClosedLoop::Sample(const Policy* policy) {
     mju_copy3(s.est_pos, state_.state.data() + object_qpos_);
     mju_copy4(s.est_quat, state_.state.data() + object_qpos_ + 3);
     s.est_object_mass = state_.object_mass;
+    s.est_object_radius_change = state_.object_radius_change;
   }
   if (policy && object_qpos_ >= 0) {
     policy->PlannedState(m, s.time, plan_qpos_.data(), plan_qvel_.data());

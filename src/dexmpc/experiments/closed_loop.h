@@ -69,6 +69,7 @@ class ClosedLoop {
   // The state the planner was last given (the plant's observation, with the target); the model's
   // defaults before the first step.
   const PlannerState& state() const { return state_; }
+  const Task& task() const { return task_; }
   void Event(const std::string& text);
 
   Plant* plant() { return plant_; }

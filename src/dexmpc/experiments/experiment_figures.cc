@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <optional>
 
+#include "dexmpc/core/object_radius.h"
 #include "dexmpc/experiments/metrics.h"
 
 namespace dexmpc {
@@ -95,6 +97,13 @@ void EstimationFigures(const ClosedLoop& loop, double t0, double t1, nlohmann::j
   if (object >= 0 && !samples.empty()) {
     (*json)["object_mass_kg"] = NumberOrNull(world->body_mass[object]);
     (*json)["identified_mass_kg"] = NumberOrNull(samples.back().est_object_mass);
+    // the world's object radius against the planning model's, and the change identified
+    const std::optional<ObjectRadius> world_radius = ObjectRadius::Find(world);
+    const std::optional<ObjectRadius> model_radius = ObjectRadius::Find(loop.task().model.get());
+    if (world_radius && model_radius) {
+      (*json)["object_radius_change_mm"] = NumberOrNull((world_radius->radius() - model_radius->radius()) * 1e3);
+    }
+    (*json)["identified_radius_change_mm"] = NumberOrNull(samples.back().est_object_radius_change * 1e3);
   }
 }
 

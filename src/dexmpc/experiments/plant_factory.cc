@@ -38,6 +38,7 @@ RobotPlantSettings MakeRobotPlantSettings(const Task& task, const PlantOptions& 
   settings.estimator.assumed_latency = o.estimator_latency;
   settings.estimator.labeling.marker_noise = o.estimator_marker_noise;
   settings.estimator.identify_mass = o.identify_mass;
+  settings.estimator.identify_radius = o.identify_radius;
   settings.latency_log = o.latency_log;
   settings.phantom.seed = o.seed;
   settings.phantom.random_hidden_errors = o.hidden_errors == "default";

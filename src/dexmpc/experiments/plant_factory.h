@@ -38,6 +38,7 @@ struct PlantOptions {
   double estimator_latency = StateEstimatorSettings{}.assumed_latency;
   double estimator_marker_noise = StateEstimatorSettings{}.labeling.marker_noise;
   bool identify_mass = true;  // the estimator identifies the held object's mass for the planner
+  bool identify_radius = true;  // and its radius
   std::string latency_log;         // record a log for `dexmpc calibrate latency`
   // the world's hidden kinematic errors (docs/calibration.md): "default" (drawn from the seed) or
   // "none" (a diagnostic)

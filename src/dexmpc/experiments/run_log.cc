@@ -29,7 +29,7 @@ RunLog::RunLog(const std::string& dir, const mjModel* model, const Cost& cost, b
   events_ = Open("events.csv");
   std::fprintf(run_, "time,target_x,target_y,target_z,object_x,object_y,object_z,object_qw,object_qx,object_qy,object_qz");
   if (with_estimate_) {
-    std::fprintf(run_, ",est_object_x,est_object_y,est_object_z,est_object_qw,est_object_qx,est_object_qy,est_object_qz,est_object_mass");
+    std::fprintf(run_, ",est_object_x,est_object_y,est_object_z,est_object_qw,est_object_qx,est_object_qy,est_object_qz,est_object_mass,est_object_radius_change");
   }
   std::fprintf(run_, ",plan_object_z,cost_total");
   for (const CostTerm& t : cost.terms()) std::fprintf(run_, ",cost_%s", t.name.c_str());
@@ -63,10 +63,11 @@ void RunLog::WriteSample(const RunSample& s, const double* term_costs, double to
   }
   if (with_estimate_) {
     if (s.has_estimate) {
-      std::fprintf(run_, ",%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g", s.est_pos[0], s.est_pos[1], s.est_pos[2],
-                   s.est_quat[0], s.est_quat[1], s.est_quat[2], s.est_quat[3], s.est_object_mass);
+      std::fprintf(run_, ",%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g", s.est_pos[0], s.est_pos[1], s.est_pos[2],
+                   s.est_quat[0], s.est_quat[1], s.est_quat[2], s.est_quat[3], s.est_object_mass,
+                   s.est_object_radius_change);
     } else {
-      std::fprintf(run_, ",nan,nan,nan,nan,nan,nan,nan,nan");
+      std::fprintf(run_, ",nan,nan,nan,nan,nan,nan,nan,nan,nan");
     }
   }
   std::fprintf(run_, ",%.9g,%.9g", s.plan_object_z, total_cost);

@@ -22,6 +22,7 @@ struct RunSample {
   double est_pos[3] = {0, 0, 0};
   double est_quat[4] = {1, 0, 0, 0};
   double est_object_mass = NAN;  // identified mass of the held object (kg), NaN: none yet
+  double est_object_radius_change = NAN;  // its identified radius change from the model's (m)
   double plan_object_z = NAN;
 };
 

@@ -73,6 +73,7 @@ void WritePayload(ByteWriter* w, const MocapPoints& p) {
 void WritePayload(ByteWriter* w, const EstimatedState& p) {
   w->F64(p.time);
   w->F64(p.object_mass);
+  w->F64(p.object_radius_change);
   w->U16(static_cast<uint16_t>(p.nq));
   w->U16(static_cast<uint16_t>(p.nv));
   w->U16(static_cast<uint16_t>(p.nmocap));
@@ -204,6 +205,7 @@ DecodeStatus ReadPayload(ByteReader* r, size_t size, EstimatedState* p) {
   if (size < kEstimatedStateFixedSize) return DecodeStatus::kBadPayload;
   p->time = r->F64();
   p->object_mass = r->F64();
+  p->object_radius_change = r->F64();
   const uint16_t nq = r->U16(), nv = r->U16(), nmocap = r->U16();
   if (!Reserved(r, 2)) return DecodeStatus::kBadPayload;
   p->flags = r->U32();
@@ -215,7 +217,7 @@ DecodeStatus ReadPayload(ByteReader* r, size_t size, EstimatedState* p) {
   p->nq = nq;
   p->nv = nv;
   p->nmocap = nmocap;
-  bool finite = std::isfinite(p->time) && std::isfinite(p->object_mass);
+  bool finite = std::isfinite(p->time) && std::isfinite(p->object_mass) && std::isfinite(p->object_radius_change);
   for (int i = 0; i < nq; ++i) finite &= std::isfinite(p->qpos[i] = r->F64());
   for (int i = 0; i < nv; ++i) finite &= std::isfinite(p->qvel[i] = r->F64());
   for (int b = 0; b < nmocap; ++b) {

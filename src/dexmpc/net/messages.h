@@ -28,7 +28,7 @@
 namespace dexmpc::net {
 
 inline constexpr uint32_t kMagic = 0x504D5844;  // "DXMP" in little-endian byte order
-inline constexpr uint16_t kProtocolVersion = 1;
+inline constexpr uint16_t kProtocolVersion = 2;
 inline constexpr size_t kHeaderSize = 32;
 
 // The largest counts a payload may carry.
@@ -100,6 +100,7 @@ struct MocapPoints {
 struct EstimatedState {
   double time = 0;
   double object_mass = 0;  // kg; 0: the model's
+  double object_radius_change = 0;  // m, from the model's radius; 0: the model's
   uint32_t flags = 0;      // bit 0: the estimate is valid; bit 1: the fingertip fusion is active
   int nq = 0, nv = 0, nmocap = 0;
   std::array<double, kMaxStateSize> qpos{}, qvel{};
@@ -154,7 +155,7 @@ inline constexpr size_t kJointSetpointSize = 72;
 inline constexpr size_t kSetpointSize = 16 + kJointSetpointSize;
 inline constexpr size_t kPolicySetpointsFixedSize = 24;
 inline constexpr size_t kMocapPointsFixedSize = 16, kMocapPointSize = 24;
-inline constexpr size_t kEstimatedStateFixedSize = 32, kMocapPoseSize = 56;
+inline constexpr size_t kEstimatedStateFixedSize = 40, kMocapPoseSize = 56;
 inline constexpr size_t kHeartbeatSize = 8;
 inline constexpr size_t kEventFixedSize = 8;
 inline constexpr size_t kWorldCommandSize = 64;
@@ -164,7 +165,7 @@ static_assert(kMotorCommandSize == 2 + 2 + 4 + 8 + 3 * 8);
 static_assert(kJointSetpointSize == 9 * 8);
 static_assert(kPolicySetpointsFixedSize == 2 + 2 + 4 + 8 + 8);
 static_assert(kMocapPointsFixedSize == 8 + 4 + 4 && kMocapPointSize == 3 * 8);
-static_assert(kEstimatedStateFixedSize == 8 + 8 + 2 + 2 + 2 + 2 + 4 + 4 && kMocapPoseSize == 7 * 8);
+static_assert(kEstimatedStateFixedSize == 8 + 8 + 8 + 2 + 2 + 2 + 2 + 4 + 4 && kMocapPoseSize == 7 * 8);
 static_assert(kWorldCommandSize == 2 + 2 + 4 + 7 * 8);
 // The largest datagram: a policy of kMaxPolicyKnots knots.
 inline constexpr size_t kMaxDatagramSize = kHeaderSize + kPolicySetpointsFixedSize + kMaxPolicyKnots * kJointSetpointSize;

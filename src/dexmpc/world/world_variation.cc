@@ -6,6 +6,7 @@
 
 #include "dexmpc/core/error.h"
 #include "dexmpc/core/model.h"
+#include "dexmpc/core/object_radius.h"
 #include "dexmpc/robot/arm_registry.h"
 
 namespace dexmpc {
@@ -18,43 +19,18 @@ void CylinderInertia(double mass, double radius, double half_height, double out[
   out[2] = mass * radius * radius / 2;
 }
 
-// The object's main cylinder: its largest cylinder geom by volume.
-int MainCylinder(const mjModel* m, int body, const std::string& path) {
-  int best = -1;
-  double volume = 0;
-  for (int g = m->body_geomadr[body]; g < m->body_geomadr[body] + m->body_geomnum[body]; ++g) {
-    if (m->geom_type[g] != mjGEOM_CYLINDER) continue;
-    const double v = m->geom_size[3 * g] * m->geom_size[3 * g] * m->geom_size[3 * g + 1];
-    if (v > volume) volume = v, best = g;
-  }
-  if (best < 0) throw InputError(path, "<body name=\"object\">", "has no cylinder geom to vary");
-  return best;
-}
-
 void VaryObject(mjModel* m, const std::string& path, const WorldVariation& v) {
-  const int body = RequireId(m, mjOBJ_BODY, "object", path);
-  const int main = MainCylinder(m, body, path);
-  const double radius = m->geom_size[3 * main], half_height = m->geom_size[3 * main + 1];
+  const ObjectRadius shape(m, path);
+  const int body = shape.body();
+  const double radius = shape.radius(), half_height = m->geom_size[3 * shape.main_cylinder() + 1];
   const double mass = m->body_mass[body];
   const double new_mass = std::isnan(v.object_mass) ? mass : v.object_mass;
   if (!(new_mass > 0)) throw InputError(path, "<body name=\"object\">", "a varied mass must be positive");
-  for (int g = m->body_geomadr[body]; g < m->body_geomadr[body] + m->body_geomnum[body]; ++g) {
-    if (m->geom_type[g] != mjGEOM_CYLINDER && m->geom_type[g] != mjGEOM_CAPSULE &&
-        m->geom_type[g] != mjGEOM_SPHERE) {
-      continue;
-    }
-    double* size = m->geom_size + 3 * g;
-    if (size[0] + v.object_radius_delta <= 0.001) {
-      const char* name = mj_id2name(m, mjOBJ_GEOM, g);
-      throw InputError(path, "<geom name=\"" + std::string(name ? name : "") + "\">",
-                       "a radius change of " + std::to_string(v.object_radius_delta) + " m leaves it under 1 mm");
-    }
-    size[0] += v.object_radius_delta;
-    // the broad phase's bounding sphere
-    if (m->geom_type[g] == mjGEOM_CYLINDER) m->geom_rbound[g] = std::sqrt(size[0] * size[0] + size[1] * size[1]);
-    if (m->geom_type[g] == mjGEOM_CAPSULE) m->geom_rbound[g] = size[0] + size[1];
-    if (m->geom_type[g] == mjGEOM_SPHERE) m->geom_rbound[g] = size[0];
+  if (shape.smallest_radius() + v.object_radius_delta <= kMinObjectRadius) {
+    throw InputError(path, "<body name=\"object\">",
+                     "a radius change of " + std::to_string(v.object_radius_delta) + " m leaves a geom under 1 mm");
   }
+  shape.Apply(m, v.object_radius_delta);
   // scale the model's inertia by the ratio of the solid cylinders', so an inertia that is not a
   // cylinder's keeps its shape
   double before[3], after[3];

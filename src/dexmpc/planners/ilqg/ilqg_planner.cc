@@ -57,6 +57,7 @@ IlqgPlanner::IlqgPlanner(const Task& task, const IlqgSettings& settings, int thr
     object_mass0_ = m->body_mass[object_body_];
     mju_copy3(object_inertia0_, m->body_inertia + 3 * object_body_);
   }
+  object_radius_ = ObjectRadius::Find(m);
   gains_.assign(n * m->nu * nx, 0.0);
   mu_ = settings_.regularization_init;
 }
@@ -75,6 +76,13 @@ void IlqgPlanner::SetState(const PlannerState& state) {
     };
     set_mass(model_.get());
     for (ModelPtr& model : worker_models_) set_mass(model.get());
+  }
+  const double change = state.object_radius_change;
+  if (object_radius_ && std::isfinite(change) && change != object_radius_change_ &&
+      object_radius_->smallest_radius() + change > kMinObjectRadius) {
+    object_radius_->Apply(model_.get(), change);
+    for (ModelPtr& model : worker_models_) object_radius_->Apply(model.get(), change);
+    object_radius_change_ = change;
   }
 }
 

@@ -5,9 +5,11 @@
 
 #include <atomic>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "dexmpc/core/model.h"
+#include "dexmpc/core/object_radius.h"
 #include "dexmpc/core/thread_pool.h"
 #include "dexmpc/planners/ilqg/backward_pass.h"
 #include "dexmpc/planners/ilqg/knot_derivatives.h"
@@ -26,7 +28,10 @@ class IlqgPlanner : public Planner {
   IlqgPlanner(const Task& task, const IlqgSettings& settings, int threads);
 
   // Also sets the mass of the model's body "object" (and scales its inertia) when the state
-  // carries an identified one (PlannerState::object_mass); a NaN keeps the mass in force.
+  // carries an identified one (PlannerState::object_mass), and its radius when the state carries
+  // an identified change (PlannerState::object_radius_change, core/object_radius.h: the round
+  // geoms of the body, from the task model's radii; a change that would leave a geom under 1 mm
+  // is not applied). A NaN keeps the value in force.
   void SetState(const PlannerState& state) override;
   IterationReport Iterate() override;
   void GetPolicy(Policy* policy) const override;
@@ -37,6 +42,9 @@ class IlqgPlanner : public Planner {
   const mjModel* model() const { return model_.get(); }
   // The mass the planner gives the body "object" (the model's until a state sets another).
   double object_mass() const { return object_body_ >= 0 ? model_->body_mass[object_body_] : NAN; }
+  // The change of the object's radius from the task model's the planner plans with (m; 0 until a
+  // state sets one, NaN for a model without the object's cylinder).
+  double object_radius_change() const { return object_radius_ ? object_radius_change_ : NAN; }
   const IlqgSettings& settings() const { return settings_; }
   const Trajectory& nominal() const { return *nominal_; }
   const BackwardPass& backward_pass() const { return backward_; }
@@ -76,6 +84,9 @@ class IlqgPlanner : public Planner {
   int object_body_ = -1;
   double object_mass0_ = 0;
   double object_inertia0_[3] = {0, 0, 0};
+  // the object's round geoms as the task's model has them, and the change applied to them
+  std::optional<ObjectRadius> object_radius_;
+  double object_radius_change_ = 0;
   std::vector<double> warmstart0_;  // solver warm start for the first knot
 
   // the plan of the last iteration (the warm start of the next)
