@@ -19,8 +19,7 @@
 // object as 3 mm off its own. The change is reported min_held seconds after the first reading
 // and kept when the object is set down or let go (the re-grasp uses it). It moves
 // in steps of at least `resolution`, as coarse as the fingertips and the cameras locate the side
-// to: every change of the planner's model moves its plan, and in lockstep runs a planner following
-// a drift of a tenth of a millimetre held the default object 0.3 mm worse (docs/estimation.md).
+// to: every change of the planner's model moves its plan (measured in docs/estimation.md).
 #pragma once
 
 #include <vector>

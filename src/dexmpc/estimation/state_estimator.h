@@ -108,8 +108,8 @@ struct StateEstimatorSettings {
   // object without a cylinder (core/object_radius.h).
   // Read only while every base with markers is settled: seen, and at least radius_base_settle
   // seconds since its estimate last restarted on a move (a fingertip on a base estimated a
-  // millimetre off reads the object a millimetre off). A suspected move is not waited for: under
-  // 0.7 mm of camera noise bases are suspected so often that nothing was read.
+  // millimetre off reads the object a millimetre off). A merely suspected move is not waited for:
+  // under camera noise bases are suspected most of the time (docs/estimation.md).
   bool identify_radius = true;
   double radius_base_settle = 1.0;  // s
   HeldObjectRadiusSettings held_radius;
