@@ -1,5 +1,6 @@
 // The analytic sphere-cylinder collision: exact distances, MuJoCo's conventions, agreement with
-// the engine's MPR where MPR is exact, and how it is installed.
+// the engine's MPR where MPR is exact, and how it is installed, for every model or for one.
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -143,6 +144,34 @@ TEST_F(SphereCylinderCollisionTest, AgreesWithMprWhereTheCentreLineIsTheNormal) 
     mju_addToScl3(offset, exact.frame, -mju_dot3(offset, exact.frame));
     EXPECT_LT(mju_norm3(offset), 1e-8) << "case " << i;
   }
+}
+
+// A model registered with AnalyticSphereCylinderFor collides in closed form while the table holds
+// MuJoCo's entry; another model in the process (a copy of it: the planner's beside the world's)
+// keeps MPR, and unregistering gives the model MPR back.
+TEST_F(SphereCylinderCollisionTest, ARegisteredModelTakesTheClosedFormAndOthersKeepMpr) {
+  const double near_rim[3] = {0.046, 0.003, 0.0105};  // off the centre line: MPR's depth is biased
+  ASSERT_EQ(Collide(near_rim, SphereCylinderCollider::kAnalytic), 1);
+  const double exact = d_->contact[0].dist;
+  ASSERT_EQ(Collide(near_rim, SphereCylinderCollider::kMuJoCo), 1);
+  const double mpr = d_->contact[0].dist;
+  ASSERT_GT(std::abs(exact - mpr), 1e-5);
+
+  const ModelPtr other = CopyModel(m_.get());
+  const DataPtr other_data = MakeData(other.get());
+  mju_copy(other_data->qpos, d_->qpos, m_->nq);
+  AnalyticSphereCylinderFor(m_.get(), true);
+  AnalyticSphereCylinderFor(m_.get(), true);  // registered once
+  ASSERT_EQ(Collide(near_rim, SphereCylinderCollider::kMuJoCo), 1);
+  EXPECT_EQ(d_->contact[0].dist, exact);
+  mj_forward(other.get(), other_data.get());
+  ASSERT_EQ(other_data->ncon, 1);
+  EXPECT_EQ(other_data->contact[0].dist, mpr);
+  EXPECT_EQ(CurrentSphereCylinderCollider(), SphereCylinderCollider::kMuJoCo);
+
+  AnalyticSphereCylinderFor(m_.get(), false);
+  ASSERT_EQ(Collide(near_rim, SphereCylinderCollider::kMuJoCo), 1);
+  EXPECT_EQ(d_->contact[0].dist, mpr);
 }
 
 }  // namespace

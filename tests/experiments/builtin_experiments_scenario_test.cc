@@ -1,12 +1,13 @@
 // The built-in experiments run from their files through the command line (`dexmpc experiment NAME
 // --hidden-errors none`, lockstep, seed 1, one planner thread, which gives the bits of two, and
-// the controller of that time: no plan blending) give the summaries the paper's experiments gave
-// when they were C++ classes: every figure of
-// tests/experiments/golden/NAME.json, recorded from those classes. (move-bases' was recorded again
-// when it became a file: the class re-applied the bases' final pose for 10 ms after the move, and
-// each application re-ran mj_forward, which moves MuJoCo's warm start; seeds 1-6 pass either way,
-// docs/experiment-format.md.) The files' summaries add `checks` and, for track, the height's
-// maximum that its thresholds judge.
+// no plan blending) give the summaries recorded in tests/experiments/golden/NAME.json, every
+// figure to the bit. They were recorded from the paper's experiments when those were C++ classes,
+// so the files were shown to run the same experiments (move-bases' was recorded again when it
+// became a file: the class re-applied the bases' final pose for 10 ms after the move, and each
+// application re-ran mj_forward, which moves MuJoCo's warm start; seeds 1-6 pass either way,
+// docs/experiment-format.md); and again whenever a change to the controller moves the bits
+// (session 11: the planner's differentiated knots, docs/performance.md). The files' summaries
+// add `checks` and, for track, the height's maximum that its thresholds judge.
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
@@ -31,7 +32,7 @@ nlohmann::json ReadJson(const std::filesystem::path& path) {
 
 class BuiltInExperiment : public ::testing::TestWithParam<std::string> {};
 
-TEST_P(BuiltInExperiment, GivesTheSummaryItGaveAsAClass) {
+TEST_P(BuiltInExperiment, GivesItsRecordedSummary) {
   const std::string name = GetParam();
   const std::filesystem::path log = testing::TestTempPath("builtin");
   std::filesystem::remove_all(log);

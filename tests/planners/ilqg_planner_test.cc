@@ -5,7 +5,9 @@
 #include <gtest/gtest.h>
 
 #include "dexmpc/core/object_radius.h"
+#include "dexmpc/core/sphere_cylinder_collision.h"
 #include "dexmpc/planners/ilqg/ilqg_planner.h"
+#include "dexmpc/planners/state_recording.h"
 
 namespace dexmpc {
 namespace {
@@ -127,15 +129,18 @@ TEST(IlqgPlanner, DerivativeSkipInterpolatesBetweenEvaluatedKnots) {
   const auto& a = full.derivatives();
   const auto& b = sparse.derivatives();
   const int n = every.horizon;
-  // evaluated knots (0, 4, ..., 28, the last running knot 29 and the final one) agree exactly
-  for (int t : {0, 4, 8, 28, n - 1, n}) {
+  // evaluated knots (0, 4, ..., 24, the last running knot 29 and the final one) agree exactly
+  for (int t : {0, 4, 8, 24, n - 1, n}) {
     EXPECT_EQ((a[t].cx - b[t].cx).norm(), 0.0) << t;
     if (t < n) {
       EXPECT_EQ((a[t].A - b[t].A).norm(), 0.0) << t;
     }
   }
-  // knot 2 lies halfway between knots 0 and 4, knot 29's neighbour 28 is evaluated
+  // knot 2 lies halfway between knots 0 and 4; 28, next to the last running knot, is not
+  // evaluated but lies 4/5 of the way from 24 to 29
   EXPECT_NEAR((b[2].A - 0.5 * (b[0].A + b[4].A)).norm(), 0.0, 1e-12);
+  EXPECT_NEAR((b[28].A - (0.2 * b[24].A + 0.8 * b[29].A)).norm(), 0.0, 1e-12);
+  EXPECT_GT((a[28].A - b[28].A).norm(), 0.0);
   EXPECT_NEAR((b[3].B - (0.25 * b[0].B + 0.75 * b[4].B)).norm(), 0.0, 1e-12);
   EXPECT_NEAR((b[2].cxx - 0.5 * (b[0].cxx + b[4].cxx)).norm(), 0.0, 1e-12);
 }
@@ -198,6 +203,40 @@ TEST(IlqgPlanner, NonFiniteStateGivesNoPlanAndNoCrash) {
   planner.AllocatePolicy(&policy);
   planner.GetPolicy(&policy);
   EXPECT_TRUE(policy.empty());
+}
+
+// planner:analytic_sphere_cylinder reaches every worker's model: on two threads, from a held grasp
+// of the recorded lift, the planner plans to the bit as one with the closed form in force for
+// every model in the process, and not as one with MPR (the table's choice, left as it was).
+TEST(IlqgPlanner, AnalyticSphereCylinderSettingPlansWithTheClosedForm) {
+  const Task task = LoadTask(kModels + "phantom_lift/task.xml");
+  const std::vector<PlannerState> lift =
+      ReadPlannerStates(task.model.get(), std::string(DEXMPC_SOURCE_DIR) + "/bench/reference/lift_states.csv");
+  ASSERT_GT(lift.size(), 100u);
+  const PlannerState& grasp = lift[100];  // 2 s: held
+  const IlqgSettings settings = ReadIlqgSettings(task.model.get(), task.path);
+  IlqgSettings analytic = settings;
+  analytic.analytic_sphere_cylinder = true;
+  const auto plan = [&](const IlqgSettings& s, SphereCylinderCollider table) {
+    UseSphereCylinderCollider(table);
+    std::vector<double> controls;
+    {
+      IlqgPlanner planner(task, s, 2);
+      planner.SetState(grasp);
+      for (int i = 0; i < 3; ++i) planner.Iterate();
+      controls = planner.nominal().controls;
+    }
+    EXPECT_EQ(CurrentSphereCylinderCollider(), table);
+    UseSphereCylinderCollider(SphereCylinderCollider::kMuJoCo);
+    return controls;
+  };
+  const std::vector<double> mpr = plan(settings, SphereCylinderCollider::kMuJoCo);
+  const std::vector<double> registered = plan(analytic, SphereCylinderCollider::kMuJoCo);
+  EXPECT_EQ(registered, plan(settings, SphereCylinderCollider::kAnalytic));
+  EXPECT_NE(registered, mpr);
+  // the planner unregistered its models when it went: a plain one plans with MPR again, also
+  // where its models reuse the freed ones' addresses
+  EXPECT_EQ(plan(settings, SphereCylinderCollider::kMuJoCo), mpr);
 }
 
 }  // namespace

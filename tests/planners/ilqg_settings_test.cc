@@ -46,5 +46,19 @@ TEST(IlqgSettings, OutOfRangeValueIsNamed) {
   EXPECT_THROW(ReadIlqgSettings(m.get(), path), InputError);
 }
 
+// Every skip-th running knot and the last; a multiple of skip within skip/2 of the last is left
+// to the interpolation, so two evaluations never sit side by side at the horizon's end.
+TEST(DifferentiatedKnots, EverySkipthKnotAndTheLast) {
+  EXPECT_EQ(DifferentiatedKnots(30, 4), (std::vector<int>{0, 4, 8, 12, 16, 20, 24, 29}));
+  EXPECT_EQ(DifferentiatedKnots(30, 3), (std::vector<int>{0, 3, 6, 9, 12, 15, 18, 21, 24, 27, 29}));
+  EXPECT_EQ(DifferentiatedKnots(31, 4), (std::vector<int>{0, 4, 8, 12, 16, 20, 24, 28, 30}));
+  EXPECT_EQ(DifferentiatedKnots(30, 100), (std::vector<int>{0, 29}));
+  EXPECT_EQ(DifferentiatedKnots(2, 4), (std::vector<int>{0, 1}));
+  EXPECT_EQ(DifferentiatedKnots(1, 4), (std::vector<int>{0}));
+  const std::vector<int> every = DifferentiatedKnots(30, 1);
+  ASSERT_EQ(every.size(), 30u);
+  for (int t = 0; t < 30; ++t) EXPECT_EQ(every[t], t);
+}
+
 }  // namespace
 }  // namespace dexmpc

@@ -1,6 +1,8 @@
 #include "dexmpc/core/sphere_cylinder_collision.h"
 
+#include <atomic>
 #include <cmath>
+#include <stdexcept>
 
 namespace dexmpc {
 namespace {
@@ -13,13 +15,41 @@ mjfCollision MuJoCoEntry() {
   return entry;
 }
 
+// the models registered by AnalyticSphereCylinderFor (null: a free slot); read by every thread
+// that collides, written only while no thread steps the model written
+std::atomic<const mjModel*> analytic_models[kMaxAnalyticModels];
+
+// MuJoCo's entry for every model but the registered ones
+int Dispatch(const mjModel* m, const mjData* d, mjContact* con, int g1, int g2, mjtNum margin) {
+  for (const auto& slot : analytic_models) {
+    if (slot.load(std::memory_order_relaxed) == m) return CollideSphereCylinder(m, d, con, g1, g2, margin);
+  }
+  return MuJoCoEntry()(m, d, con, g1, g2, margin);
+}
+
 }  // namespace
 
 SphereCylinderCollider UseSphereCylinderCollider(SphereCylinderCollider collider) {
-  const mjfCollision engine = MuJoCoEntry();
+  MuJoCoEntry();  // saved before the first replacement
   const SphereCylinderCollider previous = CurrentSphereCylinderCollider();
-  TableEntry() = collider == SphereCylinderCollider::kAnalytic ? &CollideSphereCylinder : engine;
+  TableEntry() = collider == SphereCylinderCollider::kAnalytic ? &CollideSphereCylinder : &Dispatch;
   return previous;
+}
+
+void AnalyticSphereCylinderFor(const mjModel* m, bool analytic) {
+  MuJoCoEntry();
+  if (TableEntry() != &CollideSphereCylinder && TableEntry() != &Dispatch) TableEntry() = &Dispatch;
+  for (auto& slot : analytic_models) {
+    if (slot.load() != m) continue;
+    if (!analytic) slot.store(nullptr);
+    return;  // registered already, or now unregistered
+  }
+  if (!analytic) return;
+  for (auto& slot : analytic_models) {
+    const mjModel* free_slot = nullptr;
+    if (slot.compare_exchange_strong(free_slot, m)) return;
+  }
+  throw std::length_error("AnalyticSphereCylinderFor: more than kMaxAnalyticModels models at once");
 }
 
 SphereCylinderCollider CurrentSphereCylinderCollider() {

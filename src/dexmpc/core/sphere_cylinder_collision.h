@@ -12,9 +12,12 @@
 // because the faster planner re-plans more often (docs/performance.md). `--sphere-cylinder
 // analytic` selects it for a run.
 //
-// MuJoCo looks collision functions up in its global table mjCOLLISIONFUNC, so the choice applies
-// to every model in the process. Switching while another thread is stepping a model is a data
-// race: choose before the planner and the world start.
+// MuJoCo looks collision functions up in its global table mjCOLLISIONFUNC, so
+// UseSphereCylinderCollider applies to every model in the process; switching while another
+// thread is stepping a model is a data race: choose before the planner and the world start.
+// A single model (the planner's, not the world's) takes the closed form through
+// AnalyticSphereCylinderFor: while the table holds MuJoCo's entry, a dispatcher in front of it
+// sends the registered models to CollideSphereCylinder and every other model to MPR.
 #pragma once
 
 #include <mujoco/mujoco.h>
@@ -31,6 +34,13 @@ SphereCylinderCollider UseSphereCylinderCollider(SphereCylinderCollider collider
 
 // The collider now in the table.
 SphereCylinderCollider CurrentSphereCylinderCollider();
+
+// Registers m (true) to collide spheres with cylinders in closed form whatever the table's
+// choice, or unregisters it (false). The first call installs the dispatcher in the table, so make
+// it, like UseSphereCylinderCollider, before other threads step models; unregister a model
+// before it is freed. At most kMaxAnalyticModels models at once; throws std::length_error beyond.
+inline constexpr int kMaxAnalyticModels = 64;
+void AnalyticSphereCylinderFor(const mjModel* m, bool analytic);
 
 // An mjfCollision for geom g1 (a sphere) against geom g2 (a cylinder): writes at most one
 // contact to con when the surfaces are closer than margin (negative dist: penetration), with

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "dexmpc/core/sphere_cylinder_collision.h"
 #include "dexmpc/core/state.h"
 #include "dexmpc/core/timer.h"
 #include "dexmpc/planners/ilqg/rollout.h"
@@ -41,6 +42,7 @@ IlqgPlanner::IlqgPlanner(const Task& task, const IlqgSettings& settings, int thr
     candidates_.back()->Allocate(m, cost_, n);
   }
   knots_.resize(n + 1);
+  differentiated_ = DifferentiatedKnots(n, settings_.derivative_skip);
   for (KnotDerivatives& k : knots_) k.Allocate(nx, m->nu);
   u_nominal_.assign(n, Eigen::VectorXd::Zero(m->nu));
   lower_.setConstant(m->nu, -std::numeric_limits<double>::infinity());
@@ -60,6 +62,16 @@ IlqgPlanner::IlqgPlanner(const Task& task, const IlqgSettings& settings, int thr
   object_radius_ = ObjectRadius::Find(m);
   gains_.assign(n * m->nu * nx, 0.0);
   mu_ = settings_.regularization_init;
+  if (settings_.analytic_sphere_cylinder) {
+    AnalyticSphereCylinderFor(model_.get(), true);
+    for (ModelPtr& model : worker_models_) AnalyticSphereCylinderFor(model.get(), true);
+  }
+}
+
+IlqgPlanner::~IlqgPlanner() {
+  if (!settings_.analytic_sphere_cylinder) return;
+  AnalyticSphereCylinderFor(model_.get(), false);
+  for (ModelPtr& model : worker_models_) AnalyticSphereCylinderFor(model.get(), false);
 }
 
 void IlqgPlanner::SetState(const PlannerState& state) {
@@ -121,13 +133,12 @@ void IlqgPlanner::WarmStart(int worker, std::atomic<int>* knots_done) {
 void IlqgPlanner::WarmStartAndDifferentiate(PlannerTimes* times) {
   const Trajectory& nom = *nominal_;
   const int n = settings_.horizon;
-  const int skip = std::max(1, settings_.derivative_skip);
-  // the knots differentiated: every skip-th one, the last running knot and the final knot
-  const int evaluated = (n - 1 + skip - 1) / skip + 1;
-  // job 0 is the warm-start rollout; job j > 0 differentiates a knot as soon as the rollout has
-  // passed it. The pool hands out job 0 first, so no worker waits on a rollout not yet begun;
-  // on one worker the jobs run in order and never wait. A waiting worker sleeps (a futex, not a
-  // spin): on a 2-core robot computer the world's thread needs that core.
+  const int evaluated = static_cast<int>(differentiated_.size());
+  // job 0 is the warm-start rollout; job j in 1..evaluated differentiates the running knot
+  // differentiated_[j-1] as soon as the rollout has passed it, the last job the final knot. The
+  // pool hands out job 0 first, so no worker waits on a rollout not yet begun; on one worker the
+  // jobs run in order and never wait. A waiting worker sleeps (a futex, not a spin): on a 2-core
+  // robot computer the world's thread needs that core.
   std::atomic<int> knots_done{0};
   Stopwatch watch;
   pool_.ParallelFor(evaluated + 2, [&](int job, int worker) {
@@ -136,7 +147,7 @@ void IlqgPlanner::WarmStartAndDifferentiate(PlannerTimes* times) {
       times->rollout = watch.ElapsedMs();
       return;
     }
-    const int t = job <= evaluated ? std::min((job - 1) * skip, n - 1) : n;
+    const int t = job <= evaluated ? differentiated_[job - 1] : n;
     for (int done = knots_done.load(std::memory_order_acquire); done <= t;
          done = knots_done.load(std::memory_order_acquire)) {
       knots_done.wait(done, std::memory_order_acquire);
@@ -153,8 +164,9 @@ void IlqgPlanner::WarmStartAndDifferentiate(PlannerTimes* times) {
   });
   if (nom.diverged) return;  // the backward pass is skipped
   // knots in between: linear interpolation of the neighbours' derivatives
-  for (int t0 = 0; t0 < n - 1; t0 += skip) {
-    const int t1 = std::min(t0 + skip, n - 1);
+  for (int i = 0; i + 1 < evaluated; ++i) {
+    const int t0 = differentiated_[i];
+    const int t1 = differentiated_[i + 1];
     for (int t = t0 + 1; t < t1; ++t) {
       const double w = static_cast<double>(t - t0) / (t1 - t0);
       const KnotDerivatives& a = knots_[t0];

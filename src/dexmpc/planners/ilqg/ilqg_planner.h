@@ -25,7 +25,13 @@ class IlqgPlanner : public Planner {
   // Plans over a copy of the task's model (its timestep and mpr_tolerance set from settings),
   // on `threads` workers (including the calling thread). All memory is taken here. The task's
   // cost is borrowed, not copied: the task must outlive the planner.
+  // With settings.analytic_sphere_cylinder its model copies are registered for the closed-form
+  // sphere-cylinder collision (core/sphere_cylinder_collision.h) and unregistered on destruction:
+  // construct it before other threads step models.
   IlqgPlanner(const Task& task, const IlqgSettings& settings, int threads);
+  ~IlqgPlanner() override;
+  IlqgPlanner(const IlqgPlanner&) = delete;
+  IlqgPlanner& operator=(const IlqgPlanner&) = delete;
 
   // Also sets the mass of the model's body "object" (and scales its inertia) when the state
   // carries an identified one (PlannerState::object_mass), and its radius when the state carries
@@ -98,6 +104,7 @@ class IlqgPlanner : public Planner {
   std::vector<std::unique_ptr<Trajectory>> candidates_;  // one per step size
   std::vector<double> alphas_;
   std::vector<KnotDerivatives> knots_;
+  std::vector<int> differentiated_;  // the running knots differentiated (DifferentiatedKnots)
   std::vector<Eigen::VectorXd> u_nominal_;
   Eigen::VectorXd lower_, upper_;
   BackwardPass backward_;

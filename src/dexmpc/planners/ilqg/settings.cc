@@ -1,5 +1,6 @@
 #include "dexmpc/planners/ilqg/settings.h"
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <vector>
@@ -17,6 +18,18 @@ struct Field {
 };
 
 }  // namespace
+
+std::vector<int> DifferentiatedKnots(int horizon, int skip) {
+  std::vector<int> knots;
+  if (horizon < 1) return knots;
+  skip = std::max(1, skip);
+  const int last = horizon - 1;
+  for (int t = 0; t < last; t += skip) {
+    if (t == 0 || last - t >= 0.5 * skip) knots.push_back(t);
+  }
+  knots.push_back(last);
+  return knots;
+}
 
 IlqgSettings ReadIlqgSettings(const mjModel* m, const std::string& file) {
   IlqgSettings s;
@@ -37,6 +50,7 @@ IlqgSettings ReadIlqgSettings(const mjModel* m, const std::string& file) {
       {"mpr_tolerance", [&](double v) { s.mpr_tolerance = v; }, 0, 1},
       {"feedback_scale", [&](double v) { s.feedback_scale = v; }, 0, 10},
       {"derivative_skip", [&](double v) { s.derivative_skip = static_cast<int>(v); }, 1, 100},
+      {"analytic_sphere_cylinder", [&](double v) { s.analytic_sphere_cylinder = v != 0; }, 0, 1},
   };
   std::vector<std::string> known;
   for (const Field& f : fields) known.push_back(std::string("planner:") + f.key);

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include <mujoco/mujoco.h>
 
@@ -25,8 +26,19 @@ struct IlqgSettings {
   int fd_centered = 0;               // 1: centred differences (planner:fd_centered)
   double mpr_tolerance = 0;          // >0: override the model's opt.mpr_tolerance while planning (planner:mpr_tolerance)
   double feedback_scale = 1;         // scale of K in the forward pass (planner:feedback_scale)
-  int derivative_skip = 1;           // differentiate every k-th knot, interpolate between (planner:derivative_skip)
+  // differentiate every k-th knot and the last running one, interpolate between
+  // (planner:derivative_skip; DifferentiatedKnots says which)
+  int derivative_skip = 1;
+  // the planner's models collide fingertips (spheres) with cylinders in closed form, whatever the
+  // world does (core/sphere_cylinder_collision.h; planner:analytic_sphere_cylinder, 0 or 1)
+  bool analytic_sphere_cylinder = false;
 };
+
+// The running knots of a horizon whose derivatives are evaluated with `skip` (>= 1): 0, skip,
+// 2 skip, ... and the last one, horizon - 1. A multiple of skip closer than skip / 2 to the last
+// is left to the interpolation (horizon 30, skip 4: 0, 4, ..., 24, 29, not 28 and 29), so no
+// evaluation is spent one knot before another. Skip 1 gives every knot.
+std::vector<int> DifferentiatedKnots(int horizon, int skip);
 
 // Reads the planner:* numeric fields of a task's model over the defaults. Throws InputError
 // naming the file and field on an unknown key or a value out of range.
