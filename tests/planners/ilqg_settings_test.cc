@@ -46,8 +46,8 @@ TEST(IlqgSettings, OutOfRangeValueIsNamed) {
   EXPECT_THROW(ReadIlqgSettings(m.get(), path), InputError);
 }
 
-// Every skip-th running knot and the last; a multiple of skip within skip/2 of the last is left
-// to the interpolation, so two evaluations never sit side by side at the horizon's end.
+// Every skip-th running knot and the last; a multiple of skip closer than skip/2 to the last is
+// left to the interpolation (skip 4: 28 goes, skip 3: 27 stays).
 TEST(DifferentiatedKnots, EverySkipthKnotAndTheLast) {
   EXPECT_EQ(DifferentiatedKnots(30, 4), (std::vector<int>{0, 4, 8, 12, 16, 20, 24, 29}));
   EXPECT_EQ(DifferentiatedKnots(30, 3), (std::vector<int>{0, 3, 6, 9, 12, 15, 18, 21, 24, 27, 29}));

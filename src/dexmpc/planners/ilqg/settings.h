@@ -36,8 +36,8 @@ struct IlqgSettings {
 
 // The running knots of a horizon whose derivatives are evaluated with `skip` (>= 1): 0, skip,
 // 2 skip, ... and the last one, horizon - 1. A multiple of skip closer than skip / 2 to the last
-// is left to the interpolation (horizon 30, skip 4: 0, 4, ..., 24, 29, not 28 and 29), so no
-// evaluation is spent on the knot next to the last. Skip 1 gives every knot.
+// is left to the interpolation (horizon 30, skip 4: 0, 4, ..., 24, 29, not 28 and 29), so from
+// skip 3 on no evaluation is spent on the knot next to the last. Skip 1 gives every knot.
 std::vector<int> DifferentiatedKnots(int horizon, int skip);
 
 // Reads the planner:* numeric fields of a task's model over the defaults. Throws InputError
