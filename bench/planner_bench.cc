@@ -11,7 +11,8 @@
 // ref_fd_ratio: the median over one mjd_transitionFD of the frozen reference model
 // (bench/reference/lift_task.xml at its keyframe "bench", with MuJoCo's own collision functions)
 // measured before and every 50 updates during the case (the median of those), so machine speed
-// cancels and a cheaper planning model counts as a gain.
+// cancels and a cheaper planning model counts as a gain. Every case but the yardstick runs with
+// the sphere-cylinder collision of dexmpc's runs (PlantOptions::sphere_cylinder: the exact one).
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -27,6 +28,7 @@
 #include "dexmpc/core/timer.h"
 #include "dexmpc/experiments/closed_loop.h"
 #include "dexmpc/experiments/metrics.h"
+#include "dexmpc/experiments/plant_factory.h"
 #include "dexmpc/experiments/robot_plant.h"
 #include "dexmpc/planners/ilqg/ilqg_planner.h"
 #include "dexmpc/planners/state_recording.h"
@@ -221,6 +223,7 @@ void BM_RealTimeLoop(benchmark::State& bench) {
     IlqgPlanner planner(f.task, ReadIlqgSettings(f.task.model.get(), f.task.path), threads);
     AgentSettings agent_settings;
     agent_settings.mode = AgentMode::kRealTime;
+    agent_settings.min_period = bench.range(1) * 1e-3;
     Agent agent(&planner, agent_settings);
     RobotPlant plant(f.task, f.task.world_path, ExactlyCalibratedRobot());
     ClosedLoopSettings settings;
@@ -239,12 +242,23 @@ void BM_RealTimeLoop(benchmark::State& bench) {
   bench.counters["lag_max_ms"] = report.max_lag_ms;
   bench.counters["hold_rms_mm"] = hold_rms_mm;
 }
-BENCHMARK(BM_RealTimeLoop)->ArgName("threads")->Arg(1)->Arg(2)->Iterations(1)->Unit(benchmark::kSecond)->UseManualTime();
+// min_period_ms 0: the planner's own rate; 20: capped as `dexmpc run` caps it (--min-plan-period)
+BENCHMARK(BM_RealTimeLoop)
+    ->ArgNames({"threads", "min_period_ms"})
+    ->Args({1, 0})
+    ->Args({2, 0})
+    ->Args({1, 20})
+    ->Args({2, 20})
+    ->Iterations(1)
+    ->Unit(benchmark::kSecond)
+    ->UseManualTime();
 
 }  // namespace
 }  // namespace dexmpc
 
 int main(int argc, char** argv) {
+  // the sphere-cylinder collision dexmpc's runs use (the yardstick switches to MuJoCo's own)
+  dexmpc::UseSphereCylinderCollider(dexmpc::PlantOptions{});
   constexpr char kRecord[] = "--record-lift=";
   for (int i = 1; i < argc; ++i) {
     if (std::strncmp(argv[i], kRecord, std::strlen(kRecord)) == 0) {

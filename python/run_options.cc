@@ -49,6 +49,8 @@ const std::vector<Option>& Options() {
        [](const py::handle& v, RunOptions* o) { o->plant.world = v.is_none() ? "" : Cast<std::string>(v, "world"); }},
       {"latency", "seconds from a plan's state to its use (default 0.02)",
        [](const py::handle& v, RunOptions* o) { o->loop.latency = AtLeast(v, "latency", 0); }},
+      {"min_plan_period", "seconds between plan starts, at least (default 0.02; 0: as fast as the planner goes)",
+       [](const py::handle& v, RunOptions* o) { o->loop.min_period = AtLeast(v, "min_plan_period", 0); }},
       {"threads", "planner threads (default 2)",
        [](const py::handle& v, RunOptions* o) { o->loop.threads = static_cast<int>(AtLeast(v, "threads", 1)); }},
       {"iterations", "iLQG iterations per update (default 0: the task's)",
@@ -61,7 +63,7 @@ const std::vector<Option>& Options() {
        [](const py::handle& v, RunOptions* o) { o->plant.contact_feedforward = Cast<double>(v, "contact_feedforward"); }},
       {"plan_blend", "plan switches blended over this fraction of the time between plans (default 1; 0: at once)",
        [](const py::handle& v, RunOptions* o) { o->plant.plan_blend = AtLeast(v, "plan_blend", 0); }},
-      {"sphere_cylinder", "'mujoco' (default) or 'analytic': the fingertip-lip collision of every model in the process",
+      {"sphere_cylinder", "'analytic' (default: exact) or 'mujoco' (MPR): the fingertip-lip collision of every model in the process",
        [](const py::handle& v, RunOptions* o) {
          o->plant.sphere_cylinder = Choice(v, "sphere_cylinder", {"mujoco", "analytic"});
        }},

@@ -91,7 +91,7 @@ void AddExperimentCommand(CLI::App& app) {
     const ExperimentRunResult r = RunExperiment(*scenario, run, [&](double t) { progress.Update(t); });
     progress.Finish();
     std::printf("%s\n", r.result.text().c_str());
-    PrintRealTimeReport(r.real_time);
+    PrintRealTimeReport(r.real_time, run.loop);
     std::printf("%s: %s; log in %s\n", scenario->name().c_str(), r.result.passed ? "targets met" : "targets NOT met",
                 r.log.c_str());
     if (!o->no_report && RunReport(r.log) != 0) throw std::runtime_error("the report failed for " + r.log);

@@ -15,7 +15,6 @@
 #include "apps/dexmpc/plant_options.h"
 #include "apps/dexmpc/report_runner.h"
 #include "dexmpc/core/error.h"
-#include "dexmpc/core/sphere_cylinder_collision.h"
 #include "dexmpc/experiments/scenario.h"
 #include "dexmpc/processes/driver_process.h"
 #include "dexmpc/processes/hub_process.h"
@@ -64,11 +63,6 @@ void AddPriorityOption(CLI::App* cmd, ProcessOptions* o) {
 
 ProcessConfig Config(const ProcessOptions& o) { return o.config.empty() ? ProcessConfig{} : ReadProcessConfig(o.config); }
 
-void UseCollider(const PlantOptions& o) {
-  UseSphereCylinderCollider(o.sphere_cylinder == "analytic" ? SphereCylinderCollider::kAnalytic
-                                                            : SphereCylinderCollider::kMuJoCo);
-}
-
 std::string WorldPath(const Task& task, const PlantOptions& o) { return o.world.empty() ? task.world_path : o.world; }
 
 // A process's exit status becomes the program's.
@@ -100,7 +94,7 @@ void AddWorldProcess(CLI::App& app) {
   cmd->callback([o] {
     StopSignal stop;
     UseRealTimePriority(o->rt_priority, "world");
-    UseCollider(o->plant);
+    UseSphereCylinderCollider(o->plant);
     const Task task = LoadCalibratedTask(o->task, o->plant);
     const RobotPlantSettings robot = MakeRobotPlantSettings(task, o->plant);
     WorldProcessSettings s;
@@ -213,7 +207,7 @@ void AddControlProcess(CLI::App& app) {
     StopSignal stop;
     if (o->nice > 0 && setpriority(PRIO_PROCESS, 0, o->nice) != 0) std::perror("control: setpriority");
     const ProcessOptions& p = o->process;
-    UseCollider(p.plant);
+    UseSphereCylinderCollider(p.plant);
     const ProcessConfig config = Config(p);
     const Task task = LoadCalibratedTask(p.task, p.plant);
     std::unique_ptr<Scenario> scenario = o->experiment.empty() ? nullptr : MakeScenario(o->experiment);
@@ -263,7 +257,7 @@ void AddControlProcess(CLI::App& app) {
     }
     if (loop.log()) loop.log()->Close();
     WriteProcessReport(p.report, report);
-    PrintRealTimeReport(loop.real_time_report());
+    PrintRealTimeReport(loop.real_time_report(), loop_options);
     if (stop.requested()) Exit(130);
   });
 }

@@ -47,7 +47,7 @@ void AddRunCommand(CLI::App& app) {
     std::printf("ran %s for %.2f s: %zu plans; object at %.4f %.4f %.4f; log in %s\n", o->task.c_str(),
                 o->duration, loop.updates().size(), last.truth.object_pos[0], last.truth.object_pos[1],
                 last.truth.object_pos[2], o->log.c_str());
-    PrintRealTimeReport(loop.real_time_report());
+    PrintRealTimeReport(loop.real_time_report(), o->loop);
   });
 }
 

@@ -12,6 +12,6 @@ namespace dexmpc {
 void AddLoopOptions(CLI::App* cmd, LoopOptions* options);
 
 // Prints a real-time run's update rate and lag (nothing in lockstep).
-void PrintRealTimeReport(const RealTimeReport& report);
+void PrintRealTimeReport(const RealTimeReport& report, const LoopOptions& options);
 
 }  // namespace dexmpc

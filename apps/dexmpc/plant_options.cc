@@ -61,7 +61,7 @@ void AddControllerOptions(CLI::App* cmd, PlantOptions* o) {
                   "blend plan switches at the PD controllers over this fraction of the time between plans (0: none)")
       ->check(CLI::Range(0.0, 4.0));
   cmd->add_option("--sphere-cylinder", o->sphere_cylinder,
-                  "sphere-cylinder collision of the planner and the world: mujoco (MPR) or analytic (exact)")
+                  "sphere-cylinder collision of the planner and the world: analytic (exact; default) or mujoco (MuJoCo 2.2.2's MPR)")
       ->check(CLI::IsMember({"mujoco", "analytic"}));
   cmd->add_option("--estimator-latency", o->estimator_latency,
                   "the motion capture's delay the estimator assumes (s; `dexmpc calibrate latency` measures it)")

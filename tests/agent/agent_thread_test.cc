@@ -1,8 +1,11 @@
 // The agent's threads: the planner thread publishes while a controller thread reads, with no
 // torn plan and no data race (this test also runs under ThreadSanitizer).
 #include <atomic>
+#include <cmath>
+#include <stdexcept>
 #include <chrono>
 #include <thread>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -105,6 +108,61 @@ TEST(AgentThread, LockstepPlanBecomesUsableAfterTheLatency) {
       ASSERT_NE(p, nullptr);
       EXPECT_DOUBLE_EQ(p->start_time(), step < 8 ? 0.0 : 0.02);
     }
+  }
+}
+
+// With a minimum period a plan starts no sooner than that after the last one started, even
+// when the last one was published long before.
+TEST(AgentThread, LockstepPlansStartAMinimumPeriodApart) {
+  StampPlanner planner;
+  AgentSettings settings;
+  settings.latency = 0.01;
+  settings.min_period = 0.025;
+  Agent agent(&planner, settings);
+  PlannerState state;
+  state.state.assign(4, 0.0);
+  for (int step = 0; step <= 12; ++step) {
+    const double t = step * 0.005;
+    state.time = t;
+    agent.SetState(state);
+    const bool published = agent.Tick(t);
+    // plans start at 0, 0.025, 0.05 (not 0.01, 0.02, ...) and are published 10 ms later
+    EXPECT_EQ(published, step == 2 || step == 7 || step == 12) << "t = " << t;
+    if (published) EXPECT_DOUBLE_EQ(agent.policy()->start_time(), (step - 2) * 0.005);
+  }
+}
+
+// In real time the period is the wall clock's: in 0.2 s at most 0.2 / 0.02 + 1 plans start,
+// however fast the planner (this one takes no time).
+TEST(AgentThread, RealTimePlansStartAMinimumPeriodApart) {
+  StampPlanner planner;
+  AgentSettings settings;
+  settings.mode = AgentMode::kRealTime;
+  settings.min_period = 0.02;
+  Agent agent(&planner, settings);
+  PlannerState state;
+  state.state.assign(4, 0.0);
+  agent.SetState(state);
+  const auto start = std::chrono::steady_clock::now();
+  agent.Start();
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  agent.Stop();
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  std::vector<AgentUpdate> updates;
+  agent.TakeUpdates(&updates);
+  EXPECT_GE(updates.size(), 1u);
+  EXPECT_LE(updates.size(), static_cast<size_t>(seconds / 0.02) + 1);
+}
+
+TEST(AgentThread, RefusesANegativeOrNotFinitePeriod) {
+  StampPlanner planner;
+  for (double bad : {-0.01, double{NAN}, double{INFINITY}}) {
+    AgentSettings settings;
+    settings.min_period = bad;
+    EXPECT_THROW(Agent(&planner, settings), std::invalid_argument) << bad;
+    settings = AgentSettings{};
+    settings.latency = bad;
+    EXPECT_THROW(Agent(&planner, settings), std::invalid_argument) << bad;
   }
 }
 

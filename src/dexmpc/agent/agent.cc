@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <stdexcept>
 
 #include "dexmpc/core/timer.h"
 #include "dexmpc/core/time_slack.h"
@@ -10,6 +11,9 @@
 namespace dexmpc {
 
 Agent::Agent(Planner* planner, AgentSettings settings) : planner_(planner), settings_(settings) {
+  const auto valid = [](double seconds) { return std::isfinite(seconds) && seconds >= 0; };
+  if (!valid(settings_.latency)) throw std::invalid_argument("AgentSettings: latency must be finite and >= 0");
+  if (!valid(settings_.min_period)) throw std::invalid_argument("AgentSettings: min_period must be finite and >= 0");
   exchange_.Allocate([this](Policy* p) { planner_->AllocatePolicy(p); });
   updates_.reserve(settings_.report_capacity);
 }
@@ -68,16 +72,21 @@ bool Agent::Tick(double t) {
     busy_ = false;
     published = true;
   }
-  if (!busy_) {
+  if (!busy_ && t + kTimeSlack >= next_start_) {
     PlanOnce(t);
     ready_time_ = t + settings_.latency;
+    next_start_ = t + settings_.min_period;
     busy_ = true;
   }
   return published;
 }
 
 void Agent::ThreadLoop() {
+  using Clock = std::chrono::steady_clock;
+  const auto min_period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(settings_.min_period));
+  Clock::time_point last_start = Clock::now() - min_period;
   while (running_.load()) {
+    std::this_thread::sleep_until(last_start + min_period);
     double state_time;
     {
       std::lock_guard<std::mutex> lock(state_mutex_);
@@ -91,6 +100,7 @@ void Agent::ThreadLoop() {
       std::this_thread::sleep_for(std::chrono::milliseconds(1));
       continue;
     }
+    last_start = Clock::now();
     Stopwatch watch;
     PlanOnce(state_time);
     pending_.publish_time = state_time + watch.ElapsedMs() * 1e-3;

@@ -1,14 +1,15 @@
 // The agent: runs a planner again and again from the newest state and publishes its plans.
 //
 // Two modes:
-//  - real time: a planner thread loops (take the newest state, iterate, publish) as fast as it
-//    can on the wall clock; Start() and Stop() run it.
+//  - real time: a planner thread loops (take the newest state, iterate, publish) on the wall
+//    clock, as fast as it can or at most once per settings.min_period; Start() and Stop() run it.
 //  - lockstep: simulated time drives everything. Tick(t) is called by the loop that owns time;
 //    a plan started from the state of time t becomes usable at t + latency, and the next plan
 //    starts then, from the state of that time. Runs repeat to the bit on any machine.
 #pragma once
 
 #include <atomic>
+#include <cmath>
 #include <mutex>
 #include <thread>
 #include <vector>
@@ -23,6 +24,9 @@ enum class AgentMode { kLockstep, kRealTime };
 struct AgentSettings {
   AgentMode mode = AgentMode::kLockstep;
   double latency = 0.02;        // lockstep: seconds from a plan's state to its use (paper: ~20 ms)
+  // Both modes: a plan starts at least this long (s) after the last one started (simulated
+  // time in lockstep, the wall clock in real time); 0: as soon as the last one is published.
+  double min_period = 0;
   int report_capacity = 100000;  // iteration reports kept for the log (preallocated)
 };
 
@@ -38,6 +42,7 @@ struct AgentUpdate {
 class Agent {
  public:
   // The agent borrows the planner for its lifetime; the planner's model sizes the policies.
+  // Throws std::invalid_argument for a latency or min_period that is negative or not finite.
   Agent(Planner* planner, AgentSettings settings);
   ~Agent();
   Agent(const Agent&) = delete;
@@ -89,6 +94,7 @@ class Agent {
   // lockstep
   bool busy_ = false;
   double ready_time_ = 0;
+  double next_start_ = -INFINITY;  // lockstep: the earliest start of the next plan
   AgentUpdate pending_;
 
   // real time

@@ -8,9 +8,8 @@
 // closed form (side, cap or rim), which this computes to rounding error; the planner's
 // derivatives with it are 1.3x cheaper and do not depend on the nudge.
 //
-// Not the default: with it the loop held the object worse in real time, in part or in whole
-// because the faster planner re-plans more often (docs/performance.md). `--sphere-cylinder
-// analytic` selects it for a run.
+// dexmpc's runs install it for every model (PlantOptions::sphere_cylinder, "analytic"; `--sphere-
+// cylinder mujoco` keeps MPR); a program of its own that does neither gets MuJoCo's entry.
 //
 // MuJoCo looks collision functions up in its global table mjCOLLISIONFUNC, so
 // UseSphereCylinderCollider applies to every model in the process; switching while another

@@ -12,6 +12,7 @@ LoopAgent MakeLoopAgent(const Task& task, const LoopOptions& o) {
   AgentSettings agent_settings;
   agent_settings.mode = o.mode == "realtime" ? AgentMode::kRealTime : AgentMode::kLockstep;
   if (std::isfinite(o.latency)) agent_settings.latency = o.latency;
+  agent_settings.min_period = o.min_period;
   result.agent = std::make_unique<Agent>(result.planner.get(), agent_settings);
   return result;
 }

@@ -16,6 +16,9 @@ namespace dexmpc {
 struct LoopOptions {
   std::string mode;               // lockstep or realtime; "": lockstep (or an experiment's)
   double latency = NAN;           // lockstep: seconds from a plan's state to its use; NaN: 20 ms (or an experiment's)
+  // seconds between plan starts, at least (AgentSettings::min_period): the paper's update period,
+  // the lockstep latency's default. Re-planning faster held worse (docs/sweep.md, levers)
+  double min_period = 0.02;
   int threads = 2;                // planner threads
   int iterations = 0;             // iLQG iterations per update; 0: the task's
   std::string video;              // an mp4 of the world with the plan's trace

@@ -54,9 +54,13 @@ RobotPlantSettings MakeRobotPlantSettings(const Task& task, const PlantOptions& 
   return settings;
 }
 
+void UseSphereCylinderCollider(const PlantOptions& o) {
+  UseSphereCylinderCollider(o.sphere_cylinder == "mujoco" ? SphereCylinderCollider::kMuJoCo
+                                                          : SphereCylinderCollider::kAnalytic);
+}
+
 std::unique_ptr<Plant> MakePlant(const Task& task, const PlantOptions& o) {
-  UseSphereCylinderCollider(o.sphere_cylinder == "analytic" ? SphereCylinderCollider::kAnalytic
-                                                            : SphereCylinderCollider::kMuJoCo);
+  UseSphereCylinderCollider(o);
   if (o.plant != "distributed" && o.network.any()) {
     throw InputError("", "--link-loss, --link-jitter, --link-duplication, --link-reordering", "need --plant distributed");
   }
