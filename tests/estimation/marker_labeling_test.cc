@@ -471,6 +471,42 @@ TEST(MarkerLabelingTest, SymmetricLayoutIsAmbiguous) {
   EXPECT_EQ(with_prior.point_of_marker, frame.truth[0]);
 }
 
+// A flat, mirror-symmetric layout (an isosceles triangle, as a base's three markers nearly are)
+// fits exactly turned over about its axis of symmetry; an upright body's query tells the two apart.
+TEST(MarkerLabelingTest, AnUprightQueryRefusesTheLayoutTurnedOver) {
+  const MarkerLayout triangle = TriangleLayout("isosceles", 0.05, 0.05, 0.06);
+  MarkerLabeler labeler({triangle});
+  std::mt19937 rng(31);
+  Frame frame;
+  // upright, yawed by 0.7 rad
+  const RigidPose pose{Eigen::AngleAxisd(0.7, Eigen::Vector3d::UnitZ()).matrix(), Eigen::Vector3d(0.2, 0.1, 0.0)};
+  AddBody(rng, triangle, pose, kMissingMarker, &frame);
+
+  const FrameLabels anywhere = labeler.LabelFrame(frame.Matrix());
+  EXPECT_EQ(anywhere.bodies[0].status, LabelStatus::kAmbiguous);
+
+  std::vector<BodyQuery> upright(1);
+  upright[0].up = Eigen::Vector3d::UnitZ();
+  upright[0].max_tilt = 0.5;
+  const FrameLabels labels = labeler.LabelFrame(frame.Matrix(), upright);
+  ASSERT_EQ(labels.bodies[0].status, LabelStatus::kFound);
+  EXPECT_EQ(labels.bodies[0].point_of_marker, frame.truth[0]);
+  EXPECT_LT(AngleBetween(labels.bodies[0].fit.rotation, pose.rotation), 0.05);  // turned over: pi
+
+  // the constraint holds for the search beyond a body's region too
+  upright[0].region_center = Eigen::Vector3d(-1, -1, 0);
+  upright[0].region_radius = 0.1;
+  const FrameLabels moved = labeler.LabelFrame(frame.Matrix(), upright);
+  ASSERT_EQ(moved.bodies[0].status, LabelStatus::kFound);
+  EXPECT_EQ(moved.bodies[0].point_of_marker, frame.truth[0]);
+
+  upright[0].max_tilt = -0.1;
+  EXPECT_THROW(labeler.LabelFrame(frame.Matrix(), upright), std::invalid_argument);
+  upright[0].max_tilt = 0.5;
+  upright[0].up = Eigen::Vector3d::Zero();
+  EXPECT_THROW(labeler.LabelFrame(frame.Matrix(), upright), std::invalid_argument);
+}
+
 // Queries as a tracker has them: each body's pose 5 mm and a few degrees off, as its prior and
 // the centre of its region (8 cm).
 std::vector<BodyQuery> TrackedQueries(const std::vector<RigidPose>& poses) {

@@ -168,6 +168,9 @@ TEST(StateEstimator, ModelErrorsNameTheProblem) {
   s.max_marker_noise = 0;
   EXPECT_THROW(StateEstimator(model.m.get(), s), std::invalid_argument);
   s = {};
+  s.base_max_tilt = NAN;
+  EXPECT_THROW(StateEstimator(model.m.get(), s), std::invalid_argument);
+  s = {};
   s.labeling.marker_noise = 0.005;  // above max_marker_noise: the noise assumed is still this
   EXPECT_DOUBLE_EQ(StateEstimator(model.m.get(), s).status().marker_noise, 0.005);
   StateEstimator estimator(model.m.get());
@@ -364,6 +367,41 @@ TEST(StateEstimator, LearnsTheCamerasNoise) {
   EXPECT_LT(fixed.found / fixed.frames, 0.9);
   EXPECT_LT(learnt.errors.position_rms(), 0.001);
   EXPECT_LT(learnt.errors.position_rms(), 0.5 * fixed.errors.position_rms());
+}
+
+// At 1 mm of camera noise, before the noise is learnt (the gates set for 0.3 mm), a base's three
+// markers, flat and nearly equilateral, could be taken turned over: the base 4 cm too high, for
+// good. Its upright constraint (base_max_tilt) refuses that; without it some of these seeds
+// show it.
+TEST(StateEstimator, BasesAreNeverTakenTurnedOver) {
+  const Model model;
+  const Script script = testing_support::LiftAndCircle(model.m.get());
+  const Truth nominal = script(0.0);
+  const auto runs_with_a_base_off = [&](double base_max_tilt) {
+    int runs = 0;
+    for (uint32_t seed = 1; seed <= 12; ++seed) {
+      SyntheticMocapSettings noisy;
+      noisy.noise = 0.001;
+      noisy.seed = seed;
+      StateEstimatorSettings settings;
+      settings.base_max_tilt = base_max_tilt;
+      double worst = 0;
+      SimulateWith(model, script, noisy, settings, 1.0,
+                   [&](double, const Truth&, const PlannerState& s, const StateEstimator&) {
+                     for (int i = 0; i < 4; ++i) {
+                       const Eigen::Vector3d p(s.mocap_pos.data() + 3 * model.BaseMocap(i));
+                       worst = std::max(worst, (p - nominal.base_pos[i]).norm());
+                     }
+                   });
+      runs += worst > 0.01;
+    }
+    return runs;
+  };
+  const int unconstrained = runs_with_a_base_off(std::numeric_limits<double>::infinity());
+  const int upright = runs_with_a_base_off(StateEstimatorSettings{}.base_max_tilt);
+  std::printf("runs with a base more than 1 cm off: %d of 12 unconstrained, %d upright\n", unconstrained, upright);
+  EXPECT_GT(unconstrained, 0);
+  EXPECT_EQ(upright, 0);
 }
 
 TEST(StateEstimator, HoldsThroughA50msOcclusion) {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <stdexcept>
 #include <string>
 
@@ -146,6 +147,11 @@ void MarkerLabeler::LabelFrame(const Eigen::Ref<const Eigen::Matrix3Xd>& points,
     throw std::invalid_argument("MarkerLabeler::LabelFrame: " + std::to_string(queries.size()) +
                                 " queries for " + std::to_string(num_bodies) + " bodies");
   }
+  for (const BodyQuery& q : queries) {
+    if (!std::isinf(q.max_tilt) && !(q.max_tilt >= 0 && q.up.allFinite() && q.up.norm() > 0)) {
+      throw std::invalid_argument("MarkerLabeler::LabelFrame: a body query's max_tilt must be >= 0 and its up a finite, non-zero vector");
+    }
+  }
   static const BodyQuery kEverywhere;
   const auto query = [&queries](int b) -> const BodyQuery& { return queries.empty() ? kEverywhere : queries[b]; };
   const auto take = [labels](int b) {
@@ -160,7 +166,7 @@ void MarkerLabeler::LabelFrame(const Eigen::Ref<const Eigen::Matrix3Xd>& points,
   // each body in its region, in order.
   for (int b = 0; b < num_bodies; ++b) {
     MarkFree(points, *labels, query(b).region_center, query(b).region_radius);
-    labels->bodies[b] = Search(bodies_[b], points, query(b).prior);
+    labels->bodies[b] = Search(bodies_[b], points, query(b).prior, query(b).up, query(b).max_tilt);
     if (labels->bodies[b].status == LabelStatus::kFound) take(b);
   }
 
@@ -169,7 +175,7 @@ void MarkerLabeler::LabelFrame(const Eigen::Ref<const Eigen::Matrix3Xd>& points,
   for (int b = 0; b < num_bodies; ++b) {
     if (std::isinf(query(b).region_radius) || labels->bodies[b].status == LabelStatus::kFound) continue;
     MarkFree(points, *labels, Eigen::Vector3d::Zero(), std::numeric_limits<double>::infinity());
-    const BodyLabels found = Search(bodies_[b], points, std::nullopt);
+    const BodyLabels found = Search(bodies_[b], points, std::nullopt, query(b).up, query(b).max_tilt);
     if (found.status != LabelStatus::kFound) continue;
     bool in_other_region = false;
     for (int other = 0; other < num_bodies; ++other) {
@@ -205,9 +211,12 @@ void MarkerLabeler::MarkFree(const Eigen::Ref<const Eigen::Matrix3Xd>& points, c
 }
 
 BodyLabels MarkerLabeler::Search(const Body& body, const Eigen::Ref<const Eigen::Matrix3Xd>& points,
-                                 const std::optional<RigidPose>& prior) {
+                                 const std::optional<RigidPose>& prior, const Eigen::Vector3d& up,
+                                 double max_tilt) {
   BodyLabels result;
   const int n = body.num_markers;
+  const double min_cos_tilt = std::isinf(max_tilt) ? -2.0 : std::cos(std::min(max_tilt, std::numbers::pi));
+  const auto upright = [&](const Hypothesis& h) { return (h.fit.rotation.col(2)).dot(up) >= min_cos_tilt * up.norm(); };
   const double tolerance = settings_.distance_tolerance;
   const auto found = [&](const Hypothesis& h) {
     result.status = LabelStatus::kFound;
@@ -220,8 +229,9 @@ BodyLabels MarkerLabeler::Search(const Body& body, const Eigen::Ref<const Eigen:
   // a complete body near its prior pose needs no search; a partial one competes with the
   // searched hypotheses.
   Hypothesis from_prior;
-  const bool has_from_prior =
-      prior.has_value() && Refine(body, points, prior->rotation, prior->position, settings_.prior_gate, &from_prior);
+  const bool has_from_prior = prior.has_value() &&
+                              Refine(body, points, prior->rotation, prior->position, settings_.prior_gate, &from_prior) &&
+                              upright(from_prior);
   if (has_from_prior && from_prior.num_matched == n) {
     result.num_hypotheses = 1;
     return found(from_prior);
@@ -280,7 +290,8 @@ BodyLabels MarkerLabeler::Search(const Body& body, const Eigen::Ref<const Eigen:
             if (!seed.ok()) continue;
             Hypothesis h;
             if (!Refine(body, points, seed.rotation, seed.position, settings_.association_gate,
-                        &h)) {
+                        &h) ||
+                !upright(h)) {
               continue;
             }
             const bool duplicate = std::any_of(

@@ -132,6 +132,12 @@ struct BodyQuery {
   // there). The default radius (infinite): everywhere, once.
   Eigen::Vector3d region_center = Eigen::Vector3d::Zero();
   double region_radius = std::numeric_limits<double>::infinity();
+  // A body that stands upright (an arm's base on the table): an assignment whose pose turns the
+  // body's z axis more than max_tilt (rad) away from `up` (world frame) is refused, with or
+  // without the prior. A flat, nearly symmetric layout (a base's three markers) fits almost as
+  // well turned over as it does upright; this tells the two apart. Infinite: no constraint.
+  Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
+  double max_tilt = std::numeric_limits<double>::infinity();
 };
 
 // The owner of a point no body took (FrameLabels::body_of_point).
@@ -208,9 +214,11 @@ class MarkerLabeler {
   double Distance(int a, int b) const {
     return distances_[static_cast<size_t>(a) * num_points_ + b];
   }
-  // Labels one body among the available points of the prepared frame.
+  // Labels one body among the available points of the prepared frame; hypotheses that tilt the
+  // body's z axis more than max_tilt from up are refused (BodyQuery).
   BodyLabels Search(const Body& body, const Eigen::Ref<const Eigen::Matrix3Xd>& points,
-                    const std::optional<RigidPose>& prior);
+                    const std::optional<RigidPose>& prior, const Eigen::Vector3d& up = Eigen::Vector3d::UnitZ(),
+                    double max_tilt = std::numeric_limits<double>::infinity());
   // Grows a pose into a verified hypothesis: takes the available point nearest
   // each predicted marker (within first_gate, then association_gate), refits,
   // drops points the other markers do not predict well, and checks the RMS.

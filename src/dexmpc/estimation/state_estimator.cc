@@ -58,6 +58,7 @@ void CheckSettings(const StateEstimatorSettings& s) {
   if (!std::isfinite(s.object_prior_max_age) || s.object_prior_max_age < 0) {
     fail("object_prior_max_age must be >= 0");
   }
+  if (!(s.base_max_tilt >= 0)) fail("base_max_tilt must be >= 0 (infinite: no constraint)");
   if (!std::isfinite(s.base_search_radius) || s.base_search_radius < 0) {
     fail("base_search_radius must be >= 0");
   }
@@ -94,8 +95,9 @@ StateEstimator::Setup StateEstimator::Inspect(const mjModel* m, const StateEstim
     setup.arms.push_back(Arm{elements.qpos_adr, elements.dof_adr, elements.tip_site, ArmStateFilter(calibration, s.arm)});
 
     const int body = elements.base_body;
-    Base base{elements.base_mocap, -1,
-              BaseFilter(Eigen::Vector3d(m->body_pos + 3 * body), QuatFromMj(m->body_quat + 4 * body), s.base)};
+    const Eigen::Quaterniond base_orientation = QuatFromMj(m->body_quat + 4 * body);
+    Base base{elements.base_mocap, -1, BaseFilter(Eigen::Vector3d(m->body_pos + 3 * body), base_orientation, s.base),
+              base_orientation * Eigen::Vector3d::UnitZ()};
     MarkerLayout layout = FindLayout(m, elements.name + "_base", elements.name + "_base_marker", body);
     if (layout.points.cols() > 0) {
       base.body_index = static_cast<int>(setup.layouts.size()) + 1;  // after the object
@@ -234,6 +236,8 @@ InputStatus StateEstimator::AddMocapFrame(const MocapFrame& frame) {
     query.prior = RigidPose{base.filter.orientation().toRotationMatrix(), base.filter.position()};
     query.region_center = base.filter.position();
     query.region_radius = settings_.base_search_radius;
+    query.up = base.up;
+    query.max_tilt = settings_.base_max_tilt;
   }
   labeler_.LabelFrame(points, queries_, &labels_);
   point_owner_.resize(n);

@@ -91,6 +91,10 @@ struct StateEstimatorSettings {
   // estimates (m); one not found there is searched for among all points left, and accepted
   // unless it lies this close to another base's estimate. Must be well below the bases' spacing.
   double base_search_radius = 0.08;
+  // A base stands on the table: a fit that tilts its z axis more than this (rad) from the model's
+  // is refused (BodyQuery::max_tilt). Its three markers lie flat in a near-equilateral triangle,
+  // which fits almost as well turned over (4 cm too high) when the cameras' noise is not yet learnt.
+  double base_max_tilt = 0.5;
   int max_points = 64;               // frame size for which nothing allocates
   // The held object's position from the fingertips (fingertip_fusion.h; the arms' sites
   // arm{i}_tip). cutoff_hz <= 0: off.
@@ -226,6 +230,7 @@ class StateEstimator {
     int mocap = -1;       // mocap id of arm{i}_base, or -1
     int body_index = -1;  // index in the labeler, or -1 (no markers)
     BaseFilter filter;
+    Eigen::Vector3d up = Eigen::Vector3d::UnitZ();  // the model's z axis of the base, world frame
   };
   struct Setup;  // what the model gives: arms, bases, layouts
   static Setup Inspect(const mjModel* m, const StateEstimatorSettings& settings);
