@@ -5,7 +5,8 @@
 //    clock, as fast as it can or at most once per settings.min_period; Start() and Stop() run it.
 //  - lockstep: simulated time drives everything. Tick(t) is called by the loop that owns time;
 //    a plan started from the state of time t becomes usable at t + latency, and the next plan
-//    starts then, from the state of that time. Runs repeat to the bit on any machine.
+//    starts then (or settings.min_period after t, if that is later), from the state of that
+//    time. Runs repeat to the bit on any machine.
 #pragma once
 
 #include <atomic>

@@ -215,8 +215,9 @@ BodyLabels MarkerLabeler::Search(const Body& body, const Eigen::Ref<const Eigen:
                                  double max_tilt) {
   BodyLabels result;
   const int n = body.num_markers;
-  const double min_cos_tilt = std::isinf(max_tilt) ? -2.0 : std::cos(std::min(max_tilt, std::numbers::pi));
-  const auto upright = [&](const Hypothesis& h) { return (h.fit.rotation.col(2)).dot(up) >= min_cos_tilt * up.norm(); };
+  // the body's z axis against up: cos(tilt) |up| at least this (any, without a constraint)
+  const double min_up_dot = std::isinf(max_tilt) ? -2.0 * up.norm() : std::cos(std::min(max_tilt, std::numbers::pi)) * up.norm();
+  const auto upright = [&](const Hypothesis& h) { return h.fit.rotation.col(2).dot(up) >= min_up_dot; };
   const double tolerance = settings_.distance_tolerance;
   const auto found = [&](const Hypothesis& h) {
     result.status = LabelStatus::kFound;
