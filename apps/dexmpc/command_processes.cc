@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <functional>
 #include <memory>
 #include <sstream>
 
@@ -86,95 +87,90 @@ std::vector<int> ParseArms(const std::string& text) {
   return arms;
 }
 
-void AddWorldProcess(CLI::App& app) {
+// Registers one of the loop processes (world, robotd, mocapd, hub): the set's options, a report,
+// a bound and a priority. Its callback runs `run` under that priority with a stop signal, and
+// run's exit status becomes the program's.
+CLI::App* AddLoopProcess(CLI::App& app, const std::string& name, const std::string& help,
+                         std::function<int(const ProcessOptions&, StopSignal*)> run) {
   auto o = std::make_shared<ProcessOptions>();
-  auto* cmd = app.add_subcommand("world", "The simulated world in real time: the arms and the cameras of the set");
+  auto* cmd = app.add_subcommand(name, help);
   AddProcessOptions(cmd, o.get());
   AddPriorityOption(cmd, o.get());
-  cmd->callback([o] {
+  cmd->callback([o, name, run] {
     StopSignal stop;
-    UseRealTimePriority(o->rt_priority, "world");
-    UseSphereCylinderCollider(o->plant);
-    const Task task = LoadCalibratedTask(o->task, o->plant);
-    const RobotPlantSettings robot = MakeRobotPlantSettings(task, o->plant);
-    WorldProcessSettings s;
-    s.config = Config(*o);
-    s.world_path = WorldPath(task, o->plant);
-    s.variation = robot.world;
-    s.phantom = robot.phantom;
-    s.mocap = robot.mocap;
-    s.duration = o->duration;
-    s.report = o->report;
-    Exit(RunWorldProcess(s, &stop));
+    UseRealTimePriority(o->rt_priority, name.c_str());
+    Exit(run(*o, &stop));
   });
+  return cmd;
+}
+
+// What every process's settings take from its options.
+template <typename Settings>
+Settings ProcessSettings(const ProcessOptions& o) {
+  Settings s;
+  s.config = Config(o);
+  s.duration = o.duration;
+  s.report = o.report;
+  return s;
+}
+
+void AddWorldProcess(CLI::App& app) {
+  AddLoopProcess(app, "world", "The simulated world in real time: the arms and the cameras of the set",
+                 [](const ProcessOptions& o, StopSignal* stop) {
+                   UseSphereCylinderCollider(o.plant);
+                   const Task task = LoadCalibratedTask(o.task, o.plant);
+                   const RobotPlantSettings robot = MakeRobotPlantSettings(task, o.plant);
+                   auto s = ProcessSettings<WorldProcessSettings>(o);
+                   s.world_path = WorldPath(task, o.plant);
+                   s.variation = robot.world;
+                   s.phantom = robot.phantom;
+                   s.mocap = robot.mocap;
+                   return RunWorldProcess(s, stop);
+                 });
 }
 
 void AddDriverProcess(CLI::App& app) {
-  auto o = std::make_shared<ProcessOptions>();
   auto arms = std::make_shared<std::string>();
-  auto* cmd = app.add_subcommand("robotd", "A robot driver: up to two arms' PD loops, safety and encoder stream");
+  CLI::App* cmd = AddLoopProcess(
+      app, "robotd", "A robot driver: up to two arms' PD loops, safety and encoder stream",
+      [arms](const ProcessOptions& o, StopSignal* stop) {
+        const Task task = LoadCalibratedTask(o.task, o.plant);
+        const RobotPlantSettings robot = MakeRobotPlantSettings(task, o.plant);
+        auto s = ProcessSettings<DriverProcessSettings>(o);
+        CheckArms(s.config, CountArms(task.model.get()));
+        const std::vector<int> mine = ParseArms(*arms);
+        s.driver = -1;
+        for (int d = 0; d < static_cast<int>(s.config.robotd_arms.size()); ++d) {
+          if (s.config.robotd_arms[d] == mine) s.driver = d;
+        }
+        if (s.driver < 0) {
+          throw InputError(s.config.path.empty() ? "(default config)" : s.config.path, "robotd.arms",
+                           "no driver drives arms " + *arms);
+        }
+        const std::vector<ModelArm> planning_arms = FindArms(task.model.get(), task.path);
+        for (int arm : mine) s.pd.push_back(PlantPdSettings(robot, planning_arms.at(arm)));
+        s.plan_blend = robot.plan_blend;
+        return RunDriverProcess(s, stop);
+      });
   cmd->add_option("--arms", *arms, "the arms it drives, as in the config's robotd.arms (e.g. 0,1)")->required();
-  AddProcessOptions(cmd, o.get());
-  AddPriorityOption(cmd, o.get());
-  cmd->callback([o, arms] {
-    StopSignal stop;
-    UseRealTimePriority(o->rt_priority, "robotd");
-    const Task task = LoadCalibratedTask(o->task, o->plant);
-    const RobotPlantSettings robot = MakeRobotPlantSettings(task, o->plant);
-    DriverProcessSettings s;
-    s.config = Config(*o);
-    CheckArms(s.config, CountArms(task.model.get()));
-    const std::vector<int> mine = ParseArms(*arms);
-    s.driver = -1;
-    for (int d = 0; d < s.config.num_drivers(); ++d) {
-      if (s.config.robotd_arms[d] == mine) s.driver = d;
-    }
-    if (s.driver < 0) {
-      throw InputError(s.config.path.empty() ? "(default config)" : s.config.path, "robotd.arms",
-                       "no driver drives arms " + *arms);
-    }
-    const std::vector<ModelArm> planning_arms = FindArms(task.model.get(), task.path);
-    for (int arm : mine) s.pd.push_back(PlantPdSettings(robot, planning_arms.at(arm)));
-    s.plan_blend = robot.plan_blend;
-    s.duration = o->duration;
-    s.report = o->report;
-    Exit(RunDriverProcess(s, &stop));
-  });
 }
 
 void AddMocapProcess(CLI::App& app) {
-  auto o = std::make_shared<ProcessOptions>();
-  auto* cmd = app.add_subcommand("mocapd", "The motion capture: the cameras' frames to the hub");
-  AddProcessOptions(cmd, o.get());
-  AddPriorityOption(cmd, o.get());
-  cmd->callback([o] {
-    StopSignal stop;
-    UseRealTimePriority(o->rt_priority, "mocapd");
-    MocapProcessSettings s;
-    s.config = Config(*o);
-    s.duration = o->duration;
-    s.report = o->report;
-    Exit(RunMocapProcess(s, &stop));
-  });
+  AddLoopProcess(app, "mocapd", "The motion capture: the cameras' frames to the hub",
+                 [](const ProcessOptions& o, StopSignal* stop) {
+                   return RunMocapProcess(ProcessSettings<MocapProcessSettings>(o), stop);
+                 });
 }
 
 void AddHubProcess(CLI::App& app) {
-  auto o = std::make_shared<ProcessOptions>();
-  auto* cmd = app.add_subcommand("hub", "The estimation hub: encoders and mocap in, the state to the controller");
-  AddProcessOptions(cmd, o.get());
-  AddPriorityOption(cmd, o.get());
-  cmd->callback([o] {
-    StopSignal stop;
-    UseRealTimePriority(o->rt_priority, "hub");
-    const Task task = LoadCalibratedTask(o->task, o->plant);
-    const RobotPlantSettings robot = MakeRobotPlantSettings(task, o->plant);
-    HubProcessSettings s;
-    s.config = Config(*o);
-    s.estimator = PlantEstimatorSettings(robot);
-    s.duration = o->duration;
-    s.report = o->report;
-    Exit(RunHubProcess(task, s, &stop));
-  });
+  AddLoopProcess(app, "hub", "The estimation hub: encoders and mocap in, the state to the controller",
+                 [](const ProcessOptions& o, StopSignal* stop) {
+                   const Task task = LoadCalibratedTask(o.task, o.plant);
+                   const RobotPlantSettings robot = MakeRobotPlantSettings(task, o.plant);
+                   auto s = ProcessSettings<HubProcessSettings>(o);
+                   s.estimator = PlantEstimatorSettings(robot);
+                   return RunHubProcess(task, s, stop);
+                 });
 }
 
 void AddControlProcess(CLI::App& app) {

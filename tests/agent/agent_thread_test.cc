@@ -42,13 +42,19 @@ class StampPlanner : public Planner {
   mutable std::vector<double> states_, controls_, gains_;
 };
 
+// A state of StampPlanner's model (the cart-pole's four numbers) at time 0.
+PlannerState CartpoleState() {
+  PlannerState state;
+  state.state.assign(4, 0.0);
+  return state;
+}
+
 TEST(AgentThread, RealTimePlansArriveWholeAndInOrder) {
   StampPlanner planner;
   AgentSettings settings;
   settings.mode = AgentMode::kRealTime;
   Agent agent(&planner, settings);
-  PlannerState state;
-  state.state.assign(4, 0.0);
+  PlannerState state = CartpoleState();
   agent.SetState(state);
   agent.Start();
   std::atomic<bool> stop{false};
@@ -90,8 +96,7 @@ TEST(AgentThread, LockstepPlanBecomesUsableAfterTheLatency) {
   AgentSettings settings;
   settings.latency = 0.02;
   Agent agent(&planner, settings);
-  PlannerState state;
-  state.state.assign(4, 0.0);
+  PlannerState state = CartpoleState();
   EXPECT_FALSE(agent.Tick(0.0));  // no state yet: nothing to plan from
   agent.SetState(state);
   for (int step = 0; step <= 10; ++step) {
@@ -119,8 +124,7 @@ TEST(AgentThread, LockstepPlansStartAMinimumPeriodApart) {
   settings.latency = 0.01;
   settings.min_period = 0.025;
   Agent agent(&planner, settings);
-  PlannerState state;
-  state.state.assign(4, 0.0);
+  PlannerState state = CartpoleState();
   for (int step = 0; step <= 12; ++step) {
     const double t = step * 0.005;
     state.time = t;
@@ -128,7 +132,9 @@ TEST(AgentThread, LockstepPlansStartAMinimumPeriodApart) {
     const bool published = agent.Tick(t);
     // plans start at 0, 0.025, 0.05 (not 0.01, 0.02, ...) and are published 10 ms later
     EXPECT_EQ(published, step == 2 || step == 7 || step == 12) << "t = " << t;
-    if (published) EXPECT_DOUBLE_EQ(agent.policy()->start_time(), (step - 2) * 0.005);
+    if (published) {
+      EXPECT_DOUBLE_EQ(agent.policy()->start_time(), (step - 2) * 0.005);
+    }
   }
 }
 
@@ -140,8 +146,7 @@ TEST(AgentThread, RealTimePlansStartAMinimumPeriodApart) {
   settings.mode = AgentMode::kRealTime;
   settings.min_period = 0.02;
   Agent agent(&planner, settings);
-  PlannerState state;
-  state.state.assign(4, 0.0);
+  PlannerState state = CartpoleState();
   agent.SetState(state);
   const auto start = std::chrono::steady_clock::now();
   agent.Start();
@@ -172,8 +177,7 @@ TEST(AgentThread, AHeldAgentStartsNoPlan) {
   AgentSettings settings;
   settings.latency = 0.01;
   Agent lockstep(&planner, settings);
-  PlannerState state;
-  state.state.assign(4, 0.0);
+  PlannerState state = CartpoleState();
   lockstep.SetState(state);
   lockstep.Hold(true);
   for (int step = 0; step < 10; ++step) EXPECT_FALSE(lockstep.Tick(step * 0.005));

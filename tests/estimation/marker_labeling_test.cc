@@ -156,6 +156,35 @@ int CountMislabels(const BodyLabels& labels, const std::array<int, kMaxLayoutMar
   return wrong;
 }
 
+// The counts of a loop of labeling trials: wrong labels of the bodies found, bodies not found,
+// and frames found ambiguous (where a test allows them).
+struct LabelingTally {
+  int mislabels = 0;
+  int not_found = 0;
+  int ambiguous = 0;
+
+  // One body's labels at a trial: counted as ambiguous if that is allowed and so, else as found
+  // (its wrong labels) or not found; each wrong or lost body is a failure of its own.
+  void Add(int trial, const BodyLabels& labels, const std::array<int, kMaxLayoutMarkers>& truth,
+           const RigidPose& pose, bool ambiguity_allowed = false) {
+    if (ambiguity_allowed && labels.status == LabelStatus::kAmbiguous) {
+      ++ambiguous;
+    } else if (labels.status != LabelStatus::kFound) {
+      ++not_found;
+      ADD_FAILURE() << "trial " << trial << ": " << LabelStatusName(labels.status);
+    } else {
+      const int wrong = CountMislabels(labels, truth, pose);
+      if (wrong > 0) ADD_FAILURE() << "trial " << trial << ": " << wrong << " mislabels";
+      mislabels += wrong;
+    }
+  }
+
+  void ExpectNoneWrongOrLost() const {
+    EXPECT_EQ(mislabels, 0);
+    EXPECT_EQ(not_found, 0);
+  }
+};
+
 // The test layouts are what the search relies on: no two triangles (of the same
 // or of different bodies) have side lengths within 2 tolerances of each other.
 TEST(MarkerLabelingTest, TestLayoutsHaveNoCongruentTriangles) {
@@ -203,8 +232,7 @@ TEST(MarkerLabelingTest, ObjectWithMissingAndSpuriousMarkerIsLabeled) {
   std::mt19937 rng(21);
   MarkerLabeler labeler({LidLayout()});
   std::uniform_int_distribution<int> marker(0, 3);
-  int mislabels = 0;
-  int not_found = 0;
+  LabelingTally tally;
   for (int trial = 0; trial < 1000; ++trial) {
     Frame frame;
     const RigidPose pose = RandomObjectPose(rng);
@@ -213,18 +241,12 @@ TEST(MarkerLabelingTest, ObjectWithMissingAndSpuriousMarkerIsLabeled) {
     Shuffle(rng, &frame);
 
     const BodyLabels labels = labeler.LabelBody(0, frame.Matrix());
-    if (labels.status != LabelStatus::kFound) {
-      ++not_found;
-      ADD_FAILURE() << "trial " << trial << ": " << LabelStatusName(labels.status);
-      continue;
+    tally.Add(trial, labels, frame.truth[0], pose);
+    if (labels.status == LabelStatus::kFound) {
+      EXPECT_EQ(labels.num_matched, 3);
     }
-    EXPECT_EQ(labels.num_matched, 3);
-    const int wrong = CountMislabels(labels, frame.truth[0], pose);
-    if (wrong > 0) ADD_FAILURE() << "trial " << trial << ": " << wrong << " mislabels";
-    mislabels += wrong;
   }
-  EXPECT_EQ(mislabels, 0);
-  EXPECT_EQ(not_found, 0);
+  tally.ExpectNoneWrongOrLost();
 }
 
 // A spurious point within 5 cm of the object lies, in about 1% of frames, where
@@ -236,9 +258,7 @@ TEST(MarkerLabelingTest, SpuriousPointNextToTheObjectIsNeverMislabeled) {
   std::mt19937 rng(29);
   MarkerLabeler labeler({LidLayout()});
   std::uniform_int_distribution<int> marker(0, 3);
-  int mislabels = 0;
-  int ambiguous = 0;
-  int not_found = 0;
+  LabelingTally tally;
   for (int trial = 0; trial < 1000; ++trial) {
     Frame frame;
     const RigidPose pose = RandomObjectPose(rng);
@@ -246,27 +266,21 @@ TEST(MarkerLabelingTest, SpuriousPointNextToTheObjectIsNeverMislabeled) {
     AddSpurious(rng, pose.position, 0.05, &frame);
     Shuffle(rng, &frame);
 
+    // without a prior: found right, or ambiguous
     const BodyLabels blind = labeler.LabelBody(0, frame.Matrix());
-    mislabels +=
-        blind.status == LabelStatus::kFound ? CountMislabels(blind, frame.truth[0], pose) : 0;
-    ambiguous += blind.status == LabelStatus::kAmbiguous;
+    if (blind.status == LabelStatus::kFound || blind.status == LabelStatus::kAmbiguous) {
+      tally.Add(trial, blind, frame.truth[0], pose, /*ambiguity_allowed=*/true);
+    }
 
     // the previous frame's pose: 3 mm and 0.03 rad away.
     RigidPose prior = pose;
     prior.position += Eigen::Vector3d(0.002, -0.002, 0.001);
     prior.rotation = prior.rotation * Eigen::AngleAxisd(0.03, Eigen::Vector3d::UnitX()).matrix();
-    const BodyLabels tracked = labeler.LabelBody(0, frame.Matrix(), prior);
-    if (tracked.status != LabelStatus::kFound) {
-      ++not_found;
-      ADD_FAILURE() << "trial " << trial << " with prior: " << LabelStatusName(tracked.status);
-      continue;
-    }
-    mislabels += CountMislabels(tracked, frame.truth[0], pose);
+    tally.Add(trial, labeler.LabelBody(0, frame.Matrix(), prior), frame.truth[0], pose);
   }
-  EXPECT_EQ(mislabels, 0);
-  EXPECT_LE(ambiguous, 40);  // about 2% expected
-  EXPECT_EQ(not_found, 0);
-  std::printf("ambiguous without a prior: %d of 1000 frames\n", ambiguous);
+  tally.ExpectNoneWrongOrLost();
+  EXPECT_LE(tally.ambiguous, 40);  // about 2% expected
+  std::printf("ambiguous without a prior: %d of 1000 frames\n", tally.ambiguous);
 }
 
 // A spurious point 5 mm (17 noise sigmas) from where the missing marker should
@@ -281,9 +295,7 @@ TEST(MarkerLabelingTest, SpuriousPointNearTheMissingMarkerIsNotTakenForIt) {
   MarkerLabeler labeler({LidLayout()});
   std::uniform_int_distribution<int> marker(0, 3);
   std::normal_distribution<double> normal(0.0, 1.0);
-  int mislabels = 0;
-  int ambiguous = 0;
-  int not_found = 0;
+  LabelingTally tally;
   for (int trial = 0; trial < 1000; ++trial) {
     Frame frame;
     const RigidPose pose = RandomObjectPose(rng);
@@ -294,29 +306,18 @@ TEST(MarkerLabelingTest, SpuriousPointNearTheMissingMarkerIsNotTakenForIt) {
     frame.points.push_back(frame.true_markers[removed] + 0.005 * direction);
     Shuffle(rng, &frame);
 
-    const BodyLabels labels = labeler.LabelBody(0, frame.Matrix());
-    if (labels.status == LabelStatus::kAmbiguous) {
-      ++ambiguous;
-    } else if (labels.status != LabelStatus::kFound) {
-      ++not_found;
-    } else {
-      const int wrong = CountMislabels(labels, frame.truth[0], pose);
-      if (wrong > 0) ADD_FAILURE() << "trial " << trial << ": " << wrong << " mislabels";
-      mislabels += wrong;
-    }
+    tally.Add(trial, labeler.LabelBody(0, frame.Matrix()), frame.truth[0], pose, /*ambiguity_allowed=*/true);
   }
-  EXPECT_EQ(mislabels, 0);
-  EXPECT_LE(ambiguous, 150);  // about 10% expected
-  EXPECT_EQ(not_found, 0);
-  std::printf("ambiguous: %d of 1000 frames\n", ambiguous);
+  tally.ExpectNoneWrongOrLost();
+  EXPECT_LE(tally.ambiguous, 150);  // about 10% expected
+  std::printf("ambiguous: %d of 1000 frames\n", tally.ambiguous);
 }
 
 TEST(MarkerLabelingTest, ObjectAndBasesInOneFrameAreAllLabeled) {
   std::mt19937 rng(22);
   MarkerLabeler labeler(AllLayouts());
   std::uniform_int_distribution<int> marker(0, 3);
-  int mislabels = 0;
-  int not_found = 0;
+  LabelingTally tally;
   for (int trial = 0; trial < 1000; ++trial) {
     Frame frame;
     const RigidPose object_pose = RandomObjectPose(rng);
@@ -332,23 +333,16 @@ TEST(MarkerLabelingTest, ObjectAndBasesInOneFrameAreAllLabeled) {
     ASSERT_EQ(labels.size(), 5u);
     std::set<int> used;
     for (int body = 0; body < 5; ++body) {
-      if (labels[body].status != LabelStatus::kFound) {
-        ++not_found;
-        ADD_FAILURE() << "trial " << trial << " body " << body << ": "
-                      << LabelStatusName(labels[body].status);
-        continue;
-      }
-      const int wrong = CountMislabels(labels[body], frame.truth[body], frame.poses[body]);
-      if (wrong > 0) ADD_FAILURE() << "trial " << trial << " body " << body << ": " << wrong;
-      mislabels += wrong;
+      SCOPED_TRACE("body " + std::to_string(body));
+      tally.Add(trial, labels[body], frame.truth[body], frame.poses[body]);
+      if (labels[body].status != LabelStatus::kFound) continue;
       for (const int point : labels[body].point_of_marker) {
         if (point == kMissingMarker) continue;
         EXPECT_TRUE(used.insert(point).second) << "point " << point << " reused";
       }
     }
   }
-  EXPECT_EQ(mislabels, 0);
-  EXPECT_EQ(not_found, 0);
+  tally.ExpectNoneWrongOrLost();
 }
 
 // Two bodies whose layouts put a marker at the same place: the point there goes

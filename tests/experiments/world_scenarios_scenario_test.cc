@@ -2,6 +2,7 @@
 // the simulated Phantoms and their PD controllers, in lockstep at 20 ms planner latency: the
 // figures of issues 4 (robot) and 5 (estimation). The planner plans on the planning model and
 // sees only what the encoders and the motion capture give, unless a test says otherwise.
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <memory>
@@ -40,52 +41,30 @@ RobotPlantSettings TrueObjectPose() {
   return settings;
 }
 
-TEST(WorldScenarios, LiftDropHoldsBothTimesOnEstimatedState) {
-  const ScenarioResult r = RunOnWorld("lift-drop");
+// Each of the paper's experiments, on the estimated state and on the true poses.
+class WorldScenarios : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(WorldScenarios, MeetsItsTargetsOnEstimatedState) {
+  const ScenarioResult r = RunOnWorld(GetParam());
   ExpectTargetsMet(r);
   ExpectEstimateWithinAMillimetre(r);
 }
+
+TEST_P(WorldScenarios, MeetsItsTargetsOnTheTruePoses) { ExpectTargetsMet(RunOnWorld(GetParam(), TrueObjectPose())); }
+
+INSTANTIATE_TEST_SUITE_P(Experiments, WorldScenarios, ::testing::Values("lift-drop", "track", "move-bases", "push"),
+                         [](const ::testing::TestParamInfo<const char*>& info) {
+                           std::string name = info.param;
+                           name.erase(std::remove(name.begin(), name.end(), '-'), name.end());
+                           return name;
+                         });
 
 // A slow planner: plans 35 ms apart, each from a state 35 ms old. With the plan switches blended
 // at the PD controllers (robot/plan_switch_blend.h, the default) lift-drop holds (seeds 1-12: 12
 // of 12, against 3 of 12 with the switches at once: docs/sweep.md).
-TEST(WorldScenarios, LiftDropHoldsAtThirtyFiveMillisecondsOfPlannerLatency) {
+TEST(WorldScenariosSlowPlanner, LiftDropHoldsAtThirtyFiveMillisecondsOfPlannerLatency) {
   const ScenarioResult r = RunScenarioOnWorld(LoadTask(kLift), "lift-drop", ExactlyCalibratedRobot(), 0.035);
   ExpectTargetsMet(r);
-}
-
-TEST(WorldScenarios, LiftDropHoldsBothTimesOnTheTrueObjectPose) {
-  ExpectTargetsMet(RunOnWorld("lift-drop", TrueObjectPose()));
-}
-
-TEST(WorldScenarios, TrackFollowsTheCircleOnEstimatedState) {
-  const ScenarioResult r = RunOnWorld("track");
-  ExpectTargetsMet(r);
-  ExpectEstimateWithinAMillimetre(r);
-}
-
-TEST(WorldScenarios, TrackFollowsTheCircleOnTheTrueObjectPose) {
-  ExpectTargetsMet(RunOnWorld("track", TrueObjectPose()));
-}
-
-TEST(WorldScenarios, MovedBasesAreLearnedOnEstimatedState) {
-  const ScenarioResult r = RunOnWorld("move-bases");
-  ExpectTargetsMet(r);
-  ExpectEstimateWithinAMillimetre(r);
-}
-
-TEST(WorldScenarios, MovedBasesRecoverOnTheTrueBasePoses) {
-  ExpectTargetsMet(RunOnWorld("move-bases", TrueObjectPose()));
-}
-
-TEST(WorldScenarios, RecoversFromPushesOnEstimatedState) {
-  const ScenarioResult r = RunOnWorld("push");
-  ExpectTargetsMet(r);
-  ExpectEstimateWithinAMillimetre(r);
-}
-
-TEST(WorldScenarios, RecoversFromPushesOnTheTrueObjectPose) {
-  ExpectTargetsMet(RunOnWorld("push", TrueObjectPose()));
 }
 
 }  // namespace

@@ -179,16 +179,8 @@ TEST(OffscreenRendererDeathTest, ReportsAMissingDisplay) {
   GTEST_FLAG_SET(death_test_style, "threadsafe");
   EXPECT_EXIT(
       {
-        unsetenv("DISPLAY");
         const ModelPtr model = LoadModel(render_test::kWorld);
-        try {
-          OffscreenRenderer renderer(model.get());
-          std::fprintf(stderr, "created a renderer without a display\n");
-        } catch (const RenderError& e) {
-          std::fprintf(stderr, "%s\n", e.what());
-          std::_Exit(std::string(e.what()).find("xvfb-run") != std::string::npos ? 0 : 1);
-        }
-        std::_Exit(1);
+        render_test::ExitZeroIfItAsksForXvfb("renderer", [&] { OffscreenRenderer renderer(model.get()); });
       },
       ::testing::ExitedWithCode(0), "no usable display");
 }

@@ -9,6 +9,8 @@
 
 #include <gtest/gtest.h>
 
+#include "dexmpc/render/render_error.h"
+
 namespace dexmpc::render_test {
 
 inline const std::string kWorld = std::string(DEXMPC_SOURCE_DIR) + "/models/phantom_lift/world.xml";
@@ -25,6 +27,21 @@ class DisplayTest : public ::testing::Test {
         << " (ctest label 'display')";
   }
 };
+
+// The body of a death test's child: with DISPLAY unset, `open` (which opens a window or a GL
+// context) must throw a RenderError that tells the user to run under xvfb-run. Exits 0 if so.
+template <typename Open>
+[[noreturn]] void ExitZeroIfItAsksForXvfb(const char* what, Open open) {
+  unsetenv("DISPLAY");
+  try {
+    open();
+    std::fprintf(stderr, "created a %s without a display\n", what);
+  } catch (const RenderError& e) {
+    std::fprintf(stderr, "%s\n", e.what());
+    std::_Exit(std::string(e.what()).find("xvfb-run") != std::string::npos ? 0 : 1);
+  }
+  std::_Exit(1);
+}
 
 // A fresh path in the test's temporary folder.
 inline std::string TempPath(const std::string& name) {

@@ -206,16 +206,8 @@ TEST(ViewerDeathTest, ReportsAMissingDisplay) {
   GTEST_FLAG_SET(death_test_style, "threadsafe");
   EXPECT_EXIT(
       {
-        unsetenv("DISPLAY");
         WorldSource source;
-        try {
-          Viewer viewer(&source);
-          std::fprintf(stderr, "created a viewer without a display\n");
-        } catch (const RenderError& e) {
-          std::fprintf(stderr, "%s\n", e.what());
-          std::_Exit(std::string(e.what()).find("xvfb-run") != std::string::npos ? 0 : 1);
-        }
-        std::_Exit(1);
+        render_test::ExitZeroIfItAsksForXvfb("viewer", [&] { Viewer viewer(&source); });
       },
       ::testing::ExitedWithCode(0), "no usable display");
 }
