@@ -167,6 +167,11 @@ if(DEXMPC_TESTS AND GTest_FOUND AND DEXMPC_SYSTEM_PYTHON AND DEXMPC_SANITIZE STR
            COMMAND ${DEXMPC_SYSTEM_PYTHON} -B -m unittest discover -s ${PROJECT_SOURCE_DIR}/tests/report -p "test_*.py" -v
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   set_tests_properties(report_test PROPERTIES LABELS unit ENVIRONMENT MPLBACKEND=Agg TIMEOUT 300)
+  # the libraries' layering (tools/check_layers.py): each includes only what it links, no cycles
+  add_test(NAME structure_test
+           COMMAND ${DEXMPC_SYSTEM_PYTHON} -B -m unittest discover -s ${PROJECT_SOURCE_DIR}/tests/structure -p "test_*.py" -v
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(structure_test PROPERTIES LABELS unit TIMEOUT 60)
 endif()
 
 # The Python module: build/<type>/python/dexmpc.*.so (PYTHONPATH=build/release/python). Its tests
