@@ -140,7 +140,7 @@ void AddDriverProcess(CLI::App& app) {
         CheckArms(s.config, CountArms(task.model.get()));
         const std::vector<int> mine = ParseArms(*arms);
         s.driver = -1;
-        for (int d = 0; d < static_cast<int>(s.config.robotd_arms.size()); ++d) {
+        for (int d = 0; d < s.config.num_drivers(); ++d) {
           if (s.config.robotd_arms[d] == mine) s.driver = d;
         }
         if (s.driver < 0) {
