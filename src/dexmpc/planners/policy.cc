@@ -65,12 +65,7 @@ void Policy::Action(const mjModel* m, double t, const double* state, double* ctr
     // feedback on the deviation from the interpolated nominal state
     double* x_nominal = work;
     double* dx = work + ns_;
-    int ks;
-    double ws;
-    Locate(t, horizon_, &ks, &ws);
-    const double* x0 = states_.data() + ks * ns_;
-    const double* x1 = states_.data() + std::min(ks + 1, horizon_) * ns_;
-    for (int i = 0; i < ns_; ++i) x_nominal[i] = (1 - ws) * x0[i] + ws * x1[i];
+    InterpolateKnots(states_, ns_, horizon_, t, 0, ns_, x_nominal);
     mj_normalizeQuat(m, x_nominal);
     StateDifference(m, x_nominal, state, dx);
     const double* K = gains_.data() + k * nu_ * nx_;
@@ -89,25 +84,25 @@ void Policy::Action(const mjModel* m, double t, const double* state, double* ctr
 
 void Policy::PlannedContactForce(double t, double* qfrc) const { InterpolateRunning(contact_forces_, nv_, t, qfrc); }
 
-int Policy::InterpolateRunning(const std::vector<double>& values, int width, double t, double* out) const {
+int Policy::InterpolateKnots(const std::vector<double>& values, int width, int last, double t, int first, int count,
+                             double* out) const {
   int k;
   double w;
-  Locate(t, horizon_ - 1, &k, &w);
-  const double* v0 = values.data() + k * width;
-  const double* v1 = values.data() + std::min(k + 1, horizon_ - 1) * width;
-  for (int i = 0; i < width; ++i) out[i] = (1 - w) * v0[i] + w * v1[i];
+  Locate(t, last, &k, &w);
+  const double* v0 = values.data() + k * width + first;
+  const double* v1 = values.data() + std::min(k + 1, last) * width + first;
+  for (int i = 0; i < count; ++i) out[i] = (1 - w) * v0[i] + w * v1[i];
   return k;
 }
 
+int Policy::InterpolateRunning(const std::vector<double>& values, int width, double t, double* out) const {
+  return InterpolateKnots(values, width, horizon_ - 1, t, 0, width, out);
+}
+
 void Policy::PlannedState(const mjModel* m, double t, double* qpos, double* qvel) const {
-  int k;
-  double w;
-  Locate(t, horizon_, &k, &w);
-  const double* x0 = states_.data() + k * ns_;
-  const double* x1 = states_.data() + std::min(k + 1, horizon_) * ns_;
-  for (int i = 0; i < nq_; ++i) qpos[i] = (1 - w) * x0[i] + w * x1[i];
+  InterpolateKnots(states_, ns_, horizon_, t, 0, nq_, qpos);
   mj_normalizeQuat(m, qpos);
-  for (int i = 0; i < nv_; ++i) qvel[i] = (1 - w) * x0[nq_ + i] + w * x1[nq_ + i];
+  InterpolateKnots(states_, ns_, horizon_, t, nq_, nv_, qvel);
 }
 
 void ShiftKnotsEarlier(double* values, int knots, int width, int shift) {

@@ -57,6 +57,10 @@ class Policy {
   // Interpolates values given on the running knots 0..horizon-1 (width per knot) at time t into
   // out; returns the knot at or before t.
   int InterpolateRunning(const std::vector<double>& values, int width, double t, double* out) const;
+  // Components [first, first + count) of `values` (a row of `width` per knot 0..last) at time t,
+  // linearly between the knots around it; returns the knot at or before t.
+  int InterpolateKnots(const std::vector<double>& values, int width, int last, double t, int first, int count,
+                       double* out) const;
 
   int horizon_ = 0, ns_ = 0, nx_ = 0, nu_ = 0, nq_ = 0, nv_ = 0;
   bool valid_ = false;
