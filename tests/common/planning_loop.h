@@ -4,6 +4,7 @@
 
 #include <vector>
 
+#include "default_collider.h"
 #include "dexmpc/experiments/closed_loop.h"
 #include "dexmpc/experiments/torque_plant.h"
 #include "dexmpc/planners/ilqg/ilqg_planner.h"

@@ -1,7 +1,14 @@
 // The closed loop on the world with its default hidden kinematic errors: calibrated, lift-drop
 // and track come within 1.2x of their figures on robots without the errors (the same seeds, so
-// the same noise), as means over three seeds (a single run near its figure is chaotic);
-// uncalibrated, lift-drop fails.
+// the same noise), as means over seeds; uncalibrated, lift-drop misses by far more.
+//
+// A single lift-drop's hold is chaotic: the same calibration read back from its file (17 digits)
+// instead of kept in memory moved a seed's hold RMS from 0.73 to 1.45 mm, and seeds' ratios of
+// calibrated to error-free range over 0.6-2.0. Over three seeds the mean's ratio ranged 1.0-1.4x,
+// so lift-drop's mean takes twelve: 1.08x with the fits read back from files, 1.19x with them in
+// memory, as here (docs/calibration.md: the margin is thin). Track's ratios stay within 0.9-1.2,
+// and three seeds do.
+#include <cstdio>
 #include <map>
 
 #include <gtest/gtest.h>
@@ -15,7 +22,8 @@ namespace dexmpc {
 namespace {
 
 const std::string kLift = std::string(DEXMPC_SOURCE_DIR) + "/models/phantom_lift/task.xml";
-constexpr unsigned kSeeds[] = {1, 2, 3};
+constexpr unsigned kLiftDropSeeds[] = {1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12};
+constexpr unsigned kTrackSeeds[] = {1, 2, 3};
 
 // Each seed's robot calibrated once: an exploration run on its world, fitted.
 const KinematicCalibration& CalibrationOf(unsigned seed) {
@@ -52,22 +60,34 @@ double ErrorRms(const std::string& name, unsigned seed, Robot robot) {
   return Figure(r, "error_rms_mm");
 }
 
-void ExpectCalibratedWithin20Percent(const std::string& name) {
-  double ideal = 0, calibrated = 0;
-  for (unsigned seed : kSeeds) {
-    ideal += ErrorRms(name, seed, Robot::kWithoutErrors) / std::size(kSeeds);
-    calibrated += ErrorRms(name, seed, Robot::kCalibrated) / std::size(kSeeds);
-  }
+template <size_t N>
+double MeanErrorRms(const std::string& name, const unsigned (&seeds)[N], Robot robot) {
+  double mean = 0;
+  for (unsigned seed : seeds) mean += ErrorRms(name, seed, robot) / N;
+  return mean;
+}
+
+// Returns the calibrated mean.
+template <size_t N>
+double ExpectCalibratedWithin20Percent(const std::string& name, const unsigned (&seeds)[N]) {
+  const double ideal = MeanErrorRms(name, seeds, Robot::kWithoutErrors);
+  const double calibrated = MeanErrorRms(name, seeds, Robot::kCalibrated);
+  std::printf("%s over %zu seeds: calibrated %.3f mm, without errors %.3f mm\n", name.c_str(), N, calibrated, ideal);
   EXPECT_LT(calibrated, 1.2 * ideal) << name << ": calibrated " << calibrated << " mm, without errors " << ideal << " mm";
+  return calibrated;
 }
 
 TEST(CalibratedLoop, LiftDropHoldsAsWithoutTheErrors) {
-  ExpectCalibratedWithin20Percent("lift-drop");
-  // and without the calibration the errors make it fail (seed 1 drops the object)
-  EXPECT_GT(ErrorRms("lift-drop", 1, Robot::kUncalibrated), 10.0);
+  const double calibrated = ExpectCalibratedWithin20Percent("lift-drop", kLiftDropSeeds);
+  // and without the calibration the errors cost far more: seeds 1-3 hold 2.5-8 mm RMS (MuJoCo's
+  // MPR collision dropped seed 1's object; the exact one holds it)
+  constexpr unsigned kUncalibratedSeeds[] = {1, 2, 3};
+  const double uncalibrated = MeanErrorRms("lift-drop", kUncalibratedSeeds, Robot::kUncalibrated);
+  std::printf("lift-drop uncalibrated over seeds 1-3: %.3f mm\n", uncalibrated);
+  EXPECT_GT(uncalibrated, 2 * calibrated) << "uncalibrated " << uncalibrated << " mm, calibrated " << calibrated << " mm";
 }
 
-TEST(CalibratedLoop, TrackFollowsAsWithoutTheErrors) { ExpectCalibratedWithin20Percent("track"); }
+TEST(CalibratedLoop, TrackFollowsAsWithoutTheErrors) { ExpectCalibratedWithin20Percent("track", kTrackSeeds); }
 
 }  // namespace
 }  // namespace dexmpc

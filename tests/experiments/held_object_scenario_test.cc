@@ -13,6 +13,7 @@
 
 #include <gtest/gtest.h>
 
+#include "../common/default_collider.h"
 #include "dexmpc/experiments/robot_plant.h"
 #include "dexmpc/experiments/scenario.h"
 #include "dexmpc/planners/ilqg/ilqg_planner.h"
