@@ -3,11 +3,12 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
-
+#include <string>
 
 namespace dexmpc {
 namespace {
 
+constexpr double kMaxWaitForState = 1.0;  // s of world time
 constexpr int kArmsPerDriver = 2;
 // the peers on the bus: the world, the drivers 1 .. D, the hub, the control node
 constexpr int kWorld = 0;
@@ -99,6 +100,16 @@ DistributedPlant::DistributedPlant(const Task& task, const std::string& world_pa
   bus_.now = world_.time();
   world_node_.SendEncoders(bus_.port(kWorld));
   Exchange();
+  // and, as the control process waits for it (processes/network_plant.h, Connect), until the
+  // hub's estimate is valid (the cameras' first frames): the loop starts then, the drivers
+  // damping their arms meanwhile. Planned from before, the first plan would start from the
+  // state's zeros, every arm folded, and yank the arms.
+  while (!control_.has_state()) {
+    if (world_.time() > kMaxWaitForState) {
+      throw std::runtime_error("DistributedPlant: the hub gave no valid estimate in " + std::to_string(kMaxWaitForState) + " s");
+    }
+    Step(nullptr);
+  }
 }
 
 void DistributedPlant::Exchange() {
