@@ -59,7 +59,7 @@ const std::vector<Option>& Options() {
        [](const py::handle& v, RunOptions* o) { o->plant.pd_gain_scale = Cast<double>(v, "pd_gain_scale"); }},
       {"feedforward", "fraction of the plan's torques added to the PD torques (default 0)",
        [](const py::handle& v, RunOptions* o) { o->plant.feedforward = Cast<double>(v, "feedforward"); }},
-      {"contact_feedforward", "fraction of the plan's contact torques added (default 1)",
+      {"contact_feedforward", "fraction of the plan's contact torques added (default 0.8)",
        [](const py::handle& v, RunOptions* o) { o->plant.contact_feedforward = Cast<double>(v, "contact_feedforward"); }},
       {"plan_blend", "plan switches blended over this fraction of the time between plans (default 1; 0: at once)",
        [](const py::handle& v, RunOptions* o) { o->plant.plan_blend = AtLeast(v, "plan_blend", 0); }},

@@ -4,8 +4,8 @@
      c1 planar distance to the target, c2 tilt from vertical, c3 height error, ct the sum of the
      fingertips' distances to their targets on the object. The paper's weights are w_u = 0.001,
      w_t = 0.01; with w_t = 0.01 on this planning model the grip is too weak and the object is
-     lost, so this task uses w_t = 1 and the paper's w_u = 0.001 (README: "The lift task and its
-     weights"). -->
+     lost, so this task uses w_t = 3 (a firm grip that a slow planner's plans keep between
+     updates) and the paper's w_u = 0.001 (README: "The lift task and its weights"). -->
 <mujoco model="phantom_lift">
   <include file="../phantom/planning.xml"/>
 
@@ -39,10 +39,10 @@
     <!-- c3: height error -->
     <text name="cost:height" data="sensor=object_in_target; components=2; norm=smooth_abs; p=0.002; weight=1"/>
     <!-- ct: each fingertip's distance to its target point on the object -->
-    <text name="cost:finger0" data="sensor=tip0 - grasp0; norm=smooth_l2; p=0.002; weight=1"/>
-    <text name="cost:finger1" data="sensor=tip1 - grasp1; norm=smooth_l2; p=0.002; weight=1"/>
-    <text name="cost:finger2" data="sensor=tip2 - grasp2; norm=smooth_l2; p=0.002; weight=1"/>
-    <text name="cost:finger3" data="sensor=tip3 - grasp3; norm=smooth_l2; p=0.002; weight=1"/>
+    <text name="cost:finger0" data="sensor=tip0 - grasp0; norm=smooth_l2; p=0.002; weight=3"/>
+    <text name="cost:finger1" data="sensor=tip1 - grasp1; norm=smooth_l2; p=0.002; weight=3"/>
+    <text name="cost:finger2" data="sensor=tip2 - grasp2; norm=smooth_l2; p=0.002; weight=3"/>
+    <text name="cost:finger3" data="sensor=tip3 - grasp3; norm=smooth_l2; p=0.002; weight=3"/>
     <!-- w_u u'u -->
     <text name="cost:control" data="control; norm=quadratic; weight=0.001"/>
 

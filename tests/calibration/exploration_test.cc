@@ -1,5 +1,6 @@
 // The exploration trajectory: from the start to the jig, then a sweep that moves every joint far,
-// within its range, keeps every fingertip above the floor and the fingertips apart.
+// within its range, keeps every fingertip above the floor and the fingertips apart, then still
+// poses.
 #include <cmath>
 
 #include <gtest/gtest.h>
@@ -52,6 +53,37 @@ TEST(Exploration, SweepsEveryJointWithinItsRangeAboveTheFloorWithTheTipsApart) {
   EXPECT_GT(closest, 0.05);
   for (int i = 0; i < arms; ++i) {
     for (int j = 0; j < 3; ++j) EXPECT_GT(high[i][j] - low[i][j], 0.6) << "arm " << i << " joint " << j;
+  }
+}
+
+// After the sweep the arm is held still at poses spread over the sweep's path (the arms' gravity
+// is fitted there): in each window the target stands, and the poses differ.
+TEST(Exploration, HoldsStillPosesAfterTheSweep) {
+  ModelPtr m = LoadModel(kPlanning);
+  const ExplorationTrajectory trajectory(ReadArmChains(m.get(), kPlanning)[0], {0.1, 0.6, 2.2});
+  const ExplorationSettings s;
+  const std::vector<std::array<double, 2>> windows = trajectory.StillWindows();
+  ASSERT_EQ(static_cast<int>(windows.size()), s.still_poses);
+  EXPECT_DOUBLE_EQ(trajectory.duration(), s.duration + s.still_poses * (s.still_move + s.still_hold));
+  std::vector<JointArray> poses;
+  for (const std::array<double, 2>& w : windows) {
+    EXPECT_GE(w[0], trajectory.sweep_end());
+    EXPECT_LE(w[1], trajectory.duration() + 1e-9);
+    JointArray first, q, v;
+    trajectory.Target(w[0], &first, &v);
+    for (double t = w[0]; t < w[1] - 1e-3; t += 0.01) {
+      trajectory.Target(t, &q, &v);
+      for (int j = 0; j < kArmJoints; ++j) {
+        EXPECT_EQ(q[j], first[j]) << "at " << t;
+        EXPECT_EQ(v[j], 0.0) << "at " << t;
+      }
+    }
+    for (const JointArray& other : poses) {
+      double distance = 0;
+      for (int j = 0; j < kArmJoints; ++j) distance += std::abs(first[j] - other[j]);
+      EXPECT_GT(distance, 0.2);
+    }
+    poses.push_back(first);
   }
 }
 

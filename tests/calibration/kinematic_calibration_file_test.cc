@@ -53,6 +53,9 @@ class CalibrationFile : public ::testing::Test {
       a.fingertip = {0.1401234567, -0.0012, 0.0301};
       a.base_offset = {1e-5, -2e-5, 3e-5};
       a.base_tilt = {1e-5, -1e-5};
+      a.gravity_moment = {1.05e-3, -4e-6, 3.5e-4 + 1e-5 * i, 2e-7};
+      a.gravity_moment_std = {5e-6, 6e-6, 4e-6, 2e-6};
+      a.gravity_residual_rms = 4e-5;
       a.residual_rms = 5.2e-4;
       a.validation_rms = 5.3e-4;
       a.validation_kinematic_rms = 1e-5;
@@ -88,6 +91,11 @@ TEST_F(CalibrationFile, WhatIsWrittenIsReadBack) {
     EXPECT_LT((b.tip_marker - a.tip_marker).norm(), 1e-12);
     EXPECT_LT((b.fingertip - a.fingertip).norm(), 1e-12);
     EXPECT_LT((b.base_offset - a.base_offset).norm(), 1e-14);
+    for (int k = 0; k < kArmGravityMoments; ++k) {
+      EXPECT_NEAR(b.gravity_moment[k], a.gravity_moment[k], 1e-18);
+      EXPECT_NEAR(b.gravity_moment_std[k], a.gravity_moment_std[k], 1e-18);
+    }
+    EXPECT_NEAR(b.gravity_residual_rms, a.gravity_residual_rms, 1e-18);
     EXPECT_EQ(b.fit_observations, 11000);
     EXPECT_EQ(b.fixed, a.fixed);
   }
@@ -113,10 +121,28 @@ TEST_F(CalibrationFile, BadFilesNameTheKeyAndTheProblem) {
   EXPECT_NE(e.find("arm[0].name: missing"), std::string::npos) << e;
   e = InputErrorOf([&] { ReadKinematicCalibration(edited("outliers = 0", "outliers = [")); });
   EXPECT_NE(e.find("bad.toml: line "), std::string::npos) << e;
+  e = InputErrorOf([&] { ReadKinematicCalibration(edited("gravity_moment_g_mm = [", "gravity_moment_g_mm = [9e9, ")); });
+  EXPECT_NE(e.find("arm[0].gravity_moment_g_mm: must be a list of 4 numbers"), std::string::npos) << e;
+  e = InputErrorOf([&] { ReadKinematicCalibration(edited("gravity_moment_g_mm = [1050", "gravity_moment_g_mm = [90000")); });
+  EXPECT_NE(e.find("arm[0].gravity_moment_g_mm: must lie within"), std::string::npos) << e;
   e = InputErrorOf([&] { ReadKinematicCalibration(Write("empty.toml", "version = 1\n")); });
   EXPECT_NE(e.find("empty.toml: model: missing"), std::string::npos) << e;
   e = InputErrorOf([&] { ReadKinematicCalibration(Path("absent.toml")); });
   EXPECT_NE(e.find("absent.toml"), std::string::npos) << e;
+}
+
+// A file written before the arms' gravity was calibrated reads with none: the model's own.
+TEST_F(CalibrationFile, AFileWithoutTheArmsGravityReadsAsNone) {
+  WriteKinematicCalibration(Path("good.toml"), Sample(1));
+  std::ifstream in(Path("good.toml"));
+  std::string text, line;
+  while (std::getline(in, line)) {
+    if (line.rfind("gravity_", 0) != 0) text += line + "\n";
+  }
+  const KinematicCalibration r = ReadKinematicCalibration(Write("old.toml", text));
+  ASSERT_EQ(r.arms.size(), 1u);
+  EXPECT_EQ(r.arms[0].gravity_moment, ArmGravityMoments{});
+  EXPECT_EQ(r.arms[0].gravity_residual_rms, 0);
 }
 
 TEST_F(CalibrationFile, ACalibrationOfAnotherModelIsRefused) {
@@ -140,6 +166,12 @@ TEST_F(CalibrationFile, ApplyingItMovesThePlanningModelsFingertipsAndDecoding) {
   const std::vector<ArmCalibration> decoding = EncoderCalibrations(c, FindArms(m.get(), kPlanning), "c.toml");
   ASSERT_EQ(decoding.size(), 4u);
   EXPECT_NEAR(decoding[3][2].cable_ratio, testing::PlatformCalibration(3)[2].cable_ratio * c.arms[3].ratio_scale[2], 1e-12);
+  // and the links' centres of mass by the moments (the planning model's links weigh 1 kg)
+  ModelPtr nominal = LoadModel(kPlanning);
+  const ModelArm arm = FindArms(m.get(), kPlanning)[2];
+  const int thigh = m->dof_bodyid[arm.dof_adr[1]], shin = m->dof_bodyid[arm.dof_adr[2]];
+  EXPECT_NEAR(m->body_ipos[3 * thigh] - nominal->body_ipos[3 * thigh], c.arms[2].gravity_moment[0] / m->body_mass[thigh], 1e-15);
+  EXPECT_NEAR(m->body_ipos[3 * shin + 2] - nominal->body_ipos[3 * shin + 2], c.arms[2].gravity_moment[3] / m->body_mass[shin], 1e-15);
 }
 
 }  // namespace

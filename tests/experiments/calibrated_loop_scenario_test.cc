@@ -5,7 +5,7 @@
 // A single lift-drop's hold is chaotic: the same calibration read back from its file (17 digits)
 // instead of kept in memory moved a seed's hold RMS from 0.73 to 1.45 mm, and seeds' ratios of
 // calibrated to error-free range over 0.6-2.0. Over three seeds the mean's ratio ranged 1.0-1.4x,
-// so lift-drop's mean takes twelve: 1.08x with the fits read back from files, 1.19x with them in
+// so lift-drop's mean takes twelve: 1.03x with the fits read back from files, 1.19x with them in
 // memory, as here (docs/calibration.md: the margin is thin). Track's ratios stay within 0.9-1.2,
 // and three seeds do.
 #include <cstdio>
@@ -79,8 +79,8 @@ double ExpectCalibratedWithin20Percent(const std::string& name, const unsigned (
 
 TEST(CalibratedLoop, LiftDropHoldsAsWithoutTheErrors) {
   const double calibrated = ExpectCalibratedWithin20Percent("lift-drop", kLiftDropSeeds);
-  // and without the calibration the errors cost far more: seeds 1-3 hold 2.5-8 mm RMS (MuJoCo's
-  // MPR collision dropped seed 1's object; the exact one holds it)
+  // and without the calibration the errors cost far more: seeds 1-3 hold 3-7 mm RMS (MuJoCo's MPR
+  // collision and the grip of before session 14 dropped seed 1's object)
   constexpr unsigned kUncalibratedSeeds[] = {1, 2, 3};
   const double uncalibrated = MeanErrorRms("lift-drop", kUncalibratedSeeds, Robot::kUncalibrated);
   std::printf("lift-drop uncalibrated over seeds 1-3: %.3f mm\n", uncalibrated);

@@ -1,6 +1,6 @@
-// Online identification of the held object in the closed loop on the world, one property at a
-// time against the planning model's 200 g, 35 mm object:
-//  - a 300 g object: the estimator's mass (from the drivers' torques) reaches 10% of the world's
+// Online identification of the held object in the closed loop on the world (its arms'
+// gravity calibrated), one property at a time against the planning model's 200 g, 35 mm object:
+//  - a 300 g object: the estimator's mass (from the drivers' torques) reaches 5% of the world's
 //    within 2 s of the fingers holding it;
 //  - an object 2.5 mm larger in radius (lip included): the estimator's change (from the
 //    fingertips' distance to the axis) comes within 0.5 mm of the world's in 2 s of holding;
@@ -14,6 +14,8 @@
 #include <gtest/gtest.h>
 
 #include "../common/default_collider.h"
+#include "dexmpc/calibration/kinematic_fit.h"
+#include "dexmpc/experiments/calibration_run.h"
 #include "dexmpc/experiments/robot_plant.h"
 #include "dexmpc/experiments/scenario.h"
 #include "dexmpc/planners/ilqg/ilqg_planner.h"
@@ -31,9 +33,25 @@ struct LiftRun {
   double planner_radius_change = NAN;
 };
 
-// Lift and hold for 4 s on a world and an estimator set up by `configure`.
+// The robot's calibration (its hidden errors off): the torques the arms apply carry their own
+// weight, which the planning model's counterbalanced arms do not have, until the calibration's
+// still poses measure it (arm_gravity_fit.h); uncalibrated, a 300 g object reads 5-8 % heavy.
+const KinematicCalibration& RobotCalibration() {
+  static const KinematicCalibration calibration = [] {
+    const Task task = LoadTask(kLift);
+    CalibrationRunSettings run_settings;
+    run_settings.phantom.random_hidden_errors = false;
+    const CalibrationRun run = RecordCalibrationRun(task, task.world_path, run_settings);
+    return FitKinematics(task.model.get(), task.path, run.log, NominalCalibrations(FindArms(task.model.get(), task.path)));
+  }();
+  return calibration;
+}
+
+// Lift and hold for 4 s on a world and an estimator set up by `configure`, planned on the
+// calibrated model.
 LiftRun Lift(const std::function<void(RobotPlantSettings*)>& configure) {
-  const Task task = LoadTask(kLift);
+  Task task = LoadTask(kLift);
+  ApplyToModel(RobotCalibration(), task.model.get(), "calibration");
   std::unique_ptr<Scenario> scenario = MakeScenario("lift-drop");
   IlqgPlanner planner(task, ReadIlqgSettings(task.model.get(), task.path), 2);
   Agent agent(&planner, AgentSettings{});
@@ -72,10 +90,10 @@ void ExpectIdentifiedFromTwoSecondsOfHolding(const LiftRun& run, double RunSampl
   EXPECT_GT(checked, 50);
 }
 
-TEST(HeldMass, IdentifiedWithinTenPercentInTwoSecondsOfHolding) {
+TEST(HeldMass, IdentifiedWithinFivePercentInTwoSecondsOfHolding) {
   const LiftRun run = Lift([](RobotPlantSettings* s) { s->world.object_mass = kWorldMass; });
-  ExpectIdentifiedFromTwoSecondsOfHolding(run, &RunSample::est_object_mass, kWorldMass, 0.1 * kWorldMass);
-  EXPECT_NEAR(run.planner_mass, kWorldMass, 0.1 * kWorldMass);
+  ExpectIdentifiedFromTwoSecondsOfHolding(run, &RunSample::est_object_mass, kWorldMass, 0.05 * kWorldMass);
+  EXPECT_NEAR(run.planner_mass, kWorldMass, 0.05 * kWorldMass);
 }
 
 TEST(HeldMass, OffKeepsTheModelsMass) {

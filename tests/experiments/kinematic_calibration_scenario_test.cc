@@ -1,6 +1,6 @@
 // Kinematic calibration on the simulated platform: on five seeds of hidden errors, an exploration
 // run through the drivers and the motion capture (noise, delay, occlusions, spurious points) and
-// its fit find the errors.
+// its fit find the errors, and the still poses after it the arms' gravity.
 #include <cmath>
 #include <numbers>
 
@@ -9,6 +9,7 @@
 #include "dexmpc/robot/arm_chain.h"
 #include "dexmpc/calibration/kinematic_fit.h"
 #include "dexmpc/core/error.h"
+#include "dexmpc/core/model.h"
 #include "dexmpc/experiments/calibration_run.h"
 #include "dexmpc/robot/phantom_kinematics.h"
 #include "../common/platform_arms.h"
@@ -39,8 +40,23 @@ Eigen::Vector3d TrueFingertipAsCalibrated(const ArmChain& chain, const HiddenErr
   return shin.anchor + AxisRotation<double>(shin.axis, e.jig_error[2]) * (tip - shin.anchor);
 }
 
+// An arm's link moments in m (arm_gravity.h's four: the thigh's own and its shin's mass at the
+// shin's joint, along the thigh's x and z; the shin's own), kg m.
+ArmGravityMoments LinkMoments(const mjModel* m, const ModelArm& arm) {
+  const int thigh = m->dof_bodyid[arm.dof_adr[1]], shin = m->dof_bodyid[arm.dof_adr[2]];
+  const auto moment = [&](int body) -> Eigen::Vector3d { return m->body_mass[body] * Eigen::Vector3d(m->body_ipos + 3 * body); };
+  const Eigen::Vector3d t = moment(thigh) + m->body_mass[shin] * Eigen::Vector3d(m->body_pos + 3 * shin);
+  const Eigen::Vector3d s = moment(shin);
+  return {t.x(), t.z(), s.x(), s.z()};
+}
+
 TEST(KinematicCalibration, FindsTheHiddenErrorsOfFiveSeeds) {
   const Task task = LoadTask(kTask);
+  // the world's arms are not counterbalanced as the planning model's are: what the still poses
+  // must find (1.05e-3 and 0.35e-3 kg m along the links on this world)
+  ModelPtr world = LoadModel(task.world_path);
+  const std::vector<ModelArm> world_arms = FindArms(world.get(), task.world_path);
+  const std::vector<ModelArm> planning_arms = FindArms(task.model.get(), task.path);
   for (unsigned seed = 1; seed <= 5; ++seed) {
     SCOPED_TRACE("seed " + std::to_string(seed));
     CalibrationRunSettings settings;
@@ -71,6 +87,13 @@ TEST(KinematicCalibration, FindsTheHiddenErrorsOfFiveSeeds) {
       // the standard deviations are small and not zero where fitted
       EXPECT_GT(a.encoder_offset_std[0], 0);
       EXPECT_LT(a.encoder_offset_std[0], 0.05 * kDeg);
+      // the links' gravity beyond the planning model's, to 4 % of the thigh's
+      const ArmGravityMoments world_moments = LinkMoments(world.get(), world_arms[i]);
+      const ArmGravityMoments planning_moments = LinkMoments(task.model.get(), planning_arms[i]);
+      for (int k = 0; k < kArmGravityMoments; ++k) {
+        EXPECT_NEAR(a.gravity_moment[k], world_moments[k] - planning_moments[k], 40e-6) << "moment " << k;
+        EXPECT_GT(a.gravity_moment_std[k], 0) << "moment " << k;
+      }
     }
   }
 }
@@ -95,9 +118,9 @@ TEST(KinematicCalibration, TheFingertipErrorFromTheTruthIsUnderHalfAMillimetre) 
     const ArmCalibration truth = TrueCalibration(testing::PlatformCalibration(i), e, PhantomJigPose());
     double sum = 0, worst = 0;
     int n = 0;
-    const double validation_start = run.log.end_time - 0.2 * (run.log.end_time - run.log.sweep_start);
+    const double validation_start = run.log.sweep_end - 0.2 * (run.log.sweep_end - run.log.sweep_start);
     for (const EncoderSample& sample : run.log.encoders[i]) {
-      if (sample.time < validation_start) continue;
+      if (sample.time < validation_start || sample.time > run.log.sweep_end) continue;
       // the true marker: the true angles (up to a count) through the mounted fingertip
       const JointArray p_true = CountsToAngles(sample.counts, truth);
       const JointArray p_fit = CountsToAngles(sample.counts, decoding[i]);

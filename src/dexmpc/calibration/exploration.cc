@@ -45,17 +45,35 @@ ExplorationTrajectory::ExplorationTrajectory(const ArmChain& chain, const JointA
       }
     }
   }
+  if (!(settings.still_poses >= 0 && settings.still_move > 0 && settings.still_hold > 0)) {
+    throw std::invalid_argument("ExplorationSettings: still_poses >= 0, still_move > 0 and still_hold > 0");
+  }
   sweep_begin_ = Sweep(0);
+  const double sweep = settings.duration - sweep_start();
+  for (int k = 0; k < settings.still_poses; ++k) still_.push_back(SweepPoint(sweep * (k + 0.5) / settings.still_poses));
 }
 
-JointArray ExplorationTrajectory::Sweep(double t) const {
+std::vector<std::array<double, 2>> ExplorationTrajectory::StillWindows() const {
+  std::vector<std::array<double, 2>> windows;
+  const ExplorationSettings& s = settings_;
+  for (int k = 0; k < s.still_poses; ++k) {
+    const double end = s.duration + (k + 1) * (s.still_move + s.still_hold);
+    windows.push_back({end - 0.5 * s.still_hold, end});
+  }
+  return windows;
+}
+
+Eigen::Vector3d ExplorationTrajectory::SweepPoint(double t) const {
   const ExplorationSettings& s = settings_;
   const double length = thigh_ + shin_;
   const double reach_mid = 0.5 * (kMinReach + kMaxReach) * length, reach_amp = 0.5 * (kMaxReach - kMinReach) * length;
   const double z_mid = 0.5 * (kMinHeight + kMaxHeight), z_amp = 0.5 * (kMaxHeight - kMinHeight);
-  const double yaw = s.yaw_amplitude * std::sin(kTwoPi * s.yaw_frequency * t);
-  const double r = reach_mid + reach_amp * std::sin(kTwoPi * s.reach_frequency * t);
-  const double h = z_mid + z_amp * std::sin(kTwoPi * s.height_frequency * t + 1.0) - height_;
+  return {s.yaw_amplitude * std::sin(kTwoPi * s.yaw_frequency * t), reach_mid + reach_amp * std::sin(kTwoPi * s.reach_frequency * t),
+          z_mid + z_amp * std::sin(kTwoPi * s.height_frequency * t + 1.0)};
+}
+
+JointArray ExplorationTrajectory::Joints(const Eigen::Vector3d& point) const {
+  const double yaw = point[0], r = point[1], h = point[2] - height_;
   // planar two-link inverse kinematics, elbow up: the shin's angle to the thigh is gamma
   const double c = (r * r + h * h - thigh_ * thigh_ - shin_ * shin_) / (2 * thigh_ * shin_);
   const double gamma = std::acos(std::clamp(c, -1.0, 1.0));
@@ -63,10 +81,20 @@ JointArray ExplorationTrajectory::Sweep(double t) const {
   return {yaw, elevation, gamma};
 }
 
+JointArray ExplorationTrajectory::Sweep(double t) const { return Joints(SweepPoint(t)); }
+
 void ExplorationTrajectory::Target(double t, JointArray* position, JointArray* velocity) const {
   const ExplorationSettings& s = settings_;
   const auto at = [&](double time) {
-    time = std::clamp(time, 0.0, s.duration);
+    time = std::clamp(time, 0.0, duration());
+    if (time > s.duration && !still_.empty()) {
+      const double period = s.still_move + s.still_hold;
+      const int k = std::min(static_cast<int>((time - s.duration) / period), s.still_poses - 1);
+      // blended in the box's coordinates, which keep the moves inside it as the sweep is
+      const Eigen::Vector3d from = k == 0 ? SweepPoint(s.duration - sweep_start()) : still_[k - 1];
+      const double w = Blend((time - s.duration - k * period) / s.still_move);
+      return Joints(from + w * (still_[k] - from));
+    }
     if (time < s.to_jig) return Mix(start_, jig_, Blend(time / s.to_jig));
     if (time < s.to_jig + s.hold) return jig_;
     if (time < sweep_start()) return Mix(jig_, sweep_begin_, Blend((time - s.to_jig - s.hold) / s.to_sweep));

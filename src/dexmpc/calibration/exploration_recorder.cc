@@ -15,6 +15,7 @@ ExplorationRecorder::ExplorationRecorder(const mjModel* planning, Robot* robot, 
     throw std::invalid_argument("ExplorationRecorder: the robot, the PD settings and the model have different arms");
   }
   log_.encoders.resize(robot->num_arms());
+  log_.torques.resize(robot->num_arms());
   frame_.Reserve(mocap->max_points());
 }
 
@@ -35,6 +36,8 @@ bool ExplorationRecorder::Tick() {
     start_time_ = now;
     log_.start_time = now;
     log_.sweep_start = now + trajectories_.front().sweep_start();
+    log_.sweep_end = now + trajectories_.front().sweep_end();
+    for (const std::array<double, 2>& w : trajectories_.front().StillWindows()) log_.still.push_back({now + w[0], now + w[1]});
   }
   const double t = now - start_time_;
   if (!zeroed_ && t >= settings_.to_jig + 0.5 * settings_.hold) {
@@ -43,25 +46,29 @@ bool ExplorationRecorder::Tick() {
       robot_->ZeroEncoders(i, PhantomJigPose());
       controller_.arm(i).Reset();  // the reading jumped
       log_.encoders[i].clear();
+      log_.torques[i].clear();
     }
     log_.frames.clear();
     log_.start_time = zero_time_ = now;
     zeroed_ = true;
   }
   for (int i = 0; i < arms; ++i) {
-    EncoderSample sample;
-    const double newest = log_.encoders[i].empty() ? zero_time_ : log_.encoders[i].back().time;
-    if (robot_->ReadEncoders(i, &sample) && zeroed_ && sample.time > newest) {
-      log_.encoders[i].push_back(sample);
-    }
     trajectories_[i].Target(t, &targets_[i].position, &targets_[i].velocity);
+    EncoderSample sample;
+    if (!robot_->ReadEncoders(i, &sample)) continue;
+    const MotorCommand command = controller_.arm(i).Update(sample, targets_[i]);
+    robot_->SendCommand(i, command);
+    const double newest = log_.encoders[i].empty() ? zero_time_ : log_.encoders[i].back().time;
+    if (zeroed_ && sample.time > newest) {
+      log_.encoders[i].push_back(sample);
+      log_.torques[i].push_back(command.torque);
+    }
   }
-  controller_.Step(robot_, targets_);
   while (mocap_->Poll(now, &frame_)) {
     if (zeroed_) log_.frames.push_back(frame_);
   }
   log_.end_time = now;
-  return t < settings_.duration;
+  return t < trajectories_.front().duration();
 }
 
 }  // namespace dexmpc

@@ -1,9 +1,10 @@
 // Records a kinematic-calibration run through the driver interfaces: each arm is driven along
-// its exploration trajectory by its PD position controller while every encoder sample and every
-// motion-capture frame is kept. It sees only what a real platform gives (Robot, MotionCapture);
+// its exploration trajectory by its PD position controller while every encoder sample, the
+// torque commanded from it, and every motion-capture frame are kept. It sees only what a real platform gives (Robot, MotionCapture);
 // the caller advances the robot's clock (a simulated world, or real time).
 #pragma once
 
+#include <array>
 #include <vector>
 
 #include <mujoco/mujoco.h>
@@ -17,9 +18,14 @@ namespace dexmpc {
 
 struct ExplorationLog {
   std::vector<std::vector<EncoderSample>> encoders;  // per arm, in time order
+  // per arm, the torques commanded from each of those samples (Phantom joints, N m); empty when
+  // the platform gave none (the arms' gravity is then not fitted)
+  std::vector<std::vector<JointArray>> torques;
   std::vector<MocapFrame> frames;                    // in order of arrival
   double start_time = 0;   // robot time the encoders were zeroed on the jig: the log's start (s)
   double sweep_start = 0;  // robot time at which the sweeps began (s)
+  double sweep_end = 0;    // and ended (s); the still poses follow
+  std::vector<std::array<double, 2>> still;  // robot-time windows in which the arms are held still
   double end_time = 0;     // robot time of the last tick (s)
 };
 

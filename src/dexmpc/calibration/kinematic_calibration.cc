@@ -17,6 +17,7 @@ namespace {
 constexpr int kFormatVersion = 1;
 constexpr double kDeg = std::numbers::pi / 180;
 constexpr double kMm = 1e-3;
+constexpr double kGramMm = 1e-6;  // kg m
 
 // ---- writing: by hand, every number with 17 significant digits, so that what is read back is
 // what was written but for the rounding of its unit's conversion ----
@@ -116,6 +117,7 @@ void ApplyToModel(const KinematicCalibration& calibration, mjModel* m, const std
     Eigen::Map<Eigen::Vector3d>(m->site_pos + 3 * tip_site) = arm.fingertip;
     Eigen::Map<Eigen::Vector3d>(m->site_pos + 3 * marker) = arm.tip_marker;
     if (tip_geom >= 0) Eigen::Map<Eigen::Vector3d>(m->geom_pos + 3 * tip_geom) = arm.fingertip;
+    AddArmGravityMoments(m, chain.arm, arm.gravity_moment, path);
     // the turntable in its base's frame: offset + R_tilt pos, R_tilt rot (arm_chain.h)
     const Eigen::Matrix3d tilt = AxisRotation<double>(Eigen::Vector3d::UnitX(), arm.base_tilt.x()) *
                                  AxisRotation<double>(Eigen::Vector3d::UnitY(), arm.base_tilt.y());
@@ -152,6 +154,9 @@ void WriteKinematicCalibration(const std::string& path, const KinematicCalibrati
         << "base_offset_std_mm = " << List(a.base_offset_std, kMm, 3) << "\n"
         << "base_tilt_deg = " << List(a.base_tilt, kDeg, 2) << "\n"
         << "base_tilt_std_deg = " << List(a.base_tilt_std, kDeg, 2) << "\n"
+        << "gravity_moment_g_mm = " << List(a.gravity_moment, kGramMm, kArmGravityMoments) << "\n"
+        << "gravity_moment_std_g_mm = " << List(a.gravity_moment_std, kGramMm, kArmGravityMoments) << "\n"
+        << "gravity_residual_mNm = " << Number(a.gravity_residual_rms / 1e-3) << "\n"
         << "residual_rms_mm = " << Number(a.residual_rms / kMm) << "\n"
         << "validation_rms_mm = " << Number(a.validation_rms / kMm) << "\n"
         << "validation_max_mm = " << Number(a.validation_max / kMm) << "\n"
@@ -208,6 +213,16 @@ KinematicCalibration ReadKinematicCalibration(const std::string& path) {
     ReadList(r, "base_offset_std_mm", kMm, 3, &a.base_offset_std);
     ReadList(r, "base_tilt_deg", kDeg, 2, &a.base_tilt);
     ReadList(r, "base_tilt_std_deg", kDeg, 2, &a.base_tilt_std);
+    // (files written before session 14 have no gravity: the planning model's stays)
+    if (r.Find("gravity_moment_g_mm")) {
+      ReadList(r, "gravity_moment_g_mm", kGramMm, kArmGravityMoments, &a.gravity_moment);
+      ReadList(r, "gravity_moment_std_g_mm", kGramMm, kArmGravityMoments, &a.gravity_moment_std);
+      a.gravity_residual_rms = r.RequireNumber("gravity_residual_mNm", 0) * 1e-3;
+      constexpr double kMaxMoment = 0.05;  // kg m: 50 g at a metre, far beyond a Phantom's links
+      for (double v : a.gravity_moment) {
+        if (!(std::abs(v) < kMaxMoment)) throw InputError(path, r.Key("gravity_moment_g_mm"), "must lie within +-50000 g mm");
+      }
+    }
     a.residual_rms = r.RequireNumber("residual_rms_mm") * kMm;
     a.validation_rms = r.RequireNumber("validation_rms_mm") * kMm;
     a.validation_max = r.RequireNumber("validation_max_mm") * kMm;

@@ -9,7 +9,8 @@
 //
 // Loading it changes two things: the encoder decoding (EncoderCalibrationFor: the same formula as
 // an EncoderCalibration, so the PD controller and the estimator decode calibrated angles with no
-// extra code) and the planning model's fingertip geometry and turntable mounting (ApplyToModel).
+// extra code) and the planning model: its fingertip geometry, its turntable mounting and its
+// links' gravity (ApplyToModel).
 #pragma once
 
 #include <string>
@@ -18,6 +19,7 @@
 #include <Eigen/Core>
 #include <mujoco/mujoco.h>
 
+#include "dexmpc/robot/arm_gravity.h"
 #include "dexmpc/robot/arm_joints.h"
 #include "dexmpc/robot/arm_registry.h"
 #include "dexmpc/robot/encoder_model.h"
@@ -33,6 +35,10 @@ struct ArmKinematicCalibration {
   Eigen::Vector3d fingertip = Eigen::Vector3d::Zero();  // the sphere's centre, shin frame (m)
   Eigen::Vector3d base_offset = Eigen::Vector3d::Zero(), base_offset_std = Eigen::Vector3d::Zero();  // m
   Eigen::Vector2d base_tilt = Eigen::Vector2d::Zero(), base_tilt_std = Eigen::Vector2d::Zero();  // rad (x, y)
+  // the links' gravity beyond the planning model's (robot/arm_gravity.h; kg m), and the fit's
+  // torque residual (N m)
+  ArmGravityMoments gravity_moment{}, gravity_moment_std{};
+  double gravity_residual_rms = 0;
   // the fit
   double residual_rms = 0;     // over the fitted observations (m)
   // on the part of the run the fit did not see: the marker's error as seen (3-D RMS and largest,
@@ -69,10 +75,11 @@ ArmCalibration EncoderCalibrationFor(const ArmCalibration& nominal, const ArmKin
 std::vector<ArmCalibration> EncoderCalibrations(const KinematicCalibration& calibration, const std::vector<ModelArm>& arms,
                                                 const std::string& path);
 
-// Writes the fingertips (geom and site arm{i}_tip, site arm{i}_tip_marker) and the turntables'
-// mounting (body_pos, body_quat of arm{i}_turntable) into a model whose arms are the
-// calibration's, e.g. a task's planning model before a planner copies it. Once, to a model as
-// loaded: the mounting is taken against the model's own. Throws InputError naming
+// Writes the fingertips (geom and site arm{i}_tip, site arm{i}_tip_marker), the turntables'
+// mounting (body_pos, body_quat of arm{i}_turntable) and the links' gravity moments (their
+// centres of mass: AddArmGravityMoments) into a model whose arms are the calibration's, e.g. a
+// task's planning model before a planner copies it. Once, to a model as loaded: the mounting and
+// the moments are taken against the model's own. Throws InputError naming
 // `path` (the calibration file) when an arm of either is missing from the other.
 void ApplyToModel(const KinematicCalibration& calibration, mjModel* m, const std::string& path);
 

@@ -8,6 +8,8 @@
 
 #include <ceres/ceres.h>
 
+#include "dexmpc/calibration/arm_gravity_fit.h"
+#include "dexmpc/core/model.h"
 #include "dexmpc/robot/arm_chain.h"
 #include "dexmpc/core/error.h"
 #include "dexmpc/estimation/procrustes.h"
@@ -235,22 +237,55 @@ Eigen::Vector3d Fingertip(const ArmChain& chain, const Eigen::Vector3d& marker) 
   return marker - AxisRotation<double>(shin.axis, turn) * (chain.tip_marker - chain.tip);
 }
 
+// The arms' gravity (arm_gravity_fit.h) on the model with c's kinematics, when the log has the
+// torques.
+void FitGravityOnCalibratedModel(const mjModel* m, const std::string& path, const ExplorationLog& log,
+                                 const std::vector<ArmCalibration>& nominal, KinematicCalibration* c) {
+  const bool torques = !log.torques.empty() && std::none_of(log.torques.begin(), log.torques.end(),
+                                                            [](const auto& arm) { return arm.empty(); });
+  if (!torques) {
+    for (ArmKinematicCalibration& arm : c->arms) {
+      arm.fixed.push_back("gravity_moment: the log has no torques; held at 0 (the planning model's gravity)");
+    }
+    return;
+  }
+  ModelPtr calibrated = CopyModel(m);
+  ApplyToModel(*c, calibrated.get(), path);
+  const std::vector<ModelArm> arms = FindArms(calibrated.get(), path);
+  std::vector<ArmCalibration> encoders;
+  for (size_t a = 0; a < arms.size(); ++a) encoders.push_back(EncoderCalibrationFor(nominal[a], *c->arm(arms[a].name)));
+  const std::vector<ArmGravityFit> fits = FitArmGravity(calibrated.get(), arms, log, encoders);
+  for (size_t a = 0; a < arms.size(); ++a) {
+    ArmKinematicCalibration& arm = c->arms[a];
+    arm.gravity_moment = fits[a].moments;
+    arm.gravity_moment_std = fits[a].moments_std;
+    arm.gravity_residual_rms = fits[a].residual_rms;
+  }
+}
+
 }  // namespace
 
-KinematicCalibration FitKinematics(const mjModel* m, const std::string& model_path, const ExplorationLog& log,
+KinematicCalibration FitKinematics(const mjModel* m, const std::string& model_path, const ExplorationLog& run,
                                    const std::vector<ArmCalibration>& nominal, const KinematicFitSettings& s) {
+  // the kinematics from the run up to the sweep's end: the still poses after it are the gravity's
+  // (a log without them, sweep_end 0, ends with its sweep)
+  ExplorationLog log = run;
+  if (!(log.sweep_end > 0)) log.sweep_end = log.end_time;
+  const auto after = std::find_if(log.frames.begin(), log.frames.end(),
+                                  [&](const MocapFrame& f) { return f.arrival_time > log.sweep_end; });
+  log.frames.erase(after, log.frames.end());
   const std::vector<ArmChain> chains = ReadArmChains(m, model_path);
   const int n = static_cast<int>(chains.size());
   if (static_cast<int>(log.encoders.size()) != n || static_cast<int>(nominal.size()) != n) {
     throw InputError(model_path, "arm", "the log or the nominal calibrations have another number of arms than the model");
   }
   if (log.frames.empty()) throw InputError("", "mocap", "the log has no motion-capture frame");
-  const double sweep = log.end_time - log.sweep_start;
+  const double sweep = log.sweep_end - log.sweep_start;
   if (!(sweep >= kMinSweep)) {
     throw InputError("", "duration", "the run's sweep lasted " + std::to_string(sweep) + " s; the fit needs at least " +
                                          std::to_string(kMinSweep) + " s (about 60 s recommended)");
   }
-  const double validation_start = log.end_time - s.validation_fraction * sweep;
+  const double validation_start = log.sweep_end - s.validation_fraction * sweep;
 
   std::vector<ArmContext> arms(n);
   for (int a = 0; a < n; ++a) {
@@ -438,6 +473,7 @@ KinematicCalibration FitKinematics(const mjModel* m, const std::string& model_pa
     for (double v : variance) mean_variance += v / n;
     result.mocap_latency_std = std::sqrt(std::max(0.0, c) * mean_variance);
   }
+  FitGravityOnCalibratedModel(m, model_path, run, nominal, &result);
   return result;
 }
 

@@ -20,7 +20,7 @@ namespace dexmpc {
 
 struct FeedforwardSettings {
   double feedforward = 0;          // fraction of the plan's controls
-  double contact_feedforward = 1;  // fraction of the plan's contact torques
+  double contact_feedforward = kDefaultContactFeedforward;  // fraction of the plan's contact torques
 };
 
 // The setpoints of an arm of the planning model m (its joints' states, its motors' controls

@@ -27,7 +27,7 @@ struct PlantOptions {
   unsigned seed = 1;               // seeds every random source of the simulated world
   double pd_gain_scale = 1;        // scales the PD gains of every joint
   double feedforward = 0;          // fraction of the plan's torques the PD controller adds
-  double contact_feedforward = 1;  // fraction of the plan's contact torques it adds
+  double contact_feedforward = kDefaultContactFeedforward;  // fraction of the plan's contact torques it adds
   double plan_blend = kDefaultPlanBlend;  // plan switches blended over this fraction of the time between plans
   std::string state = "estimate";  // the planner's state: "estimate" (sensors) or "truth"
   // the simulated motion capture's delay (s) and noise per marker coordinate, std (m)

@@ -15,6 +15,7 @@
 #include "dexmpc/experiments/plant.h"
 #include "dexmpc/experiments/world_access.h"
 #include "dexmpc/robot/encoder_filter.h"
+#include "dexmpc/robot/pd_controller.h"
 #include "dexmpc/robot/position_controller.h"
 #include "dexmpc/task/task.h"
 #include "dexmpc/robot/plan_switch_blend.h"
@@ -33,7 +34,7 @@ struct RobotPlantSettings {
   double pd_gain_scale = 1;          // scales Kd (and with it Kp = 10 Kd) of every joint
   double feedforward = 0;            // fraction of the plan's torques added to the PD torques
   // fraction of the plan's contact torques (minus J_cᵀ f_c on the arm joints) added
-  double contact_feedforward = 1;
+  double contact_feedforward = kDefaultContactFeedforward;
   // plan switches blended over this fraction of the time the last plan was in force (0: none;
   // robot/plan_switch_blend.h)
   double plan_blend = kDefaultPlanBlend;

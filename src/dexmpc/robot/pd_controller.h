@@ -35,6 +35,12 @@ PdSettings NominalPdSettings(PhantomModel model);
 // Those of each arm of a model, in order.
 std::vector<PdSettings> NominalPdSettings(const std::vector<ModelArm>& arms);
 
+// The fraction of the plan's contact torques that the controllers add to their PD torques unless
+// told otherwise (docs/robot.md, "contact-force feedforward"): with the PD's own push towards the
+// plan's fingertips, which the soft planning contacts put inside the object, the whole of them
+// squeezes the stiff world object harder than planned.
+inline constexpr double kDefaultContactFeedforward = 0.8;
+
 // The plan's values for an arm at the current time, in the model convention.
 struct JointTarget {
   JointArray position{};  // rad

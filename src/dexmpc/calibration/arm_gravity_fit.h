@@ -1,0 +1,34 @@
+// The arms' gravity beyond the planning model's (robot/arm_gravity.h), fitted on the exploration
+// run's still poses (calibration/exploration.h, part 4). Held still, an arm's PD torque is what
+// holds it against gravity; averaged over each pose's window (the PD's torque is noisy from tick to
+// tick), less the model's own gravity torques, it is regressed on Y(q) by linear least squares:
+// three joints at each of the poses for four moments.
+#pragma once
+
+#include <vector>
+
+#include <mujoco/mujoco.h>
+
+#include "dexmpc/calibration/exploration_recorder.h"
+#include "dexmpc/robot/arm_gravity.h"
+#include "dexmpc/robot/arm_registry.h"
+#include "dexmpc/robot/encoder_model.h"
+
+namespace dexmpc {
+
+struct ArmGravityFit {
+  ArmGravityMoments moments{};
+  ArmGravityMoments moments_std{};  // from the residuals' variance
+  double residual_rms = 0;          // of the poses' torques about the fit (N m)
+  int poses = 0;
+};
+
+// Per arm of `arms` (the arms of m, the planning model with the kinematic calibration applied):
+// the fit over log.still's windows, the encoders decoded with the arm's calibration. Throws
+// InputError naming the arm when the log has no torques for it or fewer than kMinStillPoses
+// windows with samples.
+inline constexpr int kMinStillPoses = 3;
+std::vector<ArmGravityFit> FitArmGravity(const mjModel* m, const std::vector<ModelArm>& arms, const ExplorationLog& log,
+                                         const std::vector<ArmCalibration>& encoders);
+
+}  // namespace dexmpc
