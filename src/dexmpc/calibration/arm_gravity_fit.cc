@@ -68,9 +68,11 @@ std::vector<ArmGravityFit> FitArmGravity(const mjModel* m, const std::vector<Mod
       ys.push_back(y);
       residuals.push_back(r);
     }
-    if (static_cast<int>(ys.size()) < kMinStillPoses) {
-      throw InputError("", arm.name, "the run has " + std::to_string(ys.size()) + " still poses with samples; the arms' gravity needs " +
-                                         std::to_string(kMinStillPoses));
+    ArmGravityFit fit;
+    fit.poses = static_cast<int>(ys.size());
+    if (fit.poses < kMinStillPoses) {
+      fits.push_back(fit);  // too few to fit: none
+      continue;
     }
     Eigen::Matrix<double, kArmGravityMoments, kArmGravityMoments> normal = decltype(normal)::Zero();
     Eigen::Matrix<double, kArmGravityMoments, 1> rhs = decltype(rhs)::Zero();
@@ -80,8 +82,6 @@ std::vector<ArmGravityFit> FitArmGravity(const mjModel* m, const std::vector<Mod
     }
     const Eigen::LDLT<decltype(normal)> solver(normal);
     const Eigen::Matrix<double, kArmGravityMoments, 1> p = solver.solve(rhs);
-    ArmGravityFit fit;
-    fit.poses = static_cast<int>(ys.size());
     double sum = 0;
     for (size_t k = 0; k < ys.size(); ++k) sum += (residuals[k] - ys[k] * p).squaredNorm();
     const int dof = std::max(1, kArmJoints * fit.poses - kArmGravityMoments);

@@ -24,9 +24,10 @@ struct ArmGravityFit {
 };
 
 // Per arm of `arms` (the arms of m, the planning model with the kinematic calibration applied):
-// the fit over log.still's windows, the encoders decoded with the arm's calibration. Throws
-// InputError naming the arm when the log has no torques for it or fewer than kMinStillPoses
-// windows with samples.
+// the fit over log.still's windows, the encoders decoded with the arm's calibration, leaving out
+// poses within 0.2 rad of a joint's range end (the arm may lean on its stop, which the torques do
+// not show). An arm with fewer than kMinStillPoses such poses gets no fit (zero moments, `poses`
+// says how many). Throws InputError when the log has no torques for every arm.
 inline constexpr int kMinStillPoses = 3;
 std::vector<ArmGravityFit> FitArmGravity(const mjModel* m, const std::vector<ModelArm>& arms, const ExplorationLog& log,
                                          const std::vector<ArmCalibration>& encoders);

@@ -243,9 +243,10 @@ void FitGravityOnCalibratedModel(const mjModel* m, const std::string& path, cons
                                  const std::vector<ArmCalibration>& nominal, KinematicCalibration* c) {
   const bool torques = !log.torques.empty() && std::none_of(log.torques.begin(), log.torques.end(),
                                                             [](const auto& arm) { return arm.empty(); });
-  if (!torques) {
+  if (!torques || log.still.empty()) {
     for (ArmKinematicCalibration& arm : c->arms) {
-      arm.fixed.push_back("gravity_moment: the log has no torques; held at 0 (the planning model's gravity)");
+      arm.fixed.push_back(std::string("gravity_moment: the log has no ") + (torques ? "still poses" : "torques") +
+                          "; held at 0 (the planning model's gravity)");
     }
     return;
   }
@@ -257,6 +258,11 @@ void FitGravityOnCalibratedModel(const mjModel* m, const std::string& path, cons
   const std::vector<ArmGravityFit> fits = FitArmGravity(calibrated.get(), arms, log, encoders);
   for (size_t a = 0; a < arms.size(); ++a) {
     ArmKinematicCalibration& arm = c->arms[a];
+    if (fits[a].poses < kMinStillPoses) {
+      arm.warnings.push_back(arm.name + ": " + std::to_string(fits[a].poses) + " still poses away from the joints' range ends; " +
+                             "gravity_moment needs " + std::to_string(kMinStillPoses) + " and is held at 0");
+      continue;
+    }
     arm.gravity_moment = fits[a].moments;
     arm.gravity_moment_std = fits[a].moments_std;
     arm.gravity_residual_rms = fits[a].residual_rms;
