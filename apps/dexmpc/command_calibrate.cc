@@ -93,6 +93,11 @@ void AddKinematicsCommand(CLI::App* cmd) {
                   a.ratio_scale[1], a.ratio_scale[2]);
       for (const std::string& w : a.warnings) std::printf("  warning: %s\n", w.c_str());
     }
+    std::printf("arm   gravity beyond the model (g mm): thigh along, across; shin along, across\n");
+    for (const ArmKinematicCalibration& a : c.arms) {
+      const ArmGravityMoments& g = a.gravity_moment;
+      std::printf("%-5s %8.0f %8.0f %8.0f %8.0f\n", a.name.c_str(), g[0] * 1e6, g[1] * 1e6, g[2] * 1e6, g[3] * 1e6);
+    }
     std::printf("calibration written to %s\n", o->out.c_str());
   });
 }
