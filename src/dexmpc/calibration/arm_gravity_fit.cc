@@ -19,7 +19,10 @@ constexpr double kRangeEndMargin = 0.2;  // rad
 
 std::vector<ArmGravityFit> FitArmGravity(const mjModel* m, const std::vector<ModelArm>& arms, const ExplorationLog& log,
                                          const std::vector<ArmCalibration>& encoders) {
-  if (log.encoders.size() != arms.size() || log.torques.size() != arms.size() || encoders.size() != arms.size()) {
+  if (log.encoders.size() != arms.size() || encoders.size() != arms.size()) {
+    throw InputError("", "arm", "the log or the encoder calibrations have another number of arms than the model");
+  }
+  if (log.torques.size() != arms.size()) {
     throw InputError("", "torques", "the log has no torques for every arm: the arms' gravity cannot be fitted");
   }
   DataPtr data = MakeData(m);
@@ -38,8 +41,10 @@ std::vector<ArmGravityFit> FitArmGravity(const mjModel* m, const std::vector<Mod
       // the pose's mean angles and torques
       Eigen::Vector3d q = Eigen::Vector3d::Zero(), tau = Eigen::Vector3d::Zero();
       int n = 0;
-      for (size_t i = 0; i < samples.size(); ++i) {
-        if (samples[i].time < window[0] || samples[i].time > window[1]) continue;
+      // the samples are in time order
+      const auto first = std::lower_bound(samples.begin(), samples.end(), window[0],
+                                          [](const EncoderSample& s, double t) { return s.time < t; });
+      for (size_t i = first - samples.begin(); i < samples.size() && samples[i].time <= window[1]; ++i) {
         q += Eigen::Vector3d(ToModelJoints(CountsToAngles(samples[i].counts, encoders[a])).data());
         tau += Eigen::Vector3d(ToModelTorques(log.torques[a][i]).data());
         ++n;

@@ -14,10 +14,10 @@
 //      every arm on the same path the fingertips stay 90 degrees apart around the platform;
 //   4. still poses, after `duration`: `still_poses` points of the sweep's path, spread over it,
 //      each reached in `still_move` seconds (blended in the box's coordinates) and held for
-//      `still_hold`. Held still, an
-//      arm's PD torque is the torque that holds it against gravity: its last half of each hold is
-//      what calibration/arm_gravity_fit.h fits (along the sweep the torque's tick-to-tick noise,
-//      the PD's damping on quantized velocities, is ten times the arm's gravity).
+//      `still_hold`. Held still, an arm's PD torque is the torque that holds it against gravity:
+//      the last half of each hold is what calibration/arm_gravity_fit.h fits (along the sweep the
+//      torque's tick-to-tick noise, the PD's damping on quantized velocities, is ten times the
+//      arm's gravity).
 #pragma once
 
 #include <array>

@@ -12,6 +12,8 @@
 #include <gtest/gtest.h>
 
 #include "../common/temp_path.h"
+#include "dexmpc/sweep/sweep_jobs.h"
+#include "dexmpc/sweep/sweep_table.h"
 
 namespace dexmpc {
 namespace {
@@ -30,26 +32,19 @@ TEST(FirmGrip, ASlowPlannerHoldsElevenOfTwelveDrawnLiftDrops) {
   text.replace(runs, 10, "runs = 12\n");
   std::ofstream(root / "spec.toml") << text;
 
-  const std::string command = std::string(DEXMPC_BINARY_DIR) + "/dexmpc sweep " + (root / "spec.toml").string() +
-                              " --out " + (root / "sweep").string() + " --jobs 2 --no-plots > " +
-                              (root / "sweep.out").string() + " 2>&1";
+  const fs::path out = root / "sweep";
+  const std::string command = std::string(DEXMPC_BINARY_DIR) + "/dexmpc sweep " + ShellQuote((root / "spec.toml").string()) +
+                              " --out " + ShellQuote(out.string()) + " --jobs 2 --no-plots > " +
+                              ShellQuote((root / "sweep.out").string()) + " 2>&1";
   ASSERT_EQ(std::system(command.c_str()), 0) << command;
-  std::ifstream table(root / "sweep" / "sweep.csv");
-  std::string line;
-  std::getline(table, line);  // the header
-  int rows = 0, held = 0;
+  const SweepTable table = GatherSweep(out.string());
   std::string failed;
-  while (std::getline(table, line)) {
-    ++rows;
-    if (line.find(",passed,1,") != std::string::npos) {
-      ++held;
-    } else {
-      failed += line.substr(0, line.find(',')) + " ";
-    }
+  for (const SweepRow& row : table.rows) {
+    if (row.status != RunStatus::kPassed) failed += std::to_string(row.run) + " (" + RunStatusName(row.status) + ") ";
   }
-  EXPECT_EQ(rows, 12);
-  EXPECT_GE(held, 11) << "runs not held: " << failed << "(" << (root / "sweep" / "sweep.md").string() << ")";
-  if (held >= 11) fs::remove_all(root);
+  EXPECT_EQ(table.rows.size(), 12u);
+  EXPECT_GE(table.Count(RunStatus::kPassed), 11) << "runs not held: " << failed << "(" << (out / "sweep.md").string() << ")";
+  if (table.Count(RunStatus::kPassed) >= 11) fs::remove_all(root);
 }
 
 }  // namespace
