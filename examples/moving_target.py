@@ -38,8 +38,11 @@ def main():
         if not centre:
             centre.append(loop.target)  # the task's lifted pose
         if time >= args.start:
-            phase = 2 * math.pi * (time - args.start) / args.period
-            loop.set_target(centre[0] + args.radius * np.array([math.sin(phase), 1 - math.cos(phase), 0]))
+            omega = 2 * math.pi / args.period
+            phase = omega * (time - args.start)
+            # the path's velocity too: the planner then meets the target where it will be
+            loop.set_target(centre[0] + args.radius * np.array([math.sin(phase), 1 - math.cos(phase), 0]),
+                            velocity=args.radius * omega * np.array([math.cos(phase), math.sin(phase), 0]))
         if time >= next_print[0]:
             error = np.linalg.norm(loop.truth["object_pos"][:2] - loop.target[:2])
             print(f"t {time:4.1f} s  target x {loop.target[0]:+.3f} y {loop.target[1]:+.3f} m  "

@@ -42,9 +42,15 @@ class LoopView {
 
   double time() { return Loop().plant()->time(); }
   py::array_t<double> target() { return ToArray(Loop().target(), {3}); }
-  void set_target(const py::handle& pos) {
+  py::array_t<double> target_velocity() { return ToArray(Loop().target_velocity(), {3}); }
+  void set_target(const py::handle& pos, const py::handle& velocity) {
     const std::vector<double> p = ToValues(pos, 3, "target");
-    Loop().SetTarget(p.data());
+    if (velocity.is_none()) {
+      Loop().SetTarget(p.data());
+    } else {
+      const std::vector<double> v = ToValues(velocity, 3, "velocity");
+      Loop().SetTarget(p.data(), v.data());
+    }
   }
   void event(const std::string& text) { Loop().Event(text); }
   int plans() { return static_cast<int>(Loop().updates().size()); }
@@ -200,8 +206,12 @@ void BindLoops(py::module_& m) {
 Valid while run_loop runs; afterwards every member raises ValueError.)")
       .def_property_readonly("time", &LoopView::time, "simulated time (s)")
       .def_property_readonly("target", &LoopView::target, "the target position of the object (m)")
-      .def("set_target", &LoopView::set_target, py::arg("pos"),
-           "Moves the target (x, y, z in m): the planner's from this control period on, the world's display.")
+      .def_property_readonly("target_velocity", &LoopView::target_velocity,
+                             "the target's velocity the planner moves it along (m/s; zero: it stands still)")
+      .def("set_target", &LoopView::set_target, py::arg("pos"), py::arg("velocity") = py::none(),
+           "Moves the target (x, y, z in m): the planner's from this control period on, the world's display. "
+           "velocity (m/s), for a target on a known path: the planner moves the target along it over its "
+           "horizon; None: the target stands still.")
       .def("event", &LoopView::event, py::arg("text"), "Logs an event at this time (events.csv).")
       .def_property_readonly("plans", &LoopView::plans, "plans published so far")
       .def_property_readonly("estimate", &LoopView::estimate,

@@ -23,14 +23,18 @@ const std::string kFigure = "[[figure]]\nname = \"error_rms_mm\"\nmeasure = \"rm
 class ExperimentTimelineTest : public ::testing::Test {
  protected:
   // Runs the experiment `text` (a file's contents) on the planning model; the loop stays for checks.
-  ScenarioResult Run(const std::string& text) {
+  // `after_script`, when given, sees the loop at every step once the timeline has played.
+  ScenarioResult Run(const std::string& text, const Script& after_script = nullptr) {
     const std::string path = testing::TestTempPath("timeline", ".toml").string();
     std::ofstream(path) << text;
     std::unique_ptr<Scenario> scenario = MakeScenario(path);
     ClosedLoopSettings settings;
     settings.duration = scenario->duration();
     loop_ = std::make_unique<ClosedLoop>(task_, &plant_, &agent_, settings);
-    loop_->Run([&](double t, ClosedLoop& l) { scenario->Script(t, l); });
+    loop_->Run([&](double t, ClosedLoop& l) {
+      scenario->Script(t, l);
+      if (after_script) after_script(t, l);
+    });
     return scenario->Summarize(*loop_);
   }
   // The logged target at the sample nearest to time t.
@@ -66,6 +70,50 @@ TEST_F(ExperimentTimelineTest, RampsAndPathsMoveTheTargetAsTheFormatSays) {
   EXPECT_NEAR(TargetAt(0.3)[1], o[1] + 0.02 * (std::cos(2 * M_PI * t) - 1), 1e-12);
   EXPECT_NEAR(TargetAt(0.3)[2], o[2] - 0.02, 1e-15);
   EXPECT_NEAR(TargetAt(0.38)[0], TargetAt(0.35)[0], 1e-12);  // stays where the path ended
+}
+
+// A path's target comes with its velocity (the planner moves the target along it over its
+// horizon): the derivative of the path where it is, and zero once it has ended; a step's is zero.
+TEST_F(ExperimentTimelineTest, PathsGiveTheTargetsVelocityAndStepsNone) {
+  struct Seen {
+    double t, pos[3], vel[3];
+  };
+  std::vector<Seen> seen;
+  Run("name = \"paths\"\nduration = 0.5\n"
+      "[[event]]\nkind = \"ramp\"\nat = 0.05\nuntil = 0.15\noffset = [0, 0, -0.02]\n"
+      "[[event]]\nkind = \"circle\"\nat = 0.2\nuntil = 0.3\nradius = 0.03\nfrequency = 2\n"
+      "[[event]]\nkind = \"lissajous\"\nat = 0.32\nuntil = 0.42\noffset = [0, 0, -0.02]\n"
+      "amplitude = [0.01, 0.02, 0.005]\nfrequency = [2, 1, 3]\nphase_deg = [0, 90, 30]\n"
+      "[[event]]\nkind = \"target\"\nat = 0.46\noffset = [0, 0, 0.01]\n" +
+          kFigure,
+      [&](double t, ClosedLoop& l) {
+        Seen s{t, {}, {}};
+        mju_copy3(s.pos, l.target());
+        mju_copy3(s.vel, l.target_velocity());
+        seen.push_back(s);
+      });
+  ASSERT_GT(seen.size(), 40u);  // a step every 10 ms
+  const auto moving = [](double t) {
+    return (t >= 0.05 && t < 0.15) || (t >= 0.2 && t <= 0.3) || (t >= 0.32 && t <= 0.42);
+  };
+  int compared = 0;
+  for (size_t i = 1; i + 1 < seen.size(); ++i) {
+    const Seen &before = seen[i - 1], &now = seen[i], &after = seen[i + 1];
+    if (!moving(before.t) || !moving(after.t) || !moving(now.t)) {
+      if (!moving(now.t)) {
+        for (int k = 0; k < 3; ++k) EXPECT_EQ(now.vel[k], 0.0) << "t " << now.t << " axis " << k;
+      }
+      continue;
+    }
+    // the central difference of the path's positions, to its truncation error over the two 10 ms
+    // steps (at most 1e-3 m/s, the circle's; the paths' speeds are 0.1-0.4 m/s)
+    for (int k = 0; k < 3; ++k) {
+      const double difference = (after.pos[k] - before.pos[k]) / (after.t - before.t);
+      EXPECT_NEAR(now.vel[k], difference, 2e-3) << "t " << now.t << " axis " << k;
+    }
+    ++compared;
+  }
+  EXPECT_GT(compared, 20);
 }
 
 TEST_F(ExperimentTimelineTest, AnObjectChangeReachesTheWorldMidRun) {

@@ -34,7 +34,9 @@ TEST(PolicyContactForce, RolloutsRecordTheContactsAtEveryKnot) {
   const Cost cost;  // no terms: the rollout only steps
   Trajectory trajectory;
   trajectory.Allocate(m.get(), cost, 5);
-  Rollout(m.get(), d.get(), cost, 0.0, x0.data(), RolloutWarmStart{.first = warmstart.data()}, [](int, const double*, double*) {},
+  PlannerState scene;
+  scene.Allocate(m.get());
+  Rollout(m.get(), d.get(), cost, scene, 0.0, x0.data(), RolloutWarmStart{.first = warmstart.data()}, [](int, const double*, double*) {},
           &trajectory);
   ASSERT_FALSE(trajectory.diverged);
   for (int t = 0; t < 5; ++t) {

@@ -49,6 +49,25 @@ def test_a_callback_that_moves_the_target_moves_the_logged_target(tmp_path):
     assert max(np.linalg.norm(s[2] - s[3]) for s in late) < 0.01
 
 
+def test_a_target_set_with_its_velocity_keeps_it_until_set_without():
+    velocity = np.array([0.02, -0.01, 0.0])
+    seen = []
+
+    def script(time, loop):
+        if time < 0.1:
+            loop.set_target(loop.target, velocity=velocity)
+        elif time < 0.2:
+            loop.set_target(loop.target)
+        seen.append((time, loop.target_velocity.copy()))
+        if time >= 0.2:
+            with pytest.raises(ValueError, match="velocity"):
+                loop.set_target(loop.target, velocity=[1.0, 2.0])
+
+    dexmpc.run_loop(LIFT_TASK, 0.3, script, hidden_errors="none", plant="planning", threads=1)
+    assert all(np.array_equal(v, velocity) for t, v in seen if t < 0.1)
+    assert all(np.array_equal(v, np.zeros(3)) for t, v in seen if t >= 0.1)
+
+
 def test_an_exception_in_the_callback_ends_the_run():
     kept = []
 

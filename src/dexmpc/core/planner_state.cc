@@ -9,6 +9,7 @@ void PlannerState::Allocate(const mjModel* m) {
   mju_copy(state.data(), m->qpos0, m->nq);
   mocap_pos.assign(3 * m->nmocap, 0.0);
   mocap_quat.assign(4 * m->nmocap, 0.0);
+  mocap_vel.assign(3 * m->nmocap, 0.0);
   for (int b = 0; b < m->nbody; ++b) {
     const int id = m->body_mocapid[b];
     if (id < 0) continue;
@@ -24,11 +25,24 @@ void PlannerState::CopyTo(PlannerState* out) const {
   out->state.assign(state.begin(), state.end());
   out->mocap_pos.assign(mocap_pos.begin(), mocap_pos.end());
   out->mocap_quat.assign(mocap_quat.begin(), mocap_quat.end());
+  out->mocap_vel.assign(mocap_vel.begin(), mocap_vel.end());
 }
 
 void PlannerState::ApplyMocap(mjData* d) const {
   mju_copy(d->mocap_pos, mocap_pos.data(), static_cast<int>(mocap_pos.size()));
   mju_copy(d->mocap_quat, mocap_quat.data(), static_cast<int>(mocap_quat.size()));
+}
+
+void PlannerState::ApplyMocapAt(mjData* d, double t) const {
+  mju_copy(d->mocap_quat, mocap_quat.data(), static_cast<int>(mocap_quat.size()));
+  MoveMocapTo(d, t);
+}
+
+void PlannerState::MoveMocapTo(mjData* d, double t) const {
+  const double dt = t - time;
+  for (size_t i = 0; i < mocap_pos.size(); ++i) {
+    d->mocap_pos[i] = mocap_pos[i] + (i < mocap_vel.size() ? dt * mocap_vel[i] : 0.0);
+  }
 }
 
 }  // namespace dexmpc

@@ -1,5 +1,6 @@
 // What a planner plans from: the time, the state and the poses of the model's mocap bodies
-// (targets and arm bases), as the estimator gives them.
+// (targets and arm bases), as the estimator gives them, with the velocities the task's script
+// gives its moving targets.
 #pragma once
 
 #include <cmath>
@@ -14,6 +15,10 @@ struct PlannerState {
   std::vector<double> state;       // StateDim(m): qpos, qvel, act
   std::vector<double> mocap_pos;   // 3 * nmocap
   std::vector<double> mocap_quat;  // 4 * nmocap
+  // 3 * nmocap: each mocap body's linear velocity (m/s) over the planning horizon; a planner
+  // moves the body along it from mocap_pos at `time` (zero: the body stands still). A scripted
+  // target's is known ahead (ClosedLoop::SetTarget); the estimator leaves the bases' at zero.
+  std::vector<double> mocap_vel;
   // The mass of the model's body "object" as the estimator identified it (kg); NaN: the model's.
   double object_mass = NAN;
   // The change of the object's radius from the model's (m; core/object_radius.h) as the estimator
@@ -26,6 +31,15 @@ struct PlannerState {
 
   // Copies the mocap poses into d.
   void ApplyMocap(mjData* d) const;
+
+  // Copies the mocap poses at time t into d: the positions moved along mocap_vel for t - time
+  // (at t = time, or with zero velocities, the same as ApplyMocap).
+  void ApplyMocapAt(mjData* d, double t) const;
+
+  // Only moves d's mocap positions to time t, and leaves d's orientations: a step normalizes d's
+  // mocap quaternions in place, and copying the estimator's (unit within an ulp) again at every
+  // step would move a rollout's bits.
+  void MoveMocapTo(mjData* d, double t) const;
 
   // Copies every field into *out; allocates nothing when out's sizes are this one's already (an
   // out of other sizes is resized).

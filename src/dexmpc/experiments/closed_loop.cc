@@ -32,8 +32,13 @@ ClosedLoop::ClosedLoop(const Task& task, Plant* plant, Agent* agent, ClosedLoopS
   samples_.reserve(static_cast<size_t>(settings_.duration / settings_.log_period) + 16);
 }
 
-void ClosedLoop::SetTarget(const double pos[3]) {
+void ClosedLoop::SetTarget(const double pos[3], const double vel[3]) {
   mju_copy3(target_, pos);
+  if (vel) {
+    mju_copy3(target_vel_, vel);
+  } else {
+    mju_zero3(target_vel_);
+  }
   if (SimulationAccess* sim = plant_->simulation()) sim->SetTarget(pos);
 }
 
@@ -95,7 +100,10 @@ void ClosedLoop::Step(const Script& script) {
   const double t = plant_->time();
   if (script) script(t, *this);
   plant_->Observe(&state_);
-  if (target_mocap_ >= 0) mju_copy3(state_.mocap_pos.data() + 3 * target_mocap_, target_);
+  if (target_mocap_ >= 0) {
+    mju_copy3(state_.mocap_pos.data() + 3 * target_mocap_, target_);
+    mju_copy3(state_.mocap_vel.data() + 3 * target_mocap_, target_vel_);
+  }
   agent_->SetState(state_);
   if (real_time && !started_) {
     agent_->Start();

@@ -63,9 +63,12 @@ class ClosedLoop {
   // The newest plan in force (nullptr before the first).
   const Policy* policy() const { return policy_; }
 
-  // The target position of the task's mocap body "target" (planner and world display).
-  void SetTarget(const double pos[3]);
+  // The target position of the task's mocap body "target" (planner and world display) and, for a
+  // target that moves on a known path, its velocity there: the planner moves the target along it
+  // over its horizon (PlannerState::mocap_vel). nullptr: the target stands still.
+  void SetTarget(const double pos[3], const double vel[3] = nullptr);
   const double* target() const { return target_; }
+  const double* target_velocity() const { return target_vel_; }
   // The state the planner was last given (the plant's observation, with the target); the model's
   // defaults before the first step.
   const PlannerState& state() const { return state_; }
@@ -98,6 +101,7 @@ class ClosedLoop {
   int target_mocap_ = -1;
   int object_qpos_ = -1;
   double target_[3] = {0, 0, 0};
+  double target_vel_[3] = {0, 0, 0};
   std::vector<RunSample> samples_;
   std::vector<AgentUpdate> updates_;
   std::vector<double> term_costs_;

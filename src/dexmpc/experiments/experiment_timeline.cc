@@ -89,29 +89,47 @@ void ExperimentTimeline::PlayEvent(const ExperimentEvent& e, Playing& p, double 
                    const double f = progress();
                    double end[3], pos[3];
                    target_at(r.offset, end);
-                   for (int k = 0; k < 3; ++k) pos[k] = p.start[k] + f * (end[k] - p.start[k]);
-                   loop.SetTarget(pos);
+                   double vel[3];
+                   for (int k = 0; k < 3; ++k) {
+                     pos[k] = p.start[k] + f * (end[k] - p.start[k]);
+                     vel[k] = f < 1 ? (end[k] - p.start[k]) / (e.until - e.at) : 0.0;
+                   }
+                   loop.SetTarget(pos, vel);
                    p.finished = f >= 1;
                  },
                  [&](const TargetCircle& c) {
-                   if (t < e.at || t > e.until) return;
+                   if (t < e.at || p.finished) return;
+                   if (t > e.until) {  // the path ends: the target stays where it came to, still
+                     loop.SetTarget(loop.target());
+                     p.finished = true;
+                     return;
+                   }
                    begin();
-                   const double phase = 2 * M_PI * c.frequency * (t - e.at);
+                   const double omega = 2 * M_PI * c.frequency;
+                   const double phase = omega * (t - e.at);
                    double pos[3];
                    target_at(c.offset, pos);
                    pos[0] += c.radius * (std::cos(phase + c.phase) - std::cos(c.phase));
                    pos[1] += c.radius * (std::sin(phase + c.phase) - std::sin(c.phase));
-                   loop.SetTarget(pos);
+                   const double vel[3] = {-omega * c.radius * std::sin(phase + c.phase), omega * c.radius * std::cos(phase + c.phase), 0};
+                   loop.SetTarget(pos, vel);
                  },
                  [&](const TargetLissajous& l) {
-                   if (t < e.at || t > e.until) return;
+                   if (t < e.at || p.finished) return;
+                   if (t > e.until) {  // the path ends: the target stays where it came to, still
+                     loop.SetTarget(loop.target());
+                     p.finished = true;
+                     return;
+                   }
                    begin();
-                   double pos[3];
+                   double pos[3], vel[3];
                    target_at(l.offset, pos);
                    for (int k = 0; k < 3; ++k) {
-                     pos[k] += l.amplitude[k] * (std::sin(2 * M_PI * l.frequency[k] * (t - e.at) + l.phase[k]) - std::sin(l.phase[k]));
+                     const double omega = 2 * M_PI * l.frequency[k];
+                     pos[k] += l.amplitude[k] * (std::sin(omega * (t - e.at) + l.phase[k]) - std::sin(l.phase[k]));
+                     vel[k] = l.amplitude[k] * omega * std::cos(omega * (t - e.at) + l.phase[k]);
                    }
-                   loop.SetTarget(pos);
+                   loop.SetTarget(pos, vel);
                  },
                  [&](const BaseMove& b) {
                    if (t < e.at || p.finished) return;

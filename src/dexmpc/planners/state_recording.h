@@ -3,7 +3,8 @@
 //
 // File format: CSV without a header; lines starting with '#' are comments. One row per state:
 // time, then the state (StateDim values: qpos, qvel, act), mocap_pos (3 nmocap), mocap_quat
-// (4 nmocap, w first), all at full precision.
+// (4 nmocap, w first), all at full precision. The mocap bodies' velocities are not recorded: states
+// read back have them still (the recordings are of still targets).
 #pragma once
 
 #include <string>

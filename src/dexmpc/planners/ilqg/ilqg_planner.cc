@@ -110,10 +110,9 @@ void IlqgPlanner::WarmStart(int worker, std::atomic<int>* knots_done) {
   mjData* d = data_[worker].get();
   double* work = policy_work_[worker].data();
   const double t0 = state_.time;
-  state_.ApplyMocap(d);
   const double dt = m->opt.timestep;
   // the last plan, shifted to the new start time, with its feedback from the new state
-  Rollout(m, d, cost_, t0, state_.state.data(), RolloutWarmStart{.first = warmstart0_.data()},
+  Rollout(m, d, cost_, state_, t0, state_.state.data(), RolloutWarmStart{.first = warmstart0_.data()},
           [&](int t, const double* x, double* u) {
             knots_done->store(t, std::memory_order_release);  // knots before t are complete
             knots_done->notify_all();
@@ -155,9 +154,11 @@ void IlqgPlanner::WarmStartAndDifferentiate(PlannerTimes* times) {
     // (a diverged rollout's knots are differentiated too, and discarded below: reading its
     // diverged flag here would race with the rollout, which sets it when it diverges)
     const bool is_final = t == n;
-    // MuJoCo resets a data whose state went bad (mocap poses included): set them every job
-    state_.ApplyMocap(data_[worker].get());
-    ComputeKnotDerivatives(worker_models_[worker].get(), data_[worker].get(), cost_, nom.start_time + t * nom.timestep,
+    // MuJoCo resets a data whose state went bad (mocap poses included): set them every job, as
+    // they are at the knot's time
+    const double time = nom.start_time + t * nom.timestep;
+    state_.ApplyMocapAt(data_[worker].get(), time);
+    ComputeKnotDerivatives(worker_models_[worker].get(), data_[worker].get(), cost_, time,
                            nom.state(t), is_final ? nullptr : nom.control(t), nom.acceleration(t),
                            nom.residual(t), is_final, settings_.fd_epsilon, settings_.fd_centered,
                            &knot_work_[worker], &knots_[t]);
@@ -221,8 +222,7 @@ int IlqgPlanner::LineSearch(double* expected_reduction, int* rollouts) {
   const auto roll_out = [&](int i, int worker) {
     const double alpha = alphas_[i];
     double* dx = policy_work_[worker].data();  // nx values are enough
-    state_.ApplyMocap(data_[worker].get());
-    Rollout(worker_models_[worker].get(), data_[worker].get(), cost_, nom.start_time, nom.state(0),
+    Rollout(worker_models_[worker].get(), data_[worker].get(), cost_, state_, nom.start_time, nom.state(0),
             RolloutWarmStart{.per_knot = nom.accelerations.data()},
             [&](int t, const double* x, double* u) {
               StateDifference(m, nom.state(t), x, dx);

@@ -7,6 +7,7 @@
 #include <mujoco/mujoco.h>
 
 #include "dexmpc/core/contact_force.h"
+#include "dexmpc/core/planner_state.h"
 #include "dexmpc/core/state.h"
 #include "dexmpc/planners/ilqg/trajectory.h"
 #include "dexmpc/task/cost.h"
@@ -27,15 +28,16 @@ struct RolloutWarmStart {
   const double* per_knot = nullptr;
 };
 
-// Rolls out from `x0` at `t0` (the mocap poses already in d): at each knot t < horizon, the
-// law `control(t, state, ctrl)` writes the controls (clamped afterwards), one mj_step follows.
+// Rolls out from `x0` at `t0`, the mocap bodies at each knot where `scene` puts them at the knot's
+// time (a moving target moves along the horizon): at each knot t < horizon, the law
+// `control(t, state, ctrl)` writes the controls (clamped afterwards), one mj_step follows.
 // The final knot's residuals come from mj_forward with zero controls. Each knot's accelerations
 // (qacc, as the constraint solver found them) are recorded: they warm-start its derivatives.
 // Each running knot's contact forces (J_cᵀ f_c, nv values) are recorded for controllers that
 // feed them forward. Sets total_cost (running costs plus the final cost without control terms)
 // and marks a non-finite state as diverged (its cost is then +infinity).
 template <typename ControlLaw>
-void Rollout(const mjModel* m, mjData* d, const Cost& cost, double t0, const double* x0,
+void Rollout(const mjModel* m, mjData* d, const Cost& cost, const PlannerState& scene, double t0, const double* x0,
              const RolloutWarmStart& warmstart, ControlLaw&& control, Trajectory* out) {
   out->start_time = t0;
   out->timestep = m->opt.timestep;
@@ -43,9 +45,11 @@ void Rollout(const mjModel* m, mjData* d, const Cost& cost, double t0, const dou
   SetState(m, d, x0);
   if (!warmstart.per_knot) mju_copy(d->qacc_warmstart, warmstart.first, m->nv);
   d->time = t0;
+  scene.ApplyMocapAt(d, t0);
   double total = 0;
   for (int t = 0; t <= out->horizon; ++t) {
     const bool running = t < out->horizon;  // (not a null control: with nu = 0 every one is)
+    if (t > 0) scene.MoveMocapTo(d, t0 + t * out->timestep);
     if (warmstart.per_knot) mju_copy(d->qacc_warmstart, warmstart.per_knot + t * m->nv, m->nv);
     if (running) {
       double* u = out->control(t);
