@@ -6,8 +6,9 @@
      c1 planar distance to the target, c2 tilt from vertical, c3 height error, ct the sum of the
      fingertips' distances to their targets on the object. The paper's weights are w_u = 0.001,
      w_t = 0.01; with w_t = 0.01 on this planning model the grip is too weak and the object is
-     lost, so the four-arm task uses w_t = 1, this one w_t = 3 (below), and both the paper's
-     w_u = 0.001 (README: "The lift task and its weights"). -->
+     lost, so this task uses w_t = 3 (below), as the four-arm one does, with the paper's
+     w_u = 0.001 (the four-arm task's 0.002 has not been measured on three arms; README: "The lift
+     task and its weights"). -->
 <mujoco model="phantom3_lift">
   <include file="../phantom3/planning.xml"/>
 

@@ -5,7 +5,8 @@
      fingertips' distances to their targets on the object. The paper's weights are w_u = 0.001,
      w_t = 0.01; with w_t = 0.01 on this planning model the grip is too weak and the object is
      lost, so this task uses w_t = 3 (a firm grip that a slow planner's plans keep between
-     updates) and the paper's w_u = 0.001 (README: "The lift task and its weights"). -->
+     updates) and w_u = 0.002, twice the paper's (smoother plans: a hold and a recovery from a push
+     more precise; README: "The lift task and its weights"). -->
 <mujoco model="phantom_lift">
   <include file="../phantom/planning.xml"/>
 
@@ -44,7 +45,7 @@
     <text name="cost:finger2" data="sensor=tip2 - grasp2; norm=smooth_l2; p=0.002; weight=3"/>
     <text name="cost:finger3" data="sensor=tip3 - grasp3; norm=smooth_l2; p=0.002; weight=3"/>
     <!-- w_u u'u -->
-    <text name="cost:control" data="control; norm=quadratic; weight=0.001"/>
+    <text name="cost:control" data="control; norm=quadratic; weight=0.002"/>
 
     <numeric name="planner:horizon" data="30"/>
     <!-- sphere-cylinder contacts go through MPR: finite differences need a tight tolerance -->

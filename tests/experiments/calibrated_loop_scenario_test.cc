@@ -6,8 +6,10 @@
 // instead of kept in memory moved a seed's hold RMS from 0.73 to 1.45 mm, and seeds' ratios of
 // calibrated to error-free range over 0.6-2.0. Over three seeds the mean's ratio ranged 1.0-1.4x,
 // so lift-drop's mean takes twelve: 1.03x with the fits read back from files, 1.19x with them in
-// memory, as here (docs/calibration.md: the margin is thin). Track's ratios stay within 0.9-1.2,
-// and three seeds do.
+// memory, as here (docs/calibration.md: the margin is thin). Track's seeds ranged 0.9-1.2 until
+// the planner knew the target's velocity and w_u became 0.002 (session 15); with the error-free
+// track at 1.1 mm its seeds' ratios range 0.94-1.38 (files), and three seeds' mean ran 1.21-1.26x,
+// so track takes twelve too: 1.15x with the fits read back from files.
 #include <cstdio>
 #include <map>
 
@@ -22,8 +24,7 @@ namespace dexmpc {
 namespace {
 
 const std::string kLift = std::string(DEXMPC_SOURCE_DIR) + "/models/phantom_lift/task.xml";
-constexpr unsigned kLiftDropSeeds[] = {1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12};
-constexpr unsigned kTrackSeeds[] = {1, 2, 3};
+constexpr unsigned kSeeds[] = {1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12};
 
 // Each seed's robot calibrated once: an exploration run on its world, fitted.
 const KinematicCalibration& CalibrationOf(unsigned seed) {
@@ -78,7 +79,7 @@ double ExpectCalibratedWithin20Percent(const std::string& name, const unsigned (
 }
 
 TEST(CalibratedLoop, LiftDropHoldsAsWithoutTheErrors) {
-  const double calibrated = ExpectCalibratedWithin20Percent("lift-drop", kLiftDropSeeds);
+  const double calibrated = ExpectCalibratedWithin20Percent("lift-drop", kSeeds);
   // and without the calibration the errors cost far more: seeds 1-3 hold 3-7 mm RMS (MuJoCo's MPR
   // collision and the grip of before session 14 dropped seed 1's object)
   constexpr unsigned kUncalibratedSeeds[] = {1, 2, 3};
@@ -87,7 +88,7 @@ TEST(CalibratedLoop, LiftDropHoldsAsWithoutTheErrors) {
   EXPECT_GT(uncalibrated, 2 * calibrated) << "uncalibrated " << uncalibrated << " mm, calibrated " << calibrated << " mm";
 }
 
-TEST(CalibratedLoop, TrackFollowsAsWithoutTheErrors) { ExpectCalibratedWithin20Percent("track", kTrackSeeds); }
+TEST(CalibratedLoop, TrackFollowsAsWithoutTheErrors) { ExpectCalibratedWithin20Percent("track", kSeeds); }
 
 }  // namespace
 }  // namespace dexmpc

@@ -71,6 +71,14 @@ void ExperimentTimeline::PlayEvent(const ExperimentEvent& e, Playing& p, double 
   };
   // how far a move from `at` to `until` has come (events that last play until it reaches 1)
   const auto progress = [&] { return std::min(1.0, (t - e.at) / (e.until - e.at)); };
+  // a path past its end leaves the target where it came to, standing still (once: the event is
+  // then finished)
+  const auto past_path_end = [&] {
+    if (t <= e.until) return false;
+    loop.SetTarget(loop.target());
+    p.finished = true;
+    return true;
+  };
   const auto target_at = [&](const double offset[3], double out[3]) {
     for (int k = 0; k < 3; ++k) out[k] = origin_[k] + offset[k];
   };
@@ -98,12 +106,7 @@ void ExperimentTimeline::PlayEvent(const ExperimentEvent& e, Playing& p, double 
                    p.finished = f >= 1;
                  },
                  [&](const TargetCircle& c) {
-                   if (t < e.at || p.finished) return;
-                   if (t > e.until) {  // the path ends: the target stays where it came to, still
-                     loop.SetTarget(loop.target());
-                     p.finished = true;
-                     return;
-                   }
+                   if (t < e.at || p.finished || past_path_end()) return;
                    begin();
                    const double omega = 2 * M_PI * c.frequency;
                    const double phase = omega * (t - e.at);
@@ -115,12 +118,7 @@ void ExperimentTimeline::PlayEvent(const ExperimentEvent& e, Playing& p, double 
                    loop.SetTarget(pos, vel);
                  },
                  [&](const TargetLissajous& l) {
-                   if (t < e.at || p.finished) return;
-                   if (t > e.until) {  // the path ends: the target stays where it came to, still
-                     loop.SetTarget(loop.target());
-                     p.finished = true;
-                     return;
-                   }
+                   if (t < e.at || p.finished || past_path_end()) return;
                    begin();
                    double pos[3], vel[3];
                    target_at(l.offset, pos);
