@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "dexmpc/core/error.h"
 #include "dexmpc/core/model.h"
 #include "dexmpc/core/state.h"
 #include "dexmpc/planners/ilqg/settings.h"
@@ -64,6 +65,16 @@ the plan's gains act on tangent-space differences (ndx = 2 nv + na).)")
           py::arg("joint"),
           "The index in qpos (and in a state) of a joint's first coordinate; the free joint \"object\" has x, y, z, "
           "qw, qx, qy, qz from there.")
+      .def(
+          "mocap_index",
+          [](const Task& t, const std::string& body) {
+            const int id = t.model->body_mocapid[RequireId(t.model.get(), mjOBJ_BODY, body, t.path)];
+            if (id < 0) throw InputError(t.path, body, "is not a mocap body");
+            return id;
+          },
+          py::arg("body"),
+          "The row of a mocap body (the target \"target\", a base \"arm0_base\") in set_state's mocap_pos, mocap_quat "
+          "and mocap_vel.")
       .def("__repr__", [](const Task& t) { return "dexmpc.Task('" + t.path + "')"; });
 }
 

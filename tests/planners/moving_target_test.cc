@@ -1,56 +1,26 @@
 // A target that moves on a known path (PlannerState::mocap_vel): rollouts put it where it is at
 // each knot's time, and the planner plans to meet it there rather than where it was at the plan's
-// start. The task: a 1 kg slider pushed by a motor follows a mocap target along its axis.
+// start. The task (tests/common/follower_task.xml): a 1 kg slider pushed by a motor follows a
+// mocap target along its axis.
 #include <cmath>
-#include <fstream>
+#include <string>
 
 #include <gtest/gtest.h>
 
-#include "../common/temp_path.h"
 #include "dexmpc/planners/ilqg/ilqg_planner.h"
 #include "dexmpc/planners/ilqg/rollout.h"
 
 namespace dexmpc {
 namespace {
 
-constexpr char kFollowerTask[] = R"(
-<mujoco model="follower">
-  <compiler autolimits="true"/>
-  <option timestep="0.01"/>
-  <worldbody>
-    <body name="target" mocap="true" pos="0 0 0">
-      <site name="target" size="0.01"/>
-    </body>
-    <body name="cart">
-      <joint name="slider" type="slide" axis="1 0 0" damping="0.1"/>
-      <geom type="box" size="0.02 0.02 0.02" mass="1" contype="0" conaffinity="0"/>
-      <site name="cart" size="0.01"/>
-    </body>
-  </worldbody>
-  <actuator>
-    <motor joint="slider" ctrlrange="-20 20"/>
-  </actuator>
-  <sensor>
-    <framepos name="cart" objtype="site" objname="cart"/>
-    <framepos name="target" objtype="site" objname="target"/>
-  </sensor>
-  <custom>
-    <text name="cost:follow" data="sensor=cart - target; components=0; norm=quadratic; weight=100"/>
-    <text name="cost:control" data="control; norm=quadratic; weight=0.0001"/>
-    <numeric name="planner:horizon" data="30"/>
-  </custom>
-</mujoco>
-)";
+const std::string kFollowerTask = std::string(DEXMPC_SOURCE_DIR) + "/tests/common/follower_task.xml";
 
 constexpr double kSpeed = 0.2;  // the target's, along x (m/s)
 
 class MovingTarget : public ::testing::Test {
  protected:
   MovingTarget() {
-    const std::string path = testing::TestTempPath("follower", ".xml").string();
-    std::ofstream(path) << kFollowerTask;
-    task_ = LoadTask(path);
-    std::filesystem::remove(path);
+    task_ = LoadTask(kFollowerTask);
     start_.Allocate(task_.model.get());
     start_.time = 1.0;  // not zero: the target moves from its position at the state's time
   }

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 import dexmpc
-from conftest import LIFT_TASK
+from conftest import FOLLOWER_TASK, LIFT_TASK
 
 ITERATIONS = 3
 THREADS = 2
@@ -99,7 +99,28 @@ def test_errors_are_python_exceptions():
         planner.set_state(np.zeros(task.nq), np.zeros(3))
     with pytest.raises(ValueError, match="mocap_pos"):
         planner.set_state(task.initial_state(), mocap_pos=np.zeros(2))
+    with pytest.raises(ValueError, match="mocap_vel"):
+        planner.set_state(task.initial_state(), mocap_vel=np.zeros(2))
     with pytest.raises(ValueError, match="horizon"):
         dexmpc.Planner(task, horizon=0)
     with pytest.raises(dexmpc.InputError, match="nonexistent_joint"):
         task.qpos_index("nonexistent_joint")
+
+
+def test_a_moving_target_is_planned_for_where_it_will_be():
+    """mocap_vel moves the target over the horizon: the slider of tests/common/follower_task.xml,
+    following a target moving at 0.2 m/s, plans to be near where the target will be at the
+    horizon's end, 6 cm on."""
+    task = dexmpc.Task(FOLLOWER_TASK)
+    ends = {}
+    for speed in (0.0, 0.2):
+        velocity = np.zeros((task.nmocap, 3))
+        velocity[task.mocap_index("target"), 0] = speed
+        planner = dexmpc.Planner(task, threads=1)
+        planner.set_state(np.zeros(task.nx), time=1.0, mocap_vel=velocity)
+        planner.iterate(10)
+        ends[speed] = planner.states[-1][task.qpos_index("slider")]
+    assert abs(ends[0.0]) < 1e-3
+    assert abs(ends[0.2] - 0.06) < 0.006
+    with pytest.raises(dexmpc.InputError, match="is not a mocap body"):
+        task.mocap_index("cart")
