@@ -1,6 +1,8 @@
 // dexmpc.run_experiment and dexmpc.run_loop: the closed loop of `dexmpc experiment` and
 // `dexmpc run` (the same plant, agent and log), in lockstep, with the GIL released while it runs;
 // run_loop takes it back only to call the Python script (dexmpc.Loop: the running loop).
+#include <algorithm>
+#include <cmath>
 #include <memory>
 #include <string>
 #include <vector>
@@ -44,11 +46,17 @@ class LoopView {
   py::array_t<double> target() { return ToArray(Loop().target(), {3}); }
   py::array_t<double> target_velocity() { return ToArray(Loop().target_velocity(), {3}); }
   void set_target(const py::handle& pos, const py::handle& velocity) {
-    const std::vector<double> p = ToValues(pos, 3, "target");
+    const auto finite = [](const std::vector<double>& v, const std::string& what) {
+      if (!std::all_of(v.begin(), v.end(), [](double x) { return std::isfinite(x); })) {
+        throw py::value_error(what + ": expected finite numbers");
+      }
+      return v;
+    };
+    const std::vector<double> p = finite(ToValues(pos, 3, "target"), "target");
     if (velocity.is_none()) {
       Loop().SetTarget(p.data());
     } else {
-      const std::vector<double> v = ToValues(velocity, 3, "velocity");
+      const std::vector<double> v = finite(ToValues(velocity, 3, "velocity"), "velocity");
       Loop().SetTarget(p.data(), v.data());
     }
   }

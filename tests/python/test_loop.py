@@ -62,6 +62,10 @@ def test_a_target_set_with_its_velocity_keeps_it_until_set_without():
         if time >= 0.2:
             with pytest.raises(ValueError, match="velocity"):
                 loop.set_target(loop.target, velocity=[1.0, 2.0])
+            with pytest.raises(ValueError, match="velocity: expected finite numbers"):
+                loop.set_target(loop.target, velocity=[0.0, float("nan"), 0.0])
+            with pytest.raises(ValueError, match="target: expected finite numbers"):
+                loop.set_target([0.0, 0.0, float("inf")])
 
     dexmpc.run_loop(LIFT_TASK, 0.3, script, hidden_errors="none", plant="planning", threads=1)
     assert all(np.array_equal(v, velocity) for t, v in seen if t < 0.1)
