@@ -28,10 +28,7 @@ void PlannerState::CopyTo(PlannerState* out) const {
   out->mocap_vel.assign(mocap_vel.begin(), mocap_vel.end());
 }
 
-void PlannerState::ApplyMocap(mjData* d) const {
-  mju_copy(d->mocap_pos, mocap_pos.data(), static_cast<int>(mocap_pos.size()));
-  mju_copy(d->mocap_quat, mocap_quat.data(), static_cast<int>(mocap_quat.size()));
-}
+void PlannerState::ApplyMocap(mjData* d) const { ApplyMocapAt(d, time); }
 
 void PlannerState::ApplyMocapAt(mjData* d, double t) const {
   mju_copy(d->mocap_quat, mocap_quat.data(), static_cast<int>(mocap_quat.size()));

@@ -29,11 +29,11 @@ struct PlannerState {
   // mocap bodies' poses in the model).
   void Allocate(const mjModel* m);
 
-  // Copies the mocap poses into d.
+  // Copies the mocap poses at the state's time into d: ApplyMocapAt(d, time).
   void ApplyMocap(mjData* d) const;
 
-  // Copies the mocap poses at time t into d: the positions moved along mocap_vel for t - time
-  // (at t = time, or with zero velocities, the same as ApplyMocap).
+  // Copies the mocap poses at time t into d: the orientations as they are, the positions moved
+  // along mocap_vel for t - time.
   void ApplyMocapAt(mjData* d, double t) const;
 
   // Only moves d's mocap positions to time t, and leaves d's orientations: a step normalizes d's

@@ -75,8 +75,7 @@ IlqgPlanner::~IlqgPlanner() {
 }
 
 void IlqgPlanner::SetState(const PlannerState& state) {
-  state.CopyTo(&state_);
-  for (DataPtr& d : data_) state_.ApplyMocap(d.get());
+  state.CopyTo(&state_);  // (every rollout and derivative job puts the mocap bodies in its data)
   has_state_ = true;
   // the identified mass of the object, in every model copy (the inertia keeps its shape)
   if (object_body_ >= 0 && object_mass0_ > 0 && std::isfinite(state.object_mass) && state.object_mass > 0 &&
