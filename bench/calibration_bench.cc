@@ -28,10 +28,10 @@ void BM_RecordExplorationRun(benchmark::State& bench) {
 BENCHMARK(BM_RecordExplorationRun)->Unit(benchmark::kSecond)->Iterations(1);
 
 void BM_FitFourArms(benchmark::State& bench) {
-  const std::vector<ArmCalibration> nominal = NominalCalibrations(FindArms(LiftTask().model.get(), kTask));
+  const std::vector<ArmCalibration> nominal = NominalCalibrations(LiftTask().platform.arms());
   const CalibrationRun& run = Run();
   KinematicCalibration c;
-  for (auto _ : bench) c = FitKinematics(LiftTask().model.get(), kTask, run.log, nominal);
+  for (auto _ : bench) c = FitKinematics(LiftTask().model.get(), LiftTask().platform, run.log, nominal);
   bench.counters["frames"] = static_cast<double>(run.log.frames.size());
   bench.counters["iterations"] = c.iterations;
 }

@@ -12,7 +12,7 @@
 // (bench/reference/lift_task.xml at its keyframe "bench", with MuJoCo's own collision functions)
 // measured before and every 50 updates during the case (the median of those), so machine speed
 // cancels and a cheaper planning model counts as a gain. Every case but the yardstick runs with
-// the sphere-cylinder collision of dexmpc's runs (PlantOptions::sphere_cylinder: the exact one).
+// the sphere-cylinder collision of dexmpc's runs (the exact one: LoadTask's and RobotPlant's default).
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -28,7 +28,6 @@
 #include "dexmpc/core/timer.h"
 #include "dexmpc/experiments/closed_loop.h"
 #include "dexmpc/experiments/metrics.h"
-#include "dexmpc/experiments/plant_factory.h"
 #include "dexmpc/experiments/robot_plant.h"
 #include "dexmpc/planners/ilqg/ilqg_planner.h"
 #include "dexmpc/planners/state_recording.h"
@@ -93,7 +92,9 @@ double TimeTransitionFD(const mjModel* m, mjData* d, double epsilon, int calls) 
 // bench keyframe, with MuJoCo's own sphere-cylinder collision (libccd MPR), in ms.
 class Yardstick {
  public:
-  Yardstick() : m_(LoadModel(kReferenceModel)), settings_(ReadIlqgSettings(m_.get(), kReferenceModel)) {
+  Yardstick()
+      : m_(LoadModel(kReferenceModel, SphereCylinderCollider::kMuJoCo)),
+        settings_(ReadIlqgSettings(m_.get(), kReferenceModel)) {
     m_->opt.mpr_tolerance = settings_.mpr_tolerance;
     d_ = MakeData(m_.get());
     key_ = RequireId(m_.get(), mjOBJ_KEY, "bench", kReferenceModel);
@@ -101,10 +102,7 @@ class Yardstick {
   // The median of `calls`.
   double Time(int calls) {
     mj_resetDataKeyframe(m_.get(), d_.get(), key_);
-    const SphereCylinderCollider previous = UseSphereCylinderCollider(SphereCylinderCollider::kMuJoCo);
-    const double ms = TimeTransitionFD(m_.get(), d_.get(), settings_.fd_epsilon, calls);
-    UseSphereCylinderCollider(previous);
-    return ms;
+    return TimeTransitionFD(m_.get(), d_.get(), settings_.fd_epsilon, calls);
   }
 
  private:
@@ -257,8 +255,6 @@ BENCHMARK(BM_RealTimeLoop)
 }  // namespace dexmpc
 
 int main(int argc, char** argv) {
-  // the sphere-cylinder collision dexmpc's runs use (the yardstick switches to MuJoCo's own)
-  dexmpc::UseSphereCylinderCollider(dexmpc::PlantOptions{});
   constexpr char kRecord[] = "--record-lift=";
   for (int i = 1; i < argc; ++i) {
     if (std::strncmp(argv[i], kRecord, std::strlen(kRecord)) == 0) {

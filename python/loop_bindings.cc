@@ -37,8 +37,7 @@ py::object FromJson(const std::string& text) { return py::module_::import("json"
 class LoopView {
  public:
   explicit LoopView(const Task& task) : task_(task) {
-    const int joint = mj_name2id(task.model.get(), mjOBJ_JOINT, "object");
-    if (joint >= 0) object_qpos_ = task.model->jnt_qposadr[joint];
+    if (const ModelObject* object = task.platform.object()) object_qpos_ = object->qpos_adr;
   }
   void Attach(ClosedLoop* loop) { loop_ = loop; }
 

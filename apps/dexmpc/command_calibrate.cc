@@ -75,9 +75,9 @@ void AddKinematicsCommand(CLI::App* cmd) {
       fit_settings.fit_latency = false;
       fit_settings.initial_latency = o->latency;
     }
-    const std::vector<ArmCalibration> nominal = NominalCalibrations(FindArms(task.model.get(), task.path));
+    const std::vector<ArmCalibration> nominal = NominalCalibrations(task.platform.RequireArms("a kinematic calibration"));
     timer.Restart();
-    const KinematicCalibration c = FitKinematics(task.model.get(), task.path, run.log, nominal, fit_settings);
+    const KinematicCalibration c = FitKinematics(task.model.get(), task.platform, run.log, nominal, fit_settings);
     const double fit_s = timer.ElapsedMs() / 1e3;
     WriteKinematicCalibration(o->out, c);
     std::printf("exploration %.0f s (%zu mocap frames) recorded in %.1f s, fitted in %.2f s (%d iterations); "

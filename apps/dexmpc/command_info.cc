@@ -5,7 +5,7 @@
 
 #include "apps/dexmpc/commands.h"
 #include "dexmpc/planners/ilqg/settings.h"
-#include "dexmpc/robot/arm_registry.h"
+#include "dexmpc/core/platform.h"
 #include "dexmpc/task/task.h"
 
 namespace dexmpc {
@@ -22,8 +22,7 @@ void AddInfoCommand(CLI::App& app) {
     std::printf("  world model: %s\n", task.world_path.c_str());
     std::printf("  nq %d  nv %d  nu %d  na %d  nsensordata %d  nmocap %d  timestep %g s\n", m->nq, m->nv,
                 m->nu, m->na, m->nsensordata, m->nmocap, m->opt.timestep);
-    if (CountArms(m) > 0) {
-      const std::vector<ModelArm> arms = FindArms(m, task.path);
+    if (const std::vector<ModelArm>& arms = task.platform.arms(); !arms.empty()) {
       std::printf("arms (%zu):", arms.size());
       for (const ModelArm& arm : arms) {
         std::printf("  %s %s (controls %d-%d)", arm.name.c_str(), PhantomModelName(arm.phantom).c_str(), arm.actuator[0],

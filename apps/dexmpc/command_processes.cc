@@ -117,12 +117,12 @@ Settings ProcessSettings(const ProcessOptions& o) {
 void AddWorldProcess(CLI::App& app) {
   AddLoopProcess(app, "world", "The simulated world in real time: the arms and the cameras of the set",
                  [](const ProcessOptions& o, StopSignal* stop) {
-                   UseSphereCylinderCollider(o.plant);
                    const Task task = LoadCalibratedTask(o.task, o.plant);
                    const RobotPlantSettings robot = MakeRobotPlantSettings(task, o.plant);
                    auto s = ProcessSettings<WorldProcessSettings>(o);
                    s.world_path = WorldPath(task, o.plant);
                    s.variation = robot.world;
+                   s.sphere_cylinder = robot.sphere_cylinder;
                    s.phantom = robot.phantom;
                    s.mocap = robot.mocap;
                    return RunWorldProcess(s, stop);
@@ -137,7 +137,7 @@ void AddDriverProcess(CLI::App& app) {
         const Task task = LoadCalibratedTask(o.task, o.plant);
         const RobotPlantSettings robot = MakeRobotPlantSettings(task, o.plant);
         auto s = ProcessSettings<DriverProcessSettings>(o);
-        CheckArms(s.config, CountArms(task.model.get()));
+        CheckArms(s.config, task.platform.num_arms());
         const std::vector<int> mine = ParseArms(*arms);
         s.driver = -1;
         for (int d = 0; d < s.config.num_drivers(); ++d) {
@@ -147,7 +147,7 @@ void AddDriverProcess(CLI::App& app) {
           throw InputError(s.config.path.empty() ? "(default config)" : s.config.path, "robotd.arms",
                            "no driver drives arms " + *arms);
         }
-        const std::vector<ModelArm> planning_arms = FindArms(task.model.get(), task.path);
+        const std::vector<ModelArm>& planning_arms = task.platform.RequireArms("robotd");
         for (int arm : mine) s.pd.push_back(PlantPdSettings(robot, planning_arms.at(arm)));
         s.plan_blend = robot.plan_blend;
         return RunDriverProcess(s, stop);
@@ -203,7 +203,6 @@ void AddControlProcess(CLI::App& app) {
     StopSignal stop;
     if (o->nice > 0 && setpriority(PRIO_PROCESS, 0, o->nice) != 0) std::perror("control: setpriority");
     const ProcessOptions& p = o->process;
-    UseSphereCylinderCollider(p.plant);
     const ProcessConfig config = Config(p);
     const Task task = LoadCalibratedTask(p.task, p.plant);
     std::unique_ptr<Scenario> scenario = o->experiment.empty() ? nullptr : MakeScenario(o->experiment);
@@ -302,7 +301,7 @@ void AddLaunch(CLI::App& app) {
     // errors without a calibration is said here too
     const Task task = LoadCalibratedTask(o->process.task, o->process.plant);
     MakeRobotPlantSettings(task, o->process.plant);
-    CheckArms(s.config, CountArms(task.model.get()));
+    CheckArms(s.config, task.platform.num_arms());
     s.task_path = o->process.task;
     s.process_arguments = ProcessArguments(o->process.plant);
     s.control_arguments = {"--threads", std::to_string(o->loop.threads), "--nice", std::to_string(o->nice)};

@@ -36,7 +36,7 @@ void AddRunCommand(CLI::App& app) {
     ClosedLoop loop(task, plant.get(), agent.agent.get(), loop_settings);
     std::unique_ptr<VideoRecorder> video;
     if (!o->loop.video.empty()) {
-      video = std::make_unique<VideoRecorder>(o->loop.video, plant->simulation()->world_model(), task.model.get());
+      video = std::make_unique<VideoRecorder>(o->loop.video, plant->simulation()->world_model(), task);
       loop.SetFrameSink(video.get());
     }
     ProgressLine progress("run", o->duration);

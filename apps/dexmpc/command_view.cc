@@ -44,7 +44,7 @@ void AddViewCommand(CLI::App& app) {
       parts.loop = std::make_unique<ClosedLoop>(task, parts.plant.get(), parts.agent.get(), loop_settings);
       return parts;
     };
-    LoopViewerSource source(make, task.model.get());
+    LoopViewerSource source(make, task);
     Viewer viewer(&source, o->viewer);
     const int frames = viewer.Run();
     std::printf("viewer: %d frames, %.2f s simulated\n", frames, source.data()->time);

@@ -7,6 +7,7 @@
 #include "dexmpc/calibration/kinematic_calibration.h"
 #include "dexmpc/core/error.h"
 #include "dexmpc/core/model.h"
+#include "dexmpc/core/platform.h"
 #include "dexmpc/robot/phantom_kinematics.h"
 
 namespace dexmpc {
@@ -18,7 +19,7 @@ const std::string kPlanning = std::string(DEXMPC_SOURCE_DIR) + "/models/phantom/
 KinematicCalibration RandomCalibration(const mjModel* m, std::mt19937* rng) {
   std::uniform_real_distribution<double> u(-1, 1);
   KinematicCalibration c;
-  for (const ArmChain& chain : ReadArmChains(m, kPlanning)) {
+  for (const ArmChain& chain : ReadArmChains(m, Platform(m, kPlanning))) {
     ArmKinematicCalibration a;
     a.name = chain.arm.name;
     a.jig = PhantomJigPose();
@@ -39,8 +40,9 @@ KinematicCalibration RandomCalibration(const mjModel* m, std::mt19937* rng) {
 // calibration, the model carries it and the templated kinematics take its parameters.
 void ExpectKinematicsAgree(const KinematicCalibration* calibration) {
   ModelPtr m = LoadModel(kPlanning);
-  const std::vector<ArmChain> nominal = ReadArmChains(m.get(), kPlanning);
-  if (calibration) ApplyToModel(*calibration, m.get(), "test");
+  const Platform platform(m.get(), kPlanning);
+  const std::vector<ArmChain> nominal = ReadArmChains(m.get(), platform);
+  if (calibration) ApplyToModel(*calibration, m.get(), platform, "test");
   DataPtr d = MakeData(m.get());
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> u(0, 1);
@@ -87,8 +89,8 @@ TEST(ArmChain, TemplatedKinematicsEqualMuJoCosWithACalibrationApplied) {
 
 TEST(ArmChain, NeedsTheTipMarkerAndATurntableOnTheBase) {
   ModelPtr m = LoadModel(kPlanning);
-  const std::vector<ModelArm> arms = FindArms(m.get(), kPlanning);
-  ModelArm no_marker = arms[1], loose = arms[2];
+  const Platform platform(m.get(), kPlanning);
+  ModelArm no_marker = platform.arm(1), loose = platform.arm(2);
   no_marker.tip_marker = -1;
   loose.turntable_on_base = false;
   for (const auto& [arm, element] : {std::pair{no_marker, "arm1_tip_marker"}, std::pair{loose, "arm2_turntable"}}) {

@@ -9,6 +9,8 @@
 #include "dexmpc/calibration/arm_gravity_fit.h"
 #include "dexmpc/core/error.h"
 #include "dexmpc/core/model.h"
+#include "dexmpc/core/platform.h"
+#include "dexmpc/robot/encoder_model.h"
 #include "dexmpc/robot/phantom_kinematics.h"
 
 namespace dexmpc {
@@ -50,7 +52,7 @@ ExplorationLog StillLog(const mjModel* m, const ModelArm& arm, const ArmCalibrat
 class ArmGravityFitTest : public ::testing::Test {
  protected:
   ModelPtr m_ = LoadModel(kPlanning);
-  ModelArm arm_ = FindArms(m_.get(), kPlanning).front();
+  ModelArm arm_ = Platform(m_.get(), kPlanning).arm(0);
   ArmCalibration decoding_ = NominalCalibrations({arm_}).front();
   ArmGravityMoments truth_ = {1.05e-3, -2e-4, 3.5e-4, 1e-4};
 };

@@ -7,6 +7,7 @@
 
 #include "dexmpc/calibration/exploration.h"
 #include "dexmpc/core/model.h"
+#include "dexmpc/core/platform.h"
 #include "dexmpc/robot/encoder_model.h"
 #include "dexmpc/robot/phantom_kinematics.h"
 
@@ -17,7 +18,7 @@ const std::string kPlanning = std::string(DEXMPC_SOURCE_DIR) + "/models/phantom/
 
 TEST(Exploration, SweepsEveryJointWithinItsRangeAboveTheFloorWithTheTipsApart) {
   ModelPtr m = LoadModel(kPlanning);
-  const std::vector<ArmChain> chains = ReadArmChains(m.get(), kPlanning);
+  const std::vector<ArmChain> chains = ReadArmChains(m.get(), Platform(m.get(), kPlanning));
   const int arms = static_cast<int>(chains.size());
   std::vector<ExplorationTrajectory> trajectories;
   const JointArray start = {0.1, 0.6, 2.2};
@@ -60,7 +61,7 @@ TEST(Exploration, SweepsEveryJointWithinItsRangeAboveTheFloorWithTheTipsApart) {
 // is fitted there): in each window the target stands, and the poses differ.
 TEST(Exploration, HoldsStillPosesAfterTheSweep) {
   ModelPtr m = LoadModel(kPlanning);
-  const ExplorationTrajectory trajectory(ReadArmChains(m.get(), kPlanning)[0], {0.1, 0.6, 2.2});
+  const ExplorationTrajectory trajectory(ReadArmChains(m.get(), Platform(m.get(), kPlanning))[0], {0.1, 0.6, 2.2});
   const ExplorationSettings s;
   const std::vector<std::array<double, 2>> windows = trajectory.StillWindows();
   ASSERT_EQ(static_cast<int>(windows.size()), s.still_poses);
@@ -91,7 +92,8 @@ TEST(Exploration, RefusesPartsLongerThanTheRun) {
   ModelPtr m = LoadModel(kPlanning);
   ExplorationSettings s;
   s.duration = 4;
-  EXPECT_THROW(ExplorationTrajectory(ReadArmChains(m.get(), kPlanning)[0], {0, 0.4, 2.0}, s), std::invalid_argument);
+  const ArmChain chain = ReadArmChains(m.get(), Platform(m.get(), kPlanning))[0];
+  EXPECT_THROW(ExplorationTrajectory(chain, {0, 0.4, 2.0}, s), std::invalid_argument);
 }
 
 }  // namespace

@@ -147,28 +147,30 @@ TEST_F(CalibrationFile, AFileWithoutTheArmsGravityReadsAsNone) {
 
 TEST_F(CalibrationFile, ACalibrationOfAnotherModelIsRefused) {
   ModelPtr m = LoadModel(kPlanning);
-  std::string e = InputErrorOf([&] { ApplyToModel(Sample(3), m.get(), "three.toml"); });
+  const Platform platform(m.get(), kPlanning);
+  std::string e = InputErrorOf([&] { ApplyToModel(Sample(3), m.get(), platform, "three.toml"); });
   EXPECT_NE(e.find("three.toml: arm: has 3 arms; the model has 4"), std::string::npos) << e;
   KinematicCalibration renamed = Sample(4);
   renamed.arms[2].name = "finger2";
-  e = InputErrorOf([&] { EncoderCalibrations(renamed, FindArms(m.get(), kPlanning), "renamed.toml"); });
+  e = InputErrorOf([&] { EncoderCalibrations(renamed, platform.arms(), "renamed.toml"); });
   EXPECT_NE(e.find("renamed.toml: arm: has no arm named arm2"), std::string::npos) << e;
 }
 
 TEST_F(CalibrationFile, ApplyingItMovesThePlanningModelsFingertipsAndDecoding) {
   ModelPtr m = LoadModel(kPlanning);
+  const Platform platform(m.get(), kPlanning);
   const KinematicCalibration c = Sample(4);
-  ApplyToModel(c, m.get(), "c.toml");
+  ApplyToModel(c, m.get(), platform, "c.toml");
   const int geom = mj_name2id(m.get(), mjOBJ_GEOM, "arm1_tip");
   const int marker = mj_name2id(m.get(), mjOBJ_SITE, "arm1_tip_marker");
   EXPECT_LT((Eigen::Map<const Eigen::Vector3d>(m->geom_pos + 3 * geom) - c.arms[1].fingertip).norm(), 1e-15);
   EXPECT_LT((Eigen::Map<const Eigen::Vector3d>(m->site_pos + 3 * marker) - c.arms[1].tip_marker).norm(), 1e-15);
-  const std::vector<ArmCalibration> decoding = EncoderCalibrations(c, FindArms(m.get(), kPlanning), "c.toml");
+  const std::vector<ArmCalibration> decoding = EncoderCalibrations(c, platform.arms(), "c.toml");
   ASSERT_EQ(decoding.size(), 4u);
   EXPECT_NEAR(decoding[3][2].cable_ratio, testing::PlatformCalibration(3)[2].cable_ratio * c.arms[3].ratio_scale[2], 1e-12);
   // and the links' centres of mass by the moments (the planning model's links weigh 1 kg)
   ModelPtr nominal = LoadModel(kPlanning);
-  const ModelArm arm = FindArms(m.get(), kPlanning)[2];
+  const ModelArm& arm = platform.arm(2);
   const int thigh = m->dof_bodyid[arm.dof_adr[1]], shin = m->dof_bodyid[arm.dof_adr[2]];
   EXPECT_NEAR(m->body_ipos[3 * thigh] - nominal->body_ipos[3 * thigh], c.arms[2].gravity_moment[0] / m->body_mass[thigh], 1e-15);
   EXPECT_NEAR(m->body_ipos[3 * shin + 2] - nominal->body_ipos[3 * shin + 2], c.arms[2].gravity_moment[3] / m->body_mass[shin], 1e-15);

@@ -44,8 +44,9 @@ LatencyLog Record(const mjModel* m, double latency, double seconds, bool with_es
   s.tip_arm = 0;
   s.seed = static_cast<uint32_t>(1000 * latency) + 5;
   SyntheticMocap mocap(m, s);
-  StateEstimator estimator(m);
-  LatencyLogRecorder recorder(m, 0, time_kind);
+  const Platform platform(m, kTask);
+  StateEstimator estimator(m, platform);
+  LatencyLogRecorder recorder(m, platform, 0, time_kind);
   recorder.Reserve(seconds);
   MocapFrame frame;
   for (int k = 0; k <= static_cast<int>(std::lround(seconds * 1000)); ++k) {
@@ -110,7 +111,8 @@ TEST(LatencyCalibration, CaptureTimesShowNoDelay) {
 
 TEST(LatencyCalibration, PredictorMatchesTheKinematics) {
   const ModelPtr m = LoadModel(kTask);
-  TipMarkerPredictor predictor(m.get(), 2);
+  const Platform platform(m.get(), kTask);
+  TipMarkerPredictor predictor(m.get(), platform, 2);
   SyntheticMocap mocap(m.get(), SyntheticMocapSettings{});
   Truth truth = Nominal(m.get());
   truth.arms[2] = {0.3, 0.6, 1.9};
@@ -119,8 +121,8 @@ TEST(LatencyCalibration, PredictorMatchesTheKinematics) {
   mocap.Pose(truth);
   const Eigen::Vector3d expected = mocap.SitePos("arm2_tip_marker");
   EXPECT_LT((predictor.Predict(truth.arms[2], truth.base_pos[2], truth.base_quat[2]) - expected).norm(), 1e-12);
-  EXPECT_THROW(TipMarkerPredictor(m.get(), 7), InputError);
-  EXPECT_THROW(TipMarkerPredictor(m.get(), 0, "no_site"), InputError);
+  EXPECT_THROW(TipMarkerPredictor(m.get(), platform, 7), InputError);
+  EXPECT_THROW(TipMarkerPredictor(m.get(), platform, 0, "no_site"), InputError);
 }
 
 TEST(LatencyCalibration, LogRoundTrip) {
@@ -170,12 +172,13 @@ TEST(LatencyCalibration, BadLogsNameTheLine) {
 
 TEST(LatencyCalibration, FailsClearlyWithoutASignal) {
   const ModelPtr m = LoadModel(kTask);
+  const Platform platform(m.get(), kTask);
   LatencyLog empty;
   EXPECT_FALSE(CalibrateLatency(empty).estimate.ok());
   // a still arm: nothing to correlate
-  LatencyLogRecorder recorder(m.get(), 0);
+  LatencyLogRecorder recorder(m.get(), platform, 0);
   const Truth still = Nominal(m.get());
-  TipMarkerPredictor predictor(m.get(), 0);
+  TipMarkerPredictor predictor(m.get(), platform, 0);
   const Eigen::Vector3d tip = predictor.Predict(still.arms[0]);
   for (int k = 0; k < 3000; ++k) {
     recorder.AddEncoders(Encoders(still, 0, 0.001 * k));

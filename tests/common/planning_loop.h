@@ -4,7 +4,6 @@
 
 #include <vector>
 
-#include "default_collider.h"
 #include "dexmpc/experiments/closed_loop.h"
 #include "dexmpc/experiments/torque_plant.h"
 #include "dexmpc/planners/ilqg/ilqg_planner.h"

@@ -10,7 +10,6 @@
 
 #include <gtest/gtest.h>
 
-#include "default_collider.h"
 #include "dexmpc/experiments/robot_plant.h"
 #include "dexmpc/experiments/scenario.h"
 #include "dexmpc/planners/ilqg/ilqg_planner.h"

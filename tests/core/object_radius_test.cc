@@ -1,7 +1,8 @@
 // The object's radius: found on the lift's model, changed from the radii it was found with (so
-// changes do not add up), and a clear error, or nothing, for a model without the object.
+// changes do not add up), and a clear error, or nothing, for a body without a cylinder.
 #include "dexmpc/core/object_radius.h"
 
+#include <optional>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -17,7 +18,7 @@ const std::string kModels = std::string(DEXMPC_SOURCE_DIR) + "/models/";
 TEST(ObjectRadius, ChangesAreFromTheRadiiFoundAndLeaveOtherGeoms) {
   const ModelPtr model = LoadModel(kModels + "phantom/planning.xml");
   mjModel* m = model.get();
-  const ObjectRadius radius(m, "planning.xml");
+  const ObjectRadius radius(m, mj_name2id(m, mjOBJ_BODY, "object"), "planning.xml");
   EXPECT_EQ(radius.main_cylinder(), mj_name2id(m, mjOBJ_GEOM, "object_body"));
   EXPECT_EQ(radius.radius(), 0.035);
   EXPECT_EQ(radius.smallest_radius(), 0.035);  // body and side; the lip is 0.043
@@ -32,15 +33,23 @@ TEST(ObjectRadius, ChangesAreFromTheRadiiFoundAndLeaveOtherGeoms) {
   EXPECT_EQ(m->geom_size[3 * lip], 0.043);
 }
 
-TEST(ObjectRadius, AModelWithoutTheObjectHasNone) {
+TEST(ObjectRadius, ABodyWithoutACylinderHasNone) {
   const ModelPtr cartpole = LoadModel(kModels + "cartpole/task.xml");
-  EXPECT_FALSE(ObjectRadius::Find(cartpole.get()).has_value());
-  EXPECT_TRUE(ObjectRadius::Find(LoadModel(kModels + "phantom/planning.xml").get()).has_value());
+  const int pole = mj_name2id(cartpole.get(), mjOBJ_BODY, "pole");  // a capsule, no cylinder
+  ASSERT_GE(pole, 0);
+  EXPECT_FALSE(ObjectRadius::Find(cartpole.get(), pole).has_value());
+  EXPECT_FALSE(ObjectRadius::Find(cartpole.get(), -1).has_value());  // no body at all
+  const ModelPtr planning = LoadModel(kModels + "phantom/planning.xml");
+  const int object = mj_name2id(planning.get(), mjOBJ_BODY, "object");
+  const std::optional<ObjectRadius> found = ObjectRadius::Find(planning.get(), object);
+  ASSERT_TRUE(found.has_value());
+  EXPECT_EQ(found->main_cylinder(), mj_name2id(planning.get(), mjOBJ_GEOM, "object_body"));
   try {
-    ObjectRadius radius(cartpole.get(), "cartpole.xml");
+    ObjectRadius radius(cartpole.get(), pole, "cartpole.xml");
     FAIL() << "no throw";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("cartpole.xml"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("cartpole.xml: <body name=\"pole\">: has no cylinder"), std::string::npos)
+        << e.what();
   }
 }
 

@@ -1,9 +1,12 @@
 // The analytic sphere-cylinder collision: exact distances, MuJoCo's conventions, agreement with
-// the engine's MPR where MPR is exact, and how it is installed, for every model or for one.
+// the engine's MPR where MPR is exact, and how each model gets its collider: registered by the
+// loaders, kept by copies, dropped when the model is freed.
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <random>
+#include <stdexcept>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -40,40 +43,61 @@ constexpr double kHalfHeight = 0.005;
 class SphereCylinderCollisionTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    const auto path = testing::TestTempPath("sphere_cylinder", ".xml");
-    std::ofstream(path) << kModel;
-    m_ = LoadModel(path.string());
+    path_ = testing::TestTempPath("sphere_cylinder", ".xml").string();
+    std::ofstream(path_) << kModel;
+    m_ = LoadModel(path_);
     d_ = MakeData(m_.get());
     disc_ = mj_name2id(m_.get(), mjOBJ_GEOM, "disc");
     mj_forward(m_.get(), d_.get());
   }
-  void TearDown() override { UseSphereCylinderCollider(SphereCylinderCollider::kMuJoCo); }
 
-  // Puts the ball's centre at `local` in the disc's frame and collides with `collider`.
+  // Sets the test model's collider, puts the ball's centre at `local` in the disc's frame and
+  // collides.
   int Collide(const double local[3], SphereCylinderCollider collider) {
-    UseSphereCylinderCollider(collider);
-    const mjtNum* pos = d_->geom_xpos + 3 * disc_;
+    SetSphereCylinderCollider(m_.get(), collider);
+    return Collide(m_.get(), d_.get(), local);
+  }
+  // The same on model m (of the test model's layout) as m's collider is.
+  int Collide(const mjModel* m, mjData* d, const double local[3]) const {
+    mj_forward(m, d);  // the disc's pose
+    const mjtNum* pos = d->geom_xpos + 3 * disc_;
     mjtNum world[3];
-    mju_mulMatVec(world, d_->geom_xmat + 9 * disc_, local, 3, 3);
-    for (int i = 0; i < 3; ++i) d_->qpos[i] = pos[i] + world[i];
-    mj_forward(m_.get(), d_.get());
-    return d_->ncon;
+    mju_mulMatVec(world, d->geom_xmat + 9 * disc_, local, 3, 3);
+    for (int i = 0; i < 3; ++i) d->qpos[i] = pos[i] + world[i];
+    mj_forward(m, d);
+    return d->ncon;
+  }
+  // The test model loaded by MuJoCo alone, as a program of its own would: never registered.
+  mjModel* LoadUnregistered() const {
+    char error[1000] = "";
+    mjModel* m = mj_loadXML(path_.c_str(), nullptr, error, sizeof(error));
+    EXPECT_NE(m, nullptr) << error;
+    return m;
   }
 
   // The contact's normal in the disc's frame.
   void LocalNormal(double out[3]) const { mju_mulMatTVec(out, d_->geom_xmat + 9 * disc_, d_->contact[0].frame, 3, 3); }
 
+  std::string path_;
   ModelPtr m_;
   DataPtr d_;
   int disc_ = -1;
 };
 
-TEST_F(SphereCylinderCollisionTest, MuJoCosOwnIsTheDefaultAndTheChoiceSwitches) {
-  EXPECT_EQ(CurrentSphereCylinderCollider(), SphereCylinderCollider::kMuJoCo);
-  EXPECT_EQ(UseSphereCylinderCollider(SphereCylinderCollider::kAnalytic), SphereCylinderCollider::kMuJoCo);
-  EXPECT_EQ(CurrentSphereCylinderCollider(), SphereCylinderCollider::kAnalytic);
-  EXPECT_EQ(UseSphereCylinderCollider(SphereCylinderCollider::kMuJoCo), SphereCylinderCollider::kAnalytic);
-  EXPECT_EQ(CurrentSphereCylinderCollider(), SphereCylinderCollider::kMuJoCo);
+// The off-centre-line point where MPR's depth is biased: the two colliders' depths differ.
+constexpr double kNearRim[3] = {0.046, 0.003, 0.0105};
+
+TEST_F(SphereCylinderCollisionTest, LoadModelRegistersTheClosedFormUnlessToldOtherwise) {
+  EXPECT_EQ(SphereCylinderColliderOf(m_.get()), SphereCylinderCollider::kAnalytic);
+  const ModelPtr engine = LoadModel(path_, SphereCylinderCollider::kMuJoCo);
+  EXPECT_EQ(SphereCylinderColliderOf(engine.get()), SphereCylinderCollider::kMuJoCo);
+  SetSphereCylinderCollider(m_.get(), SphereCylinderCollider::kMuJoCo);
+  EXPECT_EQ(SphereCylinderColliderOf(m_.get()), SphereCylinderCollider::kMuJoCo);
+  SetSphereCylinderCollider(m_.get(), SphereCylinderCollider::kAnalytic);
+  SetSphereCylinderCollider(m_.get(), SphereCylinderCollider::kAnalytic);  // registered once
+  EXPECT_EQ(SphereCylinderColliderOf(m_.get()), SphereCylinderCollider::kAnalytic);
+  SetSphereCylinderCollider(m_.get(), SphereCylinderCollider::kMuJoCo);  // one unregistration undoes both
+  EXPECT_EQ(SphereCylinderColliderOf(m_.get()), SphereCylinderCollider::kMuJoCo);
 }
 
 // One point in each region, the signed distance and the normal (from ball to disc, local) known.
@@ -146,32 +170,73 @@ TEST_F(SphereCylinderCollisionTest, AgreesWithMprWhereTheCentreLineIsTheNormal) 
   }
 }
 
-// A model registered with AnalyticSphereCylinderFor collides in closed form while the table holds
-// MuJoCo's entry; another model in the process (a copy of it: the planner's beside the world's)
-// keeps MPR, and unregistering gives the model MPR back.
+// The dispatcher sends a registered model to the closed form and every other model in the process
+// to MuJoCo's MPR: the same model unregistered, one loaded with MuJoCo's collider, one that MuJoCo
+// loaded alone.
 TEST_F(SphereCylinderCollisionTest, ARegisteredModelTakesTheClosedFormAndOthersKeepMpr) {
-  const double near_rim[3] = {0.046, 0.003, 0.0105};  // off the centre line: MPR's depth is biased
-  ASSERT_EQ(Collide(near_rim, SphereCylinderCollider::kAnalytic), 1);
+  ASSERT_EQ(Collide(kNearRim, SphereCylinderCollider::kAnalytic), 1);
   const double exact = d_->contact[0].dist;
-  ASSERT_EQ(Collide(near_rim, SphereCylinderCollider::kMuJoCo), 1);
+  ASSERT_EQ(Collide(kNearRim, SphereCylinderCollider::kMuJoCo), 1);
   const double mpr = d_->contact[0].dist;
   ASSERT_GT(std::abs(exact - mpr), 1e-5);
 
-  const ModelPtr other = CopyModel(m_.get());
-  const DataPtr other_data = MakeData(other.get());
-  mju_copy(other_data->qpos, d_->qpos, m_->nq);
-  AnalyticSphereCylinderFor(m_.get(), true);
-  AnalyticSphereCylinderFor(m_.get(), true);  // registered once
-  ASSERT_EQ(Collide(near_rim, SphereCylinderCollider::kMuJoCo), 1);
+  SetSphereCylinderCollider(m_.get(), SphereCylinderCollider::kAnalytic);
+  const ModelPtr engine = LoadModel(path_, SphereCylinderCollider::kMuJoCo);
+  const ModelPtr alone(LoadUnregistered());
+  for (const mjModel* m : {engine.get(), alone.get()}) {
+    const DataPtr d = MakeData(m);
+    ASSERT_EQ(Collide(m, d.get(), kNearRim), 1);
+    EXPECT_EQ(d->contact[0].dist, mpr);
+  }
+  ASSERT_EQ(Collide(m_.get(), d_.get(), kNearRim), 1);
   EXPECT_EQ(d_->contact[0].dist, exact);
-  mj_forward(other.get(), other_data.get());
-  ASSERT_EQ(other_data->ncon, 1);
-  EXPECT_EQ(other_data->contact[0].dist, mpr);
-  EXPECT_EQ(CurrentSphereCylinderCollider(), SphereCylinderCollider::kMuJoCo);
+}
 
-  AnalyticSphereCylinderFor(m_.get(), false);
-  ASSERT_EQ(Collide(near_rim, SphereCylinderCollider::kMuJoCo), 1);
-  EXPECT_EQ(d_->contact[0].dist, mpr);
+// A copy collides as its source does (the planner's copies of the task's model).
+TEST_F(SphereCylinderCollisionTest, ACopyKeepsItsSourcesCollider) {
+  ASSERT_EQ(Collide(kNearRim, SphereCylinderCollider::kAnalytic), 1);
+  const double exact = d_->contact[0].dist;
+  const ModelPtr analytic_copy = CopyModel(m_.get());
+  const ModelPtr engine = LoadModel(path_, SphereCylinderCollider::kMuJoCo);
+  const ModelPtr engine_copy = CopyModel(engine.get());
+  EXPECT_EQ(SphereCylinderColliderOf(analytic_copy.get()), SphereCylinderCollider::kAnalytic);
+  EXPECT_EQ(SphereCylinderColliderOf(engine_copy.get()), SphereCylinderCollider::kMuJoCo);
+  const DataPtr d = MakeData(analytic_copy.get());
+  ASSERT_EQ(Collide(analytic_copy.get(), d.get(), kNearRim), 1);
+  EXPECT_EQ(d->contact[0].dist, exact);
+  // the copy is registered in its own right: unregistering the source leaves it
+  SetSphereCylinderCollider(m_.get(), SphereCylinderCollider::kMuJoCo);
+  EXPECT_EQ(SphereCylinderColliderOf(analytic_copy.get()), SphereCylinderCollider::kAnalytic);
+}
+
+// A model freed through ModelPtr leaves the registry: a model MuJoCo makes later, at the address
+// the freed one had or not, collides with MPR, and the freed models' slots are taken again.
+TEST_F(SphereCylinderCollisionTest, AFreedModelIsUnregistered) {
+  ASSERT_EQ(Collide(kNearRim, SphereCylinderCollider::kMuJoCo), 1);
+  const double mpr = d_->contact[0].dist;
+  ModelPtr freed = CopyModel(m_.get());
+  SetSphereCylinderCollider(freed.get(), SphereCylinderCollider::kAnalytic);
+  const mjModel* address = freed.get();
+  freed.reset();
+  EXPECT_EQ(SphereCylinderColliderOf(address), SphereCylinderCollider::kMuJoCo);
+  const ModelPtr later(LoadUnregistered());  // often at the freed model's address
+  EXPECT_EQ(SphereCylinderColliderOf(later.get()), SphereCylinderCollider::kMuJoCo);
+  const DataPtr d = MakeData(later.get());
+  ASSERT_EQ(Collide(later.get(), d.get(), kNearRim), 1);
+  EXPECT_EQ(d->contact[0].dist, mpr);
+
+  // registering past the table's size throws and registers nothing; freeing models gives their
+  // slots back (a process that makes models run after run never runs out)
+  SetSphereCylinderCollider(m_.get(), SphereCylinderCollider::kAnalytic);  // m_ takes one slot
+  for (int round = 0; round < 2; ++round) {
+    std::vector<ModelPtr> copies;
+    try {
+      for (int i = 0; i <= kMaxAnalyticModels; ++i) copies.push_back(CopyModel(m_.get()));
+      ADD_FAILURE() << "registered more than kMaxAnalyticModels models";
+    } catch (const std::length_error&) {
+    }
+    EXPECT_EQ(copies.size(), static_cast<size_t>(kMaxAnalyticModels - 1)) << "round " << round;
+  }
 }
 
 }  // namespace

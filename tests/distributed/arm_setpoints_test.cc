@@ -30,7 +30,7 @@ TEST(ArmSetpoints, GiveThePolicysTargetsAtAnyTime) {
   std::vector<double> qpos(m->nq), qvel(m->nv), ctrl(m->nu), contact(m->nv);
   std::mt19937 rng(5);
   std::uniform_real_distribution<double> when(policy.start_time() - 0.01, policy.end_time() + 0.01);
-  for (const ModelArm& arm : FindArms(m, kLift)) {
+  for (const ModelArm& arm : task.platform.arms()) {
     net::PolicySetpoints setpoints;
     ASSERT_TRUE(MakeArmSetpoints(m, policy, arm, feedforward, &setpoints));
     EXPECT_EQ(setpoints.arm, arm.index);
@@ -51,7 +51,7 @@ TEST(ArmSetpoints, GiveThePolicysTargetsAtAnyTime) {
   }
   Policy empty;
   net::PolicySetpoints untouched;
-  EXPECT_FALSE(MakeArmSetpoints(m, empty, FindArms(m, kLift)[0], feedforward, &untouched));
+  EXPECT_FALSE(MakeArmSetpoints(m, empty, task.platform.arm(0), feedforward, &untouched));
 }
 
 }  // namespace

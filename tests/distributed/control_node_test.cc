@@ -64,7 +64,7 @@ TEST(ControlNode, SendsNewPlansResendsTheNewestAndStopsWhenStale) {
   Fixture f;
   ControlNodeSettings s;
   s.driver_peers = {kDriverA, kDriverA, kDriverB, kDriverB};
-  ControlNode node(f.task.model.get(), s);
+  ControlNode node(f.task.model.get(), f.task.platform, s);
   node.set_time_origin(10.0);  // the planner counts from 10 s of the platform's clock
   EXPECT_FALSE(node.fresh(10.0));
   f.SendState(&node, 10.0);
@@ -102,7 +102,7 @@ TEST(ControlNode, SendsNewPlansResendsTheNewestAndStopsWhenStale) {
 
 TEST(ControlNode, AStateOfAnotherModelIsCountedAndIgnored) {
   Fixture f;
-  ControlNode node(f.task.model.get());
+  ControlNode node(f.task.model.get(), f.task.platform);
   net::EstimatedState s;
   s.flags = 1;
   s.nq = 3;
@@ -112,7 +112,7 @@ TEST(ControlNode, AStateOfAnotherModelIsCountedAndIgnored) {
   EXPECT_FALSE(node.has_state());
   ControlNodeSettings two_peers;
   two_peers.driver_peers = {1, 2};  // four arms
-  EXPECT_THROW(ControlNode(f.task.model.get(), two_peers), std::invalid_argument);
+  EXPECT_THROW(ControlNode(f.task.model.get(), f.task.platform, two_peers), std::invalid_argument);
 }
 
 }  // namespace

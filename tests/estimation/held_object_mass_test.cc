@@ -11,6 +11,7 @@
 #include "dexmpc/core/error.h"
 #include "dexmpc/core/model.h"
 #include "dexmpc/task/task.h"
+#include "../common/input_error.h"
 
 namespace dexmpc {
 namespace {
@@ -73,7 +74,7 @@ class HeldObjectMassTest : public ::testing::Test {
 
 TEST_F(HeldObjectMassTest, FindsTheCarriedMassAfterTheHoldingTime) {
   HeldObjectMassSettings settings;
-  HeldObjectMass mass(m_, FindArms(m_, "planning"), settings);
+  HeldObjectMass mass(m_, task_.platform, settings);
   EXPECT_TRUE(std::isnan(mass.mass()));
   // a world object of 0.35 kg against the model's 0.2; the torques carry a 1 kHz ripple
   const std::vector<JointArray> torques = Torques(0.35);
@@ -104,16 +105,18 @@ TEST_F(HeldObjectMassTest, FindsTheCarriedMassAfterTheHoldingTime) {
 }
 
 TEST_F(HeldObjectMassTest, ClampsAndRejectsBadSettings) {
-  HeldObjectMass mass(m_, FindArms(m_, "planning"), {});
+  HeldObjectMass mass(m_, task_.platform, {});
   // pulling down instead of carrying: clamped at min_mass
   for (int k = 0; k <= 1000; ++k) mass.Update(0.001 * k, d_->qpos, Torques(-1.0), true);
   EXPECT_EQ(mass.mass(), HeldObjectMassSettings{}.min_mass);
   HeldObjectMassSettings bad;
   bad.cutoff_hz = 0;
-  EXPECT_THROW(HeldObjectMass(m_, FindArms(m_, "planning"), bad), InputError);
-  std::vector<ModelArm> without_tip = FindArms(m_, "planning");
-  without_tip[2].tip_geom = -1;
-  EXPECT_THROW(HeldObjectMass(m_, without_tip, {}), InputError);
+  EXPECT_THROW(HeldObjectMass(m_, task_.platform, bad), InputError);
+  // a model whose arm 2 ends in a box, not a fingertip sphere
+  const ModelPtr boxed = CopyModel(m_);
+  boxed->geom_type[task_.platform.arm(2).tip_geom] = mjGEOM_BOX;
+  const std::string e = testing::InputErrorOf([&] { HeldObjectMass mass(boxed.get(), Platform(boxed.get(), kLift), {}); });
+  EXPECT_NE(e.find("<geom name=\"arm2_tip\">: must be a sphere"), std::string::npos) << e;
 }
 
 }  // namespace

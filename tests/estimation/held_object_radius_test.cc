@@ -15,6 +15,7 @@
 #include "dexmpc/core/error.h"
 #include "dexmpc/core/model.h"
 #include "dexmpc/task/task.h"
+#include "../common/input_error.h"
 
 namespace dexmpc {
 namespace {
@@ -32,7 +33,7 @@ class HeldObjectRadiusTest : public ::testing::Test {
     task_ = LoadTask(kLift);
     m_ = task_.model.get();
     d_ = MakeData(m_);
-    arms_ = FindArms(m_, "planning");
+    arms_ = task_.platform.arms();
   }
 
   std::vector<double> Holding(double radius, double tilt = 0, std::vector<double> extra = {}) {
@@ -98,7 +99,7 @@ class HeldObjectRadiusTest : public ::testing::Test {
 
 TEST_F(HeldObjectRadiusTest, FindsALargerAndASmallerObjectWithinTwoSecondsOfHolding) {
   for (const double change : {0.0025, -0.002}) {
-    HeldObjectRadius radius(m_, arms_, HeldObjectRadiusSettings{});
+    HeldObjectRadius radius(m_, task_.platform, HeldObjectRadiusSettings{});
     const std::vector<double> qpos = Holding(kModelRadius + change);
     EXPECT_TRUE(std::isnan(radius.change()));
     // no reading before the hold has settled, nothing reported before min_held of readings
@@ -116,7 +117,7 @@ TEST_F(HeldObjectRadiusTest, FindsALargerAndASmallerObjectWithinTwoSecondsOfHold
 }
 
 TEST_F(HeldObjectRadiusTest, ReadsNothingWhileTheObjectMoves) {
-  HeldObjectRadius radius(m_, arms_, HeldObjectRadiusSettings{});
+  HeldObjectRadius radius(m_, task_.platform, HeldObjectRadiusSettings{});
   const std::vector<double> qpos = Holding(kModelRadius + 0.002);
   double t = Hold(&radius, qpos, 0, 2.0, true, 0.1);  // lifted at 10 cm/s
   EXPECT_TRUE(std::isnan(radius.radius()));
@@ -125,21 +126,21 @@ TEST_F(HeldObjectRadiusTest, ReadsNothingWhileTheObjectMoves) {
 }
 
 TEST_F(HeldObjectRadiusTest, MeasuresInTheObjectsFrame) {
-  HeldObjectRadius radius(m_, arms_, HeldObjectRadiusSettings{});
+  HeldObjectRadius radius(m_, task_.platform, HeldObjectRadiusSettings{});
   // tilted by 15 degrees: the fingertips' horizontal distance to the axis is not the radius
   Hold(&radius, Holding(kModelRadius + 0.003, 15 * M_PI / 180), 0, 2.0);
   EXPECT_NEAR(radius.change(), 0.003, 1e-6);
 }
 
 TEST_F(HeldObjectRadiusTest, AFingertipOffTheSideIsOutvoted) {
-  HeldObjectRadius radius(m_, arms_, HeldObjectRadiusSettings{});
+  HeldObjectRadius radius(m_, task_.platform, HeldObjectRadiusSettings{});
   // arm 0 on the lip's rim (9 mm out), arm 1 pressed 1 mm deeper than the others
   Hold(&radius, Holding(kModelRadius + 0.002, 0, {0.009, -0.001, 0, 0}), 0, 2.0);
   EXPECT_NEAR(radius.change(), 0.002, 1e-6);
 }
 
 TEST_F(HeldObjectRadiusTest, KeepsTheLastChangeWhenLetGoAndReadsNothingWithoutAQuorum) {
-  HeldObjectRadius radius(m_, arms_, HeldObjectRadiusSettings{});
+  HeldObjectRadius radius(m_, task_.platform, HeldObjectRadiusSettings{});
   double t = Hold(&radius, Holding(kModelRadius + 0.002), 0, 1.5);  // 1.2 s of the 2 learnt
   const double held = radius.change();
   // let go: the fingertips somewhere else, not held
@@ -161,7 +162,7 @@ TEST_F(HeldObjectRadiusTest, KeepsTheLastChangeWhenLetGoAndReadsNothingWithoutAQ
 
 TEST_F(HeldObjectRadiusTest, ReadsForTheLearningTimeThenKeepsTheChange) {
   const HeldObjectRadiusSettings s;
-  HeldObjectRadius radius(m_, arms_, s);
+  HeldObjectRadius radius(m_, task_.platform, s);
   double t = Hold(&radius, Holding(kModelRadius + 0.001), 0, s.settle + s.learn_time / 2);
   // let go and held again, now 2 mm larger: learning goes on
   t = Hold(&radius, Holding(kModelRadius + 0.001), t, 0.1, false);
@@ -176,7 +177,7 @@ TEST_F(HeldObjectRadiusTest, ReadsForTheLearningTimeThenKeepsTheChange) {
 }
 
 TEST_F(HeldObjectRadiusTest, ReportsTheModelsRadiusWithinTheResolution) {
-  HeldObjectRadius radius(m_, arms_, HeldObjectRadiusSettings{});
+  HeldObjectRadius radius(m_, task_.platform, HeldObjectRadiusSettings{});
   Hold(&radius, Holding(kModelRadius + 0.0003), 0, 2.0);
   EXPECT_NEAR(radius.radius(), kModelRadius + 0.0003, 1e-6);
   EXPECT_EQ(radius.change(), 0);
@@ -185,22 +186,23 @@ TEST_F(HeldObjectRadiusTest, ReportsTheModelsRadiusWithinTheResolution) {
 TEST_F(HeldObjectRadiusTest, RefusesBadSettingsAndAModelWithoutTheObject) {
   HeldObjectRadiusSettings bad;
   bad.max_change = 0;
-  EXPECT_THROW(HeldObjectRadius(m_, arms_, bad), InputError);
+  EXPECT_THROW(HeldObjectRadius(m_, task_.platform, bad), InputError);
   bad = {};
   bad.cutoff_hz = -1;
-  EXPECT_THROW(HeldObjectRadius(m_, arms_, bad), InputError);
-  const ModelPtr without = LoadModel(std::string(DEXMPC_SOURCE_DIR) + "/models/phantom/planning.xml");
+  EXPECT_THROW(HeldObjectRadius(m_, task_.platform, bad), InputError);
+  // a platform without the object
+  std::string e = testing::InputErrorOf([&] { HeldObjectRadius radius(m_, Platform(), HeldObjectRadiusSettings{}); });
+  EXPECT_NE(e.find("<joint name=\"object\">: not found"), std::string::npos) << e;
+  // an object without a cylinder
+  const std::string planning = std::string(DEXMPC_SOURCE_DIR) + "/models/phantom/planning.xml";
+  const ModelPtr without = LoadModel(planning);
   mjModel* m = without.get();
   const int object = mj_name2id(m, mjOBJ_BODY, "object");
   for (int g = m->body_geomadr[object]; g < m->body_geomadr[object] + m->body_geomnum[object]; ++g) {
     if (m->geom_type[g] == mjGEOM_CYLINDER) m->geom_type[g] = mjGEOM_BOX;
   }
-  try {
-    HeldObjectRadius radius(m, FindArms(m, "planning"), HeldObjectRadiusSettings{});
-    FAIL() << "no throw";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("<body name=\"object\">"), std::string::npos) << e.what();
-  }
+  e = testing::InputErrorOf([&] { HeldObjectRadius radius(m, Platform(m, planning), HeldObjectRadiusSettings{}); });
+  EXPECT_NE(e.find(planning + ": <body name=\"object\">: has no cylinder"), std::string::npos) << e;
 }
 
 }  // namespace

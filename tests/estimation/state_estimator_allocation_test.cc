@@ -21,7 +21,8 @@ TEST(StateEstimatorAllocation, RunsWithoutAllocating) {
   mocap_settings.spurious_rate = 0.5;
   SyntheticMocap mocap(m.get(), mocap_settings);
   mocap.Hide(2.0, 2.05, "object_marker");
-  StateEstimator estimator(m.get());
+  const Platform platform(m.get(), kTask);
+  StateEstimator estimator(m.get(), platform);
   PlannerState estimate;
   estimate.Allocate(m.get());
   MocapFrame frame;

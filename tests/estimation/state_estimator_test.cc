@@ -4,9 +4,12 @@
 // occlusion, a moved base is re-acquired, and non-finite input never reaches the state.
 #include <cmath>
 #include <cstdio>
+#include <fstream>
+#include <iterator>
 #include <limits>
 #include <numbers>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -15,10 +18,13 @@
 #include "dexmpc/estimation/rotation.h"
 #include "dexmpc/estimation/state_estimator.h"
 #include "synthetic_platform.h"
+#include "../common/input_error.h"
+#include "../common/temp_path.h"
 
 namespace dexmpc {
 namespace {
 
+using testing::InputErrorOf;
 using testing_support::Encoders;
 using testing_support::kArms;
 using testing_support::kTask;
@@ -32,14 +38,34 @@ constexpr double kDegree = std::numbers::pi / 180;
 
 struct Model {
   ModelPtr m = LoadModel(kTask);
+  Platform platform{m.get(), kTask};
   int object_qpos = m->jnt_qposadr[mj_name2id(m.get(), mjOBJ_JOINT, "object")];
   int object_dof = m->jnt_dofadr[mj_name2id(m.get(), mjOBJ_JOINT, "object")];
   int BaseMocap(int arm) const {
     return m->body_mocapid[mj_name2id(m.get(), mjOBJ_BODY, ("arm" + std::to_string(arm) + "_base").c_str())];
   }
-  int ArmQpos(int arm, int j) const {
-    return FindArms(m.get(), "planning model").at(arm).qpos_adr[j];
+  int ArmQpos(int arm, int j) const { return platform.arm(arm).qpos_adr[j]; }
+};
+
+// The planning model's text (models/phantom/planning.xml: one file) with each edit's first string
+// replaced by its second wherever it occurs, loaded from a file of the test's own, and its platform.
+using Edits = std::vector<std::pair<std::string, std::string>>;
+struct EditedModel {
+  explicit EditedModel(const Edits& edits) {
+    std::ifstream in(std::string(DEXMPC_SOURCE_DIR) + "/models/phantom/planning.xml");
+    std::string xml((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    for (const auto& [from, to] : edits) {
+      EXPECT_NE(xml.find(from), std::string::npos) << from;
+      for (size_t at = 0; (at = xml.find(from, at)) != std::string::npos; at += to.size()) xml.replace(at, from.size(), to);
+    }
+    path = testing::TestTempPath("state_estimator", ".xml").string();
+    std::ofstream(path) << xml;
+    m = LoadModel(path);
+    platform = Platform(m.get(), path);
   }
+  std::string path;
+  ModelPtr m;
+  Platform platform;
 };
 
 Eigen::Vector3d ObjectPos(const Model& model, const PlannerState& s) {
@@ -79,7 +105,7 @@ template <typename Evaluate>
 void SimulateWith(const Model& model, const Script& script, const SyntheticMocapSettings& cameras,
                   const StateEstimatorSettings& settings, double duration, Evaluate evaluate) {
   SyntheticMocap mocap(model.m.get(), cameras);
-  StateEstimator estimator(model.m.get(), settings);
+  StateEstimator estimator(model.m.get(), model.platform, settings);
   Simulate(model, &estimator, &mocap, script, duration,
            [&](double t, const Truth& truth, const PlannerState& s) { evaluate(t, truth, s, estimator); });
 }
@@ -120,7 +146,7 @@ void Accumulate(const Model& model, const Script& script, double t, const Truth&
 
 TEST(StateEstimator, FindsTheModelsArmsObjectAndBases) {
   const Model model;
-  StateEstimator estimator(model.m.get());
+  StateEstimator estimator(model.m.get(), model.platform);
   EXPECT_EQ(estimator.num_arms(), 4);
   const MarkerLabeler& labeler = estimator.labeler();
   ASSERT_EQ(labeler.num_bodies(), 5);
@@ -147,33 +173,43 @@ TEST(StateEstimator, FindsTheModelsArmsObjectAndBases) {
 
 TEST(StateEstimator, ModelErrorsNameTheProblem) {
   const Model model;
+  // an object without markers, and one with two (a pose needs three); an object whose joint is
+  // not free, or markers on another body, the platform refuses (core/platform_test.cc)
+  const EditedModel unmarked(Edits{{"\"object_marker", "\"lid_marker"}});
+  std::string e = InputErrorOf([&] { StateEstimator estimator(unmarked.m.get(), unmarked.platform); });
+  EXPECT_NE(e.find(unmarked.path + ": <site name=\"object_marker0\">: not found: the object has no markers"),
+            std::string::npos)
+      << e;
+  const EditedModel two_markers(Edits{{"\"object_marker2\"", "\"lid_marker2\""}, {"\"object_marker3\"", "\"lid_marker3\""}});
+  e = InputErrorOf([&] { StateEstimator estimator(two_markers.m.get(), two_markers.platform); });
+  EXPECT_NE(e.find("<site name=\"object_marker0\">: object has 2 markers; a pose needs 3"), std::string::npos) << e;
+  // a model without the object (the body and its joint named "lid"), or without arms
+  const EditedModel no_object(Edits{{"name=\"object\"", "name=\"lid\""}});
+  ASSERT_EQ(no_object.platform.object(), nullptr);
+  e = InputErrorOf([&] { StateEstimator estimator(no_object.m.get(), no_object.platform); });
+  EXPECT_NE(e.find("<joint name=\"object\">: not found: the state estimator needs the object"), std::string::npos) << e;
+  e = InputErrorOf([&] { StateEstimator estimator(model.m.get(), Platform()); });
+  EXPECT_NE(e.find("<joint name=\"arm0_yaw\">: not found: the state estimator needs arms"), std::string::npos) << e;
+  const std::string cartpole_path = std::string(DEXMPC_SOURCE_DIR) + "/models/cartpole/task.xml";
+  const ModelPtr cartpole = LoadModel(cartpole_path);
+  e = InputErrorOf([&] { StateEstimator estimator(cartpole.get(), Platform(cartpole.get(), cartpole_path)); });
+  EXPECT_NE(e.find(cartpole_path + ": <joint name=\"arm0_yaw\">: not found"), std::string::npos) << e;
   StateEstimatorSettings s;
-  s.object_marker_prefix = "lid_marker";
-  try {
-    StateEstimator estimator(model.m.get(), s);
-    FAIL() << "no object markers, no error";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("lid_marker0"), std::string::npos) << e.what();
-  }
-  s = {};
-  s.object_joint = "arm0_yaw";
-  EXPECT_THROW(StateEstimator(model.m.get(), s), InputError);  // not a free joint
-  s = {};
   s.calibration.resize(2);
-  EXPECT_THROW(StateEstimator(model.m.get(), s), std::invalid_argument);  // 2 calibrations, 4 arms
+  EXPECT_THROW(StateEstimator(model.m.get(), model.platform, s), std::invalid_argument);  // 2 calibrations, 4 arms
   s = {};
   s.noise_time_constant = NAN;
-  EXPECT_THROW(StateEstimator(model.m.get(), s), std::invalid_argument);
+  EXPECT_THROW(StateEstimator(model.m.get(), model.platform, s), std::invalid_argument);
   s = {};
   s.max_marker_noise = 0;
-  EXPECT_THROW(StateEstimator(model.m.get(), s), std::invalid_argument);
+  EXPECT_THROW(StateEstimator(model.m.get(), model.platform, s), std::invalid_argument);
   s = {};
   s.base_max_tilt = NAN;
-  EXPECT_THROW(StateEstimator(model.m.get(), s), std::invalid_argument);
+  EXPECT_THROW(StateEstimator(model.m.get(), model.platform, s), std::invalid_argument);
   s = {};
   s.labeling.marker_noise = 0.005;  // above max_marker_noise: the noise assumed is still this
-  EXPECT_DOUBLE_EQ(StateEstimator(model.m.get(), s).status().marker_noise, 0.005);
-  StateEstimator estimator(model.m.get());
+  EXPECT_DOUBLE_EQ(StateEstimator(model.m.get(), model.platform, s).status().marker_noise, 0.005);
+  StateEstimator estimator(model.m.get(), model.platform);
   EXPECT_THROW(estimator.AddEncoders(4, EncoderSample{}), std::out_of_range);
   EXPECT_THROW(estimator.AddArmTorques(4, 0.0, JointArray{}), std::out_of_range);
   EXPECT_EQ(estimator.AddArmTorques(0, 0.0, JointArray{0, NAN, 0}), InputStatus::kNonFinite);
@@ -187,7 +223,7 @@ TEST(StateEstimator, TracksTheLiftAndCircle) {
   const Model model;
   const Script script = testing_support::LiftAndCircle(model.m.get());
   SyntheticMocap mocap(model.m.get(), SyntheticMocapSettings{});
-  StateEstimator estimator(model.m.get());
+  StateEstimator estimator(model.m.get(), model.platform);
   Errors errors, circle;
   Simulate(model, &estimator, &mocap, script, 6.0, [&](double t, const Truth& truth, const PlannerState& s) {
     if (t < 0.3) return;  // the filter's start
@@ -247,7 +283,7 @@ Estimate MoveTheTipsAround(const Model& model, const StateEstimatorSettings& set
   *tip_step = TipCentroid(model, moved) - TipCentroid(model, rest);
   const testing_support::Script script = [&](double t) { return t < 1.0 ? rest : moved; };
   SyntheticMocap mocap(model.m.get(), SyntheticMocapSettings{});
-  StateEstimator estimator(model.m.get(), settings);
+  StateEstimator estimator(model.m.get(), model.platform, settings);
   Estimate out;
   Simulate(model, &estimator, &mocap, script, 5.0, [&](double t, const Truth& truth, const PlannerState& s) {
     if (std::abs(t - 0.99) < 1e-9) out.before = ObjectPos(model, s) - truth.object_pos;
@@ -409,7 +445,7 @@ TEST(StateEstimator, HoldsThroughA50msOcclusion) {
   const Script script = testing_support::LiftAndCircle(model.m.get());
   SyntheticMocap mocap(model.m.get(), SyntheticMocapSettings{});
   mocap.Hide(3.0, 3.05, "object_marker");
-  StateEstimator estimator(model.m.get());
+  StateEstimator estimator(model.m.get(), model.platform);
   double worst = 0, oldest = 0;
   bool reacquired = false;
   Simulate(model, &estimator, &mocap, script, 3.5, [&](double t, const Truth& truth, const PlannerState& s) {
@@ -446,7 +482,7 @@ TEST(StateEstimator, ReacquiresAMovedBase) {
     return truth;
   };
   SyntheticMocap mocap(model.m.get(), SyntheticMocapSettings{});
-  StateEstimator estimator(model.m.get());
+  StateEstimator estimator(model.m.get(), model.platform);
   double settled_at = -1, worst_after = 0, worst_other = 0;
   Simulate(model, &estimator, &mocap, script, 3.0, [&](double t, const Truth&, const PlannerState& s) {
     const int mocap_id = model.BaseMocap(1);
@@ -484,7 +520,7 @@ TEST(StateEstimator, FindsBasesAwayFromTheirModelPoses) {
     return truth;
   };
   SyntheticMocap mocap(model.m.get(), SyntheticMocapSettings{});
-  StateEstimator estimator(model.m.get());
+  StateEstimator estimator(model.m.get(), model.platform);
   Simulate(model, &estimator, &mocap, script, 0.5, [](double, const Truth&, const PlannerState&) {});
   const Truth truth = script(0.5);
   for (int i = 0; i < kArms; ++i) {
@@ -505,7 +541,7 @@ TEST(StateEstimator, ReacquiresAnObjectThatJumped) {
     return truth;
   };
   SyntheticMocap mocap(model.m.get(), SyntheticMocapSettings{});
-  StateEstimator estimator(model.m.get());
+  StateEstimator estimator(model.m.get(), model.platform);
   double within_3mm = -1, within_1mm = -1;
   Simulate(model, &estimator, &mocap, script, 1.5, [&](double t, const Truth& truth, const PlannerState& s) {
     const double error = (ObjectPos(model, s) - truth.object_pos).norm();
@@ -537,7 +573,7 @@ TEST(StateEstimator, UsesTheCaptureClockWhenConfigured) {
   settings.mocap_timing = MocapTiming::kCaptureTime;
   settings.capture_clock_offset = 50.0;
   settings.assumed_latency = 0.0;  // not used in this mode
-  StateEstimator estimator(model.m.get(), settings);
+  StateEstimator estimator(model.m.get(), model.platform, settings);
   Errors errors;
   PlannerState estimate;
   estimate.Allocate(model.m.get());
@@ -565,7 +601,7 @@ TEST(StateEstimator, RejectsNonFiniteInput) {
   const Model model;
   const Script script = testing_support::LiftAndCircle(model.m.get());
   SyntheticMocap mocap(model.m.get(), SyntheticMocapSettings{});
-  StateEstimator estimator(model.m.get());
+  StateEstimator estimator(model.m.get(), model.platform);
   Simulate(model, &estimator, &mocap, script, 0.5, [](double, const Truth&, const PlannerState&) {});
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const double inf = std::numeric_limits<double>::infinity();
@@ -624,7 +660,7 @@ TEST(StateEstimator, LeavesOtherMocapBodiesAndJointsAlone) {
   const Model model;
   const Script script = testing_support::LiftAndCircle(model.m.get());
   SyntheticMocap mocap(model.m.get(), SyntheticMocapSettings{});
-  StateEstimator estimator(model.m.get());
+  StateEstimator estimator(model.m.get(), model.platform);
   Simulate(model, &estimator, &mocap, script, 0.3, [](double, const Truth&, const PlannerState&) {});
   PlannerState s;
   s.Allocate(model.m.get());

@@ -19,6 +19,7 @@
 #include <mujoco/mujoco.h>
 
 #include "dexmpc/core/model.h"
+#include "dexmpc/core/platform.h"
 #include "dexmpc/core/state.h"
 #include "dexmpc/core/planner_state.h"
 #include "dexmpc/robot/encoder_model.h"
@@ -58,7 +59,7 @@ inline double RampedTime(double tau, double ramp) {
 inline Truth Nominal(const mjModel* m) {
   Truth t;
   const int key = mj_name2id(m, mjOBJ_KEY, "home");
-  const std::vector<ModelArm> arms = FindArms(m, kTask);
+  const std::vector<ModelArm> arms = Platform(m, kTask).arms();  // a copy: the Platform is a temporary
   for (int i = 0; i < kArms; ++i) {
     const int body = arms.at(i).base_body;
     t.base_pos[i] = Eigen::Vector3d(m->body_pos + 3 * body);
@@ -119,7 +120,7 @@ struct SyntheticMocapSettings {
 class SyntheticMocap {
  public:
   SyntheticMocap(const mjModel* m, const SyntheticMocapSettings& s)
-      : m_(m), d_(MakeData(m)), s_(s), rng_(s.seed), arms_(FindArms(m, kTask)) {
+      : m_(m), d_(MakeData(m)), s_(s), rng_(s.seed), platform_(m, kTask) {
     for (int i = 0; i < m->nsite; ++i) {
       const std::string name = mj_id2name(m, mjOBJ_SITE, i) ? mj_id2name(m, mjOBJ_SITE, i) : "";
       const bool tip = name.find("tip_marker") != std::string::npos;
@@ -135,8 +136,9 @@ class SyntheticMocap {
   void Pose(const Truth& truth) {
     mju_copy(d_->qpos, m_->qpos0, m_->nq);
     for (int i = 0; i < kArms; ++i) {
-      for (int j = 0; j < 3; ++j) d_->qpos[arms_.at(i).qpos_adr[j]] = truth.arms[i][j];
-      const int mocap = arms_[i].base_mocap;
+      const ModelArm& arm = platform_.arm(i);
+      for (int j = 0; j < 3; ++j) d_->qpos[arm.qpos_adr[j]] = truth.arms[i][j];
+      const int mocap = arm.base_mocap;
       Eigen::Map<Eigen::Vector3d>(d_->mocap_pos + 3 * mocap) = truth.base_pos[i];
       const Eigen::Quaterniond q = truth.base_quat[i].normalized();
       d_->mocap_quat[4 * mocap] = q.w();
@@ -144,7 +146,7 @@ class SyntheticMocap {
       d_->mocap_quat[4 * mocap + 2] = q.y();
       d_->mocap_quat[4 * mocap + 3] = q.z();
     }
-    const int object = m_->jnt_qposadr[mj_name2id(m_, mjOBJ_JOINT, "object")];
+    const int object = platform_.RequireObject("the synthetic motion capture").qpos_adr;
     Eigen::Map<Eigen::Vector3d>(d_->qpos + object) = truth.object_pos;
     const Eigen::Quaterniond q = truth.object_quat.normalized();
     d_->qpos[object + 3] = q.w();
@@ -211,7 +213,7 @@ class SyntheticMocap {
   DataPtr d_;
   SyntheticMocapSettings s_;
   std::mt19937 rng_;
-  std::vector<ModelArm> arms_;
+  Platform platform_;
   std::vector<int> sites_;
   std::vector<std::string> names_;
   std::vector<int> occluded_;

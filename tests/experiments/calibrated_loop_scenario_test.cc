@@ -35,8 +35,8 @@ const KinematicCalibration& CalibrationOf(unsigned seed) {
     run_settings.phantom.seed = seed;
     run_settings.mocap.seed = seed;
     const CalibrationRun run = RecordCalibrationRun(task, task.world_path, run_settings);
-    const std::vector<ArmCalibration> nominal = NominalCalibrations(FindArms(task.model.get(), task.path));
-    calibrations[seed] = FitKinematics(task.model.get(), task.path, run.log, nominal);
+    const std::vector<ArmCalibration> nominal = NominalCalibrations(task.platform.arms());
+    calibrations[seed] = FitKinematics(task.model.get(), task.platform, run.log, nominal);
   }
   return calibrations[seed];
 }
@@ -51,8 +51,8 @@ double ErrorRms(const std::string& name, unsigned seed, Robot robot) {
   plant_settings.phantom.random_hidden_errors = robot != Robot::kWithoutErrors;
   if (robot == Robot::kCalibrated) {
     const KinematicCalibration& c = CalibrationOf(seed);
-    ApplyToModel(c, task.model.get(), "fitted");
-    plant_settings.encoder_calibration = EncoderCalibrations(c, FindArms(task.model.get(), task.path), "fitted");
+    ApplyToModel(c, task.model.get(), task.platform, "fitted");
+    plant_settings.encoder_calibration = EncoderCalibrations(c, task.platform.arms(), "fitted");
   }
   const ScenarioResult r = RunScenarioOnWorld(task, name, plant_settings);
   if (robot != Robot::kUncalibrated) {

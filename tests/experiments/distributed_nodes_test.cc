@@ -23,15 +23,15 @@ namespace {
 const std::string kLift = std::string(DEXMPC_SOURCE_DIR) + "/models/phantom_lift/task.xml";
 enum Peer { kWorld = 0, kDriverA = 1, kDriverB = 2, kHub = 3, kControl = 4, kPeers = 5 };
 
-struct Platform {
-  explicit Platform(const net::FaultSettings& faults)
+struct Nodes {
+  explicit Nodes(const net::FaultSettings& faults)
       : task(LoadTask(kLift)), world(task.world_path), phantom(&world, NoErrors()),
         mocap(world.model(), world.data(), SimulatedMocapSettings{}), bus(kPeers),
         world_node(&world, &phantom, &mocap, WorldSettings()),
         robot_a({0, 1}, bus.port(kDriverA), kWorld, 1), robot_b({2, 3}, bus.port(kDriverB), kWorld, 2),
         driver_a(&robot_a, {testing::PlatformPdSettings(0), testing::PlatformPdSettings(1)}, DriverSettings({0, 1}, 1)),
         driver_b(&robot_b, {testing::PlatformPdSettings(2), testing::PlatformPdSettings(3)}, DriverSettings({2, 3}, 2)),
-        hub(task.model.get(), HubSettings()), buffer(net::kMaxDatagramSize) {
+        hub(task.model.get(), task.platform, HubSettings()), buffer(net::kMaxDatagramSize) {
     for (int i = 0; i < 4; ++i) home.push_back(world.ArmPositions(i));
     // the network's links (not the drivers' links to their arms, through the world)
     if (faults.any()) {
@@ -135,7 +135,7 @@ struct Platform {
   uint32_t control_sequence = 0;
 };
 
-void ExpectHoldsAndEstimates(Platform* p) {
+void ExpectHoldsAndEstimates(Nodes* p) {
   for (int k = 0; k < 1000; ++k) {
     if (k % 20 == 0) p->SendHold();
     p->Step();
@@ -147,14 +147,14 @@ void ExpectHoldsAndEstimates(Platform* p) {
   EXPECT_EQ(p->state.flags & 1u, 1u);
   // the arms' newest samples: two links of up to 5 ms of jitter (drivers -> hub -> control)
   EXPECT_NEAR(p->state.time, p->world.time(), 0.012);
-  for (const ModelArm& arm : FindArms(p->task.model.get(), kLift)) {
+  for (const ModelArm& arm : p->task.platform.arms()) {
     const JointArray q = p->world.ArmPositions(arm.index);
     for (int j = 0; j < 3; ++j) EXPECT_NEAR(p->state.qpos[arm.qpos_adr[j]], q[j], 0.01) << arm.name << " " << j;
   }
 }
 
 TEST(DistributedNodes, TheArmsHoldAndTheHubEstimatesOverAPerfectNetwork) {
-  Platform p({});
+  Nodes p({});
   ExpectHoldsAndEstimates(&p);
   EXPECT_EQ(p.driver_a.counters().dropped(), 0u);
   EXPECT_GT(p.hub.status().frames, 200u);
@@ -167,14 +167,14 @@ TEST(DistributedNodes, TheyHoldWithLossJitterDuplicationAndReordering) {
   faults.jitter = 0.005;
   faults.duplication = 0.05;
   faults.reordering = 0.05;
-  Platform p(faults);
+  Nodes p(faults);
   ExpectHoldsAndEstimates(&p);
   const net::ReceiveCounters& c = p.hub.counters();
   EXPECT_GT(c.out_of_order + c.duplicate, 100u);  // dropped, counted, harmless
 }
 
 TEST(DistributedNodes, DriversDampTheArmsWithin50msOfTheLastSetpoints) {
-  Platform p({});
+  Nodes p({});
   for (int k = 0; k < 500; ++k) {
     if (k % 20 == 0) p.SendHold();
     p.Step();

@@ -13,7 +13,6 @@
 
 #include <gtest/gtest.h>
 
-#include "../common/default_collider.h"
 #include "dexmpc/calibration/kinematic_fit.h"
 #include "dexmpc/experiments/calibration_run.h"
 #include "dexmpc/experiments/robot_plant.h"
@@ -42,7 +41,7 @@ const KinematicCalibration& RobotCalibration() {
     CalibrationRunSettings run_settings;
     run_settings.phantom.random_hidden_errors = false;
     const CalibrationRun run = RecordCalibrationRun(task, task.world_path, run_settings);
-    return FitKinematics(task.model.get(), task.path, run.log, NominalCalibrations(FindArms(task.model.get(), task.path)));
+    return FitKinematics(task.model.get(), task.platform, run.log, NominalCalibrations(task.platform.arms()));
   }();
   return calibration;
 }
@@ -51,7 +50,7 @@ const KinematicCalibration& RobotCalibration() {
 // calibrated model.
 LiftRun Lift(const std::function<void(RobotPlantSettings*)>& configure) {
   Task task = LoadTask(kLift);
-  ApplyToModel(RobotCalibration(), task.model.get(), "calibration");
+  ApplyToModel(RobotCalibration(), task.model.get(), task.platform, "calibration");
   std::unique_ptr<Scenario> scenario = MakeScenario("lift-drop");
   IlqgPlanner planner(task, ReadIlqgSettings(task.model.get(), task.path), 2);
   Agent agent(&planner, AgentSettings{});

@@ -55,19 +55,20 @@ TEST(KinematicCalibration, FindsTheHiddenErrorsOfFiveSeeds) {
   // the world's arms are not counterbalanced as the planning model's are: what the still poses
   // must find (1.05e-3 and 0.35e-3 kg m along the links on this world)
   ModelPtr world = LoadModel(task.world_path);
-  const std::vector<ModelArm> world_arms = FindArms(world.get(), task.world_path);
-  const std::vector<ModelArm> planning_arms = FindArms(task.model.get(), task.path);
+  const Platform world_platform(world.get(), task.world_path);
+  const std::vector<ModelArm>& world_arms = world_platform.arms();
+  const std::vector<ModelArm>& planning_arms = task.platform.arms();
   for (unsigned seed = 1; seed <= 5; ++seed) {
     SCOPED_TRACE("seed " + std::to_string(seed));
     CalibrationRunSettings settings;
     settings.phantom.seed = seed;
     settings.mocap.seed = seed;
     const CalibrationRun run = RecordCalibrationRun(task, task.world_path, settings);
-    const KinematicCalibration c = FitKinematics(task.model.get(), task.path, run.log, Nominal());
+    const KinematicCalibration c = FitKinematics(task.model.get(), task.platform, run.log, Nominal());
     EXPECT_LE(c.iterations, 10);
     EXPECT_NEAR(c.mocap_latency, settings.mocap.latency, 0.3e-3);
     ASSERT_EQ(c.arms.size(), 4u);
-    const std::vector<ArmChain> chains = ReadArmChains(task.model.get(), kTask);
+    const std::vector<ArmChain> chains = ReadArmChains(task.model.get(), task.platform);
     for (int i = 0; i < 4; ++i) {
       const ArmKinematicCalibration& a = c.arms[i];
       const HiddenErrors& e = run.hidden_errors[i];
@@ -105,12 +106,12 @@ TEST(KinematicCalibration, TheFingertipErrorFromTheTruthIsUnderHalfAMillimetre) 
   settings.phantom.seed = 9;
   settings.mocap.seed = 9;
   const CalibrationRun run = RecordCalibrationRun(task, task.world_path, settings);
-  const KinematicCalibration c = FitKinematics(task.model.get(), task.path, run.log, Nominal());
+  const KinematicCalibration c = FitKinematics(task.model.get(), task.platform, run.log, Nominal());
   ModelPtr calibrated = LoadModel(kTask);
-  ApplyToModel(c, calibrated.get(), "fitted");
+  ApplyToModel(c, calibrated.get(), task.platform, "fitted");
   const std::vector<ArmCalibration> decoding = EncoderCalibrations(c, testing::PlatformArms(), "fitted");
-  const std::vector<ArmChain> fitted_chains = ReadArmChains(calibrated.get(), kTask);
-  const std::vector<ArmChain> nominal_chains = ReadArmChains(task.model.get(), kTask);
+  const std::vector<ArmChain> fitted_chains = ReadArmChains(calibrated.get(), task.platform);
+  const std::vector<ArmChain> nominal_chains = ReadArmChains(task.model.get(), task.platform);
   for (int i = 0; i < 4; ++i) {
     const ArmChain& fitted = fitted_chains[i];
     const ArmChain& nominal = nominal_chains[i];
@@ -144,7 +145,7 @@ TEST(KinematicCalibration, BadRunsAreRefusedOrWarnedAbout) {
   const auto error_of = [&](const CalibrationRunSettings& s) -> std::string {
     const CalibrationRun run = RecordCalibrationRun(task, task.world_path, s);
     try {
-      FitKinematics(task.model.get(), task.path, run.log, Nominal());
+      FitKinematics(task.model.get(), task.platform, run.log, Nominal());
     } catch (const InputError& e) {
       return e.what();
     }
@@ -166,7 +167,7 @@ TEST(KinematicCalibration, BadRunsAreRefusedOrWarnedAbout) {
   still.exploration.duration = 20;
   still.exploration.yaw_amplitude = 0;
   const CalibrationRun run = RecordCalibrationRun(task, task.world_path, still);
-  const KinematicCalibration c = FitKinematics(task.model.get(), task.path, run.log, Nominal());
+  const KinematicCalibration c = FitKinematics(task.model.get(), task.platform, run.log, Nominal());
   for (const ArmKinematicCalibration& a : c.arms) {
     ASSERT_FALSE(a.warnings.empty());
     EXPECT_NE(a.warnings.front().find(a.name + " yaw: moved"), std::string::npos) << a.warnings.front();

@@ -3,7 +3,6 @@
 
 #include <gtest/gtest.h>
 
-#include "../common/default_collider.h"
 #include "dexmpc/calibration/latency_calibration.h"
 #include "dexmpc/experiments/closed_loop.h"
 #include "dexmpc/experiments/robot_plant.h"

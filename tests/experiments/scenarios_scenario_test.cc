@@ -2,7 +2,6 @@
 // targets (judged in one place, the scenario's `passed`).
 #include <gtest/gtest.h>
 
-#include "../common/default_collider.h"
 #include "dexmpc/core/error.h"
 #include "dexmpc/experiments/scenario.h"
 #include "dexmpc/experiments/torque_plant.h"

@@ -6,7 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "../common/world_loop.h"
-#include "dexmpc/robot/arm_registry.h"
+#include "dexmpc/core/platform.h"
 
 namespace dexmpc {
 namespace {
@@ -15,7 +15,7 @@ const std::string kThreeArmLift = std::string(DEXMPC_SOURCE_DIR) + "/models/phan
 
 TEST(ThreeArmLift, LiftsAndHoldsTheObjectBothTimes) {
   const Task task = LoadTask(kThreeArmLift);
-  ASSERT_EQ(FindArms(task.model.get(), task.path).size(), 3u);
+  ASSERT_EQ(task.platform.num_arms(), 3);
   ASSERT_EQ(task.model->nu, 9);
   const ScenarioResult r = RunScenarioOnWorld(task, "lift-drop", ExactlyCalibratedRobot());
   EXPECT_TRUE(r.passed) << r.text();  // never dropped, held within 5 mm RMS both times

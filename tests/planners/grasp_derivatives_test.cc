@@ -24,7 +24,7 @@ class GraspDerivativesTest : public ::testing::Test {
   void SetUp() override {
     task_ = LoadTask(kSource + "/models/phantom_lift/task.xml");
     const IlqgSettings settings = ReadIlqgSettings(task_.model.get(), task_.path);
-    m_ = CopyModel(task_.model.get());
+    m_ = CopyModel(task_.model.get());  // with the task's collider: the closed form (LoadTask's default)
     m_->opt.mpr_tolerance = settings.mpr_tolerance;
     d_ = MakeData(m_.get());
     lip_ = mj_name2id(m_.get(), mjOBJ_GEOM, "object_lip");
@@ -35,10 +35,11 @@ class GraspDerivativesTest : public ::testing::Test {
       if (!LipContacts(lift[i], SphereCylinderCollider::kAnalytic).empty()) grasps_.push_back(lift[i]);
     }
   }
-  void TearDown() override { UseSphereCylinderCollider(SphereCylinderCollider::kMuJoCo); }
 
+  // The fingertip-lip contacts at s with `collider`; the model's collider is the closed form
+  // again after (the task's, which the derivatives take).
   std::vector<mjContact> LipContacts(const PlannerState& s, SphereCylinderCollider collider) {
-    UseSphereCylinderCollider(collider);
+    SetSphereCylinderCollider(m_.get(), collider);
     SetState(m_.get(), d_.get(), s.state.data());
     s.ApplyMocap(d_.get());
     mj_forward(m_.get(), d_.get());
@@ -46,6 +47,7 @@ class GraspDerivativesTest : public ::testing::Test {
     for (int k = 0; k < d_->ncon; ++k) {
       if (d_->contact[k].geom1 == lip_ || d_->contact[k].geom2 == lip_) out.push_back(d_->contact[k]);
     }
+    SetSphereCylinderCollider(m_.get(), SphereCylinderCollider::kAnalytic);
     return out;
   }
 

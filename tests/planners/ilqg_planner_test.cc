@@ -152,7 +152,7 @@ TEST(IlqgPlanner, PlansWithTheIdentifiedRadiusChange) {
   const std::string path = kModels + "phantom_lift/task.xml";
   const Task task = LoadTask(path);
   Task grown = LoadTask(path);
-  const ObjectRadius radius(grown.model.get(), path);
+  const ObjectRadius radius(grown.model.get(), grown.platform.RequireObject("the test").body, path);
   radius.Apply(grown.model.get(), 0.0025);
   const IlqgSettings settings = ReadIlqgSettings(task.model.get(), task.path);
   IlqgPlanner told(task, settings, 2), built(grown, settings, 2);
@@ -206,37 +206,38 @@ TEST(IlqgPlanner, NonFiniteStateGivesNoPlanAndNoCrash) {
 }
 
 // planner:analytic_sphere_cylinder reaches every worker's model: on two threads, from a held grasp
-// of the recorded lift, the planner plans to the bit as one with the closed form in force for
-// every model in the process, and not as one with MPR (the table's choice, left as it was).
+// of the recorded lift, a planner on a task loaded with MuJoCo's collider plans to the bit as one
+// on the task loaded with the closed form (every model of it analytic), and not as one with MPR;
+// the task's own model keeps its collider.
 TEST(IlqgPlanner, AnalyticSphereCylinderSettingPlansWithTheClosedForm) {
-  const Task task = LoadTask(kModels + "phantom_lift/task.xml");
+  const std::string path = kModels + "phantom_lift/task.xml";
+  const Task engine = LoadTask(path, SphereCylinderCollider::kMuJoCo);
+  const Task analytic_task = LoadTask(path);
+  ASSERT_EQ(SphereCylinderColliderOf(engine.model.get()), SphereCylinderCollider::kMuJoCo);
+  ASSERT_EQ(SphereCylinderColliderOf(analytic_task.model.get()), SphereCylinderCollider::kAnalytic);
   const std::vector<PlannerState> lift =
-      ReadPlannerStates(task.model.get(), std::string(DEXMPC_SOURCE_DIR) + "/bench/reference/lift_states.csv");
+      ReadPlannerStates(engine.model.get(), std::string(DEXMPC_SOURCE_DIR) + "/bench/reference/lift_states.csv");
   ASSERT_GT(lift.size(), 100u);
   const PlannerState& grasp = lift[100];  // 2 s: held
-  const IlqgSettings settings = ReadIlqgSettings(task.model.get(), task.path);
+  const IlqgSettings settings = ReadIlqgSettings(engine.model.get(), engine.path);
+  ASSERT_FALSE(settings.analytic_sphere_cylinder);
   IlqgSettings analytic = settings;
   analytic.analytic_sphere_cylinder = true;
-  const auto plan = [&](const IlqgSettings& s, SphereCylinderCollider table) {
-    UseSphereCylinderCollider(table);
-    std::vector<double> controls;
-    {
-      IlqgPlanner planner(task, s, 2);
-      planner.SetState(grasp);
-      for (int i = 0; i < 3; ++i) planner.Iterate();
-      controls = planner.nominal().controls;
-    }
-    EXPECT_EQ(CurrentSphereCylinderCollider(), table);
-    UseSphereCylinderCollider(SphereCylinderCollider::kMuJoCo);
-    return controls;
+  const auto plan = [&](const Task& task, const IlqgSettings& s, SphereCylinderCollider expected) {
+    IlqgPlanner planner(task, s, 2);
+    EXPECT_EQ(SphereCylinderColliderOf(planner.model()), expected);
+    planner.SetState(grasp);
+    for (int i = 0; i < 3; ++i) planner.Iterate();
+    return planner.nominal().controls;
   };
-  const std::vector<double> mpr = plan(settings, SphereCylinderCollider::kMuJoCo);
-  const std::vector<double> registered = plan(analytic, SphereCylinderCollider::kMuJoCo);
-  EXPECT_EQ(registered, plan(settings, SphereCylinderCollider::kAnalytic));
+  const std::vector<double> mpr = plan(engine, settings, SphereCylinderCollider::kMuJoCo);
+  const std::vector<double> registered = plan(engine, analytic, SphereCylinderCollider::kAnalytic);
+  EXPECT_EQ(SphereCylinderColliderOf(engine.model.get()), SphereCylinderCollider::kMuJoCo);
+  EXPECT_EQ(registered, plan(analytic_task, settings, SphereCylinderCollider::kAnalytic));
   EXPECT_NE(registered, mpr);
   // the planner unregistered its models when it went: a plain one plans with MPR again, also
   // where its models reuse the freed ones' addresses
-  EXPECT_EQ(plan(settings, SphereCylinderCollider::kMuJoCo), mpr);
+  EXPECT_EQ(plan(engine, settings, SphereCylinderCollider::kMuJoCo), mpr);
 }
 
 }  // namespace

@@ -99,7 +99,7 @@ TEST(ReceiversFuzz, AMillionBrokenDatagramsAtEachReceiverAreAllCounted) {
        },
        driver.counters());
 
-  HubNode hub(planning);
+  HubNode hub(planning, task.platform);
   Fuzz(4, Valid([](uint32_t k) -> net::Payload {
          if (k % 2) {
            net::MocapPoints f;
@@ -115,7 +115,7 @@ TEST(ReceiversFuzz, AMillionBrokenDatagramsAtEachReceiverAreAllCounted) {
        }),
        [&](const std::vector<uint8_t>& d) { hub.Receive(d, 0.0); }, hub.counters());
 
-  ControlNode control(planning);
+  ControlNode control(planning, task.platform);
   Fuzz(5, Valid([&](uint32_t k) { return StateOf(planning, k); }),
        [&](const std::vector<uint8_t>& d) { control.Receive(d, 0.0); }, control.counters());
 

@@ -121,7 +121,7 @@ TEST_F(OffscreenRendererTest, DrawsThePlanTrace) {
   policy.Set(0, 0.01, states.data(), controls.data(), nullptr, 0, 1);
   PlanTraceSettings trace_settings;
   trace_settings.sphere_radius = 0.008;
-  PlanTrace trace(planning.get(), trace_settings);
+  PlanTrace trace(planning.get(), Platform(planning.get(), render_test::kTask), trace_settings);
   trace.Update(policy);
 
   OffscreenSettings settings;

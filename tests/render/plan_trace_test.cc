@@ -10,6 +10,7 @@
 
 #include "dexmpc/core/error.h"
 #include "dexmpc/core/model.h"
+#include "dexmpc/core/platform.h"
 #include "dexmpc/core/state.h"
 #include "dexmpc/planners/policy.h"
 #include "dexmpc/render/plan_trace.h"
@@ -39,6 +40,7 @@ class PlanTraceTest : public ::testing::Test {
  protected:
   void SetUp() override {
     model_ = LoadModel(render_test::kTask);
+    platform_ = Platform(model_.get(), render_test::kTask);
     data_ = MakeData(model_.get());
     scene_ = {};
     mjv_defaultScene(&scene_);
@@ -76,6 +78,7 @@ class PlanTraceTest : public ::testing::Test {
   }
 
   ModelPtr model_;
+  Platform platform_;
   DataPtr data_;
   mjvScene scene_;
   mjvOption option_;
@@ -85,7 +88,7 @@ class PlanTraceTest : public ::testing::Test {
 TEST_F(PlanTraceTest, AddsASphereAndASegmentPerPointAndKnotAndTheTarget) {
   const int horizon = 30;
   const Policy policy = MakePolicy(horizon);
-  PlanTrace trace(model_.get());
+  PlanTrace trace(model_.get(), platform_);
   trace.Update(policy);
   const int knots = horizon + 1;
   const int expected = 5 * knots + 5 * (knots - 1) + 1;  // spheres, segments, target
@@ -113,7 +116,7 @@ TEST_F(PlanTraceTest, AddsASphereAndASegmentPerPointAndKnotAndTheTarget) {
 TEST_F(PlanTraceTest, ShowsThePlanningModelsKinematicsOnEachKnot) {
   const mjModel* m = model_.get();
   const Policy policy = MakePolicy(10);
-  PlanTrace trace(m);
+  PlanTrace trace(m, platform_);
   trace.Update(policy);
   const int object = mj_name2id(m, mjOBJ_SITE, "object_center");
   const int tip0 = mj_name2id(m, mjOBJ_SITE, "arm0_tip");
@@ -144,13 +147,13 @@ TEST_F(PlanTraceTest, FollowsTheSettingsAndTheTarget) {
   PlanTraceSettings spheres_only;
   spheres_only.lines = false;
   spheres_only.target_radius = 0;
-  PlanTrace a(model_.get(), spheres_only);
+  PlanTrace a(model_.get(), platform_, spheres_only);
   a.Update(policy);
   EXPECT_EQ(a.GeomCount(), 5 * 9);
 
   PlanTraceSettings lines_only;
   lines_only.spheres = false;
-  PlanTrace b(model_.get(), lines_only);
+  PlanTrace b(model_.get(), platform_, lines_only);
   const double target[3] = {0.05, -0.02, 0.2};
   b.Update(policy, target);
   EXPECT_EQ(b.GeomCount(), 5 * 8 + 1);
@@ -166,7 +169,7 @@ TEST_F(PlanTraceTest, FollowsTheSettingsAndTheTarget) {
 
 TEST_F(PlanTraceTest, StopsWhenTheSceneIsFullAndClears) {
   const Policy policy = MakePolicy(30);
-  PlanTrace trace(model_.get());
+  PlanTrace trace(model_.get(), platform_);
   trace.Update(policy);
   const int before = UpdateScene();
   scene_.maxgeom = before + 20;  // room for 20 only (the buffer itself is larger)
@@ -186,7 +189,7 @@ TEST_F(PlanTraceTest, StopsWhenTheSceneIsFullAndClears) {
 
 TEST_F(PlanTraceTest, IsAllocationFreePerFrame) {
   const Policy policy = MakePolicy(30);
-  PlanTrace trace(model_.get());
+  PlanTrace trace(model_.get(), platform_);
   trace.Update(policy);  // setup
   UpdateScene();
   const int before = scene_.ngeom;
@@ -217,11 +220,11 @@ TEST_F(PlanTraceTest, RejectsAPolicyOfAnotherModel) {
   policy.Allocate(other.get(), 4);
   const std::vector<double> states(5 * StateDim(other.get()), 0.0);
   policy.Set(0, 0.01, states.data(), nullptr, nullptr, 0, 1);
-  PlanTrace trace(model_.get());
+  PlanTrace trace(model_.get(), platform_);
   EXPECT_THROW(trace.Update(policy), std::invalid_argument);
 
   // and a planning model without the traced sites
-  EXPECT_THROW(PlanTrace{other.get()}, InputError);
+  EXPECT_THROW(PlanTrace(other.get(), Platform(other.get(), path)), InputError);
 }
 
 }  // namespace

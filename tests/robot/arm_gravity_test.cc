@@ -9,6 +9,7 @@
 
 #include "dexmpc/core/error.h"
 #include "dexmpc/core/model.h"
+#include "dexmpc/core/platform.h"
 #include "dexmpc/robot/arm_gravity.h"
 
 namespace dexmpc {
@@ -29,7 +30,8 @@ std::vector<double> GravityTorques(const mjModel* m, mjData* d) {
 void ExpectRegressorMatchesMuJoCo(const std::string& file) {
   ModelPtr model = LoadModel(kModels + file);
   ModelPtr moved = CopyModel(model.get());
-  const std::vector<ModelArm> arms = FindArms(model.get(), file);
+  const Platform platform(model.get(), file);
+  const std::vector<ModelArm>& arms = platform.arms();
   const ArmGravityMoments moments = {1.3e-3, -0.4e-3, 0.5e-3, 0.2e-3};
   for (const ModelArm& arm : arms) AddArmGravityMoments(moved.get(), arm, moments, file);
   DataPtr d = MakeData(model.get()), dm = MakeData(moved.get());
@@ -65,7 +67,7 @@ TEST(ArmGravity, RegressorIsMuJoCosGravityOnTheWorldModel) { ExpectRegressorMatc
 
 TEST(ArmGravity, AMasslessLinkCannotCarryMoments) {
   ModelPtr model = LoadModel(kModels + "planning.xml");
-  const ModelArm arm = FindArms(model.get(), "planning.xml").front();
+  const ModelArm arm = Platform(model.get(), "planning.xml").arm(0);
   model->body_mass[model->dof_bodyid[arm.dof_adr[2]]] = 0;
   try {
     AddArmGravityMoments(model.get(), arm, {0, 0, 1e-3, 0}, "cal.toml");

@@ -48,7 +48,7 @@ SimulatedPhantomSettings NoHiddenErrors() {
 // The world, the drivers and the PD loop, stepped in the order of a real robot tick.
 struct Rig {
   explicit Rig(const SimulatedPhantomSettings& settings = NoHiddenErrors())
-      : world(kWorld), robot(&world, settings), controller(PositionController::ForArms(FindArms(world.model(), kWorld))),
+      : world(kWorld), robot(&world, settings), controller(PositionController::ForArms(world.platform().arms())),
         targets(world.num_arms()) {}
 
   // the object far from every fingertip

@@ -115,10 +115,11 @@ TEST(WorldVariation, BadVariationsNameTheElement) {
   EXPECT_THROW(SimulatedWorld(kWorld, radius), InputError);
   // a model without an object or fingertip pairs
   ModelPtr cartpole = LoadModel(std::string(DEXMPC_SOURCE_DIR) + "/models/cartpole/task.xml");
+  const Platform cartpole_platform(cartpole.get(), "cartpole.xml");
   WorldVariation friction;
   friction.fingertip_friction = 1;
-  EXPECT_THROW(ApplyWorldVariation(cartpole.get(), "cartpole.xml", friction), InputError);
-  EXPECT_THROW(ApplyWorldVariation(cartpole.get(), "cartpole.xml", mass), InputError);
+  EXPECT_THROW(ApplyWorldVariation(cartpole.get(), cartpole_platform, friction), InputError);
+  EXPECT_THROW(ApplyWorldVariation(cartpole.get(), cartpole_platform, mass), InputError);
 }
 
 }  // namespace

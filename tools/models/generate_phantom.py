@@ -16,8 +16,8 @@ same fingertip positions in both.
       object (degrees)
 
 Run it after changing this file; a test checks that the committed models equal its output.
-The arms' names and elements are what dexmpc's arm registry reads (src/dexmpc/robot/
-arm_registry.h). Standard library only.
+The arms' and the object's names and elements are what dexmpc's Platform reads
+(src/dexmpc/core/platform.h). Standard library only.
 """
 
 import argparse

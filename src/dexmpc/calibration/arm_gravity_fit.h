@@ -11,7 +11,7 @@
 
 #include "dexmpc/calibration/exploration_recorder.h"
 #include "dexmpc/robot/arm_gravity.h"
-#include "dexmpc/robot/arm_registry.h"
+#include "dexmpc/core/platform.h"
 #include "dexmpc/robot/encoder_model.h"
 
 namespace dexmpc {

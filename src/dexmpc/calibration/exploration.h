@@ -24,7 +24,7 @@
 #include <vector>
 
 #include "dexmpc/robot/arm_chain.h"
-#include "dexmpc/robot/arm_joints.h"
+#include "dexmpc/core/arm_joints.h"
 
 namespace dexmpc {
 

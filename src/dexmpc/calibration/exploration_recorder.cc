@@ -7,11 +7,16 @@
 
 namespace dexmpc {
 
-ExplorationRecorder::ExplorationRecorder(const mjModel* planning, Robot* robot, MotionCapture* mocap,
-                                         std::vector<PdSettings> pd, const ExplorationSettings& settings)
-    : planning_(planning), robot_(robot), mocap_(mocap), controller_(std::move(pd)), settings_(settings),
+ExplorationRecorder::ExplorationRecorder(const mjModel* planning, const Platform& platform, Robot* robot,
+                                         MotionCapture* mocap, std::vector<PdSettings> pd,
+                                         const ExplorationSettings& settings)
+    : chains_(ReadArmChains(planning, platform)),
+      robot_(robot),
+      mocap_(mocap),
+      controller_(std::move(pd)),
+      settings_(settings),
       targets_(robot->num_arms()) {
-  if (controller_.num_arms() != robot->num_arms() || CountArms(planning) != robot->num_arms()) {
+  if (controller_.num_arms() != robot->num_arms() || platform.num_arms() != robot->num_arms()) {
     throw std::invalid_argument("ExplorationRecorder: the robot, the PD settings and the model have different arms");
   }
   log_.encoders.resize(robot->num_arms());
@@ -30,8 +35,7 @@ bool ExplorationRecorder::Tick() {
       if (!robot_->ReadEncoders(i, &sample)) return true;
       start[i] = ToModelJoints(CountsToAngles(sample.counts, controller_.arm(i).settings().calibration));
     }
-    const std::vector<ArmChain> chains = ReadArmChains(planning_, "planning model");
-    for (int i = 0; i < arms; ++i) trajectories_.emplace_back(chains[i], start[i], settings_);
+    for (int i = 0; i < arms; ++i) trajectories_.emplace_back(chains_[i], start[i], settings_);
     started_ = true;
     start_time_ = now;
     log_.start_time = now;

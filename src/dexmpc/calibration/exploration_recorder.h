@@ -31,10 +31,11 @@ struct ExplorationLog {
 
 class ExplorationRecorder {
  public:
-  // planning: the planning model (its arms' chains shape the trajectories); pd: one per arm
-  // (with the nominal calibration: the one being calibrated). All must outlive the recorder.
-  ExplorationRecorder(const mjModel* planning, Robot* robot, MotionCapture* mocap, std::vector<PdSettings> pd,
-                      const ExplorationSettings& settings = {});
+  // planning: the planning model and its platform (its arms' chains shape the trajectories); pd:
+  // one per arm (with the nominal calibration: the one being calibrated). The robot and the
+  // motion capture must outlive the recorder.
+  ExplorationRecorder(const mjModel* planning, const Platform& platform, Robot* robot, MotionCapture* mocap,
+                      std::vector<PdSettings> pd, const ExplorationSettings& settings = {});
 
   // One robot tick at robot->time(): reads and keeps the encoders, sends each arm's PD command
   // towards its target, keeps the frames that arrived; halfway through the hold at the jig pose
@@ -45,7 +46,7 @@ class ExplorationRecorder {
   const ExplorationLog& log() const { return log_; }
 
  private:
-  const mjModel* planning_;
+  std::vector<ArmChain> chains_;  // the planning model's arms
   Robot* robot_;
   MotionCapture* mocap_;
   PositionController controller_;

@@ -108,9 +108,9 @@ std::vector<ArmCalibration> EncoderCalibrations(const KinematicCalibration& cali
   return out;
 }
 
-void ApplyToModel(const KinematicCalibration& calibration, mjModel* m, const std::string& path) {
-  const std::vector<ArmChain> chains = ReadArmChains(m, path);
-  RequireSameArms(calibration, FindArms(m, path), path);
+void ApplyToModel(const KinematicCalibration& calibration, mjModel* m, const Platform& platform, const std::string& path) {
+  RequireSameArms(calibration, platform.RequireArms("a kinematic calibration"), path);
+  const std::vector<ArmChain> chains = ReadArmChains(m, platform);
   for (const ArmChain& chain : chains) {
     const ArmKinematicCalibration& arm = *calibration.arm(chain.arm.name);
     const int tip_site = chain.arm.tip_site, marker = chain.arm.tip_marker, tip_geom = chain.arm.tip_geom;

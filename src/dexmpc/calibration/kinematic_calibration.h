@@ -20,8 +20,8 @@
 #include <mujoco/mujoco.h>
 
 #include "dexmpc/robot/arm_gravity.h"
-#include "dexmpc/robot/arm_joints.h"
-#include "dexmpc/robot/arm_registry.h"
+#include "dexmpc/core/arm_joints.h"
+#include "dexmpc/core/platform.h"
 #include "dexmpc/robot/encoder_model.h"
 
 namespace dexmpc {
@@ -80,8 +80,9 @@ std::vector<ArmCalibration> EncoderCalibrations(const KinematicCalibration& cali
 // centres of mass: AddArmGravityMoments) into a model whose arms are the calibration's, e.g. a
 // task's planning model before a planner copies it. Once, to a model as loaded: the mounting and
 // the moments are taken against the model's own. Throws InputError naming
-// `path` (the calibration file) when an arm of either is missing from the other.
-void ApplyToModel(const KinematicCalibration& calibration, mjModel* m, const std::string& path);
+// `path` (the calibration file) when an arm of either is missing from the other. `platform`: m's
+// (or that of the model m is a copy of).
+void ApplyToModel(const KinematicCalibration& calibration, mjModel* m, const Platform& platform, const std::string& path);
 
 // The file (TOML). Write throws InputError when the file cannot be written; Read throws
 // InputError naming the file, the key and the problem (a syntax error with its line, a missing or

@@ -239,7 +239,7 @@ Eigen::Vector3d Fingertip(const ArmChain& chain, const Eigen::Vector3d& marker) 
 
 // The arms' gravity (arm_gravity_fit.h) on the model with c's kinematics, when the log has the
 // torques.
-void FitGravityOnCalibratedModel(const mjModel* m, const std::string& path, const ExplorationLog& log,
+void FitGravityOnCalibratedModel(const mjModel* m, const Platform& platform, const ExplorationLog& log,
                                  const std::vector<ArmCalibration>& nominal, KinematicCalibration* c) {
   const bool torques = !log.torques.empty() && std::none_of(log.torques.begin(), log.torques.end(),
                                                             [](const auto& arm) { return arm.empty(); });
@@ -251,8 +251,8 @@ void FitGravityOnCalibratedModel(const mjModel* m, const std::string& path, cons
     return;
   }
   ModelPtr calibrated = CopyModel(m);
-  ApplyToModel(*c, calibrated.get(), path);
-  const std::vector<ModelArm> arms = FindArms(calibrated.get(), path);
+  ApplyToModel(*c, calibrated.get(), platform, platform.path());
+  const std::vector<ModelArm>& arms = platform.arms();
   std::vector<ArmCalibration> encoders;
   for (size_t a = 0; a < arms.size(); ++a) encoders.push_back(EncoderCalibrationFor(nominal[a], *c->arm(arms[a].name)));
   const std::vector<ArmGravityFit> fits = FitArmGravity(calibrated.get(), arms, log, encoders);
@@ -271,7 +271,7 @@ void FitGravityOnCalibratedModel(const mjModel* m, const std::string& path, cons
 
 }  // namespace
 
-KinematicCalibration FitKinematics(const mjModel* m, const std::string& model_path, const ExplorationLog& run,
+KinematicCalibration FitKinematics(const mjModel* m, const Platform& platform, const ExplorationLog& run,
                                    const std::vector<ArmCalibration>& nominal, const KinematicFitSettings& s) {
   // the kinematics from the run up to the sweep's end: the still poses after it are the gravity's
   // (a log without them, sweep_end 0, ends with its sweep)
@@ -280,7 +280,8 @@ KinematicCalibration FitKinematics(const mjModel* m, const std::string& model_pa
   const auto after = std::find_if(log.frames.begin(), log.frames.end(),
                                   [&](const MocapFrame& f) { return f.arrival_time > log.sweep_end; });
   log.frames.erase(after, log.frames.end());
-  const std::vector<ArmChain> chains = ReadArmChains(m, model_path);
+  const std::string& model_path = platform.path();
+  const std::vector<ArmChain> chains = ReadArmChains(m, platform);
   const int n = static_cast<int>(chains.size());
   if (static_cast<int>(log.encoders.size()) != n || static_cast<int>(nominal.size()) != n) {
     throw InputError(model_path, "arm", "the log or the nominal calibrations have another number of arms than the model");
@@ -479,7 +480,7 @@ KinematicCalibration FitKinematics(const mjModel* m, const std::string& model_pa
     for (double v : variance) mean_variance += v / n;
     result.mocap_latency_std = std::sqrt(std::max(0.0, c) * mean_variance);
   }
-  FitGravityOnCalibratedModel(m, model_path, run, nominal, &result);
+  FitGravityOnCalibratedModel(m, platform, run, nominal, &result);
   return result;
 }
 

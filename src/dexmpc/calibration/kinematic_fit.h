@@ -51,7 +51,8 @@ struct KinematicFitSettings {
 // nominal: each arm's nominal encoder calibration (the one the run was recorded with). Throws
 // InputError naming the arm and the problem when the log cannot be fitted: no frames or samples,
 // a run too short, a fingertip marker seen too rarely.
-KinematicCalibration FitKinematics(const mjModel* planning, const std::string& model_path, const ExplorationLog& log,
+// planning: the planning model, `platform` its arms (their file names the result's model).
+KinematicCalibration FitKinematics(const mjModel* planning, const Platform& platform, const ExplorationLog& log,
                                    const std::vector<ArmCalibration>& nominal, const KinematicFitSettings& settings = {});
 
 }  // namespace dexmpc

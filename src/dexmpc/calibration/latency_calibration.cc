@@ -16,7 +16,6 @@
 namespace dexmpc {
 namespace {
 
-constexpr char kModel[] = "planning model";
 constexpr char kHeader[] = "time,tip_x,tip_y,tip_z,marker_x,marker_y,marker_z";
 constexpr char kMagic[] = "# dexmpc latency log v1";
 
@@ -42,17 +41,18 @@ void Smooth(const std::vector<double>& times, std::vector<Eigen::Vector3d>* valu
 
 }  // namespace
 
-TipMarkerPredictor::TipMarkerPredictor(const mjModel* m, int arm, const std::string& site)
+TipMarkerPredictor::TipMarkerPredictor(const mjModel* m, const Platform& platform, int arm, const std::string& site)
     : m_(m), d_(MakeData(m)) {
-  const std::vector<ModelArm> arms = FindArms(m, kModel);
+  const std::vector<ModelArm>& arms = platform.arms();
+  const std::string& path = platform.path();
   if (arm < 0 || arm >= static_cast<int>(arms.size())) {
-    throw InputError(kModel, "arm " + std::to_string(arm), "not found: the model has " + std::to_string(arms.size()) + " arms");
+    throw InputError(path, "arm " + std::to_string(arm), "not found: the model has " + std::to_string(arms.size()) + " arms");
   }
   qpos_adr_ = arms[arm].qpos_adr;
   base_mocap_ = arms[arm].base_mocap;
   phantom_ = arms[arm].phantom;
-  site_ = site.empty() ? arms[arm].tip_marker : RequireId(m, mjOBJ_SITE, site, kModel);
-  if (site_ < 0) throw InputError(kModel, "<site name=\"" + arms[arm].name + "_tip_marker\">", "not found");
+  site_ = site.empty() ? arms[arm].tip_marker : RequireId(m, mjOBJ_SITE, site, path);
+  if (site_ < 0) throw InputError(path, "<site name=\"" + arms[arm].name + "_tip_marker\">", "not found");
 }
 
 Eigen::Vector3d TipMarkerPredictor::Predict(const JointArray& q, const Eigen::Vector3d& base_pos,
@@ -156,9 +156,9 @@ LatencyLog ReadLatencyLog(const std::string& path) {
   return log;
 }
 
-LatencyLogRecorder::LatencyLogRecorder(const mjModel* m, int arm, LatencyLogTime time_kind,
+LatencyLogRecorder::LatencyLogRecorder(const mjModel* m, const Platform& platform, int arm, LatencyLogTime time_kind,
                                        const std::optional<ArmCalibration>& calibration)
-    : predictor_(m, arm), calibration_(calibration.value_or(NominalCalibration(predictor_.phantom()))) {
+    : predictor_(m, platform, arm), calibration_(calibration.value_or(NominalCalibration(predictor_.phantom()))) {
   log_.time_kind = time_kind;
 }
 

@@ -24,10 +24,10 @@
 
 #include "dexmpc/core/model.h"
 #include "dexmpc/calibration/latency.h"
-#include "dexmpc/robot/arm_joints.h"
+#include "dexmpc/core/arm_joints.h"
 #include "dexmpc/robot/encoder_model.h"
 #include "dexmpc/robot/robot.h"
-#include "dexmpc/robot/arm_registry.h"
+#include "dexmpc/core/platform.h"
 #include "dexmpc/sensors/motion_capture.h"
 
 namespace dexmpc {
@@ -36,9 +36,9 @@ namespace dexmpc {
 // by the planning model's kinematics (a scratch mjData of its own).
 class TipMarkerPredictor {
  public:
-  // m: the planning model (must outlive this). site: the marker site, by default the arm's
-  // arm{arm}_tip_marker. Throws InputError naming a missing arm, element or site.
-  TipMarkerPredictor(const mjModel* m, int arm, const std::string& site = "");
+  // m: the planning model (must outlive this), `platform` its arms. site: the marker site, by
+  // default the arm's arm{arm}_tip_marker. Throws InputError naming a missing arm or site.
+  TipMarkerPredictor(const mjModel* m, const Platform& platform, int arm, const std::string& site = "");
 
   // The marker position with the arm at model joints q; the base at base_pos/base_quat, or at
   // the model's pose (the overload without base).
@@ -86,7 +86,7 @@ class LatencyLogRecorder {
  public:
   // m: the planning model (must outlive this); calibration: of the arm's encoders, by default
   // the arm's NominalCalibration. Throws InputError like TipMarkerPredictor.
-  LatencyLogRecorder(const mjModel* m, int arm, LatencyLogTime time_kind = LatencyLogTime::kArrival,
+  LatencyLogRecorder(const mjModel* m, const Platform& platform, int arm, LatencyLogTime time_kind = LatencyLogTime::kArrival,
                      const std::optional<ArmCalibration>& calibration = std::nullopt);
 
   // The base pose for the kinematics (e.g. StateEstimator::base(arm)); the model's until set.

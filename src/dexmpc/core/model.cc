@@ -16,7 +16,12 @@ void ThrowMujocoError(const char* message) {
 
 void InstallErrorHandler() { mju_user_error = ThrowMujocoError; }
 
-ModelPtr LoadModel(const std::string& path) {
+void ModelDeleter::operator()(mjModel* m) const {
+  SetSphereCylinderCollider(m, SphereCylinderCollider::kMuJoCo);
+  mj_deleteModel(m);
+}
+
+ModelPtr LoadModel(const std::string& path, SphereCylinderCollider collider) {
   InstallErrorHandler();
   std::array<char, 1024> error{};
   mjModel* m = nullptr;
@@ -34,10 +39,16 @@ ModelPtr LoadModel(const std::string& path) {
       throw InputError(path, "", message);
     }
   }
-  return ModelPtr(m);
+  ModelPtr model(m);
+  SetSphereCylinderCollider(m, collider);
+  return model;
 }
 
-ModelPtr CopyModel(const mjModel* m) { return ModelPtr(mj_copyModel(nullptr, m)); }
+ModelPtr CopyModel(const mjModel* m) {
+  ModelPtr copy(mj_copyModel(nullptr, m));
+  SetSphereCylinderCollider(copy.get(), SphereCylinderColliderOf(m));
+  return copy;
+}
 
 DataPtr MakeData(const mjModel* m) { return DataPtr(mj_makeData(m)); }
 

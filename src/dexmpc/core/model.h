@@ -6,10 +6,13 @@
 
 #include <mujoco/mujoco.h>
 
+#include "dexmpc/core/sphere_cylinder_collision.h"
+
 namespace dexmpc {
 
+// Frees a model and unregisters its sphere-cylinder collider (core/sphere_cylinder_collision.h).
 struct ModelDeleter {
-  void operator()(mjModel* m) const { mj_deleteModel(m); }
+  void operator()(mjModel* m) const;
 };
 struct DataDeleter {
   void operator()(mjData* d) const { mj_deleteData(d); }
@@ -17,11 +20,13 @@ struct DataDeleter {
 using ModelPtr = std::unique_ptr<mjModel, ModelDeleter>;
 using DataPtr = std::unique_ptr<mjData, DataDeleter>;
 
-// Loads an MJCF (or MJB) file. Throws InputError naming the file and MuJoCo's message when it
-// does not exist or does not parse. Installs InstallErrorHandler() first.
-ModelPtr LoadModel(const std::string& path);
+// Loads an MJCF (or MJB) file and gives the model its sphere-cylinder collider. Throws
+// InputError naming the file and MuJoCo's message when it does not exist or does not parse.
+// Installs InstallErrorHandler() first.
+ModelPtr LoadModel(const std::string& path, SphereCylinderCollider collider = SphereCylinderCollider::kAnalytic);
 
-// A copy of a model (mj_copyModel), for threads that change it (e.g. base poses).
+// A copy of a model (mj_copyModel), for threads that change it (e.g. base poses), with the
+// source's sphere-cylinder collider.
 ModelPtr CopyModel(const mjModel* m);
 
 DataPtr MakeData(const mjModel* m);

@@ -13,8 +13,8 @@ bool IsRound(int type) { return type == mjGEOM_CYLINDER || type == mjGEOM_CAPSUL
 
 }  // namespace
 
-ObjectRadius::ObjectRadius(const mjModel* m, const std::string& path)
-    : body_(RequireId(m, mjOBJ_BODY, "object", path)) {
+ObjectRadius::ObjectRadius(const mjModel* m, int body, const std::string& path) : body_(body) {
+  if (body < 0 || body >= m->nbody) throw InputError(path, "body " + std::to_string(body), "not in the model (the object's)");
   double volume = 0;
   for (int g = m->body_geomadr[body_]; g < m->body_geomadr[body_] + m->body_geomnum[body_]; ++g) {
     if (!IsRound(m->geom_type[g])) continue;
@@ -24,15 +24,17 @@ ObjectRadius::ObjectRadius(const mjModel* m, const std::string& path)
     const double v = m->geom_size[3 * g] * m->geom_size[3 * g] * m->geom_size[3 * g + 1];
     if (v > volume) volume = v, main_cylinder_ = g;
   }
-  if (main_cylinder_ < 0) throw InputError(path, "<body name=\"object\">", "has no cylinder geom (the object's radius)");
+  if (main_cylinder_ < 0) {
+    const char* name = mj_id2name(m, mjOBJ_BODY, body);
+    throw InputError(path, std::string("<body name=\"") + (name ? name : "?") + "\">", "has no cylinder geom (the object's radius)");
+  }
   main_radius_ = m->geom_size[3 * main_cylinder_];
 }
 
-std::optional<ObjectRadius> ObjectRadius::Find(const mjModel* m) {
-  const int body = mj_name2id(m, mjOBJ_BODY, "object");
+std::optional<ObjectRadius> ObjectRadius::Find(const mjModel* m, int body) {
   if (body < 0) return std::nullopt;
   for (int g = m->body_geomadr[body]; g < m->body_geomadr[body] + m->body_geomnum[body]; ++g) {
-    if (m->geom_type[g] == mjGEOM_CYLINDER) return ObjectRadius(m, "");
+    if (m->geom_type[g] == mjGEOM_CYLINDER) return ObjectRadius(m, body, "");
   }
   return std::nullopt;
 }

@@ -1,5 +1,5 @@
 // The held object's radius as a model describes it, and changes of it: the round geoms of the
-// body "object" (cylinders, capsules, spheres: its body, side and lip) all grow or shrink by the
+// object's body (core/platform.h; cylinders, capsules, spheres: its body, side and lip) all grow or shrink by the
 // same amount. The world's variations (world/world_variation.h) make a world whose object is not
 // the model's; the planner (planners/ilqg/ilqg_planner.h) follows the radius the estimator
 // identifies (estimation/held_object_radius.h).
@@ -18,11 +18,11 @@ inline constexpr double kMinObjectRadius = 0.001;
 
 class ObjectRadius {
  public:
-  // Finds the body "object" of m and its round geoms, remembering their radii as the model has
-  // them now. Throws InputError naming `path` when there is no such body or no cylinder on it.
-  ObjectRadius(const mjModel* m, const std::string& path);
-  // The same, or nothing for a model without such a body or cylinder.
-  static std::optional<ObjectRadius> Find(const mjModel* m);
+  // The round geoms of m's body `body`, remembering their radii as the model has them now.
+  // Throws InputError naming `path` when the body is not m's or has no cylinder.
+  ObjectRadius(const mjModel* m, int body, const std::string& path);
+  // The same, or nothing for a body without a cylinder.
+  static std::optional<ObjectRadius> Find(const mjModel* m, int body);
 
   int body() const { return body_; }
   // The object's main cylinder, the largest by volume: the radius a change is told against.

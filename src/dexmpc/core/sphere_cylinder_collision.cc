@@ -9,52 +9,64 @@ namespace {
 
 mjfCollision& TableEntry() { return mjCOLLISIONFUNC[mjGEOM_SPHERE][mjGEOM_CYLINDER]; }
 
-// the engine's own entry, saved the first time any function here runs, before it replaces it
-mjfCollision MuJoCoEntry() {
-  static const mjfCollision entry = TableEntry();
-  return entry;
+// the registered models (null: a free slot), read by every thread that collides; slots at and
+// beyond `used` have never been taken, so the dispatcher stops there
+std::atomic<const mjModel*> analytic_models[kMaxAnalyticModels];
+std::atomic<int> used{0};
+mjfCollision mujoco_entry = nullptr;  // the entry the dispatcher replaced; written once
+
+int Dispatch(const mjModel* m, const mjData* d, mjContact* con, int g1, int g2, mjtNum margin) {
+  const int n = used.load(std::memory_order_acquire);
+  for (int i = 0; i < n; ++i) {
+    if (analytic_models[i].load(std::memory_order_relaxed) == m) return CollideSphereCylinder(m, d, con, g1, g2, margin);
+  }
+  return mujoco_entry(m, d, con, g1, g2, margin);
 }
 
-// the models registered by AnalyticSphereCylinderFor (null: a free slot); read by every thread
-// that collides, written only while no thread steps the model written
-std::atomic<const mjModel*> analytic_models[kMaxAnalyticModels];
-
-// MuJoCo's entry for every model but the registered ones
-int Dispatch(const mjModel* m, const mjData* d, mjContact* con, int g1, int g2, mjtNum margin) {
-  for (const auto& slot : analytic_models) {
-    if (slot.load(std::memory_order_relaxed) == m) return CollideSphereCylinder(m, d, con, g1, g2, margin);
-  }
-  return MuJoCoEntry()(m, d, con, g1, g2, margin);
+void InstallDispatcher() {
+  static const bool installed = [] {
+    mujoco_entry = TableEntry();
+    TableEntry() = &Dispatch;
+    return true;
+  }();
+  (void)installed;
 }
 
 }  // namespace
 
-SphereCylinderCollider UseSphereCylinderCollider(SphereCylinderCollider collider) {
-  MuJoCoEntry();  // saved before the first replacement
-  const SphereCylinderCollider previous = CurrentSphereCylinderCollider();
-  TableEntry() = collider == SphereCylinderCollider::kAnalytic ? &CollideSphereCylinder : &Dispatch;
-  return previous;
-}
-
-void AnalyticSphereCylinderFor(const mjModel* m, bool analytic) {
-  MuJoCoEntry();
-  if (TableEntry() != &CollideSphereCylinder && TableEntry() != &Dispatch) TableEntry() = &Dispatch;
-  for (auto& slot : analytic_models) {
-    if (slot.load() != m) continue;
-    if (!analytic) slot.store(nullptr);
-    return;  // registered already, or now unregistered
+void SetSphereCylinderCollider(const mjModel* m, SphereCylinderCollider collider) {
+  if (!m) return;
+  const bool analytic = collider == SphereCylinderCollider::kAnalytic;
+  if (analytic) InstallDispatcher();
+  const int n = used.load(std::memory_order_acquire);
+  if (!analytic) {
+    // every slot that holds m (two threads registering m at once may both have taken one)
+    for (int i = 0; i < n; ++i) {
+      const mjModel* registered = m;
+      analytic_models[i].compare_exchange_strong(registered, nullptr);
+    }
+    return;
   }
-  if (!analytic) return;
-  for (auto& slot : analytic_models) {
+  for (int i = 0; i < n; ++i) {
+    if (analytic_models[i].load() == m) return;  // registered already
+  }
+  for (int i = 0; i < kMaxAnalyticModels; ++i) {
     const mjModel* free_slot = nullptr;
-    if (slot.compare_exchange_strong(free_slot, m)) return;
+    if (!analytic_models[i].compare_exchange_strong(free_slot, m)) continue;
+    int seen = used.load();
+    while (seen < i + 1 && !used.compare_exchange_weak(seen, i + 1)) {
+    }
+    return;
   }
-  throw std::length_error("AnalyticSphereCylinderFor: more than kMaxAnalyticModels models at once");
+  throw std::length_error("SetSphereCylinderCollider: more than kMaxAnalyticModels models at once");
 }
 
-SphereCylinderCollider CurrentSphereCylinderCollider() {
-  return TableEntry() == &CollideSphereCylinder ? SphereCylinderCollider::kAnalytic
-                                                : SphereCylinderCollider::kMuJoCo;
+SphereCylinderCollider SphereCylinderColliderOf(const mjModel* m) {
+  const int n = used.load(std::memory_order_acquire);
+  for (int i = 0; i < n; ++i) {
+    if (analytic_models[i].load() == m) return SphereCylinderCollider::kAnalytic;
+  }
+  return SphereCylinderCollider::kMuJoCo;
 }
 
 int CollideSphereCylinder(const mjModel* m, const mjData* d, mjContact* con, int g1, int g2, mjtNum margin) {

@@ -8,15 +8,16 @@
 // closed form (side, cap or rim), which this computes to rounding error; the planner's
 // derivatives with it are 1.3x cheaper and do not depend on the nudge.
 //
-// dexmpc's runs install it for every model (PlantOptions::sphere_cylinder, "analytic"; `--sphere-
-// cylinder mujoco` keeps MPR); a program of its own that does neither gets MuJoCo's entry.
+// The collider is a property of each model. dexmpc's loaders register theirs where they make
+// it (core/model.h: LoadModel takes the collider, kAnalytic by default, and CopyModel gives the
+// copy its source's); a model freed through ModelPtr is unregistered. A model that dexmpc did
+// not register (a program of its own that calls mj_loadXML) collides with MuJoCo's entry.
 //
-// MuJoCo looks collision functions up in its global table mjCOLLISIONFUNC, so
-// UseSphereCylinderCollider applies to every model in the process; switching while another
-// thread is stepping a model is a data race: choose before the planner and the world start.
-// A single model (the planner's, not the world's) takes the closed form through
-// AnalyticSphereCylinderFor: while the table holds MuJoCo's entry, a dispatcher in front of it
-// sends the registered models to CollideSphereCylinder and every other model to MPR.
+// MuJoCo 2.2.2 looks collision functions up in its global table mjCOLLISIONFUNC, so the first
+// registration puts a dispatcher in the table's sphere-cylinder entry, once for the process: it
+// sends each registered model to CollideSphereCylinder and every other model to the entry it
+// replaced. Registering or unregistering a model is safe while other threads step other models;
+// a model's own collider is set before any thread steps it.
 #pragma once
 
 #include <mujoco/mujoco.h>
@@ -28,18 +29,13 @@ enum class SphereCylinderCollider {
   kAnalytic,  // CollideSphereCylinder
 };
 
-// Sets the sphere-cylinder entry of MuJoCo's collision table; returns the one it replaced.
-SphereCylinderCollider UseSphereCylinderCollider(SphereCylinderCollider collider);
+// Sets model m's collider: kAnalytic registers m, kMuJoCo unregisters it. At most
+// kMaxAnalyticModels models are registered at once; throws std::length_error beyond.
+inline constexpr int kMaxAnalyticModels = 256;
+void SetSphereCylinderCollider(const mjModel* m, SphereCylinderCollider collider);
 
-// The collider now in the table.
-SphereCylinderCollider CurrentSphereCylinderCollider();
-
-// Registers m (true) to collide spheres with cylinders in closed form whatever the table's
-// choice, or unregisters it (false). The first call installs the dispatcher in the table, so make
-// it, like UseSphereCylinderCollider, before other threads step models; unregister a model
-// before it is freed. At most kMaxAnalyticModels models at once; throws std::length_error beyond.
-inline constexpr int kMaxAnalyticModels = 64;
-void AnalyticSphereCylinderFor(const mjModel* m, bool analytic);
+// Model m's collider: kAnalytic while it is registered.
+SphereCylinderCollider SphereCylinderColliderOf(const mjModel* m);
 
 // An mjfCollision for geom g1 (a sphere) against geom g2 (a cylinder): writes at most one
 // contact to con when the surfaces are closer than margin (negative dist: penetration), with

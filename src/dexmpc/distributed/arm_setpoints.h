@@ -13,7 +13,7 @@
 
 #include "dexmpc/net/messages.h"
 #include "dexmpc/planners/policy.h"
-#include "dexmpc/robot/arm_registry.h"
+#include "dexmpc/core/platform.h"
 #include "dexmpc/robot/pd_controller.h"
 
 namespace dexmpc {

@@ -6,8 +6,12 @@
 
 namespace dexmpc {
 
-ControlNode::ControlNode(const mjModel* planning, const ControlNodeSettings& settings)
-    : m_(planning), settings_(settings), arms_(FindArms(planning, "planning model")), filter_(settings.max_age), sender_(settings.sender_id, settings.session) {
+ControlNode::ControlNode(const mjModel* planning, const Platform& platform, const ControlNodeSettings& settings)
+    : m_(planning),
+      settings_(settings),
+      arms_(platform.RequireArms("the control node")),
+      filter_(settings.max_age),
+      sender_(settings.sender_id, settings.session) {
   if (settings.driver_peers.size() != arms_.size()) {
     throw std::invalid_argument("ControlNodeSettings: driver_peers must name one peer per arm");
   }

@@ -52,7 +52,7 @@ class ControlNode {
  public:
   // planning: the planning model (must outlive the node). Throws InputError for a model without
   // the arms' chains, std::invalid_argument for a peer list that is not one per arm.
-  ControlNode(const mjModel* planning, const ControlNodeSettings& settings = {});
+  ControlNode(const mjModel* planning, const Platform& platform, const ControlNodeSettings& settings = {});
 
   // A datagram from the hub (the estimated state), received at `now`.
   void Receive(std::span<const uint8_t> datagram, double now);

@@ -16,8 +16,8 @@ StateEstimatorSettings WithoutMassIdentification(StateEstimatorSettings s) {
 
 }  // namespace
 
-HubNode::HubNode(const mjModel* planning, const HubNodeSettings& settings)
-    : m_(planning), settings_(settings), estimator_(planning, WithoutMassIdentification(settings.estimator)),
+HubNode::HubNode(const mjModel* planning, const Platform& platform, const HubNodeSettings& settings)
+    : m_(planning), settings_(settings), estimator_(planning, platform, WithoutMassIdentification(settings.estimator)),
       filter_(settings.max_age), sender_(settings.sender_id, settings.session) {
   if (m_->nq > net::kMaxStateSize || m_->nv > net::kMaxStateSize || m_->nmocap > net::kMaxMocapBodies || m_->na > 0) {
     throw std::invalid_argument("HubNode: the planning model's state does not fit the state message");

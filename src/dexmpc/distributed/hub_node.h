@@ -36,7 +36,7 @@ struct HubNodeStatus {
 class HubNode {
  public:
   // planning: the planning model (must outlive the node). Throws like StateEstimator.
-  HubNode(const mjModel* planning, const HubNodeSettings& settings = {});
+  HubNode(const mjModel* planning, const Platform& platform, const HubNodeSettings& settings = {});
 
   // A datagram from a driver (encoder samples) or the mocap (a frame), received at `now`.
   void Receive(std::span<const uint8_t> datagram, double now);

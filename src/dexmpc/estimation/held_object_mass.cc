@@ -10,8 +10,7 @@
 
 namespace dexmpc {
 
-HeldObjectMass::HeldObjectMass(const mjModel* m, const std::vector<ModelArm>& arms,
-                               const HeldObjectMassSettings& settings)
+HeldObjectMass::HeldObjectMass(const mjModel* m, const Platform& platform, const HeldObjectMassSettings& settings)
     : m_(m),
       d_(MakeData(m)),
       settings_(settings),
@@ -23,20 +22,16 @@ HeldObjectMass::HeldObjectMass(const mjModel* m, const std::vector<ModelArm>& ar
     throw InputError("", "HeldObjectMassSettings", "cutoff_hz > 0, min_held >= 0, 0 < min_mass < max_mass");
   }
   if (!(gravity_ > 0)) throw InputError("", "<option gravity>", "the held object's mass needs gravity along -z");
-  for (const ModelArm& arm : arms) {
+  for (const ModelArm& arm : platform.arms()) {
     dofs_.push_back(arm.dof_adr);
     const int geom = arm.tip_geom;
     if (geom < 0 || m->geom_type[geom] != mjGEOM_SPHERE) {
-      throw InputError("planning model", "<geom name=\"" + arm.name + "_tip\">", "must be a sphere (the fingertip)");
+      throw InputError(platform.path(), "<geom name=\"" + arm.name + "_tip\">", "must be a sphere (the fingertip)");
     }
     tip_radius_.push_back(m->geom_size[3 * geom]);
     tip_geoms_.push_back(geom);
   }
-  const int object = mj_name2id(m, mjOBJ_JOINT, "object");
-  if (object < 0 || m->jnt_type[object] != mjJNT_FREE) {
-    throw InputError("planning model", "<joint name=\"object\">", "a free joint is needed for the held object");
-  }
-  object_qpos_ = m->jnt_qposadr[object];
+  object_qpos_ = platform.RequireObject("the held object's mass").qpos_adr;
 }
 
 void HeldObjectMass::Update(double t, const double* qpos, std::span<const JointArray> torques, bool held) {

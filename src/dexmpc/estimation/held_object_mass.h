@@ -29,8 +29,8 @@
 #include <mujoco/mujoco.h>
 
 #include "dexmpc/core/model.h"
-#include "dexmpc/robot/arm_joints.h"
-#include "dexmpc/robot/arm_registry.h"
+#include "dexmpc/core/arm_joints.h"
+#include "dexmpc/core/platform.h"
 
 namespace dexmpc {
 
@@ -43,10 +43,10 @@ struct HeldObjectMassSettings {
 
 class HeldObjectMass {
  public:
-  // planning: the model whose arms (arm_registry.h; each needs its fingertip sphere geom
-  // arm{i}_tip) carry the object (free joint "object"). Throws InputError when an element is
-  // missing or a setting is out of range.
-  HeldObjectMass(const mjModel* planning, const std::vector<ModelArm>& arms, const HeldObjectMassSettings& settings);
+  // planning: the model whose platform's arms (core/platform.h; each needs its fingertip sphere
+  // geom arm{i}_tip) carry its object. Throws InputError when an element is missing or a setting
+  // is out of range.
+  HeldObjectMass(const mjModel* planning, const Platform& platform, const HeldObjectMassSettings& settings);
 
   // One update at time t. qpos: the planning model's positions, the arms' measured angles and the
   // object's estimated pose (its axis taken as vertical);

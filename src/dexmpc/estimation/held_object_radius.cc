@@ -8,31 +8,30 @@
 
 namespace dexmpc {
 
-HeldObjectRadius::HeldObjectRadius(const mjModel* m, const std::vector<ModelArm>& arms,
-                                   const HeldObjectRadiusSettings& settings)
-    : m_(m), d_(MakeData(m)), shape_(m, "planning model"), settings_(settings) {
+HeldObjectRadius::HeldObjectRadius(const mjModel* m, const Platform& platform, const HeldObjectRadiusSettings& settings)
+    : m_(m),
+      d_(MakeData(m)),
+      shape_(m, platform.RequireObject("the held object's radius").body, platform.path()),
+      settings_(settings) {
   if (!(settings.cutoff_hz > 0) || !(settings.settle >= 0) || !(settings.max_speed > 0) || !(settings.min_held >= 0) ||
       !(settings.max_change > 0) || !(settings.resolution >= 0) || !(settings.learn_time >= settings.min_held)) {
     throw InputError("", "HeldObjectRadiusSettings",
                      "cutoff_hz > 0, settle >= 0, max_speed > 0, min_held >= 0, max_change > 0, resolution >= 0, "
                      "learn_time >= min_held");
   }
-  for (const ModelArm& arm : arms) {
+  for (const ModelArm& arm : platform.arms()) {
     const int geom = arm.tip_geom;
     if (geom < 0 || m->geom_type[geom] != mjGEOM_SPHERE) {
-      throw InputError("planning model", "<geom name=\"" + arm.name + "_tip\">", "must be a sphere (the fingertip)");
+      throw InputError(platform.path(), "<geom name=\"" + arm.name + "_tip\">", "must be a sphere (the fingertip)");
     }
     tip_geoms_.push_back(geom);
     tip_radius_.push_back(m->geom_size[3 * geom]);
   }
-  if (tip_geoms_.empty()) throw InputError("planning model", "arms", "none to hold the object");
+  if (tip_geoms_.empty()) throw InputError(platform.path(), "arms", "none to hold the object");
   readings_.reserve(tip_geoms_.size());
-  const int object = mj_name2id(m, mjOBJ_JOINT, "object");
-  if (object < 0 || m->jnt_type[object] != mjJNT_FREE) {
-    throw InputError("planning model", "<joint name=\"object\">", "a free joint is needed for the held object");
-  }
-  object_qpos_ = m->jnt_qposadr[object];
-  object_dof_ = m->jnt_dofadr[object];
+  const ModelObject& object = platform.RequireObject("the held object's radius");
+  object_qpos_ = object.qpos_adr;
+  object_dof_ = object.dof_adr;
 }
 
 void HeldObjectRadius::Update(double t, const double* qpos, const double* qvel, bool held) {

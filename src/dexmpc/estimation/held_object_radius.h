@@ -28,7 +28,7 @@
 
 #include "dexmpc/core/model.h"
 #include "dexmpc/core/object_radius.h"
-#include "dexmpc/robot/arm_registry.h"
+#include "dexmpc/core/platform.h"
 
 namespace dexmpc {
 
@@ -46,10 +46,10 @@ struct HeldObjectRadiusSettings {
 
 class HeldObjectRadius {
  public:
-  // planning: the model whose arms (arm_registry.h; each needs its fingertip sphere geom arm{i}_tip)
-  // hold the object (free joint "object", a body "object" with a cylinder: core/object_radius.h).
-  // Throws InputError when an element is missing or a setting is out of range.
-  HeldObjectRadius(const mjModel* planning, const std::vector<ModelArm>& arms, const HeldObjectRadiusSettings& settings);
+  // planning: the model whose platform's arms (core/platform.h; each needs its fingertip sphere
+  // geom arm{i}_tip) hold its object. Throws InputError when an element is missing or a setting
+  // is out of range.
+  HeldObjectRadius(const mjModel* planning, const Platform& platform, const HeldObjectRadiusSettings& settings);
 
   // One update at time t. qpos, qvel: the planning model's positions and velocities, the arms'
   // measured angles and the object's estimated pose and velocity; held: the fingers hold the

@@ -16,36 +16,22 @@
 namespace dexmpc {
 namespace {
 
-constexpr char kModel[] = "planning model";
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
 std::string SiteElement(const std::string& name) { return "<site name=\"" + name + "\">"; }
 
-// The markers prefix0, prefix1, ... on body `body`, as a layout (body-frame positions). An empty
-// layout when there is no prefix0.
-MarkerLayout FindLayout(const mjModel* m, const std::string& name, const std::string& prefix, int body) {
+// The marker sites on a body, as a layout (body-frame positions); `first` names the first site
+// in errors. An empty layout for no sites.
+MarkerLayout Layout(const mjModel* m, const std::string& name, const std::vector<int>& sites, const std::string& path) {
   MarkerLayout layout;
   layout.name = name;
-  std::vector<Eigen::Vector3d> points;
-  for (int k = 0;; ++k) {
-    const std::string site_name = prefix + std::to_string(k);
-    const int site = mj_name2id(m, mjOBJ_SITE, site_name.c_str());
-    if (site < 0) break;
-    if (m->site_bodyid[site] != body) {
-      const char* body_name = mj_id2name(m, mjOBJ_BODY, body);
-      throw InputError(kModel, SiteElement(site_name),
-                       std::string("must be on body '") + (body_name ? body_name : "?") + "'");
-    }
-    points.emplace_back(m->site_pos[3 * site], m->site_pos[3 * site + 1], m->site_pos[3 * site + 2]);
-  }
-  const int n = static_cast<int>(points.size());
+  const int n = static_cast<int>(sites.size());
   if (n > 0 && (n < 3 || n > kMaxLayoutMarkers)) {
-    throw InputError(kModel, SiteElement(prefix + "0"),
-                     name + " has " + std::to_string(n) + " markers; a pose needs 3 to " +
-                         std::to_string(kMaxLayoutMarkers));
+    throw InputError(path, SiteElement(mj_id2name(m, mjOBJ_SITE, sites[0])),
+                     name + " has " + std::to_string(n) + " markers; a pose needs 3 to " + std::to_string(kMaxLayoutMarkers));
   }
   layout.points.resize(3, n);
-  for (int i = 0; i < n; ++i) layout.points.col(i) = points[i];
+  for (int i = 0; i < n; ++i) layout.points.col(i) = Eigen::Map<const Eigen::Vector3d>(m->site_pos + 3 * sites[i]);
   return layout;
 }
 
@@ -70,7 +56,6 @@ void CheckSettings(const StateEstimatorSettings& s) {
 }  // namespace
 
 struct StateEstimator::Setup {
-  std::vector<ModelArm> model_arms;  // the registry's
   std::vector<Arm> arms;
   std::vector<Base> bases;
   std::vector<MarkerLayout> layouts;
@@ -78,13 +63,12 @@ struct StateEstimator::Setup {
   Eigen::Vector3d object_reference = Eigen::Vector3d::Zero();
 };
 
-StateEstimator::Setup StateEstimator::Inspect(const mjModel* m, const StateEstimatorSettings& s) {
+StateEstimator::Setup StateEstimator::Inspect(const mjModel* m, const Platform& platform, const StateEstimatorSettings& s) {
   if (!m) throw std::invalid_argument("StateEstimator: the model is null");
   CheckSettings(s);
   Setup setup;
   // arms and their bases
-  setup.model_arms = FindArms(m, kModel);
-  const std::vector<ModelArm>& arms = setup.model_arms;
+  const std::vector<ModelArm>& arms = platform.RequireArms("the state estimator");
   if (!s.calibration.empty() && s.calibration.size() != arms.size()) {
     throw std::invalid_argument("StateEstimatorSettings: calibration has " + std::to_string(s.calibration.size()) +
                                 " arms, the model " + std::to_string(arms.size()));
@@ -98,7 +82,7 @@ StateEstimator::Setup StateEstimator::Inspect(const mjModel* m, const StateEstim
     const Eigen::Quaterniond base_orientation = QuatFromMj(m->body_quat + 4 * body);
     Base base{elements.base_mocap, -1, BaseFilter(Eigen::Vector3d(m->body_pos + 3 * body), base_orientation, s.base),
               base_orientation * Eigen::Vector3d::UnitZ()};
-    MarkerLayout layout = FindLayout(m, elements.name + "_base", elements.name + "_base_marker", body);
+    MarkerLayout layout = Layout(m, elements.name + "_base", elements.base_markers, platform.path());
     if (layout.points.cols() > 0) {
       base.body_index = static_cast<int>(setup.layouts.size()) + 1;  // after the object
       setup.layouts.push_back(std::move(layout));
@@ -107,26 +91,23 @@ StateEstimator::Setup StateEstimator::Inspect(const mjModel* m, const StateEstim
   }
 
   // the object
-  const int joint = RequireId(m, mjOBJ_JOINT, s.object_joint, kModel);
-  if (m->jnt_type[joint] != mjJNT_FREE) {
-    throw InputError(kModel, "<joint name=\"" + s.object_joint + "\">", "must be a free joint");
-  }
-  setup.object_qpos = m->jnt_qposadr[joint];
-  setup.object_dof = m->jnt_dofadr[joint];
-  const int object_body = m->jnt_bodyid[joint];
-  MarkerLayout object = FindLayout(m, "object", s.object_marker_prefix, object_body);
+  const ModelObject& model_object = platform.RequireObject("the state estimator");
+  setup.object_qpos = model_object.qpos_adr;
+  setup.object_dof = model_object.dof_adr;
+  MarkerLayout object = Layout(m, "object", model_object.markers, platform.path());
   if (object.points.cols() == 0) {
-    throw InputError(kModel, SiteElement(s.object_marker_prefix + "0"), "not found: the object has no markers");
+    throw InputError(platform.path(), SiteElement("object_marker0"), "not found: the object has no markers");
   }
   setup.object_reference = object.points.rowwise().mean();
   setup.layouts.insert(setup.layouts.begin(), std::move(object));
   return setup;
 }
 
-StateEstimator::StateEstimator(const mjModel* m, const StateEstimatorSettings& settings)
-    : StateEstimator(m, settings, Inspect(m, settings)) {}
+StateEstimator::StateEstimator(const mjModel* m, const Platform& platform, const StateEstimatorSettings& settings)
+    : StateEstimator(m, platform, settings, Inspect(m, platform, settings)) {}
 
-StateEstimator::StateEstimator(const mjModel* m, const StateEstimatorSettings& settings, Setup setup)
+StateEstimator::StateEstimator(const mjModel* m, const Platform& platform, const StateEstimatorSettings& settings,
+                               Setup setup)
     : m_(m),
       settings_(settings),
       arms_(std::move(setup.arms)),
@@ -162,11 +143,11 @@ StateEstimator::StateEstimator(const mjModel* m, const StateEstimatorSettings& s
   arm_torques_.assign(arms_.size(), JointArray{});
   has_torques_.assign(arms_.size(), false);
   if (settings_.identify_mass && fusion_) {
-    held_mass_.emplace(m_, setup.model_arms, settings_.held_object);
+    held_mass_.emplace(m_, platform, settings_.held_object);
   }
   // (an object without a cylinder has no radius to identify)
-  if (settings_.identify_radius && fusion_ && ObjectRadius::Find(m_)) {
-    held_radius_.emplace(m_, setup.model_arms, settings_.held_radius);
+  if (settings_.identify_radius && fusion_ && platform.object()->radius) {
+    held_radius_.emplace(m_, platform, settings_.held_radius);
   }
 }
 

@@ -6,13 +6,11 @@
 //        --> Procrustes poses --> ObjectFilter (object), BaseFilter (bases) -----+--> Estimate(now)
 //                                                                                   PlannerState
 //
-// The planning model tells the estimator what to look for:
-//   - arms arm0, arm1, ... (as long as the hinge arm{i}_yaw exists) with hinges arm{i}_yaw,
-//     arm{i}_thigh, arm{i}_shin: their qpos/qvel come from the encoders (nominal calibration
-//     unless settings.calibration says otherwise), Phantom angles mapped by θ = T p;
-//   - the object: the free joint settings.object_joint and the sites named
-//     settings.object_marker_prefix + "0", "1", ... on its body (their site_pos is the marker
-//     layout in the body frame); its qpos/qvel come from the motion capture;
+// The planning model's platform (core/platform.h) tells the estimator what to look for:
+//   - its arms: their qpos/qvel come from the encoders (nominal calibration unless
+//     settings.calibration says otherwise), Phantom angles mapped by θ = T p;
+//   - the object: its free joint and its marker sites object_marker0, 1, ... (their site_pos is
+//     the marker layout in the body frame); its qpos/qvel come from the motion capture;
 //   - bases: mocap bodies arm{i}_base with sites arm{i}_base_marker0, 1, ... on them; their
 //     mocap_pos/mocap_quat in the PlannerState come from the motion capture (the model's pose
 //     until first seen). Bases have identical layouts; each is told apart by its last pose.
@@ -83,8 +81,6 @@ struct StateEstimatorSettings {
   BaseFilterSettings base;           // the bases' averaging and move detection
   ArmStateFilterSettings arm;        // encoder decoding and velocity filtering
   std::vector<ArmCalibration> calibration;  // per arm; empty: PlatformCalibration(arm)
-  std::string object_joint = "object";                // the object's free joint
-  std::string object_marker_prefix = "object_marker";  // its marker sites: prefix + 0, 1, ...
   // The object's predicted pose seeds the labeling while its last pose is younger than this (s).
   double object_prior_max_age = 0.1;
   // Bases (identical layouts) are labeled among the free points within this distance of their
@@ -174,10 +170,11 @@ inline constexpr int kFirstBasePoint = 1;
 
 class StateEstimator {
  public:
-  // m: the planning model (must outlive the estimator). Throws InputError naming a missing or
-  // wrong element (arm joints, object joint, fewer than 3 or more than kMaxLayoutMarkers
-  // markers), std::invalid_argument naming a bad setting.
-  explicit StateEstimator(const mjModel* m, const StateEstimatorSettings& settings = {});
+  // m: the planning model (must outlive the estimator), `platform` its arms, object and markers
+  // (core/platform.h). Throws InputError naming a missing or wrong element (no arms, no object,
+  // fewer than 3 or more than kMaxLayoutMarkers markers), std::invalid_argument naming a bad
+  // setting.
+  StateEstimator(const mjModel* m, const Platform& platform, const StateEstimatorSettings& settings = {});
 
   // An arm's encoder sample (1 kHz). Throws std::out_of_range for an arm that does not exist.
   InputStatus AddEncoders(int arm, const EncoderSample& sample);
@@ -233,8 +230,8 @@ class StateEstimator {
     Eigen::Vector3d up = Eigen::Vector3d::UnitZ();  // the model's z axis of the base, world frame
   };
   struct Setup;  // what the model gives: arms, bases, layouts
-  static Setup Inspect(const mjModel* m, const StateEstimatorSettings& settings);
-  StateEstimator(const mjModel* m, const StateEstimatorSettings& settings, Setup setup);
+  static Setup Inspect(const mjModel* m, const Platform& platform, const StateEstimatorSettings& settings);
+  StateEstimator(const mjModel* m, const Platform& platform, const StateEstimatorSettings& settings, Setup setup);
   // The held object's mass and radius, while the fingers hold it off the floor.
   void IdentifyHeldObject(double now, PlannerState* out);
   // Averages the object fit's residuals into the noise estimate and sets the labeler's noise.

@@ -13,14 +13,13 @@ CalibrationRun RecordCalibrationRun(const Task& task, const std::string& world_p
   SimulatedMocap mocap(world.model(), world.data(), mocap_settings);
   for (const CalibrationRunSettings::Occlusion& o : s.occlusions) mocap.Occlude(o.start, o.end, o.prefix);
   // the object, if any, far from every arm
-  const int object = mj_name2id(world.model(), mjOBJ_JOINT, "object");
-  if (object >= 0 && world.model()->jnt_type[object] == mjJNT_FREE) {
-    double* q = world.mutable_data()->qpos + world.model()->jnt_qposadr[object];
+  if (const ModelObject* object = world.platform().object()) {
+    double* q = world.mutable_data()->qpos + object->qpos_adr;
     q[0] = 1.5, q[1] = 1.5;
     mj_forward(world.model(), world.mutable_data());
   }
-  const std::vector<PdSettings> pd = NominalPdSettings(FindArms(task.model.get(), task.path));
-  ExplorationRecorder recorder(task.model.get(), &phantom, &mocap, pd, s.exploration);
+  const std::vector<PdSettings> pd = NominalPdSettings(task.platform.RequireArms("a calibration run"));
+  ExplorationRecorder recorder(task.model.get(), task.platform, &phantom, &mocap, pd, s.exploration);
   mocap.Capture(world.time());
   for (bool more = true; more;) {
     phantom.Sense();

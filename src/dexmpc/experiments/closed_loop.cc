@@ -19,13 +19,9 @@ ClosedLoop::ClosedLoop(const Task& task, Plant* plant, Agent* agent, ClosedLoopS
       evaluator_(task.model.get(), task.cost) {
   const mjModel* m = task.model.get();
   state_.Allocate(m);
-  target_mocap_ = FindTargetMocap(m);
-  if (target_mocap_ >= 0) {
-    const int body = mj_name2id(m, mjOBJ_BODY, "target");
-    mju_copy3(target_, m->body_pos + 3 * body);
-  }
-  const int object_joint = mj_name2id(m, mjOBJ_JOINT, "object");
-  if (object_joint >= 0) object_qpos_ = m->jnt_qposadr[object_joint];
+  target_mocap_ = task.platform.target_mocap();
+  if (target_mocap_ >= 0) mju_copy3(target_, m->body_pos + 3 * task.platform.target_body());
+  if (const ModelObject* object = task.platform.object()) object_qpos_ = object->qpos_adr;
   term_costs_.assign(task.cost.num_terms(), 0.0);
   plan_qpos_.assign(m->nq, 0.0);
   plan_qvel_.assign(m->nv, 0.0);
@@ -81,7 +77,7 @@ void ClosedLoop::Sample(const Policy* policy) {
 void ClosedLoop::Begin() {
   const mjModel* m = task_.model.get();
   if (!settings_.log_dir.empty()) {
-    log_ = std::make_unique<RunLog>(settings_.log_dir, m, task_.cost, plant_->has_estimator());
+    log_ = std::make_unique<RunLog>(settings_.log_dir, task_, plant_->has_estimator());
   }
   start_time_ = plant_->time();
   next_sample_ = start_time_;

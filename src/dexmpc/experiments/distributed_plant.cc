@@ -57,13 +57,13 @@ ControlNodeSettings ControlSettings(const DistributedPlantSettings& s, int arms)
 
 DistributedPlant::DistributedPlant(const Task& task, const std::string& world_path, const DistributedPlantSettings& s)
     : planning_(task.model.get()),
-      world_(world_path, s.robot.world),
+      world_(world_path, s.robot.world, s.robot.sphere_cylinder),
       phantom_(&world_, s.robot.phantom),
       mocap_(world_.model(), world_.data(), s.robot.mocap),
       bus_(ControlPeer(NumDrivers(world_.num_arms())) + 1),
       world_node_(&world_, &phantom_, &mocap_, WorldSettings(world_.num_arms())),
-      hub_(task.model.get(), HubSettings(s, NumDrivers(world_.num_arms()))),
-      control_(task.model.get(), ControlSettings(s, world_.num_arms())),
+      hub_(task.model.get(), task.platform, HubSettings(s, NumDrivers(world_.num_arms()))),
+      control_(task.model.get(), task.platform, ControlSettings(s, world_.num_arms())),
       buffer_(net::kMaxDatagramSize),
       applied_(task.model->nu, 0.0),
       access_(&world_) {
@@ -71,7 +71,7 @@ DistributedPlant::DistributedPlant(const Task& task, const std::string& world_pa
   if (!s.robot.encoder_calibration.empty() && static_cast<int>(s.robot.encoder_calibration.size()) != arms) {
     throw std::invalid_argument("DistributedPlantSettings: encoder_calibration must be empty or one per arm");
   }
-  const std::vector<ModelArm> planning_arms = FindArms(task.model.get(), task.path);
+  const std::vector<ModelArm>& planning_arms = task.platform.RequireArms("a distributed plant");
   for (int d = 0; d < drivers; ++d) {
     const std::vector<int> mine = ArmsOf(d, arms);
     std::vector<PdSettings> pd;

@@ -92,16 +92,17 @@ void EstimationFigures(const ClosedLoop& loop, double t0, double t1, nlohmann::j
   (*json)["estimate_within_1mm"] = rms < 0.001;
   // the held object's identified mass at the end against the world's
   const SimulationAccess* sim = loop.plant()->simulation();
-  const mjModel* world = sim ? sim->world_model() : nullptr;
-  const int object = world ? mj_name2id(world, mjOBJ_BODY, "object") : -1;
-  if (object >= 0 && !samples.empty()) {
-    (*json)["object_mass_kg"] = NumberOrNull(world->body_mass[object]);
+  const ModelObject* object = sim ? sim->world_platform().object() : nullptr;
+  if (object && !samples.empty()) {
+    const mjModel* world = sim->world_model();
+    (*json)["object_mass_kg"] = NumberOrNull(world->body_mass[object->body]);
     (*json)["identified_mass_kg"] = NumberOrNull(samples.back().est_object_mass);
-    // the world's object radius against the planning model's, and the change identified
-    const std::optional<ObjectRadius> world_radius = ObjectRadius::Find(world);
-    const std::optional<ObjectRadius> model_radius = ObjectRadius::Find(loop.task().model.get());
-    if (world_radius && model_radius) {
-      (*json)["object_radius_change_mm"] = NumberOrNull((world_radius->radius() - model_radius->radius()) * 1e3);
+    // the world's object radius now (a scripted change may have varied it) against the planning
+    // model's, and the change identified
+    const ModelObject* planned = loop.task().platform.object();
+    if (object->radius && planned && planned->radius) {
+      const double world_radius = world->geom_size[3 * object->radius->main_cylinder()];
+      (*json)["object_radius_change_mm"] = NumberOrNull((world_radius - planned->radius->radius()) * 1e3);
     }
     (*json)["identified_radius_change_mm"] = NumberOrNull(samples.back().est_object_radius_change * 1e3);
   }

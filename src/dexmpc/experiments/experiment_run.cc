@@ -28,7 +28,7 @@ ExperimentRunResult RunExperiment(Scenario& scenario, const ExperimentRunSetting
   ClosedLoop loop(task, plant.get(), agent.agent.get(), loop_settings);
   std::unique_ptr<VideoRecorder> video;
   if (!s.loop.video.empty()) {
-    video = std::make_unique<VideoRecorder>(s.loop.video, plant->simulation()->world_model(), task.model.get());
+    video = std::make_unique<VideoRecorder>(s.loop.video, plant->simulation()->world_model(), task);
     loop.SetFrameSink(video.get());
   }
   loop.Run([&](double t, ClosedLoop& l) {

@@ -5,7 +5,7 @@
 
 #include "dexmpc/core/error.h"
 #include "dexmpc/core/time_slack.h"
-#include "dexmpc/robot/arm_registry.h"
+#include "dexmpc/core/platform.h"
 
 namespace dexmpc {
 namespace {
@@ -24,15 +24,15 @@ ExperimentTimeline::ExperimentTimeline(const ExperimentSpec& spec) : spec_(spec)
 void ExperimentTimeline::Resolve(ClosedLoop& loop) {
   mju_copy3(origin_, loop.target());
   resolved_ = true;
-  std::vector<ModelArm> arms;
   for (size_t i = 0; i < spec_.events.size(); ++i) {
     const ExperimentEvent& e = spec_.events[i];
     const bool on_world = std::holds_alternative<BaseMove>(e.action) || std::holds_alternative<Push>(e.action) ||
                           std::holds_alternative<ObjectChange>(e.action);
     if (!on_world) continue;
     const std::string who = e.element + " (" + EventKind(e.action) + ")";
-    const mjModel* m = loop.simulation(who.c_str()).world_model();
-    if (arms.empty()) arms = FindArms(m, "the world model");
+    const SimulationAccess& sim = loop.simulation(who.c_str());
+    const mjModel* m = sim.world_model();
+    const std::vector<ModelArm>& arms = sim.world_platform().arms();
     const auto arm = [&](int index) -> const ModelArm& {
       if (index >= static_cast<int>(arms.size())) {
         throw InputError(spec_.path, e.element + ".arm",

@@ -5,8 +5,8 @@
 
 namespace dexmpc {
 
-LoopViewerSource::LoopViewerSource(std::function<LoopParts()> make, const mjModel* planning)
-    : make_(std::move(make)), parts_(make_()), trace_(planning) {
+LoopViewerSource::LoopViewerSource(std::function<LoopParts()> make, const Task& planning)
+    : make_(std::move(make)), parts_(make_()), trace_(planning.model.get(), planning.platform) {
   parts_.loop->Begin();
 }
 

@@ -22,7 +22,7 @@ struct LoopParts {
 class LoopViewerSource : public ViewerSource {
  public:
   // make builds the parts (the loop's duration bounds the session). planning: the planning model.
-  LoopViewerSource(std::function<LoopParts()> make, const mjModel* planning);
+  LoopViewerSource(std::function<LoopParts()> make, const Task& planning);
 
   const mjModel* model() const override { return parts_.loop->simulation("viewer").world_model(); }
   const mjData* data() const override { return parts_.loop->simulation("viewer").world_data(); }

@@ -17,10 +17,14 @@ std::string CalibrationFile(const Task& task, const PlantOptions& o) {
   return o.calibration.empty() ? task.calibration_path : o.calibration;
 }
 
+SphereCylinderCollider Collider(const PlantOptions& o) {
+  return o.sphere_cylinder == "mujoco" ? SphereCylinderCollider::kMuJoCo : SphereCylinderCollider::kAnalytic;
+}
+
 Task LoadCalibratedTask(const std::string& path, const PlantOptions& o) {
-  Task task = LoadTask(path);
+  Task task = LoadTask(path, Collider(o));
   const std::string file = CalibrationFile(task, o);
-  if (!file.empty()) ApplyToModel(ReadKinematicCalibration(file), task.model.get(), file);
+  if (!file.empty()) ApplyToModel(ReadKinematicCalibration(file), task.model.get(), task.platform, file);
   return task;
 }
 
@@ -35,6 +39,7 @@ RobotPlantSettings MakeRobotPlantSettings(const Task& task, const PlantOptions& 
   settings.mocap.latency = o.mocap_latency;
   settings.mocap.marker_noise = o.mocap_noise;
   settings.world = o.variation;
+  settings.sphere_cylinder = Collider(o);
   settings.estimator.assumed_latency = o.estimator_latency;
   settings.estimator.labeling.marker_noise = o.estimator_marker_noise;
   settings.estimator.identify_mass = o.identify_mass;
@@ -43,7 +48,7 @@ RobotPlantSettings MakeRobotPlantSettings(const Task& task, const PlantOptions& 
   settings.phantom.seed = o.seed;
   settings.phantom.random_hidden_errors = o.hidden_errors == "default";
   if (const std::string file = CalibrationFile(task, o); !file.empty()) {
-    settings.encoder_calibration = EncoderCalibrations(ReadKinematicCalibration(file), FindArms(task.model.get(), task.path), file);
+    settings.encoder_calibration = EncoderCalibrations(ReadKinematicCalibration(file), task.platform.RequireArms("a kinematic calibration"), file);
   } else if (settings.phantom.random_hidden_errors) {
     std::fprintf(stderr,
                  "dexmpc: warning: the world's arms carry hidden kinematic errors (seed %u) and no calibration is "
@@ -54,13 +59,7 @@ RobotPlantSettings MakeRobotPlantSettings(const Task& task, const PlantOptions& 
   return settings;
 }
 
-void UseSphereCylinderCollider(const PlantOptions& o) {
-  UseSphereCylinderCollider(o.sphere_cylinder == "mujoco" ? SphereCylinderCollider::kMuJoCo
-                                                          : SphereCylinderCollider::kAnalytic);
-}
-
 std::unique_ptr<Plant> MakePlant(const Task& task, const PlantOptions& o) {
-  UseSphereCylinderCollider(o);
   if (o.plant != "distributed" && o.network.any()) {
     throw InputError("", "--link-loss, --link-jitter, --link-duplication, --link-reordering", "need --plant distributed");
   }

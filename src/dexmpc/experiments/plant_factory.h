@@ -45,20 +45,20 @@ struct PlantOptions {
   std::string hidden_errors = "default";
   // a kinematic calibration file; empty: the task's task:calibration, if any; "none": none
   std::string calibration;
-  // sphere-cylinder collision of every model in the process, planner and world alike:
-  // "analytic" (exact: core/sphere_cylinder_collision.h) or "mujoco" (MuJoCo 2.2.2's MPR)
+  // the sphere-cylinder collision of the task's and the world's models (the planner's copies
+  // take the task's): "analytic" (exact: core/sphere_cylinder_collision.h) or "mujoco" (MuJoCo
+  // 2.2.2's MPR)
   std::string sphere_cylinder = "analytic";
 };
 
 // The kinematic calibration file in force: options.calibration, else the task's; "" for none.
 std::string CalibrationFile(const Task& task, const PlantOptions& options);
-// Loads a task and applies the calibration in force to its planning model (fingertips and
-// turntables), before anything copies the model.
+// The collider options.sphere_cylinder names.
+SphereCylinderCollider Collider(const PlantOptions& options);
+// Loads a task with options.sphere_cylinder's collider and applies the calibration in force to its
+// planning model (fingertips and turntables), before anything copies the model.
 Task LoadCalibratedTask(const std::string& path, const PlantOptions& options);
-// Installs options.sphere_cylinder in MuJoCo's collision table, for every model in the process:
-// call it before anything steps (MakePlant does).
-void UseSphereCylinderCollider(const PlantOptions& options);
-// Also installs options.sphere_cylinder, before anything steps. The encoders are decoded with the
+// The world's model collides as options.sphere_cylinder says. The encoders are decoded with the
 // calibration in force (pass a task from LoadCalibratedTask). Throws InputError (naming the
 // command line's options) for options that do not fit the plant.
 std::unique_ptr<Plant> MakePlant(const Task& task, const PlantOptions& options);

@@ -32,11 +32,11 @@ PositionController MakeController(const std::vector<ModelArm>& arms, const Robot
 }
 
 // The planning model's arms, one per arm of the world.
-std::vector<ModelArm> PlanningArms(const Task& task, const SimulatedWorld& world, const std::string& world_path) {
-  std::vector<ModelArm> arms = FindArms(task.model.get(), task.path);
+const std::vector<ModelArm>& PlanningArms(const Task& task, const SimulatedWorld& world) {
+  const std::vector<ModelArm>& arms = task.platform.RequireArms("a robot plant");
   if (static_cast<int>(arms.size()) != world.num_arms()) {
-    throw InputError(world_path, "arms", "the world has " + std::to_string(world.num_arms()) + " arms, the planning model " +
-                                             task.path + " " + std::to_string(arms.size()));
+    throw InputError(world.path(), "arms", "the world has " + std::to_string(world.num_arms()) + " arms, the planning model " +
+                                               task.path + " " + std::to_string(arms.size()));
   }
   return arms;
 }
@@ -65,23 +65,22 @@ RobotPlantSettings ExactlyCalibratedRobot() {
 
 RobotPlant::RobotPlant(const Task& task, const std::string& world_path, const RobotPlantSettings& settings)
     : planning_(task.model.get()),
-      world_(world_path, settings.world),
+      world_(world_path, settings.world, settings.sphere_cylinder),
       phantom_(&world_, settings.phantom),
-      arms_(PlanningArms(task, world_, world_path)),
+      arms_(PlanningArms(task, world_)),
       controller_(MakeController(arms_, settings)),
       settings_(settings),
       mocap_(world_.model(), world_.data(), MocapSettings(settings, world_)),
-      estimator_(task.model.get(), PlantEstimatorSettings(settings)),
+      estimator_(task.model.get(), task.platform, PlantEstimatorSettings(settings)),
       access_(&world_) {
   const mjModel* m = planning_;
   const int arms = world_.num_arms();
-  const int object = mj_name2id(m, mjOBJ_JOINT, "object");
-  if (object >= 0) {
-    object_qpos_ = m->jnt_qposadr[object];
-    object_dof_ = m->jnt_dofadr[object];
-    const int world_object = RequireId(world_.model(), mjOBJ_JOINT, "object", world_path);
-    world_object_qpos_ = world_.model()->jnt_qposadr[world_object];
-    world_object_dof_ = world_.model()->jnt_dofadr[world_object];
+  if (const ModelObject* object = task.platform.object()) {
+    object_qpos_ = object->qpos_adr;
+    object_dof_ = object->dof_adr;
+    const ModelObject& world_object = world_.platform().RequireObject("the planning model's object");
+    world_object_qpos_ = world_object.qpos_adr;
+    world_object_dof_ = world_object.dof_adr;
   }
   targets_.resize(arms);
   plan_targets_.resize(arms);
@@ -97,7 +96,7 @@ RobotPlant::RobotPlant(const Task& task, const std::string& world_path, const Ro
   plan_contact_.assign(m->nv, 0.0);
   applied_.assign(m->nu, 0.0);
   if (!settings_.latency_log.empty()) {
-    latency_recorder_ = std::make_unique<LatencyLogRecorder>(task.model.get(), 0, LatencyLogTime::kArrival,
+    latency_recorder_ = std::make_unique<LatencyLogRecorder>(task.model.get(), task.platform, 0, LatencyLogTime::kArrival,
                                                              controller_.arm(0).settings().calibration);
   }
   phantom_.Sense();

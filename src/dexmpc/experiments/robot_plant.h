@@ -27,6 +27,8 @@ namespace dexmpc {
 
 struct RobotPlantSettings {
   WorldVariation world;              // the world's object and friction against its model's
+  // the world model's fingertip-lip collision (core/sphere_cylinder_collision.h)
+  SphereCylinderCollider sphere_cylinder = SphereCylinderCollider::kAnalytic;
   SimulatedPhantomSettings phantom;  // the drivers (torque limits, watchdog, hidden errors)
   // the encoders' decoding per arm, for the PD controllers and the estimator (a kinematic
   // calibration's EncoderCalibrations); empty: the nominal PlatformCalibration

@@ -4,7 +4,7 @@
 
 #include "dexmpc/core/error.h"
 #include "dexmpc/core/state.h"
-#include "dexmpc/robot/arm_registry.h"
+#include "dexmpc/core/platform.h"
 
 namespace dexmpc {
 
@@ -15,14 +15,15 @@ std::FILE* RunLog::Open(const std::string& name) {
   return f;
 }
 
-RunLog::RunLog(const std::string& dir, const mjModel* model, const Cost& cost, bool with_estimate)
-    : dir_(dir), model_(model), nterms_(cost.num_terms()), with_estimate_(with_estimate) {
+RunLog::RunLog(const std::string& dir, const Task& task, bool with_estimate)
+    : dir_(dir), model_(task.model.get()), nterms_(task.cost.num_terms()), with_estimate_(with_estimate) {
+  const mjModel* model = model_;
+  const Cost& cost = task.cost;
   std::error_code error;
   std::filesystem::create_directories(dir_, error);
   if (error) throw InputError(dir_, "", "cannot create the log directory: " + error.message());
-  const int object_joint = mj_name2id(model, mjOBJ_JOINT, "object");
-  if (object_joint >= 0) object_qpos_ = model->jnt_qposadr[object_joint];
-  num_tips_ = CountArms(model);
+  if (const ModelObject* object = task.platform.object()) object_qpos_ = object->qpos_adr;
+  num_tips_ = task.platform.num_arms();
   run_ = Open("run.csv");
   plans_ = Open("plans.csv");
   planner_ = Open("planner.csv");

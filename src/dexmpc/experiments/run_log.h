@@ -10,6 +10,7 @@
 #include "dexmpc/agent/agent.h"
 #include "dexmpc/experiments/plant.h"
 #include "dexmpc/task/cost.h"
+#include "dexmpc/task/task.h"
 
 namespace dexmpc {
 
@@ -29,8 +30,9 @@ struct RunSample {
 class RunLog {
  public:
   // Creates the directory (and parents); throws InputError when it cannot write there.
-  // `model` is the planning model (policies' states), `cost` names the cost columns.
-  RunLog(const std::string& dir, const mjModel* model, const Cost& cost, bool with_estimate);
+  // The task's planning model lays out the policies' states, its platform the object's and
+  // fingertips' columns, its cost the cost columns; the task outlives the log.
+  RunLog(const std::string& dir, const Task& task, bool with_estimate);
   ~RunLog();
   RunLog(const RunLog&) = delete;
   RunLog& operator=(const RunLog&) = delete;

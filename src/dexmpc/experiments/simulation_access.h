@@ -4,6 +4,7 @@
 // is null) and the loop then logs no truth and runs no scripted disturbances.
 #pragma once
 
+#include "dexmpc/core/platform.h"
 #include <array>
 #include <vector>
 
@@ -39,6 +40,8 @@ class SimulationAccess {
   virtual void VaryWorld(const WorldVariation& variation) = 0;
   // The world model and its state, for scripts, videos and viewers.
   virtual const mjModel* world_model() const = 0;
+  // The world model's arms, object and target.
+  virtual const Platform& world_platform() const = 0;
   virtual const mjData* world_data() const = 0;
   // Mutable world state, for a viewer's mouse perturbations only.
   virtual mjData* mutable_world_data() = 0;

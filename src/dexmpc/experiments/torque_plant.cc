@@ -6,47 +6,26 @@
 
 namespace dexmpc {
 
-int FindObjectBody(const mjModel* m) { return mj_name2id(m, mjOBJ_BODY, "object"); }
-
-int FindTargetMocap(const mjModel* m) {
-  const int body = mj_name2id(m, mjOBJ_BODY, "target");
-  return body >= 0 ? m->body_mocapid[body] : -1;
-}
-
-std::vector<ModelArm> FindArmsIfAny(const mjModel* m, const std::string& path) {
-  return CountArms(m) > 0 ? FindArms(m, path) : std::vector<ModelArm>{};
-}
-
-std::vector<int> TipSites(const std::vector<ModelArm>& arms) {
-  std::vector<int> tips;
-  for (const ModelArm& arm : arms) tips.push_back(arm.tip_site);
-  return tips;
-}
-
-WorldTruth ReadTruth(const mjData* d, int object_body, const std::vector<int>& tips) {
+WorldTruth ReadTruth(const mjData* d, const Platform& platform) {
   WorldTruth truth;
-  if (object_body >= 0) {
+  if (const ModelObject* object = platform.object()) {
     truth.has_object = true;
-    mju_copy3(truth.object_pos, d->xpos + 3 * object_body);
-    mju_copy4(truth.object_quat, d->xquat + 4 * object_body);
+    mju_copy3(truth.object_pos, d->xpos + 3 * object->body);
+    mju_copy4(truth.object_quat, d->xquat + 4 * object->body);
   }
-  truth.tips.resize(tips.size());
-  for (size_t i = 0; i < tips.size(); ++i) mju_copy3(truth.tips[i].data(), d->site_xpos + 3 * tips[i]);
+  truth.tips.resize(platform.num_arms());
+  for (const ModelArm& arm : platform.arms()) mju_copy3(truth.tips[arm.index].data(), d->site_xpos + 3 * arm.tip_site);
   return truth;
 }
 
 TorquePlant::TorquePlant(const Task& task)
-    : m_(CopyModel(task.model.get())), d_(MakeData(m_.get())), path_(task.path) {
+    : m_(CopyModel(task.model.get())), d_(MakeData(m_.get())), platform_(task.platform) {
   state_.assign(StateDim(m_.get()), 0.0);
   task.InitialState(state_.data());
   const int key = task.keyframe.empty() ? (m_->nkey ? 0 : -1) : mj_name2id(m_.get(), mjOBJ_KEY, task.keyframe.c_str());
   if (key >= 0) mj_resetDataKeyframe(m_.get(), d_.get(), key);
   SetState(m_.get(), d_.get(), state_.data());
   mj_forward(m_.get(), d_.get());
-  object_body_ = FindObjectBody(m_.get());
-  target_mocap_ = FindTargetMocap(m_.get());
-  arms_ = FindArmsIfAny(m_.get(), task.path);
-  tip_sites_ = TipSites(arms_);
   Policy sizing;
   sizing.Allocate(m_.get(), 1);
   work_.assign(sizing.WorkSize(), 0.0);
@@ -72,14 +51,14 @@ void TorquePlant::Step(const Policy* policy) {
 }
 
 void TorquePlant::SetTarget(const double pos[3]) {
-  if (target_mocap_ >= 0) mju_copy3(d_->mocap_pos + 3 * target_mocap_, pos);
+  if (platform_.target_mocap() >= 0) mju_copy3(d_->mocap_pos + 3 * platform_.target_mocap(), pos);
 }
 
-WorldTruth TorquePlant::Truth() const { return ReadTruth(d_.get(), object_body_, tip_sites_); }
+WorldTruth TorquePlant::Truth() const { return ReadTruth(d_.get(), platform_); }
 
 void TorquePlant::MoveBase(int arm, const double pos[3], const double quat[4]) {
-  if (arm < 0 || arm >= static_cast<int>(arms_.size())) return;
-  const int id = arms_[arm].base_mocap;
+  if (arm < 0 || arm >= platform_.num_arms()) return;
+  const int id = platform_.arm(arm).base_mocap;
   mju_copy3(d_->mocap_pos + 3 * id, pos);
   mju_copy4(d_->mocap_quat + 4 * id, quat);
 }
@@ -89,6 +68,6 @@ void TorquePlant::ApplyForce(int body, const double force[3]) {
   mju_copy3(d_->xfrc_applied + 6 * body, force);
 }
 
-void TorquePlant::VaryWorld(const WorldVariation& variation) { ApplyWorldVariation(m_.get(), path_, variation); }
+void TorquePlant::VaryWorld(const WorldVariation& variation) { ApplyWorldVariation(m_.get(), platform_, variation); }
 
 }  // namespace dexmpc

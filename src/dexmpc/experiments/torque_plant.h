@@ -7,7 +7,7 @@
 
 #include "dexmpc/core/model.h"
 #include "dexmpc/experiments/plant.h"
-#include "dexmpc/robot/arm_registry.h"
+#include "dexmpc/core/platform.h"
 #include "dexmpc/task/task.h"
 
 namespace dexmpc {
@@ -31,6 +31,7 @@ class TorquePlant : public Plant, public SimulationAccess {
   // On this plant's copy of the planning model (the planner's own copies keep theirs).
   void VaryWorld(const WorldVariation& variation) override;
   const mjModel* world_model() const override { return m_.get(); }
+  const Platform& world_platform() const override { return platform_; }
   const mjData* world_data() const override { return d_.get(); }
   mjData* mutable_world_data() override { return d_.get(); }
 
@@ -40,21 +41,11 @@ class TorquePlant : public Plant, public SimulationAccess {
  private:
   ModelPtr m_;
   DataPtr d_;
-  std::string path_;  // the task's, for errors
   std::vector<double> state_, work_;
-  int object_body_ = -1;
-  int target_mocap_ = -1;
-  std::vector<ModelArm> arms_;
-  std::vector<int> tip_sites_;
+  Platform platform_;  // the task's
 };
 
-// Ids shared by plants and logs: the body "object", the mocap id of body "target".
-int FindObjectBody(const mjModel* m);
-int FindTargetMocap(const mjModel* m);
-// The model's arms (FindArms), none for a model without arms (a task on another robot).
-std::vector<ModelArm> FindArmsIfAny(const mjModel* m, const std::string& path);
-// Their fingertip sites arm{i}_tip, in order.
-std::vector<int> TipSites(const std::vector<ModelArm>& arms);
-WorldTruth ReadTruth(const mjData* d, int object_body, const std::vector<int>& tips);
+// The object's pose and the fingertips' positions in d, a state of the platform's model.
+WorldTruth ReadTruth(const mjData* d, const Platform& platform);
 
 }  // namespace dexmpc

@@ -32,11 +32,11 @@ const std::string& WithFolder(const std::string& path) {
 
 }  // namespace
 
-VideoRecorder::VideoRecorder(const std::string& path, const mjModel* world, const mjModel* planning,
+VideoRecorder::VideoRecorder(const std::string& path, const mjModel* world, const Task& planning,
                              const VideoRecorderSettings& settings)
     : settings_(settings),
       renderer_(world, RendererSettings(settings)),
-      trace_(planning),
+      trace_(planning.model.get(), planning.platform),
       writer_(WithFolder(path), WriterSettings(settings)) {}
 
 void VideoRecorder::Frame(const mjData* world, const Policy* policy, const double target[3]) {

@@ -21,7 +21,7 @@ class VideoRecorder : public FrameSink {
  public:
   // world: the model rendered; planning: the model the plan's states belong to. Throws
   // RenderError without a display (run under xvfb-run) and InputError when ffmpeg fails.
-  VideoRecorder(const std::string& path, const mjModel* world, const mjModel* planning,
+  VideoRecorder(const std::string& path, const mjModel* world, const Task& planning,
                 const VideoRecorderSettings& settings = {});
   double frame_period() const override { return 1.0 / settings_.fps; }
   void Frame(const mjData* world, const Policy* policy, const double target[3]) override;

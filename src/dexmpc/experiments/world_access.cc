@@ -4,18 +4,14 @@
 
 namespace dexmpc {
 
-SimulatedWorldAccess::SimulatedWorldAccess(SimulatedWorld* world)
-    : world_(world),
-      object_body_(FindObjectBody(world->model())),
-      target_mocap_(FindTargetMocap(world->model())) {
-  for (int i = 0; i < world->num_arms(); ++i) tip_sites_.push_back(world->arm(i).tip_site);
-}
+SimulatedWorldAccess::SimulatedWorldAccess(SimulatedWorld* world) : world_(world) {}
 
 void SimulatedWorldAccess::SetTarget(const double pos[3]) {
-  if (target_mocap_ >= 0) mju_copy3(world_->mutable_data()->mocap_pos + 3 * target_mocap_, pos);
+  const int target = world_->platform().target_mocap();
+  if (target >= 0) mju_copy3(world_->mutable_data()->mocap_pos + 3 * target, pos);
 }
 
-WorldTruth SimulatedWorldAccess::Truth() const { return ReadTruth(world_->data(), object_body_, tip_sites_); }
+WorldTruth SimulatedWorldAccess::Truth() const { return ReadTruth(world_->data(), world_->platform()); }
 
 void SimulatedWorldAccess::MoveBase(int arm, const double pos[3], const double quat[4]) {
   world_->MoveBase(arm, Eigen::Vector3d(pos[0], pos[1], pos[2]), Eigen::Quaterniond(quat[0], quat[1], quat[2], quat[3]));

@@ -21,13 +21,12 @@ class SimulatedWorldAccess : public SimulationAccess {
   void ApplyForce(int body, const double force[3]) override;
   void VaryWorld(const WorldVariation& variation) override { world_->Vary(variation); }
   const mjModel* world_model() const override { return world_->model(); }
+  const Platform& world_platform() const override { return world_->platform(); }
   const mjData* world_data() const override { return world_->data(); }
   mjData* mutable_world_data() override { return world_->mutable_data(); }
 
  private:
   SimulatedWorld* world_;
-  int object_body_ = -1, target_mocap_ = -1;
-  std::vector<int> tip_sites_;
 };
 
 }  // namespace dexmpc

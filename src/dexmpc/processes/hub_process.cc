@@ -16,7 +16,7 @@ namespace dexmpc {
 
 int RunHubProcess(const Task& task, const HubProcessSettings& s, StopSignal* stop) {
   const ProcessConfig& c = s.config;
-  CheckArms(c, CountArms(task.model.get()));
+  CheckArms(c, task.platform.num_arms());
   HubNodeSettings ns;
   ns.estimator = s.estimator;
   // frames are timed by the tracker's stamps, which the network's jitter does not move
@@ -25,7 +25,7 @@ int RunHubProcess(const Task& task, const HubProcessSettings& s, StopSignal* sto
   ns.sender_id = static_cast<uint16_t>(c.hub_peer());
   ns.session = NewSession();
   ns.max_age = c.max_age;
-  HubNode hub(task.model.get(), ns);
+  HubNode hub(task.model.get(), task.platform, ns);
   UdpLink link(c.hub, c.peers(), c.faults);
   std::array<ClockSync, net::ReceiveFilter::kMaxSenders> clocks;
   const int reference = c.driver_peer(0);

@@ -9,9 +9,9 @@
 namespace dexmpc {
 namespace {
 
-ControlNodeSettings NodeSettings(const mjModel* planning, const NetworkPlantSettings& s, uint16_t session) {
+ControlNodeSettings NodeSettings(const Platform& platform, const NetworkPlantSettings& s, uint16_t session) {
   const ProcessConfig& c = s.config;
-  CheckArms(c, CountArms(planning));
+  CheckArms(c, platform.num_arms());
   ControlNodeSettings n;
   n.driver_peers.clear();
   for (int arm = 0; c.DriverOf(arm) >= 0; ++arm) n.driver_peers.push_back(c.driver_peer(c.DriverOf(arm)));
@@ -29,7 +29,7 @@ NetworkPlant::NetworkPlant(const Task& task, const NetworkPlantSettings& s)
     : planning_(task.model.get()),
       settings_(s),
       link_(s.config.control, s.config.peers(), s.config.faults, {s.config.world_peer()}),
-      control_(task.model.get(), NodeSettings(task.model.get(), s, NewSession())),
+      control_(task.model.get(), task.platform, NodeSettings(task.platform, s, NewSession())),
       buffer_(net::kMaxDatagramSize),
       applied_(task.model->nu, 0.0) {
   if (s.world) {

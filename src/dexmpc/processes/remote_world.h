@@ -47,6 +47,7 @@ class RemoteWorld : public SimulationAccess {
   // Throws InputError: the world process takes its variation when it starts, none over the network.
   void VaryWorld(const WorldVariation& variation) override;
   const mjModel* world_model() const override { return mirror_.model(); }
+  const Platform& world_platform() const override { return mirror_.platform(); }
   const mjData* world_data() const override { return mirror_.data(); }
   // The mirror's state: changing it changes nothing in the world.
   mjData* mutable_world_data() override { return mirror_.mutable_data(); }

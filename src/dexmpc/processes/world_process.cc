@@ -32,7 +32,7 @@ void Apply(const net::WorldCommand& c, SimulatedWorldAccess* access, const mjMod
 
 int RunWorldProcess(const WorldProcessSettings& s, StopSignal* stop) {
   const ProcessConfig& c = s.config;
-  SimulatedWorld world(s.world_path, s.variation);
+  SimulatedWorld world(s.world_path, s.variation, s.sphere_cylinder);
   CheckArms(c, world.num_arms());
   SimulatedPhantom phantom(&world, s.phantom);
   SimulatedMocap mocap(world.model(), world.data(), s.mocap);

@@ -22,6 +22,8 @@ struct WorldProcessSettings {
   ProcessConfig config;
   std::string world_path;
   WorldVariation variation;
+  // the world model's fingertip-lip collision (core/sphere_cylinder_collision.h)
+  SphereCylinderCollider sphere_cylinder = SphereCylinderCollider::kAnalytic;
   SimulatedPhantomSettings phantom;
   SimulatedMocapSettings mocap;
   double duration = INFINITY;  // s of world time, then it ends

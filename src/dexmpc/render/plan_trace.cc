@@ -3,9 +3,10 @@
 #include <stdexcept>
 #include <string>
 
+#include "dexmpc/core/error.h"
 #include "dexmpc/core/state.h"
 #include "dexmpc/planners/policy.h"
-#include "dexmpc/robot/arm_registry.h"
+#include "dexmpc/core/platform.h"
 
 namespace dexmpc {
 namespace {
@@ -27,12 +28,13 @@ void AddSegment(mjvScene* scene, const double a[3], const double b[3], double wi
 
 }  // namespace
 
-PlanTrace::PlanTrace(const mjModel* m, const PlanTraceSettings& settings)
+PlanTrace::PlanTrace(const mjModel* m, const Platform& platform, const PlanTraceSettings& settings)
     : model_(m), settings_(settings), data_(MakeData(m)) {
-  const std::string file = "the planning model";
-  sites_.push_back(RequireId(m, mjOBJ_SITE, "object_center", file));
-  for (const ModelArm& arm : FindArms(m, file)) sites_.push_back(arm.tip_site);
-  target_body_ = mj_name2id(m, mjOBJ_BODY, "target");
+  const ModelObject& object = platform.RequireObject("the plan trace");
+  if (object.center_site < 0) throw InputError(platform.path(), "<site name=\"object_center\">", "not found: the plan trace needs it");
+  sites_.push_back(object.center_site);
+  for (const ModelArm& arm : platform.RequireArms("the plan trace")) sites_.push_back(arm.tip_site);
+  target_body_ = platform.target_body();
   if (target_body_ >= 0) {
     const int mocap = m->body_mocapid[target_body_];
     // a mocap body starts at its body_pos; other bodies: their position at qpos0

@@ -16,6 +16,7 @@
 #include <mujoco/mujoco.h>
 
 #include "dexmpc/core/model.h"
+#include "dexmpc/core/platform.h"
 
 namespace dexmpc {
 
@@ -35,11 +36,11 @@ struct PlanTraceSettings {
 
 class PlanTrace {
  public:
-  // The traced points of the planning model m: site object_center, each arm's site arm{i}_tip,
-  // and mocap body target (optional: no marker without it). m must outlive the trace and be
-  // the model the planner uses (e.g. after base calibration). Throws InputError when a site is
-  // missing.
-  explicit PlanTrace(const mjModel* m, const PlanTraceSettings& settings = {});
+  // The traced points of the planning model m (its platform: `platform`): the object's site
+  // object_center, each arm's site arm{i}_tip, and the target (optional: no marker without it).
+  // m must outlive the trace and be the model the planner uses (e.g. after base calibration).
+  // Throws InputError when the object, its centre site or the arms are missing.
+  PlanTrace(const mjModel* m, const Platform& platform, const PlanTraceSettings& settings = {});
 
   // The traced points: the object centre, then each arm's fingertip.
   int num_points() const { return static_cast<int>(sites_.size()); }

@@ -36,9 +36,9 @@ ArmChain ReadArmChain(const mjModel* m, const ModelArm& arm, const std::string& 
   return chain;
 }
 
-std::vector<ArmChain> ReadArmChains(const mjModel* m, const std::string& path) {
+std::vector<ArmChain> ReadArmChains(const mjModel* m, const Platform& platform) {
   std::vector<ArmChain> chains;
-  for (const ModelArm& arm : FindArms(m, path)) chains.push_back(ReadArmChain(m, arm, path));
+  for (const ModelArm& arm : platform.arms()) chains.push_back(ReadArmChain(m, arm, platform.path()));
   return chains;
 }
 

@@ -22,8 +22,8 @@
 #include <Eigen/Geometry>
 #include <mujoco/mujoco.h>
 
-#include "dexmpc/robot/arm_joints.h"
-#include "dexmpc/robot/arm_registry.h"
+#include "dexmpc/core/arm_joints.h"
+#include "dexmpc/core/platform.h"
 
 namespace dexmpc {
 
@@ -35,7 +35,7 @@ struct ArmChainLink {
 };
 
 struct ArmChain {
-  ModelArm arm;  // the arm's elements in the model (arm_registry.h)
+  ModelArm arm;  // the arm's elements in the model (core/platform.h)
   Eigen::Vector3d base_pos = Eigen::Vector3d::Zero();    // the base's pose in the world: the model's
   Eigen::Matrix3d base_rot = Eigen::Matrix3d::Identity(); // mocap pose until set otherwise
   std::array<ArmChainLink, kArmJoints> link;  // turntable, thigh, shin
@@ -47,8 +47,9 @@ struct ArmChain {
 // has no tip marker or its turntable does not hang from its base.
 ArmChain ReadArmChain(const mjModel* m, const ModelArm& arm, const std::string& path);
 
-// The chains of all of the model's arms (FindArms' errors, then ReadArmChain's).
-std::vector<ArmChain> ReadArmChains(const mjModel* m, const std::string& path);
+// The chains of all of the platform's arms in m (the platform's model or a copy of it; ReadArmChain's
+// errors name the platform's file).
+std::vector<ArmChain> ReadArmChains(const mjModel* m, const Platform& platform);
 
 template <typename T>
 using Vector3 = Eigen::Matrix<T, 3, 1>;

@@ -19,7 +19,7 @@
 #include <Eigen/Core>
 #include <mujoco/mujoco.h>
 
-#include "dexmpc/robot/arm_registry.h"
+#include "dexmpc/core/platform.h"
 
 namespace dexmpc {
 

@@ -14,7 +14,7 @@
 #include <cmath>
 
 #include "dexmpc/core/input_status.h"
-#include "dexmpc/robot/arm_joints.h"
+#include "dexmpc/core/arm_joints.h"
 #include "dexmpc/robot/encoder_model.h"
 #include "dexmpc/robot/robot.h"
 

@@ -29,6 +29,12 @@ ArmCalibration NominalCalibration(PhantomModel model) {
   return model == PhantomModel::kPremium15 ? Premium15Calibration() : Premium10Calibration();
 }
 
+std::vector<ArmCalibration> NominalCalibrations(const std::vector<ModelArm>& arms) {
+  std::vector<ArmCalibration> calibrations;
+  for (const ModelArm& arm : arms) calibrations.push_back(NominalCalibration(arm.phantom));
+  return calibrations;
+}
+
 JointArray PhantomJigPose() { return {0.0, 0.4, 1.6}; }
 
 double CountsToAngle(int32_t counts, const EncoderCalibration& calibration) {

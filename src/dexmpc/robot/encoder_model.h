@@ -9,10 +9,12 @@
 // 1.15e-4 / 1.37e-4 rad/count).
 #pragma once
 
-#include "dexmpc/robot/arm_joints.h"
-#include "dexmpc/robot/phantom_model.h"
+#include "dexmpc/core/arm_joints.h"
+#include "dexmpc/core/phantom_model.h"
+#include "dexmpc/core/platform.h"
 
 #include <array>
+#include <vector>
 
 namespace dexmpc {
 
@@ -32,8 +34,11 @@ ArmCalibration Premium10Calibration();  // cable ratios 10 / 10 / 10
 ArmCalibration Premium15Calibration();  // cable ratios 13.3 / 11.2 / 11.2
 
 // The nominal calibration of a Phantom model. On the paper's platform arms 0-2 are Premium 1.0
-// and arm 3 a Premium 1.5; a model file says which each of its arms is (arm_registry.h).
+// and arm 3 a Premium 1.5; a model file says which each of its arms is (core/platform.h).
 ArmCalibration NominalCalibration(PhantomModel model);
+
+// The nominal encoder calibration of each arm, by its Phantom model.
+std::vector<ArmCalibration> NominalCalibrations(const std::vector<ModelArm>& arms);
 
 // The jig pose (Phantom joints, rad): where an arm is held, by hand on its jig, when its driver
 // zeroes the encoders, so that a nominal calibration reads these angles there. Model joints

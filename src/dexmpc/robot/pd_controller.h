@@ -11,8 +11,8 @@
 
 #include <vector>
 
-#include "dexmpc/robot/arm_joints.h"
-#include "dexmpc/robot/arm_registry.h"
+#include "dexmpc/core/arm_joints.h"
+#include "dexmpc/core/platform.h"
 #include "dexmpc/robot/encoder_filter.h"
 #include "dexmpc/robot/encoder_model.h"
 #include "dexmpc/robot/robot.h"

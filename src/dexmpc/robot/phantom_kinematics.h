@@ -18,7 +18,7 @@
 
 #include <Eigen/Core>
 
-#include "dexmpc/robot/arm_joints.h"
+#include "dexmpc/core/arm_joints.h"
 
 namespace dexmpc {
 

@@ -6,7 +6,7 @@
 #include <span>
 #include <vector>
 
-#include "dexmpc/robot/arm_registry.h"
+#include "dexmpc/core/platform.h"
 #include "dexmpc/robot/pd_controller.h"
 #include "dexmpc/robot/robot.h"
 

@@ -7,7 +7,7 @@
 // one thread (the robot-rate control loop) and must not allocate.
 #pragma once
 
-#include "dexmpc/robot/arm_joints.h"
+#include "dexmpc/core/arm_joints.h"
 
 namespace dexmpc {
 

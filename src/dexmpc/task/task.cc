@@ -14,10 +14,11 @@ std::string ResolveBeside(const std::string& file, const std::string& relative) 
   return (std::filesystem::path(file).parent_path() / p).lexically_normal().string();
 }
 
-Task LoadTask(const std::string& path) {
+Task LoadTask(const std::string& path, SphereCylinderCollider collider) {
   Task task;
   task.path = path;
-  task.model = LoadModel(path);
+  task.model = LoadModel(path, collider);
+  task.platform = Platform(task.model.get(), path);
   task.cost = Cost::FromModel(task.model.get(), path);
   const auto world = FindText(task.model.get(), "task:world");
   task.world_path = world ? ResolveBeside(path, *world) : path;

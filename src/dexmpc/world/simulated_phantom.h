@@ -30,7 +30,7 @@
 
 #include <Eigen/Core>
 
-#include "dexmpc/robot/arm_joints.h"
+#include "dexmpc/core/arm_joints.h"
 #include "dexmpc/robot/encoder_model.h"
 #include "dexmpc/robot/robot.h"
 #include "dexmpc/world/simulated_world.h"

@@ -23,11 +23,12 @@ WorldArm FindArm(const mjModel* m, const ModelArm& elements) {
 
 }  // namespace
 
-SimulatedWorld::SimulatedWorld(const std::string& model_path, const WorldVariation& variation)
-    : path_(model_path), m_(LoadModel(model_path)) {
-  ApplyWorldVariation(m_.get(), path_, variation);
+SimulatedWorld::SimulatedWorld(const std::string& model_path, const WorldVariation& variation,
+                               SphereCylinderCollider collider)
+    : path_(model_path), m_(LoadModel(model_path, collider)), platform_(m_.get(), path_) {
+  ApplyWorldVariation(m_.get(), platform_, variation);
   d_ = MakeData(m_.get());
-  for (const ModelArm& elements : FindArms(m_.get(), path_)) arms_.push_back(FindArm(m_.get(), elements));
+  for (const ModelArm& elements : platform_.RequireArms("the world")) arms_.push_back(FindArm(m_.get(), elements));
   home_key_ = mj_name2id(m_.get(), mjOBJ_KEY, "home");
   if (home_key_ < 0 && m_->nkey > 0) home_key_ = 0;
   pushes_.resize(m_->nbody);

@@ -14,13 +14,13 @@
 #include <mujoco/mujoco.h>
 
 #include "dexmpc/core/model.h"
-#include "dexmpc/robot/arm_joints.h"
-#include "dexmpc/robot/arm_registry.h"
+#include "dexmpc/core/arm_joints.h"
+#include "dexmpc/core/platform.h"
 #include "dexmpc/world/world_variation.h"
 
 namespace dexmpc {
 
-// One arm of the world model: its elements (the registry's, arm_registry.h) and the model's own
+// One arm of the world model: its elements (the platform's, core/platform.h) and the model's own
 // fingertip geometry (shin frame), that MountFingertip displaces.
 struct WorldArm : ModelArm {
   Eigen::Vector3d nominal_tip_pos = Eigen::Vector3d::Zero();
@@ -31,16 +31,17 @@ struct WorldArm : ModelArm {
 
 class SimulatedWorld {
  public:
-  // Loads the world model (e.g. models/phantom_lift/world.xml), finds its arms (FindArms) and
-  // starts from the keyframe "home" if there is one, else the
-  // first keyframe, else qpos0, after applying `variation` to its model (world_variation.h).
-  // Throws InputError when the model does not load, has no arm, an arm lacks one of its
-  // elements, or the variation does not apply.
-  explicit SimulatedWorld(const std::string& model_path, const WorldVariation& variation = {});
+  // Loads the world model (e.g. models/phantom_lift/world.xml) with its sphere-cylinder collider
+  // (core/sphere_cylinder_collision.h), finds its platform (core/platform.h) and starts from the
+  // keyframe "home" if there is one, else the first keyframe, else qpos0, after applying
+  // `variation` to its model (world_variation.h). Throws InputError when the model does not load,
+  // has no arm, an arm lacks one of its elements, or the variation does not apply.
+  explicit SimulatedWorld(const std::string& model_path, const WorldVariation& variation = {},
+                          SphereCylinderCollider collider = SphereCylinderCollider::kAnalytic);
 
   // Applies `variation` to this world's model from now on (world_variation.h), the state kept: a
   // scripted change of the held object mid-run. Throws InputError as the constructor does.
-  void Vary(const WorldVariation& variation) { ApplyWorldVariation(m_.get(), path_, variation); }
+  void Vary(const WorldVariation& variation) { ApplyWorldVariation(m_.get(), platform_, variation); }
 
   // Back to the initial state (time 0); keeps moved bases; ends pushes.
   void Reset();
@@ -56,6 +57,8 @@ class SimulatedWorld {
   const std::string& path() const { return path_; }
 
   const mjModel* model() const { return m_.get(); }
+  // The world model's arms, object and target.
+  const Platform& platform() const { return platform_; }
   const mjData* data() const { return d_.get(); }
   // Mutable access for simulation-side code (e.g. placing the object). After changing positions
   // call mj_forward(model(), data()) so that derived quantities agree.
@@ -106,6 +109,7 @@ class SimulatedWorld {
 
   std::string path_;
   ModelPtr m_;
+  Platform platform_;
   DataPtr d_;
   int home_key_ = -1;
   std::vector<WorldArm> arms_;

@@ -7,7 +7,7 @@
 #include "dexmpc/core/error.h"
 #include "dexmpc/core/model.h"
 #include "dexmpc/core/object_radius.h"
-#include "dexmpc/robot/arm_registry.h"
+#include "dexmpc/core/platform.h"
 
 namespace dexmpc {
 namespace {
@@ -19,8 +19,9 @@ void CylinderInertia(double mass, double radius, double half_height, double out[
   out[2] = mass * radius * radius / 2;
 }
 
-void VaryObject(mjModel* m, const std::string& path, const WorldVariation& v) {
-  const ObjectRadius shape(m, path);
+void VaryObject(mjModel* m, const Platform& platform, const WorldVariation& v) {
+  const std::string& path = platform.path();
+  const ObjectRadius shape(m, platform.RequireObject("a mass or radius change").body, path);
   const int body = shape.body();
   const double radius = shape.radius(), half_height = m->geom_size[3 * shape.main_cylinder() + 1];
   const double mass = m->body_mass[body];
@@ -40,11 +41,12 @@ void VaryObject(mjModel* m, const std::string& path, const WorldVariation& v) {
   m->body_mass[body] = new_mass;
 }
 
-void VaryFriction(mjModel* m, const std::string& path, double friction) {
+void VaryFriction(mjModel* m, const Platform& platform, double friction) {
+  const std::string& path = platform.path();
   if (!(friction >= 0)) throw InputError(path, "fingertip friction", "must be >= 0");
-  const int object = RequireId(m, mjOBJ_BODY, "object", path);
+  const int object = platform.RequireObject("a friction change").body;
   const auto on_object = [&](int geom) { return m->geom_bodyid[geom] == object; };
-  const std::vector<ModelArm> arms = FindArms(m, path);
+  const std::vector<ModelArm>& arms = platform.arms();
   const auto is_fingertip = [&](int geom) {
     return std::any_of(arms.begin(), arms.end(), [&](const ModelArm& arm) { return arm.tip_geom == geom; });
   };
@@ -60,10 +62,10 @@ void VaryFriction(mjModel* m, const std::string& path, double friction) {
 
 }  // namespace
 
-void ApplyWorldVariation(mjModel* m, const std::string& path, const WorldVariation& v) {
+void ApplyWorldVariation(mjModel* m, const Platform& platform, const WorldVariation& v) {
   if (v.empty()) return;
-  if (!std::isnan(v.object_mass) || v.object_radius_delta != 0) VaryObject(m, path, v);
-  if (!std::isnan(v.fingertip_friction)) VaryFriction(m, path, v.fingertip_friction);
+  if (!std::isnan(v.object_mass) || v.object_radius_delta != 0) VaryObject(m, platform, v);
+  if (!std::isnan(v.fingertip_friction)) VaryFriction(m, platform, v.fingertip_friction);
   DataPtr d = MakeData(m);
   mj_setConst(m, d.get());
 }

@@ -5,6 +5,8 @@
 // Applied to the world's own mjModel copy after loading; the planning model never changes.
 #pragma once
 
+#include "dexmpc/core/platform.h"
+
 #include <cmath>
 #include <string>
 
@@ -27,11 +29,11 @@ struct WorldVariation {
   }
 };
 
-// Applies `variation` to the world model `m` (loaded from `path`) and recomputes its constants
-// (mj_setConst). Throws InputError naming the file and element when the model has no body
-// "object" or no cylinder geom on it (for a mass or radius change), no fingertip-object contact
+// Applies `variation` to the world model `m` (its platform: `platform`, whose file errors name)
+// and recomputes its constants (mj_setConst). Throws InputError naming the file and element when
+// the model has no object or no cylinder geom on it (for a mass or radius change), no fingertip-object contact
 // pair (for a friction change), or when a value is out of range (mass <= 0, a radius that would be
 // <= 1 mm, friction < 0).
-void ApplyWorldVariation(mjModel* m, const std::string& path, const WorldVariation& variation);
+void ApplyWorldVariation(mjModel* m, const Platform& platform, const WorldVariation& variation);
 
 }  // namespace dexmpc

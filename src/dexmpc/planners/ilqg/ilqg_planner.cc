@@ -19,6 +19,8 @@ IlqgPlanner::IlqgPlanner(const Task& task, const IlqgSettings& settings, int thr
   mjModel* m = model_.get();
   if (settings_.timestep > 0) m->opt.timestep = settings_.timestep;
   if (settings_.mpr_tolerance > 0) m->opt.mpr_tolerance = settings_.mpr_tolerance;
+  // the worker models below are copies of this one, with its collider
+  if (settings_.analytic_sphere_cylinder) SetSphereCylinderCollider(m, SphereCylinderCollider::kAnalytic);
   const int n = settings_.horizon;
   const int nx = TangentDim(m);
   for (int w = 0; w < pool_.size(); ++w) {
@@ -54,25 +56,17 @@ IlqgPlanner::IlqgPlanner(const Task& task, const IlqgSettings& settings, int thr
     }
   }
   backward_.Allocate(nx, m->nu, n);
-  object_body_ = mj_name2id(m, mjOBJ_BODY, "object");
-  if (object_body_ >= 0) {
+  if (const ModelObject* object = task.platform.object()) {
+    object_body_ = object->body;
     object_mass0_ = m->body_mass[object_body_];
     mju_copy3(object_inertia0_, m->body_inertia + 3 * object_body_);
+    object_radius_ = object->radius;
   }
-  object_radius_ = ObjectRadius::Find(m);
   gains_.assign(n * m->nu * nx, 0.0);
   mu_ = settings_.regularization_init;
-  if (settings_.analytic_sphere_cylinder) {
-    AnalyticSphereCylinderFor(model_.get(), true);
-    for (ModelPtr& model : worker_models_) AnalyticSphereCylinderFor(model.get(), true);
-  }
 }
 
-IlqgPlanner::~IlqgPlanner() {
-  if (!settings_.analytic_sphere_cylinder) return;
-  AnalyticSphereCylinderFor(model_.get(), false);
-  for (ModelPtr& model : worker_models_) AnalyticSphereCylinderFor(model.get(), false);
-}
+IlqgPlanner::~IlqgPlanner() = default;
 
 void IlqgPlanner::SetState(const PlannerState& state) {
   state.CopyTo(&state_);  // (every rollout and derivative job puts the mocap bodies in its data)

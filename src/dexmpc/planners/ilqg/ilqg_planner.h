@@ -25,17 +25,16 @@ class IlqgPlanner : public Planner {
   // Plans over a copy of the task's model (its timestep and mpr_tolerance set from settings),
   // on `threads` workers (including the calling thread). All memory is taken here. The task's
   // cost is borrowed, not copied: the task must outlive the planner.
-  // With settings.analytic_sphere_cylinder its model copies are registered for the closed-form
-  // sphere-cylinder collision (core/sphere_cylinder_collision.h) and unregistered on destruction:
-  // construct it before other threads step models.
+  // Its copies collide spheres with cylinders as the task's model does, or in closed form with
+  // settings.analytic_sphere_cylinder (core/sphere_cylinder_collision.h).
   IlqgPlanner(const Task& task, const IlqgSettings& settings, int threads);
   ~IlqgPlanner() override;
   IlqgPlanner(const IlqgPlanner&) = delete;
   IlqgPlanner& operator=(const IlqgPlanner&) = delete;
 
-  // Also sets the mass of the model's body "object" (and scales its inertia) when the state
-  // carries an identified one (PlannerState::object_mass), and its radius when the state carries
-  // an identified change (PlannerState::object_radius_change, core/object_radius.h: the round
+  // Also sets the mass of the platform's object (core/platform.h; and scales its inertia) when
+  // the state carries an identified one (PlannerState::object_mass), and its radius when the state
+  // carries an identified change (PlannerState::object_radius_change, core/object_radius.h: the round
   // geoms of the body, from the task model's radii; a change that would leave a geom under 1 mm
   // is not applied). A NaN keeps the value in force.
   void SetState(const PlannerState& state) override;
@@ -46,7 +45,7 @@ class IlqgPlanner : public Planner {
   int iterations_per_update() const override { return settings_.iterations; }
 
   const mjModel* model() const { return model_.get(); }
-  // The mass the planner gives the body "object" (the model's until a state sets another).
+  // The mass the planner gives the object (the model's until a state sets another).
   double object_mass() const { return object_body_ >= 0 ? model_->body_mass[object_body_] : NAN; }
   // The change of the object's radius from the task model's the planner plans with (m; 0 until a
   // state sets one, NaN for a model without the object's cylinder).
@@ -86,7 +85,7 @@ class IlqgPlanner : public Planner {
 
   PlannerState state_;
   bool has_state_ = false;
-  // the body "object" (or -1) and its mass and inertia in the task's model
+  // the object's body (or -1) and its mass and inertia in the task's model
   int object_body_ = -1;
   double object_mass0_ = 0;
   double object_inertia0_[3] = {0, 0, 0};

@@ -1,7 +1,8 @@
-#include "dexmpc/robot/arm_registry.h"
+#include "dexmpc/core/platform.h"
 
 #include <algorithm>
 #include <cstdlib>
+#include <utility>
 
 #include "dexmpc/core/error.h"
 #include "dexmpc/core/model.h"
@@ -24,6 +25,38 @@ PhantomModel ReadKind(const mjModel* m, const std::string& arm, const std::strin
   const std::optional<PhantomModel> kind = ParsePhantomModel(data);
   if (!kind) throw InputError(path, Element("text", name), "unknown Phantom model \"" + data + "\" (known: premium_1.0, premium_1.5)");
   return *kind;
+}
+
+// The number k of a name prefix{k}, or -1.
+int NumberAfter(const char* name, std::string_view prefix) {
+  const std::string_view s(name ? name : "");
+  if (s.size() <= prefix.size() || s.substr(0, prefix.size()) != prefix) return -1;
+  const std::string_view digits = s.substr(prefix.size());
+  if (!std::all_of(digits.begin(), digits.end(), [](char c) { return c >= '0' && c <= '9'; })) return -1;
+  return std::atoi(std::string(digits).c_str());
+}
+
+// Sites prefix0, prefix1, ... as long as they exist, each on `body`; a site prefix{k} beyond the
+// first gap is an error, not a marker silently left out.
+std::vector<int> MarkerSites(const mjModel* m, const std::string& prefix, int body, const std::string& path) {
+  std::vector<int> sites;
+  for (int k = 0;; ++k) {
+    const std::string name = prefix + std::to_string(k);
+    const int site = OptionalId(m, mjOBJ_SITE, name);
+    if (site < 0) break;
+    if (m->site_bodyid[site] != body) {
+      throw InputError(path, Element("site", name), std::string("must be on body '") + mj_id2name(m, mjOBJ_BODY, body) + "'");
+    }
+    sites.push_back(site);
+  }
+  for (int s = 0; s < m->nsite; ++s) {
+    const char* name = mj_id2name(m, mjOBJ_SITE, s);
+    if (NumberAfter(name, prefix) >= static_cast<int>(sites.size())) {
+      throw InputError(path, Element("site", name),
+                       "markers are numbered from 0 without gaps, and " + prefix + std::to_string(sites.size()) + " is missing");
+    }
+  }
+  return sites;
 }
 
 ModelArm ReadArm(const mjModel* m, int index, const std::string& path) {
@@ -79,6 +112,7 @@ ModelArm ReadArm(const mjModel* m, int index, const std::string& path) {
     }
   }
   arm.tip_geom = OptionalId(m, mjOBJ_GEOM, prefix + "tip");
+  arm.base_markers = MarkerSites(m, prefix + "base_marker", arm.base_body, path);
   return arm;
 }
 
@@ -91,8 +125,6 @@ int YawJointIndex(const char* name) {
   return std::atoi(std::string(digits).c_str());
 }
 
-}  // namespace
-
 std::string ArmJointName(int arm, int j) { return "arm" + std::to_string(arm) + "_" + kJointSuffixes.at(j); }
 
 int CountArms(const mjModel* m) {
@@ -101,19 +133,9 @@ int CountArms(const mjModel* m) {
   return n;
 }
 
-std::vector<ArmCalibration> NominalCalibrations(const std::vector<ModelArm>& arms) {
-  std::vector<ArmCalibration> calibrations;
-  for (const ModelArm& arm : arms) calibrations.push_back(NominalCalibration(arm.phantom));
-  return calibrations;
-}
-
 std::vector<ModelArm> FindArms(const mjModel* m, const std::string& path) {
   std::vector<ModelArm> arms;
   for (int i = 0; i < CountArms(m); ++i) arms.push_back(ReadArm(m, i, path));
-  if (arms.empty()) {
-    throw InputError(path, Element("joint", "arm0_yaw"),
-                     "not found: the model has no arm (arms are named arm0_, arm1_, ...: see arm_registry.h)");
-  }
   for (int j = 0; j < m->njnt; ++j) {
     const char* name = mj_id2name(m, mjOBJ_JOINT, j);
     if (name && YawJointIndex(name) >= static_cast<int>(arms.size())) {
@@ -122,6 +144,60 @@ std::vector<ModelArm> FindArms(const mjModel* m, const std::string& path) {
     }
   }
   return arms;
+}
+
+std::optional<ModelObject> FindObject(const mjModel* m, const std::string& path) {
+  const int body = OptionalId(m, mjOBJ_BODY, "object");
+  if (body < 0) return std::nullopt;
+  ModelObject object;
+  object.body = body;
+  object.joint = OptionalId(m, mjOBJ_JOINT, "object");
+  if (object.joint < 0 || m->jnt_type[object.joint] != mjJNT_FREE || m->jnt_bodyid[object.joint] != body) {
+    throw InputError(path, Element("joint", "object"), "the body \"object\" needs a free joint of that name");
+  }
+  object.qpos_adr = m->jnt_qposadr[object.joint];
+  object.dof_adr = m->jnt_dofadr[object.joint];
+  object.markers = MarkerSites(m, "object_marker", body, path);
+  object.center_site = OptionalId(m, mjOBJ_SITE, "object_center");
+  if (object.center_site >= 0 && m->site_bodyid[object.center_site] != body) {
+    throw InputError(path, Element("site", "object_center"), "must be on body 'object'");
+  }
+  object.radius = ObjectRadius::Find(m, body);
+  return object;
+}
+
+}  // namespace
+
+Platform::Platform(const mjModel* m, std::string path)
+    : path_(std::move(path)), arms_(FindArms(m, path_)), object_(FindObject(m, path_)) {
+  target_body_ = OptionalId(m, mjOBJ_BODY, "target");
+  if (target_body_ >= 0) {
+    target_mocap_ = m->body_mocapid[target_body_];
+    if (target_mocap_ < 0) throw InputError(path_, Element("body", "target"), "must be a mocap body");
+  }
+}
+
+const std::vector<ModelArm>& Platform::RequireArms(std::string_view who) const {
+  if (arms_.empty()) {
+    throw InputError(path_, Element("joint", "arm0_yaw"),
+                     "not found: " + std::string(who) +
+                         " needs arms, and the model has none (arms are named arm0_, arm1_, ...: see core/platform.h)");
+  }
+  return arms_;
+}
+
+const ModelObject& Platform::RequireObject(std::string_view who) const {
+  if (!object_) {
+    throw InputError(path_, Element("joint", "object"),
+                     "not found: " + std::string(who) + " needs the object (a body and free joint \"object\")");
+  }
+  return *object_;
+}
+
+std::vector<int> Platform::TipSites() const {
+  std::vector<int> tips;
+  for (const ModelArm& arm : arms_) tips.push_back(arm.tip_site);
+  return tips;
 }
 
 }  // namespace dexmpc

@@ -1,6 +1,6 @@
 // The Phantom models an arm can be. Each has its own nominal encoder calibration
 // (encoder_model.h) and PD gains (pd_controller.h); a model file says which each arm is
-// (arm_registry.h).
+// (core/platform.h).
 #pragma once
 
 #include <optional>

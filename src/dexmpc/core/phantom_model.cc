@@ -1,4 +1,4 @@
-#include "dexmpc/robot/phantom_model.h"
+#include "dexmpc/core/phantom_model.h"
 
 namespace dexmpc {
 
