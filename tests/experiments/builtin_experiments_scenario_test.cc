@@ -6,9 +6,7 @@
 // became a file: the class re-applied the bases' final pose for 10 ms after the move, and each
 // application re-ran mj_forward, which moves MuJoCo's warm start; seeds 1-6 pass either way,
 // docs/experiment-format.md); and again whenever a change to the controller moves the bits
-// (session 11: the planner's differentiated knots, docs/performance.md; session 12: the exact
-// sphere-cylinder collision by default; session 13: the firm planned grip, docs/robot.md;
-// session 15: the target's velocity for track, the control weight 0.002 for all four). The
+// (docs/history.md lists those changes). The
 // files' summaries
 // add `checks` and, for track, the height's maximum that its thresholds judge.
 #include <algorithm>

@@ -6,10 +6,9 @@
 // instead of kept in memory moved a seed's hold RMS from 0.73 to 1.45 mm, and seeds' ratios of
 // calibrated to error-free range over 0.6-2.0. Over three seeds the mean's ratio ranged 1.0-1.4x,
 // so lift-drop's mean takes twelve: 1.03x with the fits read back from files, 1.19x with them in
-// memory, as here (docs/calibration.md: the margin is thin). Track's seeds ranged 0.9-1.2 until
-// the planner knew the target's velocity and w_u became 0.002 (session 15); with the error-free
-// track at 1.1 mm its seeds' ratios range 0.94-1.38 (files), and three seeds' mean ran 1.21-1.26x,
-// so track takes twelve too: 1.15x with the fits read back from files.
+// memory, as here (docs/calibration.md: the margin is thin). With the error-free track at 1.1 mm
+// its seeds' ratios range 0.94-1.38 (files), and three seeds' mean runs 1.21-1.26x, so track
+// takes twelve too: 1.15x with the fits read back from files.
 #include <cstdio>
 #include <map>
 
@@ -80,8 +79,7 @@ double ExpectCalibratedWithin20Percent(const std::string& name, const unsigned (
 
 TEST(CalibratedLoop, LiftDropHoldsAsWithoutTheErrors) {
   const double calibrated = ExpectCalibratedWithin20Percent("lift-drop", kSeeds);
-  // and without the calibration the errors cost far more: seeds 1-3 hold 3-7 mm RMS (MuJoCo's MPR
-  // collision and the grip of before session 14 dropped seed 1's object)
+  // and without the calibration the errors cost far more: seeds 1-3 hold 3-7 mm RMS
   constexpr unsigned kUncalibratedSeeds[] = {1, 2, 3};
   const double uncalibrated = MeanErrorRms("lift-drop", kUncalibratedSeeds, Robot::kUncalibrated);
   std::printf("lift-drop uncalibrated over seeds 1-3: %.3f mm\n", uncalibrated);

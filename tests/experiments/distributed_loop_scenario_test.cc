@@ -1,6 +1,6 @@
 // The experiments on the distributed system's nodes (experiments/distributed_plant.h), in
 // lockstep: the same figures as in one process, over a perfect network and with 10 % loss and
-// 5 ms jitter on every network link (the issue asks for the object within a centimetre).
+// 5 ms jitter on every network link (the target: the object within a centimetre).
 #include <gtest/gtest.h>
 
 #include "../common/world_loop.h"

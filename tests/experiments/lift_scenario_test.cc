@@ -1,4 +1,4 @@
-// The lift on the planning model as its own world, in lockstep (issue 3's closed-loop check).
+// The lift on the planning model as its own world, in lockstep: the closed loop without the robot layer.
 #include <gtest/gtest.h>
 
 #include "dexmpc/experiments/metrics.h"

@@ -23,18 +23,18 @@ ScenarioResult RunOnWorld(const std::string& name, const RobotPlantSettings& pla
   return RunScenarioOnWorld(LoadTask(kLift), name, plant_settings);
 }
 
-// The estimate's error against the world's truth over the run: the motion-capture issue's target,
+// The estimate's error against the world's truth over the run: the estimator's target,
 // 1 mm RMS for the position (not among the figures behind `passed`, which judge the control).
 void ExpectEstimateWithinAMillimetre(const ScenarioResult& r) {
   EXPECT_LT(Figure(r, "estimate_position_rms_mm"), 1.0) << r.text();
   EXPECT_LT(Figure(r, "estimate_orientation_rms_deg"), 2.0) << r.text();
 }
 
-// The control figures of each experiment (issue 4), on either state: their targets are the
+// The control figures of each experiment, on either state: their targets are the
 // experiment's own (its file, models/phantom_lift/experiments/), judged once, in `passed`.
 void ExpectTargetsMet(const ScenarioResult& r) { EXPECT_TRUE(r.passed) << r.text(); }
 
-// Issue 4's loop: the arms from the encoders, the object's and bases' true poses.
+// The loop on true object state: the arms from the encoders, the object's and bases' true poses.
 RobotPlantSettings TrueObjectPose() {
   RobotPlantSettings settings = ExactlyCalibratedRobot();
   settings.estimate = false;

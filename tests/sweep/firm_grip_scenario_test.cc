@@ -1,8 +1,8 @@
 // The firm planned grip (the lift task's fingertip weight 3, 0.8 of the plan's contact torques fed
 // forward: docs/robot.md) against a slow planner: the first 12 draws of
-// sweeps/slow-planner-lift-drop.toml (issue 10's ranges, 32-40 ms of planner latency), each a
-// lockstep `dexmpc experiment` through `dexmpc sweep`. Session 12's grip (weight 1, all of the
-// contact torques) held 8 of these 12, the firm grip all 12.
+// sweeps/slow-planner-lift-drop.toml (the margin sweeps' ranges, 32-40 ms of planner latency),
+// each a lockstep `dexmpc experiment` through `dexmpc sweep`. A loose grip (weight 1, all of the
+// contact torques) holds 8 of these 12, the firm grip all 12.
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>

@@ -213,7 +213,7 @@ KinematicCalibration ReadKinematicCalibration(const std::string& path) {
     ReadList(r, "base_offset_std_mm", kMm, 3, &a.base_offset_std);
     ReadList(r, "base_tilt_deg", kDeg, 2, &a.base_tilt);
     ReadList(r, "base_tilt_std_deg", kDeg, 2, &a.base_tilt_std);
-    // (files written before session 14 have no gravity: the planning model's stays)
+    // (a file without the gravity moments leaves the planning model's as they are)
     if (r.Find("gravity_moment_g_mm")) {
       ReadList(r, "gravity_moment_g_mm", kGramMm, kArmGravityMoments, &a.gravity_moment);
       ReadList(r, "gravity_moment_std_g_mm", kGramMm, kArmGravityMoments, &a.gravity_moment_std);

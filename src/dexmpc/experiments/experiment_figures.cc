@@ -79,7 +79,7 @@ bool Meets(const FigureSpec& f, double v) {
 }
 
 // The estimator's figures (world truth against its view of the object) and whether they meet the
-// motion-capture issue's target, position RMS under 1 mm; none when the planner saw the true
+// estimator's target, position RMS under 1 mm; none when the planner saw the true
 // state.
 void EstimationFigures(const ClosedLoop& loop, double t0, double t1, nlohmann::json* json) {
   if (!loop.plant()->has_estimator()) return;
