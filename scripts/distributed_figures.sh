@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The README's figures of the distributed system (run by hand, on a quiet host: it runs in real
+# The figures of docs/distributed.md's "Real time" (run by hand, on a quiet host: it runs in real
 # time): lift-drop on seeds 1..N, in one process (real time, one planner thread, mass
 # identification off as in the hub) against `dexmpc launch` on a perfect and on a bad network
 # (configs/faulty_network.toml), and the restart test killed at 6 s and at 4 s; then one table.

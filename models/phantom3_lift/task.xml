@@ -7,8 +7,8 @@
      fingertips' distances to their targets on the object. The paper's weights are w_u = 0.001,
      w_t = 0.01; with w_t = 0.01 on this planning model the grip is too weak and the object is
      lost, so this task uses w_t = 3 (below), as the four-arm one does, with the paper's
-     w_u = 0.001 (the four-arm task's 0.002 has not been measured on three arms; README: "The lift
-     task and its weights"). -->
+     w_u = 0.001 (the four-arm task's 0.002 has not been measured on three arms; docs/task-format.md:
+     "The lift task and its weights"). -->
 <mujoco model="phantom3_lift">
   <include file="../phantom3/planning.xml"/>
 
@@ -39,9 +39,9 @@
     <text name="cost:tilt" data="sensor=object_axis; norm=smooth_angle; p=0.01; weight=1"/>
     <!-- c3: height error -->
     <text name="cost:height" data="sensor=object_in_target; components=2; norm=smooth_abs; p=0.002; weight=1"/>
-    <!-- ct: each fingertip's distance to its target point on the object, at weight 3 (the
-         four-arm task's: 1): three fingers need the firmer grip to hold the object on the world
-         model (README, "Any number of arms") -->
+    <!-- ct: each fingertip's distance to its target point on the object, at weight 3 (as
+         the four-arm task's): three fingers need the firm grip to hold the object on the world
+         model (docs/robot.md, "Any number of arms") -->
     <text name="cost:finger0" data="sensor=tip0 - grasp0; norm=smooth_l2; p=0.002; weight=3"/>
     <text name="cost:finger1" data="sensor=tip1 - grasp1; norm=smooth_l2; p=0.002; weight=3"/>
     <text name="cost:finger2" data="sensor=tip2 - grasp2; norm=smooth_l2; p=0.002; weight=3"/>

@@ -6,7 +6,7 @@
      w_t = 0.01; with w_t = 0.01 on this planning model the grip is too weak and the object is
      lost, so this task uses w_t = 3 (a firm grip that a slow planner's plans keep between
      updates) and w_u = 0.002, twice the paper's (smoother plans: a hold and a recovery from a push
-     more precise; README: "The lift task and its weights"). -->
+     more precise; docs/task-format.md: "The lift task and its weights"). -->
 <mujoco model="phantom_lift">
   <include file="../phantom/planning.xml"/>
 
