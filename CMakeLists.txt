@@ -167,7 +167,8 @@ if(DEXMPC_TESTS AND GTest_FOUND AND DEXMPC_SYSTEM_PYTHON AND DEXMPC_SANITIZE STR
            COMMAND ${DEXMPC_SYSTEM_PYTHON} -B -m unittest discover -s ${PROJECT_SOURCE_DIR}/tests/report -p "test_*.py" -v
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   set_tests_properties(report_test PROPERTIES LABELS unit ENVIRONMENT MPLBACKEND=Agg TIMEOUT 300)
-  # the libraries' layering (tools/check_layers.py): each includes only what it links, no cycles
+  # the tree's structure (tests/structure/): the libraries' layering (tools/check_layers.py: each
+  # includes only what it links, no cycles) and the documentation (tools/check_docs.py)
   add_test(NAME structure_test
            COMMAND ${DEXMPC_SYSTEM_PYTHON} -B -m unittest discover -s ${PROJECT_SOURCE_DIR}/tests/structure -p "test_*.py" -v
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
