@@ -23,10 +23,7 @@ constexpr int kSignalCheckPeriods = 200;
 RunOptions ReadOptions(unsigned seed, const std::string& hidden_errors, const py::kwargs& kwargs) {
   RunOptions o;
   o.plant.seed = seed;
-  if (hidden_errors != "default" && hidden_errors != "none") {
-    throw py::value_error("hidden_errors: '" + hidden_errors + "' is none of default, none");
-  }
-  o.plant.hidden_errors = hidden_errors;
+  SetRunOption("hidden_errors", py::str(hidden_errors), &o);
   ReadRunOptions(kwargs, &o);
   return o;
 }

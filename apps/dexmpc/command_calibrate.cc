@@ -36,7 +36,7 @@ void AddKinematicsCommand(CLI::App* cmd) {
   struct Options {
     std::string task = std::string(DEXMPC_SOURCE_DIR) + "/models/phantom_lift/task.xml";
     std::string out = "out/calibration.toml";
-    PlantOptions plant;
+    RunOptions run;  // the simulated world's: world, seed, hidden errors, motion capture
     double duration = ExplorationSettings{}.duration;
     double latency = -1;  // < 0: fitted
   };
@@ -49,24 +49,17 @@ void AddKinematicsCommand(CLI::App* cmd) {
   kinematics->add_option("--assume-mocap-latency", o->latency,
                          "hold the motion capture's delay at this value (s; from `calibrate latency`) instead of fitting it")
       ->check(CLI::Range(0.0, 0.2));
-  kinematics->add_option("--world", o->plant.world, "world model (default: the task's task:world)");
-  kinematics->add_option("--seed", o->plant.seed, "seed of the simulated world (its hidden errors and sensor noise)");
-  kinematics->add_option("--hidden-errors", o->plant.hidden_errors, "the world's hidden errors: default or none")
-      ->check(CLI::IsMember({"default", "none"}));
-  kinematics->add_option("--mocap-latency", o->plant.mocap_latency, "delay of the simulated motion capture (s)")
-      ->check(CLI::Range(0.0, 0.2));
-  kinematics->add_option("--mocap-noise", o->plant.mocap_noise, "noise of the simulated motion capture, std (m)")
-      ->check(CLI::Range(0.0, 0.01));
+  AddRunOptions(kinematics, {"world", "seed", "hidden_errors", "mocap_latency", "mocap_noise"}, &o->run);
   kinematics->callback([o] {
     const Task task = LoadTask(o->task);
     CalibrationRunSettings run_settings;
-    run_settings.phantom.seed = o->plant.seed;
-    run_settings.phantom.random_hidden_errors = o->plant.hidden_errors == "default";
-    run_settings.mocap.seed = o->plant.seed;
-    run_settings.mocap.latency = o->plant.mocap_latency;
-    run_settings.mocap.marker_noise = o->plant.mocap_noise;
+    run_settings.phantom.seed = o->run.plant.seed;
+    run_settings.phantom.random_hidden_errors = o->run.plant.hidden_errors == WorldHiddenErrors::kFromSeed;
+    run_settings.mocap.seed = o->run.plant.seed;
+    run_settings.mocap.latency = o->run.plant.mocap_latency;
+    run_settings.mocap.marker_noise = o->run.plant.mocap_noise;
     run_settings.exploration.duration = o->duration;
-    const std::string world = o->plant.world.empty() ? task.world_path : o->plant.world;
+    const std::string world = o->run.plant.world.empty() ? task.world_path : o->run.plant.world;
     Stopwatch timer;
     const CalibrationRun run = RecordCalibrationRun(task, world, run_settings);
     const double record_s = timer.ElapsedMs() / 1e3;

@@ -62,8 +62,7 @@ void AddExperimentCommand(CLI::App& app) {
     std::string name;
     std::string task;
     std::string log;
-    LoopOptions loop;
-    PlantOptions plant;
+    RunOptions run;
     ScenarioSettings scenario;
     bool no_report = false;
   };
@@ -74,8 +73,7 @@ void AddExperimentCommand(CLI::App& app) {
   cmd->add_option("--task", o->task, "task file (default: the experiment's, else models/phantom_lift/task.xml)");
   cmd->add_option("--log", o->log, "log directory (default out/NAME)");
   cmd->add_flag("--no-report", o->no_report, "skip the plots");
-  AddLoopOptions(cmd, &o->loop);
-  AddPlantOptions(cmd, &o->plant);
+  AddRunOptions(cmd, kAllRunOptions, &o->run);
   AddPushOptions(cmd, &o->scenario);
   cmd->add_option_function<std::vector<std::string>>("--set", [o](const std::vector<std::string>& all) {
     for (const std::string& text : all) o->scenario.events.push_back(ParseEventSetting(text));
@@ -84,8 +82,8 @@ void AddExperimentCommand(CLI::App& app) {
     std::unique_ptr<Scenario> scenario = MakeScenario(o->name, o->scenario);
     ExperimentRunSettings run;
     run.task = o->task;
-    run.plant = o->plant;
-    run.loop = o->loop;
+    run.plant = o->run.plant;
+    run.loop = o->run.loop;
     run.log = o->log.empty() ? "out/" + scenario->name() : o->log;
     ProgressLine progress(scenario->name(), scenario->duration());
     const ExperimentRunResult r = RunExperiment(*scenario, run, [&](double t) { progress.Update(t); });

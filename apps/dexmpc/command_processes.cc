@@ -38,15 +38,14 @@ struct ProcessOptions {
   std::string report;
   double duration = INFINITY;
   int rt_priority = 0;
-  PlantOptions plant;
+  RunOptions run;  // the world's and the controller's; the control process's planner's
 };
 
 // What every process of a set and `launch` share.
 void AddSetOptions(CLI::App* cmd, ProcessOptions* o) {
   cmd->add_option("--config", o->config, "the processes' config file (docs/distributed.md; default: loopback)");
   cmd->add_option("--task", o->task, "task file");
-  AddWorldOptions(cmd, &o->plant);
-  AddControllerOptions(cmd, &o->plant);
+  AddRunOptions(cmd, kWorldOptions | kControllerOptions, &o->run);
 }
 
 void AddProcessOptions(CLI::App* cmd, ProcessOptions* o) {
@@ -117,11 +116,11 @@ Settings ProcessSettings(const ProcessOptions& o) {
 void AddWorldProcess(CLI::App& app) {
   AddLoopProcess(app, "world", "The simulated world in real time: the arms and the cameras of the set",
                  [](const ProcessOptions& o, StopSignal* stop) {
-                   UseSphereCylinderCollider(o.plant);
-                   const Task task = LoadCalibratedTask(o.task, o.plant);
-                   const RobotPlantSettings robot = MakeRobotPlantSettings(task, o.plant);
+                   UseSphereCylinderCollider(o.run.plant);
+                   const Task task = LoadCalibratedTask(o.task, o.run.plant);
+                   const RobotPlantSettings robot = MakeRobotPlantSettings(task, o.run.plant);
                    auto s = ProcessSettings<WorldProcessSettings>(o);
-                   s.world_path = WorldPath(task, o.plant);
+                   s.world_path = WorldPath(task, o.run.plant);
                    s.variation = robot.world;
                    s.phantom = robot.phantom;
                    s.mocap = robot.mocap;
@@ -134,8 +133,8 @@ void AddDriverProcess(CLI::App& app) {
   CLI::App* cmd = AddLoopProcess(
       app, "robotd", "A robot driver: up to two arms' PD loops, safety and encoder stream",
       [arms](const ProcessOptions& o, StopSignal* stop) {
-        const Task task = LoadCalibratedTask(o.task, o.plant);
-        const RobotPlantSettings robot = MakeRobotPlantSettings(task, o.plant);
+        const Task task = LoadCalibratedTask(o.task, o.run.plant);
+        const RobotPlantSettings robot = MakeRobotPlantSettings(task, o.run.plant);
         auto s = ProcessSettings<DriverProcessSettings>(o);
         CheckArms(s.config, CountArms(task.model.get()));
         const std::vector<int> mine = ParseArms(*arms);
@@ -165,8 +164,8 @@ void AddMocapProcess(CLI::App& app) {
 void AddHubProcess(CLI::App& app) {
   AddLoopProcess(app, "hub", "The estimation hub: encoders and mocap in, the state to the controller",
                  [](const ProcessOptions& o, StopSignal* stop) {
-                   const Task task = LoadCalibratedTask(o.task, o.plant);
-                   const RobotPlantSettings robot = MakeRobotPlantSettings(task, o.plant);
+                   const Task task = LoadCalibratedTask(o.task, o.run.plant);
+                   const RobotPlantSettings robot = MakeRobotPlantSettings(task, o.run.plant);
                    auto s = ProcessSettings<HubProcessSettings>(o);
                    s.estimator = PlantEstimatorSettings(robot);
                    return RunHubProcess(task, s, stop);
@@ -176,13 +175,12 @@ void AddHubProcess(CLI::App& app) {
 void AddControlProcess(CLI::App& app) {
   struct Options {
     ProcessOptions process;
-    LoopOptions loop;
     std::string experiment, log, started_file;
     bool world_access = true;
     int nice = 0;
   };
   auto o = std::make_shared<Options>();
-  o->loop.threads = 1;
+  o->process.run.loop.threads = 1;
   auto* cmd = app.add_subcommand("control", "The controller: the agent and planner, plans to the drivers");
   cmd->add_option("task", o->process.task, "task file (or --task)");
   cmd->add_option("--experiment", o->experiment,
@@ -192,9 +190,7 @@ void AddControlProcess(CLI::App& app) {
   cmd->add_option("--started-file", o->started_file, "write the host clock's time of the run's start here");
   cmd->add_flag("!--no-world-access", o->world_access,
                 "no simulated world to read the truth from and script events in (real hardware)");
-  cmd->add_option("--threads", o->loop.threads, "planner threads")->check(CLI::PositiveNumber);
-  cmd->add_option("--iterations", o->loop.iterations, "iLQG iterations per update (default: the task's)")
-      ->check(CLI::NonNegativeNumber);
+  AddRunOptions(cmd, kPlannerOptions, &o->process.run);
   cmd->add_option("--nice", o->nice, "lower the process's scheduling priority by this (0-19): the drivers' loops on "
                                      "the same host come first")
       ->check(CLI::Range(0, 19));
@@ -203,19 +199,19 @@ void AddControlProcess(CLI::App& app) {
     StopSignal stop;
     if (o->nice > 0 && setpriority(PRIO_PROCESS, 0, o->nice) != 0) std::perror("control: setpriority");
     const ProcessOptions& p = o->process;
-    UseSphereCylinderCollider(p.plant);
+    UseSphereCylinderCollider(p.run.plant);
     const ProcessConfig config = Config(p);
-    const Task task = LoadCalibratedTask(p.task, p.plant);
+    const Task task = LoadCalibratedTask(p.task, p.run.plant);
     std::unique_ptr<Scenario> scenario = o->experiment.empty() ? nullptr : MakeScenario(o->experiment);
     const double duration = scenario ? scenario->duration() : (std::isfinite(p.duration) ? p.duration : 60.0);
-    LoopOptions loop_options = o->loop;
-    loop_options.mode = "realtime";
+    LoopOptions loop_options = p.run.loop;
+    loop_options.mode = AgentMode::kRealTime;
     LoopAgent agent = MakeLoopAgent(task, loop_options);
-    const RobotPlantSettings robot = MakeRobotPlantSettings(task, p.plant);
+    const RobotPlantSettings robot = MakeRobotPlantSettings(task, p.run.plant);
     NetworkPlantSettings ns;
     ns.config = config;
     ns.feedforward = {robot.feedforward, robot.contact_feedforward};
-    if (o->world_access) ns.world = RemoteWorldSettings{WorldPath(task, p.plant), robot.world, robot.phantom};
+    if (o->world_access) ns.world = RemoteWorldSettings{WorldPath(task, p.run.plant), robot.world, robot.phantom};
     NetworkPlant plant(task, ns);
     std::printf("control: %s on %s, waiting for the hub's state\n", task.path.c_str(), config.control.ToString().c_str());
     std::fflush(stdout);
@@ -262,21 +258,18 @@ void AddLaunch(CLI::App& app) {
   struct Options {
     std::string experiment, log;
     ProcessOptions process;
-    LoopOptions loop;
     double kill_control_at = NAN, restart_after = NAN;
     bool no_report = false;
     int nice = 10;
     int rt_priority = 20;
   };
   auto o = std::make_shared<Options>();
-  o->loop.threads = 1;
+  o->process.run.loop.threads = 1;  // the control process's
   auto* cmd = app.add_subcommand("launch", "Run an experiment on the distributed system: every process on this host");
   cmd->add_option("experiment", o->experiment, "a built-in experiment (lift-drop, track, move-bases, push) or an experiment file")
       ->required();
   cmd->add_option("--log", o->log, "log directory (default out/launch-EXPERIMENT)");
-  cmd->add_option("--threads", o->loop.threads, "the control process's planner threads")->check(CLI::PositiveNumber);
-  cmd->add_option("--iterations", o->loop.iterations, "iLQG iterations per update (default: the task's)")
-      ->check(CLI::NonNegativeNumber);
+  AddRunOptions(cmd, kPlannerOptions, &o->process.run);  // the control process's
   cmd->add_option("--kill-control-at", o->kill_control_at, "kill the control process this long into its run (s)")
       ->check(CLI::PositiveNumber);
   cmd->add_option("--restart-control-after", o->restart_after, "and start a new one this long after (s)")
@@ -300,17 +293,15 @@ void AddLaunch(CLI::App& app) {
     s.config = Config(o->process);
     // a bad task or calibration fails here, not in six processes; and the warning of hidden
     // errors without a calibration is said here too
-    const Task task = LoadCalibratedTask(o->process.task, o->process.plant);
-    MakeRobotPlantSettings(task, o->process.plant);
+    const Task task = LoadCalibratedTask(o->process.task, o->process.run.plant);
+    MakeRobotPlantSettings(task, o->process.run.plant);
     CheckArms(s.config, CountArms(task.model.get()));
     s.task_path = o->process.task;
-    s.process_arguments = ProcessArguments(o->process.plant);
-    s.control_arguments = {"--threads", std::to_string(o->loop.threads), "--nice", std::to_string(o->nice)};
-    s.loop_arguments = {"--rt-priority", std::to_string(o->rt_priority)};
-    if (o->loop.iterations > 0) s.control_arguments.insert(s.control_arguments.end(), {"--iterations", std::to_string(o->loop.iterations)});
+    s.run = o->process.run;
+    s.control_nice = o->nice;
+    s.rt_priority = o->rt_priority;
     s.log_dir = o->log.empty() ? "out/launch-" + o->experiment : o->log;
-    s.kill_control_at = o->kill_control_at;
-    s.restart_after = o->restart_after;
+    if (std::isfinite(o->kill_control_at)) s.control_kill = ControlKill{o->kill_control_at, o->restart_after};
     nlohmann::json summary;
     const int status = Launch(s, &stop, &summary);
     std::printf("%s\n", summary.dump().c_str());

@@ -16,27 +16,25 @@ void AddRunCommand(CLI::App& app) {
     std::string task;
     std::string log = "out/run";
     double duration = 5;
-    LoopOptions loop;
-    PlantOptions plant;
+    RunOptions run;
   };
   auto o = std::make_shared<Options>();
   auto* cmd = app.add_subcommand("run", "Run the closed loop and log it");
   cmd->add_option("task", o->task, "task file")->required();
   cmd->add_option("--log", o->log, "log directory");
   cmd->add_option("--duration", o->duration, "simulated seconds")->check(CLI::PositiveNumber);
-  AddLoopOptions(cmd, &o->loop);
-  AddPlantOptions(cmd, &o->plant);
+  AddRunOptions(cmd, kAllRunOptions, &o->run);
   cmd->callback([o] {
-    const Task task = LoadCalibratedTask(o->task, o->plant);
-    LoopAgent agent = MakeLoopAgent(task, o->loop);
-    std::unique_ptr<Plant> plant = MakePlant(task, o->plant);
+    const Task task = LoadCalibratedTask(o->task, o->run.plant);
+    LoopAgent agent = MakeLoopAgent(task, o->run.loop);
+    std::unique_ptr<Plant> plant = MakePlant(task, o->run.plant);
     ClosedLoopSettings loop_settings;
     loop_settings.duration = o->duration;
     loop_settings.log_dir = o->log;
     ClosedLoop loop(task, plant.get(), agent.agent.get(), loop_settings);
     std::unique_ptr<VideoRecorder> video;
-    if (!o->loop.video.empty()) {
-      video = std::make_unique<VideoRecorder>(o->loop.video, plant->simulation()->world_model(), task.model.get());
+    if (!o->run.loop.video.empty()) {
+      video = std::make_unique<VideoRecorder>(o->run.loop.video, plant->simulation()->world_model(), task.model.get());
       loop.SetFrameSink(video.get());
     }
     ProgressLine progress("run", o->duration);
@@ -47,7 +45,7 @@ void AddRunCommand(CLI::App& app) {
     std::printf("ran %s for %.2f s: %zu plans; object at %.4f %.4f %.4f; log in %s\n", o->task.c_str(),
                 o->duration, loop.updates().size(), last.truth.object_pos[0], last.truth.object_pos[1],
                 last.truth.object_pos[2], o->log.c_str());
-    PrintRealTimeReport(loop.real_time_report(), o->loop);
+    PrintRealTimeReport(loop.real_time_report(), o->run.loop);
   });
 }
 

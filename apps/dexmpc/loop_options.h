@@ -1,15 +1,11 @@
-// The command line's options `run` and `experiment` share (LoopOptions, experiments/loop_agent.h,
-// which makes the planner and agent from them), and the real-time report they print.
+// The real-time report `run`, `experiment` and `control` print (their loop options are run options:
+// apps/dexmpc/plant_options.h).
 #pragma once
-
-#include <CLI/CLI.hpp>
 
 #include "dexmpc/experiments/closed_loop.h"
 #include "dexmpc/experiments/loop_agent.h"
 
 namespace dexmpc {
-
-void AddLoopOptions(CLI::App* cmd, LoopOptions* options);
 
 // Prints a real-time run's update rate and lag (nothing in lockstep).
 void PrintRealTimeReport(const RealTimeReport& report, const LoopOptions& options);

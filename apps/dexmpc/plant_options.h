@@ -1,24 +1,20 @@
-// The command line's options of the plant a command runs against (PlantOptions,
-// experiments/plant_factory.h, which makes the plant from them).
+// The command line's run options (experiments/run_options.h: the plant's, the world's, the
+// controller's, the planner's and the loop's), bound to CLI11 from the one table: each row
+// becomes --name-with-dashes with its help, unit and range, and a value outside the range is
+// refused with the table's words.
 #pragma once
 
-#include <string>
-#include <vector>
+#include <initializer_list>
 
 #include <CLI/CLI.hpp>
 
-#include "dexmpc/experiments/plant_factory.h"
+#include "dexmpc/experiments/run_options.h"
 
 namespace dexmpc {
 
-void AddPlantOptions(CLI::App* cmd, PlantOptions* options);
-// The simulated world's options alone (object, cameras, hidden errors, seed, world file) and the
-// controller's (PD, feedforward, estimator, calibration, collider): the processes' commands.
-void AddWorldOptions(CLI::App* cmd, PlantOptions* options);
-void AddControllerOptions(CLI::App* cmd, PlantOptions* options);
-// Those two groups' values as command-line arguments (`launch` passes them to every process).
-std::vector<std::string> ProcessArguments(const PlantOptions& options);
-// Adds --calibration alone (commands without a plant).
-void AddCalibrationOption(CLI::App* cmd, PlantOptions* options);
+// Adds every row of `groups` (RunOptionGroup bits), in the table's order, setting *options.
+void AddRunOptions(CLI::App* cmd, unsigned groups, RunOptions* options);
+// Adds the rows named (snake_case, as in the table) alone.
+void AddRunOptions(CLI::App* cmd, std::initializer_list<const char*> names, RunOptions* options);
 
 }  // namespace dexmpc

@@ -9,6 +9,7 @@
 #include "dexmpc/config/toml_reader.h"
 #include "dexmpc/core/error.h"
 #include "dexmpc/core/time_slack.h"
+#include "dexmpc/experiments/run_choices.h"
 
 namespace dexmpc {
 namespace {
@@ -299,8 +300,9 @@ ExperimentSpec LoadExperimentFile(const std::string& path, const std::vector<Eve
   if (top.ReadString("world", &spec.world)) spec.world = Beside(path, spec.world);
   spec.planner_latency = NAN;
   if (top.ReadNumber("planner_latency_ms", &spec.planner_latency, 0, 1000)) spec.planner_latency *= 1e-3;
-  if (top.ReadString("mode", &spec.mode) && spec.mode != "lockstep" && spec.mode != "realtime") {
-    throw InputError(path, "mode", "must be lockstep or realtime, not '" + spec.mode + "'");
+  if (std::string mode; top.ReadString("mode", &mode)) {
+    spec.mode = FromName<AgentMode>(mode);
+    if (!spec.mode) throw InputError(path, "mode", "must be lockstep or realtime, not '" + mode + "'");
   }
   spec.duration = top.RequireNumber("duration", 1e-3, 3600);
   double after_events = 0;

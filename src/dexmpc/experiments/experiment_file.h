@@ -11,9 +11,12 @@
 #pragma once
 
 #include <cmath>
+#include <optional>
 #include <string>
 #include <variant>
 #include <vector>
+
+#include "dexmpc/agent/agent.h"
 
 namespace dexmpc {
 
@@ -109,7 +112,7 @@ struct ExperimentSpec {
   std::string name, description;
   std::string task, world;   // absolute paths, or "" for the command's defaults
   double planner_latency = NAN;  // s; NaN: the command's
-  std::string mode;          // "lockstep", "realtime" or "" (the command's)
+  std::optional<AgentMode> mode;  // none: the command's
   double duration = 0;       // s, with every event's start at least `duration_after_events` before it
   std::vector<ExperimentEvent> events;
   std::vector<FigureSpec> figures;
@@ -126,3 +129,4 @@ struct EventSetting {
 ExperimentSpec LoadExperimentFile(const std::string& path, const std::vector<EventSetting>& settings = {});
 
 }  // namespace dexmpc
+

@@ -11,7 +11,7 @@ ExperimentRunSettings ResolveExperimentSettings(const Scenario& scenario, Experi
   const ExperimentSetup setup = scenario.setup();
   if (s.task.empty()) s.task = setup.task.empty() ? std::string(DEXMPC_SOURCE_DIR) + "/models/phantom_lift/task.xml" : setup.task;
   if (s.plant.world.empty()) s.plant.world = setup.world;
-  if (s.loop.mode.empty()) s.loop.mode = setup.mode;
+  if (!s.loop.mode) s.loop.mode = setup.mode;
   if (std::isnan(s.loop.latency)) s.loop.latency = setup.planner_latency;
   return s;
 }

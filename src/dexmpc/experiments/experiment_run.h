@@ -17,7 +17,7 @@ namespace dexmpc {
 struct ExperimentRunSettings {
   std::string task;   // "": the experiment's, else models/phantom_lift/task.xml
   PlantOptions plant;  // plant.world "": the experiment's, else the task's
-  LoopOptions loop;    // loop.mode "" and loop.latency NaN: the experiment's, else the defaults
+  LoopOptions loop;    // loop.mode none and loop.latency NaN: the experiment's, else the defaults
   std::string log;     // a log directory; "": none
 };
 

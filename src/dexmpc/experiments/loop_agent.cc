@@ -10,7 +10,7 @@ LoopAgent MakeLoopAgent(const Task& task, const LoopOptions& o) {
   LoopAgent result;
   result.planner = std::make_unique<IlqgPlanner>(task, settings, o.threads);
   AgentSettings agent_settings;
-  agent_settings.mode = o.mode == "realtime" ? AgentMode::kRealTime : AgentMode::kLockstep;
+  agent_settings.mode = o.mode.value_or(AgentMode::kLockstep);
   if (std::isfinite(o.latency)) agent_settings.latency = o.latency;
   agent_settings.min_period = o.min_period;
   result.agent = std::make_unique<Agent>(result.planner.get(), agent_settings);

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "dexmpc/agent/agent.h"
@@ -14,7 +15,7 @@
 namespace dexmpc {
 
 struct LoopOptions {
-  std::string mode;               // lockstep or realtime; "": lockstep (or an experiment's)
+  std::optional<AgentMode> mode;  // none: lockstep (or an experiment's)
   double latency = NAN;           // lockstep: seconds from a plan's state to its use; NaN: 20 ms (or an experiment's)
   // seconds between plan starts, at least (AgentSettings::min_period): the paper's update period,
   // the lockstep latency's default. Re-planning faster held worse (docs/sweep.md, levers)

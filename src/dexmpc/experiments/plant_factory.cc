@@ -30,7 +30,7 @@ RobotPlantSettings MakeRobotPlantSettings(const Task& task, const PlantOptions& 
   settings.feedforward = o.feedforward;
   settings.contact_feedforward = o.contact_feedforward;
   settings.plan_blend = o.plan_blend;
-  settings.estimate = o.state == "estimate";
+  settings.estimate = o.state == StateSource::kEstimate;
   settings.mocap.seed = o.seed;
   settings.mocap.latency = o.mocap_latency;
   settings.mocap.marker_noise = o.mocap_noise;
@@ -41,7 +41,7 @@ RobotPlantSettings MakeRobotPlantSettings(const Task& task, const PlantOptions& 
   settings.estimator.identify_radius = o.identify_radius;
   settings.latency_log = o.latency_log;
   settings.phantom.seed = o.seed;
-  settings.phantom.random_hidden_errors = o.hidden_errors == "default";
+  settings.phantom.random_hidden_errors = o.hidden_errors == WorldHiddenErrors::kFromSeed;
   if (const std::string file = CalibrationFile(task, o); !file.empty()) {
     settings.encoder_calibration = EncoderCalibrations(ReadKinematicCalibration(file), FindArms(task.model.get(), task.path), file);
   } else if (settings.phantom.random_hidden_errors) {
@@ -55,23 +55,22 @@ RobotPlantSettings MakeRobotPlantSettings(const Task& task, const PlantOptions& 
 }
 
 void UseSphereCylinderCollider(const PlantOptions& o) {
-  UseSphereCylinderCollider(o.sphere_cylinder == "mujoco" ? SphereCylinderCollider::kMuJoCo
-                                                          : SphereCylinderCollider::kAnalytic);
+  UseSphereCylinderCollider(o.sphere_cylinder);
 }
 
 std::unique_ptr<Plant> MakePlant(const Task& task, const PlantOptions& o) {
   UseSphereCylinderCollider(o);
-  if (o.plant != "distributed" && o.network.any()) {
+  if (o.plant != PlantKind::kDistributed && o.network.any()) {
     throw InputError("", "--link-loss, --link-jitter, --link-duplication, --link-reordering", "need --plant distributed");
   }
-  if (o.plant == "planning") {
+  if (o.plant == PlantKind::kPlanning) {
     if (!o.variation.empty()) throw InputError("", "--plant planning", "the world variations need --plant world");
     return std::make_unique<TorquePlant>(task);
   }
   const RobotPlantSettings settings = MakeRobotPlantSettings(task, o);
   const std::string world = o.world.empty() ? task.world_path : o.world;
-  if (o.plant == "distributed") {
-    if (o.state != "estimate") throw InputError("", "--plant distributed", "plans from the hub's estimate: no --state truth");
+  if (o.plant == PlantKind::kDistributed) {
+    if (o.state != StateSource::kEstimate) throw InputError("", "--plant distributed", "plans from the hub's estimate: no --state truth");
     if (!o.latency_log.empty()) throw InputError("", "--plant distributed", "--latency-log needs --plant world");
     DistributedPlantSettings distributed;
     distributed.robot = settings;

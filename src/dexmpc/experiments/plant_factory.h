@@ -1,7 +1,8 @@
 // The plant a run drives, from its options: the task with the kinematic calibration in force, and
 // the world plant (RobotPlant), the planning model as its own world (TorquePlant) or the
-// distributed nodes on an in-memory network (DistributedPlant). The command line's options fill
-// PlantOptions (apps/dexmpc/plant_options.h); the Python module fills it from keywords.
+// distributed nodes on an in-memory network (DistributedPlant). The run options' table
+// (experiments/run_options.h) fills PlantOptions from the command line, Python's keywords, the
+// sweep's parameters and the launcher's argv.
 #pragma once
 
 #include <memory>
@@ -10,6 +11,7 @@
 #include "dexmpc/estimation/state_estimator.h"
 #include "dexmpc/experiments/plant.h"
 #include "dexmpc/experiments/robot_plant.h"
+#include "dexmpc/experiments/run_choices.h"
 #include "dexmpc/net/fault_injector.h"
 #include "dexmpc/task/task.h"
 #include "dexmpc/world/simulated_mocap.h"
@@ -18,18 +20,15 @@
 namespace dexmpc {
 
 struct PlantOptions {
-  std::string plant = "world";  // "world": the world model through the robot; "planning": the
-                                // planning model as its own world, controls applied as planned;
-                                // "distributed": the world through the distributed system's
-                                // nodes on an in-memory network (experiments/distributed_plant.h)
-  net::FaultSettings network;   // plant "distributed": the faults of its network links
+  PlantKind plant = PlantKind::kWorld;  // kDistributed: experiments/distributed_plant.h
+  net::FaultSettings network;   // plant kDistributed: the faults of its network links
   std::string world;               // world model file (default: the task's)
   unsigned seed = 1;               // seeds every random source of the simulated world
   double pd_gain_scale = 1;        // scales the PD gains of every joint
   double feedforward = 0;          // fraction of the plan's torques the PD controller adds
   double contact_feedforward = kDefaultContactFeedforward;  // fraction of the plan's contact torques it adds
   double plan_blend = kDefaultPlanBlend;  // plan switches blended over this fraction of the time between plans
-  std::string state = "estimate";  // the planner's state: "estimate" (sensors) or "truth"
+  StateSource state = StateSource::kEstimate;  // the planner's state
   // the simulated motion capture's delay (s) and noise per marker coordinate, std (m)
   double mocap_latency = SimulatedMocapSettings{}.latency;
   double mocap_noise = SimulatedMocapSettings{}.marker_noise;
@@ -40,14 +39,13 @@ struct PlantOptions {
   bool identify_mass = true;  // the estimator identifies the held object's mass for the planner
   bool identify_radius = true;  // and its radius
   std::string latency_log;         // record a log for `dexmpc calibrate latency`
-  // the world's hidden kinematic errors (docs/calibration.md): "default" (drawn from the seed) or
-  // "none" (a diagnostic)
-  std::string hidden_errors = "default";
+  // the world's hidden kinematic errors (docs/calibration.md)
+  WorldHiddenErrors hidden_errors = WorldHiddenErrors::kFromSeed;
   // a kinematic calibration file; empty: the task's task:calibration, if any; "none": none
   std::string calibration;
-  // sphere-cylinder collision of every model in the process, planner and world alike:
-  // "analytic" (exact: core/sphere_cylinder_collision.h) or "mujoco" (MuJoCo 2.2.2's MPR)
-  std::string sphere_cylinder = "analytic";
+  // sphere-cylinder collision of every model in the process, planner and world alike: kAnalytic
+  // (exact: core/sphere_cylinder_collision.h) or kMuJoCo (MuJoCo 2.2.2's MPR)
+  SphereCylinderCollider sphere_cylinder = SphereCylinderCollider::kAnalytic;
 };
 
 // The kinematic calibration file in force: options.calibration, else the task's; "" for none.

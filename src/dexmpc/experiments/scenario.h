@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -26,7 +27,7 @@ struct ScenarioResult {
 // What an experiment asks of the command that runs it; empty or NaN: the command's own.
 struct ExperimentSetup {
   std::string task, world;       // files
-  std::string mode;              // "lockstep" or "realtime"
+  std::optional<AgentMode> mode;
   double planner_latency = NAN;  // s
 };
 

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <optional>
 
 #include "dexmpc/processes/child_process.h"
 #include "dexmpc/processes/process_clock.h"
@@ -58,114 +59,155 @@ nlohmann::json KillFigures(const std::vector<nlohmann::json>& drivers, double ki
   return out;
 }
 
-}  // namespace
+// The set's command lines: every process gets the task, the config and the forwarded run options;
+// the control process its planner's options, its niceness and its experiment, the others their
+// scheduling; each writes its report into the processes' directory.
+class ProcessSet {
+ public:
+  ProcessSet(const LaunchSettings& s, const fs::path& dir) : s_(s), dir_(dir) {}
 
-int Launch(const LaunchSettings& s, StopSignal* stop, nlohmann::json* summary) {
-  const fs::path log(s.log_dir), dir = log / "processes";
-  fs::create_directories(dir);
-  const ProcessConfig& c = s.config;
-  std::vector<std::string> common = {"--task", s.task_path};
-  if (!s.config_path.empty()) common.insert(common.end(), {"--config", s.config_path});
-  common.insert(common.end(), s.process_arguments.begin(), s.process_arguments.end());
-  auto args = [&](std::vector<std::string> head, const std::string& report) {
-    if (head.front() != "control") head.insert(head.end(), s.loop_arguments.begin(), s.loop_arguments.end());
-    head.insert(head.begin(), s.program);
-    head.insert(head.end(), common.begin(), common.end());
-    head.insert(head.end(), {"--report", (dir / (report + ".json")).string()});
-    return head;
-  };
-  auto log_of = [&](const std::string& name) { return (dir / (name + ".log")).string(); };
-  for (const auto& entry : fs::directory_iterator(dir)) fs::remove(entry.path());  // a previous run's
-
-  std::vector<std::unique_ptr<ChildProcess>> services;  // every process but the control
-  services.push_back(std::make_unique<ChildProcess>("world", args({"world"}, "world"), log_of("world")));
-  for (int d = 0; d < c.num_drivers(); ++d) {
-    const std::string name = "robotd" + std::to_string(d);
-    services.push_back(
-        std::make_unique<ChildProcess>(name, args({"robotd", "--arms", Join(c.robotd_arms[d])}, name), log_of(name)));
+  // Starts a process: `head` is its subcommand and its own options.
+  std::unique_ptr<ChildProcess> Start(const std::string& name, std::vector<std::string> head) const {
+    const bool control = head.front() == "control";
+    if (control) {
+      head.insert(head.end(), {"--nice", std::to_string(s_.control_nice)});
+    } else {
+      head.insert(head.end(), {"--rt-priority", std::to_string(s_.rt_priority)});
+    }
+    head.insert(head.begin(), s_.program);
+    head.insert(head.end(), {"--task", s_.task_path});
+    if (!s_.config_path.empty()) head.insert(head.end(), {"--config", s_.config_path});
+    const std::vector<std::string> forwarded = ForwardedRunArguments(s_, control);
+    head.insert(head.end(), forwarded.begin(), forwarded.end());
+    head.insert(head.end(), {"--report", (dir_ / (name + ".json")).string()});
+    return std::make_unique<ChildProcess>(name, head, (dir_ / (name + ".log")).string());
   }
-  services.push_back(std::make_unique<ChildProcess>("mocapd", args({"mocapd"}, "mocapd"), log_of("mocapd")));
-  services.push_back(std::make_unique<ChildProcess>("hub", args({"hub"}, "hub"), log_of("hub")));
-  auto start_control = [&](const std::string& name, const fs::path& log_dir) {
-    std::vector<std::string> head = {"control", "--experiment", s.experiment, "--log", log_dir.string(),
-                                     "--started-file", (dir / (name + ".started")).string()};
-    head.insert(head.end(), s.control_arguments.begin(), s.control_arguments.end());
-    return std::make_unique<ChildProcess>(name, args(head, name), log_of(name));
-  };
-  std::unique_ptr<ChildProcess> control = start_control("control", log);
-  std::printf("launch: %s: world, %d drivers, mocapd, hub and control started; logs in %s\n", s.experiment.c_str(),
-              c.num_drivers(), dir.c_str());
-  std::fflush(stdout);
 
-  const bool restart = std::isfinite(s.kill_control_at) && std::isfinite(s.restart_after);
-  const double deadline = MonotonicNow() + (restart ? 2 : 1) * (c.startup_timeout + s.duration + 10) +
-                          (restart ? s.kill_control_at + s.restart_after : 0);
-  double kill_time = NAN;
-  bool killed = false, restarted = false;
-  int status = 0;
-  std::string failure;
-  while (true) {
-    if (stop->requested()) {
-      failure = "stopped by a signal";
-      status = 130;
-      break;
+  // The control process running the experiment, its log in log_dir. The restart test reads its
+  // run's start from name.started.
+  std::unique_ptr<ChildProcess> StartControl(const std::string& name, const fs::path& log_dir) const {
+    std::vector<std::string> head = {"control", "--experiment", s_.experiment, "--log", log_dir.string()};
+    if (s_.control_kill) head.insert(head.end(), {"--started-file", (dir_ / (name + ".started")).string()});
+    return Start(name, head);
+  }
+
+  // The world, the drivers, the mocap and the hub.
+  std::vector<std::unique_ptr<ChildProcess>> StartServices() const {
+    std::vector<std::unique_ptr<ChildProcess>> services;
+    services.push_back(Start("world", {"world"}));
+    for (int d = 0; d < s_.config.num_drivers(); ++d) {
+      services.push_back(Start(DriverName(d), {"robotd", "--arms", Join(s_.config.robotd_arms[d])}));
     }
-    if (MonotonicNow() > deadline) {
-      failure = "the experiment did not end in time";
-      status = 1;
-      break;
-    }
-    for (auto& p : services) {
-      if (!p->Running()) {
-        failure = p->name() + " exited (status " + std::to_string(p->status()) + ") during the run; its log:\n" +
-                  TailOf(p->log_path(), 8);
-        status = 1;
-      }
-    }
-    if (status != 0) break;
-    if (!killed && std::isfinite(s.kill_control_at)) {
-      std::ifstream started(dir / "control.started");
+    services.push_back(Start("mocapd", {"mocapd"}));
+    services.push_back(Start("hub", {"hub"}));
+    return services;
+  }
+
+  static std::string DriverName(int d) { return "robotd" + std::to_string(d); }
+
+ private:
+  const LaunchSettings& s_;
+  fs::path dir_;
+};
+
+// The restart test (LaunchSettings::control_kill) during the wait: kills the control process
+// when due, starts a new one when due, and says how the control's end is to be read.
+class ControlKillTest {
+ public:
+  ControlKillTest(const ControlKill& kill, const fs::path& started_file)
+      : kill_(kill), started_file_(started_file), restart_(std::isfinite(kill.restart_after)) {}
+
+  // The time the test adds to the wait's bound, given the bound of one run.
+  double ExtraTime(double run_bound) const { return restart_ ? run_bound + kill_.at + kill_.restart_after : 0; }
+
+  // Called on every poll of the wait.
+  void Poll(const ProcessSet& set, const fs::path& log, std::unique_ptr<ChildProcess>* control) {
+    if (!killed_) {
+      std::ifstream started(started_file_);
       double t0;
-      if (started >> t0 && MonotonicNow() >= t0 + s.kill_control_at) {
-        control->Signal(SIGKILL);
-        kill_time = MonotonicNow();
-        killed = true;
-        control->Wait(1.0);
-        std::printf("launch: killed the control process at %.2f s of its run\n", kill_time - t0);
+      if (started >> t0 && MonotonicNow() >= t0 + kill_.at) {
+        (*control)->Signal(SIGKILL);
+        kill_time_ = MonotonicNow();
+        killed_ = true;
+        (*control)->Wait(1.0);
+        std::printf("launch: killed the control process at %.2f s of its run\n", kill_time_ - t0);
         std::fflush(stdout);
       }
     }
-    if (killed && restart && !restarted && MonotonicNow() >= kill_time + s.restart_after) {
-      control = start_control("control-restart", log / "restart");
-      restarted = true;
+    if (killed_ && restart_ && !restarted_ && MonotonicNow() >= kill_time_ + kill_.restart_after) {
+      *control = set.StartControl("control-restart", log / "restart");
+      restarted_ = true;
       std::printf("launch: started a new control process\n");
       std::fflush(stdout);
     }
-    if (!control->Running() && !(killed && restart && !restarted)) {
-      if (control->status() != 0 && !(killed && !restart)) {
-        failure = control->name() + " exited (status " + std::to_string(control->status()) + "); its log:\n" +
-                  TailOf(control->log_path(), 8);
-        status = 1;
+  }
+
+  // The control process is down by the test's doing and a new one is yet to start.
+  bool AwaitsRestart() const { return killed_ && restart_ && !restarted_; }
+  // The control process was killed for good: its exit status is the test's, not a failure.
+  bool KilledForGood() const { return killed_ && !restart_; }
+  // After a kill for good, the run's aftermath: the drivers damp, the world stays finite.
+  void WaitForAftermath() const {
+    if (KilledForGood()) SleepUntil(std::max(MonotonicNow(), kill_time_ + 1.0));
+  }
+  bool restarted() const { return restarted_; }
+
+  // Adds the kill's figures (what the drivers did after it) to the summary.
+  void Summarize(const std::vector<nlohmann::json>& drivers, nlohmann::json* summary) const {
+    if (killed_) (*summary)["control_killed"] = KillFigures(drivers, kill_time_);
+  }
+
+ private:
+  ControlKill kill_;
+  fs::path started_file_;
+  bool restart_;
+  double kill_time_ = NAN;
+  bool killed_ = false, restarted_ = false;
+};
+
+struct WaitResult {
+  int status = 0;       // 0: the experiment ran to its end; 1: a failure; 130: stopped by a signal
+  std::string failure;  // "" or what went wrong
+};
+
+// Waits for the control process to end (bounded by deadline), watching every other process.
+WaitResult WaitForRun(const ProcessSet& set, const fs::path& log, double deadline, StopSignal* stop,
+                      const std::vector<std::unique_ptr<ChildProcess>>& services,
+                      std::unique_ptr<ChildProcess>* control, ControlKillTest* test) {
+  while (true) {
+    if (stop->requested()) return {130, "stopped by a signal"};
+    if (MonotonicNow() > deadline) return {1, "the experiment did not end in time"};
+    for (const auto& p : services) {
+      if (!p->Running()) {
+        return {1, p->name() + " exited (status " + std::to_string(p->status()) + ") during the run; its log:\n" +
+                       TailOf(p->log_path(), 8)};
       }
-      if (killed && !restart) {
-        // the killed run's aftermath: the drivers damp, the world stays finite
-        SleepUntil(std::max(MonotonicNow(), kill_time + 1.0));
+    }
+    if (test) test->Poll(set, log, control);
+    ChildProcess& c = **control;
+    if (!c.Running() && !(test && test->AwaitsRestart())) {
+      WaitResult result;
+      if (c.status() != 0 && !(test && test->KilledForGood())) {
+        result = {1, c.name() + " exited (status " + std::to_string(c.status()) + "); its log:\n" +
+                         TailOf(c.log_path(), 8)};
       }
-      break;
+      if (test) test->WaitForAftermath();
+      return result;
     }
     SleepUntil(MonotonicNow() + 0.01);
   }
-  if (control->Running()) control->Stop(kGrace);
-  for (auto& p : services) p->Stop(kGrace);
-  if (!failure.empty()) std::fprintf(stderr, "launch: %s\n", failure.c_str());
+}
 
-  const fs::path run_dir = restarted ? log / "restart" : log;
-  nlohmann::json out = ReadJson((run_dir / "summary.json").string());
+// The experiment's summary (the control process's run's) with every process's report.
+nlohmann::json Summarize(const LaunchSettings& s, const fs::path& log, const fs::path& dir,
+                         const WaitResult& result, const ControlKillTest* test) {
+  const bool restarted = test && test->restarted();
+  nlohmann::json out = ReadJson(((restarted ? log / "restart" : log) / "summary.json").string());
   if (!out.is_object()) out = nlohmann::json::object({{"experiment", s.experiment}, {"passed", false}});
   nlohmann::json processes = nlohmann::json::object();
   std::vector<nlohmann::json> drivers;
   std::vector<std::string> names = {"world", "mocapd", "hub", "control"};
-  for (int d = 0; d < c.num_drivers(); ++d) names.push_back("robotd" + std::to_string(d));
+  for (int d = 0; d < s.config.num_drivers(); ++d) names.push_back(ProcessSet::DriverName(d));
   if (restarted) names.push_back("control-restart");
   for (const std::string& name : names) {
     processes[name] = ReadJson((dir / (name + ".json")).string());
@@ -173,14 +215,41 @@ int Launch(const LaunchSettings& s, StopSignal* stop, nlohmann::json* summary) {
   }
   out["processes"] = processes;
   out["plant"] = "launch";
-  if (killed) out["control_killed"] = KillFigures(drivers, kill_time);
-  if (!failure.empty()) out["failure"] = failure;
-  {
-    std::ofstream file(log / "summary.json");
-    file << out.dump(2) << "\n";
-  }
-  *summary = out;
-  return status;
+  if (test) test->Summarize(drivers, &out);
+  if (!result.failure.empty()) out["failure"] = result.failure;
+  return out;
+}
+
+}  // namespace
+
+std::vector<std::string> ForwardedRunArguments(const LaunchSettings& s, bool control) {
+  return RunOptionArguments(s.run, kWorldOptions | kControllerOptions | (control ? kPlannerOptions : 0u));
+}
+
+int Launch(const LaunchSettings& s, StopSignal* stop, nlohmann::json* summary) {
+  const fs::path log(s.log_dir), dir = log / "processes";
+  fs::create_directories(dir);
+  for (const auto& entry : fs::directory_iterator(dir)) fs::remove(entry.path());  // a previous run's
+  const ProcessSet set(s, dir);
+  std::optional<ControlKillTest> test;
+  if (s.control_kill) test.emplace(*s.control_kill, dir / "control.started");
+
+  const std::vector<std::unique_ptr<ChildProcess>> services = set.StartServices();
+  std::unique_ptr<ChildProcess> control = set.StartControl("control", log);
+  std::printf("launch: %s: world, %d drivers, mocapd, hub and control started; logs in %s\n", s.experiment.c_str(),
+              s.config.num_drivers(), dir.c_str());
+  std::fflush(stdout);
+
+  const double run_bound = s.config.startup_timeout + s.duration + 10;
+  const double deadline = MonotonicNow() + run_bound + (test ? test->ExtraTime(run_bound) : 0);
+  const WaitResult result = WaitForRun(set, log, deadline, stop, services, &control, test ? &*test : nullptr);
+  if (control->Running()) control->Stop(kGrace);
+  for (const auto& p : services) p->Stop(kGrace);
+  if (!result.failure.empty()) std::fprintf(stderr, "launch: %s\n", result.failure.c_str());
+
+  *summary = Summarize(s, log, dir, result, test ? &*test : nullptr);
+  std::ofstream(log / "summary.json") << summary->dump(2) << "\n";
+  return result.status;
 }
 
 }  // namespace dexmpc
