@@ -102,8 +102,9 @@ dexmpc_area(experiments dexmpc_agent dexmpc_estimation dexmpc_calibration dexmpc
             nlohmann_json::nlohmann_json)
 # the distributed system's processes: config, UDP links, clocks, each process's loop, the launcher
 dexmpc_area(processes dexmpc_experiments dexmpc_config nlohmann_json::nlohmann_json)
-# margin sweeps: specs, job lists, the gathered table (runs experiments as separate processes)
-dexmpc_area(sweep dexmpc_config nlohmann_json::nlohmann_json)
+# margin sweeps: specs, job lists, the gathered table (runs experiments as separate processes); a
+# parameter that is a run option is that option's row of the experiments' table (flag and range)
+dexmpc_area(sweep dexmpc_config dexmpc_experiments nlohmann_json::nlohmann_json)
 
 add_library(dexmpc INTERFACE)
 target_link_libraries(dexmpc INTERFACE dexmpc_experiments dexmpc_processes)

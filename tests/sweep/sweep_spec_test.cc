@@ -90,6 +90,12 @@ TEST(SweepSpec, ArgumentsConvertUnits) {
   EXPECT_EQ(ParameterArguments("planner_latency_ms", 25), (std::vector<std::string>{"--latency", "0.025"}));
   EXPECT_EQ(ParameterArguments("object_radius_delta_mm", -2), (std::vector<std::string>{"--object-radius-delta", "-0.002"}));
   EXPECT_EQ(ParameterArguments("object_mass_kg", 0.3), (std::vector<std::string>{"--object-mass", "0.3"}));
+  EXPECT_EQ(ParameterArguments("fingertip_friction", 0.7), (std::vector<std::string>{"--fingertip-friction", "0.7"}));
+  EXPECT_EQ(ParameterArguments("mocap_noise_mm", 0.5), (std::vector<std::string>{"--mocap-noise", "0.0005"}));
+  EXPECT_EQ(ParameterArguments("mocap_latency_ms", 30), (std::vector<std::string>{"--mocap-latency", "0.03"}));
+  EXPECT_EQ(ParameterArguments("pd_gain_scale", 2), (std::vector<std::string>{"--pd-gain-scale", "2"}));
+  EXPECT_EQ(ParameterArguments("object_push_n", 3), (std::vector<std::string>{"--object-push-force", "3"}));
+  EXPECT_EQ(ParameterArguments("arm_push_arm", 2), (std::vector<std::string>{"--arm-push-arm", "2"}));
   EXPECT_EQ(SweepParameterNames().size(), 16u);
 }
 
@@ -113,8 +119,13 @@ TEST(SweepSpec, BadFilesNameTheKeyAndProblem) {
               "unknown parameter");
   ExpectError("reversed", "experiment = \"push\"\nruns = 3\n[parameters]\nobject_mass_kg = [0.4, 0.1]\n",
               "parameters.object_mass_kg", "low end above");
+  // a run option's range is its row's (experiments/run_options.h), in the option's unit
   ExpectError("outside", "experiment = \"push\"\nruns = 3\n[parameters]\nobject_mass_kg = [0, 0.1]\n",
-              "parameters.object_mass_kg", "outside");
+              "parameters.object_mass_kg", "value 0: object_mass: 0 kg is below its minimum 0.001 kg");
+  ExpectError("outside_mm", "experiment = \"push\"\nruns = 3\n[parameters]\nmocap_latency_ms = [0, 250]\n",
+              "parameters.mocap_latency_ms", "value 250: mocap_latency: 0.25 s is above its maximum 0.2 s");
+  ExpectError("outside_event", "experiment = \"push\"\nruns = 3\n[parameters]\nobject_push_n = [0, 101]\n",
+              "parameters.object_push_n", "outside");
   ExpectError("push_only", "experiment = \"lift-drop\"\nruns = 3\n[parameters]\nobject_push_n = [1, 2]\n",
               "parameters.object_push_n", "push experiment only");
   ExpectError("integer", "experiment = \"push\"\nruns = 3\n[parameters]\narm_push_arm = [0, 3]\n",

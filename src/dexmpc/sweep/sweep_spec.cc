@@ -4,42 +4,55 @@
 #include <cstdio>
 #include <limits>
 #include <sstream>
+#include <stdexcept>
 
 #include "dexmpc/config/toml_reader.h"
 #include "dexmpc/core/error.h"
+#include "dexmpc/experiments/run_options.h"
 
 namespace dexmpc {
 namespace {
 
-// A parameter: its command-line option, the factor from the spec's unit to the option's, and the
-// experiments it applies to ("" for all).
+// A parameter: a run option (a row of experiments/run_options.h, which gives its command-line
+// option and its range) in the spec's unit, or one of the push experiment's event options
+// (`dexmpc experiment push --object-push-force`, not a run option) with its own option and range.
+// The spec's keys carry their unit ("_mm"), so a spec file reads as it always has.
 struct ParameterInfo {
   const char* name;
-  const char* option;
-  double to_option;
-  const char* experiment;
-  double min, max;  // what the option accepts, in the spec's unit
-  bool integer = false;  // drawn only as a fixed value or a choice of integers
+  const char* run_option;  // the run option's name; nullptr for an event option
+  double to_option;        // the factor from the spec's unit to the option's
+  const char* experiment = "";  // the experiment it applies to ("" for all)
+  const char* event_option = nullptr;
+  double min = 0, max = 0;  // an event option's range, in the spec's unit
+  bool integer = false;     // drawn only as a fixed value or a choice of integers
 };
 
 constexpr ParameterInfo kParameters[] = {
-    {"object_mass_kg", "--object-mass", 1, "", 1e-3, 10},
-    {"object_radius_delta_mm", "--object-radius-delta", 1e-3, "", -20, 20},
-    {"fingertip_friction", "--fingertip-friction", 1, "", 0, 10},
-    {"mocap_noise_mm", "--mocap-noise", 1e-3, "", 0, 10},
-    {"mocap_latency_ms", "--mocap-latency", 1e-3, "", 0, 200},
-    {"planner_latency_ms", "--latency", 1e-3, "", 0, 1000},
-    {"pd_gain_scale", "--pd-gain-scale", 1, "", 1e-3, 100},
-    {"object_push_n", "--object-push-force", 1, "push", 0, 100},
-    {"object_push_azimuth_deg", "--object-push-azimuth", 1, "push", -1e4, 1e4},
-    {"object_push_elevation_deg", "--object-push-elevation", 1, "push", -90, 90},
-    {"object_push_time_s", "--object-push-time", 1, "push", 1, 1e3},
-    {"arm_push_n", "--arm-push-force", 1, "push", 0, 100},
-    {"arm_push_azimuth_deg", "--arm-push-azimuth", 1, "push", -1e4, 1e4},
-    {"arm_push_elevation_deg", "--arm-push-elevation", 1, "push", -90, 90},
-    {"arm_push_time_s", "--arm-push-time", 1, "push", 1, 1e3},
-    {"arm_push_arm", "--arm-push-arm", 1, "push", 0, 64, true},
+    {"object_mass_kg", "object_mass", 1},
+    {"object_radius_delta_mm", "object_radius_delta", 1e-3},
+    {"fingertip_friction", "fingertip_friction", 1},
+    {"mocap_noise_mm", "mocap_noise", 1e-3},
+    {"mocap_latency_ms", "mocap_latency", 1e-3},
+    {"planner_latency_ms", "latency", 1e-3},
+    {"pd_gain_scale", "pd_gain_scale", 1},
+    {"object_push_n", nullptr, 1, "push", "--object-push-force", 0, 100},
+    {"object_push_azimuth_deg", nullptr, 1, "push", "--object-push-azimuth", -1e4, 1e4},
+    {"object_push_elevation_deg", nullptr, 1, "push", "--object-push-elevation", -90, 90},
+    {"object_push_time_s", nullptr, 1, "push", "--object-push-time", 1, 1e3},
+    {"arm_push_n", nullptr, 1, "push", "--arm-push-force", 0, 100},
+    {"arm_push_azimuth_deg", nullptr, 1, "push", "--arm-push-azimuth", -1e4, 1e4},
+    {"arm_push_elevation_deg", nullptr, 1, "push", "--arm-push-elevation", -90, 90},
+    {"arm_push_time_s", nullptr, 1, "push", "--arm-push-time", 1, 1e3},
+    {"arm_push_arm", nullptr, 1, "push", "--arm-push-arm", 0, 64, true},
 };
+
+// The run option's row of a parameter; nullptr for an event option.
+const RunOption* RunOptionOf(const ParameterInfo& p) {
+  if (!p.run_option) return nullptr;
+  const RunOption* row = FindRunOption(p.run_option);
+  if (!row) throw std::logic_error(std::string("sweep parameter ") + p.name + ": no run option " + p.run_option);
+  return row;
+}
 
 const ParameterInfo* FindParameter(const std::string& name) {
   for (const ParameterInfo& p : kParameters) {
@@ -69,6 +82,17 @@ double Uniform(std::uint64_t seed, int run, const std::string& name) {
 }
 
 void CheckValue(const std::string& path, const ParameterInfo& info, double v) {
+  if (const RunOption* row = RunOptionOf(info)) {
+    RunOptions scratch;
+    try {
+      SetRunOption(*row, v * info.to_option, &scratch);
+    } catch (const RunOptionError& e) {
+      std::ostringstream s;
+      s << "value " << v << ": " << e.what();
+      throw InputError(path, std::string("parameters.") + info.name, s.str());
+    }
+    return;
+  }
   if (!(v >= info.min && v <= info.max)) {
     std::ostringstream s;
     s << "value " << v << " is outside [" << info.min << ", " << info.max << "]";
@@ -172,7 +196,8 @@ std::vector<std::string> ParameterArguments(const std::string& name, double valu
   if (!info) throw InputError("", name, "unknown sweep parameter");
   char text[64];
   std::snprintf(text, sizeof text, "%.9g", value * info->to_option);
-  return {info->option, text};
+  const RunOption* row = RunOptionOf(*info);
+  return {row ? CommandLineFlag(*row) : std::string(info->event_option), text};
 }
 
 }  // namespace dexmpc
