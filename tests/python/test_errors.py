@@ -1,6 +1,8 @@
 """Bad input raises a Python exception naming the file (dexmpc.InputError, a ValueError), not a
 crash."""
 
+import subprocess
+
 import pytest
 
 import dexmpc
@@ -54,3 +56,26 @@ def test_a_missing_log_is_named(tmp_path):
         dexmpc.load_log(str(tmp_path / "no_log_here"))
     with pytest.raises(dexmpc.InputError, match="run.csv: required file is missing"):
         dexmpc.load_log(str(tmp_path))
+
+
+def test_a_bound_is_enforced_alike_from_python_and_the_command_line(dexmpc_binary):
+    # the run options' table checks both: the same option refused with the same words
+    for keyword, flag, value in [("object_mass", "--object-mass", 20.0), ("mocap_latency", "--mocap-latency", -0.01),
+                                 ("feedforward", "--feedforward", 1.5)]:
+        with pytest.raises(ValueError) as error:
+            dexmpc.run_loop(LIFT_TASK, 0.1, **{keyword: value})
+        message = str(error.value)
+        assert message.startswith(keyword + ": ") and "its m" in message, message
+        run = subprocess.run([dexmpc_binary, "experiment", "lift-drop", "--no-report", flag, repr(value)],
+                             capture_output=True, text=True, timeout=60)
+        assert run.returncode != 0
+        assert message in run.stderr, run.stderr
+
+
+def test_an_unset_bound_of_python_is_now_checked():
+    with pytest.raises(ValueError, match=r"object_mass: 0 kg is below its minimum 0.001 kg"):
+        dexmpc.run_loop(LIFT_TASK, 0.1, object_mass=0)
+    with pytest.raises(TypeError, match="mass_identification"):
+        dexmpc.run_loop(LIFT_TASK, 0.1, mass_identification=0)
+    with pytest.raises(TypeError, match="unknown option 'mode'"):
+        dexmpc.run_loop(LIFT_TASK, 0.1, mode="realtime")
