@@ -55,14 +55,10 @@ void ReadRunOptions(const py::kwargs& kwargs, RunOptions* o) {
 void SetRunOption(const char* name, const py::handle& value, RunOptions* o) { Set(*FindRunOption(name), value, o); }
 
 std::string RunOptionsDoc() {
+  const RunOptions defaults;  // the functions' (lockstep)
   std::string doc;
   for (const RunOption& r : RunOptionTable()) {
-    if (!InPython(r)) continue;
-    doc += std::string("  ") + r.name + ": " + r.help;
-    const std::string range = RunOptionRange(r);
-    if (r.kind == RunOptionKind::kFlag) doc += " (default True)";
-    if (!range.empty()) doc += " (" + range + ")";
-    doc += "\n";
+    if (InPython(r)) doc += std::string("  ") + r.name + ": " + RunOptionHelp(r, defaults) + "\n";
   }
   return doc;
 }

@@ -5,15 +5,6 @@
 namespace dexmpc {
 namespace {
 
-// The row's help with its range and unit: "delay of the simulated motion capture (0 to 0.2 s)".
-std::string Help(const RunOption& r) {
-  std::string help = r.help;
-  const std::string range = RunOptionRange(r);
-  if (r.kind == RunOptionKind::kFlag) help += " (on by default)";
-  if (!range.empty()) help += " (" + range + ")";
-  return help;
-}
-
 const char* TypeName(const RunOption& r) {
   switch (r.kind) {
     case RunOptionKind::kNumber:
@@ -32,7 +23,7 @@ const char* TypeName(const RunOption& r) {
 void AddRow(CLI::App* cmd, const RunOption& row, RunOptions* o) {
   const RunOption* r = &row;  // the table lives as long as the program
   if (r->kind == RunOptionKind::kFlag) {
-    cmd->add_flag_callback(CommandLineFlag(*r), [r, o] { SetRunOption(*r, false, o); }, Help(*r));
+    cmd->add_flag_callback(CommandLineFlag(*r), [r, o] { SetRunOption(*r, false, o); }, RunOptionHelp(*r, *o));
     return;
   }
   cmd->add_option_function<std::string>(
@@ -44,7 +35,7 @@ void AddRow(CLI::App* cmd, const RunOption& row, RunOptions* o) {
              throw CLI::ValidationError(e.what());
            }
          },
-         Help(*r))
+         RunOptionHelp(*r, *o))
       ->type_name(TypeName(*r));
 }
 

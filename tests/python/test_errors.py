@@ -72,7 +72,7 @@ def test_a_bound_is_enforced_alike_from_python_and_the_command_line(dexmpc_binar
         assert message in run.stderr, run.stderr
 
 
-def test_an_unset_bound_of_python_is_now_checked():
+def test_python_refuses_a_value_out_of_range_of_the_wrong_type_or_of_the_command_line_alone():
     with pytest.raises(ValueError, match=r"object_mass: 0 kg is below its minimum 0.001 kg"):
         dexmpc.run_loop(LIFT_TASK, 0.1, object_mass=0)
     with pytest.raises(TypeError, match="mass_identification"):

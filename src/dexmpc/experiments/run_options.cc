@@ -137,8 +137,8 @@ std::vector<RunOption> MakeTable() {
              "blend plan switches at the PD controllers over this fraction of the time between plans (0: none)", "",
              kControllerOptions, 0, 4, [](auto& o) -> auto& { return o.plant.plan_blend; }),
       Choice<SphereCylinderCollider>("sphere_cylinder",
-                                     "sphere-cylinder collision of the planner and the world: analytic (exact; "
-                                     "default) or mujoco (MuJoCo 2.2.2's MPR)",
+                                     "sphere-cylinder collision of the planner and the world: analytic (exact) or "
+                                     "mujoco (MuJoCo 2.2.2's MPR)",
                                      kControllerOptions, [](auto& o) -> auto& { return o.plant.sphere_cylinder; }),
       Number("estimator_latency",
              "the motion capture's delay the estimator assumes (`dexmpc calibrate latency` measures it)", "s",
@@ -157,7 +157,7 @@ std::vector<RunOption> MakeTable() {
       Number("latency", "lockstep: the time from a plan's state to its use (default: the experiment's, else 0.02 s)",
              "s", kLoopOptions, 0, 1, [](auto& o) -> auto& { return o.loop.latency; }),
       Number("min_plan_period",
-             "the time between plan starts, at least (both modes; default 0.02 s; 0: as fast as the planner goes)",
+             "the time between plan starts, at least (both modes; 0: as fast as the planner goes)",
              "s", kLoopOptions, 0, 1, [](auto& o) -> auto& { return o.loop.min_period; }),
 
       ModeRow(),
@@ -288,6 +288,18 @@ std::string RunOptionRange(const RunOption& option) {
       break;
   }
   return "";
+}
+
+std::string RunOptionHelp(const RunOption& option, const RunOptions& defaults) {
+  std::string notes = RunOptionRange(option);
+  std::string value = RunOptionText(option, defaults);
+  if (option.kind == RunOptionKind::kNumber && !value.empty()) value = Format(std::get<double>(option.get(defaults)));
+  if (option.kind == RunOptionKind::kFlag) {
+    notes = value == "true" ? "on by default" : "off by default";
+  } else if (!value.empty()) {
+    notes += (notes.empty() ? "" : "; ") + std::string("default ") + value + (option.unit[0] ? std::string(" ") + option.unit : "");
+  }
+  return std::string(option.help) + (notes.empty() ? "" : " (" + notes + ")");
 }
 
 std::vector<std::string> RunOptionArguments(const RunOptions& options, unsigned groups) {

@@ -88,8 +88,12 @@ void SetRunOptionText(const RunOption& option, const std::string& text, RunOptio
 // The value as text that SetRunOptionText reads back to the same value (numbers to 17
 // significant digits); "" for a value left to its default source.
 std::string RunOptionText(const RunOption& option, const RunOptions& options);
-// Both ends of a range or a choice's names, for help texts: "0.001 to 10 kg", "world, planning".
+// Both ends of a range or a choice's names: "0.001 to 10 kg", "world, planning".
 std::string RunOptionRange(const RunOption& option);
+// The row's help with its range and its value in `defaults` (the command's or the function's
+// defaults), as the command line's help and Python's docstring show it: "delay of the simulated
+// motion capture (0 to 0.2 s; default 0.011 s)".
+std::string RunOptionHelp(const RunOption& option, const RunOptions& defaults);
 
 // The command-line arguments that set every option of `groups` to its value in `options` (a
 // value left to its default source is left out, a flag appears only when off): what the launcher
