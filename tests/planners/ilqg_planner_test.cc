@@ -1,4 +1,5 @@
-// iLQG on the tasks: monotone decrease, convergence on the cart-pole, control limits.
+// iLQG on the tasks: steady descent under a large regularization, convergence on the cart-pole,
+// control limits.
 #include <algorithm>
 #include <cmath>
 
@@ -31,23 +32,26 @@ struct PlannerPair {
   IlqgPlanner first, second;
 };
 
-TEST(IlqgPlanner, CostDecreasesMonotonicallyUnderHighRegularization) {
+// Under a large regularization (mu near 10) each step is short: the line search accepts the
+// full step every iteration, and the cost still falls steadily (0.960 of the warm start's after
+// 8 iterations when measured; the bound 0.98 fails if the steps stop making progress).
+TEST(IlqgPlanner, UnderHighRegularizationEveryIterationTakesTheFullStepAndLowersTheCost) {
   const Task task = LoadTask(kModels + "phantom_lift/task.xml");
   IlqgSettings settings = ReadIlqgSettings(task.model.get(), task.path);
   settings.regularization_init = 10;
   settings.regularization_factor = 1.0001;  // mu stays near 10
   IlqgPlanner planner(task, settings, 2);
   planner.SetState(InitialState(task));
-  double last = INFINITY;
-  int improved = 0;
+  double initial = 0, cost = 0;
   for (int i = 0; i < 8; ++i) {
     const IterationReport r = planner.Iterate();
-    EXPECT_LE(r.cost, last + 1e-12) << "iteration " << i;
+    if (i == 0) initial = r.warm_start_cost;
     EXPECT_GT(r.regularization, 9.0);
-    improved += r.improved;
-    last = r.cost;
+    EXPECT_TRUE(r.improved) << "iteration " << i;
+    EXPECT_EQ(r.alpha, 1.0) << "iteration " << i;
+    cost = r.cost;
   }
-  EXPECT_GT(improved, 0);
+  EXPECT_LT(cost, 0.98 * initial);
 }
 
 // The batched line search rolls out the step sizes two at a time, largest first, and stops at
