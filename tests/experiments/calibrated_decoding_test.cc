@@ -32,8 +32,7 @@ TEST(EncoderCalibrationFor, TheHiddenErrorsAsACalibrationDecodeTheTrueAngles) {
       const JointArray nominal_read = CountsToAngles(counts, nominal);
       for (int j = 0; j < 3; ++j) {
         const double count = 1 / decoding[j].CountsPerRadian();
-        EXPECT_LE(read[j], angles[j] + 1e-9);
-        EXPECT_GT(read[j], angles[j] - count - 1e-9);
+        EXPECT_LE(std::abs(read[j] - angles[j]), 0.5 * count + 1e-9);  // the middle of the count
         // the nominal decoding reads jig + (p - jig - jig_error)(1 + ratio error)
         const double expected = PhantomJigPose()[j] + (angles[j] - PhantomJigPose()[j] - errors.jig_error[j]) *
                                                           (1 + errors.cable_ratio_error[j]);

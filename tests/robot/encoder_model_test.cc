@@ -30,13 +30,14 @@ TEST(EncoderModel, FloorQuantizationAndOffset) {
   EXPECT_EQ(AngleToCounts(0.99 * per_count, c), 250);
   EXPECT_EQ(AngleToCounts(1.01 * per_count, c), 251);
   EXPECT_EQ(AngleToCounts(-0.01 * per_count, c), 249);
-  EXPECT_DOUBLE_EQ(CountsToAngle(250, c), 0.0);
-  EXPECT_NEAR(CountsToAngle(260, c), 10 * per_count, 1e-15);
+  // a count reads as its middle
+  EXPECT_DOUBLE_EQ(CountsToAngle(250, c), 0.5 * per_count);
+  EXPECT_NEAR(CountsToAngle(260, c), 10.5 * per_count, 1e-15);
   EXPECT_EQ(AngleToCounts(std::nan(""), c), 0);
   EXPECT_EQ(AngleToCounts(1e300, c), std::numeric_limits<int32_t>::max());
 }
 
-TEST(EncoderModel, RoundTripWithinOneCount) {
+TEST(EncoderModel, RoundTripWithinHalfACount) {
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> u(-3.0, 3.0);
   const ArmCalibration c = Premium15Calibration();
@@ -45,8 +46,7 @@ TEST(EncoderModel, RoundTripWithinOneCount) {
     const JointArray read = CountsToAngles(AnglesToCounts(angles, c), c);
     for (int j = 0; j < kArmJoints; ++j) {
       const double count = 1 / c[j].CountsPerRadian();
-      EXPECT_LE(read[j], angles[j] + 1e-12);
-      EXPECT_GT(read[j], angles[j] - count);
+      EXPECT_LE(std::abs(read[j] - angles[j]), 0.5 * count + 1e-12);
     }
   }
 }

@@ -18,7 +18,7 @@ EncoderSample SampleAt(double time, const JointArray& phantom_angles, const ArmC
   return {time, AnglesToCounts(phantom_angles, c)};
 }
 
-// What the controller reads of those angles: the middle of their counts (encoder_filter.h).
+// What the controller reads of those angles: the middle of their counts (encoder_model.h).
 JointArray Reading(const JointArray& phantom_angles, const ArmCalibration& c) {
   const CountArray counts = AnglesToCounts(phantom_angles, c);
   JointArray read;

@@ -127,8 +127,7 @@ TEST(SimulatedPhantom, EncodersReadTheTrueAngleLessTheJigError) {
       for (int j = 0; j < 3; ++j) {
         const double count = 1 / nominal[j].CountsPerRadian();
         const double expected = truth[j] - settings.hidden_errors[i].jig_error[j];
-        EXPECT_LE(read[j], expected + 1e-9);
-        EXPECT_GT(read[j], expected - count - 1e-9);
+        EXPECT_LE(std::abs(read[j] - expected), 0.5 * count + 1e-9);  // the middle of the count
       }
     }
     rig.world.Step();

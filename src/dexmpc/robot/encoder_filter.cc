@@ -24,11 +24,7 @@ InputStatus EncoderFilter::Add(const EncoderSample& sample) {
     if (sample.time < time_) return InputStatus::kOutOfOrder;
     if (sample.time == time_) return InputStatus::kDuplicate;
   }
-  JointArray angles;
-  for (int j = 0; j < kArmJoints; ++j) {
-    const EncoderCalibration& c = calibration_[j];
-    angles[j] = (static_cast<double>(sample.counts[j]) - c.zero_counts + 0.5) / c.CountsPerRadian();
-  }
+  const JointArray angles = CountsToAngles(sample.counts, calibration_);
   if (samples_ > 0) {
     const double dt = sample.time - time_;
     const bool restart = samples_ == 1 || dt > settings_.max_sample_gap;

@@ -2,8 +2,8 @@
 // controller, the estimator and the plant's true-state path share, each with its own cutoff.
 //
 // Per sample k (times t_k strictly increasing):
-//   p_k = (counts_k - zero + 1/2) / counts_per_radian   the encoders floor, so the angle lies in
-//                                                        [count, count + 1): the middle is unbiased
+//   p_k = CountsToAngles(counts_k)                      the middle of the count (encoder_model.h),
+//                                                        the decoding the calibrations fit to
 //   r_k = (p_k - p_{k-1}) / (t_k - t_{k-1})             the raw finite difference
 //   v_k = v_{k-1} + a (r_k - v_{k-1}),  a = 1 - exp(-2π f_c dt)   a first-order low-pass, exact for
 //                                                        this dt (f_c <= 0: none, v = r)

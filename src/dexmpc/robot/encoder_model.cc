@@ -32,7 +32,7 @@ ArmCalibration NominalCalibration(PhantomModel model) {
 JointArray PhantomJigPose() { return {0.0, 0.4, 1.6}; }
 
 double CountsToAngle(int32_t counts, const EncoderCalibration& calibration) {
-  return (static_cast<double>(counts) - calibration.zero_counts) / calibration.CountsPerRadian();
+  return (static_cast<double>(counts) - calibration.zero_counts + 0.5) / calibration.CountsPerRadian();
 }
 
 int32_t AngleToCounts(double angle, const EncoderCalibration& calibration) {
