@@ -4,14 +4,10 @@
     /usr/bin/python3 tools/report/report.py LOGDIR [--width PX] [--height PX] [--dpi N]
 
 Reads the files described in docs/log-format.md (run.csv, plans.csv, planner.csv,
-optional events.csv, summary.json) and writes into LOGDIR:
+optional events.csv, summary.json) and writes into LOGDIR the plots of the table PLOTS
+(below: the object's height, its XY path, the planner's time per phase and over the run, the
+cost terms, the estimation error) and
 
-    height.png        planned vs actual object height (paper Fig. 5/6)
-    xy.png            XY path of the object over the target path (Fig. 7/8)
-    planner_time.png  planner time per iteration phase (Fig. 4)
-    planner_timeline.png  time per phase of every planner update over the run, stacked
-    cost.png          each cost term over time
-    estimation.png    estimation error (only when run.csv has est_object_* columns)
     report.html       index page: the run's video (when LOGDIR has one) beside the Fig. 4
                       bars, the timeline, the figures against their thresholds (summary.json
                       "checks"), summary.json as a table, the events, the other plots
@@ -35,6 +31,7 @@ import os
 import sys
 import urllib.parse
 import warnings
+from typing import Callable, NamedTuple
 
 import matplotlib
 
@@ -48,8 +45,6 @@ DEFAULT_WIDTH = 1200
 DEFAULT_HEIGHT = 700
 DEFAULT_DPI = 100
 
-PLOT_FILES = ("height.png", "xy.png", "planner_time.png", "planner_timeline.png", "cost.png",
-              "estimation.png")
 PHASES = ("rollout", "derivatives", "backward", "forward", "total")
 # The bands of the timeline, bottom to top: the four phases and the rest of the iteration.
 TIMELINE_BANDS = ("rollout", "derivatives", "backward", "forward", "other")
@@ -719,10 +714,40 @@ def plot_estimation(log):
     return fig
 
 
-PLOTS = (("height.png", plot_height), ("xy.png", plot_xy),
-         ("planner_time.png", plot_planner_time),
-         ("planner_timeline.png", plot_planner_timeline), ("cost.png", plot_cost),
-         ("estimation.png", plot_estimation))
+class Plot(NamedTuple):
+    """A plot: its file, the function that draws it (a Figure, or None when the log has nothing
+    for it), its place on the page (beside the video, under it, or among the plots at the end),
+    its heading and caption."""
+    file: str
+    draw: Callable
+    place: str  # "beside video", "under video" or "end"
+    heading: str
+    caption: str = ""
+    absent: str = ""  # said on the page when the plot is not drawn ("": nothing)
+
+
+# The plots, in the order they are drawn and, within each place, shown.
+PLOTS = (
+    Plot("height.png", plot_height, "end", "Planned vs actual object height",
+         "Black: actual height (truth); green: target; thin blue: every published "
+         "plan over its horizon, dots where it was published; dashed orange: the "
+         "plan in force; dotted verticals: events."),
+    Plot("xy.png", plot_xy, "end", "Object path in the horizontal plane"),
+    Plot("planner_time.png", plot_planner_time, "beside video",
+         "Planner time per iteration phase (Fig. 4)",
+         "Bars: mean with one standard deviation; triangles: min and max."),
+    Plot("planner_timeline.png", plot_planner_timeline, "under video",
+         "Planner time per update over the run",
+         "Each update's wall-clock time, stacked by phase and summed over "
+         "its iterations (other: the rest of the iterations' total), at the "
+         "simulated time the update started from; red triangle: the slowest "
+         "update; dotted verticals: events."),
+    Plot("cost.png", plot_cost, "end", "Cost terms"),
+    Plot("estimation.png", plot_estimation, "end", "Estimation error",
+         absent="No estimation plot: run.csv has no est_object_* columns "
+                "(the run used the true state)."),
+)
+PLOT_FILES = tuple(plot.file for plot in PLOTS)
 
 
 # --------------------------------------------------------------------------- output
@@ -771,6 +796,20 @@ def _image_html(name, heading, caption, level="h2"):
            f'<p><a href="{src}"><img src="{src}" alt="{e(heading)}"></a></p>']
     if caption:
         out.append(f"<p>{e(caption)}</p>")
+    return out
+
+
+def _plots_html(place, written):
+    """The plots of a place on the page: each drawn one as an image, an absent one as its
+    heading and why it is absent (when the table says)."""
+    out = []
+    for plot in PLOTS:
+        if plot.place != place:
+            continue
+        if plot.file in written:
+            out += _image_html(plot.file, plot.heading, plot.caption)
+        elif plot.absent:
+            out += [f"<h2>{html.escape(plot.heading)}</h2>", f"<p>{html.escape(plot.absent)}</p>"]
     return out
 
 
@@ -852,16 +891,9 @@ def write_html(log, written, path, video=None):
     out.append('<div class="media"><div class="video">')
     out += _video_html(video)
     out.append('</div><div class="fig4">')
-    if "planner_time.png" in written:
-        out += _image_html("planner_time.png", "Planner time per iteration phase (Fig. 4)",
-                           "Bars: mean with one standard deviation; triangles: min and max.")
+    out += _plots_html("beside video", written)
     out.append("</div></div>")
-    if "planner_timeline.png" in written:
-        out += _image_html("planner_timeline.png", "Planner time per update over the run",
-                           "Each update's wall-clock time, stacked by phase and summed over "
-                           "its iterations (other: the rest of the iterations' total), at the "
-                           "simulated time the update started from; red triangle: the slowest "
-                           "update; dotted verticals: events.")
+    out += _plots_html("under video", written)
     if len(log.planner):
         out.append("<h3>Planner time (ms per iteration)</h3>")
         out.append("<table><tr><th>phase</th><th>mean</th><th>std</th><th>min</th>"
@@ -896,20 +928,7 @@ def write_html(log, written, path, video=None):
         out.append("<p>No events" + ("" if log.has_events_file else " (no events.csv)")
                    + ".</p>")
 
-    sections = (("height.png", "Planned vs actual object height",
-                 "Black: actual height (truth); green: target; thin blue: every published "
-                 "plan over its horizon, dots where it was published; dashed orange: the "
-                 "plan in force; dotted verticals: events."),
-                ("xy.png", "Object path in the horizontal plane", ""),
-                ("cost.png", "Cost terms", ""),
-                ("estimation.png", "Estimation error", ""))
-    for name, heading, caption in sections:
-        if name in written:
-            out += _image_html(name, heading, caption)
-        elif name == "estimation.png":
-            out.append(f"<h2>{e(heading)}</h2>")
-            out.append("<p>No estimation plot: run.csv has no est_object_* columns "
-                       "(the run used the true state).</p>")
+    out += _plots_html("end", written)
 
     if log.has_estimate:
         _, _, dist, angle = estimation_errors(log.run)
@@ -933,10 +952,11 @@ def generate(logdir, width=DEFAULT_WIDTH, height=DEFAULT_HEIGHT, dpi=DEFAULT_DPI
     """Write all plots and report.html into logdir; returns the paths written."""
     log = load_log(logdir)
     written, paths = [], []
-    for name, plot in PLOTS:
+    for plot in PLOTS:
+        name = plot.file
         path = os.path.join(logdir, name)
         try:
-            fig = plot(log)
+            fig = plot.draw(log)
         except ReportError:
             raise
         except Exception as e:  # a bug or an unforeseen log: one line, not a traceback
