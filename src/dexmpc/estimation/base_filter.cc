@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "dexmpc/core/low_pass.h"
 #include "dexmpc/estimation/rotation.h"
 
 namespace dexmpc {
@@ -51,7 +52,7 @@ BaseFilter::Update BaseFilter::Add(double time, const Eigen::Vector3d& position,
   off_count_ = 0;
   const double dt = std::max(time - time_, 0.0);
   ++num_averaged_;
-  const double w = std::max(1.0 / num_averaged_, 1.0 - std::exp(-dt / settings_.time_constant));
+  const double w = std::max(1.0 / num_averaged_, LowPassGainOfTimeConstant(settings_.time_constant, dt));
   position_ += w * (position - position_);
   orientation_ = orientation_.slerp(w, q).normalized();
   time_ = time;

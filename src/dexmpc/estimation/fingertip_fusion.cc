@@ -1,8 +1,9 @@
 #include "dexmpc/estimation/fingertip_fusion.h"
 
 #include <cmath>
-#include <numbers>
 #include <stdexcept>
+
+#include "dexmpc/core/low_pass.h"
 
 namespace dexmpc {
 
@@ -47,7 +48,7 @@ void FingertipFusion::Fuse(double now, PlannerState* state) {
   if (!offset_valid_) {
     offset_ = offset;  // (re)start from the cameras' offset
   } else if (now > offset_time_) {
-    const double a = 1 - std::exp(-2 * std::numbers::pi * settings_.cutoff_hz * (now - offset_time_));
+    const double a = LowPassGain(settings_.cutoff_hz, now - offset_time_);
     offset_ += a * (offset - offset_);
   }
   offset_valid_ = true;

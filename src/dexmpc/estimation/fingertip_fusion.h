@@ -3,6 +3,7 @@
 // position is the fingertips' centroid (the planning model's kinematics of the encoder angles: no
 // delay) plus the cameras' offset from it, low-passed at cutoff_hz:
 //   offset_k = offset_{k-1} + a (p_camera - centroid - offset_{k-1}),  a = 1 - exp(-2π f_c dt)
+//                                                                       (core/low_pass.h)
 //   p = centroid + offset_k
 // a complementary filter: the fast motion of a held object from the encoders, the slow from the
 // cameras. An offset that jumps by more than max_jump from its low-pass (a fingertip sliding on

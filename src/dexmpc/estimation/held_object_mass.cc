@@ -6,6 +6,7 @@
 #include <Eigen/LU>
 
 #include "dexmpc/core/error.h"
+#include "dexmpc/core/low_pass.h"
 #include "dexmpc/core/model.h"
 
 namespace dexmpc {
@@ -77,7 +78,7 @@ void HeldObjectMass::Update(double t, const double* qpos, std::span<const JointA
     held_since_ = t;
     force_ = up;
   } else if (t > last_time_) {
-    const double a = 1 - std::exp(-2 * M_PI * settings_.cutoff_hz * (t - last_time_));
+    const double a = LowPassGain(settings_.cutoff_hz, t - last_time_);
     force_ += a * (up - force_);
   }
   last_time_ = t;

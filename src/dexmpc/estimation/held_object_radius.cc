@@ -2,9 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numbers>
 
 #include "dexmpc/core/error.h"
+#include "dexmpc/core/low_pass.h"
 
 namespace dexmpc {
 
@@ -81,7 +81,7 @@ void HeldObjectRadius::Update(double t, const double* qpos, const double* qvel, 
     first_reading_ = t;
     radius_ = median;
   } else if (reading_ && t > last_time_) {
-    const double a = 1 - std::exp(-2 * std::numbers::pi * settings_.cutoff_hz * (t - last_time_));
+    const double a = LowPassGain(settings_.cutoff_hz, t - last_time_);
     radius_ += a * (median - radius_);
     read_ += t - last_time_;
   }

@@ -1,7 +1,8 @@
 #include "dexmpc/robot/encoder_filter.h"
 
-#include <numbers>
 #include <stdexcept>
+
+#include "dexmpc/core/low_pass.h"
 
 namespace dexmpc {
 
@@ -30,7 +31,7 @@ InputStatus EncoderFilter::Add(const EncoderSample& sample) {
     const bool restart = samples_ == 1 || dt > settings_.max_sample_gap;
     const double a = restart || settings_.velocity_cutoff_hz <= 0
                          ? 1.0
-                         : 1.0 - std::exp(-2 * std::numbers::pi * settings_.velocity_cutoff_hz * dt);
+                         : LowPassGain(settings_.velocity_cutoff_hz, dt);
     for (int j = 0; j < kArmJoints; ++j) velocities_[j] += a * ((angles[j] - angles_[j]) / dt - velocities_[j]);
   }
   angles_ = angles;
