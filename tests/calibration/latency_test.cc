@@ -3,6 +3,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <random>
 #include <set>
 #include <string>
@@ -22,10 +23,10 @@ class Motion {
   explicit Motion(std::mt19937& rng) {
     std::uniform_real_distribution<double> frequency(0.2, 3.0);
     std::uniform_real_distribution<double> amplitude(0.002, 0.015);
-    std::uniform_real_distribution<double> phase(0.0, 2.0 * M_PI);
+    std::uniform_real_distribution<double> phase(0.0, 2.0 * std::numbers::pi);
     for (auto& axis : waves_) {
       for (Wave& wave : axis) {
-        wave = {2.0 * M_PI * frequency(rng), amplitude(rng), phase(rng)};
+        wave = {2.0 * std::numbers::pi * frequency(rng), amplitude(rng), phase(rng)};
       }
     }
   }

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <numbers>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -122,7 +123,7 @@ TEST_F(SphereCylinderCollisionTest, AgreesWithMprWhereTheCentreLineIsTheNormal) 
   std::uniform_real_distribution<double> unit(-1, 1), depth(0.0002, 0.003);
   for (int i = 0; i < 200; ++i) {
     const double sink = depth(rng);
-    const double angle = M_PI * unit(rng);
+    const double angle = std::numbers::pi * unit(rng);
     double center[3];
     if (i % 2 == 0) {  // in the mid-plane, beside the side
       const double r = kRadius + kBallRadius - sink;

@@ -3,6 +3,7 @@
 #include "dexmpc/estimation/held_object_mass.h"
 
 #include <cmath>
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -82,7 +83,7 @@ TEST_F(HeldObjectMassTest, FindsTheCarriedMassAfterTheHoldingTime) {
     const double t = 1.0 + 0.001 * k;
     std::vector<JointArray> noisy = torques;
     for (auto& arm : noisy) {
-      for (double& tau : arm) tau *= 1 + 0.05 * std::sin(2 * M_PI * 37 * t + tau);
+      for (double& tau : arm) tau *= 1 + 0.05 * std::sin(2 * std::numbers::pi * 37 * t + tau);
     }
     mass.Update(t, d_->qpos, noisy, true);
     if (k < 500) {

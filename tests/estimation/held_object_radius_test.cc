@@ -6,6 +6,7 @@
 #include "dexmpc/estimation/held_object_radius.h"
 
 #include <cmath>
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -127,7 +128,7 @@ TEST_F(HeldObjectRadiusTest, ReadsNothingWhileTheObjectMoves) {
 TEST_F(HeldObjectRadiusTest, MeasuresInTheObjectsFrame) {
   HeldObjectRadius radius(m_, arms_, HeldObjectRadiusSettings{});
   // tilted by 15 degrees: the fingertips' horizontal distance to the axis is not the radius
-  Hold(&radius, Holding(kModelRadius + 0.003, 15 * M_PI / 180), 0, 2.0);
+  Hold(&radius, Holding(kModelRadius + 0.003, 15 * std::numbers::pi / 180), 0, 2.0);
   EXPECT_NEAR(radius.change(), 0.003, 1e-6);
 }
 
@@ -152,7 +153,7 @@ TEST_F(HeldObjectRadiusTest, KeepsTheLastChangeWhenLetGoAndReadsNothingWithoutAQ
   // the fingertips back on the side of the model's radius, the hold settled: the filter goes on
   // from the last change, falling by e in one time constant, and the change follows it in steps
   const HeldObjectRadiusSettings s;
-  const double tau = 1 / (2 * M_PI * s.cutoff_hz);
+  const double tau = 1 / (2 * std::numbers::pi * s.cutoff_hz);
   Hold(&radius, Holding(kModelRadius), t, tau);
   EXPECT_NEAR(radius.radius() - kModelRadius, held * std::exp(-1), 2e-5);
   EXPECT_LT(radius.change(), held - s.resolution);

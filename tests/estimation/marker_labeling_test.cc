@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <numbers>
 #include <numeric>
 #include <optional>
 #include <random>
@@ -134,7 +135,7 @@ RigidPose RandomObjectPose(std::mt19937& rng) {
 
 // Bases sit around the object, 0.3 m out, in random orientations.
 RigidPose RandomBasePose(std::mt19937& rng, int base) {
-  const double angle = M_PI / 2.0 * base + M_PI / 4.0;
+  const double angle = std::numbers::pi / 2.0 * base + std::numbers::pi / 4.0;
   return {RandomRotation(rng), Eigen::Vector3d(0.3 * std::cos(angle), 0.3 * std::sin(angle), 0.0) +
                                    UniformVector(rng, 0.04)};
 }

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <random>
 #include <set>
 #include <string>
@@ -86,7 +87,7 @@ TEST(FitRigidTransformTest, RecoversRandomPosesExactlyWithoutNoise) {
 
 TEST(FitRigidTransformTest, QuaternionIsInMujocoOrder) {
   const Eigen::Matrix3Xd body = LidLayout();
-  const Eigen::Matrix3d rotation = Eigen::AngleAxisd(M_PI / 2.0, Eigen::Vector3d::UnitZ()).matrix();
+  const Eigen::Matrix3d rotation = Eigen::AngleAxisd(std::numbers::pi / 2.0, Eigen::Vector3d::UnitZ()).matrix();
   const RigidFit fit = FitRigidTransform(body, Transform(rotation, Eigen::Vector3d::Zero(), body));
   ASSERT_TRUE(fit.ok());
   EXPECT_NEAR(fit.quaternion(0), std::sqrt(0.5), 1e-12);

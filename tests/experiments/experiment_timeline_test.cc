@@ -4,6 +4,7 @@
 // the event.
 #include <cmath>
 #include <fstream>
+#include <numbers>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -66,8 +67,8 @@ TEST_F(ExperimentTimelineTest, RampsAndPathsMoveTheTargetAsTheFormatSays) {
   EXPECT_NEAR(TargetAt(0.18)[2], o[2] - 0.02, 1e-15);  // its end, held
   // per axis: amplitude * (sin(2 pi f t + phase) - sin(phase)) from the offset
   const double t = 0.3 - 0.2;
-  EXPECT_NEAR(TargetAt(0.3)[0], o[0] + 0.01 * std::sin(2 * M_PI * 2 * t), 1e-12);
-  EXPECT_NEAR(TargetAt(0.3)[1], o[1] + 0.02 * (std::cos(2 * M_PI * t) - 1), 1e-12);
+  EXPECT_NEAR(TargetAt(0.3)[0], o[0] + 0.01 * std::sin(2 * std::numbers::pi * 2 * t), 1e-12);
+  EXPECT_NEAR(TargetAt(0.3)[1], o[1] + 0.02 * (std::cos(2 * std::numbers::pi * t) - 1), 1e-12);
   EXPECT_NEAR(TargetAt(0.3)[2], o[2] - 0.02, 1e-15);
   EXPECT_NEAR(TargetAt(0.38)[0], TargetAt(0.35)[0], 1e-12);  // stays where the path ended
 }

@@ -1,4 +1,6 @@
-// The lift on the planning model as its own world, in lockstep (issue 3's closed-loop check).
+// The lift on the planning model as its own world, in lockstep (the closed-loop check).
+#include <numbers>
+
 #include <gtest/gtest.h>
 
 #include "dexmpc/experiments/metrics.h"
@@ -25,7 +27,7 @@ TEST(LiftScenario, LiftsWithinThreeSecondsAndHoldsUpright) {
   WindowStats(samples, settle, settle + 5.0, HeightError, &rms, &max_error);
   WindowStats(samples, settle, settle + 5.0, Tilt, &tilt_rms, &max_tilt);
   EXPECT_LT(max_error, 0.01);
-  EXPECT_LT(max_tilt, 10.0 * M_PI / 180.0);
+  EXPECT_LT(max_tilt, 10.0 * std::numbers::pi / 180.0);
   RecordProperty("settle_s", std::to_string(settle));
   RecordProperty("hold_rms_mm", std::to_string(rms * 1e3));
 }

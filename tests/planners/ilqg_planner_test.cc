@@ -2,6 +2,7 @@
 // control limits.
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 #include <gtest/gtest.h>
 
@@ -93,7 +94,7 @@ TEST(IlqgPlanner, SwingsTheCartPoleUpFromRest) {
   EXPECT_LT(plan.total_cost, 0.8 * initial);
   // the pole ends upright (hinge angle 0 mod 2 pi) and nearly still
   const double hinge = plan.state(plan.horizon)[1];
-  EXPECT_LT(std::abs(std::remainder(hinge, 2 * M_PI)), 0.15);
+  EXPECT_LT(std::abs(std::remainder(hinge, 2 * std::numbers::pi)), 0.15);
   EXPECT_LT(std::abs(plan.state(plan.horizon)[3]), 1.0);
   // the controls respect the actuator's range, and use it
   double peak = 0;

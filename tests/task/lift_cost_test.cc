@@ -1,6 +1,7 @@
 // The lift task's cost equals a hand computation of the paper's eq. 3-7 (with this task's weights)
 // from the model's kinematics, at three hand-built states.
 #include <cmath>
+#include <numbers>
 
 #include <gtest/gtest.h>
 
@@ -67,7 +68,7 @@ TEST(LiftCost, EqualsHandComputationOfTheEquations) {
       x[12] += 0.015;
       x[14] += 0.02;
       const double axis[3] = {0.6, 0.8, 0};
-      mju_axisAngle2Quat(x.data() + 15, axis, 20 * M_PI / 180);
+      mju_axisAngle2Quat(x.data() + 15, axis, 20 * std::numbers::pi / 180);
     }
     if (state == 2) {
       for (int i = 0; i < 12; ++i) x[i] += 0.05 * ((i % 3) - 1);

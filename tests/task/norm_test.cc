@@ -1,5 +1,6 @@
 // Every norm's value, gradient and Hessian against its formula and finite differences.
 #include <cmath>
+#include <numbers>
 #include <random>
 #include <vector>
 
@@ -24,8 +25,8 @@ TEST(Norm, ValuesFollowTheirFormulas) {
   EXPECT_DOUBLE_EQ(EvaluateNorm(NormType::kSmoothAngle, p, r, 3, nullptr, nullptr),
                    std::atan2(std::sqrt(0.09 + 0.16 + 0.01) - 0.1, 1.2));
   // the angle of a vector tilted by 30 degrees, to first order in p
-  const double tilted[3] = {std::sin(M_PI / 6), 0, std::cos(M_PI / 6)};
-  EXPECT_NEAR(EvaluateNorm(NormType::kSmoothAngle, 1e-9, tilted, 3, nullptr, nullptr), M_PI / 6, 1e-8);
+  const double tilted[3] = {std::sin(std::numbers::pi / 6), 0, std::cos(std::numbers::pi / 6)};
+  EXPECT_NEAR(EvaluateNorm(NormType::kSmoothAngle, 1e-9, tilted, 3, nullptr, nullptr), std::numbers::pi / 6, 1e-8);
 }
 
 TEST(Norm, DerivativesMatchFiniteDifferences) {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <numbers>
 #include <optional>
 
 #include "dexmpc/core/object_radius.h"
@@ -49,7 +50,7 @@ double Measure(const FigureSpec& f, const std::vector<RunSample>& s, const std::
       double rms, max;
       WindowStats(s, f.from, f.until, [&](const RunSample& x) { return ErrorOf(f.error, x); }, &rms, &max);
       const double v = f.measure == FigureMeasure::kRms ? rms : max;
-      return f.error == FigureError::kTilt ? v * 180 / M_PI : v * 1e3;
+      return f.error == FigureError::kTilt ? v * 180 / std::numbers::pi : v * 1e3;
     }
     case FigureMeasure::kSettle: return SettleTime(s, f.from, f.tolerance, f.hold);
     case FigureMeasure::kRecovery: {
@@ -88,7 +89,7 @@ void EstimationFigures(const ClosedLoop& loop, double t0, double t1, nlohmann::j
   WindowStats(samples, t0, t1, EstimatePositionError, &rms, &max);
   WindowStats(samples, t0, t1, EstimateOrientationError, &orms, &omax);
   (*json)["estimate_position_rms_mm"] = NumberOrNull(rms * 1e3);
-  (*json)["estimate_orientation_rms_deg"] = NumberOrNull(orms * 180 / M_PI);
+  (*json)["estimate_orientation_rms_deg"] = NumberOrNull(orms * 180 / std::numbers::pi);
   (*json)["estimate_within_1mm"] = rms < 0.001;
   // the held object's identified mass at the end against the world's
   const SimulationAccess* sim = loop.plant()->simulation();

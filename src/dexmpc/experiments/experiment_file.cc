@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <iterator>
 #include <map>
+#include <numbers>
 
 #include "dexmpc/config/toml_reader.h"
 #include "dexmpc/core/error.h"
@@ -13,7 +14,7 @@
 namespace dexmpc {
 namespace {
 
-constexpr double kDegree = M_PI / 180;
+constexpr double kDegree = std::numbers::pi / 180;
 
 // EventAction's alternatives in order, as files spell them.
 constexpr const char* kEventKinds[] = {"target", "ramp", "circle", "lissajous", "move-base", "push", "change-object"};
@@ -56,7 +57,7 @@ void ReadOffset(TomlTable& t, double out[3]) {
 // A unit vector from an azimuth (degrees from +x towards +y) and an elevation (degrees above the
 // horizontal plane), times `magnitude`.
 void Direction(double azimuth_deg, double elevation_deg, double magnitude, double out[3]) {
-  const double az = azimuth_deg * M_PI / 180, el = elevation_deg * M_PI / 180;
+  const double az = azimuth_deg * std::numbers::pi / 180, el = elevation_deg * std::numbers::pi / 180;
   out[0] = magnitude * std::cos(el) * std::cos(az);
   out[1] = magnitude * std::cos(el) * std::sin(az);
   out[2] = magnitude * std::sin(el);
@@ -115,7 +116,7 @@ EventAction ReadAction(TomlTable& t, const std::string& kind, std::string* defau
     t.ReadNumber("slide", &b.slide, -1, 1);
     double turn_deg = 0;
     t.ReadNumber("turn_deg", &turn_deg, -180, 180);
-    b.turn = turn_deg * M_PI / 180;
+    b.turn = turn_deg * std::numbers::pi / 180;
     *default_text = "arm" + std::to_string(b.arm) + " base moves";
     return b;
   }

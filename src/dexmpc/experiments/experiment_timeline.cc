@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 #include "dexmpc/core/error.h"
 #include "dexmpc/core/time_slack.h"
@@ -108,7 +109,7 @@ void ExperimentTimeline::PlayEvent(const ExperimentEvent& e, Playing& p, double 
                  [&](const TargetCircle& c) {
                    if (t < e.at || p.finished || past_path_end()) return;
                    begin();
-                   const double omega = 2 * M_PI * c.frequency;
+                   const double omega = 2 * std::numbers::pi * c.frequency;
                    const double phase = omega * (t - e.at);
                    double pos[3];
                    target_at(c.offset, pos);
@@ -123,7 +124,7 @@ void ExperimentTimeline::PlayEvent(const ExperimentEvent& e, Playing& p, double 
                    double pos[3], vel[3];
                    target_at(l.offset, pos);
                    for (int k = 0; k < 3; ++k) {
-                     const double omega = 2 * M_PI * l.frequency[k];
+                     const double omega = 2 * std::numbers::pi * l.frequency[k];
                      pos[k] += l.amplitude[k] * (std::sin(omega * (t - e.at) + l.phase[k]) - std::sin(l.phase[k]));
                      vel[k] = l.amplitude[k] * omega * std::cos(omega * (t - e.at) + l.phase[k]);
                    }
