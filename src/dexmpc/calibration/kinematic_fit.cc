@@ -5,14 +5,15 @@
 #include <cstdio>
 #include <memory>
 #include <numbers>
+#include <utility>
 
 #include <ceres/ceres.h>
 
 #include "dexmpc/calibration/arm_gravity_fit.h"
-#include "dexmpc/core/model.h"
-#include "dexmpc/robot/arm_chain.h"
 #include "dexmpc/core/error.h"
+#include "dexmpc/core/model.h"
 #include "dexmpc/estimation/procrustes.h"
+#include "dexmpc/robot/arm_chain.h"
 
 namespace dexmpc {
 namespace {
@@ -31,12 +32,20 @@ struct ArmSeries {
   std::vector<JointArray> read;
 };
 
+// The sizes of one arm's parameter blocks (Ceres's) and of a residual.
+constexpr int kOffsetSize = 2;          // yaw, thigh (rad); the shin's is held at 0
+constexpr int kScaleSize = kArmJoints;  // each joint's ratio scale
+constexpr int kMarkerSize = 3;          // the fingertip marker, shin frame (m)
+constexpr int kBaseSize = 5;            // offset (m, 3), tilt x, tilt y (rad)
+constexpr int kLatencySize = 1;         // the mocap's delay (s), shared by the arms
+constexpr int kResidualSize = 3;        // predicted - seen marker, world (m)
+
 // The parameters of one arm, as Ceres's blocks.
 struct ArmParameters {
-  double offset[2] = {0, 0};  // yaw, thigh (rad); the shin's is held at 0
-  double scale[3] = {1, 1, 1};
-  double marker[3] = {0, 0, 0};  // shin frame (m)
-  double base[5] = {0, 0, 0, 0, 0};  // offset (m), tilt x, tilt y (rad)
+  double offset[kOffsetSize] = {0, 0};
+  double scale[kScaleSize] = {1, 1, 1};
+  double marker[kMarkerSize] = {0, 0, 0};
+  double base[kBaseSize] = {0, 0, 0, 0, 0};
 };
 
 struct ArmContext {
@@ -62,7 +71,7 @@ bool PredictMarker(const ArmContext& arm, double arrival, const T* offset, const
   T p[kArmJoints];
   for (int j = 0; j < kArmJoints; ++j) {
     const T read = arm.series.read[k][j] + w * (arm.series.read[k + 1][j] - arm.series.read[k][j]);
-    const T o = j < 2 ? offset[j] : T(0);
+    const T o = j < kOffsetSize ? offset[j] : T(0);
     p[j] = arm.jig[j] + o + (read - arm.jig[j]) / scale[j];
   }
   const T theta[kArmJoints] = {p[0], p[1], p[2] + p[1]};  // model joints (phantom_kinematics.h)
@@ -83,7 +92,7 @@ struct MarkerResidual {
   bool operator()(const T* offset, const T* scale, const T* marker, const T* base, const T* latency, T* r) const {
     Vector3<T> x;
     PredictMarker(*arm, arrival, offset, scale, marker, base, latency, &x);
-    for (int k = 0; k < 3; ++k) r[k] = x[k] - seen[k];
+    for (int k = 0; k < kResidualSize; ++k) r[k] = x[k] - seen[k];
     return true;
   }
 };
@@ -269,20 +278,20 @@ void FitGravityOnCalibratedModel(const mjModel* m, const std::string& path, cons
   }
 }
 
-}  // namespace
-
-KinematicCalibration FitKinematics(const mjModel* m, const std::string& model_path, const ExplorationLog& run,
-                                   const std::vector<ArmCalibration>& nominal, const KinematicFitSettings& s) {
-  // the kinematics from the run up to the sweep's end: the still poses after it are the gravity's
-  // (a log without them, sweep_end 0, ends with its sweep)
+// The run up to the sweep's end, for the kinematics: the still poses after it are the gravity's
+// (a log without them, sweep_end 0, ends with its sweep).
+ExplorationLog SweepPart(const ExplorationLog& run) {
   ExplorationLog log = run;
   if (!(log.sweep_end > 0)) log.sweep_end = log.end_time;
   const auto after = std::find_if(log.frames.begin(), log.frames.end(),
                                   [&](const MocapFrame& f) { return f.arrival_time > log.sweep_end; });
   log.frames.erase(after, log.frames.end());
-  const std::vector<ArmChain> chains = ReadArmChains(m, model_path);
-  const int n = static_cast<int>(chains.size());
-  if (static_cast<int>(log.encoders.size()) != n || static_cast<int>(nominal.size()) != n) {
+  return log;
+}
+
+// Throws InputError unless the log has the model's arms, frames and a long enough sweep.
+void CheckRun(const ExplorationLog& log, int arms, const std::vector<ArmCalibration>& nominal, const std::string& model_path) {
+  if (static_cast<int>(log.encoders.size()) != arms || static_cast<int>(nominal.size()) != arms) {
     throw InputError(model_path, "arm", "the log or the nominal calibrations have another number of arms than the model");
   }
   if (log.frames.empty()) throw InputError("", "mocap", "the log has no motion-capture frame");
@@ -291,10 +300,13 @@ KinematicCalibration FitKinematics(const mjModel* m, const std::string& model_pa
     throw InputError("", "duration", "the run's sweep lasted " + std::to_string(sweep) + " s; the fit needs at least " +
                                          std::to_string(kMinSweep) + " s (about 60 s recommended)");
   }
-  const double validation_start = log.sweep_end - s.validation_fraction * sweep;
+}
 
-  std::vector<ArmContext> arms(n);
-  for (int a = 0; a < n; ++a) {
+// Each arm's chain and encoder readings (nominal decoding).
+std::vector<ArmContext> ReadArms(const std::vector<ArmChain>& chains, const ExplorationLog& log,
+                                 const std::vector<ArmCalibration>& nominal) {
+  std::vector<ArmContext> arms(chains.size());
+  for (size_t a = 0; a < chains.size(); ++a) {
     ArmContext& arm = arms[a];
     arm.chain = chains[a];
     arm.jig = PhantomJigPose();
@@ -304,26 +316,37 @@ KinematicCalibration FitKinematics(const mjModel* m, const std::string& model_pa
       arm.series.read.push_back(CountsToAngles(sample.counts, nominal[a]));
     }
   }
-  std::vector<Eigen::Vector3d> base_markers;
-  MeasureBases(m, log, s.base_marker_gate, &arms, &base_markers);
+  return arms;
+}
 
-  std::vector<ArmParameters> params(n);
-  for (int a = 0; a < n; ++a) Eigen::Map<Eigen::Vector3d>(params[a].marker) = arms[a].chain.tip_marker;
-  double latency = s.initial_latency;
+// The parameters at the model's values: no offset, unit scales, the model's marker, the base as
+// measured.
+std::vector<ArmParameters> NominalParameters(const std::vector<ArmContext>& arms) {
+  std::vector<ArmParameters> params(arms.size());
+  for (size_t a = 0; a < arms.size(); ++a) Eigen::Map<Eigen::Vector3d>(params[a].marker) = arms[a].chain.tip_marker;
+  return params;
+}
 
+// Per arm and joint: whether the joint moved too little over the fitted part for its ratio scale.
+using HeldScales = std::vector<std::array<bool, kArmJoints>>;
+
+// The result's arms, named, with what the fit holds fixed (`fixed`, and a warning per held ratio
+// scale in *held).
+KinematicCalibration StartResult(const std::string& model_path, const std::vector<ArmContext>& arms,
+                                 double validation_start, const KinematicFitSettings& s, HeldScales* held) {
   KinematicCalibration result;
   result.model = model_path;
   result.latency_fitted = s.fit_latency;
-  result.arms.resize(n);
-  std::vector<std::array<bool, kArmJoints>> held(n);
-  for (int a = 0; a < n; ++a) {
+  result.arms.resize(arms.size());
+  held->assign(arms.size(), {});
+  for (size_t a = 0; a < arms.size(); ++a) {
     ArmKinematicCalibration& out = result.arms[a];
     out.name = arms[a].chain.arm.name;
     out.jig = arms[a].jig;
     const JointArray motion = Motion(arms[a].series, validation_start);
     for (int j = 0; j < kArmJoints; ++j) {
-      held[a][j] = motion[j] < s.min_joint_motion;
-      if (held[a][j]) {
+      (*held)[a][j] = motion[j] < s.min_joint_motion;
+      if ((*held)[a][j]) {
         out.warnings.push_back(out.name + " " + kJointNames[j] + ": moved " + Degrees(motion[j]) +
                                " degrees only; its ratio_scale is held at 1 (not identifiable from this run)");
       }
@@ -336,116 +359,153 @@ KinematicCalibration FitKinematics(const mjModel* m, const std::string& model_pa
         "marker-to-fingertip offset, turned by the marker's turn about the shin's axis",
     };
   }
+  return result;
+}
 
-  // Steps 2-3, twice: labels from the nominal parameters, then from the first fit's.
-  std::vector<std::vector<Observation>> labels;
-  ceres::HuberLoss huber(s.robust_scale);
-  std::unique_ptr<ceres::Problem> problem;
+// The fit through its steps. The Ceres problem points into params, latency and huber: the state
+// stays where it was made.
+struct FitState {
+  FitState(std::vector<ArmParameters> initial, double initial_latency, double robust_scale)
+      : params(std::move(initial)), latency(initial_latency), huber(robust_scale) {}
+  FitState(const FitState&) = delete;
+  FitState& operator=(const FitState&) = delete;
+
+  std::vector<ArmParameters> params;
+  double latency;
+  std::vector<std::vector<Observation>> labels;  // the last pass's
+  ceres::HuberLoss huber;
+  std::unique_ptr<ceres::Problem> problem;  // the last pass's
+};
+
+// Adds arm a's labeled observations before validation_start to the problem; returns how many.
+int AddArmResiduals(const ExplorationLog& log, const ArmContext& arm, double validation_start, bool robust,
+                    ArmParameters* p, FitState* fit, const std::vector<Observation>& labels) {
+  int fitted = 0;
+  for (const Observation& o : labels) {
+    const double arrival = log.frames[o.frame].arrival_time;
+    if (arrival >= validation_start) continue;
+    auto* cost = new ceres::AutoDiffCostFunction<MarkerResidual, kResidualSize, kOffsetSize, kScaleSize, kMarkerSize,
+                                                 kBaseSize, kLatencySize>(new MarkerResidual{&arm, arrival, o.point});
+    fit->problem->AddResidualBlock(cost, robust ? &fit->huber : nullptr, p->offset, p->scale, p->marker, p->base,
+                                   &fit->latency);
+    ++fitted;
+  }
+  return fitted;
+}
+
+// Holds the ratio scales of the joints that barely moved at 1.
+void HoldScales(const std::array<bool, kArmJoints>& held, ArmParameters* p, ceres::Problem* problem) {
+  std::vector<int> constant;
+  for (int j = 0; j < kArmJoints; ++j) {
+    if (held[j]) constant.push_back(j);
+  }
+  if (static_cast<int>(constant.size()) == kArmJoints) {
+    problem->SetParameterBlockConstant(p->scale);
+  } else if (!constant.empty()) {
+    problem->SetManifold(p->scale, new ceres::SubsetManifold(kScaleSize, constant));
+  }
+}
+
+// Steps 2-3, twice: labels from the nominal parameters, then from the first fit's.
+void SolvePasses(const ExplorationLog& log, const std::vector<ArmContext>& arms,
+                 const std::vector<Eigen::Vector3d>& base_markers, const HeldScales& held, double validation_start,
+                 const KinematicFitSettings& s, FitState* fit, KinematicCalibration* result) {
   for (int pass = 0; pass < 2; ++pass) {
-    labels = Label(log, arms, params, latency, pass == 0 ? s.first_gate : s.final_gate, base_markers, s);
+    fit->labels = Label(log, arms, fit->params, fit->latency, pass == 0 ? s.first_gate : s.final_gate, base_markers, s);
     ceres::Problem::Options options;
     options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-    problem = std::make_unique<ceres::Problem>(options);
-    for (int a = 0; a < n; ++a) {
-      int fitted = 0;
-      for (const Observation& o : labels[a]) {
-        const double arrival = log.frames[o.frame].arrival_time;
-        if (arrival >= validation_start) continue;
-        auto* cost = new ceres::AutoDiffCostFunction<MarkerResidual, 3, 2, 3, 3, 5, 1>(
-            new MarkerResidual{&arms[a], arrival, o.point});
-        // the first pass's residuals are millimetres, where a robust loss of the noise's scale
-        // converges slowly (like least absolute values): plain least squares on its wide-gate labels
-        problem->AddResidualBlock(cost, pass == 0 ? nullptr : &huber, params[a].offset, params[a].scale,
-                                  params[a].marker, params[a].base, &latency);
-        ++fitted;
-      }
+    fit->problem = std::make_unique<ceres::Problem>(options);
+    for (size_t a = 0; a < arms.size(); ++a) {
+      // the first pass's residuals are millimetres, where a robust loss of the noise's scale
+      // converges slowly (like least absolute values): plain least squares on its wide-gate labels
+      const int fitted = AddArmResiduals(log, arms[a], validation_start, pass > 0, &fit->params[a], fit, fit->labels[a]);
       if (fitted < s.min_observations) {
         throw InputError("", arms[a].chain.arm.name + "_tip_marker",
                          "labeled in " + std::to_string(fitted) + " of " + std::to_string(log.frames.size()) +
                              " frames; the fit needs " + std::to_string(s.min_observations) +
                              ": was the marker occluded, or the arm not moving?");
       }
-      result.arms[a].fit_observations = fitted;
-      std::vector<int> constant;
-      for (int j = 0; j < kArmJoints; ++j) {
-        if (held[a][j]) constant.push_back(j);
-      }
-      if (static_cast<int>(constant.size()) == kArmJoints) {
-        problem->SetParameterBlockConstant(params[a].scale);
-      } else if (!constant.empty()) {
-        problem->SetManifold(params[a].scale, new ceres::SubsetManifold(kArmJoints, constant));
-      }
+      result->arms[a].fit_observations = fitted;
+      HoldScales(held[a], &fit->params[a], fit->problem.get());
     }
-    if (!s.fit_latency) problem->SetParameterBlockConstant(&latency);
+    if (!s.fit_latency) fit->problem->SetParameterBlockConstant(&fit->latency);
     ceres::Solver::Summary summary;
-    ceres::Solve(SolverOptions(s), problem.get(), &summary);
-    result.iterations += static_cast<int>(summary.iterations.size()) - 1;
+    ceres::Solve(SolverOptions(s), fit->problem.get(), &summary);
+    result->iterations += static_cast<int>(summary.iterations.size()) - 1;
     if (!summary.IsSolutionUsable()) {
       throw InputError("", "fit", "the least-squares fit failed: " + summary.message);
     }
   }
+}
 
-  // Step 4: residuals, standard deviations, validation.
-  std::vector<ArmParameters> nominal_params(n);
-  for (int a = 0; a < n; ++a) Eigen::Map<Eigen::Vector3d>(nominal_params[a].marker) = arms[a].chain.tip_marker;
-  std::vector<double> variance(n, 0.0);
-  for (int a = 0; a < n; ++a) {
-    ArmKinematicCalibration& out = result.arms[a];
-    double fit_sum = 0, val_sum = 0, val_max = 0, diff_sum = 0, nominal_sum = 0;
-    int val_count = 0, diff_count = 0, outliers = 0;
-    Eigen::Vector3d previous_residual = Eigen::Vector3d::Zero();
-    int previous_frame = -2;
-    for (const Observation& o : labels[a]) {
-      const MocapFrame& frame = log.frames[o.frame];
-      bool ok = false;
-      const Eigen::Vector3d r = Predict(arms[a], params[a], latency, frame.arrival_time, &ok) - o.point;
-      if (!ok) continue;
-      if (frame.arrival_time < validation_start) {
-        fit_sum += r.squaredNorm();
-        outliers += r.norm() > 3 * s.robust_scale;
-        continue;
-      }
-      val_sum += r.squaredNorm();
-      nominal_sum += (Predict(arms[a], nominal_params[a], s.initial_latency, frame.arrival_time, &ok) - o.point).squaredNorm();
-      val_max = std::max(val_max, r.norm());
-      ++val_count;
-      // consecutive frames: the difference of their residuals is the markers' noise (twice its
-      // variance), the kinematic error being smooth
-      if (previous_frame >= 0 && frame.frame_number == log.frames[previous_frame].frame_number + 1) {
-        diff_sum += (r - previous_residual).squaredNorm();
-        ++diff_count;
-      }
-      previous_residual = r;
-      previous_frame = o.frame;
+// Step 4's residuals: arm a's fit and validation figures into *out; returns the arm's residual
+// variance per degree of freedom (the covariance's scale).
+double AssessArm(const ExplorationLog& log, const ArmContext& arm, const ArmParameters& params,
+                 const ArmParameters& nominal_params, double latency, const std::vector<Observation>& labels,
+                 const std::array<bool, kArmJoints>& held, double validation_start, const KinematicFitSettings& s,
+                 ArmKinematicCalibration* out) {
+  double fit_sum = 0, val_sum = 0, val_max = 0, diff_sum = 0, nominal_sum = 0;
+  int val_count = 0, diff_count = 0, outliers = 0;
+  Eigen::Vector3d previous_residual = Eigen::Vector3d::Zero();
+  int previous_frame = -2;
+  for (const Observation& o : labels) {
+    const MocapFrame& frame = log.frames[o.frame];
+    bool ok = false;
+    const Eigen::Vector3d r = Predict(arm, params, latency, frame.arrival_time, &ok) - o.point;
+    if (!ok) continue;
+    if (frame.arrival_time < validation_start) {
+      fit_sum += r.squaredNorm();
+      outliers += r.norm() > 3 * s.robust_scale;
+      continue;
     }
-    const int p = 2 + (kArmJoints - static_cast<int>(std::count(held[a].begin(), held[a].end(), true))) + 3 + 5;
-    out.residual_rms = std::sqrt(fit_sum / std::max(1, out.fit_observations));
-    variance[a] = fit_sum / std::max(1, 3 * out.fit_observations - p);
-    out.outliers = outliers;
-    out.validation_observations = val_count;
-    out.validation_rms = val_count > 0 ? std::sqrt(val_sum / val_count) : 0;
-    out.validation_max = val_max;
-    out.nominal_validation_rms = val_count > 0 ? std::sqrt(nominal_sum / val_count) : 0;
-    const double noise = diff_count > 0 ? std::sqrt(diff_sum / diff_count / 2) : 0;
-    out.validation_noise = noise;
-    out.validation_kinematic_rms = std::sqrt(std::max(0.0, out.validation_rms * out.validation_rms - noise * noise));
-    if (val_count == 0) out.warnings.push_back(out.name + ": no fingertip marker in the validation part of the run");
+    val_sum += r.squaredNorm();
+    nominal_sum += (Predict(arm, nominal_params, s.initial_latency, frame.arrival_time, &ok) - o.point).squaredNorm();
+    val_max = std::max(val_max, r.norm());
+    ++val_count;
+    // consecutive frames: the difference of their residuals is the markers' noise (twice its
+    // variance), the kinematic error being smooth
+    if (previous_frame >= 0 && frame.frame_number == log.frames[previous_frame].frame_number + 1) {
+      diff_sum += (r - previous_residual).squaredNorm();
+      ++diff_count;
+    }
+    previous_residual = r;
+    previous_frame = o.frame;
   }
+  const int free_scales = kScaleSize - static_cast<int>(std::count(held.begin(), held.end(), true));
+  const int p = kOffsetSize + free_scales + kMarkerSize + kBaseSize;
+  out->residual_rms = std::sqrt(fit_sum / std::max(1, out->fit_observations));
+  out->outliers = outliers;
+  out->validation_observations = val_count;
+  out->validation_rms = val_count > 0 ? std::sqrt(val_sum / val_count) : 0;
+  out->validation_max = val_max;
+  out->nominal_validation_rms = val_count > 0 ? std::sqrt(nominal_sum / val_count) : 0;
+  const double noise = diff_count > 0 ? std::sqrt(diff_sum / diff_count / 2) : 0;
+  out->validation_noise = noise;
+  out->validation_kinematic_rms = std::sqrt(std::max(0.0, out->validation_rms * out->validation_rms - noise * noise));
+  if (val_count == 0) out->warnings.push_back(out->name + ": no fingertip marker in the validation part of the run");
+  return fit_sum / std::max(1, kResidualSize * out->fit_observations - p);
+}
 
+// Step 4's parameters: the fitted values into the result, with their standard deviations from
+// ceres::Covariance scaled by each arm's variance (and the latency's by their mean).
+void WriteParameters(const std::vector<ArmContext>& arms, const std::vector<double>& variance,
+                     const KinematicFitSettings& s, FitState* fit, KinematicCalibration* result) {
+  const int n = static_cast<int>(arms.size());
   ceres::Covariance::Options covariance_options;
   covariance_options.num_threads = s.threads;
   ceres::Covariance covariance(covariance_options);
   std::vector<std::pair<const double*, const double*>> blocks;
   for (int a = 0; a < n; ++a) {
-    for (const double* b : {params[a].offset, params[a].scale, params[a].marker, params[a].base}) blocks.emplace_back(b, b);
+    const ArmParameters& p = fit->params[a];
+    for (const double* b : {p.offset, p.scale, p.marker, p.base}) blocks.emplace_back(b, b);
   }
-  if (s.fit_latency) blocks.emplace_back(&latency, &latency);
-  const bool have_covariance = covariance.Compute(blocks, problem.get());
+  if (s.fit_latency) blocks.emplace_back(&fit->latency, &fit->latency);
+  const bool have_covariance = covariance.Compute(blocks, fit->problem.get());
   for (int a = 0; a < n; ++a) {
-    ArmKinematicCalibration& out = result.arms[a];
-    const ArmParameters& p = params[a];
+    ArmKinematicCalibration& out = result->arms[a];
+    const ArmParameters& p = fit->params[a];
     for (int j = 0; j < kArmJoints; ++j) {
-      out.encoder_offset[j] = j < 2 ? p.offset[j] : 0.0;
+      out.encoder_offset[j] = j < kOffsetSize ? p.offset[j] : 0.0;
       out.ratio_scale[j] = p.scale[j];
     }
     out.tip_marker = Eigen::Map<const Eigen::Vector3d>(p.marker);
@@ -461,24 +521,52 @@ KinematicCalibration FitKinematics(const mjModel* m, const std::string& model_pa
       covariance.GetCovarianceBlock(block, block, c.data());
       return Eigen::VectorXd((c.diagonal().array().max(0.0) * variance[a]).sqrt());
     };
-    const Eigen::VectorXd offset_std = stds(p.offset, 2), scale_std = stds(p.scale, 3), marker_std = stds(p.marker, 3),
-                          base_std = stds(p.base, 5);
+    const Eigen::VectorXd offset_std = stds(p.offset, kOffsetSize), scale_std = stds(p.scale, kScaleSize),
+                          marker_std = stds(p.marker, kMarkerSize), base_std = stds(p.base, kBaseSize);
     for (int j = 0; j < kArmJoints; ++j) {
-      out.encoder_offset_std[j] = j < 2 ? offset_std[j] : 0.0;
+      out.encoder_offset_std[j] = j < kOffsetSize ? offset_std[j] : 0.0;
       out.ratio_scale_std[j] = scale_std[j];
     }
     out.tip_marker_std = marker_std;
     out.base_offset_std = base_std.head<3>();
     out.base_tilt_std = base_std.tail<2>();
   }
-  result.mocap_latency = latency;
+  result->mocap_latency = fit->latency;
   if (s.fit_latency && have_covariance) {
     double c = 0;
-    covariance.GetCovarianceBlock(&latency, &latency, &c);
+    covariance.GetCovarianceBlock(&fit->latency, &fit->latency, &c);
     double mean_variance = 0;
     for (double v : variance) mean_variance += v / n;
-    result.mocap_latency_std = std::sqrt(std::max(0.0, c) * mean_variance);
+    result->mocap_latency_std = std::sqrt(std::max(0.0, c) * mean_variance);
   }
+}
+
+}  // namespace
+
+KinematicCalibration FitKinematics(const mjModel* m, const std::string& model_path, const ExplorationLog& run,
+                                   const std::vector<ArmCalibration>& nominal, const KinematicFitSettings& s) {
+  const ExplorationLog log = SweepPart(run);
+  const std::vector<ArmChain> chains = ReadArmChains(m, model_path);
+  CheckRun(log, static_cast<int>(chains.size()), nominal, model_path);
+  const double validation_start = log.sweep_end - s.validation_fraction * (log.sweep_end - log.sweep_start);
+
+  std::vector<ArmContext> arms = ReadArms(chains, log, nominal);
+  std::vector<Eigen::Vector3d> base_markers;
+  MeasureBases(m, log, s.base_marker_gate, &arms, &base_markers);  // step 1
+
+  HeldScales held;
+  KinematicCalibration result = StartResult(model_path, arms, validation_start, s, &held);
+  FitState fit(NominalParameters(arms), s.initial_latency, s.robust_scale);
+  SolvePasses(log, arms, base_markers, held, validation_start, s, &fit, &result);  // steps 2-3
+
+  // step 4
+  const std::vector<ArmParameters> nominal_params = NominalParameters(arms);
+  std::vector<double> variance(arms.size());
+  for (size_t a = 0; a < arms.size(); ++a) {
+    variance[a] = AssessArm(log, arms[a], fit.params[a], nominal_params[a], fit.latency, fit.labels[a], held[a],
+                            validation_start, s, &result.arms[a]);
+  }
+  WriteParameters(arms, variance, s, &fit, &result);
   FitGravityOnCalibratedModel(m, model_path, run, nominal, &result);
   return result;
 }

@@ -210,35 +210,52 @@ void MarkerLabeler::MarkFree(const Eigen::Ref<const Eigen::Matrix3Xd>& points, c
   }
 }
 
+MarkerLabeler::TiltLimit::TiltLimit(const Eigen::Vector3d& up, double max_tilt)
+    : up(up),
+      // the body's z axis against up: cos(tilt) |up| at least this (any, without a constraint)
+      min_up_dot(std::isinf(max_tilt) ? -2.0 * up.norm() : std::cos(std::min(max_tilt, std::numbers::pi)) * up.norm()) {}
+
+bool MarkerLabeler::TiltLimit::Admits(const Hypothesis& h) const { return h.fit.rotation.col(2).dot(up) >= min_up_dot; }
+
 BodyLabels MarkerLabeler::Search(const Body& body, const Eigen::Ref<const Eigen::Matrix3Xd>& points,
                                  const std::optional<RigidPose>& prior, const Eigen::Vector3d& up,
                                  double max_tilt) {
-  BodyLabels result;
-  const int n = body.num_markers;
-  // the body's z axis against up: cos(tilt) |up| at least this (any, without a constraint)
-  const double min_up_dot = std::isinf(max_tilt) ? -2.0 * up.norm() : std::cos(std::min(max_tilt, std::numbers::pi)) * up.norm();
-  const auto upright = [&](const Hypothesis& h) { return h.fit.rotation.col(2).dot(up) >= min_up_dot; };
-  const double tolerance = settings_.distance_tolerance;
-  const auto found = [&](const Hypothesis& h) {
-    result.status = LabelStatus::kFound;
-    result.point_of_marker = h.point_of_marker;
-    result.num_matched = h.num_matched;
-    result.fit = h.fit;
-    return result;
-  };
-
+  const TiltLimit tilt(up, max_tilt);
   // a complete body near its prior pose needs no search; a partial one competes with the
   // searched hypotheses.
   Hypothesis from_prior;
   const bool has_from_prior = prior.has_value() &&
                               Refine(body, points, prior->rotation, prior->position, settings_.prior_gate, &from_prior) &&
-                              upright(from_prior);
-  if (has_from_prior && from_prior.num_matched == n) {
+                              tilt.Admits(from_prior);
+  if (has_from_prior && from_prior.num_matched == body.num_markers) {
+    BodyLabels result = Found(from_prior);
     result.num_hypotheses = 1;
-    return found(from_prior);
+    return result;
   }
+  const bool any_edge = MatchEdges(body);
+  CollectHypotheses(body, points, tilt);
+  if (has_from_prior && std::none_of(hypotheses_.begin(), hypotheses_.end(), [&](const auto& h) {
+        return h.point_of_marker == from_prior.point_of_marker;
+      })) {
+    hypotheses_.push_back(from_prior);
+  }
+  BodyLabels result = Choose(body, points, prior);
+  if (hypotheses_.empty()) result.status = any_edge ? LabelStatus::kTooFewMarkers : LabelStatus::kNotFound;
+  return result;
+}
 
-  // measured pairs whose distance matches each layout edge.
+BodyLabels MarkerLabeler::Found(const Hypothesis& h) {
+  BodyLabels result;
+  result.status = LabelStatus::kFound;
+  result.point_of_marker = h.point_of_marker;
+  result.num_matched = h.num_matched;
+  result.fit = h.fit;
+  return result;
+}
+
+bool MarkerLabeler::MatchEdges(const Body& body) {
+  const int n = body.num_markers;
+  const double tolerance = settings_.distance_tolerance;
   bool any_edge = false;
   for (int i = 0; i < n; ++i) {
     for (int j = i + 1; j < n; ++j) edge_pairs_[EdgeIndex(i, j)].clear();
@@ -258,64 +275,58 @@ BodyLabels MarkerLabeler::Search(const Body& body, const Eigen::Ref<const Eigen:
       }
     }
   }
+  return any_edge;
+}
 
-  // every measured triangle congruent to a layout triangle seeds a hypothesis.
+void MarkerLabeler::CollectHypotheses(const Body& body, const Eigen::Ref<const Eigen::Matrix3Xd>& points,
+                                      const TiltLimit& tilt) {
   hypotheses_.clear();
   int num_verified = 0;
-  const auto collect = [&]() {
-    for (const Triangle& t : body.triangles) {
-      for (const auto& [first, second] : edge_pairs_[EdgeIndex(t.i, t.j)]) {
-        for (int flip = 0; flip < 2; ++flip) {
-          const int pa = flip ? second : first;
-          const int pb = flip ? first : second;
-          for (int pc = 0; pc < num_points_; ++pc) {
-            if (!available_[pc] || pc == pa || pc == pb) continue;
-            if (std::abs(Distance(pa, pc) - body.distance[t.i][t.k]) > tolerance ||
-                std::abs(Distance(pb, pc) - body.distance[t.j][t.k]) > tolerance) {
-              continue;
-            }
-            const bool known =
-                std::any_of(hypotheses_.begin(), hypotheses_.end(), [&](const auto& h) {
-                  return h.point_of_marker[t.i] == pa && h.point_of_marker[t.j] == pb &&
-                         h.point_of_marker[t.k] == pc;
-                });
-            if (known) continue;
-            if (num_verified++ >= settings_.max_hypotheses) return;
-
-            MarkerColumns layout_corners(3, 3);
-            MarkerColumns measured_corners(3, 3);
-            layout_corners << body.layout.points.col(t.i), body.layout.points.col(t.j),
-                body.layout.points.col(t.k);
-            measured_corners << points.col(pa), points.col(pb), points.col(pc);
-            const RigidFit seed = FitRigidTransform(layout_corners, measured_corners);
-            if (!seed.ok()) continue;
-            Hypothesis h;
-            if (!Refine(body, points, seed.rotation, seed.position, settings_.association_gate,
-                        &h) ||
-                !upright(h)) {
-              continue;
-            }
-            const bool duplicate = std::any_of(
-                hypotheses_.begin(), hypotheses_.end(),
-                [&](const auto& other) { return other.point_of_marker == h.point_of_marker; });
-            if (!duplicate) hypotheses_.push_back(h);
-          }
+  for (const Triangle& t : body.triangles) {
+    for (const auto& [first, second] : edge_pairs_[EdgeIndex(t.i, t.j)]) {
+      for (int flip = 0; flip < 2; ++flip) {
+        const int pa = flip ? second : first;
+        const int pb = flip ? first : second;
+        for (int pc = 0; pc < num_points_; ++pc) {
+          if (!available_[pc] || pc == pa || pc == pb || !Congruent(body, t, pa, pb, pc)) continue;
+          const bool known = std::any_of(hypotheses_.begin(), hypotheses_.end(), [&](const auto& h) {
+            return h.point_of_marker[t.i] == pa && h.point_of_marker[t.j] == pb && h.point_of_marker[t.k] == pc;
+          });
+          if (known) continue;
+          if (num_verified++ >= settings_.max_hypotheses) return;
+          AddSeeded(body, points, t, {pa, pb, pc}, tilt);
         }
       }
     }
-  };
-  collect();
-  if (has_from_prior && std::none_of(hypotheses_.begin(), hypotheses_.end(), [&](const auto& h) {
-        return h.point_of_marker == from_prior.point_of_marker;
-      })) {
-    hypotheses_.push_back(from_prior);
   }
+}
 
+bool MarkerLabeler::Congruent(const Body& body, const Triangle& t, int pa, int pb, int pc) const {
+  const double tolerance = settings_.distance_tolerance;
+  return std::abs(Distance(pa, pc) - body.distance[t.i][t.k]) <= tolerance &&
+         std::abs(Distance(pb, pc) - body.distance[t.j][t.k]) <= tolerance;
+}
+
+void MarkerLabeler::AddSeeded(const Body& body, const Eigen::Ref<const Eigen::Matrix3Xd>& points, const Triangle& t,
+                              const std::array<int, 3>& corners, const TiltLimit& tilt) {
+  MarkerColumns layout_corners(3, 3);
+  MarkerColumns measured_corners(3, 3);
+  layout_corners << body.layout.points.col(t.i), body.layout.points.col(t.j), body.layout.points.col(t.k);
+  measured_corners << points.col(corners[0]), points.col(corners[1]), points.col(corners[2]);
+  const RigidFit seed = FitRigidTransform(layout_corners, measured_corners);
+  if (!seed.ok()) return;
+  Hypothesis h;
+  if (!Refine(body, points, seed.rotation, seed.position, settings_.association_gate, &h) || !tilt.Admits(h)) return;
+  const bool duplicate = std::any_of(hypotheses_.begin(), hypotheses_.end(),
+                                     [&](const auto& other) { return other.point_of_marker == h.point_of_marker; });
+  if (!duplicate) hypotheses_.push_back(h);
+}
+
+BodyLabels MarkerLabeler::Choose(const Body& body, const Eigen::Ref<const Eigen::Matrix3Xd>& points,
+                                 const std::optional<RigidPose>& prior) const {
+  BodyLabels result;
   result.num_hypotheses = static_cast<int>(hypotheses_.size());
-  if (hypotheses_.empty()) {
-    result.status = any_edge ? LabelStatus::kTooFewMarkers : LabelStatus::kNotFound;
-    return result;
-  }
+  if (hypotheses_.empty()) return result;
   const auto best_it = std::min_element(hypotheses_.begin(), hypotheses_.end(),
                                         [](const auto& a, const auto& b) { return Better(a, b); });
   const Hypothesis& best = *best_it;
@@ -343,9 +354,14 @@ BodyLabels MarkerLabeler::Search(const Body& body, const Eigen::Ref<const Eigen:
       consistent = &h;
     }
   }
-  if (num_rivals == 1) return found(best);
-  if (num_consistent == 1) return found(*consistent);
-  result.status = LabelStatus::kAmbiguous;
+  const Hypothesis* chosen = num_rivals == 1 ? &best : num_consistent == 1 ? consistent : nullptr;
+  if (!chosen) {
+    result.status = LabelStatus::kAmbiguous;
+    return result;
+  }
+  const int num_hypotheses = result.num_hypotheses;
+  result = Found(*chosen);
+  result.num_hypotheses = num_hypotheses;
   return result;
 }
 

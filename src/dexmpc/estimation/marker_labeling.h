@@ -214,11 +214,40 @@ class MarkerLabeler {
   double Distance(int a, int b) const {
     return distances_[static_cast<size_t>(a) * num_points_ + b];
   }
+  // The hypotheses a query admits: the body's z axis at most max_tilt from up (BodyQuery).
+  struct TiltLimit {
+    TiltLimit(const Eigen::Vector3d& up, double max_tilt);
+    bool Admits(const Hypothesis& h) const;
+    Eigen::Vector3d up;
+    double min_up_dot;  // cos(max_tilt) |up|; below -|up| when any tilt goes
+  };
+
   // Labels one body among the available points of the prepared frame; hypotheses that tilt the
-  // body's z axis more than max_tilt from up are refused (BodyQuery).
+  // body's z axis more than max_tilt from up are refused (BodyQuery). The steps: the prior's
+  // hypothesis (enough alone when complete), MatchEdges, CollectHypotheses, Choose.
   BodyLabels Search(const Body& body, const Eigen::Ref<const Eigen::Matrix3Xd>& points,
                     const std::optional<RigidPose>& prior, const Eigen::Vector3d& up = Eigen::Vector3d::UnitZ(),
                     double max_tilt = std::numeric_limits<double>::infinity());
+  // Fills edge_pairs_: for each layout edge, the available point pairs whose distance matches it
+  // within distance_tolerance. Returns whether any pair matched any edge.
+  bool MatchEdges(const Body& body);
+  // Fills hypotheses_ (distinct assignments, in the order found): each measured triangle
+  // congruent to a layout triangle (body.triangles, best conditioned first) seeds a hypothesis;
+  // stops after settings_.max_hypotheses seeds.
+  void CollectHypotheses(const Body& body, const Eigen::Ref<const Eigen::Matrix3Xd>& points, const TiltLimit& tilt);
+  // Whether points pa, pb, pc match triangle t's other two edges (pa-pb matched its first).
+  bool Congruent(const Body& body, const Triangle& t, int pa, int pb, int pc) const;
+  // Fits the layout's triangle t to the measured corners, refines the pose into a hypothesis and
+  // adds it to hypotheses_ unless it fails, tilts too far or is already there.
+  void AddSeeded(const Body& body, const Eigen::Ref<const Eigen::Matrix3Xd>& points, const Triangle& t,
+                 const std::array<int, 3>& corners, const TiltLimit& tilt);
+  // The labels hypotheses_ give: the best (more markers, then a smaller residual) unless it has
+  // fewer than min_markers, or rivals nearly as likely remain that the prior does not tell apart
+  // (kAmbiguous). With no hypothesis: kNotFound, for the caller to refine.
+  BodyLabels Choose(const Body& body, const Eigen::Ref<const Eigen::Matrix3Xd>& points,
+                    const std::optional<RigidPose>& prior) const;
+  // A hypothesis as found labels (num_hypotheses left 0).
+  static BodyLabels Found(const Hypothesis& h);
   // Grows a pose into a verified hypothesis: takes the available point nearest
   // each predicted marker (within first_gate, then association_gate), refits,
   // drops points the other markers do not predict well, and checks the RMS.
