@@ -8,10 +8,8 @@
 
 #include "dexmpc/core/error.h"
 #include "dexmpc/core/model.h"
-#include "dexmpc/core/object_radius.h"
 #include "dexmpc/core/state.h"
 #include "dexmpc/estimation/rotation.h"
-#include "dexmpc/robot/phantom_kinematics.h"
 
 namespace dexmpc {
 namespace {
@@ -63,8 +61,18 @@ void CheckSettings(const StateEstimatorSettings& s) {
     fail("base_search_radius must be >= 0");
   }
   if (s.max_points < 1) fail("max_points must be positive");
-  if (!std::isfinite(s.noise_time_constant)) fail("noise_time_constant must be finite");
-  if (!std::isfinite(s.max_marker_noise) || s.max_marker_noise <= 0) fail("max_marker_noise must be positive");
+}
+
+// The identification's settings: each part needs the fingertip fusion.
+HeldObjectIdentificationSettings IdentificationSettings(const StateEstimatorSettings& s) {
+  const bool fusion = s.fusion.cutoff_hz > 0;
+  HeldObjectIdentificationSettings out;
+  out.identify_mass = s.identify_mass && fusion;
+  out.identify_radius = s.identify_radius && fusion;
+  out.min_lift = s.held_min_lift;
+  out.mass = s.held_object;
+  out.radius = s.held_radius;
+  return out;
 }
 
 }  // namespace
@@ -134,7 +142,9 @@ StateEstimator::StateEstimator(const mjModel* m, const StateEstimatorSettings& s
       object_qpos_(setup.object_qpos),
       object_dof_(setup.object_dof),
       labeler_(std::move(setup.layouts), settings.labeling),
-      object_filter_(setup.object_reference, settings.object) {
+      object_filter_(setup.object_reference, settings.object),
+      noise_(settings.labeling.marker_noise, settings.noise_time_constant, settings.max_marker_noise),
+      held_(m, setup.model_arms, setup.object_qpos, IdentificationSettings(settings)) {
   const int num_bodies = labeler_.num_bodies();
   queries_.resize(num_bodies);
   owner_of_body_.assign(num_bodies, kObjectPoint);
@@ -148,8 +158,7 @@ StateEstimator::StateEstimator(const mjModel* m, const StateEstimatorSettings& s
   status_.arms.resize(arms_.size());
   status_.bases.resize(bases_.size());
   for (size_t i = 0; i < bases_.size(); ++i) status_.bases[i].has_markers = bases_[i].body_index >= 0;
-  noise_variance_ = settings_.labeling.marker_noise * settings_.labeling.marker_noise;
-  status_.marker_noise = settings_.labeling.marker_noise;
+  status_.marker_noise = noise_.noise();
   status_.object.age = kInfinity;
   for (auto& arm : status_.arms) arm.age = kInfinity;
   for (auto& base : status_.bases) base.age = kInfinity;
@@ -159,15 +168,6 @@ StateEstimator::StateEstimator(const mjModel* m, const StateEstimatorSettings& s
     fusion_.emplace(m_, std::move(tip_sites), object_qpos_, settings_.fusion);
   }
   status_.fusion.enabled = fusion_.has_value();
-  arm_torques_.assign(arms_.size(), JointArray{});
-  has_torques_.assign(arms_.size(), false);
-  if (settings_.identify_mass && fusion_) {
-    held_mass_.emplace(m_, setup.model_arms, settings_.held_object);
-  }
-  // (an object without a cylinder has no radius to identify)
-  if (settings_.identify_radius && fusion_ && ObjectRadius::Find(m_)) {
-    held_radius_.emplace(m_, setup.model_arms, settings_.held_radius);
-  }
 }
 
 double StateEstimator::CaptureTime(const MocapFrame& frame) const {
@@ -192,12 +192,7 @@ InputStatus StateEstimator::AddArmTorques(int arm, double time, const JointArray
     throw std::out_of_range("StateEstimator::AddArmTorques: arm " + std::to_string(arm) + " of " +
                             std::to_string(num_arms()));
   }
-  if (!std::isfinite(time) || !std::all_of(phantom_torques.begin(), phantom_torques.end(), [](double v) { return std::isfinite(v); })) {
-    return InputStatus::kNonFinite;
-  }
-  arm_torques_[arm] = ToModelTorques(phantom_torques);
-  has_torques_[arm] = true;
-  return InputStatus::kAccepted;
+  return held_.AddArmTorques(arm, time, phantom_torques);
 }
 
 InputStatus StateEstimator::AddMocapFrame(const MocapFrame& frame) {
@@ -269,7 +264,10 @@ InputStatus StateEstimator::AddMocapFrame(const MocapFrame& frame) {
     object.initialized = object_filter_.initialized();
     if (object.last_update == ObjectFilter::Update::kStarted || object.last_update == ObjectFilter::Update::kUpdated) {
       object.last_pose_time = t;
-      LearnMarkerNoise(t, object_labels);
+      if (noise_.Add(t, object_labels.fit, object_labels.num_matched)) {
+        labeler_.set_marker_noise(noise_.noise());
+        status_.marker_noise = noise_.noise();
+      }
     }
   }
 
@@ -288,25 +286,6 @@ InputStatus StateEstimator::AddMocapFrame(const MocapFrame& frame) {
     base_status.num_moves = base.filter.num_moves();
   }
   return InputStatus::kAccepted;
-}
-
-void StateEstimator::LearnMarkerNoise(double t, const BodyLabels& object) {
-  if (settings_.noise_time_constant <= 0) return;
-  // n markers in 3D less the pose's 6: the residuals' degrees of freedom.
-  const int dof = 3 * object.num_matched - 6;
-  const double variance = object.fit.rms_residual * object.fit.rms_residual * object.num_matched / dof;
-  // the plain mean of the first fits, until it spans the time constant; then exponential. A fit
-  // after a long occlusion weighs as one a tenth of the time constant after the last.
-  const double tau = settings_.noise_time_constant;
-  const double dt = noise_fits_ == 0 ? 0 : std::min(t - noise_time_, 0.1 * tau);
-  ++noise_fits_;
-  const double weight = std::max(-std::expm1(-dt / tau), 1.0 / noise_fits_);
-  noise_variance_ += weight * (variance - noise_variance_);
-  noise_time_ = t;
-  const double least = settings_.labeling.marker_noise;
-  const double noise = std::clamp(std::sqrt(noise_variance_), least, std::max(least, settings_.max_marker_noise));
-  labeler_.set_marker_noise(noise);
-  status_.marker_noise = noise;
 }
 
 bool StateEstimator::Estimate(double now, PlannerState* out) {
@@ -384,27 +363,15 @@ bool StateEstimator::Estimate(double now, PlannerState* out) {
   status_.fusion.active = ready && fusion_ && fusion_->active();
   out->object_mass = NAN;
   out->object_radius_change = NAN;
-  if (ready && (held_mass_ || held_radius_)) IdentifyHeldObject(now, out);
+  if (ready && held_.enabled()) held_.Update(now, fusion_->tips_on_object(), BasesSettled(now), out);
   status_.ready = ready;
   return ready;
 }
 
-void StateEstimator::IdentifyHeldObject(double now, PlannerState* out) {
-  const double height = out->state[object_qpos_ + 2];
-  if (std::isnan(rest_height_)) rest_height_ = height;
-  const bool held = fusion_->tips_on_object() && height >= rest_height_ + settings_.held_min_lift;
-  if (held_mass_) {
-    const bool all_torques = std::all_of(has_torques_.begin(), has_torques_.end(), [](bool b) { return b; });
-    held_mass_->Update(now, out->state.data(), arm_torques_, held && all_torques);
-    out->object_mass = held_mass_->mass();
-  }
-  if (held_radius_) {
-    const bool bases_settled = std::all_of(bases_.begin(), bases_.end(), [&](const Base& base) {
-      return base.body_index < 0 || (base.filter.seen() && now - base.filter.start_time() >= settings_.radius_base_settle);
-    });
-    held_radius_->Update(now, out->state.data(), out->state.data() + m_->nq, held && bases_settled);
-    out->object_radius_change = held_radius_->change();
-  }
+bool StateEstimator::BasesSettled(double now) const {
+  return std::all_of(bases_.begin(), bases_.end(), [&](const Base& base) {
+    return base.body_index < 0 || (base.filter.seen() && now - base.filter.start_time() >= settings_.radius_base_settle);
+  });
 }
 
 }  // namespace dexmpc

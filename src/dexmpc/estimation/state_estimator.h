@@ -25,7 +25,10 @@
 //   3. a base still missing among all points left (it was moved far), unless it turns up near
 //      another base's estimate.
 // The object's pose goes to the ObjectFilter with the covariance of its markers' geometry
-// (FitCovariance); bases' poses to their BaseFilters.
+// (FitCovariance); bases' poses to their BaseFilters. The object's fits also teach the labeling
+// the cameras' noise (MarkerNoiseLearner, marker_noise_learner.h); with the fingertip fusion on,
+// the held object's mass and radius are identified from the estimate (HeldObjectIdentification,
+// held_object_identification.h).
 //
 // Timing. A frame's capture time on the controller's clock is taken as
 // arrival_time - assumed_latency (kArrivalMinusLatency: the tracker's clock is not trusted) or
@@ -50,9 +53,11 @@
 #include "dexmpc/estimation/arm_state_filter.h"
 #include "dexmpc/estimation/base_filter.h"
 #include "dexmpc/estimation/fingertip_fusion.h"
+#include "dexmpc/estimation/held_object_identification.h"
 #include "dexmpc/estimation/held_object_mass.h"
 #include "dexmpc/estimation/held_object_radius.h"
 #include "dexmpc/estimation/marker_labeling.h"
+#include "dexmpc/estimation/marker_noise_learner.h"
 #include "dexmpc/estimation/object_filter.h"
 #include "dexmpc/robot/encoder_model.h"
 #include "dexmpc/robot/robot.h"
@@ -208,9 +213,9 @@ class StateEstimator {
   const BaseFilter& base(int arm) const { return bases_.at(arm).filter; }
   const ArmStateFilter& arm(int arm) const { return arms_.at(arm).filter; }
   // The held object's mass identification (nullptr when off or without fingertip sites).
-  const HeldObjectMass* held_object_mass() const { return held_mass_ ? &*held_mass_ : nullptr; }
+  const HeldObjectMass* held_object_mass() const { return held_.mass(); }
   // The held object's radius identification (nullptr when off or without fingertip sites).
-  const HeldObjectRadius* held_object_radius() const { return held_radius_ ? &*held_radius_ : nullptr; }
+  const HeldObjectRadius* held_object_radius() const { return held_.radius(); }
 
   // The marker layouts the estimator looks for (object first, then bases with markers).
   const MarkerLabeler& labeler() const { return labeler_; }
@@ -235,10 +240,9 @@ class StateEstimator {
   struct Setup;  // what the model gives: arms, bases, layouts
   static Setup Inspect(const mjModel* m, const StateEstimatorSettings& settings);
   StateEstimator(const mjModel* m, const StateEstimatorSettings& settings, Setup setup);
-  // The held object's mass and radius, while the fingers hold it off the floor.
-  void IdentifyHeldObject(double now, PlannerState* out);
-  // Averages the object fit's residuals into the noise estimate and sets the labeler's noise.
-  void LearnMarkerNoise(double t, const BodyLabels& object);
+  // Whether every base with markers is settled for the radius: seen, and radius_base_settle
+  // seconds since its estimate last restarted.
+  bool BasesSettled(double now) const;
 
   const mjModel* m_;
   StateEstimatorSettings settings_;
@@ -250,15 +254,8 @@ class StateEstimator {
   EstimatorStatus status_;
   int last_frame_number_ = 0;
   std::optional<FingertipFusion> fusion_;  // with fusion.cutoff_hz > 0
-  // the held object's mass (identify_mass)
-  std::optional<HeldObjectMass> held_mass_;
-  std::optional<HeldObjectRadius> held_radius_;  // identify_radius
-  std::vector<JointArray> arm_torques_;  // model convention, per arm
-  std::vector<bool> has_torques_;
-  double rest_height_ = NAN;  // the object's height when first estimated
-  double noise_variance_ = 0;  // learnt marker noise, squared (m^2)
-  double noise_time_ = 0;      // of the last fit averaged in
-  int64_t noise_fits_ = 0;     // fits averaged in
+  MarkerNoiseLearner noise_;               // the labeler's marker noise, from the object's fits
+  HeldObjectIdentification held_;          // the held object's mass and radius (with the fusion)
 
   std::vector<int> owner_of_body_;  // the labeler's body b owns points as owner_of_body_[b]
 
