@@ -1,23 +1,23 @@
 // The built-in experiments run from their files through the command line (`dexmpc experiment NAME
-// --hidden-errors none`, lockstep, seed 1, one planner thread, which gives the bits of two, and
-// no plan blending) give the summaries recorded in tests/experiments/golden/NAME.json, every
-// figure to the bit. They were recorded from the paper's experiments when those were C++ classes,
-// so the files were shown to run the same experiments (move-bases' was recorded again when it
-// became a file: the class re-applied the bases' final pose for 10 ms after the move, and each
-// application re-ran mj_forward, which moves MuJoCo's warm start; seeds 1-6 pass either way,
-// docs/experiment-format.md); and again whenever a change to the controller moves the bits
-// (session 11: the planner's differentiated knots, docs/performance.md; session 12: the exact
-// sphere-cylinder collision by default; session 13: the firm planned grip, docs/robot.md;
-// session 15: the target's velocity for track, the control weight 0.002 for all four). The
-// files' summaries
-// add `checks` and, for track, the height's maximum that its thresholds judge.
+// --hidden-errors none --threads 1`, lockstep) on three seeds: each run passes the experiment's
+// own checks (summary.json's `checks`), and each figure stays under bounds derived from the
+// figures measured over seeds 1-8. The runs are chaotic (contacts), so a change to the controller
+// or the platform gives another draw of the same distribution; the bounds judge the distribution,
+// not the bits:
+//   - the median over the three seeds under 1.25 x the largest of seeds 1-8 (two of three runs
+//     would have to be worse than any of the eight), and
+//   - every seed under 2 x the largest of seeds 1-8.
+// The experiments' own checks (e.g. lift-drop's holds under 5 mm RMS) are looser still; these
+// bounds catch a controller that got worse by half or more well before it fails them.
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <ostream>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -27,38 +27,122 @@
 namespace dexmpc {
 namespace {
 
+// Seeds 1-3: any three draws do; these three's figures sit at 0.68-0.80 of the eight seeds'
+// largest on average. Each run takes about 6 s of one core (one planner thread): three seeds of
+// four experiments, about 75 s.
+constexpr unsigned kSeeds[] = {1, 2, 3};
+constexpr double kMedianMargin = 1.25;
+constexpr double kEachMargin = 2.0;
+
+// A figure of a summary and the largest it was over seeds 1-8 (the command above). The identified
+// mass is judged by its error, |identified_mass_kg - object_mass_kg|. Figures that were 0 on all
+// eight (recovered_after_s, the radius changes) are left to the experiments' checks.
+struct Figure {
+  const char* name;
+  double largest_over_seeds_1_to_8;
+};
+
+struct Experiment {
+  const char* name;
+  std::vector<Figure> figures;
+};
+
+void PrintTo(const Experiment& experiment, std::ostream* out) { *out << experiment.name; }
+
+const std::vector<Experiment>& Experiments() {
+  static const std::vector<Experiment> experiments = {
+      {"lift-drop",
+       {{"error_rms_mm", 1.203},
+        {"hold1_rms_mm", 1.203},
+        {"hold1_max_mm", 3.367},
+        {"hold2_rms_mm", 0.7953},
+        {"hold2_max_mm", 2.591},
+        {"hold1_tilt_max_deg", 3.014},
+        {"settle_s", 0.57},
+        {"estimate_position_rms_mm", 0.6785},
+        {"estimate_orientation_rms_deg", 1.666},
+        {"identified_mass_error_kg", 0.02507}}},
+      {"track",
+       {{"track_planar_rms_mm", 1.238},
+        {"track_planar_max_mm", 3.289},
+        {"track_height_rms_mm", 0.8641},
+        {"track_height_max_mm", 2.556},
+        {"estimate_position_rms_mm", 0.536},
+        {"estimate_orientation_rms_deg", 1.315},
+        {"identified_mass_error_kg", 0.02168}}},
+      {"move-bases",
+       {{"error_rms_mm", 1.9},
+        {"error_max_mm", 4.973},
+        {"estimate_position_rms_mm", 0.7607},
+        {"estimate_orientation_rms_deg", 1.663},
+        {"identified_mass_error_kg", 0.02284}}},
+      {"push",
+       {{"error_rms_mm", 1.443},
+        {"arm_push_error_max_mm", 2.887},
+        {"object_push_error_max_mm", 3.471},
+        {"estimate_position_rms_mm", 0.6601},
+        {"estimate_orientation_rms_deg", 1.715},
+        {"identified_mass_error_kg", 0.02168}}},
+  };
+  return experiments;
+}
+
 nlohmann::json ReadJson(const std::filesystem::path& path) {
   std::ifstream in(path);
   EXPECT_TRUE(in) << path;
   return in ? nlohmann::json::parse(in) : nlohmann::json::object();
 }
 
-class BuiltInExperiment : public ::testing::TestWithParam<std::string> {};
+double FigureOf(const nlohmann::json& summary, const std::string& name) {
+  if (name == "identified_mass_error_kg") {
+    return std::abs(summary.at("identified_mass_kg").get<double>() - summary.at("object_mass_kg").get<double>());
+  }
+  return summary.at(name).get<double>();
+}
 
-TEST_P(BuiltInExperiment, GivesItsRecordedSummary) {
-  const std::string name = GetParam();
-  const std::filesystem::path log = testing::TestTempPath("builtin");
+// One run's summary, after checking that the run passed the experiment's own checks.
+nlohmann::json RunExperiment(const std::string& name, unsigned seed) {
+  const std::filesystem::path log = testing::TestTempPath("builtin-" + std::to_string(seed));
   std::filesystem::remove_all(log);
   const std::string command = std::string(DEXMPC_BINARY_DIR) + "/dexmpc experiment " + name +
-                              " --hidden-errors none --threads 1 --plan-blend 0 --no-report --log " + log.string() + " > " +
-                              log.string() + ".out 2>&1";
-  ASSERT_EQ(std::system(command.c_str()), 0) << command;
+                              " --hidden-errors none --threads 1 --no-report --seed " + std::to_string(seed) +
+                              " --log " + log.string() + " > " + log.string() + ".out 2>&1";
+  EXPECT_EQ(std::system(command.c_str()), 0) << command;
   const nlohmann::json summary = ReadJson(log / "summary.json");
-  const nlohmann::json golden = ReadJson(std::filesystem::path(DEXMPC_SOURCE_DIR) / "tests/experiments/golden" / (name + ".json"));
-  ASSERT_FALSE(golden.empty());
-  for (const auto& [key, value] : golden.items()) {
-    ASSERT_TRUE(summary.contains(key)) << key << " missing from " << summary.dump();
-    if (value.is_number_float()) {
-      // lockstep runs repeat to the bit; the margin only absorbs the JSON's printing
-      EXPECT_NEAR(summary[key].get<double>(), value.get<double>(), 1e-12 * std::max(1.0, std::abs(value.get<double>())))
-          << name << ": " << key;
-    } else {
-      EXPECT_EQ(summary[key], value) << name << ": " << key;
+  EXPECT_EQ(summary.value("experiment", ""), name);
+  EXPECT_TRUE(summary.contains("checks") && summary["checks"].is_object() && !summary["checks"].empty())
+      << name << " seed " << seed << ": no checks in " << summary.dump();
+  if (summary.contains("checks")) {
+    for (const auto& [check, result] : summary["checks"].items()) {
+      EXPECT_TRUE(result.value("met", false)) << name << " seed " << seed << ": check " << check << " " << result.dump();
     }
   }
-  EXPECT_TRUE(summary["checks"].is_object());
+  EXPECT_TRUE(summary.value("passed", false)) << name << " seed " << seed;
   std::filesystem::remove_all(log);
   std::filesystem::remove(log.string() + ".out");
+  return summary;
+}
+
+class BuiltInExperiment : public ::testing::TestWithParam<Experiment> {};
+
+TEST_P(BuiltInExperiment, PassesItsChecksAndStaysUnderItsFiguresBoundsOverThreeSeeds) {
+  const Experiment& experiment = GetParam();
+  std::vector<nlohmann::json> summaries;
+  for (const unsigned seed : kSeeds) summaries.push_back(RunExperiment(experiment.name, seed));
+  if (HasFailure()) return;
+  for (const Figure& figure : experiment.figures) {
+    std::vector<double> values;
+    for (size_t k = 0; k < summaries.size(); ++k) {
+      ASSERT_TRUE(figure.name == std::string("identified_mass_error_kg") || summaries[k].contains(figure.name))
+          << experiment.name << ": " << figure.name << " missing from " << summaries[k].dump();
+      values.push_back(FigureOf(summaries[k], figure.name));
+      EXPECT_LT(values.back(), kEachMargin * figure.largest_over_seeds_1_to_8)
+          << experiment.name << " seed " << kSeeds[k] << ": " << figure.name;
+    }
+    std::nth_element(values.begin(), values.begin() + values.size() / 2, values.end());
+    EXPECT_LT(values[values.size() / 2], kMedianMargin * figure.largest_over_seeds_1_to_8)
+        << experiment.name << ": median of " << figure.name;
+  }
 }
 
 // --set EVENT.KEY=VALUE: a malformed one, and one for an event the experiment does not have, stop
@@ -80,12 +164,11 @@ TEST(ExperimentCommand, RefusesBadEventSettings) {
   run("object-push.force=-1", "event[0].force: must be a finite number");
 }
 
-INSTANTIATE_TEST_SUITE_P(Files, BuiltInExperiment, ::testing::Values("lift-drop", "track", "move-bases", "push"),
-                         [](const auto& info) {
-                           std::string n = info.param;
-                           n.erase(std::remove(n.begin(), n.end(), '-'), n.end());
-                           return n;
-                         });
+INSTANTIATE_TEST_SUITE_P(Files, BuiltInExperiment, ::testing::ValuesIn(Experiments()), [](const auto& info) {
+  std::string n = info.param.name;
+  n.erase(std::remove(n.begin(), n.end(), '-'), n.end());
+  return n;
+});
 
 }  // namespace
 }  // namespace dexmpc
