@@ -1,7 +1,8 @@
 #include "dexmpc/robot/encoder_filter.h"
 
-#include <numbers>
 #include <stdexcept>
+
+#include "dexmpc/core/low_pass.h"
 
 namespace dexmpc {
 
@@ -24,17 +25,13 @@ InputStatus EncoderFilter::Add(const EncoderSample& sample) {
     if (sample.time < time_) return InputStatus::kOutOfOrder;
     if (sample.time == time_) return InputStatus::kDuplicate;
   }
-  JointArray angles;
-  for (int j = 0; j < kArmJoints; ++j) {
-    const EncoderCalibration& c = calibration_[j];
-    angles[j] = (static_cast<double>(sample.counts[j]) - c.zero_counts + 0.5) / c.CountsPerRadian();
-  }
+  const JointArray angles = CountsToAngles(sample.counts, calibration_);
   if (samples_ > 0) {
     const double dt = sample.time - time_;
     const bool restart = samples_ == 1 || dt > settings_.max_sample_gap;
     const double a = restart || settings_.velocity_cutoff_hz <= 0
                          ? 1.0
-                         : 1.0 - std::exp(-2 * std::numbers::pi * settings_.velocity_cutoff_hz * dt);
+                         : LowPassGain(settings_.velocity_cutoff_hz, dt);
     for (int j = 0; j < kArmJoints; ++j) velocities_[j] += a * ((angles[j] - angles_[j]) / dt - velocities_[j]);
   }
   angles_ = angles;
