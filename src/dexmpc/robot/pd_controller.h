@@ -58,6 +58,10 @@ class PdController {
   // the first sample after construction or Reset() gives zero velocity.
   MotorCommand Update(const EncoderSample& sample, const JointTarget& target);
 
+  // Updates the estimates from a sample without a command: an Update with the same sample then
+  // keeps them (it is not differentiated again).
+  void Decode(const EncoderSample& sample) { encoders_.Add(sample); }
+
   // Forgets the previous sample and the velocity estimate.
   void Reset();
 
