@@ -149,7 +149,7 @@ void AddDriverProcess(CLI::App& app) {
         }
         const std::vector<ModelArm> planning_arms = FindArms(task.model.get(), task.path);
         for (int arm : mine) s.pd.push_back(PlantPdSettings(robot, planning_arms.at(arm)));
-        s.plan_blend = robot.plan_blend;
+        s.servo = robot.servo;
         return RunDriverProcess(s, stop);
       });
   cmd->add_option("--arms", *arms, "the arms it drives, as in the config's robotd.arms (e.g. 0,1)")->required();
@@ -214,7 +214,6 @@ void AddControlProcess(CLI::App& app) {
     const RobotPlantSettings robot = MakeRobotPlantSettings(task, p.plant);
     NetworkPlantSettings ns;
     ns.config = config;
-    ns.feedforward = {robot.feedforward, robot.contact_feedforward};
     if (o->world_access) ns.world = RemoteWorldSettings{WorldPath(task, p.plant), robot.world, robot.phantom};
     NetworkPlant plant(task, ns);
     std::printf("control: %s on %s, waiting for the hub's state\n", task.path.c_str(), config.control.ToString().c_str());

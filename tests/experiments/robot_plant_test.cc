@@ -79,7 +79,7 @@ TEST(RobotPlant, FeedsThePlannedContactTorquesForward) {
   JointArray torque[2];
   for (int with = 0; with < 2; ++with) {
     RobotPlantSettings settings = ExactlyCalibratedRobot();
-    settings.contact_feedforward = with;
+    settings.servo.contact_feedforward = with;
     RobotPlant plant(task, task.world_path, settings);
     PlannerState state;
     state.Allocate(m);

@@ -17,16 +17,16 @@ namespace {
 std::vector<Payload> Examples() {
   EncoderSamples encoders;
   encoders.count = 2;
-  encoders.arms[0] = {0, {123, -4567, 89}, 1.001};
-  encoders.arms[1] = {1, {-1, 2, 2147483647}, 1.001};
+  encoders.arms[0] = {0, {123, -4567, 89}, 1.001, {0.05, -0.125, 0.0075}};
+  encoders.arms[1] = {1, {-1, 2, 2147483647}, 1.001, {-0.5, 0.25, 1e-3}};
   MotorCommand command{3, 2.5, {0.1, -0.2, 0.3}};
-  Setpoint setpoint{2, 0.75, {{0.1, 0.2, 0.3}, {-1, -2, -3}, {0.01, 0.02, 0.03}}};
   PolicySetpoints policy;
   policy.arm = 1;
   policy.knots = 30;
+  policy.plan = 0xCAFE0123;
   policy.start_time = 4.25;
   policy.knot_dt = 0.01;
-  for (int k = 0; k < 30; ++k) policy.knot[k] = {{0.1 * k, 0.2, 0.3}, {1, 2, 3.0 + k}, {-0.5, 0, 0.5}};
+  for (int k = 0; k < 30; ++k) policy.knot[k] = {{0.1 * k, 0.2, 0.3}, {1, 2, 3.0 + k}, {-0.5, 0, 0.5}, {0.01 * k, -0.02, 0.03}};
   MocapPoints frame;
   frame.capture_time = 3.14;
   frame.frame_number = 777;
@@ -43,16 +43,10 @@ std::vector<Payload> Examples() {
   for (int i = 0; i < 18; ++i) state.qvel[i] = -0.3 * i;
   state.nmocap = 5;
   for (int b = 0; b < 5; ++b) state.mocap[b] = {0.1 * b, 0.2, 0, 1, 0, 0, 0};
-  Heartbeat heartbeat{7};
-  Event event;
-  event.code = 42;
-  const char text[] = "control: no fresh state for 20 ms";
-  event.length = sizeof text - 1;
-  std::memcpy(event.text.data(), text, event.length);
   WorldState world{state};
   world.state.flags = 0;
   WorldCommand push{WorldCommandCode::kApplyForce, 12, {1.0, -0.5, 0.25, 0, 0, 0, 0}};
-  return {encoders, command, setpoint, policy, frame, state, heartbeat, event, world, push};
+  return {encoders, command, policy, frame, state, world, push};
 }
 
 std::vector<uint8_t> EncodeOne(const Payload& payload, uint32_t sequence = 5) {
@@ -95,13 +89,14 @@ TEST(Messages, EveryTypeRoundTripsToTheBit) {
   }
   Header header;
   Payload decoded;
-  ASSERT_EQ(Decode(EncodeOne(Examples()[3]), &header, &decoded), DecodeStatus::kOk);
+  ASSERT_EQ(Decode(EncodeOne(Examples()[2]), &header, &decoded), DecodeStatus::kOk);
   const PolicySetpoints& p = std::get<PolicySetpoints>(decoded);
   EXPECT_EQ(p.knots, 30);
+  EXPECT_EQ(p.plan, 0xCAFE0123u);
   EXPECT_EQ(p.knot[29].velocity[2], 32.0);
-  EXPECT_EQ(std::get<Event>(Decode(EncodeOne(Examples()[7]), &header, &decoded) == DecodeStatus::kOk ? decoded : Payload{})
-                .view(),
-            "control: no fresh state for 20 ms");
+  EXPECT_EQ(p.knot[29].contact[0], 0.01 * 29);
+  ASSERT_EQ(Decode(EncodeOne(Examples()[0]), &header, &decoded), DecodeStatus::kOk);
+  EXPECT_EQ(std::get<EncoderSamples>(decoded).arms[1].torque[1], 0.25);
 }
 
 TEST(Messages, TheLayoutIsTheDocumentedOne) {
@@ -127,7 +122,7 @@ TEST(Messages, TheLayoutIsTheDocumentedOne) {
 }
 
 TEST(Messages, EachBreakageHasItsStatus) {
-  const std::vector<uint8_t> good = EncodeOne(Examples()[2]);
+  const std::vector<uint8_t> good = EncodeOne(Examples()[1]);
   Header header;
   Payload out;
   const auto status = [&](std::vector<uint8_t> bytes) { return Decode(bytes, &header, &out); };
@@ -144,10 +139,13 @@ TEST(Messages, EachBreakageHasItsStatus) {
   EXPECT_EQ(status(bytes), DecodeStatus::kBadChecksum);
 
   // a valid checksum over a payload that does not fit its type
-  Setpoint nan_setpoint = std::get<Setpoint>(Examples()[2]);
-  nan_setpoint.value.velocity[1] = std::numeric_limits<double>::quiet_NaN();
+  PolicySetpoints nan_setpoint = std::get<PolicySetpoints>(Examples()[2]);
+  nan_setpoint.knot[3].contact[1] = std::numeric_limits<double>::quiet_NaN();
   EXPECT_EQ(status(EncodeOne(nan_setpoint)), DecodeStatus::kNonFinite);
-  PolicySetpoints zero_dt = std::get<PolicySetpoints>(Examples()[3]);
+  EncoderSamples nan_torque = std::get<EncoderSamples>(Examples()[0]);
+  nan_torque.arms[1].torque[2] = std::numeric_limits<double>::infinity();
+  EXPECT_EQ(status(EncodeOne(nan_torque)), DecodeStatus::kNonFinite);
+  PolicySetpoints zero_dt = std::get<PolicySetpoints>(Examples()[2]);
   zero_dt.knot_dt = 0;
   EXPECT_EQ(status(EncodeOne(zero_dt)), DecodeStatus::kBadPayload);
 
@@ -158,17 +156,17 @@ TEST(Messages, EachBreakageHasItsStatus) {
   bytes = EncodeOne(Examples()[0]);  // two encoder samples
   bytes[kHeaderSize] = 3;            // says three
   EXPECT_EQ(status(Reseal(bytes)), DecodeStatus::kBadPayload);
-  bytes = EncodeOne(Examples()[4]);  // a mocap frame of 15 points
+  bytes = EncodeOne(Examples()[3]);  // a mocap frame of 15 points
   bytes[kHeaderSize + 12] = 200;     // more than kMaxMocapPoints
   EXPECT_EQ(status(Reseal(bytes)), DecodeStatus::kBadPayload);
-  bytes = EncodeOne(Examples()[9]);  // a world command
+  bytes = EncodeOne(Examples()[6]);  // a world command
   bytes[kHeaderSize] = 5;            // no such code
   EXPECT_EQ(status(Reseal(bytes)), DecodeStatus::kBadPayload);
   EXPECT_EQ(status(Reseal(good)), DecodeStatus::kOk);
 
   std::vector<uint8_t> buffer(kMaxDatagramSize);
   EXPECT_EQ(Encode(Header{}, PolicySetpoints{.knots = kMaxPolicyKnots + 1}, buffer), 0u);
-  EXPECT_EQ(Encode(Header{}, Examples()[3], std::span<uint8_t>(buffer).first(100)), 0u);
+  EXPECT_EQ(Encode(Header{}, Examples()[2], std::span<uint8_t>(buffer).first(100)), 0u);
 }
 
 }  // namespace

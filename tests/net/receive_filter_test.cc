@@ -18,7 +18,7 @@ std::vector<uint8_t> Datagram(uint16_t sender, uint32_t sequence, double timesta
   header.session = session;
   header.sequence = sequence;
   header.timestamp = timestamp;
-  buffer.resize(Encode(header, Heartbeat{}, buffer));
+  buffer.resize(Encode(header, EncoderSamples{}, buffer));  // a message of no arm
   return buffer;
 }
 
@@ -72,7 +72,7 @@ TEST(ReceiveFilter, TwoArmsDatagramsMayOvertakeEachOther) {
   EXPECT_FALSE(filter.Accept(setpoints(1, 11), 1.0, &h, &p));
   EXPECT_EQ(filter.counters().out_of_order, 1u);
   EXPECT_EQ(filter.counters().duplicate, 1u);
-  EXPECT_EQ(StreamOf(Heartbeat{}), 0);
+  EXPECT_EQ(StreamOf(EncoderSamples{}), 0);
   EXPECT_EQ(StreamOf(MotorCommand{.arm = 3}), 4);
 }
 

@@ -39,8 +39,8 @@ TEST(UdpLink, FaultsActOnTheNetworksSendersOnly) {
   constexpr int kCount = 400;
   std::array<int, 3> from{};
   for (int k = 0; k < kCount; ++k) {
-    from_a.Send(&a, 2, 0.0, net::Heartbeat{});
-    from_b.Send(&b, 2, 0.0, net::Heartbeat{});
+    from_a.Send(&a, 2, 0.0, net::EncoderSamples{});
+    from_b.Send(&b, 2, 0.0, net::EncoderSamples{});
     Drain(&receiver, 0.0, &from);
   }
   Drain(&receiver, 0.2, &from);

@@ -135,6 +135,7 @@ class FakeRobot : public Robot {
     *out = {1.0, {0, 0, 0}};
     return true;
   }
+  bool ReadAppliedTorques(int, JointArray*) override { return false; }
   bool ZeroEncoders(int, const JointArray&) override { return false; }
   void SendCommand(int arm, const MotorCommand& command) override {
     sent.push_back(arm);

@@ -1,12 +1,12 @@
-// A plan as its arms' drivers need it: per arm, the planned joint positions and velocities and
-// the feedforward torques on the plan's knots (net::PolicySetpoints), made by the control
-// process from the published Policy, and evaluated by each driver at its own 1 kHz.
+// A plan as the robot-rate loop of an arm takes it (robot/arm_servo.h: ArmPlan), made from the
+// published Policy, and its wire form (net::PolicySetpoints) between the control process and the
+// drivers.
 //
-// The knots are the plan's: k = 0 .. horizon at start_time + k timestep. The torque of knot k is
-//   feedforward * u_k - contact_feedforward * (J_cᵀ f_c)_k     (model joints; the running knot's
-//   values, the last knot repeating the one before)
-// and SetpointAt interpolates all three linearly, clamped to the horizon, which is what
-// RobotPlant does with the Policy in one process: the driver follows the same targets.
+// The knots are the plan's: k = 0 .. horizon at start_time + k timestep, with the planned joint
+// positions and velocities of knot k, and the plan's motor torques (clamped to the motors'
+// ranges) and contact torques J_cᵀ f_c of the running knot k (the last knot repeating the one
+// before), all on the arm's model joints. The servo composes the feedforward from them. Nothing
+// here allocates.
 #pragma once
 
 #include <mujoco/mujoco.h>
@@ -14,22 +14,18 @@
 #include "dexmpc/net/messages.h"
 #include "dexmpc/planners/policy.h"
 #include "dexmpc/robot/arm_registry.h"
-#include "dexmpc/robot/pd_controller.h"
+#include "dexmpc/robot/arm_servo.h"
 
 namespace dexmpc {
 
-struct FeedforwardSettings {
-  double feedforward = 0;          // fraction of the plan's controls
-  double contact_feedforward = kDefaultContactFeedforward;  // fraction of the plan's contact torques
-};
+// The plan of an arm of the planning model m; its id is the policy's update counter. False (out
+// unchanged) for an empty policy or one of more knots than out has room for.
+bool MakeArmPlan(const mjModel* m, const Policy& policy, const ModelArm& arm, ArmPlan* out);
 
-// The setpoints of an arm of the planning model m (its joints' states, its motors' controls
-// clamped to their ranges). False (out unchanged) for an empty policy or one longer than
-// net::kMaxPolicyKnots knots.
-bool MakeArmSetpoints(const mjModel* m, const Policy& policy, const ModelArm& arm,
-                      const FeedforwardSettings& feedforward, net::PolicySetpoints* out);
-
-// The target at time t (clamped to the knots' span).
-JointTarget SetpointAt(const net::PolicySetpoints& setpoints, double t);
+// The wire form of an arm's plan for platform arm `arm` (the id modulo 2^32); false (out
+// unchanged) for a plan of more than net::kMaxPolicyKnots knots.
+bool ToSetpoints(const ArmPlan& plan, int arm, net::PolicySetpoints* out);
+// The plan of a setpoints message; false (out unchanged) when out has no room for its knots.
+bool FromSetpoints(const net::PolicySetpoints& setpoints, ArmPlan* out);
 
 }  // namespace dexmpc

@@ -12,6 +12,7 @@ ControlNode::ControlNode(const mjModel* planning, const ControlNodeSettings& set
     throw std::invalid_argument("ControlNodeSettings: driver_peers must name one peer per arm");
   }
   setpoints_.resize(arms_.size());
+  plan_ = MakeArmPlanStorage(net::kMaxPolicyKnots);
 }
 
 void ControlNode::Receive(std::span<const uint8_t> datagram, double now) {
@@ -47,9 +48,9 @@ void ControlNode::Publish(const Policy& policy, double now, net::DatagramSink* s
   if (!is_new && now - last_sent_ < settings_.resend_period) return;
   if (is_new) {
     for (size_t arm = 0; arm < arms_.size(); ++arm) {
-      net::PolicySetpoints& s = setpoints_[arm];
-      if (!MakeArmSetpoints(m_, policy, arms_[arm], settings_.feedforward, &s)) return;
-      s.start_time += origin_;
+      if (!MakeArmPlan(m_, policy, arms_[arm], &plan_)) return;
+      plan_.start_time += origin_;
+      ToSetpoints(plan_, arms_[arm].index, &setpoints_[arm]);
     }
     published_ = true;
     last_update_ = policy.update();

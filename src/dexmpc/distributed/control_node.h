@@ -1,5 +1,6 @@
 // The control process's network side (`dexmpc control`), without its sockets and its agent: it
-// takes the hub's state and sends each new plan's setpoints to the arms' drivers. When no new plan
+// takes the hub's state and sends each new plan's setpoints to the arms' drivers (its knots:
+// distributed/arm_setpoints.h; the drivers compose the feedforward). When no new plan
 // has come for resend_period it sends the newest again: a driver then hears from a live
 // controller every resend_period even when the planner is slow, and a lost datagram is made good
 // before the driver's timeout (its 50 ms would otherwise take three losses in a row of a plan
@@ -33,7 +34,6 @@ namespace dexmpc {
 
 struct ControlNodeSettings {
   std::vector<int> driver_peers = {1, 1, 2, 2};  // per arm: where its setpoints go
-  FeedforwardSettings feedforward;
   double state_timeout = 0.02;  // s
   double resend_period = 0.01;  // s
   uint16_t sender_id = 5, session = 1;
@@ -84,6 +84,7 @@ class ControlNode {
   bool published_ = false;
   double origin_ = 0;
   uint64_t last_update_ = 0;
+  ArmPlan plan_;  // scratch: an arm's plan before its wire form
   std::vector<net::PolicySetpoints> setpoints_;  // per arm: the newest plan's
   double last_sent_ = -INFINITY;
   net::MessageSender sender_;

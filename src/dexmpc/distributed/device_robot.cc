@@ -7,7 +7,7 @@ namespace dexmpc {
 DeviceRobot::DeviceRobot(std::vector<int> arms, net::DatagramSink* sink, int world_peer, uint16_t sender_id,
                          uint16_t session, double sample_period)
     : arms_(std::move(arms)), sink_(sink), world_peer_(world_peer), sample_period_(sample_period),
-      has_sample_(arms_.size(), false), samples_(arms_.size()), sender_(sender_id, session) {}
+      has_sample_(arms_.size(), false), samples_(arms_.size()), applied_(arms_.size()), sender_(sender_id, session) {}
 
 void DeviceRobot::Receive(std::span<const uint8_t> datagram, double now) {
   if (!filter_.Accept(datagram, now, &header_, &payload_)) return;
@@ -19,6 +19,7 @@ void DeviceRobot::Receive(std::span<const uint8_t> datagram, double now) {
     if (it == arms_.end()) continue;
     const size_t i = static_cast<size_t>(it - arms_.begin());
     samples_[i] = {s.time, s.counts};
+    applied_[i] = s.torque;
     has_sample_[i] = true;
     time_ = std::max(time_, s.time);
   }
@@ -27,6 +28,12 @@ void DeviceRobot::Receive(std::span<const uint8_t> datagram, double now) {
 bool DeviceRobot::ReadEncoders(int arm, EncoderSample* out) {
   if (!has_sample_.at(arm)) return false;
   *out = samples_[arm];
+  return true;
+}
+
+bool DeviceRobot::ReadAppliedTorques(int arm, JointArray* out) {
+  if (!has_sample_.at(arm)) return false;
+  *out = applied_[arm];
   return true;
 }
 

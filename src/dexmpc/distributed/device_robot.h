@@ -26,6 +26,8 @@ class DeviceRobot : public Robot {
   double time() const override { return time_; }  // the newest sample's
   double sample_period() const override { return sample_period_; }
   bool ReadEncoders(int arm, EncoderSample* out) override;
+  // As the world's devices reported them with the newest sample.
+  bool ReadAppliedTorques(int arm, JointArray* out) override;
   bool ZeroEncoders(int, const JointArray&) override { return false; }  // the world's jig
   void SendCommand(int arm, const MotorCommand& command) override;
 
@@ -39,6 +41,7 @@ class DeviceRobot : public Robot {
   double time_ = 0;
   std::vector<bool> has_sample_;
   std::vector<EncoderSample> samples_;
+  std::vector<JointArray> applied_;
   net::ReceiveFilter filter_;
   net::Header header_;
   net::Payload payload_;

@@ -7,17 +7,8 @@
 #include "dexmpc/core/state.h"
 
 namespace dexmpc {
-namespace {
-
-StateEstimatorSettings WithoutMassIdentification(StateEstimatorSettings s) {
-  s.identify_mass = false;
-  return s;
-}
-
-}  // namespace
-
 HubNode::HubNode(const mjModel* planning, const HubNodeSettings& settings)
-    : m_(planning), settings_(settings), estimator_(planning, WithoutMassIdentification(settings.estimator)),
+    : m_(planning), settings_(settings), estimator_(planning, settings.estimator),
       filter_(settings.max_age), sender_(settings.sender_id, settings.session) {
   if (m_->nq > net::kMaxStateSize || m_->nv > net::kMaxStateSize || m_->nmocap > net::kMaxMocapBodies || m_->na > 0) {
     throw std::invalid_argument("HubNode: the planning model's state does not fit the state message");
@@ -38,7 +29,11 @@ void HubNode::Receive(std::span<const uint8_t> datagram, double now) {
       }
       const InputStatus status = estimator_.AddEncoders(s.arm, EncoderSample{s.time, s.counts});
       status_.rejected_inputs += status != InputStatus::kAccepted;
-      if (status == InputStatus::kAccepted) newest_sample_[s.arm] = std::max(newest_sample_[s.arm], s.time);
+      if (status == InputStatus::kAccepted) {
+        newest_sample_[s.arm] = std::max(newest_sample_[s.arm], s.time);
+        // the torques the arm applied before the sample: the held object's mass
+        estimator_.AddArmTorques(s.arm, s.time, s.torque);
+      }
       ++status_.encoder_samples;
     }
   } else if (const auto* points = std::get_if<net::MocapPoints>(&payload_)) {

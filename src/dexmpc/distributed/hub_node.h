@@ -5,8 +5,9 @@
 // A frame's arrival time is when the hub received it (its clock). The state is estimated at the
 // time of the newest encoder samples of every arm (the oldest of the arms' newest), not at the
 // hub's `now`: the arms are then where their encoders say, not extrapolated across the network's
-// delay, and the object's filter is predicted to the same time. The held object's mass is not
-// identified here: the drivers do not report their applied torques over the network yet.
+// delay, and the object's filter is predicted to the same time. The held object's mass is
+// identified as in one process (estimator settings' identify_mass), from the torques the drivers
+// report with each arm's encoder sample (what its motors applied over the period before it).
 #pragma once
 
 #include <span>

@@ -3,6 +3,9 @@
 // wired by an in-memory bus instead of UDP, so that the experiments run on them unchanged and
 // repeat to the bit, with the faults of a bad network on its links.
 //
+// The nodes are numbered as the processes are (distributed/peer_map.h), two arms per driver; the
+// mocap's number is unused (the world sends the cameras' frames to the hub itself).
+//
 // Per control period (1 ms): the control node sends a new plan's setpoints to the drivers; the
 // world takes the drivers' newest motor commands, steps and sends the cameras' frames to the hub;
 // the world latches the encoders and sends them to the drivers; each driver runs its PD loop on
@@ -20,6 +23,7 @@
 #include "dexmpc/distributed/device_robot.h"
 #include "dexmpc/distributed/driver_node.h"
 #include "dexmpc/distributed/hub_node.h"
+#include "dexmpc/distributed/peer_map.h"
 #include "dexmpc/experiments/plant.h"
 #include "dexmpc/experiments/robot_plant.h"
 #include "dexmpc/experiments/world_access.h"
@@ -30,8 +34,8 @@
 namespace dexmpc {
 
 struct DistributedPlantSettings {
-  // the world, the drivers' PD gains and feedforward, the cameras, the estimator, the encoders'
-  // calibration, as in one process (estimate is always true; identify_mass is off in the hub)
+  // the world, the drivers' PD gains and robot-rate loop, the cameras, the estimator, the
+  // encoders' calibration, as in one process (estimate is always true)
   RobotPlantSettings robot;
   net::FaultSettings network;  // the faults of every network link
 };
@@ -63,6 +67,7 @@ class DistributedPlant : public Plant {
   SimulatedWorld world_;
   SimulatedPhantom phantom_;
   SimulatedMocap mocap_;
+  PeerMap peers_;  // the processes' numbering, with their default drivers (no mocap node here)
   net::MemoryBus bus_;
   WorldNode world_node_;
   std::vector<std::unique_ptr<DeviceRobot>> robots_;

@@ -27,9 +27,9 @@ Task LoadCalibratedTask(const std::string& path, const PlantOptions& o) {
 RobotPlantSettings MakeRobotPlantSettings(const Task& task, const PlantOptions& o) {
   RobotPlantSettings settings;
   settings.pd_gain_scale = o.pd_gain_scale;
-  settings.feedforward = o.feedforward;
-  settings.contact_feedforward = o.contact_feedforward;
-  settings.plan_blend = o.plan_blend;
+  settings.servo.feedforward = o.feedforward;
+  settings.servo.contact_feedforward = o.contact_feedforward;
+  settings.servo.plan_blend = o.plan_blend;
   settings.estimate = o.state == "estimate";
   settings.mocap.seed = o.seed;
   settings.mocap.latency = o.mocap_latency;

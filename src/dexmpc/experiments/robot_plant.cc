@@ -1,5 +1,6 @@
 #include "dexmpc/experiments/robot_plant.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
@@ -7,7 +8,9 @@
 
 #include "dexmpc/core/error.h"
 #include "dexmpc/core/state.h"
+#include "dexmpc/distributed/arm_setpoints.h"
 #include "dexmpc/experiments/torque_plant.h"
+#include "dexmpc/planners/ilqg/settings.h"
 #include "dexmpc/robot/encoder_model.h"
 #include "dexmpc/robot/phantom_kinematics.h"
 
@@ -22,13 +25,19 @@ SimulatedMocapSettings MocapSettings(const RobotPlantSettings& s, const Simulate
   return mocap;
 }
 
-PositionController MakeController(const std::vector<ModelArm>& arms, const RobotPlantSettings& s) {
+std::vector<ArmServo> MakeServos(const std::vector<ModelArm>& arms, const RobotPlantSettings& s, int max_knots) {
   if (!s.encoder_calibration.empty() && s.encoder_calibration.size() != arms.size()) {
     throw std::invalid_argument("RobotPlantSettings: encoder_calibration must be empty or have one entry per arm");
   }
-  std::vector<PdSettings> settings;
-  for (const ModelArm& arm : arms) settings.push_back(PlantPdSettings(s, arm));
-  return PositionController(std::move(settings));
+  std::vector<ArmServo> servos;
+  servos.reserve(arms.size());
+  for (const ModelArm& arm : arms) servos.emplace_back(PlantPdSettings(s, arm), s.servo, max_knots);
+  return servos;
+}
+
+// Room for the knots of the task's plans (and at least the distributed system's).
+int PlanKnots(const Task& task) {
+  return std::max(kMaxPlanKnots, ReadIlqgSettings(task.model.get(), task.path).horizon + 1);
 }
 
 // The planning model's arms, one per arm of the world.
@@ -47,7 +56,6 @@ PdSettings PlantPdSettings(const RobotPlantSettings& s, const ModelArm& arm) {
   PdSettings pd = NominalPdSettings(arm.phantom);
   if (!s.encoder_calibration.empty()) pd.calibration = s.encoder_calibration.at(arm.index);
   for (double& kd : pd.kd) kd *= s.pd_gain_scale;
-  pd.feedforward_scale = 1;  // the plant composes the feedforward torque
   return pd;
 }
 
@@ -68,13 +76,12 @@ RobotPlant::RobotPlant(const Task& task, const std::string& world_path, const Ro
       world_(world_path, settings.world),
       phantom_(&world_, settings.phantom),
       arms_(PlanningArms(task, world_, world_path)),
-      controller_(MakeController(arms_, settings)),
       settings_(settings),
+      servos_(MakeServos(arms_, settings, PlanKnots(task))),
       mocap_(world_.model(), world_.data(), MocapSettings(settings, world_)),
       estimator_(task.model.get(), PlantEstimatorSettings(settings)),
       access_(&world_) {
   const mjModel* m = planning_;
-  const int arms = world_.num_arms();
   const int object = mj_name2id(m, mjOBJ_JOINT, "object");
   if (object >= 0) {
     object_qpos_ = m->jnt_qposadr[object];
@@ -83,43 +90,22 @@ RobotPlant::RobotPlant(const Task& task, const std::string& world_path, const Ro
     world_object_qpos_ = world_.model()->jnt_qposadr[world_object];
     world_object_dof_ = world_.model()->jnt_dofadr[world_object];
   }
-  targets_.resize(arms);
-  plan_targets_.resize(arms);
-  blends_.assign(arms, PlanSwitchBlend(settings_.plan_blend));
-  for (int arm = 0; arm < arms; ++arm) {
-    arm_encoders_.emplace_back(controller_.arm(arm).settings().calibration,
-                               EncoderFilterSettings{.velocity_cutoff_hz = settings_.velocity_cutoff_hz});
-  }
-  arm_angles_.assign(arms, JointArray{});
-  arm_velocities_.assign(arms, JointArray{});
-  plan_qpos_.assign(m->nq, 0.0);
-  plan_qvel_.assign(m->nv, 0.0);
-  plan_contact_.assign(m->nv, 0.0);
+  plan_ = MakeArmPlanStorage(PlanKnots(task));
   applied_.assign(m->nu, 0.0);
   if (!settings_.latency_log.empty()) {
     latency_recorder_ = std::make_unique<LatencyLogRecorder>(task.model.get(), 0, LatencyLogTime::kArrival,
-                                                             controller_.arm(0).settings().calibration);
+                                                             servos_.at(0).pd().settings().calibration);
   }
   phantom_.Sense();
-  ReadArms();
+  DecodeArms();
   mocap_.Capture(world_.time());
   if (settings_.estimate) FeedEstimator();
-  // until the first plan, hold the arms where they are
-  for (int arm = 0; arm < arms; ++arm) {
-    targets_[arm].position = arm_angles_[arm];
-    targets_[arm].velocity = {0, 0, 0};
-  }
 }
 
-void RobotPlant::ReadArms() {
-  // encoder counts -> Phantom angles and filtered velocities (encoder_filter.h) -> model joints
+void RobotPlant::DecodeArms() {
   EncoderSample sample;
   for (int arm = 0; arm < world_.num_arms(); ++arm) {
-    if (!phantom_.ReadEncoders(arm, &sample)) continue;
-    EncoderFilter& encoders = arm_encoders_[arm];
-    encoders.Add(sample);
-    arm_angles_[arm] = ToModelJoints(encoders.angles());
-    arm_velocities_[arm] = ToModelJoints(encoders.velocities());
+    if (phantom_.ReadEncoders(arm, &sample)) servos_[arm].Decode(sample);
   }
 }
 
@@ -159,9 +145,11 @@ void RobotPlant::Observe(PlannerState* state) {
   double* qpos = state->state.data();
   double* qvel = qpos + m->nq;
   for (const ModelArm& arm : arms_) {
+    const PdController& decoded = servos_[arm.index].pd();
+    const JointArray angles = decoded.model_angles(), velocities = decoded.model_velocities();
     for (int j = 0; j < kArmJoints; ++j) {
-      qpos[arm.qpos_adr[j]] = arm_angles_[arm.index][j];
-      qvel[arm.dof_adr[j]] = arm_velocities_[arm.index][j];
+      qpos[arm.qpos_adr[j]] = angles[j];
+      qvel[arm.dof_adr[j]] = velocities[j];
     }
   }
   if (object_qpos_ >= 0) {
@@ -181,28 +169,25 @@ void RobotPlant::Observe(PlannerState* state) {
 void RobotPlant::Step(const Policy* policy) {
   const double t = world_.time();
   if (policy && !policy->empty()) {
-    // the plan's joint positions and velocities now, and the feedforward: its controls and the
-    // torques with which its contacts press (docs/robot.md)
-    policy->PlannedState(planning_, t, plan_qpos_.data(), plan_qvel_.data());
+    // the plan's controls now, for the logs (the servos evaluate the plan themselves)
     policy->Action(planning_, t, nullptr, applied_.data(), nullptr);
-    policy->PlannedContactForce(t, plan_contact_.data());
-    const bool new_plan = policy->update() != plan_update_;
-    plan_update_ = policy->update();
+    const bool new_plan = !has_plan_ || policy->update() != plan_update_;
     for (const ModelArm& arm : arms_) {
-      JointTarget target;
-      for (int j = 0; j < kArmJoints; ++j) {
-        target.position[j] = plan_qpos_[arm.qpos_adr[j]];
-        target.velocity[j] = plan_qvel_[arm.dof_adr[j]];
-        target.torque[j] = settings_.feedforward * applied_[arm.actuator[j]] -
-                           settings_.contact_feedforward * plan_contact_[arm.dof_adr[j]];
+      // a new plan is handed to the servos; the one in force is still the newest: kept fresh
+      if (!new_plan) {
+        servos_[arm.index].Confirm(t);
+      } else if (!MakeArmPlan(planning_, *policy, arm, &plan_) || !servos_[arm.index].SetPlan(plan_, t)) {
+        throw std::logic_error("RobotPlant: a plan of " + std::to_string(policy->horizon() + 1) +
+                               " knots does not fit the servos' " + std::to_string(plan_.knot.size()));
       }
-      PlanSwitchBlend& blend = blends_[arm.index];
-      if (new_plan) blend.Switch(t, plan_targets_[arm.index], target);
-      plan_targets_[arm.index] = target;
-      targets_[arm.index] = blend.Apply(t, target);
     }
+    has_plan_ = true;
+    plan_update_ = policy->update();
   }
-  controller_.Step(&phantom_, targets_);
+  EncoderSample sample;
+  for (int arm = 0; arm < world_.num_arms(); ++arm) {
+    if (phantom_.ReadEncoders(arm, &sample)) phantom_.SendCommand(arm, servos_[arm].Update(sample));
+  }
   phantom_.Actuate();
   // the drivers report the torques they applied (the estimator identifies the held mass)
   if (settings_.estimate) {
@@ -214,11 +199,11 @@ void RobotPlant::Step(const Policy* policy) {
     mocap_.Capture(world_.time());
   }
   phantom_.Sense();
-  // the estimator decodes the encoders itself; the plant's own decoding serves estimate = false
+  // the estimator decodes the encoders itself; the true-state path reads the servos' decoding
   if (settings_.estimate) {
     FeedEstimator();
   } else {
-    ReadArms();
+    DecodeArms();
   }
 }
 

@@ -1,10 +1,11 @@
 // The plant of the paper's system: the world model stands in for reality, the simulated Phantom
-// drivers read encoders and drive motors, and a PD position controller at the robot rate tracks
-// the plan's joint positions and velocities.
+// drivers read encoders and drive motors, and each arm's robot-rate loop (robot/arm_servo.h, the
+// same as the distributed system's drivers run) tracks the plan's joint positions and velocities.
 //
 // The planner sees the arms only through the encoders, and the object and the bases only through
 // the simulated motion capture, both fused by the estimator hub (estimation/state_estimator.h).
-// With estimate = false the object's and bases' true poses are used instead (a diagnostic).
+// With estimate = false the object's and bases' true poses are used instead (a diagnostic), and
+// the arms' joints as the servos' encoder filters decode them.
 #pragma once
 
 #include <memory>
@@ -14,11 +15,9 @@
 #include "dexmpc/estimation/state_estimator.h"
 #include "dexmpc/experiments/plant.h"
 #include "dexmpc/experiments/world_access.h"
-#include "dexmpc/robot/encoder_filter.h"
+#include "dexmpc/robot/arm_servo.h"
 #include "dexmpc/robot/pd_controller.h"
-#include "dexmpc/robot/position_controller.h"
 #include "dexmpc/task/task.h"
-#include "dexmpc/robot/plan_switch_blend.h"
 #include "dexmpc/world/simulated_mocap.h"
 #include "dexmpc/world/simulated_phantom.h"
 #include "dexmpc/world/simulated_world.h"
@@ -32,13 +31,8 @@ struct RobotPlantSettings {
   // calibration's EncoderCalibrations); empty: the nominal PlatformCalibration
   std::vector<ArmCalibration> encoder_calibration;
   double pd_gain_scale = 1;          // scales Kd (and with it Kp = 10 Kd) of every joint
-  double feedforward = 0;            // fraction of the plan's torques added to the PD torques
-  // fraction of the plan's contact torques (minus J_cᵀ f_c on the arm joints) added
-  double contact_feedforward = kDefaultContactFeedforward;
-  // plan switches blended over this fraction of the time the last plan was in force (0: none;
-  // robot/plan_switch_blend.h)
-  double plan_blend = kDefaultPlanBlend;
-  double velocity_cutoff_hz = 30;    // low-pass of the encoder velocities (estimate = false)
+  // the robot-rate loop: feedforward, plan blend, setpoint timeout, damping (robot/arm_servo.h)
+  ArmServoSettings servo;
   bool estimate = true;              // the planner's state from encoders + mocap (else truth)
   SimulatedMocapSettings mocap;      // the simulated motion capture (its seed included)
   StateEstimatorSettings estimator;  // the estimator hub
@@ -48,8 +42,7 @@ struct RobotPlantSettings {
 };
 
 // One arm's PD controller as the world plants run it: the platform's gains scaled by
-// pd_gain_scale, the encoders' calibration, and the feedforward composed by the plant (its
-// targets' torques are added whole: feedforward_scale 1).
+// pd_gain_scale and the encoders' calibration (the servo composes the feedforward).
 PdSettings PlantPdSettings(const RobotPlantSettings& settings, const ModelArm& arm);
 // The estimator's settings with the encoders' calibration.
 StateEstimatorSettings PlantEstimatorSettings(const RobotPlantSettings& settings);
@@ -80,30 +73,26 @@ class RobotPlant : public Plant {
   void WriteLatencyLog();
 
  private:
-  void ReadArms();
   void FeedEstimator();
+  // The newest encoder samples into the servos' filters (the true-state path's arms).
+  void DecodeArms();
 
   const mjModel* planning_;  // the planning model: layout of states and policies
   SimulatedWorld world_;
   SimulatedPhantom phantom_;
   std::vector<ModelArm> arms_;  // the planning model's, one per arm of the world
-  PositionController controller_;
   RobotPlantSettings settings_;
+  std::vector<ArmServo> servos_;  // per arm: its robot-rate loop, whose filter decodes its encoders
   SimulatedMocap mocap_;       // world side: sees the world's markers
   StateEstimator estimator_;   // controller side: sees encoders and mocap frames only
   MocapFrame frame_;
   std::unique_ptr<LatencyLogRecorder> latency_recorder_;
-  std::vector<JointTarget> targets_;
-  std::vector<JointTarget> plan_targets_;  // the plan's own, before blending
-  std::vector<PlanSwitchBlend> blends_;
+  ArmPlan plan_;  // scratch: an arm's plan, made from the policy
+  bool has_plan_ = false;
   uint64_t plan_update_ = 0;  // the update of the plan in force
   int object_qpos_ = -1, object_dof_ = -1;  // planning model
   int world_object_qpos_ = -1, world_object_dof_ = -1;
-  std::vector<double> plan_qpos_, plan_qvel_, plan_contact_, work_;
   std::vector<double> applied_;
-  // the arms as the encoders give them (model convention)
-  std::vector<EncoderFilter> arm_encoders_;  // the true-state path's decoding (estimate = false)
-  std::vector<JointArray> arm_angles_, arm_velocities_;  // model joints
   SimulatedWorldAccess access_;
 };
 

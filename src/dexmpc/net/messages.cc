@@ -37,6 +37,7 @@ void WritePayload(ByteWriter* w, const EncoderSamples& p) {
     w->U16(0);
     for (int32_t c : s.counts) w->I32(c);
     w->F64(s.time);
+    Write3(w, s.torque);
   }
 }
 void WritePayload(ByteWriter* w, const MotorCommand& p) {
@@ -48,18 +49,13 @@ void WritePayload(ByteWriter* w, const MotorCommand& p) {
 void WriteSetpoint(ByteWriter* w, const JointSetpoint& s) {
   Write3(w, s.position);
   Write3(w, s.velocity);
-  Write3(w, s.torque);
-}
-void WritePayload(ByteWriter* w, const Setpoint& p) {
-  w->U16(p.arm);
-  w->Zeros(6);
-  w->F64(p.time);
-  WriteSetpoint(w, p.value);
+  Write3(w, s.control);
+  Write3(w, s.contact);
 }
 void WritePayload(ByteWriter* w, const PolicySetpoints& p) {
   w->U16(p.arm);
   w->U16(static_cast<uint16_t>(p.knots));
-  w->U32(0);
+  w->U32(p.plan);
   w->F64(p.start_time);
   w->F64(p.knot_dt);
   for (int k = 0; k < p.knots; ++k) WriteSetpoint(w, p.knot[k]);
@@ -86,15 +82,6 @@ void WritePayload(ByteWriter* w, const EstimatedState& p) {
     for (double x : p.mocap[b]) w->F64(x);
   }
 }
-void WritePayload(ByteWriter* w, const Heartbeat& p) {
-  w->U32(p.status);
-  w->U32(0);
-}
-void WritePayload(ByteWriter* w, const Event& p) {
-  w->U32(p.code);
-  w->U32(static_cast<uint32_t>(p.length));
-  w->Bytes(p.text.data(), static_cast<size_t>(p.length));
-}
 
 void WritePayload(ByteWriter* w, const WorldState& p) { WritePayload(w, p.state); }
 void WritePayload(ByteWriter* w, const WorldCommand& p) {
@@ -113,10 +100,7 @@ bool CountsInRange(const Payload& payload) {
       return p.nq >= 0 && p.nq <= kMaxStateSize && p.nv >= 0 && p.nv <= kMaxStateSize && p.nmocap >= 0 &&
              p.nmocap <= kMaxMocapBodies;
     }
-    bool operator()(const Event& p) const { return p.length >= 0 && p.length <= kMaxEventText; }
     bool operator()(const MotorCommand&) const { return true; }
-    bool operator()(const Setpoint&) const { return true; }
-    bool operator()(const Heartbeat&) const { return true; }
     bool operator()(const WorldState& p) const { return (*this)(p.state); }
     bool operator()(const WorldCommand& p) const {
       return p.code >= WorldCommandCode::kSetTarget && p.code <= WorldCommandCode::kStart;
@@ -148,7 +132,8 @@ DecodeStatus ReadPayload(ByteReader* r, size_t size, EncoderSamples* p) {
     if (!Reserved(r, 2)) return DecodeStatus::kBadPayload;
     for (int32_t& c : s.counts) c = r->I32();
     s.time = r->F64();
-    if (!std::isfinite(s.time)) return DecodeStatus::kNonFinite;
+    const bool finite = Read3(r, &s.torque);
+    if (!finite || !std::isfinite(s.time)) return DecodeStatus::kNonFinite;
   }
   return DecodeStatus::kOk;
 }
@@ -161,22 +146,15 @@ DecodeStatus ReadPayload(ByteReader* r, size_t size, MotorCommand* p) {
   return finite && std::isfinite(p->time) ? DecodeStatus::kOk : DecodeStatus::kNonFinite;
 }
 bool ReadSetpoint(ByteReader* r, JointSetpoint* s) {
-  const bool a = Read3(r, &s->position), b = Read3(r, &s->velocity), c = Read3(r, &s->torque);
-  return a && b && c;
-}
-DecodeStatus ReadPayload(ByteReader* r, size_t size, Setpoint* p) {
-  if (size != kSetpointSize) return DecodeStatus::kBadPayload;
-  p->arm = r->U16();
-  if (!Reserved(r, 6)) return DecodeStatus::kBadPayload;
-  p->time = r->F64();
-  const bool finite = ReadSetpoint(r, &p->value);
-  return finite && std::isfinite(p->time) ? DecodeStatus::kOk : DecodeStatus::kNonFinite;
+  const bool a = Read3(r, &s->position), b = Read3(r, &s->velocity), c = Read3(r, &s->control),
+             d = Read3(r, &s->contact);
+  return a && b && c && d;
 }
 DecodeStatus ReadPayload(ByteReader* r, size_t size, PolicySetpoints* p) {
   if (size < kPolicySetpointsFixedSize) return DecodeStatus::kBadPayload;
   p->arm = r->U16();
   const uint16_t knots = r->U16();
-  if (!Reserved(r, 4)) return DecodeStatus::kBadPayload;
+  p->plan = r->U32();
   if (knots > kMaxPolicyKnots || size != kPolicySetpointsFixedSize + knots * kJointSetpointSize) {
     return DecodeStatus::kBadPayload;
   }
@@ -225,20 +203,6 @@ DecodeStatus ReadPayload(ByteReader* r, size_t size, EstimatedState* p) {
   }
   return finite ? DecodeStatus::kOk : DecodeStatus::kNonFinite;
 }
-DecodeStatus ReadPayload(ByteReader* r, size_t size, Heartbeat* p) {
-  if (size != kHeartbeatSize) return DecodeStatus::kBadPayload;
-  p->status = r->U32();
-  return Reserved(r, 4) ? DecodeStatus::kOk : DecodeStatus::kBadPayload;
-}
-DecodeStatus ReadPayload(ByteReader* r, size_t size, Event* p) {
-  if (size < kEventFixedSize) return DecodeStatus::kBadPayload;
-  p->code = r->U32();
-  const uint32_t length = r->U32();
-  if (length > kMaxEventText || size != kEventFixedSize + length) return DecodeStatus::kBadPayload;
-  p->length = static_cast<int>(length);
-  for (uint32_t i = 0; i < length; ++i) p->text[i] = static_cast<char>(r->U8());
-  return DecodeStatus::kOk;
-}
 
 DecodeStatus ReadPayload(ByteReader* r, size_t size, WorldState* p) { return ReadPayload(r, size, &p->state); }
 DecodeStatus ReadPayload(ByteReader* r, size_t size, WorldCommand* p) {
@@ -268,7 +232,7 @@ DecodeStatus ReadInto(ByteReader* r, size_t size, Payload* out) {
 MessageType TypeOf(const Payload& payload) {
   return static_cast<MessageType>(payload.index() + 1);
 }
-static_assert(std::variant_size_v<Payload> == 10, "TypeOf: one message type per alternative, in order");
+static_assert(std::variant_size_v<Payload> == 7, "TypeOf: one message type per alternative, in order");
 
 std::string_view DecodeStatusName(DecodeStatus status) {
   switch (status) {
@@ -331,12 +295,9 @@ DecodeStatus Decode(std::span<const uint8_t> datagram, Header* header, Payload* 
   switch (header->type) {
     case MessageType::kEncoderSamples: return ReadInto<EncoderSamples>(&r, body.size(), payload);
     case MessageType::kMotorCommand: return ReadInto<MotorCommand>(&r, body.size(), payload);
-    case MessageType::kSetpoint: return ReadInto<Setpoint>(&r, body.size(), payload);
     case MessageType::kPolicySetpoints: return ReadInto<PolicySetpoints>(&r, body.size(), payload);
     case MessageType::kMocapFrame: return ReadInto<MocapPoints>(&r, body.size(), payload);
     case MessageType::kEstimatedState: return ReadInto<EstimatedState>(&r, body.size(), payload);
-    case MessageType::kHeartbeat: return ReadInto<Heartbeat>(&r, body.size(), payload);
-    case MessageType::kEvent: return ReadInto<Event>(&r, body.size(), payload);
     case MessageType::kWorldState: return ReadInto<WorldState>(&r, body.size(), payload);
     case MessageType::kWorldCommand: return ReadInto<WorldCommand>(&r, body.size(), payload);
   }

@@ -28,7 +28,7 @@
 namespace dexmpc::net {
 
 inline constexpr uint32_t kMagic = 0x504D5844;  // "DXMP" in little-endian byte order
-inline constexpr uint16_t kProtocolVersion = 2;
+inline constexpr uint16_t kProtocolVersion = 3;
 inline constexpr size_t kHeaderSize = 32;
 
 // The largest counts a payload may carry.
@@ -37,20 +37,16 @@ inline constexpr int kMaxPolicyKnots = 64;
 inline constexpr int kMaxMocapPoints = 64;
 inline constexpr int kMaxStateSize = 64;  // nq and nv each
 inline constexpr int kMaxMocapBodies = 16;
-inline constexpr int kMaxEventText = 256;
 
 enum class MessageType : uint16_t {
-  kEncoderSamples = 1,   // robot driver -> hub
-  kMotorCommand = 2,     // a torque command for one arm (diagnostics, external controllers)
-  kSetpoint = 3,         // one PD setpoint of one arm
-  kPolicySetpoints = 4,  // control -> driver: a plan's setpoints of one arm over its horizon
-  kMocapFrame = 5,       // mocap -> hub: unlabeled points
-  kEstimatedState = 6,   // hub -> control
-  kHeartbeat = 7,        // every process, to everyone it talks to
-  kEvent = 8,            // a coded event with a short text
+  kEncoderSamples = 1,   // the arms (the world) -> robot driver -> hub
+  kMotorCommand = 2,     // robot driver -> the arms (the world): a torque command for one arm
+  kPolicySetpoints = 3,  // control -> driver: a plan's setpoints of one arm over its horizon
+  kMocapFrame = 4,       // mocap -> hub: unlabeled points
+  kEstimatedState = 5,   // hub -> control
   // the simulation's, between the world process and the process running the experiment's script
-  kWorldState = 9,       // world -> control: the world's true state, for logs and figures
-  kWorldCommand = 10,    // control -> world: a scripted event (target shown, base moved, push)
+  kWorldState = 6,       // world -> control: the world's true state, for logs and figures
+  kWorldCommand = 7,     // control -> world: a scripted event (target shown, base moved, push)
 };
 
 // ---- payloads ----
@@ -59,6 +55,9 @@ struct ArmEncoderSample {
   uint16_t arm = 0;
   std::array<int32_t, 3> counts{};  // Phantom joints
   double time = 0;                  // the driver's clock (s)
+  // N m, Phantom joints: what the arm's motors applied over the period before the sample (after
+  // the driver's saturation and safety); the hub identifies the held object's mass from them
+  std::array<double, 3> torque{};
 };
 struct EncoderSamples {
   int count = 0;
@@ -71,20 +70,17 @@ struct MotorCommand {
   std::array<double, 3> torque{};  // N m, Phantom joints
 };
 
+// One knot of a plan for one arm, model joints: the planned position (rad) and velocity (rad/s),
+// the plan's motor torques (N m) and its contacts' torques on the joints (N m, J_cᵀ f_c).
 struct JointSetpoint {
-  std::array<double, 3> position{}, velocity{}, torque{};  // model joints: rad, rad/s, N m
-};
-
-struct Setpoint {
-  uint16_t arm = 0;
-  double time = 0;  // the time it is for (sender's clock)
-  JointSetpoint value;
+  std::array<double, 3> position{}, velocity{}, control{}, contact{};
 };
 
 // A plan's setpoints for one arm at start_time + k knot_dt, k = 0 .. knots - 1.
 struct PolicySetpoints {
   uint16_t arm = 0;
   int knots = 0;
+  uint32_t plan = 0;  // which plan (the planner's update counter, modulo 2^32)
   double start_time = 0;
   double knot_dt = 0;  // > 0
   std::array<JointSetpoint, kMaxPolicyKnots> knot{};
@@ -107,18 +103,6 @@ struct EstimatedState {
   std::array<std::array<double, 7>, kMaxMocapBodies> mocap{};  // per mocap body: x y z, qw qx qy qz
 };
 
-struct Heartbeat {
-  uint32_t status = 0;  // 0: running; other values are the sender's own
-};
-
-struct Event {
-  uint32_t code = 0;
-  int length = 0;
-  std::array<char, kMaxEventText> text{};
-
-  std::string_view view() const { return {text.data(), static_cast<size_t>(length)}; }
-};
-
 // The world's true state, laid out as an estimated state (time: the world's).
 struct WorldState {
   EstimatedState state;
@@ -134,13 +118,14 @@ struct WorldCommand {
   std::array<double, 7> values{};
 };
 
-using Payload = std::variant<EncoderSamples, MotorCommand, Setpoint, PolicySetpoints, MocapPoints, EstimatedState,
-                             Heartbeat, Event, WorldState, WorldCommand>;
+// In the order of MessageType (TypeOf is the index + 1).
+using Payload = std::variant<EncoderSamples, MotorCommand, PolicySetpoints, MocapPoints, EstimatedState, WorldState,
+                             WorldCommand>;
 
 MessageType TypeOf(const Payload& payload);
 
 struct Header {
-  MessageType type = MessageType::kHeartbeat;
+  MessageType type = MessageType::kEncoderSamples;
   uint16_t sender = 0;
   uint16_t session = 0;
   uint32_t sequence = 0;
@@ -149,27 +134,24 @@ struct Header {
 };
 
 // The payload sizes of the fixed layouts, and of the variable ones for a count.
-inline constexpr size_t kEncoderSamplesFixedSize = 8, kArmEncoderSampleSize = 24;
+inline constexpr size_t kEncoderSamplesFixedSize = 8, kArmEncoderSampleSize = 48;
 inline constexpr size_t kMotorCommandSize = 40;
-inline constexpr size_t kJointSetpointSize = 72;
-inline constexpr size_t kSetpointSize = 16 + kJointSetpointSize;
+inline constexpr size_t kJointSetpointSize = 96;
 inline constexpr size_t kPolicySetpointsFixedSize = 24;
 inline constexpr size_t kMocapPointsFixedSize = 16, kMocapPointSize = 24;
 inline constexpr size_t kEstimatedStateFixedSize = 40, kMocapPoseSize = 56;
-inline constexpr size_t kHeartbeatSize = 8;
-inline constexpr size_t kEventFixedSize = 8;
 inline constexpr size_t kWorldCommandSize = 64;
 static_assert(kHeaderSize == 4 + 2 + 2 + 2 + 2 + 4 + 8 + 4 + 4);
-static_assert(kArmEncoderSampleSize == 2 + 2 + 3 * 4 + 8);
+static_assert(kArmEncoderSampleSize == 2 + 2 + 3 * 4 + 8 + 3 * 8);
 static_assert(kMotorCommandSize == 2 + 2 + 4 + 8 + 3 * 8);
-static_assert(kJointSetpointSize == 9 * 8);
+static_assert(kJointSetpointSize == 12 * 8);
 static_assert(kPolicySetpointsFixedSize == 2 + 2 + 4 + 8 + 8);
 static_assert(kMocapPointsFixedSize == 8 + 4 + 4 && kMocapPointSize == 3 * 8);
 static_assert(kEstimatedStateFixedSize == 8 + 8 + 8 + 2 + 2 + 2 + 2 + 4 + 4 && kMocapPoseSize == 7 * 8);
 static_assert(kWorldCommandSize == 2 + 2 + 4 + 7 * 8);
 // The largest datagram: a policy of kMaxPolicyKnots knots.
 inline constexpr size_t kMaxDatagramSize = kHeaderSize + kPolicySetpointsFixedSize + kMaxPolicyKnots * kJointSetpointSize;
-static_assert(kMaxDatagramSize == 4664);
+static_assert(kMaxDatagramSize == 6200);
 static_assert(kHeaderSize + kEstimatedStateFixedSize + 8 * 2 * kMaxStateSize + kMocapPoseSize * kMaxMocapBodies <=
               kMaxDatagramSize);
 static_assert(kHeaderSize + kMocapPointsFixedSize + kMocapPointSize * kMaxMocapPoints <= kMaxDatagramSize);

@@ -13,7 +13,6 @@ uint64_t ReceiveCounters::malformed_total() const {
 int StreamOf(const Payload& payload) {
   int arm = -1;
   if (const auto* p = std::get_if<PolicySetpoints>(&payload)) arm = p->arm;
-  if (const auto* p = std::get_if<Setpoint>(&payload)) arm = p->arm;
   if (const auto* p = std::get_if<MotorCommand>(&payload)) arm = p->arm;
   return arm < 0 ? 0 : 1 + std::min(arm, kMaxStreams - 2);
 }

@@ -22,12 +22,12 @@ int RunDriverProcess(const DriverProcessSettings& s, StopSignal* stop) {
   DeviceRobot robot(arms, &link, c.world_peer(), id, session);
   DriverNodeSettings ns;
   ns.arms = arms;
-  ns.setpoint_timeout = c.setpoint_timeout;
+  ns.servo = s.servo;
+  ns.servo.setpoint_timeout = c.setpoint_timeout;
   ns.hub_peer = c.hub_peer();
   ns.sender_id = id;
   ns.session = session;
   ns.max_age = c.max_age;
-  ns.plan_blend = s.plan_blend;
   DriverNode node(&robot, s.pd, ns);
   ClockSync device_clock;  // the arms' (the platform's) clock
   net::Header header;

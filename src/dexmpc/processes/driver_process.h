@@ -12,7 +12,7 @@
 #include "dexmpc/processes/process_config.h"
 #include "dexmpc/processes/stop_signal.h"
 #include "dexmpc/robot/pd_controller.h"
-#include "dexmpc/robot/plan_switch_blend.h"
+#include "dexmpc/robot/arm_servo.h"
 
 namespace dexmpc {
 
@@ -20,7 +20,8 @@ struct DriverProcessSettings {
   ProcessConfig config;
   int driver = 0;            // which of the config's drivers (its port and arms)
   std::vector<PdSettings> pd;  // one per arm of the driver, in its order
-  double plan_blend = kDefaultPlanBlend;  // DriverNodeSettings::plan_blend
+  // the arms' robot-rate loop (its setpoint_timeout is the config's)
+  ArmServoSettings servo;
   double duration = INFINITY;  // s of the process's clock, then it ends
   std::string report;
 };

@@ -15,7 +15,6 @@ ControlNodeSettings NodeSettings(const mjModel* planning, const NetworkPlantSett
   ControlNodeSettings n;
   n.driver_peers.clear();
   for (int arm = 0; c.DriverOf(arm) >= 0; ++arm) n.driver_peers.push_back(c.driver_peer(c.DriverOf(arm)));
-  n.feedforward = s.feedforward;
   n.state_timeout = c.state_timeout;
   n.sender_id = static_cast<uint16_t>(c.control_peer());
   n.session = session;

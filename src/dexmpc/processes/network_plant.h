@@ -30,7 +30,6 @@ namespace dexmpc {
 
 struct NetworkPlantSettings {
   ProcessConfig config;
-  FeedforwardSettings feedforward;
   double control_period = 0.001;  // s
   // the simulated world's mirror; nullopt: real hardware (no truth, no scripted events)
   std::optional<RemoteWorldSettings> world;

@@ -42,6 +42,12 @@ class Robot {
   // the times.
   virtual bool ReadEncoders(int arm, EncoderSample* out) = 0;
 
+  // Copies into *out the torques the arm's motors applied over the sample period before the newest
+  // encoder sample (N m at the Phantom joints, Phantom signs): the command after the driver's
+  // saturation and safety terms, or its damping. False (and *out unchanged) when the arm has no
+  // sample yet or its device does not report them.
+  virtual bool ReadAppliedTorques(int arm, JointArray* out) = 0;
+
   // The arm is held at `angles` (Phantom joints, rad), by hand on its jig: the driver resets the
   // arm's encoder counters so that the nominal calibration reads `angles` there from the next
   // sample on (as the Phantom's own reset does). False when it cannot. A kinematic calibration

@@ -92,6 +92,13 @@ bool SimulatedPhantom::ReadEncoders(int arm, EncoderSample* out) {
   return true;
 }
 
+bool SimulatedPhantom::ReadAppliedTorques(int arm, JointArray* out) {
+  const ArmState& state = arms_.at(arm);
+  if (!state.has_sample) return false;
+  *out = state.status.torque;
+  return true;
+}
+
 bool SimulatedPhantom::ZeroEncoders(int i, const JointArray& angles) {
   ArmState& arm = arms_.at(i);
   JointArray held;

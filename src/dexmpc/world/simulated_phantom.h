@@ -116,6 +116,8 @@ class SimulatedPhantom : public Robot {
   double time() const override { return world_->time(); }
   double sample_period() const override { return sample_steps_ * world_->timestep(); }
   bool ReadEncoders(int arm, EncoderSample* out) override;
+  // The torques of the last Actuate (status(arm).torque).
+  bool ReadAppliedTorques(int arm, JointArray* out) override;
   // The hand puts the arm on its jig at `angles` + its hidden jig_error, at rest (the world's
   // arm state is set), and the encoders are zeroed there.
   bool ZeroEncoders(int arm, const JointArray& angles) override;

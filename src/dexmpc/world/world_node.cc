@@ -36,8 +36,9 @@ void WorldNode::SendEncoders(net::DatagramSink* sink) {
     for (size_t d = 0; d < settings_.drivers.size(); ++d) {
       samples_.count = 0;
       for (int arm : settings_.drivers[d]) {
-        if (!phantom_->ReadEncoders(arm, &sample)) continue;
-        samples_.arms[samples_.count++] = {static_cast<uint16_t>(arm), sample.counts, sample.time};
+        JointArray applied{};
+        if (!phantom_->ReadEncoders(arm, &sample) || !phantom_->ReadAppliedTorques(arm, &applied)) continue;
+        samples_.arms[samples_.count++] = {static_cast<uint16_t>(arm), sample.counts, sample.time, applied};
       }
       sender_.Send(sink, settings_.driver_peers[d], world_->time(), samples_);
     }

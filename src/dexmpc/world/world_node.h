@@ -1,6 +1,6 @@
 // The simulated world's process loop (`dexmpc world`), without its sockets: it stands in for the
 // Phantom devices and the cameras. Each world step it latches the encoders and sends each
-// driver its arms' samples, takes the drivers' motor commands, steps the world, and sends the
+// driver its arms' samples (with the torques their motors applied over the step before), takes the drivers' motor commands, steps the world, and sends the
 // motion capture's frames to the mocap process. On real hardware this process does not exist:
 // the drivers talk to their arms and the tracker is the cameras'.
 #pragma once
