@@ -37,10 +37,10 @@ TEST(ProcessConfig, TheDefaultsAreThePapersSetOnLoopback) {
   EXPECT_EQ(c.robotd_arms, (std::vector<std::vector<int>>{{0, 1}, {2, 3}}));
   EXPECT_EQ(c.world.host, "127.0.0.1");
   EXPECT_EQ(c.peers().size(), 6u);
-  EXPECT_EQ(c.peers()[c.hub_peer()].port, c.hub.port);
-  EXPECT_EQ(c.peers()[c.control_peer()].port, c.control.port);
-  EXPECT_EQ(c.DriverOf(3), 1);
-  EXPECT_EQ(c.DriverOf(4), -1);
+  EXPECT_EQ(c.peers()[c.peer_map().hub()].port, c.hub.port);
+  EXPECT_EQ(c.peers()[c.peer_map().control()].port, c.control.port);
+  EXPECT_EQ(c.peer_map().DriverOf(3), 1);
+  EXPECT_EQ(c.peer_map().DriverOf(4), -1);
   EXPECT_NO_THROW(CheckArms(c, 4));
   EXPECT_THROW(CheckArms(c, 5), InputError);  // arm 4 has no driver
   EXPECT_THROW(CheckArms(c, 3), InputError);  // arm 3 is not the platform's
@@ -55,7 +55,7 @@ TEST(ProcessConfig, TheCommittedConfigsFitTheirPlatforms) {
   const ProcessConfig three = ReadProcessConfig(configs + "three_arms.toml");
   EXPECT_NO_THROW(CheckArms(three, 3));
   EXPECT_THROW(CheckArms(three, 4), InputError);
-  EXPECT_EQ(three.DriverOf(2), 1);
+  EXPECT_EQ(three.peer_map().DriverOf(2), 1);
   EXPECT_NE(three.hub.port, ProcessConfig{}.hub.port);  // runs beside the default set
 }
 
@@ -101,7 +101,7 @@ startup_timeout_s = 12
   EXPECT_DOUBLE_EQ(c.faults.reordering, 0.02);
   EXPECT_EQ(c.faults.seed, 7u);
   EXPECT_DOUBLE_EQ(c.startup_timeout, 12);
-  EXPECT_EQ(c.DriverOf(2), 1);
+  EXPECT_EQ(c.peer_map().DriverOf(2), 1);
 }
 
 TEST(ProcessConfig, BadFilesAreErrorsNamingTheKey) {

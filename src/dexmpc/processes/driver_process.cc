@@ -14,17 +14,18 @@ namespace dexmpc {
 
 int RunDriverProcess(const DriverProcessSettings& s, StopSignal* stop) {
   const ProcessConfig& c = s.config;
+  const PeerMap peers = c.peer_map();
   if (s.driver < 0 || s.driver >= c.num_drivers()) throw std::invalid_argument("robotd: no driver " + std::to_string(s.driver));
   const std::vector<int>& arms = c.robotd_arms[s.driver];
-  const uint16_t id = static_cast<uint16_t>(c.driver_peer(s.driver)), session = NewSession();
+  const uint16_t id = static_cast<uint16_t>(peers.driver(s.driver)), session = NewSession();
   // the arms' wire (the world's datagrams) is not the network: no faults on it
-  UdpLink link(c.robotd[s.driver], c.peers(), c.faults, {c.world_peer()});
-  DeviceRobot robot(arms, &link, c.world_peer(), id, session);
+  UdpLink link(c.robotd[s.driver], c.peers(), c.faults, {peers.world()});
+  DeviceRobot robot(arms, &link, peers.world(), id, session);
   DriverNodeSettings ns;
   ns.arms = arms;
   ns.servo = s.servo;
   ns.servo.setpoint_timeout = c.setpoint_timeout;
-  ns.hub_peer = c.hub_peer();
+  ns.hub_peer = peers.hub();
   ns.sender_id = id;
   ns.session = session;
   ns.max_age = c.max_age;
@@ -53,7 +54,7 @@ int RunDriverProcess(const DriverProcessSettings& s, StopSignal* stop) {
       const std::span<const uint8_t> datagram = std::span(buffer).first(n);
       net::MessageType type;
       if (net::PeekType(datagram, &type) && type == net::MessageType::kEncoderSamples) {
-        if (net::Decode(datagram, &header, &payload) == net::DecodeStatus::kOk && header.sender == c.world_peer()) {
+        if (net::Decode(datagram, &header, &payload) == net::DecodeStatus::kOk && header.sender == peers.world()) {
           device_clock.Add(header.timestamp, local);
         }
         const double before = robot.time();

@@ -16,19 +16,20 @@ namespace dexmpc {
 
 int RunHubProcess(const Task& task, const HubProcessSettings& s, StopSignal* stop) {
   const ProcessConfig& c = s.config;
+  const PeerMap peers = c.peer_map();
   CheckArms(c, CountArms(task.model.get()));
   HubNodeSettings ns;
   ns.estimator = s.estimator;
   // frames are timed by the tracker's stamps, which the network's jitter does not move
   ns.estimator.mocap_timing = MocapTiming::kCaptureTime;
-  ns.control_peer = c.control_peer();
-  ns.sender_id = static_cast<uint16_t>(c.hub_peer());
+  ns.control_peer = peers.control();
+  ns.sender_id = static_cast<uint16_t>(peers.hub());
   ns.session = NewSession();
   ns.max_age = c.max_age;
   HubNode hub(task.model.get(), ns);
   UdpLink link(c.hub, c.peers(), c.faults);
   std::array<ClockSync, net::ReceiveFilter::kMaxSenders> clocks;
-  const int reference = c.driver_peer(0);
+  const int reference = peers.driver(0);
   net::Header header;
   net::Payload payload;
   std::vector<uint8_t> buffer(net::kMaxDatagramSize);

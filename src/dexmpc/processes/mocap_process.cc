@@ -15,9 +15,10 @@ namespace dexmpc {
 
 int RunMocapProcess(const MocapProcessSettings& s, StopSignal* stop) {
   const ProcessConfig& c = s.config;
+  const PeerMap peers = c.peer_map();
   UdpLink link(c.mocapd, c.peers());  // the cameras' wire: no faults
   net::ReceiveFilter filter(c.max_age);
-  net::MessageSender sender(static_cast<uint16_t>(c.mocap_peer()), NewSession());
+  net::MessageSender sender(static_cast<uint16_t>(peers.mocap()), NewSession());
   ClockSync tracker_clock;
   net::Header header;
   net::Payload payload;
@@ -35,7 +36,7 @@ int RunMocapProcess(const MocapProcessSettings& s, StopSignal* stop) {
       if (net::Decode(datagram, &header, &payload) == net::DecodeStatus::kOk) tracker_clock.Add(header.timestamp, local);
       if (!tracker_clock.valid() || !filter.Accept(datagram, tracker_clock.ToSender(local), &header, &payload)) continue;
       if (!std::holds_alternative<net::MocapPoints>(payload)) continue;
-      forwarded += sender.Send(&link, c.hub_peer(), tracker_clock.ToSender(local), payload);
+      forwarded += sender.Send(&link, peers.hub(), tracker_clock.ToSender(local), payload);
       loop.Tick(local);
     }
   }

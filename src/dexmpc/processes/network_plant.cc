@@ -11,12 +11,13 @@ namespace {
 
 ControlNodeSettings NodeSettings(const mjModel* planning, const NetworkPlantSettings& s, uint16_t session) {
   const ProcessConfig& c = s.config;
+  const PeerMap peers = c.peer_map();
   CheckArms(c, CountArms(planning));
   ControlNodeSettings n;
   n.driver_peers.clear();
-  for (int arm = 0; c.DriverOf(arm) >= 0; ++arm) n.driver_peers.push_back(c.driver_peer(c.DriverOf(arm)));
+  for (int arm = 0; peers.DriverOf(arm) >= 0; ++arm) n.driver_peers.push_back(peers.driver(peers.DriverOf(arm)));
   n.state_timeout = c.state_timeout;
-  n.sender_id = static_cast<uint16_t>(c.control_peer());
+  n.sender_id = static_cast<uint16_t>(peers.control());
   n.session = session;
   n.max_age = c.max_age;
   return n;
@@ -27,14 +28,15 @@ ControlNodeSettings NodeSettings(const mjModel* planning, const NetworkPlantSett
 NetworkPlant::NetworkPlant(const Task& task, const NetworkPlantSettings& s)
     : planning_(task.model.get()),
       settings_(s),
-      link_(s.config.control, s.config.peers(), s.config.faults, {s.config.world_peer()}),
+      hub_peer_(s.config.peer_map().hub()),
+      link_(s.config.control, s.config.peers(), s.config.faults, {s.config.peer_map().world()}),
       control_(task.model.get(), NodeSettings(task.model.get(), s, NewSession())),
       buffer_(net::kMaxDatagramSize),
       applied_(task.model->nu, 0.0) {
   if (s.world) {
     RemoteWorldSettings w = *s.world;
-    w.world_peer = s.config.world_peer();
-    w.sender_id = static_cast<uint16_t>(s.config.control_peer());
+    w.world_peer = s.config.peer_map().world();
+    w.sender_id = static_cast<uint16_t>(s.config.peer_map().control());
     w.session = NewSession();
     w.max_age = s.config.max_age;
     world_ = std::make_unique<RemoteWorld>(w, &link_);
@@ -54,7 +56,7 @@ void NetworkPlant::Drain() {
       continue;
     }
     if (net::Decode(datagram, &header_, &payload_) == net::DecodeStatus::kOk &&
-        header_.sender == settings_.config.hub_peer()) {
+        header_.sender == hub_peer_) {
       hub_clock_.Add(header_.timestamp, local);
     }
     if (hub_clock_.valid()) control_.Receive(datagram, hub_clock_.ToSender(local));

@@ -63,6 +63,7 @@ class NetworkPlant : public Plant {
 
   const mjModel* planning_;
   NetworkPlantSettings settings_;
+  int hub_peer_;  // whose datagrams set hub_clock_
   UdpLink link_;
   ControlNode control_;
   std::unique_ptr<RemoteWorld> world_;

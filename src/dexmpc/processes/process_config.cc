@@ -24,19 +24,14 @@ void ReadPort(TomlTable& t, const char* key, net::Address* out) {
 }  // namespace
 
 std::vector<net::Address> ProcessConfig::peers() const {
-  std::vector<net::Address> out = {world};
-  out.insert(out.end(), robotd.begin(), robotd.end());
-  out.push_back(mocapd);
-  out.push_back(hub);
-  out.push_back(control);
+  const PeerMap map = peer_map();
+  std::vector<net::Address> out(map.size());
+  out[map.world()] = world;
+  for (int d = 0; d < num_drivers(); ++d) out[map.driver(d)] = robotd[d];
+  out[map.mocap()] = mocapd;
+  out[map.hub()] = hub;
+  out[map.control()] = control;
   return out;
-}
-
-int ProcessConfig::DriverOf(int arm) const {
-  for (size_t d = 0; d < robotd_arms.size(); ++d) {
-    if (std::count(robotd_arms[d].begin(), robotd_arms[d].end(), arm)) return static_cast<int>(d);
-  }
-  return -1;
 }
 
 ProcessConfig ReadProcessConfig(const std::string& path) {

@@ -3,14 +3,14 @@
 // injected at the network's receivers. Every process and `launch` read the same file; the
 // defaults are the paper's set on loopback.
 //
-// Peers are numbered as the nodes' datagrams are addressed (and that number is each process's
-// sender id): the world 0, the drivers 1 .. D, the mocap D + 1, the hub D + 2, the control D + 3.
+// Peers are numbered by the one PeerMap (distributed/peer_map.h) built from robotd_arms.
 #pragma once
 
 #include <cstdint>
 #include <string>
 #include <vector>
 
+#include "dexmpc/distributed/peer_map.h"
 #include "dexmpc/net/fault_injector.h"
 #include "dexmpc/net/udp_socket.h"
 
@@ -25,7 +25,7 @@ struct ProcessConfig {
   net::Address hub{"127.0.0.1", 47204};
   net::Address control{"127.0.0.1", 47205};
 
-  std::vector<std::vector<int>> robotd_arms = {{0, 1}, {2, 3}};  // per driver, at most two
+  std::vector<std::vector<int>> robotd_arms = DefaultDriverArms(4);  // per driver, at most two
   double setpoint_timeout = 0.05;  // s: a driver then damps its arms
   double state_timeout = 0.02;     // s: the controller then stops planning from its state
   double hub_rate = 1000;          // Hz: states sent to the controller
@@ -34,15 +34,10 @@ struct ProcessConfig {
   double startup_timeout = 30;     // s: launch waits this long for the first state
 
   int num_drivers() const { return static_cast<int>(robotd.size()); }
-  int world_peer() const { return 0; }
-  int driver_peer(int d) const { return 1 + d; }
-  int mocap_peer() const { return 1 + num_drivers(); }
-  int hub_peer() const { return 2 + num_drivers(); }
-  int control_peer() const { return 3 + num_drivers(); }
+  // the peers' numbers, from robotd_arms
+  PeerMap peer_map() const { return PeerMap(robotd_arms); }
   // every peer's address, indexed by peer number
   std::vector<net::Address> peers() const;
-  // the driver of platform arm `arm` (-1: none)
-  int DriverOf(int arm) const;
 };
 
 // Reads a config file: every key is optional (the defaults above); an unknown key, a value of the

@@ -32,6 +32,7 @@ void Apply(const net::WorldCommand& c, SimulatedWorldAccess* access, const mjMod
 
 int RunWorldProcess(const WorldProcessSettings& s, StopSignal* stop) {
   const ProcessConfig& c = s.config;
+  const PeerMap peers = c.peer_map();
   SimulatedWorld world(s.world_path, s.variation);
   CheckArms(c, world.num_arms());
   SimulatedPhantom phantom(&world, s.phantom);
@@ -44,9 +45,9 @@ int RunWorldProcess(const WorldProcessSettings& s, StopSignal* stop) {
   WorldNodeSettings ns;
   ns.drivers = c.robotd_arms;
   ns.driver_peers.clear();
-  for (int d = 0; d < c.num_drivers(); ++d) ns.driver_peers.push_back(c.driver_peer(d));
-  ns.mocap_peer = c.mocap_peer();
-  ns.sender_id = static_cast<uint16_t>(c.world_peer());
+  for (int d = 0; d < c.num_drivers(); ++d) ns.driver_peers.push_back(peers.driver(d));
+  ns.mocap_peer = peers.mocap();
+  ns.sender_id = static_cast<uint16_t>(peers.world());
   ns.session = session;
   ns.max_age = c.max_age;
   WorldNode node(&world, &phantom, &mocap, ns);
@@ -104,7 +105,7 @@ int RunWorldProcess(const WorldProcessSettings& s, StopSignal* stop) {
     truth.state.time = d->time;
     truth.state.flags = 1;
     FillStateMessage(m, d->qpos, d->qvel, d->mocap_pos, d->mocap_quat, &truth.state);
-    truth_sender.Send(&link, c.control_peer(), world.time(), truth);
+    truth_sender.Send(&link, peers.control(), world.time(), truth);
   }
   const LoopFigures f = loop.Figures();
   WriteProcessReport(s.report, {{"process", "world"},
