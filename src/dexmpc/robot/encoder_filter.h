@@ -1,5 +1,6 @@
 // One arm's encoder counts as Phantom joint angles and velocities: the one decoding that the PD
-// controller, the estimator and the plant's true-state path share, each with its own cutoff.
+// controller (whose filter the in-process plant's true-state path reads) and the estimator
+// share, each with its own cutoff.
 //
 // Per sample k (times t_k strictly increasing):
 //   p_k = (counts_k - zero + 1/2) / counts_per_radian   the encoders floor, so the angle lies in
