@@ -5,7 +5,8 @@
 //  - an object 2.5 mm larger in radius (lip included): the estimator's change (from the
 //    fingertips' distance to the axis) comes within 0.5 mm of the world's in 2 s of holding;
 // the planner plans with each, and the object is held; with the identification off the planner
-// keeps the model's value.
+// keeps the model's value. The distributed system's hub identifies the mass as well, from the
+// torques the drivers report with their encoder samples.
 #include <cmath>
 #include <functional>
 #include <memory>
@@ -16,6 +17,7 @@
 #include "../common/default_collider.h"
 #include "dexmpc/calibration/kinematic_fit.h"
 #include "dexmpc/experiments/calibration_run.h"
+#include "dexmpc/experiments/distributed_plant.h"
 #include "dexmpc/experiments/robot_plant.h"
 #include "dexmpc/experiments/scenario.h"
 #include "dexmpc/planners/ilqg/ilqg_planner.h"
@@ -48,8 +50,8 @@ const KinematicCalibration& RobotCalibration() {
 }
 
 // Lift and hold for 4 s on a world and an estimator set up by `configure`, planned on the
-// calibrated model.
-LiftRun Lift(const std::function<void(RobotPlantSettings*)>& configure) {
+// calibrated model; in one process, or on the distributed system's nodes.
+LiftRun Lift(const std::function<void(RobotPlantSettings*)>& configure, bool distributed = false) {
   Task task = LoadTask(kLift);
   ApplyToModel(RobotCalibration(), task.model.get(), "calibration");
   std::unique_ptr<Scenario> scenario = MakeScenario("lift-drop");
@@ -57,10 +59,15 @@ LiftRun Lift(const std::function<void(RobotPlantSettings*)>& configure) {
   Agent agent(&planner, AgentSettings{});
   RobotPlantSettings plant_settings = ExactlyCalibratedRobot();
   configure(&plant_settings);
-  RobotPlant plant(task, task.world_path, plant_settings);
+  std::unique_ptr<Plant> plant;
+  if (distributed) {
+    plant = std::make_unique<DistributedPlant>(task, task.world_path, DistributedPlantSettings{plant_settings, {}});
+  } else {
+    plant = std::make_unique<RobotPlant>(task, task.world_path, plant_settings);
+  }
   ClosedLoopSettings settings;
   settings.duration = 4.0;
-  ClosedLoop loop(task, &plant, &agent, settings);
+  ClosedLoop loop(task, plant.get(), &agent, settings);
   loop.Run([&](double t, ClosedLoop& l) { scenario->Script(t, l); });
   return {loop.samples(), planner.object_mass(), planner.object_radius_change()};
 }
@@ -92,6 +99,12 @@ void ExpectIdentifiedFromTwoSecondsOfHolding(const LiftRun& run, double RunSampl
 
 TEST(HeldMass, IdentifiedWithinFivePercentInTwoSecondsOfHolding) {
   const LiftRun run = Lift([](RobotPlantSettings* s) { s->world.object_mass = kWorldMass; });
+  ExpectIdentifiedFromTwoSecondsOfHolding(run, &RunSample::est_object_mass, kWorldMass, 0.05 * kWorldMass);
+  EXPECT_NEAR(run.planner_mass, kWorldMass, 0.05 * kWorldMass);
+}
+
+TEST(HeldMass, TheDistributedHubIdentifiesItWithinFivePercent) {
+  const LiftRun run = Lift([](RobotPlantSettings* s) { s->world.object_mass = kWorldMass; }, true);
   ExpectIdentifiedFromTwoSecondsOfHolding(run, &RunSample::est_object_mass, kWorldMass, 0.05 * kWorldMass);
   EXPECT_NEAR(run.planner_mass, kWorldMass, 0.05 * kWorldMass);
 }
