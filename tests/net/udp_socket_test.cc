@@ -17,11 +17,11 @@ std::vector<uint8_t> Datagram(uint32_t sequence, double timestamp) {
   header.sender = 1;
   header.sequence = sequence;
   header.timestamp = timestamp;
-  Setpoint setpoint;
-  setpoint.arm = 2;
-  setpoint.time = timestamp;
-  setpoint.value.position = {0.1 * sequence, 0.2, 0.3};
-  buffer.resize(Encode(header, setpoint, buffer));
+  MotorCommand command;
+  command.arm = 2;
+  command.time = timestamp;
+  command.torque = {0.1 * sequence, 0.2, 0.3};
+  buffer.resize(Encode(header, command, buffer));
   return buffer;
 }
 
@@ -46,7 +46,7 @@ TEST(UdpSocket, DatagramsCrossTheLoopback) {
     EXPECT_EQ(got, kPerBatch);
   }
   EXPECT_EQ(filter.counters().accepted, static_cast<uint64_t>(kBatches * kPerBatch));
-  EXPECT_EQ(std::get<Setpoint>(p).value.position[0], 0.1 * (kBatches * kPerBatch - 1));
+  EXPECT_EQ(std::get<MotorCommand>(p).torque[0], 0.1 * (kBatches * kPerBatch - 1));
   EXPECT_EQ(receiver.Receive(buffer), 0u);  // nothing more
   const auto start = std::chrono::steady_clock::now();
   EXPECT_FALSE(receiver.WaitReadable(0.02));
