@@ -30,7 +30,6 @@ namespace dexmpc {
 
 struct NetworkPlantSettings {
   ProcessConfig config;
-  FeedforwardSettings feedforward;
   double control_period = 0.001;  // s
   // the simulated world's mirror; nullopt: real hardware (no truth, no scripted events)
   std::optional<RemoteWorldSettings> world;
@@ -64,6 +63,7 @@ class NetworkPlant : public Plant {
 
   const mjModel* planning_;
   NetworkPlantSettings settings_;
+  int hub_peer_;  // whose datagrams set hub_clock_
   UdpLink link_;
   ControlNode control_;
   std::unique_ptr<RemoteWorld> world_;
