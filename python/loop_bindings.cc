@@ -71,7 +71,8 @@ class LoopView {
       d["object_pos"] = ToArray(s.state.data() + object_qpos_, {3});
       d["object_quat"] = ToArray(s.state.data() + object_qpos_ + 3, {4});
     }
-    d["object_mass"] = s.object_mass;
+    d["object_mass"] = Loop().identified_object().mass;
+    d["object_radius_change"] = Loop().identified_object().radius_change;
     return d;
   }
 
@@ -220,7 +221,8 @@ Valid while run_loop runs; afterwards every member raises ValueError.)")
       .def_property_readonly("plans", &LoopView::plans, "plans published so far")
       .def_property_readonly("estimate", &LoopView::estimate,
                              "the state the planner was last given (dict: time, qpos, qvel, state, object_pos, "
-                             "object_quat, object_mass); the model's defaults before the first control period")
+                             "object_quat, object_mass, object_radius_change: NaN until identified); the model's defaults before "
+                             "the first control period")
       .def_property_readonly("truth", &LoopView::truth,
                              "the simulated world's truth (dict: object_pos, object_quat, tips), never the "
                              "planner's; None without a simulation");

@@ -47,17 +47,16 @@ class PythonPlanner {
   }
 
   void SetState(const py::handle& x, double time, const py::object& mocap_pos, const py::object& mocap_quat,
-                const py::object& mocap_vel, double object_mass) {
-    PlannerState state = Defaults(time, mocap_pos, mocap_quat, mocap_vel, object_mass);
+                const py::object& mocap_vel) {
+    PlannerState state = Defaults(time, mocap_pos, mocap_quat, mocap_vel);
     state.state = ToValues(x, state.state.size(), "state");
     Set(state);
   }
 
   void SetQposQvel(const py::handle& qpos, const py::handle& qvel, double time, const py::object& act,
-                   const py::object& mocap_pos, const py::object& mocap_quat, const py::object& mocap_vel,
-                   double object_mass) {
+                   const py::object& mocap_pos, const py::object& mocap_quat, const py::object& mocap_vel) {
     const mjModel* m = task_->model.get();
-    PlannerState state = Defaults(time, mocap_pos, mocap_quat, mocap_vel, object_mass);
+    PlannerState state = Defaults(time, mocap_pos, mocap_quat, mocap_vel);
     const std::vector<double> q = ToValues(qpos, m->nq, "qpos"), v = ToValues(qvel, m->nv, "qvel");
     std::copy(q.begin(), q.end(), state.state.begin());
     std::copy(v.begin(), v.end(), state.state.begin() + m->nq);
@@ -66,6 +65,11 @@ class PythonPlanner {
       std::copy(a.begin(), a.end(), state.state.begin() + m->nq + m->nv);
     }
     Set(state);
+  }
+
+  void SetObject(double mass, double radius_change) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    planner_->SetObjectParameters(ObjectParameters{.mass = mass, .radius_change = radius_change});
   }
 
   py::list Iterate(int n) {
@@ -116,16 +120,16 @@ class PythonPlanner {
   int horizon() const { return planner_->settings().horizon; }
   double timestep() const { return planner_->model()->opt.timestep; }
   double object_mass() const { return planner_->object_mass(); }
+  double object_radius_change() const { return planner_->object_radius_change(); }
 
  private:
   const mjModel* model() const { return planner_->model(); }
 
   PlannerState Defaults(double time, const py::object& mocap_pos, const py::object& mocap_quat,
-                        const py::object& mocap_vel, double object_mass) const {
+                        const py::object& mocap_vel) const {
     PlannerState state;
     defaults_.CopyTo(&state);
     state.time = time;
-    state.object_mass = object_mass;
     if (!mocap_pos.is_none()) state.mocap_pos = ToValues(mocap_pos, state.mocap_pos.size(), "mocap_pos");
     if (!mocap_quat.is_none()) state.mocap_quat = ToValues(mocap_quat, state.mocap_quat.size(), "mocap_quat");
     if (!mocap_vel.is_none()) state.mocap_vel = ToValues(mocap_vel, state.mocap_vel.size(), "mocap_vel");
@@ -170,16 +174,17 @@ iLQG step; the plan of the last iteration is in states, controls and gains.)")
            py::arg("horizon") = py::none())
       .def("set_state", &PythonPlanner::SetQposQvel, py::arg("qpos"), py::arg("qvel"), py::kw_only(),
            py::arg("time") = 0.0, py::arg("act") = py::none(), py::arg("mocap_pos") = py::none(),
-           py::arg("mocap_quat") = py::none(), py::arg("mocap_vel") = py::none(), py::arg("object_mass") = NAN,
+           py::arg("mocap_quat") = py::none(), py::arg("mocap_vel") = py::none(),
            R"(The state to plan from: qpos (nq), qvel (nv) and act (na, default zeros), or one vector
 of nx = nq + nv + na values. time: seconds. mocap_pos (nmocap x 3) and mocap_quat (nmocap x 4,
 w first): the poses of the target and the arm bases, default the model's. mocap_vel (nmocap x
 3, m/s): their velocities, along which the planner moves them over its horizon from time,
-default zero (still). object_mass: the mass (kg) to plan with for the body "object", NaN: the
-one in force.)")
+default zero (still).)")
       .def("set_state", &PythonPlanner::SetState, py::arg("state"), py::kw_only(), py::arg("time") = 0.0,
-           py::arg("mocap_pos") = py::none(), py::arg("mocap_quat") = py::none(), py::arg("mocap_vel") = py::none(),
-           py::arg("object_mass") = NAN)
+           py::arg("mocap_pos") = py::none(), py::arg("mocap_quat") = py::none(), py::arg("mocap_vel") = py::none())
+      .def("set_object", &PythonPlanner::SetObject, py::kw_only(), py::arg("mass") = NAN, py::arg("radius_change") = NAN,
+           R"(The held object as identified, to plan with from the next iteration: mass (kg) and
+radius_change (m, from the model's radius); NaN keeps the value in force.)")
       .def("iterate", &PythonPlanner::Iterate, py::arg("n") = 1,
            R"(Runs n iterations from the last state (the GIL released) and returns a report dict of
 each: cost, warm_start_cost, alpha (0: no step accepted), regularization, line_search_rollouts,
@@ -199,7 +204,9 @@ forward_ms, total_ms.)")
       .def_property_readonly("horizon", &PythonPlanner::horizon, "knots N")
       .def_property_readonly("timestep", &PythonPlanner::timestep, "seconds between knots")
       .def_property_readonly("object_mass", &PythonPlanner::object_mass,
-                             "the mass (kg) the planner gives the body \"object\" (NaN: none)");
+                             "the mass (kg) the planner gives the object (NaN: the model has none)")
+      .def_property_readonly("object_radius_change", &PythonPlanner::object_radius_change,
+                             "the change of the object's radius (m) the planner plans with (NaN: no cylinder)");
 }
 
 }  // namespace dexmpc::python

@@ -21,10 +21,14 @@ class StampPlanner : public Planner {
   StampPlanner() : model_(mj_loadXML(Path().c_str(), nullptr, nullptr, 0)) {}
   ~StampPlanner() override { mj_deleteModel(model_); }
   void SetState(const PlannerState& state) override { time_ = state.time; }
+  void SetObjectParameters(const ObjectParameters& object) override { object_ = object; }
   IterationReport Iterate() override {
     ++count_;
+    iterated_mass_ = object_.mass;
     return {};
   }
+  // The object's mass the last iteration planned with.
+  double iterated_mass() const { return iterated_mass_; }
   void AllocatePolicy(Policy* policy) const override { policy->Allocate(model_, 20); }
   void GetPolicy(Policy* policy) const override {
     states_.assign(policy->states().size(), static_cast<double>(count_));
@@ -39,6 +43,8 @@ class StampPlanner : public Planner {
   mjModel* model_;
   double time_ = 0;
   uint64_t count_ = 0;
+  ObjectParameters object_;
+  double iterated_mass_ = NAN;
   mutable std::vector<double> states_, controls_, gains_;
 };
 
@@ -114,6 +120,25 @@ TEST(AgentThread, LockstepPlanBecomesUsableAfterTheLatency) {
       EXPECT_DOUBLE_EQ(p->start_time(), step < 8 ? 0.0 : 0.02);
     }
   }
+}
+
+// A plan is made with the object's parameters newest when it starts: one set while a plan is
+// under way reaches the next plan, not that one.
+TEST(AgentThread, LockstepPlansWithTheNewestObjectParameters) {
+  StampPlanner planner;
+  AgentSettings settings;
+  settings.latency = 0.02;
+  Agent agent(&planner, settings);
+  PlannerState state = CartpoleState();
+  agent.SetState(state);
+  agent.SetObjectParameters({.mass = 0.3});
+  agent.Tick(0.0);  // the first plan starts
+  EXPECT_EQ(planner.iterated_mass(), 0.3);
+  agent.SetObjectParameters({.mass = 0.25});
+  agent.Tick(0.01);  // still under way: no new plan
+  EXPECT_EQ(planner.iterated_mass(), 0.3);
+  agent.Tick(0.02);  // published, and the next one starts with the newest
+  EXPECT_EQ(planner.iterated_mass(), 0.25);
 }
 
 // With a minimum period a plan starts no sooner than that after the last one started, even

@@ -32,7 +32,7 @@ class HeldObjectIdentificationTest : public ::testing::Test {
     const double rest = state_.state[object_qpos_ + 2];
     for (int k = 0; k <= 1000 * seconds; ++k) {
       state_.state[object_qpos_ + 2] = rest + (k > 0 ? lift : 0.0);
-      id->Update(0.001 * k, tips_on_object, true, &state_);
+      id->Update(0.001 * k, tips_on_object, true, state_);
     }
   }
   Task task_;
@@ -47,27 +47,27 @@ TEST_F(HeldObjectIdentificationTest, IdentifiesTheMassOnlyWhileHeldLiftedAndWith
   {
     HeldObjectIdentification id(m_, task_.platform, settings);
     Run(&id, 1.0, 0.02, true, task_.platform.num_arms());
-    EXPECT_TRUE(std::isfinite(state_.object_mass));  // held for longer than min_held
-    EXPECT_TRUE(std::isnan(state_.object_radius_change));
+    EXPECT_TRUE(std::isfinite(id.identified().mass));  // held for longer than min_held
+    EXPECT_TRUE(std::isnan(id.identified().radius_change));
   }
   {
     HeldObjectIdentification id(m_, task_.platform, settings);
     Run(&id, 1.0, 0.5 * settings.min_lift, true, task_.platform.num_arms());
-    EXPECT_TRUE(std::isnan(state_.object_mass)) << "not lifted enough";
+    EXPECT_TRUE(std::isnan(id.identified().mass)) << "not lifted enough";
   }
   {
     HeldObjectIdentification id(m_, task_.platform, settings);
     Run(&id, 1.0, 0.02, false, task_.platform.num_arms());
-    EXPECT_TRUE(std::isnan(state_.object_mass)) << "fingertips off the object";
+    EXPECT_TRUE(std::isnan(id.identified().mass)) << "fingertips off the object";
   }
   {
     HeldObjectIdentification id(m_, task_.platform, settings);
     Run(&id, 1.0, 0.02, true, task_.platform.num_arms() - 1);
-    EXPECT_TRUE(std::isnan(state_.object_mass)) << "an arm without torques";
+    EXPECT_TRUE(std::isnan(id.identified().mass)) << "an arm without torques";
   }
 }
 
-TEST_F(HeldObjectIdentificationTest, OffItWritesNaN) {
+TEST_F(HeldObjectIdentificationTest, OffItIdentifiesNothing) {
   HeldObjectIdentificationSettings settings;
   settings.identify_mass = false;
   settings.identify_radius = false;
@@ -75,11 +75,9 @@ TEST_F(HeldObjectIdentificationTest, OffItWritesNaN) {
   EXPECT_FALSE(id.enabled());
   EXPECT_EQ(id.mass(), nullptr);
   EXPECT_EQ(id.radius(), nullptr);
-  state_.object_mass = 1;
-  state_.object_radius_change = 1;
-  id.Update(0, true, true, &state_);
-  EXPECT_TRUE(std::isnan(state_.object_mass));
-  EXPECT_TRUE(std::isnan(state_.object_radius_change));
+  id.Update(0, true, true, state_);
+  EXPECT_TRUE(std::isnan(id.identified().mass));
+  EXPECT_TRUE(std::isnan(id.identified().radius_change));
 }
 
 TEST_F(HeldObjectIdentificationTest, DropsNonFiniteTorques) {

@@ -150,7 +150,7 @@ TEST(IlqgPlanner, DerivativeSkipInterpolatesBetweenEvaluatedKnots) {
   EXPECT_NEAR((b[2].cxx - 0.5 * (b[0].cxx + b[4].cxx)).norm(), 0.0, 1e-12);
 }
 
-// An identified radius change (PlannerState::object_radius_change) reaches every worker's model:
+// An identified radius change (SetObjectParameters) reaches every worker's model:
 // the planner plans, to the bit, as one built on a model whose object has that radius; NaN keeps
 // the change in force, and one that would leave a geom under 1 mm is not taken.
 TEST(IlqgPlanner, PlansWithTheIdentifiedRadiusChange) {
@@ -177,14 +177,12 @@ TEST(IlqgPlanner, PlansWithTheIdentifiedRadiusChange) {
   }
   const PlannerState moved = state;
   built.SetState(moved);
-  state.object_radius_change = 0.0025;
   told.SetState(state);
+  told.SetObjectParameters({.radius_change = 0.0025});
   EXPECT_EQ(told.object_radius_change(), 0.0025);
   EXPECT_EQ(told.model()->geom_size[3 * radius.main_cylinder()], 0.035 + 0.0025);
-  state.object_radius_change = NAN;
-  told.SetState(state);
-  state.object_radius_change = -0.05;  // the lip and the body under 1 mm
-  told.SetState(state);
+  told.SetObjectParameters({.radius_change = NAN});
+  told.SetObjectParameters({.radius_change = -0.05});  // the lip and the body under 1 mm
   EXPECT_EQ(told.object_radius_change(), 0.0025);
   // and the change matters: the model's own object plans otherwise
   IlqgPlanner plain(task, settings, 2);

@@ -1,7 +1,8 @@
 // The distributed system as separate processes on the loopback, in real time (label "realtime":
 // run alone, never beside another test). Every run is bounded by `timeout`.
 //   - lift-drop over a bad network (10 % loss and 5 ms jitter at every receiver) holds the object
-//     within 1 cm RMS, and every process reports its loop and its drops;
+//     within 1 cm RMS, the hub identifies its mass, and every process reports its loop and its
+//     drops;
 //   - the control process killed while it holds the object set down (6 s into lift-drop): the
 //     drivers damp within 60 ms, the world stays finite; a new control process started a second
 //     later runs lift-drop again from where the object stands and meets its figures. (Killed
@@ -42,6 +43,10 @@ TEST(Launch, LiftDropHoldsOverABadNetwork) {
     ASSERT_TRUE(s["processes"][p].is_object()) << p;
     EXPECT_GT(s["processes"][p]["loop"]["ticks"].get<uint64_t>(), 1000u) << p;
   }
+  // the hub identified the held mass from the drivers' torques, as the in-process estimator does
+  // (uncalibrated, the arms' own weight reads about 10 % high: docs/estimation.md)
+  ASSERT_TRUE(s["identified_mass_kg"].is_number()) << s.dump(2);
+  EXPECT_NEAR(s["identified_mass_kg"].get<double>(), s["object_mass_kg"].get<double>(), 0.05) << s.dump(2);
   const nlohmann::json& hub = s["processes"]["hub"];
   EXPECT_GT(hub["link"]["injected"]["lost"].get<uint64_t>(), 1000u);
   EXPECT_GT(s["processes"]["control"]["plans_sent"].get<uint64_t>(), 100u);

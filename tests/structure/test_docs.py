@@ -1,24 +1,15 @@
 """tools/check_docs.py: a short README, no numbered stage of development outside docs/history.md,
 and no link of README.md or docs/*.md to a file that does not exist."""
-import os
-import sys
 import tempfile
 import unittest
 
-REPO = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-sys.path.insert(0, os.path.join(REPO, "tools"))
-import check_docs  # noqa: E402
+from small_tree import REPO, write
+import check_docs
 
 # Built from parts so that this file itself names no stage.
 STAGE_WORD = "sess" + "ion 4"
 ISSUE_WORD = "Iss" + "ue 10"
 
-
-def write(root, path, text):
-    full = os.path.join(root, path)
-    os.makedirs(os.path.dirname(full) or root, exist_ok=True)
-    with open(full, "w", encoding="utf-8") as f:
-        f.write(text)
 
 
 class SmallTree(unittest.TestCase):

@@ -1,19 +1,9 @@
 """tools/check_platform.py: the platform's elements are found by name only in core/platform.cc."""
-import os
-import sys
 import tempfile
 import unittest
 
-REPO = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-sys.path.insert(0, os.path.join(REPO, "tools"))
-import check_platform  # noqa: E402
-
-
-def write(root, path, text):
-    full = os.path.join(root, path)
-    os.makedirs(os.path.dirname(full), exist_ok=True)
-    with open(full, "w", encoding="utf-8") as f:
-        f.write(text)
+from small_tree import REPO, write
+import check_platform
 
 
 class SmallTree(unittest.TestCase):

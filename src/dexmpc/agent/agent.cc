@@ -27,6 +27,11 @@ void Agent::SetState(const PlannerState& state) {
   has_state_ = true;
 }
 
+void Agent::SetObjectParameters(const ObjectParameters& object) {
+  std::lock_guard<std::mutex> lock(state_mutex_);
+  latest_object_ = object;
+}
+
 void Agent::Record(const AgentUpdate& update) {
   std::lock_guard<std::mutex> lock(report_mutex_);
   if (updates_.size() < updates_.capacity()) updates_.push_back(update);
@@ -42,7 +47,9 @@ void Agent::PlanOnce(double state_time) {
   {
     std::lock_guard<std::mutex> lock(state_mutex_);
     latest_.CopyTo(&working_);
+    working_object_ = latest_object_;
   }
+  planner_->SetObjectParameters(working_object_);
   planner_->SetState(working_);
   pending_.state_time = state_time;
   pending_.update = ++update_count_;

@@ -51,6 +51,9 @@ class Agent {
 
   // The estimator's newest state. Copied under a short lock; no allocation.
   void SetState(const PlannerState& state);
+  // The estimator's newest identification of the held object; the next plan is made with it
+  // (Planner::SetObjectParameters). Copied under the same lock.
+  void SetObjectParameters(const ObjectParameters& object);
 
   // Lockstep: advances the agent to simulated time t (plans when one is due, publishes when
   // one is ready). Returns true when a plan was published. Real time: does nothing.
@@ -87,6 +90,8 @@ class Agent {
   PlannerState latest_;      // guarded by state_mutex_
   bool has_state_ = false;   // guarded by state_mutex_
   PlannerState working_;     // the planner thread's copy
+  ObjectParameters latest_object_;   // guarded by state_mutex_
+  ObjectParameters working_object_;  // the planner thread's copy
 
   std::mutex report_mutex_;
   std::vector<AgentUpdate> updates_;  // guarded by report_mutex_; capacity reserved

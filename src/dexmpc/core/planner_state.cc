@@ -20,8 +20,6 @@ void PlannerState::Allocate(const mjModel* m) {
 
 void PlannerState::CopyTo(PlannerState* out) const {
   out->time = time;
-  out->object_mass = object_mass;
-  out->object_radius_change = object_radius_change;
   out->state.assign(state.begin(), state.end());
   out->mocap_pos.assign(mocap_pos.begin(), mocap_pos.end());
   out->mocap_quat.assign(mocap_quat.begin(), mocap_quat.end());

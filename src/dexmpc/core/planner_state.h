@@ -19,11 +19,6 @@ struct PlannerState {
   // moves the body along it from mocap_pos at `time` (zero: the body stands still). A scripted
   // target's is known ahead (ClosedLoop::SetTarget); the estimator leaves the bases' at zero.
   std::vector<double> mocap_vel;
-  // The mass of the model's body "object" as the estimator identified it (kg); NaN: the model's.
-  double object_mass = NAN;
-  // The change of the object's radius from the model's (m; core/object_radius.h) as the estimator
-  // identified it; NaN: the model's radius.
-  double object_radius_change = NAN;
 
   // Sizes the vectors for m, filled from the model's defaults (qpos0, zero velocity, the
   // mocap bodies' poses in the model).
@@ -44,6 +39,13 @@ struct PlannerState {
   // Copies every field into *out; allocates nothing when out's sizes are this one's already (an
   // out of other sizes is resized).
   void CopyTo(PlannerState* out) const;
+};
+
+// The held object as the estimator identified it, for the planner's model
+// (Planner::SetObjectParameters): a parameter of the model, not of the state.
+struct ObjectParameters {
+  double mass = NAN;           // kg; NaN: not identified (the model's)
+  double radius_change = NAN;  // from the model's radius (m; core/object_radius.h); NaN: the model's
 };
 
 }  // namespace dexmpc

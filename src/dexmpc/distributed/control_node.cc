@@ -40,6 +40,10 @@ bool ControlNode::fresh(double now) {
   return fresh;
 }
 
+ObjectParameters ControlNode::identified_object() const {
+  return has_state_ ? ToObjectParameters(state_) : ObjectParameters{};
+}
+
 bool ControlNode::Observe(PlannerState* state) const {
   if (!has_state_ || !ToPlannerState(m_, state_, state)) return false;
   state->time -= origin_;

@@ -62,6 +62,8 @@ class ControlNode {
   bool has_state() const { return has_state_; }
   // The newest state as the planner's (sized by state->Allocate(planning)); false before one.
   bool Observe(PlannerState* state) const;
+  // The held object's parameters the newest state carries (NaN before one, or not identified).
+  ObjectParameters identified_object() const;
 
   // Sends the policy's setpoints to the drivers if it is a new plan (or again, resend_period after
   // the last sending) and the state is fresh.

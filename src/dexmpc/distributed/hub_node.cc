@@ -55,8 +55,9 @@ void HubNode::Tick(double now, net::DatagramSink* sink) {
   if (!std::isfinite(time)) time = now;  // an arm without samples yet
   const bool ready = estimator_.Estimate(time, &state_);
   message_.time = state_.time;
-  message_.object_mass = std::isfinite(state_.object_mass) ? state_.object_mass : 0.0;
-  message_.object_radius_change = std::isfinite(state_.object_radius_change) ? state_.object_radius_change : 0.0;
+  const ObjectParameters& object = estimator_.identified_object();
+  message_.object_mass = std::isfinite(object.mass) ? object.mass : 0.0;
+  message_.object_radius_change = std::isfinite(object.radius_change) ? object.radius_change : 0.0;
   message_.flags = ready ? 1u : 0u;
   FillStateMessage(m_, state_.state.data(), state_.state.data() + m_->nq, state_.mocap_pos.data(),
                    state_.mocap_quat.data(), &message_);
@@ -85,9 +86,12 @@ bool ToPlannerState(const mjModel* m, const net::EstimatedState& message, Planne
     for (int k = 0; k < 3; ++k) state->mocap_pos[3 * b + k] = message.mocap[b][k];
     for (int k = 0; k < 4; ++k) state->mocap_quat[4 * b + k] = message.mocap[b][3 + k];
   }
-  state->object_mass = message.object_mass > 0 ? message.object_mass : NAN;
-  state->object_radius_change = message.object_radius_change;
   return true;
+}
+
+ObjectParameters ToObjectParameters(const net::EstimatedState& message) {
+  return ObjectParameters{.mass = message.object_mass > 0 ? message.object_mass : NAN,
+                          .radius_change = message.object_radius_change};
 }
 
 }  // namespace dexmpc

@@ -73,5 +73,7 @@ void FillStateMessage(const mjModel* m, const double* qpos, const double* qvel, 
 // The planner's state from an estimated-state message (sized by state->Allocate(m)); false when
 // the message's sizes are not the model's.
 bool ToPlannerState(const mjModel* m, const net::EstimatedState& message, PlannerState* state);
+// The held object's parameters an estimated-state message carries (a mass of 0: not identified).
+ObjectParameters ToObjectParameters(const net::EstimatedState& message);
 
 }  // namespace dexmpc

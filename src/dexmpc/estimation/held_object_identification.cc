@@ -29,21 +29,20 @@ InputStatus HeldObjectIdentification::AddArmTorques(int arm, double time, const 
   return InputStatus::kAccepted;
 }
 
-void HeldObjectIdentification::Update(double now, bool tips_on_object, bool bases_settled, PlannerState* out) {
-  out->object_mass = NAN;
-  out->object_radius_change = NAN;
+void HeldObjectIdentification::Update(double now, bool tips_on_object, bool bases_settled, const PlannerState& estimate) {
+  identified_ = ObjectParameters{};
   if (!enabled()) return;
-  const double height = out->state[object_qpos_ + 2];
+  const double height = estimate.state[object_qpos_ + 2];
   if (std::isnan(rest_height_)) rest_height_ = height;
   const bool held = tips_on_object && height >= rest_height_ + min_lift_;
   if (mass_) {
     const bool all_torques = std::all_of(has_torques_.begin(), has_torques_.end(), [](bool b) { return b; });
-    mass_->Update(now, out->state.data(), arm_torques_, held && all_torques);
-    out->object_mass = mass_->mass();
+    mass_->Update(now, estimate.state.data(), arm_torques_, held && all_torques);
+    identified_.mass = mass_->mass();
   }
   if (radius_) {
-    radius_->Update(now, out->state.data(), out->state.data() + m_->nq, held && bases_settled);
-    out->object_radius_change = radius_->change();
+    radius_->Update(now, estimate.state.data(), estimate.state.data() + m_->nq, held && bases_settled);
+    identified_.radius_change = radius_->change();
   }
 }
 

@@ -4,7 +4,7 @@
 // is identified from the arms' torques, once every arm has reported them; the radius
 // (held_object_radius.h) from the fingertips' distance to the object's axis, read only while the
 // bases are settled (the estimator hub judges that). The planner takes both as its model's object
-// (PlannerState::object_mass, object_radius_change). One thread; no allocation after
+// (ObjectParameters, Planner::SetObjectParameters). One thread; no allocation after
 // construction.
 #pragma once
 
@@ -46,10 +46,11 @@ class HeldObjectIdentification {
   // time or torque.
   InputStatus AddArmTorques(int arm, double time, const JointArray& phantom_torques);
 
-  // One update at `now` from out's state (the estimate: the arms' encoders, the object's pose)
-  // given whether every fingertip is on the object's side and every base is settled; writes
-  // out->object_mass and out->object_radius_change (NaN while not identified or off).
-  void Update(double now, bool tips_on_object, bool bases_settled, PlannerState* out);
+  // One update at `now` from the estimate's state (the arms' encoders, the object's pose) given
+  // whether every fingertip is on the object's side and every base is settled.
+  void Update(double now, bool tips_on_object, bool bases_settled, const PlannerState& estimate);
+  // The mass and radius change identified at the last update (NaN while not identified or off).
+  const ObjectParameters& identified() const { return identified_; }
 
   // nullptr when off.
   const HeldObjectMass* mass() const { return mass_ ? &*mass_ : nullptr; }
@@ -64,6 +65,7 @@ class HeldObjectIdentification {
   std::vector<JointArray> arm_torques_;  // model convention, per arm
   std::vector<bool> has_torques_;
   double rest_height_ = NAN;  // the object's height at the first update
+  ObjectParameters identified_;
 };
 
 }  // namespace dexmpc

@@ -13,7 +13,7 @@
 // the contact point, read 40-50% high (the lip's contacts below it take the deepest). The estimate is the
 // low-passed upward force over g; the low-pass averages the object's accelerations out.
 //
-// The planner takes the estimate as the mass of its model's object (PlannerState::object_mass),
+// The planner takes the estimate as the mass of its model's object (ObjectParameters::mass),
 // so it plans for the object in the fingers rather than the one in the XML. It is reported once
 // the object has been held for min_held seconds and keeps its last value when the object is set
 // down or let go.

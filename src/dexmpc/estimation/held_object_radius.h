@@ -13,7 +13,7 @@
 // does not change size, while the estimate's slow errors would accumulate (fingertips on bases
 // estimated again after a move read the object 0.5-1 mm smaller).
 //
-// The planner takes the change from the model's radius (PlannerState::object_radius_change) for
+// The planner takes the change from the model's radius (ObjectParameters::radius_change) for
 // its object's round geoms (core/object_radius.h), so a larger object than the XML's is grasped
 // where it is: a planner whose object is 3 mm too small sees fingertips that touch the world's
 // object as 3 mm off its own. The change is reported min_held seconds after the first reading

@@ -342,9 +342,7 @@ bool StateEstimator::Estimate(double now, PlannerState* out) {
   if (ready && fusion_) fusion_->Fuse(now, out);
   status_.fusion.tips_on_object = ready && fusion_ && fusion_->tips_on_object();
   status_.fusion.active = ready && fusion_ && fusion_->active();
-  out->object_mass = NAN;
-  out->object_radius_change = NAN;
-  if (ready && held_.enabled()) held_.Update(now, fusion_->tips_on_object(), BasesSettled(now), out);
+  if (ready && held_.enabled()) held_.Update(now, fusion_->tips_on_object(), BasesSettled(now), *out);
   status_.ready = ready;
   return ready;
 }

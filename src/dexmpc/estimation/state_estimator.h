@@ -102,15 +102,15 @@ struct StateEstimatorSettings {
   FingertipFusionSettings fusion;
   // Identification of the held object's mass (held_object_mass.h) from the arms' torques
   // (AddArmTorques), while every fingertip lies on the object's side (as the fusion judges it) and
-  // the object is at least held_min_lift above where it was first seen. Needs the fusion. Off: the
-  // estimate leaves PlannerState::object_mass NaN (the model's mass).
+  // the object is at least held_min_lift above where it was first seen. Needs the fusion. Off:
+  // identified_object().mass stays NaN (the model's mass).
   bool identify_mass = true;
   double held_min_lift = 0.01;  // m
   HeldObjectMassSettings held_object;
   // Identification of the held object's radius (held_object_radius.h) from the fingertips'
-  // distance to its axis, while held as above (torques not needed). Needs the fusion. Off: the
-  // estimate leaves PlannerState::object_radius_change NaN (the model's radius), as it does for an
-  // object without a cylinder (core/object_radius.h).
+  // distance to its axis, while held as above (torques not needed). Needs the fusion. Off:
+  // identified_object().radius_change stays NaN (the model's radius), as it does for an object
+  // without a cylinder (core/object_radius.h).
   // Read only while every base with markers is settled: seen, and at least radius_base_settle
   // seconds since its estimate last restarted on a move (a fingertip on a base estimated a
   // millimetre off reads the object a millimetre off). A merely suspected move is not waited for:
@@ -193,9 +193,9 @@ class StateEstimator {
   // frame number: kDuplicate).
   InputStatus AddMocapFrame(const MocapFrame& frame);
 
-  // Fills out (sized by out->Allocate(m)) for time `now`: time, state (qpos, qvel, act),
-  // the bases' mocap poses and the held object's identified mass and radius change (NaN until
-  // identified); other mocap entries are left as they are. Returns
+  // Fills out (sized by out->Allocate(m)) for time `now`: time, state (qpos, qvel, act) and
+  // the bases' mocap poses; other mocap entries are left as they are. It updates the held
+  // object's identification too (identified_object()). Returns
   // status().ready. A non-finite `now` leaves out unchanged and returns false. Throws
   // std::invalid_argument when out is not sized for the model.
   bool Estimate(double now, PlannerState* out);
@@ -211,6 +211,9 @@ class StateEstimator {
   const ArmStateFilter& arm(int arm) const { return arms_.at(arm).filter; }
   // The held object's mass identification (nullptr when off or without fingertip sites).
   const HeldObjectMass* held_object_mass() const { return held_.mass(); }
+  // The held object's mass and radius change as the last Estimate identified them (NaN until
+  // identified: the model's), for the planner (Planner::SetObjectParameters).
+  const ObjectParameters& identified_object() const { return held_.identified(); }
   // The held object's radius identification (nullptr when off or without fingertip sites).
   const HeldObjectRadius* held_object_radius() const { return held_.radius(); }
 

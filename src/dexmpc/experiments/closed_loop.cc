@@ -58,8 +58,8 @@ void ClosedLoop::Sample(const Policy* policy) {
     s.has_estimate = true;
     mju_copy3(s.est_pos, state_.state.data() + object_qpos_);
     mju_copy4(s.est_quat, state_.state.data() + object_qpos_ + 3);
-    s.est_object_mass = state_.object_mass;
-    s.est_object_radius_change = state_.object_radius_change;
+    s.est_object_mass = object_.mass;
+    s.est_object_radius_change = object_.radius_change;
   }
   if (policy && object_qpos_ >= 0) {
     policy->PlannedState(m, s.time, plan_qpos_.data(), plan_qvel_.data());
@@ -96,11 +96,13 @@ void ClosedLoop::Step(const Script& script) {
   const double t = plant_->time();
   if (script) script(t, *this);
   plant_->Observe(&state_);
+  object_ = plant_->identified_object();
   if (target_mocap_ >= 0) {
     mju_copy3(state_.mocap_pos.data() + 3 * target_mocap_, target_);
     mju_copy3(state_.mocap_vel.data() + 3 * target_mocap_, target_vel_);
   }
   agent_->SetState(state_);
+  agent_->SetObjectParameters(object_);
   if (real_time && !started_) {
     agent_->Start();
     started_ = true;

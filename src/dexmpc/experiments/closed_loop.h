@@ -72,6 +72,8 @@ class ClosedLoop {
   // The state the planner was last given (the plant's observation, with the target); the model's
   // defaults before the first step.
   const PlannerState& state() const { return state_; }
+  // The held object's parameters the plant identified at the last tick (NaN: not identified).
+  const ObjectParameters& identified_object() const { return object_; }
   const Task& task() const { return task_; }
   void Event(const std::string& text);
 
@@ -98,6 +100,7 @@ class ClosedLoop {
   std::unique_ptr<RunLog> log_;
   CostEvaluator evaluator_;
   PlannerState state_;
+  ObjectParameters object_;
   int target_mocap_ = -1;
   int object_qpos_ = -1;
   double target_[3] = {0, 0, 0};

@@ -48,6 +48,7 @@ class DistributedPlant : public Plant {
   double time() const override { return world_.time(); }
   double control_period() const override { return phantom_.sample_period(); }
   void Observe(PlannerState* state) override;
+  ObjectParameters identified_object() const override { return control_.identified_object(); }
   void Step(const Policy* policy) override;
   const double* applied_controls() const override { return applied_.data(); }
   bool has_estimator() const override { return true; }

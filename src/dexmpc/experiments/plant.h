@@ -23,6 +23,9 @@ class Plant {
   virtual double control_period() const = 0;
   // The state the planner should plan from, as far as the controller knows it.
   virtual void Observe(PlannerState* state) = 0;
+  // The held object's parameters as the plant's estimator identified them at the last Observe,
+  // for the planner (Planner::SetObjectParameters); NaN: not identified (the model's).
+  virtual ObjectParameters identified_object() const { return {}; }
   // Executes the plan (nullptr before the first) for one control period and advances the world.
   virtual void Step(const Policy* policy) = 0;
   // The controls last applied to the world, in the planning model's actuator units (nu values).

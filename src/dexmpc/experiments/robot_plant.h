@@ -63,6 +63,9 @@ class RobotPlant : public Plant {
   double time() const override { return world_.time(); }
   double control_period() const override { return phantom_.sample_period(); }
   void Observe(PlannerState* state) override;
+  ObjectParameters identified_object() const override {
+    return settings_.estimate ? estimator_.identified_object() : ObjectParameters{};
+  }
   void Step(const Policy* policy) override;
   const double* applied_controls() const override { return applied_.data(); }
   bool has_estimator() const override { return settings_.estimate; }

@@ -34,6 +34,9 @@ class Planner {
   virtual ~Planner() = default;
   // The state to plan from; the next Iterate() starts from it.
   virtual void SetState(const PlannerState& state) = 0;
+  // The held object's identified parameters to plan with from the next Iterate() on; a NaN keeps
+  // the value in force. A planner whose model has no object ignores them (the default).
+  virtual void SetObjectParameters(const ObjectParameters& object) { (void)object; }
   // One iteration of the optimiser from the last state, warm-started from the last plan.
   virtual IterationReport Iterate() = 0;
   // Writes the current plan into policy (allocated by AllocatePolicy). No allocation.

@@ -47,6 +47,7 @@ class NetworkPlant : public Plant {
   double time() const override { return steps_ * settings_.control_period; }
   double control_period() const override { return settings_.control_period; }
   void Observe(PlannerState* state) override;
+  ObjectParameters identified_object() const override { return control_.identified_object(); }
   void Step(const Policy* policy) override;
   const double* applied_controls() const override { return applied_.data(); }
   bool has_estimator() const override { return true; }

@@ -24,7 +24,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "dexmpc/robot/arm_joints.h"
+#include "dexmpc/core/arm_joints.h"
 #include "dexmpc/robot/pd_controller.h"
 #include "dexmpc/robot/plan_switch_blend.h"
 #include "dexmpc/robot/robot.h"

@@ -71,18 +71,21 @@ IlqgPlanner::~IlqgPlanner() = default;
 void IlqgPlanner::SetState(const PlannerState& state) {
   state.CopyTo(&state_);  // (every rollout and derivative job puts the mocap bodies in its data)
   has_state_ = true;
+}
+
+void IlqgPlanner::SetObjectParameters(const ObjectParameters& object) {
   // the identified mass of the object, in every model copy (the inertia keeps its shape)
-  if (object_body_ >= 0 && object_mass0_ > 0 && std::isfinite(state.object_mass) && state.object_mass > 0 &&
-      state.object_mass != model_->body_mass[object_body_]) {
-    const double scale = state.object_mass / object_mass0_;
+  if (object_body_ >= 0 && object_mass0_ > 0 && std::isfinite(object.mass) && object.mass > 0 &&
+      object.mass != model_->body_mass[object_body_]) {
+    const double scale = object.mass / object_mass0_;
     const auto set_mass = [&](mjModel* model) {
-      model->body_mass[object_body_] = state.object_mass;
+      model->body_mass[object_body_] = object.mass;
       for (int k = 0; k < 3; ++k) model->body_inertia[3 * object_body_ + k] = scale * object_inertia0_[k];
     };
     set_mass(model_.get());
     for (ModelPtr& model : worker_models_) set_mass(model.get());
   }
-  const double change = state.object_radius_change;
+  const double change = object.radius_change;
   if (object_radius_ && std::isfinite(change) && change != object_radius_change_ &&
       object_radius_->smallest_radius() + change > kMinObjectRadius) {
     object_radius_->Apply(model_.get(), change);

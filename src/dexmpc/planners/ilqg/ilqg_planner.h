@@ -32,12 +32,12 @@ class IlqgPlanner : public Planner {
   IlqgPlanner(const IlqgPlanner&) = delete;
   IlqgPlanner& operator=(const IlqgPlanner&) = delete;
 
-  // Also sets the mass of the platform's object (core/platform.h; and scales its inertia) when
-  // the state carries an identified one (PlannerState::object_mass), and its radius when the state
-  // carries an identified change (PlannerState::object_radius_change, core/object_radius.h: the round
-  // geoms of the body, from the task model's radii; a change that would leave a geom under 1 mm
-  // is not applied). A NaN keeps the value in force.
   void SetState(const PlannerState& state) override;
+  // Sets the mass of the platform's object (core/platform.h; and scales its inertia) and its
+  // radius (core/object_radius.h: the round geoms of the body, from the task model's radii; a
+  // change that would leave a geom under 1 mm is not applied) in every model copy. A NaN keeps
+  // the value in force.
+  void SetObjectParameters(const ObjectParameters& object) override;
   IterationReport Iterate() override;
   void GetPolicy(Policy* policy) const override;
   void AllocatePolicy(Policy* policy) const override;
@@ -45,10 +45,10 @@ class IlqgPlanner : public Planner {
   int iterations_per_update() const override { return settings_.iterations; }
 
   const mjModel* model() const { return model_.get(); }
-  // The mass the planner gives the object (the model's until a state sets another).
+  // The mass the planner gives the object (the model's until SetObjectParameters sets another).
   double object_mass() const { return object_body_ >= 0 ? model_->body_mass[object_body_] : NAN; }
-  // The change of the object's radius from the task model's the planner plans with (m; 0 until a
-  // state sets one, NaN for a model without the object's cylinder).
+  // The change of the object's radius from the task model's the planner plans with (m; 0 until
+  // SetObjectParameters sets one, NaN for a model without the object's cylinder).
   double object_radius_change() const { return object_radius_ ? object_radius_change_ : NAN; }
   const IlqgSettings& settings() const { return settings_; }
   const Trajectory& nominal() const { return *nominal_; }
