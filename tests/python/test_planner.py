@@ -124,3 +124,25 @@ def test_a_moving_target_is_planned_for_where_it_will_be():
     assert abs(ends[0.2] - 0.06) < 0.006
     with pytest.raises(dexmpc.InputError, match="is not a mocap body"):
         task.mocap_index("cart")
+
+
+def test_the_identified_object_is_planned_with():
+    """set_object gives the planner's model the held object's mass and radius: a NaN keeps the
+    value in force, and a heavier object changes the plan."""
+    task = dexmpc.Task(LIFT_TASK)
+    x = task.initial_state()
+    light = dexmpc.Planner(task, threads=1, horizon=10)
+    heavy = dexmpc.Planner(task, threads=1, horizon=10)
+    model_mass = heavy.object_mass
+    assert heavy.object_radius_change == 0
+    heavy.set_object(mass=0.4, radius_change=0.001)
+    assert heavy.object_mass == 0.4
+    assert heavy.object_radius_change == 0.001
+    heavy.set_object()  # NaN: both kept
+    assert heavy.object_mass == 0.4
+    assert heavy.object_radius_change == 0.001
+    assert model_mass != 0.4 and light.object_mass == model_mass
+    for planner in (light, heavy):
+        planner.set_state(x)
+        planner.iterate(2)
+    assert not np.array_equal(light.controls, heavy.controls)
