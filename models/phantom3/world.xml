@@ -33,16 +33,16 @@
       <site name="arm0_base_marker2" class="marker" pos="-0.015 -0.035 0.02"/>
       <!-- the arm hangs from its base: moving the base (a mocap body) moves the arm -->
       <body name="arm0_turntable">
-        <inertial pos="0 0 0.08" mass="0.05" diaginertia="6e-06 0.000107667 0.000107667"/>
-        <joint name="arm0_yaw" class="arm_joint" axis="0 0 1" range="-60 60"/>
+        <inertial pos="0 0 0.08" mass="0.108806" diaginertia="0.000356776 0.000356776 0.000356776"/>
+        <joint name="arm0_yaw" class="arm_joint" axis="0 0 1" range="-60 60" armature="0.000108" damping="0.0005" frictionloss="0.01"/>
         <geom class="visual" type="box" size="0.03 0.03 0.07" pos="0 0 0.08" rgba="0.35 0.35 0.38 1"/>
         <body name="arm0_thigh" pos="0 0 0.16">
-          <inertial pos="-0.035 0 0" mass="0.17" diaginertia="1.8e-05 0.000278667 0.000278667"/>
-          <joint name="arm0_thigh" class="arm_joint" axis="0 -1 0" range="-40 100"/>
+          <inertial pos="-0.0246507 0 0" mass="0.158019" diaginertia="1.7917e-05 0.000171354 0.000153447"/>
+          <joint name="arm0_thigh" class="arm_joint" axis="0 -1 0" range="-40 100" armature="0.000121052" damping="0.0005" frictionloss="0.01"/>
           <geom class="visual" type="capsule" fromto="0 0 0 0.14 0 0" size="0.008" rgba="0.6 0.6 0.65 1"/>
           <body name="arm0_shin" pos="0.14 0 0">
-            <inertial pos="0.007 0 0" mass="0.05" diaginertia="6e-06 8.26667e-05 8.26667e-05"/>
-            <joint name="arm0_shin" class="arm_joint" axis="0 1 0" range="0 170"/>
+            <inertial pos="0.0555628 0 0" mass="0.024975" diaginertia="3.52337e-05 0.000548631 0.000513407"/>
+            <joint name="arm0_shin" class="arm_joint" axis="0 1 0" range="0 170" armature="0" damping="0.0005" frictionloss="0.01"/>
             <geom class="visual" type="capsule" fromto="0 0 0 0.14 0 0" size="0.006" rgba="0.6 0.6 0.65 1"/>
             <geom class="visual" type="capsule" fromto="0.14 0 0 0.14 0 0.018" size="0.004" rgba="0.8 0.8 0.8 1"/>
             <geom name="arm0_tip" class="fingertip" pos="0.14 0 0.03"/>
@@ -59,16 +59,16 @@
       <site name="arm1_base_marker2" class="marker" pos="-0.015 -0.035 0.02"/>
       <!-- the arm hangs from its base: moving the base (a mocap body) moves the arm -->
       <body name="arm1_turntable">
-        <inertial pos="0 0 0.08" mass="0.05" diaginertia="6e-06 0.000107667 0.000107667"/>
-        <joint name="arm1_yaw" class="arm_joint" axis="0 0 1" range="-60 60"/>
+        <inertial pos="0 0 0.08" mass="0.108806" diaginertia="0.000356776 0.000356776 0.000356776"/>
+        <joint name="arm1_yaw" class="arm_joint" axis="0 0 1" range="-60 60" armature="0.000108" damping="0.0005" frictionloss="0.01"/>
         <geom class="visual" type="box" size="0.03 0.03 0.07" pos="0 0 0.08" rgba="0.35 0.35 0.38 1"/>
         <body name="arm1_thigh" pos="0 0 0.16">
-          <inertial pos="-0.035 0 0" mass="0.17" diaginertia="1.8e-05 0.000278667 0.000278667"/>
-          <joint name="arm1_thigh" class="arm_joint" axis="0 -1 0" range="-40 100"/>
+          <inertial pos="-0.0246507 0 0" mass="0.158019" diaginertia="1.7917e-05 0.000171354 0.000153447"/>
+          <joint name="arm1_thigh" class="arm_joint" axis="0 -1 0" range="-40 100" armature="0.000121052" damping="0.0005" frictionloss="0.01"/>
           <geom class="visual" type="capsule" fromto="0 0 0 0.14 0 0" size="0.008" rgba="0.6 0.6 0.65 1"/>
           <body name="arm1_shin" pos="0.14 0 0">
-            <inertial pos="0.007 0 0" mass="0.05" diaginertia="6e-06 8.26667e-05 8.26667e-05"/>
-            <joint name="arm1_shin" class="arm_joint" axis="0 1 0" range="0 170"/>
+            <inertial pos="0.0555628 0 0" mass="0.024975" diaginertia="3.52337e-05 0.000548631 0.000513407"/>
+            <joint name="arm1_shin" class="arm_joint" axis="0 1 0" range="0 170" armature="0" damping="0.0005" frictionloss="0.01"/>
             <geom class="visual" type="capsule" fromto="0 0 0 0.14 0 0" size="0.006" rgba="0.6 0.6 0.65 1"/>
             <geom class="visual" type="capsule" fromto="0.14 0 0 0.14 0 0.018" size="0.004" rgba="0.8 0.8 0.8 1"/>
             <geom name="arm1_tip" class="fingertip" pos="0.14 0 0.03"/>
@@ -85,16 +85,16 @@
       <site name="arm2_base_marker2" class="marker" pos="-0.015 -0.035 0.02"/>
       <!-- the arm hangs from its base: moving the base (a mocap body) moves the arm -->
       <body name="arm2_turntable">
-        <inertial pos="0 0 0.08" mass="0.05" diaginertia="6e-06 0.000107667 0.000107667"/>
-        <joint name="arm2_yaw" class="arm_joint" axis="0 0 1" range="-60 60"/>
+        <inertial pos="0 0 0.08" mass="0.108806" diaginertia="0.000356776 0.000356776 0.000356776"/>
+        <joint name="arm2_yaw" class="arm_joint" axis="0 0 1" range="-60 60" armature="0.000108" damping="0.0005" frictionloss="0.01"/>
         <geom class="visual" type="box" size="0.03 0.03 0.07" pos="0 0 0.08" rgba="0.35 0.35 0.38 1"/>
         <body name="arm2_thigh" pos="0 0 0.16">
-          <inertial pos="-0.035 0 0" mass="0.17" diaginertia="1.8e-05 0.000278667 0.000278667"/>
-          <joint name="arm2_thigh" class="arm_joint" axis="0 -1 0" range="-40 100"/>
+          <inertial pos="-0.0246507 0 0" mass="0.158019" diaginertia="1.7917e-05 0.000171354 0.000153447"/>
+          <joint name="arm2_thigh" class="arm_joint" axis="0 -1 0" range="-40 100" armature="0.000121052" damping="0.0005" frictionloss="0.01"/>
           <geom class="visual" type="capsule" fromto="0 0 0 0.14 0 0" size="0.008" rgba="0.6 0.6 0.65 1"/>
           <body name="arm2_shin" pos="0.14 0 0">
-            <inertial pos="0.007 0 0" mass="0.05" diaginertia="6e-06 8.26667e-05 8.26667e-05"/>
-            <joint name="arm2_shin" class="arm_joint" axis="0 1 0" range="0 170"/>
+            <inertial pos="0.0555628 0 0" mass="0.024975" diaginertia="3.52337e-05 0.000548631 0.000513407"/>
+            <joint name="arm2_shin" class="arm_joint" axis="0 1 0" range="0 170" armature="0" damping="0.0005" frictionloss="0.01"/>
             <geom class="visual" type="capsule" fromto="0 0 0 0.14 0 0" size="0.006" rgba="0.6 0.6 0.65 1"/>
             <geom class="visual" type="capsule" fromto="0.14 0 0 0.14 0 0.018" size="0.004" rgba="0.8 0.8 0.8 1"/>
             <geom name="arm2_tip" class="fingertip" pos="0.14 0 0.03"/>
@@ -133,15 +133,15 @@
     <pair name="arm2_floor" geom1="arm2_tip" geom2="floor" class="floor_contact"/>
   </contact>
   <actuator>
-    <motor name="arm0_yaw" joint="arm0_yaw" ctrlrange="-2.8 2.8"/>
-    <motor name="arm0_thigh" joint="arm0_thigh" ctrlrange="-2.8 2.8"/>
-    <motor name="arm0_shin" joint="arm0_shin" ctrlrange="-2.8 2.8"/>
-    <motor name="arm1_yaw" joint="arm1_yaw" ctrlrange="-2.8 2.8"/>
-    <motor name="arm1_thigh" joint="arm1_thigh" ctrlrange="-2.8 2.8"/>
-    <motor name="arm1_shin" joint="arm1_shin" ctrlrange="-2.8 2.8"/>
-    <motor name="arm2_yaw" joint="arm2_yaw" ctrlrange="-2.8 2.8"/>
-    <motor name="arm2_thigh" joint="arm2_thigh" ctrlrange="-2.8 2.8"/>
-    <motor name="arm2_shin" joint="arm2_shin" ctrlrange="-2.8 2.8"/>
+    <motor name="arm0_yaw" joint="arm0_yaw" ctrlrange="-3.5 3.5"/>
+    <motor name="arm0_thigh" joint="arm0_thigh" ctrlrange="-3.5 3.5"/>
+    <motor name="arm0_shin" joint="arm0_shin" ctrlrange="-3.5 3.5"/>
+    <motor name="arm1_yaw" joint="arm1_yaw" ctrlrange="-3.5 3.5"/>
+    <motor name="arm1_thigh" joint="arm1_thigh" ctrlrange="-3.5 3.5"/>
+    <motor name="arm1_shin" joint="arm1_shin" ctrlrange="-3.5 3.5"/>
+    <motor name="arm2_yaw" joint="arm2_yaw" ctrlrange="-3.5 3.5"/>
+    <motor name="arm2_thigh" joint="arm2_thigh" ctrlrange="-3.5 3.5"/>
+    <motor name="arm2_shin" joint="arm2_shin" ctrlrange="-3.5 3.5"/>
   </actuator>
   <keyframe>
     <key name="home" qpos="0 0.459515 2.1189 0 0.459515 2.1189 0 0.459515 2.1189 0 0 0.06 1 0 0 0"/>
@@ -151,5 +151,8 @@
     <text name="phantom:arm0" data="premium_1.0"/>
     <text name="phantom:arm1" data="premium_1.0"/>
     <text name="phantom:arm2" data="premium_1.0"/>
+    <numeric name="phantom:arm0_crank_moment" data="-0.00658906"/>
+    <numeric name="phantom:arm1_crank_moment" data="-0.00658906"/>
+    <numeric name="phantom:arm2_crank_moment" data="-0.00658906"/>
   </custom>
 </mujoco>

@@ -46,15 +46,18 @@ ArmGravityMoments LinkMoments(const mjModel* m, const ModelArm& arm) {
   const int thigh = m->dof_bodyid[arm.dof_adr[1]], shin = m->dof_bodyid[arm.dof_adr[2]];
   const auto moment = [&](int body) -> Eigen::Vector3d { return m->body_mass[body] * Eigen::Vector3d(m->body_ipos + 3 * body); };
   const Eigen::Vector3d t = moment(thigh) + m->body_mass[shin] * Eigen::Vector3d(m->body_pos + 3 * shin);
+  // the parallelogram's crank turns with the shin's orientation: to gravity, a moment of the shin
+  const double crank = arm.crank_numeric >= 0 ? m->numeric_data[m->numeric_adr[arm.crank_numeric]] : 0;
   const Eigen::Vector3d s = moment(shin);
-  return {t.x(), t.z(), s.x(), s.z()};
+  return {t.x(), t.z(), s.x() + crank, s.z()};
 }
 
 TEST(KinematicCalibration, FindsTheHiddenErrorsOfFiveSeeds) {
   const Task task = LoadTask(kTask);
   // the world's arms are not counterbalanced as the planning model's are: what the still poses
-  // must find (1.05e-3 and 0.35e-3 kg m along the links on this world)
+  // must find (about 1.7e-3 and 7.5e-3 kg m along the links of a Premium 1.5, with the crank's)
   ModelPtr world = LoadModel(task.world_path);
+  const ModelPtr nominal_world = LoadModel(task.world_path);
   const Platform world_platform(world.get(), task.world_path);
   const std::vector<ModelArm>& world_arms = world_platform.arms();
   const std::vector<ModelArm>& planning_arms = task.platform.arms();
@@ -89,6 +92,9 @@ TEST(KinematicCalibration, FindsTheHiddenErrorsOfFiveSeeds) {
       EXPECT_GT(a.encoder_offset_std[0], 0);
       EXPECT_LT(a.encoder_offset_std[0], 0.05 * kDeg);
       // the links' gravity beyond the planning model's, to 4 % of the thigh's
+      // the seed's arm: the world's, with its hidden dynamics
+      WriteArmDynamics(world.get(), world_arms[i], VaryArmDynamics(ReadArmDynamics(nominal_world.get(), world_arms[i]), e.dynamics),
+                       task.world_path);
       const ArmGravityMoments world_moments = LinkMoments(world.get(), world_arms[i]);
       const ArmGravityMoments planning_moments = LinkMoments(task.model.get(), planning_arms[i]);
       for (int k = 0; k < kArmGravityMoments; ++k) {

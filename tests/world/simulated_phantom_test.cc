@@ -179,6 +179,40 @@ TEST(SimulatedPhantom, RandomHiddenErrorsAreSeededAndBounded) {
   EXPECT_NE(a.hidden_errors(0).jig_error, a.hidden_errors(1).jig_error);
 }
 
+TEST(SimulatedPhantom, DrawsEachArmsDynamicsAndGivesThemToTheWorld) {
+  SimulatedPhantomSettings settings = NoHiddenErrors();
+  settings.random_hidden_errors = true;
+  settings.seed = 5;
+  SimulatedWorld world(kWorld);
+  const ArmDynamics nominal = world.arm(3).nominal_dynamics;
+  // the kinematic errors do not depend on the dynamics' draw: they come first, every arm's
+  std::mt19937 rng(5);
+  const HiddenErrors arm0 = RandomHiddenErrors(&rng, settings.hidden_error_bounds);
+  SimulatedPhantom robot(&world, settings);
+  EXPECT_EQ(robot.hidden_errors(0).jig_error, arm0.jig_error);
+  const ArmDynamicsErrorBounds& bounds = settings.hidden_error_bounds.dynamics;
+  for (int i = 0; i < 4; ++i) {
+    const ArmDynamicsErrors& e = robot.hidden_errors(i).dynamics;
+    for (int j = 0; j < 3; ++j) {
+      EXPECT_LE(std::abs(e.mass[j]), bounds.mass);
+      EXPECT_LE(std::abs(e.frictionloss[j]), bounds.frictionloss);
+      EXPECT_GT(std::abs(e.frictionloss[j]), 0);
+      EXPECT_NEAR(robot.torque_limit(i)[j], PhantomTorqueLimit(world.arm(i).phantom)[j] * (1 + e.torque_limit[j]), 1e-15);
+    }
+    EXPECT_NE(e.mass, robot.hidden_errors((i + 1) % 4).dynamics.mass);
+  }
+  const ArmDynamicsErrors& e = robot.hidden_errors(3).dynamics;
+  const ArmDynamics varied = world.arm_dynamics(3);
+  EXPECT_DOUBLE_EQ(varied.mass[2], nominal.mass[2] * (1 + e.mass[2]));
+  EXPECT_DOUBLE_EQ(varied.com[1].x(), nominal.com[1].x() * (1 + e.com[1]));
+  EXPECT_DOUBLE_EQ(varied.frictionloss[0], nominal.frictionloss[0] * (1 + e.frictionloss[0]));
+  EXPECT_DOUBLE_EQ(varied.crank_moment, nominal.crank_moment * (1 + e.crank_moment));
+  // a driver without errors on the same world gives it back the model's dynamics, exactly
+  SimulatedPhantom clean(&world, NoHiddenErrors());
+  EXPECT_TRUE(world.arm_dynamics(3) == nominal);
+  EXPECT_EQ(clean.torque_limit(3), PhantomTorqueLimit(PhantomModel::kPremium15));
+}
+
 TEST(SimulatedPhantom, ZeroingOnTheJigMakesTheNominalReadingTheJigPose) {
   SimulatedPhantomSettings settings = NoHiddenErrors();
   HiddenErrors e;
@@ -252,13 +286,19 @@ TEST(SimulatedPhantom, SaturatesAtTheMotorLimit) {
   rig.robot.Actuate();
   const ArmDriveStatus& status = rig.robot.status(0);
   EXPECT_FALSE(status.watchdog);
-  EXPECT_EQ(status.torque, (JointArray{1.4, -1.4, 1.4}));
+  // a Premium 1.0's motors: 0.129 N m peak times the cable ratio 10
+  const double limit = 1.29;
+  EXPECT_EQ(rig.robot.torque_limit(0), (JointArray{limit, limit, limit}));
+  EXPECT_EQ(status.torque, (JointArray{limit, -limit, limit}));
   EXPECT_EQ(status.saturated, (std::array<bool, 3>{true, true, true}));
   // the model motors get τm = T⁻ᵀ τp
   const WorldArm& arm = rig.world.arm(0);
-  EXPECT_DOUBLE_EQ(rig.world.data()->ctrl[arm.actuator[0]], 1.4);
-  EXPECT_DOUBLE_EQ(rig.world.data()->ctrl[arm.actuator[1]], -2.8);
-  EXPECT_DOUBLE_EQ(rig.world.data()->ctrl[arm.actuator[2]], 1.4);
+  EXPECT_DOUBLE_EQ(rig.world.data()->ctrl[arm.actuator[0]], limit);
+  EXPECT_DOUBLE_EQ(rig.world.data()->ctrl[arm.actuator[1]], -2 * limit);
+  EXPECT_DOUBLE_EQ(rig.world.data()->ctrl[arm.actuator[2]], limit);
+  // the Premium 1.5's, with its cable ratios 13.3 / 11.2 / 11.2
+  EXPECT_NEAR(rig.robot.torque_limit(3)[0], 1.7157, 1e-12);
+  EXPECT_NEAR(rig.robot.torque_limit(3)[1], 1.4448, 1e-12);
   // an unsaturated command passes unchanged
   EXPECT_EQ(rig.robot.status(1).torque, (JointArray{0.3, -0.2, 0.1}));
   const WorldArm& arm1 = rig.world.arm(1);
@@ -525,6 +565,10 @@ TEST(SimulatedPhantom, HiddenJigErrorsShiftWhereThePdHolds) {
   const auto hold = [](const SimulatedPhantomSettings& s) {
     Rig rig(s);
     rig.MoveObjectAway();
+    // without the joints' Coulomb friction, whose dead band (0.01 N m over Kp) would hide the shift
+    ArmDynamics frictionless = rig.world.arm_dynamics(0);
+    frictionless.frictionloss = {0, 0, 0};
+    rig.world.SetArmDynamics(0, frictionless);
     for (int i = 0; i < 4; ++i) rig.targets[i].position = HomeOf(rig.world, i);
     for (int k = 0; k < 1500; ++k) rig.Tick(true);
     return ToPhantomJoints(rig.world.ArmPositions(0));

@@ -124,3 +124,67 @@ TEST(WorldVariation, BadVariationsNameTheElement) {
 
 }  // namespace
 }  // namespace dexmpc
+
+namespace dexmpc {
+namespace {
+
+// The crank's potential energy at the arm's current kinematics: -g . (moment along the shin's x)
+double CrankPotential(const mjModel* m, const mjData* d, const ModelArm& arm) {
+  const double moment = m->numeric_data[m->numeric_adr[arm.crank_numeric]];
+  const mjtNum* r = d->xmat + 9 * arm.shin_body;  // row-major: the shin's x axis is column 0
+  return -moment * (m->opt.gravity[0] * r[0] + m->opt.gravity[1] * r[3] + m->opt.gravity[2] * r[6]);
+}
+
+TEST(ArmDynamics, CrankGravityIsMinusTheGradientOfItsPotential) {
+  SimulatedWorld world(kWorld);
+  const mjModel* m = world.model();
+  for (int i : {0, 3}) {
+    const ModelArm& arm = world.arm(i);
+    ASSERT_GE(arm.crank_numeric, 0);
+    world.SetArmState(i, {0.3, 0.5, 1.2}, {0, 0, 0});
+    DataPtr d = MakeData(m);
+    mju_copy(d->qpos, world.data()->qpos, m->nq);
+    mj_kinematics(m, d.get());
+    const JointArray force = CrankGravity(m, d.get(), arm);
+    EXPECT_GT(std::abs(force[2]), 0.01);  // a Phantom's crank: a few hundredths of a N m
+    constexpr double h = 1e-6;
+    for (int j = 0; j < 3; ++j) {
+      d->qpos[arm.qpos_adr[j]] += h;
+      mj_kinematics(m, d.get());
+      const double up = CrankPotential(m, d.get(), arm);
+      d->qpos[arm.qpos_adr[j]] -= 2 * h;
+      mj_kinematics(m, d.get());
+      const double down = CrankPotential(m, d.get(), arm);
+      d->qpos[arm.qpos_adr[j]] += h;
+      EXPECT_NEAR(force[j], -(up - down) / (2 * h), 1e-8) << j;
+    }
+  }
+}
+
+TEST(ArmDynamics, TheWorldAppliesTheCrankGravityOfEachStepsStart) {
+  SimulatedWorld world(kWorld);
+  const ModelArm& arm = world.arm(1);
+  world.SetArmState(1, {0.1, 0.7, 1.0}, {0.5, -0.3, 0.2});
+  const JointArray expected = CrankGravity(world.model(), world.data(), arm);
+  world.Step();
+  for (int j = 0; j < 3; ++j) EXPECT_EQ(world.data()->qfrc_applied[arm.dof_adr[j]], expected[j]) << j;
+}
+
+TEST(ArmDynamics, WrittenDynamicsAreReadBackAndBadOnesNameTheArm) {
+  SimulatedWorld world(kWorld);
+  ArmDynamicsErrors e;
+  e.mass = {0.1, -0.05, 0.02};
+  e.frictionloss = {0.3, 0, -0.2};
+  e.crank_moment = 0.05;
+  const ArmDynamics varied = VaryArmDynamics(world.arm(2).nominal_dynamics, e);
+  world.SetArmDynamics(2, varied);
+  EXPECT_TRUE(world.arm_dynamics(2) == varied);
+  EXPECT_DOUBLE_EQ(world.model()->body_mass[world.arm(2).body[0]], world.arm(2).nominal_dynamics.mass[0] * 1.1);
+  ArmDynamics bad = varied;
+  bad.frictionloss[1] = -1;
+  EXPECT_THAT([&] { world.SetArmDynamics(2, bad); },
+              testing::ThrowsMessage<InputError>(testing::HasSubstr("arm arm2 dynamics: armature, damping and friction must be >= 0")));
+}
+
+}  // namespace
+}  // namespace dexmpc

@@ -67,6 +67,77 @@ OBJECT_MARKERS = [(-0.008, 0.023), (-0.024, 0.0), (-0.013, -0.013), (0.028, -0.0
 BASE_MARKERS = [(0.03, 0.0, 0.02), (-0.02, 0.025, 0.02), (-0.015, -0.035, 0.02)]
 JOINT_RANGES = {"yaw": (-60, 60), "thigh": (-40, 100), "shin": (0, 170)}  # degrees
 
+# ---- the world's arm dynamics: the real Phantoms' (docs/robot.md, "The world's arm dynamics") ----
+
+# Cavusoglu, Feygin and Tendick (2002), the Premium 1.5, as their model uses the numbers: a (the
+# shin, centre at l2/2), c (the parallelogram's coupler, parallel to the thigh, hung from the crank
+# at l3), be (the thigh with its counterweight, centre at l5), df (the shin's crank on the base with
+# its counterweight, centre at -l6); masses kg, inertias (xx, yy, zz) kg m^2, a's and c's about
+# their centres, be's and df's about the shoulder axis. Their x is the pitch axis; y is across the
+# link for be and c and along it for a and df; z the remaining one.
+CAVUSOGLU_PREMIUM_15 = dict(
+    ma=0.0202, Ia=(0.4864e-4, 0.001843e-4, 0.4864e-4),
+    mc=0.0249, Ic=(0.959e-4, 0.959e-4, 0.0051e-4),
+    mbe=0.2359, Ibe=(11.09e-4, 10.06e-4, 0.591e-4),
+    mdf=0.1906, Idf=(7.11e-4, 0.629e-4, 6.246e-4),
+    Ibase=11.87e-4, l3=0.0325, l5=-0.0368, l6=0.0527)
+BASE_MASS_15 = 0.362         # the turntable (CAD mass of the base; on the yaw axis it makes no torque)
+MOTOR_ROTOR_INERTIA = 1.08e-6  # Maxon RE25 rotor, kg m^2; reflected: times the cable ratio squared
+CABLE_RATIOS = {"premium_1.0": (10.0, 10.0, 10.0), "premium_1.5": (13.3, 11.2, 11.2)}
+JOINT_COULOMB = 0.01         # N m at each joint (the value open Phantom simulators use)
+JOINT_VISCOUS = 5e-4         # N m s/rad at each joint (likewise)
+
+
+def phantom_links(kind, l1, l2):
+    """The world arm's serial-chain inertials for a Phantom of `kind` (thigh l1, shin l2).
+
+    The Phantom drives its shin through a parallelogram from a crank on the base; a serial chain
+    carries the same planar dynamics when the coupler c is split into halves at its ends (one on
+    the shin at l3, one on the crank) with its inertia beyond the halves' put on the thigh, and
+    everything that turns with the shin's angle against the base (the crank, the shin's rotor) is
+    inertia of the shin body (a body turns at that angle in space). What the chain cannot carry is
+    the crank's weight: its first moment is returned as the crank moment, which the world applies
+    as a gravity torque of its own (SimulatedWorld). The Premium 1.0 is the 1.5 with shorter links
+    (no published model of it): each link's mass scaled by its length ratio, its inertias by the
+    cube, the counterweights' and the crank's lever arms by the ratio.
+    """
+    p = CAVUSOGLU_PREMIUM_15
+    st, ss = (1.0, 1.0) if kind == "premium_1.5" else (l1 / 0.209, l2 / 0.170)
+    ma, mc, mbe, mdf = p["ma"] * ss, p["mc"] * st, p["mbe"] * st, p["mdf"] * ss
+    Ia = [x * ss**3 for x in p["Ia"]]
+    Ic = [x * st**3 for x in p["Ic"]]
+    Ibe = [x * st**3 for x in p["Ibe"]]
+    Idf = [x * ss**3 for x in p["Idf"]]
+    l3, l5, l6 = p["l3"] * ss, p["l5"] * st, p["l6"] * ss
+    rotor = [MOTOR_ROTOR_INERTIA * r * r for r in CABLE_RATIOS[kind]]
+    armature = [rotor[0], rotor[1], 0.0]  # the shin's rotor turns with the shin against the base: in its body
+    # thigh (x along the link, y the pitch axis, z across): be about its centre, c beyond its halves
+    cw = mc * l1 * l1 / 4
+    thigh_along = Ibe[2] + Ic[2]
+    thigh_pitch = Ibe[0] - mbe * l5 * l5 + Ic[0] - cw
+    thigh_across = Ibe[1] - mbe * l5 * l5 + Ic[1] - cw
+    # pitch inertia beyond what a body can have (A + B >= C) turns with the thigh's joint alone:
+    # the joint's armature carries it exactly
+    # (with 1e-8 to spare: the file's six digits must still meet the bound)
+    excess = max(0.0, thigh_pitch - (thigh_along + thigh_across - 1e-8))
+    armature[1] += excess
+    thigh = dict(mass=mbe, com=l5, inertia=(thigh_along, thigh_pitch - excess, thigh_across))
+    # shin: a, c's half at l3, and (as inertia) the crank, c's other half and the shin's rotor
+    m2 = ma + mc / 2
+    c2 = (ma * l2 / 2 + mc / 2 * l3) / m2
+    spread = ma * (l2 / 2 - c2) ** 2 + mc / 2 * (l3 - c2) ** 2
+    shin_along = Ia[1] + Idf[1]
+    shin_pitch = Ia[0] + spread + Idf[0] + mc / 2 * l3 * l3 + rotor[2]
+    shin_across = Ia[2] + spread + Idf[2] + mc / 2 * l3 * l3
+    # the body bound here would need the pitch inertia less: it goes across the link instead, which
+    # adds it to the yaw's inertia when the shin is horizontal (docs/robot.md)
+    shin_across = max(shin_across, shin_pitch - shin_along + 1e-8)
+    shin = dict(mass=m2, com=c2, inertia=(shin_along, shin_pitch, shin_across))
+    base_inertia = p["Ibase"] * st**3
+    turntable = dict(mass=BASE_MASS_15 * st**3, inertia=(base_inertia, base_inertia, base_inertia))
+    crank_moment = -l6 * mdf + mc / 2 * l3  # kg m, along the shin's direction
+    return dict(turntable=turntable, thigh=thigh, shin=shin, armature=armature, crank_moment=crank_moment)
+
 # ---- the two variants ---------------------------------------------------------------------
 
 VARIANTS = {
@@ -115,7 +186,8 @@ VARIANTS = {
         lip_solimp="0.8 0.9 0.004 0.5 2",
         finger_friction=1.5,    # silicone fingertips on the object and its foam lip
         impratio=10,
-        ctrl_range=2.8,         # wide: the driver saturates motor torques itself
+        ctrl_range=3.5,         # wide: the driver saturates motor torques itself
+        phantom_dynamics=True,  # the links, rotors and friction of phantom_links
     ),
 }
 
@@ -158,18 +230,31 @@ def solve_pose(l1, l2, x, z):
     return best[1], best[2]
 
 
-def arm_xml(arm, v):
-    name, l1, l2, height, distance, direction = arm
-    a = math.radians(direction)
-    bx, by = distance * math.cos(a), distance * math.sin(a)
-    yaw = math.degrees(a + math.pi)  # the base's x axis points at the object
+def planning_links(l1, l2, height, v):
+    """The planning model's inertials: every link of mass link_mass, counterbalanced."""
     m = v["link_mass"]
-    # inertials: the shin's centre of mass sits (counterweight) at the elbow, the thigh's far
-    # enough behind the shoulder to balance the shin too
+    # the shin's centre of mass sits (counterweight) at the elbow, the thigh's far enough behind
+    # the shoulder to balance the shin too
     shin_com = l2 * 0.5 * (1 - v["counterweight"])
     thigh_mass = m + v.get("motor_mass", 0.0)
     thigh_com = (m * l1 * 0.5 - v["counterweight"] * (m * l1 * 0.5 + m * l1)) / thigh_mass
-    rod = lambda mass, length: fmt(mass * 1e-3 * 0.1 + 1e-6, mass * length**2 / 12 + 1e-6, mass * length**2 / 12 + 1e-6)
+    rod = lambda mass, length: (mass * 1e-3 * 0.1 + 1e-6, mass * length**2 / 12 + 1e-6, mass * length**2 / 12 + 1e-6)
+    return dict(turntable=dict(mass=m, inertia=rod(m, height)),
+                thigh=dict(mass=thigh_mass, com=thigh_com, inertia=rod(thigh_mass, l1)),
+                shin=dict(mass=m, com=shin_com, inertia=rod(m, l2)), armature=None, crank_moment=None)
+
+
+def arm_xml(arm, v):
+    name, l1, l2, height, distance, direction, kind = arm
+    a = math.radians(direction)
+    bx, by = distance * math.cos(a), distance * math.sin(a)
+    yaw = math.degrees(a + math.pi)  # the base's x axis points at the object
+    links = phantom_links(kind, l1, l2) if v.get("phantom_dynamics") else planning_links(l1, l2, height, v)
+    joint_attrs = {}
+    for j, joint in enumerate(("yaw", "thigh", "shin")):
+        joint_attrs[joint] = "" if links["armature"] is None else (
+            f' armature="{links["armature"][j]:.6g}" damping="{JOINT_VISCOUS:.6g}" frictionloss="{JOINT_COULOMB:.6g}"')
+    t, th, sh = links["turntable"], links["thigh"], links["shin"]
     markers = "\n".join(
         f'      <site name="{name}_base_marker{i}" class="marker" pos="{fmt(*p)}"/>'
         for i, p in enumerate(BASE_MARKERS))
@@ -179,16 +264,16 @@ def arm_xml(arm, v):
 {markers}
       <!-- the arm hangs from its base: moving the base (a mocap body) moves the arm -->
       <body name="{name}_turntable">
-        <inertial pos="0 0 {height / 2:.6g}" mass="{m:.6g}" diaginertia="{rod(m, height)}"/>
-        <joint name="{name}_yaw" class="arm_joint" axis="0 0 1" range="{fmt(*JOINT_RANGES['yaw'])}"/>
+        <inertial pos="0 0 {height / 2:.6g}" mass="{t['mass']:.6g}" diaginertia="{fmt(*t['inertia'])}"/>
+        <joint name="{name}_yaw" class="arm_joint" axis="0 0 1" range="{fmt(*JOINT_RANGES['yaw'])}"{joint_attrs['yaw']}/>
         <geom class="visual" type="box" size="0.03 0.03 {height / 2 - 0.01:.6g}" pos="0 0 {height / 2:.6g}" rgba="0.35 0.35 0.38 1"/>
         <body name="{name}_thigh" pos="0 0 {height:.6g}">
-          <inertial pos="{thigh_com:.6g} 0 0" mass="{thigh_mass:.6g}" diaginertia="{rod(thigh_mass, l1)}"/>
-          <joint name="{name}_thigh" class="arm_joint" axis="0 -1 0" range="{fmt(*JOINT_RANGES['thigh'])}"/>
+          <inertial pos="{th['com']:.6g} 0 0" mass="{th['mass']:.6g}" diaginertia="{fmt(*th['inertia'])}"/>
+          <joint name="{name}_thigh" class="arm_joint" axis="0 -1 0" range="{fmt(*JOINT_RANGES['thigh'])}"{joint_attrs['thigh']}/>
           <geom class="visual" type="capsule" fromto="0 0 0 {l1:.6g} 0 0" size="0.008" rgba="0.6 0.6 0.65 1"/>
           <body name="{name}_shin" pos="{l1:.6g} 0 0">
-            <inertial pos="{shin_com:.6g} 0 0" mass="{m:.6g}" diaginertia="{rod(m, l2)}"/>
-            <joint name="{name}_shin" class="arm_joint" axis="0 1 0" range="{fmt(*JOINT_RANGES['shin'])}"/>
+            <inertial pos="{sh['com']:.6g} 0 0" mass="{sh['mass']:.6g}" diaginertia="{fmt(*sh['inertia'])}"/>
+            <joint name="{name}_shin" class="arm_joint" axis="0 1 0" range="{fmt(*JOINT_RANGES['shin'])}"{joint_attrs['shin']}/>
             <geom class="visual" type="capsule" fromto="0 0 0 {l2:.6g} 0 0" size="0.006" rgba="0.6 0.6 0.65 1"/>
             <geom class="visual" type="capsule" fromto="{l2:.6g} 0 0 {l2:.6g} 0 {FINGER_LENGTH - TIP_RADIUS:.6g}" size="0.004" rgba="0.8 0.8 0.8 1"/>
             <geom name="{name}_tip" class="fingertip" pos="{l2:.6g} 0 {FINGER_LENGTH:.6g}"/>
@@ -202,7 +287,7 @@ def arm_xml(arm, v):
 
 def home_pose(arm):
     """Joint angles that hold the fingertip 3 cm outside its grasp point."""
-    name, l1, l2, height, distance, direction = arm
+    name, l1, l2, height, distance, direction, _ = arm
     radius = OBJECT_RADIUS + TIP_RADIUS + 0.03
     z = OBJECT_HALF_HEIGHT + GRASP_HEIGHT - height
     thigh, shin = solve_pose(l1, l2, distance - radius, z)
@@ -214,7 +299,7 @@ def object_xml(arms):
         f'      <site name="object_marker{i}" class="marker" pos="{fmt(x, y, OBJECT_HALF_HEIGHT + 0.003)}"/>'
         for i, (x, y) in enumerate(OBJECT_MARKERS))
     grasps = []
-    for name, _, _, _, _, direction in arms:
+    for name, _, _, _, _, direction, _ in arms:
         a = math.radians(direction)
         r = OBJECT_RADIUS + TIP_RADIUS - GRASP_DEPTH
         grasps.append(f'      <site name="object_grasp{name[3:]}" pos="{fmt(r * math.cos(a), r * math.sin(a), GRASP_HEIGHT)}" size="0.003" rgba="0 1 0 0.5"/>')
@@ -242,14 +327,20 @@ def contact_xml(arms):
 
 
 def expand(layout):
-    """The arms of a layout as (name, thigh, shin, shoulder height, distance, direction)."""
-    return [(f"arm{i}", *KINDS[kind], distance, direction) for i, (kind, distance, direction) in enumerate(layout)]
+    """The arms of a layout as (name, thigh, shin, shoulder height, distance, direction, kind)."""
+    return [(f"arm{i}", *KINDS[kind], distance, direction, kind) for i, (kind, distance, direction) in enumerate(layout)]
 
 
 def model_xml(platform, variant, layout):
     v = VARIANTS[variant]
     arms_ = expand(layout)
     kinds = "\n".join(f'    <text name="phantom:arm{i}" data="{kind}"/>' for i, (kind, _, _) in enumerate(layout))
+    if v.get("phantom_dynamics"):
+        # the parallelogram's crank: its first moment along the shin's direction (kg m), turning with
+        # the shin's angle about the shoulder (phantom_links)
+        kinds += "\n" + "\n".join(
+            f'    <numeric name="phantom:{arm[0]}_crank_moment" data="{phantom_links(arm[6], arm[1], arm[2])["crank_moment"]:.6g}"/>'
+            for arm in arms_)
     arms = "".join(arm_xml(arm, v) for arm in arms_)
     actuators = "\n".join(
         f'    <motor name="{arm[0]}_{j}" joint="{arm[0]}_{j}" ctrlrange="{-v["ctrl_range"]:.6g} {v["ctrl_range"]:.6g}"/>'

@@ -85,6 +85,7 @@ ModelArm ReadArm(const mjModel* m, int index, const std::string& path) {
       throw InputError(path, Element("body", body_name), std::string("must be a child of ") + mj_id2name(m, mjOBJ_BODY, parent));
     }
     parent = body;
+    arm.body[j] = body;
 
     const std::string joint_name = prefix + kJointSuffixes[j];
     const int joint = RequireId(m, mjOBJ_JOINT, joint_name, path);
@@ -112,6 +113,11 @@ ModelArm ReadArm(const mjModel* m, int index, const std::string& path) {
     }
   }
   arm.tip_geom = OptionalId(m, mjOBJ_GEOM, prefix + "tip");
+  const std::string crank = "phantom:" + prefix + "crank_moment";
+  arm.crank_numeric = OptionalId(m, mjOBJ_NUMERIC, crank);
+  if (arm.crank_numeric >= 0 && m->numeric_size[arm.crank_numeric] != 1) {
+    throw InputError(path, Element("numeric", crank), "must hold one number (kg m)");
+  }
   arm.base_markers = MarkerSites(m, prefix + "base_marker", arm.base_body, path);
   return arm;
 }

@@ -17,6 +17,9 @@
 //   geom      optional: arm{i}_tip (the fingertip sphere)
 //   kind      optional: <text name="phantom:arm{i}" data="premium_1.0"> or "premium_1.5", the
 //             Phantom model the arm is (its nominal calibration and gains); default premium_1.0
+//   crank     optional: <numeric name="phantom:arm{i}_crank_moment" data="G"/>, the first moment
+//             (kg m, along the shin) of the parallelogram's crank that turns with the shin's angle
+//             about the shoulder; the world models carry it (world/world_variation.h)
 // Arms are numbered from 0 without gaps: arm0, arm1, ... as long as arm{i}_yaw exists; a joint
 // arm{k}_yaw beyond the first gap is an error, not an arm silently left out.
 // The object, optional: a body "object" with a free joint "object", marker sites object_marker0,
@@ -46,6 +49,8 @@ struct ModelArm {
   std::array<int, kArmJoints> qpos_adr{};  // their qpos addresses
   std::array<int, kArmJoints> dof_adr{};   // their dof addresses
   std::array<int, kArmJoints> actuator{};  // the motors driving them: the arm's control indices
+  std::array<int, kArmJoints> body{};      // turntable, thigh, shin
+  int crank_numeric = -1;  // the numeric phantom:arm{i}_crank_moment (-1: none, no crank)
   int base_body = -1;
   int base_mocap = -1;          // the base's mocap index
   int turntable_body = -1;

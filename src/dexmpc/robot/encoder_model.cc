@@ -37,6 +37,13 @@ std::vector<ArmCalibration> NominalCalibrations(const std::vector<ModelArm>& arm
 
 JointArray PhantomJigPose() { return {0.0, 0.4, 1.6}; }
 
+JointArray PhantomTorqueLimit(PhantomModel model) {
+  const ArmCalibration nominal = NominalCalibration(model);
+  JointArray limit;
+  for (int j = 0; j < kArmJoints; ++j) limit[j] = kPhantomMotorPeakTorque * nominal[j].cable_ratio;
+  return limit;
+}
+
 double CountsToAngle(int32_t counts, const EncoderCalibration& calibration) {
   return (static_cast<double>(counts) - calibration.zero_counts + 0.5) / calibration.CountsPerRadian();
 }

@@ -46,6 +46,12 @@ std::vector<ArmCalibration> NominalCalibrations(const std::vector<ModelArm>& arm
 // (0, 0.4, 2.0): the thigh 23 degrees up, the shin 115 degrees down from it.
 JointArray PhantomJigPose();
 
+// The joint torque a Phantom's motors can give (N m, Phantom joints): the Maxon RE25's peak
+// torque, 0.129 N m, times the nominal cable ratio (1.29 / 1.29 / 1.29 for a Premium 1.0,
+// 1.72 / 1.44 / 1.44 for a 1.5).
+inline constexpr double kPhantomMotorPeakTorque = 0.129;
+JointArray PhantomTorqueLimit(PhantomModel model);
+
 // The angle (rad) a count stands for: the middle of the count,
 //   (counts - zero_counts + 1/2) / counts_per_radian.
 // An encoder floors (AngleToCounts), so the true angle lies in [edge, edge + 1 count); the middle

@@ -35,6 +35,22 @@ HiddenErrors RandomHiddenErrors(std::mt19937* rng, const HiddenErrorBounds& boun
   return errors;
 }
 
+ArmDynamicsErrors RandomDynamicsErrors(std::mt19937* rng, const ArmDynamicsErrorBounds& b) {
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  ArmDynamicsErrors e;
+  for (int k = 0; k < kArmJoints; ++k) {
+    e.mass[k] = b.mass * unit(*rng);
+    e.com[k] = b.com * unit(*rng);
+    e.inertia[k] = b.inertia * unit(*rng);
+    e.armature[k] = b.armature * unit(*rng);
+    e.damping[k] = b.damping * unit(*rng);
+    e.frictionloss[k] = b.frictionloss * unit(*rng);
+    e.torque_limit[k] = b.torque_limit * unit(*rng);
+  }
+  e.crank_moment = b.crank_moment * unit(*rng);
+  return e;
+}
+
 ArmCalibration TrueCalibration(const ArmCalibration& nominal, const HiddenErrors& errors, const JointArray& jig) {
   // counts = floor((p - jig - jig_error) * cpr_true) + jig * cpr_nominal + zero_nominal
   ArmCalibration calibration = nominal;
@@ -76,12 +92,25 @@ SimulatedPhantom::SimulatedPhantom(SimulatedWorld* world, const SimulatedPhantom
     }
     arm.true_calibration = TrueCalibration(arm.nominal, arm.hidden, settings.jig);
     world_->MountFingertip(i, arm.hidden.tip_offset, arm.hidden.tip_rotation);
+    arm.torque_limit = PhantomTorqueLimit(world_->arm(i).phantom);
     for (int j = 0; j < kArmJoints; ++j) {
       const int joint = world_->arm(i).joint[j];
       arm.limited[j] = m->jnt_limited[joint];
       arm.range_low[j] = m->jnt_range[2 * joint];
       arm.range_high[j] = m->jnt_range[2 * joint + 1];
     }
+  }
+  // the dynamics, drawn after every arm's kinematic errors
+  for (int i = 0; i < n; ++i) {
+    ArmState& arm = arms_[i];
+    if (settings.hidden_errors.empty() && settings.random_hidden_errors) {
+      arm.hidden.dynamics = RandomDynamicsErrors(&rng, settings.hidden_error_bounds.dynamics);
+    }
+    for (int j = 0; j < kArmJoints; ++j) arm.torque_limit[j] *= 1 + arm.hidden.dynamics.torque_limit[j];
+    // (against the model's own, not cumulative; an arm without errors keeps the model's bit for bit)
+    const ArmDynamics& nominal = world_->arm(i).nominal_dynamics;
+    const ArmDynamics dynamics = arm.hidden.dynamics == ArmDynamicsErrors{} ? nominal : VaryArmDynamics(nominal, arm.hidden.dynamics);
+    if (!(world_->arm_dynamics(i) == dynamics)) world_->SetArmDynamics(i, dynamics);
   }
 }
 
@@ -156,7 +185,7 @@ JointArray SimulatedPhantom::Drive(int i) {
 
   // 2. saturation; 3. velocity limit
   for (int j = 0; j < kArmJoints; ++j) {
-    tau[j] = Clamp(tau[j], s.torque_limit[j]);
+    tau[j] = Clamp(tau[j], arm.torque_limit[j]);
     const double excess = std::abs(p_dot[j]) - s.velocity_limit;
     status.velocity_limited[j] = excess > 0;
     if (excess > 0) {
@@ -191,8 +220,8 @@ JointArray SimulatedPhantom::Drive(int i) {
 
   // 5. what the motors can do
   for (int j = 0; j < kArmJoints; ++j) {
-    status.saturated[j] = std::abs(tau[j]) >= s.torque_limit[j];
-    tau[j] = Clamp(tau[j], s.torque_limit[j]);
+    status.saturated[j] = std::abs(tau[j]) >= arm.torque_limit[j];
+    tau[j] = Clamp(tau[j], arm.torque_limit[j]);
   }
   status.torque = tau;
   return tau;

@@ -8,13 +8,13 @@
 // Actuation (Actuate), per arm, each world step, in this order (Phantom convention unless said):
 //   1. the newest command, or, when it is older than watchdog_timeout (or there is none yet),
 //      watchdog damping τ = -b ṗ that brings the arm to rest;
-//   2. saturation at torque_limit;
+//   2. saturation at the arm's torque limit (PhantomTorqueLimit, with its hidden error);
 //   3. velocity limit: on a joint faster than velocity_limit, torque that would speed it up
 //      further is dropped and damping on the excess speed is added;
 //   4. soft virtual limits (model convention, where the hard joint ranges are): inside
 //      soft_limit_margin of a range end, torque towards the end is scaled down to zero at the
 //      end, and a spring and a damper (the damper only when moving towards the end) push back;
-//   5. saturation at torque_limit again (the motors can do no more), then the model torques
+//   5. saturation at the torque limit again (the motors can do no more), then the model torques
 //      τm = T⁻ᵀ τp go to the world's motors.
 // The safety terms use the true joint state (the simulation's stand-in for the firmware's own
 // encoder readings, which differ by the hidden errors only).
@@ -46,11 +46,14 @@ namespace dexmpc {
 // Fingertip: the fingertip (its sphere and its marker) is mounted displaced by tip_offset and
 // rotated by tip_rotation about the sphere's nominal centre, in the shin's frame. The world
 // model's fingertip geom, tip site and tip marker carry it; the planning model does not.
+// Dynamics: the arm's links, rotors, friction and motors deviate from the nominal Phantom's
+// (world_variation.h); the driver's constructor gives the world model's arm these dynamics.
 struct HiddenErrors {
   JointArray jig_error{};          // rad, Phantom joints
   JointArray cable_ratio_error{};  // relative
   Eigen::Vector3d tip_offset = Eigen::Vector3d::Zero();    // m, shin frame
   Eigen::Vector3d tip_rotation = Eigen::Vector3d::Zero();  // rotation vector (rad), shin frame
+  ArmDynamicsErrors dynamics;
 };
 
 // Bounds of drawn hidden errors: encoder errors uniform in [-bound, bound] per joint; the tip's
@@ -60,9 +63,14 @@ struct HiddenErrorBounds {
   double cable_ratio_error = 0.02;                      // relative
   double tip_offset = 0.003;                            // m
   double tip_rotation = 3.0 * std::numbers::pi / 180;  // rad
+  ArmDynamicsErrorBounds dynamics;
 };
 
+// An arm's kinematic errors, drawn from rng.
 HiddenErrors RandomHiddenErrors(std::mt19937* rng, const HiddenErrorBounds& bounds);
+// An arm's dynamics errors, drawn from rng. The driver draws them after every arm's kinematic
+// errors, so that a seed's kinematic errors do not depend on the dynamics' draw.
+ArmDynamicsErrors RandomDynamicsErrors(std::mt19937* rng, const ArmDynamicsErrorBounds& bounds);
 
 // The calibration the encoders really have after zeroing on the jig: decoding a count with it
 // gives the true angle.
@@ -79,9 +87,6 @@ struct SimulatedPhantomSettings {
   uint32_t seed = 1;                 // seeds the draw
   HiddenErrorBounds hidden_error_bounds;
 
-  // motor torque limit at each Phantom joint (N m): 0.14 N m continuous at the motor x cable
-  // ratio ~10
-  JointArray torque_limit = {1.4, 1.4, 1.4};
   double velocity_limit = 8.0;                 // Phantom joint speed beyond which torque is cut (rad/s)
   JointArray velocity_damping = {0.4, 0.4, 0.08};  // on the speed beyond the limit (N m s/rad)
   double soft_limit_margin = 0.15;             // width of the soft zone inside each joint range (rad)
@@ -89,16 +94,16 @@ struct SimulatedPhantomSettings {
   JointArray soft_limit_damping = {0.4, 0.4, 0.08};  // damper in the soft zone, model joints (N m s/rad)
   double watchdog_timeout = 0.05;              // a command older than this is ignored (s)
   // watchdog damping at each Phantom joint (N m s/rad): strong enough that the arms' residual
-  // gravity (<= 0.015 N m at the thigh) lets them creep at < 0.02 rad/s, and well below the
-  // stability bound of damping computed once per step, 2 I / dt (3 for the thigh's 1.5e-3 kg m²,
-  // 0.5 for the shin's 2.5e-4 kg m²)
-  JointArray watchdog_damping = {1.0, 1.0, 0.1};
+  // gravity (up to 0.016 N m at the thigh, 0.074 at the shin of a Premium 1.5) lets them creep
+  // slowly, and well below the stability bound of damping computed once per step, 2 I / dt (5
+  // for the thigh's ~2.5e-3 kg m², 1.2 for the Premium 1.0's shin, 6.2e-4 kg m²)
+  JointArray watchdog_damping = {1.0, 1.0, 0.5};
 };
 
 // What the driver did to an arm on the latest Actuate().
 struct ArmDriveStatus {
   bool watchdog = false;         // the command was stale (or missing): the arm is being damped
-  std::array<bool, kArmJoints> saturated{};         // the final torque hit torque_limit
+  std::array<bool, kArmJoints> saturated{};         // the final torque hit the torque limit
   std::array<bool, kArmJoints> velocity_limited{};  // the joint was over velocity_limit
   std::array<bool, kArmJoints> soft_limited{};      // the model joint was in a soft zone
   JointArray torque{};           // the applied Phantom torques (N m)
@@ -132,6 +137,8 @@ class SimulatedPhantom : public Robot {
   const HiddenErrors& hidden_errors(int arm) const { return arms_.at(arm).hidden; }
   const ArmCalibration& true_calibration(int arm) const { return arms_.at(arm).true_calibration; }
   const ArmCalibration& nominal_calibration(int arm) const { return arms_.at(arm).nominal; }
+  // the motors' torque limits (N m, Phantom joints): PhantomTorqueLimit with the hidden error
+  const JointArray& torque_limit(int arm) const { return arms_.at(arm).torque_limit; }
   const ArmDriveStatus& status(int arm) const { return arms_.at(arm).status; }
   const SimulatedPhantomSettings& settings() const { return settings_; }
 
@@ -148,6 +155,7 @@ class SimulatedPhantom : public Robot {
     ArmDriveStatus status;
     JointArray range_low{}, range_high{};  // model joint ranges (rad)
     std::array<bool, kArmJoints> limited{};
+    JointArray torque_limit{};
   };
   JointArray Drive(int arm);
 

@@ -18,6 +18,7 @@ WorldArm FindArm(const mjModel* m, const ModelArm& elements) {
     arm.nominal_geom_quat = Eigen::Quaterniond(q[0], q[1], q[2], q[3]);
   }
   if (arm.tip_marker >= 0) arm.nominal_marker_pos = Eigen::Map<const Eigen::Vector3d>(m->site_pos + 3 * arm.tip_marker);
+  arm.nominal_dynamics = ReadArmDynamics(m, arm);
   return arm;
 }
 
@@ -73,7 +74,18 @@ void SimulatedWorld::ApplyPushes() {
 
 void SimulatedWorld::Step() {
   ApplyPushes();
-  mj_step(m_.get(), d_.get());
+  mj_step1(m_.get(), d_.get());
+  for (const WorldArm& arm : arms_) {
+    if (arm.crank_numeric < 0) continue;
+    const JointArray crank = CrankGravity(m_.get(), d_.get(), arm);
+    for (int j = 0; j < kArmJoints; ++j) d_->qfrc_applied[arm.dof_adr[j]] = crank[j];
+  }
+  mj_step2(m_.get(), d_.get());
+}
+
+void SimulatedWorld::SetArmDynamics(int arm, const ArmDynamics& dynamics) {
+  WriteArmDynamics(m_.get(), arms_.at(arm), dynamics, path_);
+  mj_forward(m_.get(), d_.get());
 }
 
 void SimulatedWorld::StandStill() {

@@ -27,6 +27,7 @@ struct WorldArm : ModelArm {
   Eigen::Vector3d nominal_geom_pos = Eigen::Vector3d::Zero();
   Eigen::Quaterniond nominal_geom_quat = Eigen::Quaterniond::Identity();
   Eigen::Vector3d nominal_marker_pos = Eigen::Vector3d::Zero();
+  ArmDynamics nominal_dynamics;  // as loaded (world_variation.h)
 };
 
 class SimulatedWorld {
@@ -46,7 +47,9 @@ class SimulatedWorld {
   // Back to the initial state (time 0); keeps moved bases; ends pushes.
   void Reset();
 
-  // Advances one world timestep: applies the pushes in force, then mj_step.
+  // Advances one world timestep: applies the pushes in force and the arms' crank gravity
+  // (world_variation.h, CrankGravity, into qfrc_applied at the step's own kinematics), then
+  // integrates (mj_step1, mj_step2).
   void Step();
   // Advances time by one timestep with everything held where it is (a world that waits for its
   // experiment to begin: the sensors see it, nothing moves).
@@ -86,6 +89,12 @@ class SimulatedWorld {
   // that is a child of the world gets the pose as its body_pos/body_quat in this world's model.
   // quat is normalised.
   void MoveBase(int arm, const Eigen::Vector3d& pos, const Eigen::Quaterniond& quat);
+
+  // An arm's dynamics as the world model now carries them, and as it was loaded.
+  ArmDynamics arm_dynamics(int arm) const { return ReadArmDynamics(m_.get(), arms_.at(arm)); }
+  // Gives an arm these dynamics (WriteArmDynamics) from now on, the state kept. Throws InputError
+  // as WriteArmDynamics does.
+  void SetArmDynamics(int arm, const ArmDynamics& dynamics);
 
   // Mounts an arm's fingertip (its sphere geom, tip site and tip marker) displaced by `offset`
   // and rotated by the rotation vector `rotation` about the tip site's nominal position, both in
