@@ -1,13 +1,17 @@
 // dexmpc calibrate latency LOG: the motion capture's delay behind the encoders.
 // dexmpc calibrate kinematics: the arms' encoder offsets, cable ratios, fingertips and mountings
 // from an exploration run on the simulated platform (docs/calibration.md).
+// dexmpc calibrate dynamics: the arms' dynamic parameters from an excitation run.
 #include <cstdio>
+#include <filesystem>
 #include <memory>
 #include <numbers>
 
 #include "apps/dexmpc/commands.h"
 #include "apps/dexmpc/plant_options.h"
 #include "dexmpc/robot/arm_chain.h"
+#include "dexmpc/calibration/dynamics_fit.h"
+#include "dexmpc/calibration/kinematic_calibration.h"
 #include "dexmpc/calibration/kinematic_fit.h"
 #include "dexmpc/core/timer.h"
 #include "dexmpc/calibration/latency_calibration.h"
@@ -95,13 +99,90 @@ void AddKinematicsCommand(CLI::App* cmd) {
   });
 }
 
+void AddDynamicsCommand(CLI::App* cmd) {
+  struct Options {
+    std::string task = std::string(DEXMPC_SOURCE_DIR) + "/models/phantom_lift/task.xml";
+    std::string out = "out/dynamics.toml";
+    RunOptions run;  // the simulated world's, and the kinematic calibration the run decodes with
+    int periods = ExcitationSettings{}.fit_periods;
+  };
+  auto o = std::make_shared<Options>();
+  auto* dynamics = cmd->add_subcommand(
+      "dynamics", "Drive every arm along periodic trajectories and fit its dynamic parameters (docs/calibration.md)");
+  dynamics->add_option("--task", o->task, "task file: its (calibrated) planning model's kinematics, in its world");
+  dynamics->add_option("--out", o->out, "the dynamics file to write (TOML)");
+  dynamics->add_option("--periods", o->periods, "excitation periods fitted (2 s each; a quarter as many held back)")
+      ->check(CLI::Range(4, 1000));
+  AddRunOptions(dynamics, {"world", "seed", "hidden_errors", "calibration"}, &o->run);
+  dynamics->callback([o] {
+    const Task task = LoadCalibratedTask(o->task, o->run.plant);
+    const std::vector<ModelArm>& arms = task.platform.RequireArms("a dynamics calibration");
+    const std::string kinematic_file = CalibrationFile(task, o->run.plant);
+    const Calibration kinematic = kinematic_file.empty() ? Calibration{} : ReadCalibration(kinematic_file);
+    ExcitationRunSettings run_settings;
+    run_settings.phantom.seed = o->run.plant.seed;
+    run_settings.phantom.random_hidden_errors = o->run.plant.hidden_errors == WorldHiddenErrors::kFromSeed;
+    run_settings.excitation.fit_periods = o->periods;
+    run_settings.excitation.validation_periods = std::max(2, o->periods / 4);
+    run_settings.encoder_calibration =
+        kinematic.kinematic ? EncoderCalibrations(*kinematic.kinematic, arms, kinematic.kinematic_path) : NominalCalibrations(arms);
+    if (!kinematic.kinematic && run_settings.phantom.random_hidden_errors) {
+      std::fprintf(stderr, "dexmpc: warning: no kinematic calibration: the run decodes the encoders nominally, "
+                           "and the arms' hidden kinematic errors go into the fit\n");
+    }
+    const std::string world = o->run.plant.world.empty() ? task.world_path : o->run.plant.world;
+    Stopwatch timer;
+    const ExcitationRun run = RecordExcitationRun(task, world, run_settings);
+    const double record_s = timer.ElapsedMs() / 1e3;
+    timer.Restart();
+    const std::vector<ArmDynamicsFit> fits = FitArmDynamics(task.model.get(), task.platform, run.log, run_settings.encoder_calibration);
+    const double fit_s = timer.ElapsedMs() / 1e3;
+    DynamicsCalibration c;
+    c.model = o->task;
+    c.period = run.log.period;
+    if (kinematic.kinematic) {
+      const std::filesystem::path out_dir = std::filesystem::absolute(o->out).parent_path();
+      c.kinematic_calibration = std::filesystem::relative(std::filesystem::absolute(kinematic.kinematic_path), out_dir).string();
+    }
+    for (const ArmDynamicsFit& f : fits) {
+      ArmDynamicsCalibration a;
+      a.name = f.name;
+      for (int k = 0; k < f.base.size(); ++k) {
+        a.parameters.push_back(ArmDynamicsParameterName(f.base.kept[k]));
+        a.definitions.push_back(f.base.Definition(k));
+        a.value.push_back(f.value[k]);
+        a.std.push_back(f.std[k]);
+      }
+      a.variance_explained = f.variance_explained;
+      a.validation_rms = f.validation_rms;
+      a.fit_rms = f.fit_rms;
+      a.fit_samples = f.fit_samples;
+      a.validation_samples = f.validation_samples;
+      c.arms.push_back(std::move(a));
+    }
+    if (const std::filesystem::path dir = std::filesystem::path(o->out).parent_path(); !dir.empty()) {
+      std::filesystem::create_directories(dir);
+    }
+    WriteDynamicsCalibration(o->out, c);
+    std::printf("excitation %.0f s recorded in %.1f s, fitted in %.2f s\n", run.log.end_time, record_s, fit_s);
+    std::printf("arm   variance explained on the held-back trajectory (yaw, thigh, shin)   torque error (mN m)\n");
+    for (const ArmDynamicsCalibration& a : c.arms) {
+      std::printf("%-5s %8.4f %8.4f %8.4f %30.2f %6.2f %6.2f\n", a.name.c_str(), a.variance_explained[0], a.variance_explained[1],
+                  a.variance_explained[2], a.validation_rms[0] * 1e3, a.validation_rms[1] * 1e3, a.validation_rms[2] * 1e3);
+    }
+    std::printf("dynamics written to %s\n", o->out.c_str());
+  });
+}
+
 }  // namespace
 
 void AddCalibrateCommand(CLI::App& app) {
-  auto* cmd = app.add_subcommand("calibrate", "Calibrate the platform: kinematics (exploration run) or latency (log)");
+  auto* cmd = app.add_subcommand("calibrate",
+                                 "Calibrate the platform: kinematics (exploration run), dynamics (excitation run) or latency (log)");
   cmd->require_subcommand(1);
   AddLatencyCommand(cmd);
   AddKinematicsCommand(cmd);
+  AddDynamicsCommand(cmd);
 }
 
 }  // namespace dexmpc

@@ -176,5 +176,98 @@ TEST_F(CalibrationFile, ApplyingItMovesThePlanningModelsFingertipsAndDecoding) {
   EXPECT_NEAR(m->body_ipos[3 * shin + 2] - nominal->body_ipos[3 * shin + 2], c.arms[2].gravity_moment[3] / m->body_mass[shin], 1e-15);
 }
 
+// ---- the dynamics file ----
+
+DynamicsCalibration DynamicsSample() {
+  DynamicsCalibration c;
+  c.model = "models/phantom_lift/task.xml";
+  c.kinematic_calibration = "kinematics.toml";
+  c.period = 2;
+  for (int i = 0; i < 2; ++i) {
+    ArmDynamicsCalibration a;
+    a.name = "arm" + std::to_string(i);
+    a.parameters = {"yaw.armature", "shin.coulomb", "crank.moment", "shin.Iyy"};
+    a.definitions = {"yaw.armature + shin.Izz + thigh.Ixx + turntable.Izz", "shin.coulomb", "crank.moment", "shin.Iyy"};
+    a.value = {1.0825123456789e-3 + 1e-5 * i, 0.0108864963757, -6.936e-3, 6.2522e-4};
+    a.std = {3.4e-5, 4.7e-4, 3.6e-4, 3.0e-5};
+    a.variance_explained = {0.9962, 0.9955, 0.9822};
+    a.validation_rms = {1.31e-3, 1.29e-3, 2.14e-3};
+    a.fit_rms = {1.27e-3, 1.24e-3, 1.40e-3};
+    a.fit_samples = 120000;
+    a.validation_samples = 30000;
+    c.arms.push_back(a);
+  }
+  return c;
+}
+
+TEST_F(CalibrationFile, ADynamicsFileReadsBackWhatWasWrittenWithItsKinematicFile) {
+  WriteKinematicCalibration(Path("kinematics.toml"), Sample(2));
+  const DynamicsCalibration a = DynamicsSample();
+  WriteDynamicsCalibration(Path("dynamics.toml"), a);
+  const DynamicsCalibration b = ReadDynamicsCalibration(Path("dynamics.toml"));
+  EXPECT_EQ(b.model, a.model);
+  EXPECT_EQ(b.kinematic_calibration, a.kinematic_calibration);
+  EXPECT_EQ(b.period, a.period);
+  ASSERT_EQ(b.arms.size(), 2u);
+  for (size_t i = 0; i < 2; ++i) {
+    EXPECT_EQ(b.arms[i].name, a.arms[i].name);
+    EXPECT_EQ(b.arms[i].parameters, a.arms[i].parameters);
+    EXPECT_EQ(b.arms[i].definitions, a.arms[i].definitions);
+    EXPECT_EQ(b.arms[i].value, a.arms[i].value);  // 17 digits: exactly
+    EXPECT_EQ(b.arms[i].std, a.arms[i].std);
+    for (int j = 0; j < 3; ++j) {
+      EXPECT_EQ(b.arms[i].variance_explained[j], a.arms[i].variance_explained[j]);
+      EXPECT_NEAR(b.arms[i].validation_rms[j], a.arms[i].validation_rms[j], 1e-18);
+    }
+    EXPECT_EQ(b.arms[i].fit_samples, a.arms[i].fit_samples);
+  }
+  // the parameters in robot/arm_dynamics.h's order, the others 0
+  const ArmDynamicsParameters pi = b.arms[1].Parameters();
+  EXPECT_EQ(pi[kArmatureParameter], a.arms[1].value[0]);
+  EXPECT_EQ(pi[kCoulombParameter + 2], a.arms[1].value[1]);
+  EXPECT_EQ(pi[kCrankParameter], a.arms[1].value[2]);
+  EXPECT_EQ(pi[2 * kBodyParameters + 5], a.arms[1].value[3]);
+  EXPECT_EQ(pi.cwiseAbs().sum(), std::abs(a.arms[1].value[0]) + std::abs(a.arms[1].value[1]) +
+                                     std::abs(a.arms[1].value[2]) + std::abs(a.arms[1].value[3]));
+  // --calibration's reading: the dynamics file brings the kinematic one it names, beside it
+  const Calibration both = ReadCalibration(Path("dynamics.toml"));
+  ASSERT_TRUE(both.dynamics && both.kinematic);
+  EXPECT_EQ(both.kinematic_path, Path("kinematics.toml"));
+  EXPECT_EQ(both.kinematic->arms.size(), 2u);
+  const Calibration kinematic = ReadCalibration(Path("kinematics.toml"));
+  EXPECT_TRUE(kinematic.kinematic && !kinematic.dynamics);
+}
+
+TEST_F(CalibrationFile, BadDynamicsFilesNameTheKeyAndTheProblem) {
+  WriteDynamicsCalibration(Path("good.toml"), DynamicsSample());
+  std::stringstream good;
+  good << std::ifstream(Path("good.toml")).rdbuf();
+  const auto edited = [&](const std::string& from, const std::string& to) {
+    std::string text = good.str();
+    const size_t at = text.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    return Write("bad.toml", text.replace(at, from.size(), to));
+  };
+  std::string e = InputErrorOf([&] { ReadDynamicsCalibration(edited("version = 1", "version = 3")); });
+  EXPECT_NE(e.find("bad.toml: version: is 3"), std::string::npos) << e;
+  e = InputErrorOf([&] { ReadDynamicsCalibration(edited("\"shin.coulomb\", \"crank", "\"shin.friction\", \"crank")); });
+  EXPECT_NE(e.find("bad.toml: arm[0].parameters: unknown parameter \"shin.friction\""), std::string::npos) << e;
+  e = InputErrorOf([&] { ReadDynamicsCalibration(edited("\"shin.coulomb\", \"crank", "\"shin.Iyy\", \"crank")); });
+  EXPECT_NE(e.find("arm[0].parameters: \"shin.Iyy\" appears twice"), std::string::npos) << e;
+  e = InputErrorOf([&] { ReadDynamicsCalibration(edited("value = [", "value = [1, ")); });
+  EXPECT_NE(e.find("arm[0].value: must be a list of 4 numbers"), std::string::npos) << e;
+  e = InputErrorOf([&] { ReadDynamicsCalibration(edited("std = [", "std = [-1, ")); });
+  EXPECT_NE(e.find("arm[0].std"), std::string::npos) << e;
+  e = InputErrorOf([&] { ReadDynamicsCalibration(edited("fit_samples = 120000", "fit_samples = 120000\ncolour = 3")); });
+  EXPECT_NE(e.find("arm[0].colour: unknown key"), std::string::npos) << e;
+  e = InputErrorOf([&] { ReadDynamicsCalibration(edited("kind = \"dynamics\"", "kind = \"dynamic\"")); });
+  EXPECT_NE(e.find("bad.toml: kind: must be \"dynamics\""), std::string::npos) << e;
+  e = InputErrorOf([&] { ReadCalibration(edited("kind = \"dynamics\"", "kind = \"dynamic\"")); });
+  EXPECT_NE(e.find("bad.toml: kind: is \"dynamic\""), std::string::npos) << e;
+  // the kinematic file it names must be there: the error names that file
+  e = InputErrorOf([&] { ReadCalibration(Path("good.toml")); });
+  EXPECT_NE(e.find("kinematics.toml"), std::string::npos) << e;
+}
+
 }  // namespace
 }  // namespace dexmpc

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <numbers>
 #include <sstream>
@@ -236,6 +237,153 @@ KinematicCalibration ReadKinematicCalibration(const std::string& path) {
     a.warnings = r.RequireStrings("warnings");
     r.RejectUnreadKeys();
     c.arms.push_back(std::move(a));
+  }
+  return c;
+}
+
+// ---- the dynamics file ----
+
+namespace {
+
+constexpr int kDynamicsFormatVersion = 1;
+
+std::string Names(const std::vector<std::string>& list) {
+  std::string s = "[";
+  for (size_t k = 0; k < list.size(); ++k) s += (k ? ", " : "") + Quoted(list[k]);
+  return s + "]";
+}
+
+std::string Values(const std::vector<double>& v) {
+  std::string s = "[";
+  for (size_t k = 0; k < v.size(); ++k) s += (k ? ", " : "") + Number(v[k]);
+  return s + "]";
+}
+
+int ParameterIndex(const std::string& name) {
+  for (int k = 0; k < kArmDynamicsParameters; ++k) {
+    if (ArmDynamicsParameterName(k) == name) return k;
+  }
+  return -1;
+}
+
+}  // namespace
+
+ArmDynamicsParameters ArmDynamicsCalibration::Parameters() const {
+  ArmDynamicsParameters pi = ArmDynamicsParameters::Zero();
+  for (size_t i = 0; i < parameters.size(); ++i) pi[ParameterIndex(parameters[i])] = value[i];
+  return pi;
+}
+
+const ArmDynamicsCalibration* DynamicsCalibration::arm(const std::string& name) const {
+  for (const ArmDynamicsCalibration& a : arms) {
+    if (a.name == name) return &a;
+  }
+  return nullptr;
+}
+
+void WriteDynamicsCalibration(const std::string& path, const DynamicsCalibration& c) {
+  std::ostringstream out;
+  out << "# dexmpc dynamics calibration (docs/calibration.md); written by `dexmpc calibrate dynamics`\n"
+      << "# per arm the identifiable combinations of the parameters of robot/arm_dynamics.h, SI units\n"
+      << "kind = \"dynamics\"\n"
+      << "version = " << kDynamicsFormatVersion << "\n"
+      << "model = " << Quoted(c.model) << "\n"
+      << "kinematic_calibration = " << Quoted(c.kinematic_calibration) << "\n"
+      << "period_s = " << Number(c.period) << "\n";
+  for (const ArmDynamicsCalibration& a : c.arms) {
+    out << "\n[[arm]]\n"
+        << "name = " << Quoted(a.name) << "\n"
+        << "parameters = " << Names(a.parameters) << "\n"
+        << "value = " << Values(a.value) << "\n"
+        << "std = " << Values(a.std) << "\n"
+        << "definitions = " << Strings(a.definitions) << "\n"
+        << "variance_explained = " << List(a.variance_explained, 1, 3) << "\n"
+        << "validation_rms_mNm = " << List(a.validation_rms, 1e-3, 3) << "\n"
+        << "fit_rms_mNm = " << List(a.fit_rms, 1e-3, 3) << "\n"
+        << "fit_samples = " << a.fit_samples << "\n"
+        << "validation_samples = " << a.validation_samples << "\n";
+  }
+  std::ofstream file(path);
+  file << out.str();
+  if (!file.good()) throw InputError(path, "", "cannot be written");
+}
+
+namespace {
+
+DynamicsCalibration ReadDynamics(const std::string& path, TomlTable& top) {
+  DynamicsCalibration c;
+  const int64_t version = top.RequireInteger("version", 0, 1 << 30);
+  if (version != kDynamicsFormatVersion) {
+    throw InputError(path, "version", "is " + std::to_string(version) + "; this dexmpc reads version " +
+                                          std::to_string(kDynamicsFormatVersion));
+  }
+  c.model = top.RequireString("model");
+  c.kinematic_calibration = top.RequireString("kinematic_calibration");
+  c.period = top.RequireNumber("period_s", 1e-3, 1e3);
+  const toml::array* arms = top.Find("arm") ? top.Find("arm")->as_array() : nullptr;
+  if (!arms || arms->empty()) throw InputError(path, "arm", "missing: the file has no [[arm]] table");
+  top.RejectUnreadKeys();
+  for (size_t i = 0; i < arms->size(); ++i) {
+    const std::string where = "arm[" + std::to_string(i) + "]";
+    if (!(*arms)[i].is_table()) throw InputError(path, where, "must be a table ([[arm]])");
+    TomlTable r(path, (*arms)[i].as_table(), where);
+    ArmDynamicsCalibration a;
+    a.name = r.RequireString("name");
+    if (c.arm(a.name)) throw InputError(path, r.Key("name"), "\"" + a.name + "\" appears twice");
+    a.parameters = r.RequireStrings("parameters");
+    std::vector<bool> seen(kArmDynamicsParameters, false);
+    for (const std::string& name : a.parameters) {
+      const int k = ParameterIndex(name);
+      if (k < 0) throw InputError(path, r.Key("parameters"), "unknown parameter \"" + name + "\" (robot/arm_dynamics.h names them)");
+      if (seen[k]) throw InputError(path, r.Key("parameters"), "\"" + name + "\" appears twice");
+      seen[k] = true;
+    }
+    a.value = r.RequireNumbers("value", a.parameters.size());
+    a.std = r.RequireNumbers("std", a.parameters.size());
+    for (double v : a.std) {
+      if (!(v >= 0)) throw InputError(path, r.Key("std"), "must be >= 0");
+    }
+    a.definitions = r.RequireStrings("definitions");
+    if (a.definitions.size() != a.parameters.size()) {
+      throw InputError(path, r.Key("definitions"), "must have one entry per parameter (" + std::to_string(a.parameters.size()) + ")");
+    }
+    ReadList(r, "variance_explained", 1, 3, &a.variance_explained);
+    ReadList(r, "validation_rms_mNm", 1e-3, 3, &a.validation_rms);
+    ReadList(r, "fit_rms_mNm", 1e-3, 3, &a.fit_rms);
+    a.fit_samples = Count(r, "fit_samples");
+    a.validation_samples = Count(r, "validation_samples");
+    r.RejectUnreadKeys();
+    c.arms.push_back(std::move(a));
+  }
+  return c;
+}
+
+}  // namespace
+
+DynamicsCalibration ReadDynamicsCalibration(const std::string& path) {
+  const toml::table table = ParseTomlFile(path);
+  TomlTable top(path, &table);
+  std::string kind;
+  if (!top.ReadString("kind", &kind) || kind != "dynamics") throw InputError(path, "kind", "must be \"dynamics\"");
+  return ReadDynamics(path, top);
+}
+
+Calibration ReadCalibration(const std::string& path) {
+  Calibration c;
+  const toml::table table = ParseTomlFile(path);
+  TomlTable top(path, &table);
+  std::string kind;
+  if (!top.ReadString("kind", &kind)) {
+    c.kinematic = ReadKinematicCalibration(path);
+    c.kinematic_path = path;
+    return c;
+  }
+  if (kind != "dynamics") throw InputError(path, "kind", "is \"" + kind + "\"; a calibration file is kinematic (no kind) or \"dynamics\"");
+  c.dynamics = ReadDynamics(path, top);
+  if (!c.dynamics->kinematic_calibration.empty()) {
+    const std::filesystem::path own(path);
+    c.kinematic_path = (own.parent_path() / c.dynamics->kinematic_calibration).string();
+    c.kinematic = ReadKinematicCalibration(c.kinematic_path);
   }
   return c;
 }

@@ -11,13 +11,20 @@
 // an EncoderCalibration, so the PD controller and the estimator decode calibrated angles with no
 // extra code) and the planning model: its fingertip geometry, its turntable mounting and its
 // links' gravity (ApplyToModel).
+//
+// A dynamics calibration (`dexmpc calibrate dynamics`, calibration/dynamics_fit.h) is a file of
+// its own beside the kinematic one, which it names: the arms' identified dynamic parameters.
+// --calibration takes either; ReadCalibration reads both parts of a dynamics file.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
 #include <Eigen/Core>
 #include <mujoco/mujoco.h>
+
+#include "dexmpc/robot/arm_dynamics.h"
 
 #include "dexmpc/robot/arm_gravity.h"
 #include "dexmpc/core/arm_joints.h"
@@ -89,5 +96,44 @@ void ApplyToModel(const KinematicCalibration& calibration, mjModel* m, const Pla
 // mistyped key, a value out of range, an unknown format version).
 void WriteKinematicCalibration(const std::string& path, const KinematicCalibration& calibration);
 KinematicCalibration ReadKinematicCalibration(const std::string& path);
+
+// One arm's identified dynamics: its base parameters (calibration/dynamics_fit.h), each named by
+// the parameter of robot/arm_dynamics.h it is kept as, with what is folded into it.
+struct ArmDynamicsCalibration {
+  std::string name;
+  std::vector<std::string> parameters;   // ArmDynamicsParameterName of each
+  std::vector<std::string> definitions;  // "thigh.armature + thigh.Iyy", informative
+  std::vector<double> value, std;        // SI: kg, kg m, kg m^2, N m s/rad, N m
+  JointArray variance_explained{};       // on the held-back trajectory, per model joint
+  JointArray validation_rms{}, fit_rms{};  // N m
+  int fit_samples = 0, validation_samples = 0;
+
+  // A parameter vector with these values (the others 0): the torques of the identified model
+  // (ComputeArmDynamicsRegressor times it).
+  ArmDynamicsParameters Parameters() const;
+};
+
+struct DynamicsCalibration {
+  std::string model;                  // the task it was measured for (informative)
+  std::string kinematic_calibration;  // the file whose decoding the run used, relative to this one; "": none
+  double period = 0;                  // the excitation's period (s)
+  std::vector<ArmDynamicsCalibration> arms;
+
+  const ArmDynamicsCalibration* arm(const std::string& name) const;
+};
+
+// The file (TOML, docs/calibration.md), `kind = "dynamics"`: errors as the kinematic file's, and an
+// unknown parameter name, lists of different lengths or a parameter named twice.
+void WriteDynamicsCalibration(const std::string& path, const DynamicsCalibration& calibration);
+DynamicsCalibration ReadDynamicsCalibration(const std::string& path);
+
+// What --calibration loads: a kinematic file, or a dynamics file with the kinematic file it names
+// (relative to the dynamics file; none when it names none).
+struct Calibration {
+  std::optional<KinematicCalibration> kinematic;
+  std::string kinematic_path;  // where it was read from ("": none)
+  std::optional<DynamicsCalibration> dynamics;
+};
+Calibration ReadCalibration(const std::string& path);
 
 }  // namespace dexmpc

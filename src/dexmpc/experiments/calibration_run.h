@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "dexmpc/calibration/dynamics_excitation.h"
 #include "dexmpc/calibration/exploration_recorder.h"
 #include "dexmpc/task/task.h"
 #include "dexmpc/world/simulated_mocap.h"
@@ -37,5 +38,25 @@ struct CalibrationRun {
 
 // Runs the exploration on the world model in lockstep (as fast as it computes).
 CalibrationRun RecordCalibrationRun(const Task& task, const std::string& world_path, const CalibrationRunSettings& settings);
+
+struct ExcitationRunSettings {
+  WorldVariation world;
+  SimulatedPhantomSettings phantom;  // its seed draws the hidden errors
+  ExcitationSettings excitation;
+  // per arm, the decoding of the counts (a kinematic calibration's); empty: the nominal
+  std::vector<ArmCalibration> encoder_calibration;
+};
+
+struct ExcitationRun {
+  ExcitationLog log;
+  // simulation side only, for tests and reports: each arm's hidden errors and the dynamics the
+  // world gave it
+  std::vector<HiddenErrors> hidden_errors;
+  std::vector<ArmDynamics> dynamics;
+};
+
+// The dynamics calibration's excitation (calibration/dynamics_excitation.h) on the world model in
+// lockstep, the object moved far from the arms; each arm under its nominal PD gains.
+ExcitationRun RecordExcitationRun(const Task& task, const std::string& world_path, const ExcitationRunSettings& settings);
 
 }  // namespace dexmpc

@@ -20,7 +20,15 @@ std::string CalibrationFile(const Task& task, const PlantOptions& o) {
 Task LoadCalibratedTask(const std::string& path, const PlantOptions& o) {
   Task task = LoadTask(path, o.sphere_cylinder);
   const std::string file = CalibrationFile(task, o);
-  if (!file.empty()) ApplyToModel(ReadKinematicCalibration(file), task.model.get(), task.platform, file);
+  if (file.empty()) return task;
+  const Calibration c = ReadCalibration(file);
+  if (c.kinematic) ApplyToModel(*c.kinematic, task.model.get(), task.platform, c.kinematic_path);
+  if (c.dynamics) {
+    // the arms must be the model's; the PD position control does not use the identified dynamics
+    for (const ModelArm& arm : task.platform.RequireArms("a dynamics calibration")) {
+      if (!c.dynamics->arm(arm.name)) throw InputError(file, "arm", "has no arm \"" + arm.name + "\" of the model");
+    }
+  }
   return task;
 }
 
@@ -43,8 +51,11 @@ RobotPlantSettings MakeRobotPlantSettings(const Task& task, const PlantOptions& 
   settings.latency_log = o.latency_log;
   settings.phantom.seed = o.seed;
   settings.phantom.random_hidden_errors = o.hidden_errors == WorldHiddenErrors::kFromSeed;
-  if (const std::string file = CalibrationFile(task, o); !file.empty()) {
-    settings.encoder_calibration = EncoderCalibrations(ReadKinematicCalibration(file), task.platform.RequireArms("a kinematic calibration"), file);
+  const std::string file = CalibrationFile(task, o);
+  const Calibration calibration = file.empty() ? Calibration{} : ReadCalibration(file);
+  if (calibration.kinematic) {
+    settings.encoder_calibration =
+        EncoderCalibrations(*calibration.kinematic, task.platform.RequireArms("a kinematic calibration"), calibration.kinematic_path);
   } else if (settings.phantom.random_hidden_errors) {
     std::fprintf(stderr,
                  "dexmpc: warning: the world's arms carry hidden kinematic errors (seed %u) and no calibration is "

@@ -146,8 +146,8 @@ std::vector<RunOption> MakeTable() {
       Number("estimator_marker_noise", "the marker noise per coordinate the estimator assumes, std", "m",
              kControllerOptions, 1e-5, 0.01, [](auto& o) -> auto& { return o.plant.estimator_marker_noise; }),
       Text("calibration",
-           "kinematic calibration file (from `dexmpc calibrate kinematics`; default: the task's "
-           "task:calibration), or none",
+           "calibration file: kinematic (from `dexmpc calibrate kinematics`) or dynamics (from `dexmpc "
+           "calibrate dynamics`, with the kinematic file it names); default: the task's task:calibration; or none",
            kControllerOptions, [](auto& o) -> auto& { return o.plant.calibration; }),
 
       Integer("threads", "planner threads", kPlannerOptions, 1, 1024, [](auto& o) -> auto& { return o.loop.threads; }),
