@@ -119,7 +119,7 @@ std::vector<RunOption> MakeTable() {
              "sliding friction of the world's fingertip-object contacts (default: the world model's)", "",
              kWorldOptions, 0, 10, [](auto& o) -> auto& { return o.plant.variation.fingertip_friction; }),
       Choice<WorldHiddenErrors>("hidden_errors",
-                                "the world's hidden kinematic errors: default (drawn from the seed) or none (a "
+                                "the world's hidden kinematic and arm-dynamics errors: default (drawn from the seed) or none (a "
                                 "diagnostic)",
                                 kWorldOptions, [](auto& o) -> auto& { return o.plant.hidden_errors; }),
       Text("world", "world model file (default: the task's task:world)", kWorldOptions,
