@@ -33,6 +33,15 @@ class CalibrationFile : public ::testing::Test {
     std::ofstream(Path(name)) << text;
     return Path(name);
   }
+  // bad.toml: the file `name` with its first `from` replaced by `to`
+  std::string Edited(const std::string& name, const std::string& from, const std::string& to) const {
+    std::stringstream good;
+    good << std::ifstream(Path(name)).rdbuf();
+    std::string text = good.str();
+    const size_t at = text.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    return Write("bad.toml", at == std::string::npos ? text : text.replace(at, from.size(), to));
+  }
   static KinematicCalibration Sample(int arms) {
     KinematicCalibration c;
     c.model = "models/phantom/planning.xml";
@@ -103,14 +112,7 @@ TEST_F(CalibrationFile, WhatIsWrittenIsReadBack) {
 
 TEST_F(CalibrationFile, BadFilesNameTheKeyAndTheProblem) {
   WriteKinematicCalibration(Path("good.toml"), Sample(1));
-  std::stringstream good;
-  good << std::ifstream(Path("good.toml")).rdbuf();
-  const auto edited = [&](const std::string& from, const std::string& to) {
-    std::string text = good.str();
-    const size_t at = text.find(from);
-    EXPECT_NE(at, std::string::npos) << from;
-    return Write("bad.toml", text.replace(at, from.size(), to));
-  };
+  const auto edited = [&](const std::string& from, const std::string& to) { return Edited("good.toml", from, to); };
   std::string e = InputErrorOf([&] { ReadKinematicCalibration(edited("version = 1", "version = 9")); });
   EXPECT_NE(e.find("bad.toml: version: is 9"), std::string::npos) << e;
   e = InputErrorOf([&] { ReadKinematicCalibration(edited("ratio_scale = [1.01", "ratio_scale = [7")); });
@@ -240,14 +242,7 @@ TEST_F(CalibrationFile, ADynamicsFileReadsBackWhatWasWrittenWithItsKinematicFile
 
 TEST_F(CalibrationFile, BadDynamicsFilesNameTheKeyAndTheProblem) {
   WriteDynamicsCalibration(Path("good.toml"), DynamicsSample());
-  std::stringstream good;
-  good << std::ifstream(Path("good.toml")).rdbuf();
-  const auto edited = [&](const std::string& from, const std::string& to) {
-    std::string text = good.str();
-    const size_t at = text.find(from);
-    EXPECT_NE(at, std::string::npos) << from;
-    return Write("bad.toml", text.replace(at, from.size(), to));
-  };
+  const auto edited = [&](const std::string& from, const std::string& to) { return Edited("good.toml", from, to); };
   std::string e = InputErrorOf([&] { ReadDynamicsCalibration(edited("version = 1", "version = 3")); });
   EXPECT_NE(e.find("bad.toml: version: is 3"), std::string::npos) << e;
   e = InputErrorOf([&] { ReadDynamicsCalibration(edited("\"shin.coulomb\", \"crank", "\"shin.friction\", \"crank")); });

@@ -63,6 +63,28 @@ void ReadList(TomlTable& t, const char* key, double unit, int n, Vector* out) {
 
 int Count(TomlTable& t, const char* key) { return static_cast<int>(t.RequireInteger(key, 0, 1 << 30)); }
 
+void RequireVersion(const std::string& path, TomlTable& top, int version) {
+  const int64_t found = top.RequireInteger("version", 0, 1 << 30);
+  if (found != version) {
+    throw InputError(path, "version", "is " + std::to_string(found) + "; this dexmpc reads version " + std::to_string(version));
+  }
+}
+
+// The file's [[arm]] tables, after the top level's own keys were read: its unknown ones are
+// refused here.
+std::vector<TomlTable> ArmTables(const std::string& path, TomlTable& top) {
+  const toml::array* arms = top.Find("arm") ? top.Find("arm")->as_array() : nullptr;
+  if (!arms || arms->empty()) throw InputError(path, "arm", "missing: the file has no [[arm]] table");
+  top.RejectUnreadKeys();
+  std::vector<TomlTable> tables;
+  for (size_t i = 0; i < arms->size(); ++i) {
+    const std::string where = "arm[" + std::to_string(i) + "]";
+    if (!(*arms)[i].is_table()) throw InputError(path, where, "must be a table ([[arm]])");
+    tables.emplace_back(path, (*arms)[i].as_table(), where);
+  }
+  return tables;
+}
+
 }  // namespace
 
 const ArmKinematicCalibration* KinematicCalibration::arm(const std::string& name) const {
@@ -179,23 +201,13 @@ KinematicCalibration ReadKinematicCalibration(const std::string& path) {
   const toml::table table = ParseTomlFile(path);
   TomlTable top(path, &table);
   KinematicCalibration c;
-  const int64_t version = top.RequireInteger("version", 0, 1 << 30);
-  if (version != kFormatVersion) {
-    throw InputError(path, "version", "is " + std::to_string(version) + "; this dexmpc reads version " +
-                                          std::to_string(kFormatVersion));
-  }
+  RequireVersion(path, top, kFormatVersion);
   c.model = top.RequireString("model");
   c.mocap_latency = top.RequireNumber("mocap_latency_ms") * 1e-3;
   c.mocap_latency_std = top.RequireNumber("mocap_latency_std_ms") * 1e-3;
   c.latency_fitted = top.RequireBoolean("latency_fitted");
   c.iterations = Count(top, "iterations");
-  const toml::array* arms = top.Find("arm") ? top.Find("arm")->as_array() : nullptr;
-  if (!arms || arms->empty()) throw InputError(path, "arm", "missing: the file has no [[arm]] table");
-  top.RejectUnreadKeys();
-  for (size_t i = 0; i < arms->size(); ++i) {
-    const std::string where = "arm[" + std::to_string(i) + "]";
-    if (!(*arms)[i].is_table()) throw InputError(path, where, "must be a table ([[arm]])");
-    TomlTable r(path, (*arms)[i].as_table(), where);
+  for (TomlTable& r : ArmTables(path, top)) {
     ArmKinematicCalibration a;
     a.name = r.RequireString("name");
     if (c.arm(a.name)) throw InputError(path, r.Key("name"), "\"" + a.name + "\" appears twice");
@@ -312,21 +324,11 @@ namespace {
 
 DynamicsCalibration ReadDynamics(const std::string& path, TomlTable& top) {
   DynamicsCalibration c;
-  const int64_t version = top.RequireInteger("version", 0, 1 << 30);
-  if (version != kDynamicsFormatVersion) {
-    throw InputError(path, "version", "is " + std::to_string(version) + "; this dexmpc reads version " +
-                                          std::to_string(kDynamicsFormatVersion));
-  }
+  RequireVersion(path, top, kDynamicsFormatVersion);
   c.model = top.RequireString("model");
   c.kinematic_calibration = top.RequireString("kinematic_calibration");
   c.period = top.RequireNumber("period_s", 1e-3, 1e3);
-  const toml::array* arms = top.Find("arm") ? top.Find("arm")->as_array() : nullptr;
-  if (!arms || arms->empty()) throw InputError(path, "arm", "missing: the file has no [[arm]] table");
-  top.RejectUnreadKeys();
-  for (size_t i = 0; i < arms->size(); ++i) {
-    const std::string where = "arm[" + std::to_string(i) + "]";
-    if (!(*arms)[i].is_table()) throw InputError(path, where, "must be a table ([[arm]])");
-    TomlTable r(path, (*arms)[i].as_table(), where);
+  for (TomlTable& r : ArmTables(path, top)) {
     ArmDynamicsCalibration a;
     a.name = r.RequireString("name");
     if (c.arm(a.name)) throw InputError(path, r.Key("name"), "\"" + a.name + "\" appears twice");
