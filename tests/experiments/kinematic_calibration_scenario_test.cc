@@ -91,14 +91,16 @@ TEST(KinematicCalibration, FindsTheHiddenErrorsOfFiveSeeds) {
       // the standard deviations are small and not zero where fitted
       EXPECT_GT(a.encoder_offset_std[0], 0);
       EXPECT_LT(a.encoder_offset_std[0], 0.05 * kDeg);
-      // the links' gravity beyond the planning model's, to 4 % of the thigh's
+      // the links' gravity beyond the planning model's
       // the seed's arm: the world's, with its hidden dynamics
       WriteArmDynamics(world.get(), world_arms[i], VaryArmDynamics(ReadArmDynamics(nominal_world.get(), world_arms[i]), e.dynamics),
                        task.world_path);
       const ArmGravityMoments world_moments = LinkMoments(world.get(), world_arms[i]);
       const ArmGravityMoments planning_moments = LinkMoments(task.model.get(), planning_arms[i]);
       for (int k = 0; k < kArmGravityMoments; ++k) {
-        EXPECT_NEAR(a.gravity_moment[k], world_moments[k] - planning_moments[k], 40e-6) << "moment " << k;
+        // held still, the joints' Coulomb friction (0.01 N m, +-30 %) may carry up to 0.013 N m of the
+        // weight: 1.3e-3 kg m at g; found within 0.7e-3 (docs/calibration.md)
+        EXPECT_NEAR(a.gravity_moment[k], world_moments[k] - planning_moments[k], 1.0e-3) << "moment " << k;
         EXPECT_GT(a.gravity_moment_std[k], 0) << "moment " << k;
       }
     }
