@@ -27,7 +27,7 @@
 namespace dexmpc {
 namespace {
 
-// Seeds 1-3: any three draws do; these three's figures sit at 0.68-0.80 of the eight seeds'
+// Seeds 1-3: any three draws do; these three's figures sit at 0.64-0.78 of the eight seeds'
 // largest on average. Each run takes about 6 s of one core (one planner thread): three seeds of
 // four experiments, about 75 s.
 constexpr unsigned kSeeds[] = {1, 2, 3};
@@ -52,36 +52,36 @@ void PrintTo(const Experiment& experiment, std::ostream* out) { *out << experime
 const std::vector<Experiment>& Experiments() {
   static const std::vector<Experiment> experiments = {
       {"lift-drop",
-       {{"error_rms_mm", 1.203},
-        {"hold1_rms_mm", 1.203},
-        {"hold1_max_mm", 3.367},
-        {"hold2_rms_mm", 0.7953},
-        {"hold2_max_mm", 2.591},
-        {"hold1_tilt_max_deg", 3.014},
-        {"settle_s", 0.57},
-        {"estimate_position_rms_mm", 0.6785},
-        {"estimate_orientation_rms_deg", 1.666},
+       {{"error_rms_mm", 1.756},
+        {"hold1_rms_mm", 1.756},
+        {"hold1_max_mm", 2.187},
+        {"hold2_rms_mm", 1.208},
+        {"hold2_max_mm", 1.571},
+        {"hold1_tilt_max_deg", 3.478},
+        {"settle_s", 0.59},
+        {"estimate_position_rms_mm", 0.4955},
+        {"estimate_orientation_rms_deg", 0.8835},
         {"identified_mass_error_kg", 0.02507}}},
       {"track",
-       {{"track_planar_rms_mm", 1.238},
-        {"track_planar_max_mm", 3.289},
-        {"track_height_rms_mm", 0.8641},
-        {"track_height_max_mm", 2.556},
-        {"estimate_position_rms_mm", 0.536},
-        {"estimate_orientation_rms_deg", 1.315},
+       {{"track_planar_rms_mm", 1.402},
+        {"track_planar_max_mm", 3.574},
+        {"track_height_rms_mm", 1.042},
+        {"track_height_max_mm", 2.135},
+        {"estimate_position_rms_mm", 0.4817},
+        {"estimate_orientation_rms_deg", 0.6203},
         {"identified_mass_error_kg", 0.02168}}},
       {"move-bases",
-       {{"error_rms_mm", 1.9},
-        {"error_max_mm", 4.973},
-        {"estimate_position_rms_mm", 0.7607},
-        {"estimate_orientation_rms_deg", 1.663},
+       {{"error_rms_mm", 1.864},
+        {"error_max_mm", 2.616},
+        {"estimate_position_rms_mm", 0.5462},
+        {"estimate_orientation_rms_deg", 0.6399},
         {"identified_mass_error_kg", 0.02284}}},
       {"push",
-       {{"error_rms_mm", 1.443},
-        {"arm_push_error_max_mm", 2.887},
-        {"object_push_error_max_mm", 3.471},
-        {"estimate_position_rms_mm", 0.6601},
-        {"estimate_orientation_rms_deg", 1.715},
+       {{"error_rms_mm", 1.646},
+        {"arm_push_error_max_mm", 2.136},
+        {"object_push_error_max_mm", 2.679},
+        {"estimate_position_rms_mm", 0.4938},
+        {"estimate_orientation_rms_deg", 0.6801},
         {"identified_mass_error_kg", 0.02168}}},
   };
   return experiments;
