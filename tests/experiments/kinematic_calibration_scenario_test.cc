@@ -99,8 +99,8 @@ TEST(KinematicCalibration, FindsTheHiddenErrorsOfFiveSeeds) {
       const ArmGravityMoments planning_moments = LinkMoments(task.model.get(), planning_arms[i]);
       for (int k = 0; k < kArmGravityMoments; ++k) {
         // held still, the joints' Coulomb friction (0.01 N m, +-30 %) may carry up to 0.013 N m of the
-        // weight: 1.3e-3 kg m at g; found within 0.7e-3 (docs/calibration.md)
-        EXPECT_NEAR(a.gravity_moment[k], world_moments[k] - planning_moments[k], 1.0e-3) << "moment " << k;
+        // weight: 1.3e-3 kg m at g (docs/calibration.md)
+        EXPECT_NEAR(a.gravity_moment[k], world_moments[k] - planning_moments[k], 1.3e-3) << "moment " << k;
         EXPECT_GT(a.gravity_moment_std[k], 0) << "moment " << k;
       }
     }
