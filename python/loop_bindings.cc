@@ -56,6 +56,12 @@ class LoopView {
       Loop().SetTarget(p.data(), v.data());
     }
   }
+  double target_yaw() { return Loop().target_yaw(); }
+  double target_yaw_rate() { return Loop().target_yaw_rate(); }
+  void set_target_yaw(double yaw, double rate) {
+    if (!std::isfinite(yaw) || !std::isfinite(rate)) throw py::value_error("target yaw: expected finite numbers");
+    Loop().SetTargetYaw(yaw, rate);
+  }
   void event(const std::string& text) { Loop().Event(text); }
   int plans() { return static_cast<int>(Loop().updates().size()); }
 
@@ -217,6 +223,14 @@ Valid while run_loop runs; afterwards every member raises ValueError.)")
            "Moves the target (x, y, z in m): the planner's from this control period on, the world's display. "
            "velocity (m/s), for a target on a known path: the planner moves the target along it over its "
            "horizon; None: the target stands still.")
+      .def_property_readonly("target_yaw", &LoopView::target_yaw,
+                             "the target's yaw about the vertical, from the task's target orientation (rad)")
+      .def_property_readonly("target_yaw_rate", &LoopView::target_yaw_rate,
+                             "the rate the planner turns the target at over its horizon (rad/s)")
+      .def("set_target_yaw", &LoopView::set_target_yaw, py::arg("yaw"), py::arg("rate") = 0.0,
+           "Turns the target about the vertical to yaw (rad, from the task's target orientation): the "
+           "planner's from this control period on, the world's display. rate (rad/s), for a target that "
+           "turns on a known schedule: the planner turns it at that rate over its horizon.")
       .def("event", &LoopView::event, py::arg("text"), "Logs an event at this time (events.csv).")
       .def_property_readonly("plans", &LoopView::plans, "plans published so far")
       .def_property_readonly("estimate", &LoopView::estimate,

@@ -67,7 +67,7 @@ void AddExperimentCommand(CLI::App& app) {
     bool no_report = false;
   };
   auto o = std::make_shared<Options>();
-  auto* cmd = app.add_subcommand("experiment", "Run an experiment: lift-drop, track, move-bases, push, or an experiment file");
+  auto* cmd = app.add_subcommand("experiment", "Run an experiment: " + ScenarioNameList() + ", or an experiment file");
   cmd->add_option("experiment", o->name, "a built-in experiment's name or an experiment file (docs/experiment-format.md)")
       ->required();
   cmd->add_option("--task", o->task, "task file (default: the experiment's, else models/phantom_lift/task.xml)");

@@ -264,7 +264,7 @@ void AddLaunch(CLI::App& app) {
   auto o = std::make_shared<Options>();
   o->process.run.loop.threads = 1;  // the control process's
   auto* cmd = app.add_subcommand("launch", "Run an experiment on the distributed system: every process on this host");
-  cmd->add_option("experiment", o->experiment, "a built-in experiment (lift-drop, track, move-bases, push) or an experiment file")
+  cmd->add_option("experiment", o->experiment, "a built-in experiment (" + ScenarioNameList() + ") or an experiment file")
       ->required();
   cmd->add_option("--log", o->log, "log directory (default out/launch-EXPERIMENT)");
   AddRunOptions(cmd, kPlannerOptions, &o->process.run);  // the control process's

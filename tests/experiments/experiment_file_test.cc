@@ -107,6 +107,14 @@ TEST(ExperimentFile, BadFilesNameTheElementAndTheProblem) {
   expect(kHeader + kFigure + "below = 1\nat_most = 2\n", "figure[0].at_most", "one threshold");
   expect(kHeader + "mode = \"fast\"\n" + kFigure, "mode", "lockstep or realtime");
   expect(kHeader + push + kFigure, "event 'q'", "no event has this id", {{"q", "force", 2}});
+  const std::string turn = "[[event]]\nkind = \"turn\"\nat = 1\nuntil = 2\n";
+  expect(kHeader + turn + kFigure, "event[0].kind", "yaw_deg (turn to it) or rate_deg_s (turn at it), one of them");
+  expect(kHeader + turn + "yaw_deg = 90\nrate_deg_s = 10\n" + kFigure, "event[0].kind", "one of them");
+  expect(kHeader + turn + "rate_deg_s = 1000\n" + kFigure, "event[0].rate_deg_s", "finite number");
+  expect(kHeader + "[[event]]\nkind = \"turn\"\nat = 1\nyaw_deg = 90\n" + kFigure, "event[0].until", "missing");
+  expect(kHeader + kFigure + "error = \"roll\"\n", "figure[0].error", "(known: height, planar, target, tilt, yaw)");
+  expect(kHeader + "[[figure]]\nname = \"error_rms_mm\"\nmeasure = \"recovery\"\nerror = \"yaw\"\ntolerance_mm = 1\n",
+         "figure[0].error", "not an angle");
   // a setting is checked as the file's own value would be
   expect(kHeader + push + kFigure, "event[0].force", "finite number", {{"p", "force", -2}});
 }
@@ -114,14 +122,14 @@ TEST(ExperimentFile, BadFilesNameTheElementAndTheProblem) {
 // Every experiment file of the tree loads: the built-in ones and the examples.
 TEST(ExperimentFile, EveryFileInTheTreeLoads) {
   int files = 0;
-  for (const char* dir : {"models/phantom_lift/experiments", "examples/experiments"}) {
+  for (const char* dir : {"models/phantom_lift/experiments", "models/phantom_rotate/experiments", "examples/experiments"}) {
     for (const auto& entry : std::filesystem::directory_iterator(std::string(DEXMPC_SOURCE_DIR) + "/" + dir)) {
       if (entry.path().extension() != ".toml") continue;
       EXPECT_NO_THROW(MakeScenario(entry.path().string())) << entry.path();
       ++files;
     }
   }
-  EXPECT_GE(files, 6);
+  EXPECT_GE(files, 7);
 }
 
 TEST(ExperimentFile, UnknownExperimentsAreErrors) {

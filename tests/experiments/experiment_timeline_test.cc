@@ -1,7 +1,7 @@
 // An experiment file's timeline played on a short closed loop (the planning model as its own world,
 // lockstep): ramps and Lissajous paths move the target as the format says, an object change
 // reaches the world's model mid-run, and events on what the world does not have are errors naming
-// the event.
+// the event; turns turn the target's yaw.
 #include <cmath>
 #include <fstream>
 #include <numbers>
@@ -11,6 +11,7 @@
 
 #include "../common/temp_path.h"
 #include "dexmpc/core/error.h"
+#include "dexmpc/experiments/metrics.h"
 #include "dexmpc/experiments/scenario.h"
 #include "dexmpc/experiments/torque_plant.h"
 #include "dexmpc/planners/ilqg/ilqg_planner.h"
@@ -115,6 +116,68 @@ TEST_F(ExperimentTimelineTest, PathsGiveTheTargetsVelocityAndStepsNone) {
     ++compared;
   }
   EXPECT_GT(compared, 20);
+}
+
+// A turn to a yaw ramps the target's yaw linearly from where it is, with its rate, and stands
+// still at its end; a turn at a rate turns on from there until its `until`. The target's
+// orientation reaches the planner's state (the target's quaternion and angular velocity) and the
+// log.
+TEST_F(ExperimentTimelineTest, TurnsMoveTheTargetsYawAsTheFormatSays) {
+  struct Seen {
+    double t, yaw, rate;
+    double state_time, state_quat[4], state_angvel[3];  // the state the planner was last given
+  };
+  std::vector<Seen> seen;
+  Run("name = \"turns\"\nduration = 0.5\n"
+      "[[event]]\nkind = \"turn\"\nat = 0.05\nuntil = 0.15\nyaw_deg = 30\n"
+      "[[event]]\nkind = \"turn\"\nat = 0.25\nuntil = 0.4\nrate_deg_s = -100\n" +
+          kFigure,
+      [&](double t, ClosedLoop& l) {
+        Seen s{t, l.target_yaw(), l.target_yaw_rate(), l.state().time, {}, {}};
+        const int target = task_.platform.target_mocap();
+        mju_copy4(s.state_quat, l.state().mocap_quat.data() + 4 * target);
+        mju_copy3(s.state_angvel, l.state().mocap_angvel.data() + 3 * target);
+        seen.push_back(s);
+      });
+  const double degree = std::numbers::pi / 180;
+  const auto at = [&](double t) -> const Seen& {
+    const Seen* best = &seen.front();
+    for (const Seen& s : seen) {
+      if (std::abs(s.t - t) < std::abs(best->t - t)) best = &s;
+    }
+    EXPECT_NEAR(best->t, t, 1e-6);
+    return *best;
+  };
+  EXPECT_EQ(at(0.03).yaw, 0.0);
+  EXPECT_NEAR(at(0.10).yaw, 15 * degree, 1e-12);  // half way to 30 degrees
+  EXPECT_NEAR(at(0.10).rate, 30 * degree / 0.1, 1e-12);
+  EXPECT_NEAR(at(0.20).yaw, 30 * degree, 1e-12);
+  EXPECT_EQ(at(0.20).rate, 0.0);
+  EXPECT_NEAR(at(0.35).yaw, 30 * degree - 100 * degree * 0.1, 1e-12);  // turning at -100 deg/s
+  EXPECT_NEAR(at(0.35).rate, -100 * degree, 1e-12);
+  EXPECT_NEAR(at(0.45).yaw, 30 * degree - 100 * degree * 0.15, 1e-12);  // stopped at its until
+  EXPECT_EQ(at(0.45).rate, 0.0);
+  // the planner's state (given at the step before: the script plays first) has the turned
+  // target: the task's orientation (upright) turned about z, and the turn's rate
+  for (const double t : {0.10, 0.35}) {
+    const Seen& given = at(t);
+    const Seen& when = at(given.state_time);
+    EXPECT_NEAR(given.state_quat[0], std::cos(when.yaw / 2), 1e-12) << t;
+    EXPECT_NEAR(given.state_quat[3], std::sin(when.yaw / 2), 1e-12) << t;
+    EXPECT_EQ(given.state_angvel[0], 0.0);
+    EXPECT_EQ(given.state_angvel[2], when.rate) << t;
+  }
+  // the samples carry the target's orientation: an object at yaw 0 is the target's yaw behind it
+  int sampled = 0;
+  for (const RunSample& r : loop_->samples()) {
+    if (r.time < 0.06 || r.time > 0.44) continue;
+    RunSample unturned = r;
+    const double identity[4] = {1, 0, 0, 0};
+    mju_copy4(unturned.truth.object_quat, identity);
+    EXPECT_NEAR(YawError(unturned), -at(r.time).yaw, 1e-12) << r.time;
+    ++sampled;
+  }
+  EXPECT_GT(sampled, 30);
 }
 
 TEST_F(ExperimentTimelineTest, AnObjectChangeReachesTheWorldMidRun) {

@@ -13,6 +13,7 @@ import pytest
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 LIFT_TASK = os.path.join(ROOT, "models", "phantom_lift", "task.xml")
+ROTATE_TASK = os.path.join(ROOT, "models", "phantom_rotate", "task.xml")
 FOLLOWER_TASK = os.path.join(ROOT, "tests", "common", "follower_task.xml")  # a slider following a target
 
 

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 import dexmpc
-from conftest import LIFT_TASK
+from conftest import LIFT_TASK, ROTATE_TASK
 
 DURATION = 1.0
 MOVE_AT = 0.5
@@ -70,6 +70,28 @@ def test_a_target_set_with_its_velocity_keeps_it_until_set_without():
     dexmpc.run_loop(LIFT_TASK, 0.3, script, hidden_errors="none", plant="planning", threads=1)
     assert all(np.array_equal(v, velocity) for t, v in seen if t < 0.1)
     assert all(np.array_equal(v, np.zeros(3)) for t, v in seen if t >= 0.1)
+
+
+def test_a_target_turned_from_python_reaches_the_planner_and_the_log(tmp_path):
+    rate = 0.5
+    seen = []
+
+    def script(time, loop):
+        if time >= 0.1:
+            loop.set_target_yaw(rate * (time - 0.1), rate=rate)
+        seen.append((time, loop.target_yaw, loop.target_yaw_rate))
+        if time >= 0.25:
+            with pytest.raises(ValueError, match="target yaw: expected finite numbers"):
+                loop.set_target_yaw(float("nan"))
+
+    dexmpc.run_loop(ROTATE_TASK, 0.3, script, hidden_errors="none", plant="planning", threads=1, log=str(tmp_path))
+    run = dexmpc.load_log(str(tmp_path))["run"]
+    assert all(y == 0 and r == 0 for t, y, r in seen if t < 0.1 - 1e-9)
+    assert all(abs(y - rate * (t - 0.1)) < 1e-12 and r == rate for t, y, r in seen if t >= 0.1)
+    # the log's target heading is the yaw set at the sample's step (run.csv keeps 9 digits)
+    turned = run["time"] >= 0.1
+    assert turned.sum() > 10
+    assert np.allclose(run["target_yaw"][turned], rate * (run["time"][turned] - 0.1), rtol=0, atol=1e-8)
 
 
 def test_an_exception_in_the_callback_ends_the_run():

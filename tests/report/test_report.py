@@ -49,6 +49,13 @@ def quat_mul(a, b):
             w1 * z2 + x1 * y2 - y1 * x2 + z1 * w2)
 
 
+TARGET_YAW_RATE = 3.0  # rad/s
+
+
+def wrap_angle(a):
+    return math.atan2(math.sin(a), math.cos(a))
+
+
 def write_log(logdir, estimate=True, events=True, mass=False, radius=False, checks=None):
     """A log in the format of docs/log-format.md with known curves; returns its columns."""
     times = [round(k * DT, 10) for k in range(int(round(T_END / DT)) + 1)]
@@ -65,6 +72,8 @@ def write_log(logdir, estimate=True, events=True, mass=False, radius=False, chec
                "cost_control"]
     header += [f"ctrl_{i}" for i in range(12)]
     header += [f"tip{i}_{a}" for i in range(4) for a in "xyz"]
+    header += ["target_yaw", "object_yaw", "est_object_yaw", "plan_object_yaw"]
+    header += [f"tip{i}_contact" for i in range(4)]
     header += ["mode"]  # an unknown, non-numeric extra column: must be ignored
     h = math.radians(EST_TILT_DEG) / 2
     tilt = (math.cos(h), math.sin(h), 0.0, 0.0)
@@ -101,6 +110,14 @@ def write_log(logdir, estimate=True, events=True, mass=False, radius=False, chec
         for i in range(4):
             for a in "xyz":
                 row[f"tip{i}_{a}"] = 0.01 * i
+        # headings as logged, in (-pi, pi]: the target turns 3 rad/s (more than a turn in all)
+        row["target_yaw"] = wrap_angle(TARGET_YAW_RATE * t)
+        row["object_yaw"] = yaw
+        row["est_object_yaw"] = yaw + 0.01
+        row["plan_object_yaw"] = math.nan if t < 0.2 else yaw - 0.02
+        # finger i touches in [0.5 + 0.5 i, 1.5 + 0.5 i)
+        for i in range(4):
+            row[f"tip{i}_contact"] = 1.0 if 0.5 + 0.5 * i <= t < 1.5 + 0.5 * i else 0.0
         row["mode"] = "hold"
         fields = []
         for name in header:
@@ -501,6 +518,41 @@ class ChecksTest(unittest.TestCase):
         self.assertIn("summary.json: passed:", result.stderr)
         self.assertNotIn("Traceback", result.stderr)
         self.assertFalse(os.path.exists(os.path.join(self.dir, "report.html")))
+
+
+class YawAndGaitTest(LogTestCase):
+    def setUp(self):
+        super().setUp()
+        self.log = report.load_log(self.dir)
+
+    def test_yaw_is_unwrapped_in_degrees(self):
+        fig = report.plot_yaw(self.log)
+        t = np.array(self.cols["time"])
+        target = line_by_gid(fig, "target")
+        np.testing.assert_allclose(target.get_ydata(), np.degrees(TARGET_YAW_RATE * t), atol=1e-9)
+        np.testing.assert_allclose(line_by_gid(fig, "actual").get_ydata(), np.degrees(0.1 * t), atol=1e-9)
+        np.testing.assert_allclose(line_by_gid(fig, "estimate").get_ydata(), np.degrees(0.1 * t + 0.01),
+                                   atol=1e-9)
+        plan = line_by_gid(fig, "plan_in_force").get_ydata()
+        self.assertTrue(np.isnan(plan[t < 0.2 - 1e-9]).all())
+        np.testing.assert_allclose(plan[t >= 0.2], np.degrees(0.1 * t[t >= 0.2] - 0.02), atol=1e-9)
+
+    def test_no_yaw_plot_when_nothing_turns(self):
+        self.assertFalse(self.log.run.has("cost_yaw"))
+        self.log.run.col("target_yaw")[:] = 0.0  # the column as read, now standing still
+        self.assertIsNone(report.plot_yaw(self.log))
+
+    def test_gait_bars_are_the_contact_intervals(self):
+        fig = report.plot_gait(self.log)
+        for i in range(4):
+            bars = [c for c in fig.axes[0].collections if c.get_gid() == f"finger{i}"]
+            self.assertEqual(len(bars), 1)
+            (path,) = bars[0].get_paths()
+            xs = path.vertices[:, 0]
+            self.assertAlmostEqual(xs.min(), 0.5 + 0.5 * i, places=9)
+            self.assertAlmostEqual(xs.max(), 1.5 + 0.5 * i, places=9)
+            ys = path.vertices[:, 1]
+            self.assertAlmostEqual(ys.min(), i - 0.35, places=9)
 
 
 class MassPlotTest(unittest.TestCase):

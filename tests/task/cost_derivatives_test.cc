@@ -1,4 +1,5 @@
-// The cost's gradient and Gauss-Newton Hessian against finite differences of its value.
+// The cost's gradient against finite differences of its value: the lift task's, and the rotation
+// task's (its yaw term) with the target turned away from the object.
 #include <random>
 
 #include <gtest/gtest.h>
@@ -11,6 +12,7 @@ namespace dexmpc {
 namespace {
 
 const std::string kLift = std::string(DEXMPC_SOURCE_DIR) + "/models/phantom_lift/task.xml";
+const std::string kRotate = std::string(DEXMPC_SOURCE_DIR) + "/models/phantom_rotate/task.xml";
 
 // x perturbed by eps along tangent direction i
 std::vector<double> Perturb(const mjModel* m, const std::vector<double>& x, int i, double eps) {
@@ -40,10 +42,17 @@ std::vector<double> TestState(const Task& task, unsigned seed) {
   return x;
 }
 
-TEST(CostDerivatives, GradientMatchesFiniteDifferences) {
-  const Task task = LoadTask(kLift);
+class CostDerivatives : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(CostDerivatives, GradientMatchesFiniteDifferences) {
+  const Task task = LoadTask(GetParam());
   const mjModel* m = task.model.get();
   CostEvaluator evaluator(m, task.cost);
+  // the target turned 50 degrees about the vertical (the rotation task's yaw term sees it)
+  const int target = task.platform.target_mocap();
+  ASSERT_GE(target, 0);
+  const double vertical[3] = {0, 0, 1};
+  mju_axisAngle2Quat(evaluator.data()->mocap_quat + 4 * target, vertical, 50 * mjPI / 180);
   for (unsigned seed : {1u, 2u, 3u}) {
     const std::vector<double> x = TestState(task, seed);
     std::vector<double> u(m->nu, 0.3);
@@ -63,6 +72,9 @@ TEST(CostDerivatives, GradientMatchesFiniteDifferences) {
     }
   }
 }
+
+INSTANTIATE_TEST_SUITE_P(Tasks, CostDerivatives, ::testing::Values(kLift, kRotate),
+                         [](const auto& info) { return info.index == 0 ? std::string("lift") : std::string("rotate"); });
 
 }  // namespace
 }  // namespace dexmpc

@@ -27,6 +27,11 @@ TEST(Norm, ValuesFollowTheirFormulas) {
   // the angle of a vector tilted by 30 degrees, to first order in p
   const double tilted[3] = {std::sin(std::numbers::pi / 6), 0, std::cos(std::numbers::pi / 6)};
   EXPECT_NEAR(EvaluateNorm(NormType::kSmoothAngle, 1e-9, tilted, 3, nullptr, nullptr), std::numbers::pi / 6, 1e-8);
+  // in the plane: (sin a, cos a) is the angle a, whichever its sign, up to a half turn
+  for (const double a : {0.4, -0.4, 2.9, -2.9}) {
+    const double planar[2] = {std::sin(a), std::cos(a)};
+    EXPECT_NEAR(EvaluateNorm(NormType::kSmoothAngle, 1e-9, planar, 2, nullptr, nullptr), std::abs(a), 1e-8) << a;
+  }
 }
 
 TEST(Norm, DerivativesMatchFiniteDifferences) {
@@ -34,7 +39,7 @@ TEST(Norm, DerivativesMatchFiniteDifferences) {
   std::normal_distribution<double> normal(0, 1);
   for (NormType type : kNorms) {
     for (int trial = 0; trial < 50; ++trial) {
-      const int n = type == NormType::kSmoothAngle ? 3 : 1 + trial % 5;
+      const int n = type == NormType::kSmoothAngle ? 2 + trial % 2 : 1 + trial % 5;
       std::vector<double> r(n);
       for (double& v : r) v = normal(rng);
       const double p = 0.05 + 0.5 * std::abs(normal(rng));

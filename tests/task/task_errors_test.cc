@@ -76,9 +76,9 @@ TEST(TaskErrors, SensorsOfDifferentSizeCannotBeSubtracted) {
   EXPECT_NE(e.problem().find("cannot be subtracted"), std::string::npos) << e.what();
 }
 
-TEST(TaskErrors, AngleNormNeedsThreeComponents) {
+TEST(TaskErrors, AngleNormNeedsTwoOrThreeComponents) {
   const InputError e = LoadError(WriteTask("angle", R"(<text name="cost:a" data="sensor=pos; norm=smooth_angle; p=0.1; weight=1"/>)"));
-  EXPECT_NE(e.problem().find("dimension 3"), std::string::npos) << e.what();
+  EXPECT_NE(e.problem().find("dimension 2 or 3, this one has 1"), std::string::npos) << e.what();
 }
 
 TEST(TaskErrors, UnknownKey) {

@@ -714,6 +714,90 @@ def plot_estimation(log):
     return fig
 
 
+def _unwrapped_degrees(values):
+    """Headings in radians (-pi to pi) as a continuous angle in degrees (NaN kept)."""
+    out = np.full(values.shape, np.nan)
+    finite = np.isfinite(values)
+    out[finite] = np.degrees(np.unwrap(values[finite]))
+    return out
+
+
+def _turns(run):
+    """True when the run is about yaw: a yaw cost term, or a target whose yaw changes."""
+    if not (run.has("target_yaw") and run.has("object_yaw")):
+        return False
+    target = run.col("target_yaw")
+    return run.has("cost_yaw") or bool(np.nanmax(target) - np.nanmin(target) > 1e-9)
+
+
+def plot_yaw(log):
+    """The object's yaw, actual (truth), estimated and planned (the plan in force), against the
+    target's, unwrapped, in degrees (like the paper's Fig. 5 for the height); None when the run
+    is not about yaw."""
+    run = log.run
+    if not _turns(run):
+        return None
+    fig, (ax,) = _figure()
+    t = run.col("time")
+    if run.has("plan_object_yaw"):
+        ax.plot(t, _unwrapped_degrees(run.col("plan_object_yaw")), color="tab:orange",
+                linewidth=0.9, linestyle="--", zorder=3, gid="plan_in_force", label="plan in force")
+    if run.has("est_object_yaw"):
+        ax.plot(t, _unwrapped_degrees(run.col("est_object_yaw")), color="tab:red", linewidth=0.8,
+                alpha=0.8, zorder=3, gid="estimate", label="estimate")
+    ax.plot(t, _unwrapped_degrees(run.col("target_yaw")), color="tab:green", linewidth=1.2,
+            zorder=3, gid="target", label="target")
+    ax.plot(t, _unwrapped_degrees(run.col("object_yaw")), color="black", linewidth=1.6, zorder=4,
+            gid="actual", label="actual (truth)")
+    _mark_events(ax, log.events)
+    ax.set_xlabel("time (s)")
+    ax.set_ylabel("object yaw (deg)")
+    ax.set_title(_title(log, "planned vs actual object yaw"))
+    ax.grid(True, alpha=0.3)
+    _legend(ax)
+    return fig
+
+
+def contact_intervals(t, touching):
+    """The [start, end) times over which a 0/1 series is 1, each ending at the next sample."""
+    intervals, start = [], None
+    for k, value in enumerate(touching):
+        on = bool(np.isfinite(value) and value > 0.5)
+        if on and start is None:
+            start = t[k]
+        if not on and start is not None:
+            intervals.append((start, t[k]))
+            start = None
+    if start is not None:
+        intervals.append((start, t[-1]))
+    return intervals
+
+
+def plot_gait(log):
+    """Which finger touches the object when (tip{i}_contact): a bar per finger over the times it
+    touches; None when the log has no contact columns with values."""
+    run = log.run
+    fingers = []
+    while run.has(f"tip{len(fingers)}_contact"):
+        fingers.append(run.col(f"tip{len(fingers)}_contact"))
+    if not fingers or not any(np.isfinite(f).any() for f in fingers):
+        return None
+    t = run.col("time")
+    fig, (ax,) = _figure()
+    for i, touching in enumerate(fingers):
+        spans = [(start, end - start) for start, end in contact_intervals(t, touching)]
+        bars = ax.broken_barh(spans, (i - 0.35, 0.7), facecolors="tab:blue")
+        bars.set_gid(f"finger{i}")
+    _mark_events(ax, log.events)
+    ax.set_yticks(range(len(fingers)))
+    ax.set_ylabel("finger")
+    ax.set_ylim(-0.6, len(fingers) - 0.4)
+    ax.set_xlabel("time (s)")
+    ax.set_title(_title(log, "gait: fingertips touching the object"))
+    ax.grid(True, axis="x", alpha=0.3)
+    return fig
+
+
 class Plot(NamedTuple):
     """A plot: its file, the function that draws it (a Figure, or None when the log has nothing
     for it), its place on the page (beside the video, under it, or among the plots at the end),
@@ -732,6 +816,14 @@ PLOTS = (
          "Black: actual height (truth); green: target; thin blue: every published "
          "plan over its horizon, dots where it was published; dashed orange: the "
          "plan in force; dotted verticals: events."),
+    Plot("yaw.png", plot_yaw, "end", "Planned vs actual object yaw",
+         "Black: actual yaw (truth); green: target; red: estimate; dashed orange: the plan in "
+         "force; unwrapped; dotted verticals: events.",
+         absent="No yaw plot: the run is not about yaw (no yaw term, a target that does not "
+                "turn)."),
+    Plot("gait.png", plot_gait, "end", "Gait",
+         "A bar where a fingertip touches the object (the world's contacts).",
+         absent="No gait diagram: run.csv has no tip contact columns."),
     Plot("xy.png", plot_xy, "end", "Object path in the horizontal plane"),
     Plot("planner_time.png", plot_planner_time, "beside video",
          "Planner time per iteration phase (Fig. 4)",

@@ -19,6 +19,10 @@ struct PlannerState {
   // moves the body along it from mocap_pos at `time` (zero: the body stands still). A scripted
   // target's is known ahead (ClosedLoop::SetTarget); the estimator leaves the bases' at zero.
   std::vector<double> mocap_vel;
+  // 3 * nmocap: each mocap body's angular velocity (rad/s, world frame) over the horizon; a
+  // planner turns the body at it from mocap_quat at `time` (zero: the orientation stays). A
+  // scripted turn of the target gives its rate (ClosedLoop::SetTargetYaw).
+  std::vector<double> mocap_angvel;
 
   // Sizes the vectors for m, filled from the model's defaults (qpos0, zero velocity, the
   // mocap bodies' poses in the model).
@@ -27,13 +31,14 @@ struct PlannerState {
   // Copies the mocap poses at the state's time into d: ApplyMocapAt(d, time).
   void ApplyMocap(mjData* d) const;
 
-  // Copies the mocap poses at time t into d: the orientations as they are, the positions moved
-  // along mocap_vel for t - time.
+  // Copies the mocap poses at time t into d: the positions moved along mocap_vel and the
+  // orientations turned at mocap_angvel for t - time.
   void ApplyMocapAt(mjData* d, double t) const;
 
-  // Only moves d's mocap positions to time t, and leaves d's orientations: a step normalizes d's
-  // mocap quaternions in place, and copying the estimator's (unit within an ulp) again at every
-  // step would move a rollout's bits.
+  // Moves d's mocap positions to time t, and turns the orientations of the bodies that turn
+  // (nonzero mocap_angvel); leaves the others' orientations: a step normalizes d's mocap
+  // quaternions in place, and copying the estimator's (unit within an ulp) again at every step
+  // would move a rollout's bits.
   void MoveMocapTo(mjData* d, double t) const;
 
   // Copies every field into *out; allocates nothing when out's sizes are this one's already (an

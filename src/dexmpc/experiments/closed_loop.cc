@@ -6,6 +6,7 @@
 
 #include "dexmpc/core/error.h"
 #include "dexmpc/core/state.h"
+#include "dexmpc/experiments/metrics.h"
 #include "dexmpc/experiments/torque_plant.h"
 #include "dexmpc/core/time_slack.h"
 
@@ -20,7 +21,11 @@ ClosedLoop::ClosedLoop(const Task& task, Plant* plant, Agent* agent, ClosedLoopS
   const mjModel* m = task.model.get();
   state_.Allocate(m);
   target_mocap_ = task.platform.target_mocap();
-  if (target_mocap_ >= 0) mju_copy3(target_, m->body_pos + 3 * task.platform.target_body());
+  if (target_mocap_ >= 0) {
+    mju_copy3(target_, m->body_pos + 3 * task.platform.target_body());
+    mju_copy4(task_target_quat_, m->body_quat + 4 * task.platform.target_body());
+    mju_copy4(target_quat_, task_target_quat_);
+  }
   if (const ModelObject* object = task.platform.object()) object_qpos_ = object->qpos_adr;
   term_costs_.assign(task.cost.num_terms(), 0.0);
   plan_qpos_.assign(m->nq, 0.0);
@@ -35,7 +40,17 @@ void ClosedLoop::SetTarget(const double pos[3], const double vel[3]) {
   } else {
     mju_zero3(target_vel_);
   }
-  if (SimulationAccess* sim = plant_->simulation()) sim->SetTarget(pos);
+  if (SimulationAccess* sim = plant_->simulation()) sim->SetTarget(target_, target_quat_);
+}
+
+void ClosedLoop::SetTargetYaw(double yaw, double yaw_rate) {
+  target_yaw_ = yaw;
+  target_yaw_rate_ = yaw_rate;
+  double turn[4];
+  const double vertical[3] = {0, 0, 1};
+  mju_axisAngle2Quat(turn, vertical, yaw);
+  mju_mulQuat(target_quat_, turn, task_target_quat_);
+  if (SimulationAccess* sim = plant_->simulation()) sim->SetTarget(target_, target_quat_);
 }
 
 SimulationAccess& ClosedLoop::simulation(const char* who) {
@@ -53,6 +68,7 @@ void ClosedLoop::Sample(const Policy* policy) {
   RunSample s;
   s.time = plant_->time();
   mju_copy3(s.target, target_);
+  mju_copy4(s.target_quat, target_quat_);
   if (const SimulationAccess* sim = plant_->simulation()) s.truth = sim->Truth();
   if (object_qpos_ >= 0) {
     s.has_estimate = true;
@@ -64,6 +80,7 @@ void ClosedLoop::Sample(const Policy* policy) {
   if (policy && object_qpos_ >= 0) {
     policy->PlannedState(m, s.time, plan_qpos_.data(), plan_qvel_.data());
     s.plan_object_z = plan_qpos_[object_qpos_ + 2];
+    s.plan_object_yaw = Yaw(plan_qpos_.data() + object_qpos_ + 3);
   }
   samples_.push_back(s);
   if (log_) {
@@ -75,7 +92,6 @@ void ClosedLoop::Sample(const Policy* policy) {
 }
 
 void ClosedLoop::Begin() {
-  const mjModel* m = task_.model.get();
   if (!settings_.log_dir.empty()) {
     log_ = std::make_unique<RunLog>(settings_.log_dir, task_, plant_->has_estimator());
   }
@@ -100,6 +116,9 @@ void ClosedLoop::Step(const Script& script) {
   if (target_mocap_ >= 0) {
     mju_copy3(state_.mocap_pos.data() + 3 * target_mocap_, target_);
     mju_copy3(state_.mocap_vel.data() + 3 * target_mocap_, target_vel_);
+    mju_copy4(state_.mocap_quat.data() + 4 * target_mocap_, target_quat_);
+    const double angvel[3] = {0, 0, target_yaw_rate_};
+    mju_copy3(state_.mocap_angvel.data() + 3 * target_mocap_, angvel);
   }
   agent_->SetState(state_);
   agent_->SetObjectParameters(object_);

@@ -69,6 +69,14 @@ class ClosedLoop {
   void SetTarget(const double pos[3], const double vel[3] = nullptr);
   const double* target() const { return target_; }
   const double* target_velocity() const { return target_vel_; }
+  // The target's yaw (rad, about the vertical, from the task's target orientation) and, for a
+  // target that turns on a known schedule, its rate (rad/s): the planner turns the target at it
+  // over its horizon (PlannerState::mocap_angvel).
+  void SetTargetYaw(double yaw, double yaw_rate = 0);
+  double target_yaw() const { return target_yaw_; }
+  double target_yaw_rate() const { return target_yaw_rate_; }
+  // The target's orientation (w x y z): the task's turned by target_yaw() about the vertical.
+  const double* target_quat() const { return target_quat_; }
   // The state the planner was last given (the plant's observation, with the target); the model's
   // defaults before the first step.
   const PlannerState& state() const { return state_; }
@@ -105,6 +113,9 @@ class ClosedLoop {
   int object_qpos_ = -1;
   double target_[3] = {0, 0, 0};
   double target_vel_[3] = {0, 0, 0};
+  double task_target_quat_[4] = {1, 0, 0, 0};
+  double target_quat_[4] = {1, 0, 0, 0};
+  double target_yaw_ = 0, target_yaw_rate_ = 0;
   std::vector<RunSample> samples_;
   std::vector<AgentUpdate> updates_;
   std::vector<double> term_costs_;

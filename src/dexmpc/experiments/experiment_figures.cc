@@ -23,6 +23,7 @@ double ErrorOf(FigureError e, const RunSample& s) {
     case FigureError::kPlanar: return PlanarError(s);
     case FigureError::kTarget: return TargetError(s);
     case FigureError::kTilt: return Tilt(s);
+    case FigureError::kYaw: return YawError(s);
   }
   return NAN;
 }
@@ -50,7 +51,8 @@ double Measure(const FigureSpec& f, const std::vector<RunSample>& s, const std::
       double rms, max;
       WindowStats(s, f.from, f.until, [&](const RunSample& x) { return ErrorOf(f.error, x); }, &rms, &max);
       const double v = f.measure == FigureMeasure::kRms ? rms : max;
-      return f.error == FigureError::kTilt ? v * 180 / std::numbers::pi : v * 1e3;
+      const bool angle = f.error == FigureError::kTilt || f.error == FigureError::kYaw;
+      return angle ? v * 180 / std::numbers::pi : v * 1e3;
     }
     case FigureMeasure::kSettle: return SettleTime(s, f.from, f.tolerance, f.hold);
     case FigureMeasure::kRecovery: {

@@ -18,7 +18,7 @@ namespace {
 constexpr double kDegree = std::numbers::pi / 180;
 
 // EventAction's alternatives in order, as files spell them.
-constexpr const char* kEventKinds[] = {"target", "ramp", "circle", "lissajous", "move-base", "push", "change-object"};
+constexpr const char* kEventKinds[] = {"target", "ramp", "circle", "lissajous", "turn", "move-base", "push", "change-object"};
 static_assert(std::size(kEventKinds) == std::variant_size_v<EventAction>);
 
 // The times events and figures may name: "ID.start", "ID.end" of an event read before, and "end"
@@ -67,7 +67,8 @@ void Direction(double azimuth_deg, double elevation_deg, double magnitude, doubl
 // The kinds that last from `at` to `until` (the others end at `at`, a push after its length).
 bool HasDuration(const EventAction& a) {
   return std::holds_alternative<TargetRamp>(a) || std::holds_alternative<TargetCircle>(a) ||
-         std::holds_alternative<TargetLissajous>(a) || std::holds_alternative<BaseMove>(a);
+         std::holds_alternative<TargetLissajous>(a) || std::holds_alternative<TargetTurn>(a) ||
+         std::holds_alternative<BaseMove>(a);
 }
 
 EventAction ReadAction(TomlTable& t, const std::string& kind, std::string* default_text) {
@@ -110,6 +111,22 @@ EventAction ReadAction(TomlTable& t, const std::string& kind, std::string* defau
     }
     *default_text = "target lissajous";
     return l;
+  }
+  if (kind == "turn") {
+    TargetTurn turn;
+    double yaw_deg = NAN, rate_deg_s = NAN;
+    const bool to = t.ReadNumber("yaw_deg", &yaw_deg, -3600, 3600);
+    const bool steady = t.ReadNumber("rate_deg_s", &rate_deg_s, -360, 360);
+    if (to == steady) throw InputError(t.path(), t.Key("kind"), "a turn has yaw_deg (turn to it) or rate_deg_s (turn at it), one of them");
+    if (to) {
+      turn.yaw = yaw_deg * kDegree;
+      std::snprintf(text, sizeof text, "target turns to %+.3g deg", yaw_deg);
+    } else {
+      turn.rate = rate_deg_s * kDegree;
+      std::snprintf(text, sizeof text, "target turns %+.3g deg/s", rate_deg_s);
+    }
+    *default_text = text;
+    return turn;
   }
   if (kind == "move-base") {
     BaseMove b;
@@ -207,17 +224,19 @@ FigureSpec ReadFigure(TomlTable& t, const std::string& element, const KnownTimes
     static const std::map<std::string, FigureError> kErrors = {{"height", FigureError::kHeight},
                                                                {"planar", FigureError::kPlanar},
                                                                {"target", FigureError::kTarget},
-                                                               {"tilt", FigureError::kTilt}};
+                                                               {"tilt", FigureError::kTilt},
+                                                               {"yaw", FigureError::kYaw}};
     std::string error = f.measure == FigureMeasure::kSettle ? "height" : "target";
     t.ReadString("error", &error);
     const auto e = kErrors.find(error);
-    if (e == kErrors.end()) throw InputError(t.path(), t.Key("error"), "unknown error '" + error + "' (known: height, planar, target, tilt)");
+    if (e == kErrors.end()) throw InputError(t.path(), t.Key("error"), "unknown error '" + error + "' (known: height, planar, target, tilt, yaw)");
     f.error = e->second;
     if (f.measure == FigureMeasure::kSettle && f.error != FigureError::kHeight) {
       throw InputError(t.path(), t.Key("error"), "settle measures the height error");
     }
-    if ((f.measure == FigureMeasure::kSettle || f.measure == FigureMeasure::kRecovery) && f.error == FigureError::kTilt) {
-      throw InputError(t.path(), t.Key("error"), "a tolerance is a distance: not the tilt");
+    if ((f.measure == FigureMeasure::kSettle || f.measure == FigureMeasure::kRecovery) &&
+        (f.error == FigureError::kTilt || f.error == FigureError::kYaw)) {
+      throw InputError(t.path(), t.Key("error"), "a tolerance is a distance: not an angle (tilt, yaw)");
     }
     f.from = times.Read(t, "from", 0);
     // a recovery is searched for until the run's last sample, the other windows end with the run

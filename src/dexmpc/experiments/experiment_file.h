@@ -38,6 +38,13 @@ struct TargetLissajous {
   double offset[3] = {0, 0, 0};
   double amplitude[3] = {0, 0, 0}, frequency[3] = {0, 0, 0}, phase[3] = {0, 0, 0};
 };
+// The target turns about the vertical: its yaw (rad, from the task's target orientation) moves
+// linearly from where it is at `at` to `yaw` at `until`, or turns at `rate` (rad/s) from `at` to
+// `until`; one of the two is set, the other NaN.
+struct TargetTurn {
+  double yaw = NAN;
+  double rate = NAN;
+};
 // Arm `arm`'s base slides `slide` m along the circle about the vertical axis through the world's
 // origin (counter-clockwise positive) and turns `turn` rad about its own vertical, linearly from
 // `at` to `until`.
@@ -60,7 +67,8 @@ struct ObjectChange {
   double fingertip_friction = NAN;
 };
 
-using EventAction = std::variant<TargetStep, TargetRamp, TargetCircle, TargetLissajous, BaseMove, Push, ObjectChange>;
+using EventAction =
+    std::variant<TargetStep, TargetRamp, TargetCircle, TargetLissajous, TargetTurn, BaseMove, Push, ObjectChange>;
 
 // An action's kind, as a file spells it ("target", "push", ...).
 const char* EventKind(const EventAction& action);
@@ -75,7 +83,7 @@ struct ExperimentEvent {
 };
 
 // What a figure measures from the run's samples (world truth), in the summary's units: distances
-// in mm, the tilt in degrees, times in seconds.
+// in mm, the tilt and the yaw in degrees, times in seconds.
 enum class FigureMeasure {
   kRms,       // root mean square of the error over [from, until)
   kMax,       // its largest magnitude there
@@ -85,7 +93,8 @@ enum class FigureMeasure {
               // [from, until): 0 when it never left, null when it never came back
   kWorst,     // the largest of other figures (`of`)
 };
-enum class FigureError { kHeight, kPlanar, kTarget, kTilt };  // kTarget: 3D distance to the target
+// kTarget: the 3D distance to the target; kYaw: the object's yaw from the target's (metrics.h)
+enum class FigureError { kHeight, kPlanar, kTarget, kTilt, kYaw };
 enum class Threshold { kNone, kBelow, kAtMost };
 
 struct FigureSpec {

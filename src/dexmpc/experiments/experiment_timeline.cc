@@ -130,6 +130,22 @@ void ExperimentTimeline::PlayEvent(const ExperimentEvent& e, Playing& p, double 
                    }
                    loop.SetTarget(pos, vel);
                  },
+                 [&](const TargetTurn& turn) {
+                   if (t < e.at || p.finished) return;
+                   if (!p.started) p.start_yaw = loop.target_yaw();
+                   begin();
+                   if (std::isnan(turn.rate)) {  // to a yaw
+                     const double f = progress();
+                     const double rate = (turn.yaw - p.start_yaw) / (e.until - e.at);
+                     loop.SetTargetYaw(p.start_yaw + f * (turn.yaw - p.start_yaw), f < 1 ? rate : 0.0);
+                     p.finished = f >= 1;
+                   } else if (t <= e.until) {  // at a rate
+                     loop.SetTargetYaw(p.start_yaw + turn.rate * (t - e.at), turn.rate);
+                   } else {  // past its end: it stands where it came to
+                     loop.SetTargetYaw(p.start_yaw + turn.rate * (e.until - e.at), 0.0);
+                     p.finished = true;
+                   }
+                 },
                  [&](const BaseMove& b) {
                    if (t < e.at || p.finished) return;
                    begin();

@@ -1,5 +1,5 @@
 // Plays an experiment's events (experiment_file.h) on a closed loop, one call per control period:
-// targets for the planner (and the world's display), base moves, pushes and object changes in
+// targets and their turns for the planner (and the world's display), base moves, pushes and object changes in
 // the simulated world.
 //
 // The first call takes the task's target as the offsets' origin and finds in the world model what
@@ -27,6 +27,7 @@ class ExperimentTimeline {
   struct Playing {
     bool started = false, finished = false;
     double start[3] = {0, 0, 0};   // a ramp: the target when it started
+    double start_yaw = 0;          // a turn: the target's yaw when it started
     int body = -1;                 // a push: the world body
     double base_pos[3] = {0, 0, 0}, base_quat[4] = {1, 0, 0, 0};  // a base move: the base's pose before
   };

@@ -19,6 +19,22 @@ double Tilt(const RunSample& s) {
   return std::acos(std::clamp(mat[8], -1.0, 1.0));
 }
 
+double Yaw(const double quat[4]) {
+  double mat[9];
+  mju_quat2Mat(mat, quat);
+  return std::atan2(mat[3], mat[0]);
+}
+
+double YawError(const RunSample& s) {
+  double object[9], x_in_target[3];
+  mju_quat2Mat(object, s.truth.object_quat);
+  const double x_axis[3] = {object[0], object[3], object[6]};
+  double target[9];
+  mju_quat2Mat(target, s.target_quat);
+  mju_mulMatTVec(x_in_target, target, x_axis, 3, 3);
+  return std::atan2(x_in_target[1], x_in_target[0]);
+}
+
 double EstimatePositionError(const RunSample& s) {
   return std::sqrt(std::pow(s.est_pos[0] - s.truth.object_pos[0], 2) +
                    std::pow(s.est_pos[1] - s.truth.object_pos[1], 2) +

@@ -16,6 +16,12 @@ double HeightError(const RunSample& s);
 double PlanarError(const RunSample& s);
 // The tilt of the object's axis from vertical, in radians.
 double Tilt(const RunSample& s);
+// The heading of an orientation's x axis about the vertical, in (-pi, pi] rad: the yaw of an
+// upright body.
+double Yaw(const double quat[4]);
+// The object's yaw from the target's, in (-pi, pi] rad: the heading of the object's x axis in the
+// target's frame (what the rotation task's yaw term measures).
+double YawError(const RunSample& s);
 // Distance between the estimated and true object position.
 double EstimatePositionError(const RunSample& s);
 // Angle between the estimated and true object orientation, in radians.

@@ -5,6 +5,7 @@
 #include "dexmpc/core/error.h"
 #include "dexmpc/core/state.h"
 #include "dexmpc/core/platform.h"
+#include "dexmpc/experiments/metrics.h"
 
 namespace dexmpc {
 
@@ -36,6 +37,8 @@ RunLog::RunLog(const std::string& dir, const Task& task, bool with_estimate)
   for (const CostTerm& t : cost.terms()) std::fprintf(run_, ",cost_%s", t.name.c_str());
   for (int i = 0; i < model->nu; ++i) std::fprintf(run_, ",ctrl_%d", i);
   for (int i = 0; i < num_tips_; ++i) std::fprintf(run_, ",tip%d_x,tip%d_y,tip%d_z", i, i, i);
+  std::fprintf(run_, ",target_yaw,object_yaw,est_object_yaw,plan_object_yaw");
+  for (int i = 0; i < num_tips_; ++i) std::fprintf(run_, ",tip%d_contact", i);
   std::fprintf(run_, "\n");
   std::fprintf(plans_, "update,publish_time,knot,time,object_x,object_y,object_z\n");
   std::fprintf(planner_, "update,start_time,rollout_ms,derivatives_ms,backward_ms,forward_ms,total_ms,cost,alpha,regularization,line_search_rollouts\n");
@@ -81,6 +84,9 @@ void RunLog::WriteSample(const RunSample& s, const double* term_costs, double to
       std::fprintf(run_, ",nan,nan,nan");
     }
   }
+  std::fprintf(run_, ",%.9g,%.9g,%.9g,%.9g", Yaw(s.target_quat), w.has_object ? Yaw(w.object_quat) : NAN,
+               s.has_estimate ? Yaw(s.est_quat) : NAN, s.plan_object_yaw);
+  for (int i = 0; i < num_tips_; ++i) std::fprintf(run_, i < static_cast<int>(w.tip_contacts.size()) ? (w.tip_contacts[i] ? ",1" : ",0") : ",nan");
   std::fprintf(run_, "\n");
 }
 

@@ -18,6 +18,7 @@ namespace dexmpc {
 struct RunSample {
   double time = 0;
   double target[3] = {0, 0, 0};
+  double target_quat[4] = {1, 0, 0, 0};
   WorldTruth truth;
   bool has_estimate = false;
   double est_pos[3] = {0, 0, 0};
@@ -25,6 +26,7 @@ struct RunSample {
   double est_object_mass = NAN;  // identified mass of the held object (kg), NaN: none yet
   double est_object_radius_change = NAN;  // its identified radius change from the model's (m)
   double plan_object_z = NAN;
+  double plan_object_yaw = NAN;  // rad (metrics.h's Yaw)
 };
 
 class RunLog {

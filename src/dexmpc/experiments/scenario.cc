@@ -25,12 +25,34 @@ class FileExperiment : public Scenario {
   ExperimentTimeline timeline_;  // borrows spec_
 };
 
+// The built-in experiments and the model folders that hold them (models/FOLDER/experiments/).
+struct BuiltIn {
+  const char* name;
+  const char* folder;
+};
+constexpr BuiltIn kBuiltIns[] = {{"lift-drop", "phantom_lift"},  {"track", "phantom_lift"},
+                                 {"move-bases", "phantom_lift"}, {"push", "phantom_lift"},
+                                 {"rotate-90", "phantom_rotate"}};
+
 }  // namespace
 
-std::vector<std::string> ScenarioNames() { return {"lift-drop", "track", "move-bases", "push"}; }
+std::vector<std::string> ScenarioNames() {
+  std::vector<std::string> names;
+  for (const BuiltIn& b : kBuiltIns) names.push_back(b.name);
+  return names;
+}
+
+std::string ScenarioNameList() {
+  std::string list;
+  for (const BuiltIn& b : kBuiltIns) list += (list.empty() ? "" : ", ") + std::string(b.name);
+  return list;
+}
 
 std::string BuiltInExperimentFile(const std::string& name) {
-  return std::string(DEXMPC_SOURCE_DIR) + "/models/phantom_lift/experiments/" + name + ".toml";
+  for (const BuiltIn& b : kBuiltIns) {
+    if (name == b.name) return std::string(DEXMPC_SOURCE_DIR) + "/models/" + b.folder + "/experiments/" + name + ".toml";
+  }
+  throw InputError("", "experiment '" + name + "'", "is not a built-in experiment");
 }
 
 std::unique_ptr<Scenario> MakeScenario(const std::string& name_or_file, const ScenarioSettings& settings) {
@@ -39,9 +61,7 @@ std::unique_ptr<Scenario> MakeScenario(const std::string& name_or_file, const Sc
   if (std::find(names.begin(), names.end(), name_or_file) != names.end()) {
     path = BuiltInExperimentFile(name_or_file);
   } else if (!std::filesystem::is_regular_file(name_or_file)) {
-    std::string known;
-    for (const std::string& n : names) known += (known.empty() ? "" : ", ") + n;
-    throw InputError("", "experiment '" + name_or_file + "'", "neither a built-in experiment (" + known + ") nor a file");
+    throw InputError("", "experiment '" + name_or_file + "'", "neither a built-in experiment (" + ScenarioNameList() + ") nor a file");
   }
   return std::make_unique<FileExperiment>(LoadExperimentFile(path, settings.events));
 }

@@ -1,6 +1,7 @@
 // An experiment: a script of target changes and world events, and the figures that judge the
 // run. Experiments are files (experiment_file.h, docs/experiment-format.md); the paper's four are
-// built in by name, as files under models/phantom_lift/experiments/.
+// built in by name, as files under models/phantom_lift/experiments/, and the rotation task's
+// under models/phantom_rotate/experiments/.
 #pragma once
 
 #include <cmath>
@@ -54,9 +55,11 @@ struct ScenarioSettings {
 // for an unknown name, a file that is not an experiment (experiment_file.h), or settings that do
 // not fit it.
 std::unique_ptr<Scenario> MakeScenario(const std::string& name_or_file, const ScenarioSettings& settings = {});
-// lift-drop, track, move-bases, push
+// lift-drop, track, move-bases, push (the paper's), rotate-90
 std::vector<std::string> ScenarioNames();
-// The file of a built-in experiment.
+// "lift-drop, track, ..., rotate-90": the names, for help texts.
+std::string ScenarioNameList();
+// The file of a built-in experiment; InputError for a name that is none.
 std::string BuiltInExperimentFile(const std::string& name);
 
 }  // namespace dexmpc

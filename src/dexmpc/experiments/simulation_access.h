@@ -19,14 +19,18 @@ struct WorldTruth {
   double object_pos[3] = {0, 0, 0};
   double object_quat[4] = {1, 0, 0, 0};
   std::vector<std::array<double, 3>> tips;  // per arm, the fingertip site arm{i}_tip
+  // per arm, whether its fingertip geom touches the object (a contact of the world's, any
+  // geom of the object's body); all false when the arm has no fingertip geom
+  std::vector<bool> tip_contacts;
   bool has_object = false;
 };
 
 class SimulationAccess {
  public:
   virtual ~SimulationAccess() = default;
-  // Sets the target mocap body (a task parameter) in the world, for display.
-  virtual void SetTarget(const double pos[3]) = 0;
+  // Sets the target mocap body's pose (a task parameter: position, orientation w x y z) in the
+  // world, for display.
+  virtual void SetTarget(const double pos[3], const double quat[4]) = 0;
   // For logging and scoring only: never given to the planner.
   virtual WorldTruth Truth() const = 0;
   // Scripted events in the world (the paper moves bases by hand and pushes the object).

@@ -6,7 +6,7 @@
 
 namespace dexmpc {
 
-WorldTruth ReadTruth(const mjData* d, const Platform& platform) {
+WorldTruth ReadTruth(const mjModel* m, const mjData* d, const Platform& platform) {
   WorldTruth truth;
   if (const ModelObject* object = platform.object()) {
     truth.has_object = true;
@@ -15,6 +15,17 @@ WorldTruth ReadTruth(const mjData* d, const Platform& platform) {
   }
   truth.tips.resize(platform.num_arms());
   for (const ModelArm& arm : platform.arms()) mju_copy3(truth.tips[arm.index].data(), d->site_xpos + 3 * arm.tip_site);
+  truth.tip_contacts.assign(platform.num_arms(), false);
+  if (const ModelObject* object = platform.object()) {
+    for (int c = 0; c < d->ncon; ++c) {
+      const mjContact& contact = d->contact[c];
+      for (const ModelArm& arm : platform.arms()) {
+        if (arm.tip_geom < 0) continue;
+        const int other = contact.geom1 == arm.tip_geom ? contact.geom2 : contact.geom2 == arm.tip_geom ? contact.geom1 : -1;
+        if (other >= 0 && m->geom_bodyid[other] == object->body && contact.dist <= 0) truth.tip_contacts[arm.index] = true;
+      }
+    }
+  }
   return truth;
 }
 
@@ -50,11 +61,13 @@ void TorquePlant::Step(const Policy* policy) {
   mj_kinematics(m_.get(), d_.get());
 }
 
-void TorquePlant::SetTarget(const double pos[3]) {
-  if (platform_.target_mocap() >= 0) mju_copy3(d_->mocap_pos + 3 * platform_.target_mocap(), pos);
+void TorquePlant::SetTarget(const double pos[3], const double quat[4]) {
+  if (platform_.target_mocap() < 0) return;
+  mju_copy3(d_->mocap_pos + 3 * platform_.target_mocap(), pos);
+  mju_copy4(d_->mocap_quat + 4 * platform_.target_mocap(), quat);
 }
 
-WorldTruth TorquePlant::Truth() const { return ReadTruth(d_.get(), platform_); }
+WorldTruth TorquePlant::Truth() const { return ReadTruth(m_.get(), d_.get(), platform_); }
 
 void TorquePlant::MoveBase(int arm, const double pos[3], const double quat[4]) {
   if (arm < 0 || arm >= platform_.num_arms()) return;

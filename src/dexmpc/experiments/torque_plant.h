@@ -24,7 +24,7 @@ class TorquePlant : public Plant, public SimulationAccess {
   const double* applied_controls() const override { return d_->ctrl; }
   SimulationAccess* simulation() override { return this; }
 
-  void SetTarget(const double pos[3]) override;
+  void SetTarget(const double pos[3], const double quat[4]) override;
   WorldTruth Truth() const override;
   void MoveBase(int arm, const double pos[3], const double quat[4]) override;
   void ApplyForce(int body, const double force[3]) override;
@@ -45,7 +45,8 @@ class TorquePlant : public Plant, public SimulationAccess {
   Platform platform_;  // the task's
 };
 
-// The object's pose and the fingertips' positions in d, a state of the platform's model.
-WorldTruth ReadTruth(const mjData* d, const Platform& platform);
+// The object's pose, the fingertips' positions and their contacts with the object in d, a state
+// of m, the platform's model.
+WorldTruth ReadTruth(const mjModel* m, const mjData* d, const Platform& platform);
 
 }  // namespace dexmpc

@@ -14,7 +14,7 @@ class SimulatedWorldAccess : public SimulationAccess {
   // The world must outlive this.
   explicit SimulatedWorldAccess(SimulatedWorld* world);
 
-  void SetTarget(const double pos[3]) override;
+  void SetTarget(const double pos[3], const double quat[4]) override;
   WorldTruth Truth() const override;
   void MoveBase(int arm, const double pos[3], const double quat[4]) override;
   // A push lasting until changed: the scripts end it with a zero force.

@@ -114,7 +114,7 @@ enum class WorldCommandCode : uint16_t { kSetTarget = 1, kMoveBase = 2, kApplyFo
 struct WorldCommand {
   WorldCommandCode code = WorldCommandCode::kSetTarget;
   int32_t index = 0;  // kMoveBase: the arm; kApplyForce: the world model's body id
-  // kSetTarget: x y z; kMoveBase: x y z, qw qx qy qz; kApplyForce: fx fy fz (the rest zero)
+  // kSetTarget, kMoveBase: x y z, qw qx qy qz; kApplyForce: fx fy fz (the rest zero)
   std::array<double, 7> values{};
 };
 

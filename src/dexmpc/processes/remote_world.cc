@@ -47,9 +47,10 @@ void RemoteWorld::Start(double now) {
   Send(net::WorldCommandCode::kStart, 0, {});
 }
 
-void RemoteWorld::SetTarget(const double pos[3]) {
-  access_.SetTarget(pos);  // the mirror shows it at once
-  Send(net::WorldCommandCode::kSetTarget, 0, std::span(pos, 3));
+void RemoteWorld::SetTarget(const double pos[3], const double quat[4]) {
+  access_.SetTarget(pos, quat);  // the mirror shows it at once
+  const double pose[7] = {pos[0], pos[1], pos[2], quat[0], quat[1], quat[2], quat[3]};
+  Send(net::WorldCommandCode::kSetTarget, 0, pose);
 }
 
 void RemoteWorld::MoveBase(int arm, const double pos[3], const double quat[4]) {

@@ -40,7 +40,7 @@ class RemoteWorld : public SimulationAccess {
   // The experiment begins: the world stops standing still.
   void Start(double now);
 
-  void SetTarget(const double pos[3]) override;
+  void SetTarget(const double pos[3], const double quat[4]) override;
   WorldTruth Truth() const override { return access_.Truth(); }
   void MoveBase(int arm, const double pos[3], const double quat[4]) override;
   void ApplyForce(int body, const double force[3]) override;

@@ -19,7 +19,7 @@ namespace {
 
 void Apply(const net::WorldCommand& c, SimulatedWorldAccess* access, const mjModel* m) {
   switch (c.code) {
-    case net::WorldCommandCode::kSetTarget: access->SetTarget(c.values.data()); break;
+    case net::WorldCommandCode::kSetTarget: access->SetTarget(c.values.data(), c.values.data() + 3); break;
     case net::WorldCommandCode::kMoveBase: access->MoveBase(c.index, c.values.data(), c.values.data() + 3); break;
     case net::WorldCommandCode::kApplyForce:
       if (c.index >= 0 && c.index < m->nbody) access->ApplyForce(c.index, c.values.data());

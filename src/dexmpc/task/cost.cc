@@ -94,10 +94,9 @@ class TermParser {
       ParseSensors(sensor_spec, &available, &minus_available);
     }
     SelectComponents(components_spec, available, minus_available);
-    const int required = NormRequiredDim(term_.norm);
-    if (required && term_.dim() != required) {
+    if (!NormAcceptsDim(term_.norm, term_.dim())) {
       Fail(std::string("norm ") + NormName(term_.norm) + " needs a residual of dimension " +
-           std::to_string(required) + ", this one has " + std::to_string(term_.dim()));
+           NormDimRequirement(term_.norm) + ", this one has " + std::to_string(term_.dim()));
     }
     if (term_.dim() > kMaxNormDim) Fail("residual dimension exceeds " + std::to_string(kMaxNormDim));
     return term_;
@@ -260,9 +259,11 @@ void Cost::Derivatives(const double* residuals, const double* sensor_x, const do
     }
     if (term.norm == NormType::kSmoothAngle) {
       // keep the Gauss-Newton Hessian positive semidefinite
-      const Eigen::Matrix3d h3 = h;
-      const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(h3);
-      const Eigen::Vector3d values = eigen.eigenvalues().cwiseMax(0.0);
+      // n is 2 or 3: fixed-capacity matrices, no allocation
+      using Small = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 3, 3>;
+      const Small hn = h;
+      const Eigen::SelfAdjointEigenSolver<Small> eigen(hn);
+      const Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 3, 1> values = eigen.eigenvalues().cwiseMax(0.0);
       h = eigen.eigenvectors() * values.asDiagonal() * eigen.eigenvectors().transpose();
     }
     if (term.is_control) {

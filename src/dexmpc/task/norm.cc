@@ -24,7 +24,12 @@ const char* NormName(NormType type) {
 
 bool NormIsSmoothed(NormType type) { return type != NormType::kQuadratic; }
 
-int NormRequiredDim(NormType type) { return type == NormType::kSmoothAngle ? 3 : 0; }
+bool NormAcceptsDim(NormType type, int n) {
+  if (type == NormType::kSmoothAngle) return n == 2 || n == 3;
+  return n >= 1;
+}
+
+const char* NormDimRequirement(NormType type) { return type == NormType::kSmoothAngle ? "2 or 3" : "at least 1"; }
 
 namespace {
 
@@ -71,7 +76,7 @@ double SmoothAbs(double p, const double* r, int n, double* g, double* h) {
   return value;
 }
 
-double SmoothAngle(double p, const double* r, double* g, double* h) {
+double SmoothAngle3(double p, const double* r, double* g, double* h) {
   // theta = atan2(a, b), a = sqrt(r0^2 + r1^2 + p^2) - p, b = r2
   const double s = std::sqrt(r[0] * r[0] + r[1] * r[1] + p * p);
   const double a = s - p;
@@ -110,6 +115,25 @@ double SmoothAngle(double p, const double* r, double* g, double* h) {
   return theta;
 }
 
+// n = 2 is n = 3 with the middle component zero: atan2(sqrt(r0^2 + p^2) - p, r1).
+double SmoothAngle(double p, const double* r, int n, double* g, double* h) {
+  if (n == 3) return SmoothAngle3(p, r, g, h);
+  const double r3[3] = {r[0], 0.0, r[1]};
+  double g3[3], h3[9];
+  const double theta = SmoothAngle3(p, r3, g ? g3 : nullptr, h ? h3 : nullptr);
+  if (g) {
+    g[0] = g3[0];
+    g[1] = g3[2];
+  }
+  if (h) {
+    h[0] = h3[0];
+    h[1] = h3[2];
+    h[2] = h3[6];
+    h[3] = h3[8];
+  }
+  return theta;
+}
+
 }  // namespace
 
 double EvaluateNorm(NormType type, double p, const double* r, int n, double* gradient,
@@ -118,7 +142,7 @@ double EvaluateNorm(NormType type, double p, const double* r, int n, double* gra
     case NormType::kQuadratic: return Quadratic(r, n, gradient, hessian);
     case NormType::kSmoothL2: return SmoothL2(p, r, n, gradient, hessian);
     case NormType::kSmoothAbs: return SmoothAbs(p, r, n, gradient, hessian);
-    case NormType::kSmoothAngle: return SmoothAngle(p, r, gradient, hessian);
+    case NormType::kSmoothAngle: return SmoothAngle(p, r, n, gradient, hessian);
   }
   return 0;
 }
