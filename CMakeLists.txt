@@ -36,6 +36,8 @@ find_package(nlohmann_json REQUIRED)  # run summaries (Debian's nlohmann-json3-d
 find_package(ZLIB REQUIRED)           # the wire protocol's CRC-32 (Debian's zlib1g-dev)
 find_package(PNG REQUIRED)            # screenshots (Debian's libpng-dev)
 find_path(ASIO_INCLUDE_DIR asio.hpp REQUIRED)  # standalone Asio, header-only (Debian's libasio-dev)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(SODIUM REQUIRED IMPORTED_TARGET libsodium)  # the datagrams' MAC (Debian's libsodium-dev)
 
 # The Python module dexmpc (python/): pybind11 (Debian's python3-pybind11) for /usr/bin/python3,
 # the interpreter with Debian's numpy; optional, and never in sanitizer or fuzzing builds (a
@@ -77,8 +79,9 @@ function(dexmpc_area area)
 endfunction()
 
 dexmpc_area(core mujoco::mujoco Eigen3::Eigen Threads::Threads)
-# the processes' wire protocol and UDP transport (no MuJoCo: the fuzz target builds it alone)
-dexmpc_area(net ZLIB::ZLIB Threads::Threads)
+# the processes' wire protocol, its authentication and UDP transport (no MuJoCo: the fuzz target
+# builds it alone)
+dexmpc_area(net ZLIB::ZLIB PkgConfig::SODIUM Threads::Threads)
 target_include_directories(dexmpc_net SYSTEM PUBLIC ${ASIO_INCLUDE_DIR})
 target_compile_definitions(dexmpc_net PUBLIC ASIO_STANDALONE ASIO_NO_DEPRECATED)
 dexmpc_area(numeric Eigen3::Eigen)

@@ -39,7 +39,7 @@ struct Fixture {
     s.nmocap = task.model->nmocap;
     for (int b = 0; b < s.nmocap; ++b) s.mocap[b] = {0, 0, 0, 1, 0, 0, 0};
     hub_sender.Send(bus.port(kHub), kControl, t, s);
-    for (size_t n; (n = bus.Pop(kControl, buffer)) > 0;) node->Receive(std::span(buffer).first(n), t);
+    for (size_t n; (n = bus.Pop(kControl, buffer)) > 0;) node->Receive(std::span(buffer).first(n), kHub, t);
   }
   // The setpoint datagrams waiting at a driver: their arms' start times.
   std::vector<std::pair<int, double>> AtDriver(int peer) {
@@ -107,7 +107,7 @@ TEST(ControlNode, AStateOfAnotherModelIsCountedAndIgnored) {
   s.flags = 1;
   s.nq = 3;
   f.hub_sender.Send(f.bus.port(kHub), kControl, 0.0, s);
-  for (size_t n; (n = f.bus.Pop(kControl, f.buffer)) > 0;) node.Receive(std::span(f.buffer).first(n), 0.0);
+  for (size_t n; (n = f.bus.Pop(kControl, f.buffer)) > 0;) node.Receive(std::span(f.buffer).first(n), kHub, 0.0);
   EXPECT_EQ(node.status().mismatched_states, 1u);
   EXPECT_FALSE(node.has_state());
   ControlNodeSettings two_peers;

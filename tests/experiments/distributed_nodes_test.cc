@@ -1,6 +1,7 @@
 // The distributed system's nodes wired by an in-memory bus, in lockstep on the world's clock:
-// the world node (the simulated devices and cameras), two drivers of two arms each, the hub; the
-// test plays the control process. Every network link can lose, delay, duplicate and reorder
+// the world node (the simulated devices and cameras), two drivers of two arms each, the mocap
+// node, the hub; the test plays the control process. The peers are the default set's
+// (net/peer_map.h), whose receivers check the sender of each datagram. Every network link can lose, delay, duplicate and reorder
 // datagrams.
 #include <cmath>
 
@@ -10,6 +11,7 @@
 #include "dexmpc/distributed/device_robot.h"
 #include "dexmpc/distributed/driver_node.h"
 #include "dexmpc/distributed/hub_node.h"
+#include "dexmpc/distributed/mocap_node.h"
 #include "dexmpc/net/memory_bus.h"
 #include "dexmpc/robot/arm_chain.h"
 #include "dexmpc/robot/phantom_kinematics.h"
@@ -21,7 +23,7 @@ namespace dexmpc {
 namespace {
 
 const std::string kLift = std::string(DEXMPC_SOURCE_DIR) + "/models/phantom_lift/task.xml";
-enum Peer { kWorld = 0, kDriverA = 1, kDriverB = 2, kHub = 3, kControl = 4, kPeers = 5 };
+enum Peer { kWorld = 0, kDriverA = 1, kDriverB = 2, kMocap = 3, kHub = 4, kControl = 5, kPeers = 6 };
 
 struct Nodes {
   explicit Nodes(const net::FaultSettings& faults)
@@ -31,12 +33,13 @@ struct Nodes {
         robot_a({0, 1}, bus.port(kDriverA), kWorld, 1), robot_b({2, 3}, bus.port(kDriverB), kWorld, 2),
         driver_a(&robot_a, {testing::PlatformPdSettings(0), testing::PlatformPdSettings(1)}, DriverSettings({0, 1}, 1)),
         driver_b(&robot_b, {testing::PlatformPdSettings(2), testing::PlatformPdSettings(3)}, DriverSettings({2, 3}, 2)),
-        hub(task.model.get(), task.platform, HubSettings()), buffer(net::kMaxDatagramSize) {
+        hub(task.model.get(), task.platform, HubSettings()), control_filter(kControl, net::ReceiveRules{}),
+        buffer(net::kMaxDatagramSize) {
     for (int i = 0; i < 4; ++i) home.push_back(world.ArmPositions(i));
     // the network's links (not the drivers' links to their arms, through the world)
     if (faults.any()) {
       for (auto [from, to] : {std::pair{kControl, kDriverA}, {kControl, kDriverB}, {kDriverA, kHub}, {kDriverB, kHub},
-                              {kWorld, kHub}, {kHub, kControl}}) {
+                              {kMocap, kHub}, {kHub, kControl}}) {
         bus.SetFaults(from, to, faults);
       }
     }
@@ -49,14 +52,14 @@ struct Nodes {
   static WorldNodeSettings WorldSettings() {
     WorldNodeSettings s;
     s.driver_peers = {kDriverA, kDriverB};
-    s.mocap_peer = kHub;  // the mocap relay is left out
+    s.mocap_peer = kMocap;
     return s;
   }
   static DriverNodeSettings DriverSettings(std::vector<int> arms, uint16_t id) {
     DriverNodeSettings s;
     s.arms = std::move(arms);
     s.hub_peer = kHub;
-    s.sender_id = static_cast<uint16_t>(10 + id);
+    s.sender_id = id;
     return s;
   }
   static HubNodeSettings HubSettings() {
@@ -68,27 +71,29 @@ struct Nodes {
   // One millisecond: deliveries, the world's step, the drivers' ticks, the hub's.
   void Step() {
     bus.now = world.time();
-    for (size_t n; (n = bus.Pop(kWorld, buffer)) > 0;) world_node.Receive(std::span(buffer).first(n), bus.now);
+    int source = net::kUnknownSource;
+    for (size_t n; (n = bus.Pop(kWorld, buffer, &source)) > 0;) world_node.Receive(std::span(buffer).first(n), source, bus.now);
     world_node.Step(bus.port(kWorld));
     bus.now = world.time();
     for (auto [peer, robot, driver] : {std::tuple{kDriverA, &robot_a, &driver_a}, std::tuple{kDriverB, &robot_b, &driver_b}}) {
-      for (size_t n; (n = bus.Pop(peer, buffer)) > 0;) {
+      for (size_t n; (n = bus.Pop(peer, buffer, &source)) > 0;) {
         net::MessageType type;
         net::PeekType(std::span(buffer).first(n), &type);
         if (type == net::MessageType::kEncoderSamples) {
-          robot->Receive(std::span(buffer).first(n), bus.now);
+          robot->Receive(std::span(buffer).first(n), source, bus.now);
         } else {
-          driver->Receive(std::span(buffer).first(n), bus.now);
+          driver->Receive(std::span(buffer).first(n), source, bus.now, bus.port(peer));
         }
       }
       driver->Tick(bus.port(peer));
     }
-    for (size_t n; (n = bus.Pop(kHub, buffer)) > 0;) hub.Receive(std::span(buffer).first(n), bus.now);
+    for (size_t n; (n = bus.Pop(kMocap, buffer, &source)) > 0;) mocap_node.Receive(std::span(buffer).first(n), source, bus.now, bus.port(kMocap));
+    for (size_t n; (n = bus.Pop(kHub, buffer, &source)) > 0;) hub.Receive(std::span(buffer).first(n), source, bus.now);
     hub.Tick(bus.now, bus.port(kHub));
     net::Header h;
     net::Payload p;
-    for (size_t n; (n = bus.Pop(kControl, buffer)) > 0;) {
-      if (control_filter.Accept(std::span(buffer).first(n), bus.now, &h, &p)) state = std::get<net::EstimatedState>(p);
+    for (size_t n; (n = bus.Pop(kControl, buffer, &source)) > 0;) {
+      if (control_filter.Accept(std::span(buffer).first(n), source, bus.now, &h, &p)) state = std::get<net::EstimatedState>(p);
     }
   }
 
@@ -102,7 +107,7 @@ struct Nodes {
       s.knot_dt = 0.01;
       s.knot[0].position = home[arm];
       net::Header header;
-      header.sender = 30;
+      header.sender = kControl;
       header.sequence = control_sequence++;
       header.timestamp = world.time();
       const size_t n = net::Encode(header, s, buffer);
@@ -127,6 +132,7 @@ struct Nodes {
   WorldNode world_node;
   DeviceRobot robot_a, robot_b;
   DriverNode driver_a, driver_b;
+  MocapNode mocap_node;
   HubNode hub;
   net::ReceiveFilter control_filter;
   net::EstimatedState state;

@@ -11,10 +11,12 @@
 namespace dexmpc::net {
 namespace {
 
+// A motor command of driver 2 (the default set's driver of arm 2) for the world (peer 0).
+constexpr int kDriver = 2, kWorld = 0;
 std::vector<uint8_t> Datagram(uint32_t sequence, double timestamp) {
   std::vector<uint8_t> buffer(kMaxDatagramSize);
   Header header;
-  header.sender = 1;
+  header.sender = kDriver;
   header.sequence = sequence;
   header.timestamp = timestamp;
   MotorCommand command;
@@ -30,7 +32,9 @@ TEST(UdpSocket, DatagramsCrossTheLoopback) {
   UdpSocket sender({"127.0.0.1", 0});
   ASSERT_NE(receiver.port(), 0);
   const UdpSocket::Destination to = sender.Resolve({"127.0.0.1", receiver.port()});
-  ReceiveFilter filter;
+  const UdpSocket::Destination sender_address = receiver.Resolve({"localhost", sender.port()});  // a host name
+  ReceiveFilter filter(kWorld, ReceiveRules{});
+  UdpSocket::Destination from;
   std::vector<uint8_t> buffer(kMaxDatagramSize);
   Header h;
   Payload p;
@@ -40,7 +44,10 @@ TEST(UdpSocket, DatagramsCrossTheLoopback) {
     // drain this batch: at most 1 s of waiting for it
     int got = 0;
     for (int wait = 0; got < kPerBatch && wait < 100; ++wait) {
-      while (const size_t n = receiver.Receive(buffer)) got += filter.Accept(std::span(buffer).first(n), 1.0, &h, &p);
+      while (const size_t n = receiver.Receive(buffer, &from)) {
+        EXPECT_TRUE(from == sender_address) << from.ToString();  // the datagram's source
+        got += filter.Accept(std::span(buffer).first(n), from == sender_address ? kDriver : kUnknownSource, 1.0, &h, &p);
+      }
       if (got < kPerBatch) receiver.WaitReadable(0.01);
     }
     EXPECT_EQ(got, kPerBatch);
@@ -75,7 +82,7 @@ TEST(FaultInjector, LosesDelaysDuplicatesAndReordersAsSet) {
   settings.reordering = 0.05;
   settings.seed = 3;
   FaultInjector faults(settings);
-  ReceiveFilter filter;
+  ReceiveFilter filter(kWorld, ReceiveRules{});
   std::vector<uint8_t> buffer(kMaxDatagramSize);
   Header h;
   Payload p;
@@ -83,9 +90,11 @@ TEST(FaultInjector, LosesDelaysDuplicatesAndReordersAsSet) {
   double worst_delay = 0;
   for (int k = 0; k < kSent + 20; ++k) {
     const double now = 1.0 + 0.001 * k;
-    if (k < kSent) faults.Push(Datagram(k, now), now);
-    while (const size_t n = faults.Pop(now, buffer)) {
-      if (filter.Accept(std::span(buffer).first(n), now, &h, &p)) worst_delay = std::max(worst_delay, now - h.timestamp);
+    if (k < kSent) faults.Push(Datagram(k, now), now, kDriver);
+    int source = kUnknownSource;
+    while (const size_t n = faults.Pop(now, buffer, &source)) {
+      EXPECT_EQ(source, kDriver);  // kept with the datagram
+      if (filter.Accept(std::span(buffer).first(n), source, now, &h, &p)) worst_delay = std::max(worst_delay, now - h.timestamp);
     }
   }
   const FaultCounters& f = faults.counters();

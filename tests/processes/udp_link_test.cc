@@ -13,28 +13,32 @@
 namespace dexmpc {
 namespace {
 
-// Receives what is waiting, waiting up to `seconds` for more (bounded): per sender id 0..2.
-void Drain(UdpLink* link, double seconds, std::array<int, 3>* from) {
+// Receives what is waiting, waiting up to `seconds` for more (bounded): per source peer 0..2
+// (the peer whose address a datagram came from), and the datagrams from none's.
+void Drain(UdpLink* link, double seconds, std::array<int, 3>* from, int* unknown = nullptr) {
   std::vector<uint8_t> buffer(net::kMaxDatagramSize);
   const double end = MonotonicNow() + seconds;
   do {
     link->Wait(0.002);
-    for (size_t n; (n = link->Receive(MonotonicNow(), buffer)) > 0;) {
-      net::Header h;
-      net::Payload p;
-      if (net::Decode(std::span(buffer).first(n), &h, &p) == net::DecodeStatus::kOk && h.sender < 3) ++(*from)[h.sender];
+    int source = net::kUnknownSource;
+    for (size_t n; (n = link->Receive(MonotonicNow(), buffer, &source)) > 0;) {
+      if (source >= 0 && source < 3) ++(*from)[source];
+      if (unknown) *unknown += source == net::kUnknownSource;
     }
   } while (MonotonicNow() < end);
 }
+
+// A port free on the loopback now (bound and released).
+uint16_t FreePort() { return net::UdpSocket({"127.0.0.1", 0}).port(); }
 
 TEST(UdpLink, FaultsActOnTheNetworksSendersOnly) {
   net::FaultSettings faults;
   faults.loss = 0.5;
   faults.seed = 11;
   // peers 0 and 1 send to peer 2, which loses half of what peer 1 sends; peer 0 is fault-free
-  UdpLink receiver({"127.0.0.1", 0}, {}, faults, {0});
-  const std::vector<net::Address> peers = {{}, {}, {"127.0.0.1", receiver.port()}};
-  UdpLink a({"127.0.0.1", 0}, peers), b({"127.0.0.1", 0}, peers);
+  const std::vector<net::Address> peers = {{"127.0.0.1", FreePort()}, {"127.0.0.1", FreePort()}, {"127.0.0.1", FreePort()}};
+  UdpLink receiver(peers[2], peers, faults, {0});
+  UdpLink a(peers[0], peers), b(peers[1], peers);
   net::MessageSender from_a(0, 1), from_b(1, 1);
   constexpr int kCount = 400;
   std::array<int, 3> from{};
@@ -50,6 +54,22 @@ TEST(UdpLink, FaultsActOnTheNetworksSendersOnly) {
   EXPECT_LT(from[1], kCount * 0.6);
   EXPECT_EQ(a.sent(), static_cast<uint64_t>(kCount));
   EXPECT_EQ(a.send_failures(), 0u);
+}
+
+// A datagram from an address that is no peer's is told apart (its receivers refuse it as from the
+// wrong address) and counted.
+TEST(UdpLink, TellsEachDatagramsSourcePeerByItsAddress) {
+  const std::vector<net::Address> peers = {{"127.0.0.1", FreePort()}, {"127.0.0.1", FreePort()}};
+  UdpLink receiver(peers[1], peers), peer(peers[0], peers), stranger({"127.0.0.1", 0}, peers);
+  net::MessageSender sender(0, 1);
+  sender.Send(&peer, 1, 0.0, net::EncoderSamples{});
+  sender.Send(&stranger, 1, 0.0, net::EncoderSamples{});  // the same header, another address
+  std::array<int, 3> from{};
+  int unknown = 0;
+  for (int wait = 0; wait < 100 && from[0] + unknown < 2; ++wait) Drain(&receiver, 0.01, &from, &unknown);
+  EXPECT_EQ(from[0], 1);
+  EXPECT_EQ(unknown, 1);
+  EXPECT_EQ(receiver.unknown_sources(), 1u);
 }
 
 TEST(UdpLink, APeerWithoutAnAddressIsASendFailure) {

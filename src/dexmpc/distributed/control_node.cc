@@ -10,8 +10,8 @@ ControlNode::ControlNode(const mjModel* planning, const Platform& platform, cons
     : m_(planning),
       settings_(settings),
       arms_(platform.RequireArms("the control node")),
-      filter_(settings.max_age),
-      sender_(settings.sender_id, settings.session) {
+      filter_(settings.sender_id, settings.rules),
+      sender_(settings.sender_id, settings.session, settings.rules.key) {
   if (settings.driver_peers.size() != arms_.size()) {
     throw std::invalid_argument("ControlNodeSettings: driver_peers must name one peer per arm");
   }
@@ -19,8 +19,15 @@ ControlNode::ControlNode(const mjModel* planning, const Platform& platform, cons
   plan_ = MakeArmPlanStorage(net::kMaxPolicyKnots);
 }
 
-void ControlNode::Receive(std::span<const uint8_t> datagram, double now) {
-  if (!filter_.Accept(datagram, now, &header_, &payload_)) return;
+void ControlNode::Receive(std::span<const uint8_t> datagram, int source, double now) {
+  if (!filter_.Accept(datagram, source, now, &header_, &payload_)) return;
+  if (const auto* refused = std::get_if<net::SessionRefused>(&payload_)) {
+    if (refused->refused_session != settings_.session) return;  // another controller's
+    refusal_ = *refused;
+    refusing_driver_ = header_.sender;
+    ++status_.refusals;
+    return;
+  }
   const auto* state = std::get_if<net::EstimatedState>(&payload_);
   if (!state || !(state->flags & 1u)) return;
   if (state->nq != m_->nq || state->nv != m_->nv || state->nmocap != m_->nmocap) {
@@ -29,15 +36,25 @@ void ControlNode::Receive(std::span<const uint8_t> datagram, double now) {
   }
   if (has_state_ && state->time < state_.time) return;
   state_ = *state;
+  state_received_ = now;
   has_state_ = true;
   ++status_.states;
 }
 
 bool ControlNode::fresh(double now) {
-  const bool fresh = has_state_ && now - state_.time <= settings_.state_timeout;
+  // aged from its time or its receipt, whichever is earlier: a state dated ahead of the
+  // receiver's clock (within the filter's bound) does not stay fresh longer for it
+  const bool fresh = has_state_ && now - std::fmin(state_.time, state_received_) <= settings_.state_timeout;
   if (was_fresh_ && !fresh) ++status_.stale_periods;
   was_fresh_ = fresh;
   return fresh;
+}
+
+bool ControlNode::refusal(net::SessionRefused* refusal, int* driver) const {
+  if (refusing_driver_ < 0) return false;
+  *refusal = refusal_;
+  *driver = refusing_driver_;
+  return true;
 }
 
 ObjectParameters ControlNode::identified_object() const {

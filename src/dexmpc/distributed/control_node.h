@@ -11,6 +11,10 @@
 // after their own timeout) and says so (fresh() turns false, stale_periods counts each start of
 // one); the caller stops planning from it. A new state makes it fresh again.
 //
+// The drivers answer setpoints they refuse because another control session owns the arms
+// (net::SessionRefused): the node counts the answers that name its session (refusals()) and keeps
+// the newest.
+//
 // Times: `now` and the states' are the platform's (the arms' clock, as the hub stamps them). The
 // planner may count from its own start instead: with a time origin set, Observe gives the
 // state's time less the origin and Publish adds it to the policy's times.
@@ -36,8 +40,8 @@ struct ControlNodeSettings {
   std::vector<int> driver_peers = {1, 1, 2, 2};  // per arm: where its setpoints go
   double state_timeout = 0.02;  // s
   double resend_period = 0.01;  // s
-  uint16_t sender_id = 5, session = 1;
-  double max_age = 0.1;         // the receive filter's (s)
+  uint16_t sender_id = 5, session = 1;  // sender_id: its peer number
+  net::ReceiveRules rules;      // the receive filter's, and the key
 };
 
 struct ControlNodeStatus {
@@ -46,6 +50,7 @@ struct ControlNodeStatus {
   uint64_t resends = 0;         // times the newest plan's setpoints were sent again
   uint64_t stale_periods = 0;   // times the state went stale
   uint64_t mismatched_states = 0;  // states whose sizes are not the model's
+  uint64_t refusals = 0;        // drivers' SessionRefused answers naming this node's session
 };
 
 class ControlNode {
@@ -54,8 +59,11 @@ class ControlNode {
   // the arms' chains, std::invalid_argument for a peer list that is not one per arm.
   ControlNode(const mjModel* planning, const Platform& platform, const ControlNodeSettings& settings = {});
 
-  // A datagram from the hub (the estimated state), received at `now`.
-  void Receive(std::span<const uint8_t> datagram, double now);
+  // A datagram from the hub (the estimated state) or a driver (a refusal) that came from peer
+  // `source`, received at `now`.
+  void Receive(std::span<const uint8_t> datagram, int source, double now);
+  // The newest refusal naming this node's session, and the driver that sent it; false before one.
+  bool refusal(net::SessionRefused* refusal, int* driver) const;
 
   // Whether the newest state is fresh at `now` (counts the start of a stale period).
   bool fresh(double now);
@@ -82,6 +90,9 @@ class ControlNode {
   net::Header header_;
   net::Payload payload_;
   net::EstimatedState state_;
+  double state_received_ = 0;  // when state_ was received
+  net::SessionRefused refusal_;
+  int refusing_driver_ = -1;
   bool has_state_ = false, was_fresh_ = false;
   bool published_ = false;
   double origin_ = 0;

@@ -5,12 +5,13 @@
 namespace dexmpc {
 
 DeviceRobot::DeviceRobot(std::vector<int> arms, net::DatagramSink* sink, int world_peer, uint16_t sender_id,
-                         uint16_t session, double sample_period)
+                         uint16_t session, double sample_period, const net::ReceiveRules& rules)
     : arms_(std::move(arms)), sink_(sink), world_peer_(world_peer), sample_period_(sample_period),
-      has_sample_(arms_.size(), false), samples_(arms_.size()), applied_(arms_.size()), sender_(sender_id, session) {}
+      has_sample_(arms_.size(), false), samples_(arms_.size()), applied_(arms_.size()), filter_(sender_id, rules),
+      sender_(sender_id, session, rules.key) {}
 
-void DeviceRobot::Receive(std::span<const uint8_t> datagram, double now) {
-  if (!filter_.Accept(datagram, now, &header_, &payload_)) return;
+void DeviceRobot::Receive(std::span<const uint8_t> datagram, int source, double now) {
+  if (!filter_.Accept(datagram, source, now, &header_, &payload_)) return;
   const auto* samples = std::get_if<net::EncoderSamples>(&payload_);
   if (!samples) return;
   for (int k = 0; k < samples->count; ++k) {

@@ -15,12 +15,14 @@ namespace dexmpc {
 
 class DeviceRobot : public Robot {
  public:
-  // arms: the platform's arm of each of this robot's arms. Commands go to world_peer on sink.
+  // arms: the platform's arm of each of this robot's arms. Commands go to world_peer on sink;
+  // sender_id is the driver's peer number (by rules.peers, whose checks its receiver applies).
   DeviceRobot(std::vector<int> arms, net::DatagramSink* sink, int world_peer, uint16_t sender_id, uint16_t session = 1,
-              double sample_period = 0.001);
+              double sample_period = 0.001, const net::ReceiveRules& rules = {});
 
-  // A datagram from the world process (encoder samples), received at `now` (s).
-  void Receive(std::span<const uint8_t> datagram, double now);
+  // A datagram from the world process (encoder samples) that came from peer `source`, received
+  // at `now` (s).
+  void Receive(std::span<const uint8_t> datagram, int source, double now);
 
   int num_arms() const override { return static_cast<int>(arms_.size()); }
   double time() const override { return time_; }  // the newest sample's

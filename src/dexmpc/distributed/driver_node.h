@@ -13,7 +13,11 @@
 //   4. one encoder-samples datagram with the tick's samples and the torques the robot applied
 //      over the period before them (Robot::ReadAppliedTorques; zero when it does not report
 //      them), to the hub.
-// Datagrams from the network go through a ReceiveFilter (Receive). One thread; no allocation
+// Datagrams from the network go through a ReceiveFilter (Receive): setpoints only from the
+// control, and from one control session at a time. The session whose setpoints were accepted
+// owns the arms while it is heard; another one's are refused, and answered with a
+// SessionRefused datagram, until the owner's setpoints have been silent longer than the servo's
+// setpoint_timeout (the watchdog: the arms are being damped by then). One thread; no allocation
 // after construction.
 #pragma once
 
@@ -33,10 +37,11 @@ struct DriverNodeSettings {
   // the platform's arm of each of the robot's arms (robot arm i is platform arm arms[i])
   std::vector<int> arms = {0, 1};
   ArmServoSettings servo;                  // the robot-rate loop of every arm
-  int hub_peer = 0;                        // where the encoder samples go (DatagramSink)
-  uint16_t sender_id = 1;                  // in the datagrams it sends
+  int hub_peer = 4;                        // where the encoder samples go (DatagramSink)
+  uint16_t sender_id = 1;                  // in the datagrams it sends: its peer number
   uint16_t session = 1;
-  double max_age = 0.1;                    // the receive filter's (s)
+  // the receive filter's (its session_timeout is the servo's setpoint_timeout) and the key
+  net::ReceiveRules rules;
 };
 
 struct DriverNodeStatus {
@@ -44,6 +49,7 @@ struct DriverNodeStatus {
   uint64_t damped_ticks = 0;     // arm-ticks without fresh setpoints
   uint64_t setpoints = 0;        // setpoint datagrams accepted
   uint64_t foreign_setpoints = 0;  // for an arm this driver does not drive
+  uint64_t sessions_refused = 0;   // SessionRefused answers sent
 };
 
 class DriverNode {
@@ -53,8 +59,10 @@ class DriverNode {
   // as ArmServo for invalid settings.
   DriverNode(Robot* robot, std::vector<PdSettings> pd, const DriverNodeSettings& settings = {});
 
-  // A datagram from the network, received at robot time `now`.
-  void Receive(std::span<const uint8_t> datagram, double now);
+  // A datagram from the network that came from peer `source` (net::kUnknownSource: from an
+  // address that is no peer's), received at robot time `now`; a refused control session is
+  // answered on sink.
+  void Receive(std::span<const uint8_t> datagram, int source, double now, net::DatagramSink* sink);
 
   // One robot tick; sends the encoder datagram to the hub (none when no arm had a sample).
   void Tick(net::DatagramSink* sink);

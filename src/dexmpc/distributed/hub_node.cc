@@ -9,7 +9,7 @@
 namespace dexmpc {
 HubNode::HubNode(const mjModel* planning, const Platform& platform, const HubNodeSettings& settings)
     : m_(planning), settings_(settings), estimator_(planning, platform, settings.estimator),
-      filter_(settings.max_age), sender_(settings.sender_id, settings.session) {
+      filter_(settings.sender_id, settings.rules), sender_(settings.sender_id, settings.session, settings.rules.key) {
   if (m_->nq > net::kMaxStateSize || m_->nv > net::kMaxStateSize || m_->nmocap > net::kMaxMocapBodies || m_->na > 0) {
     throw std::invalid_argument("HubNode: the planning model's state does not fit the state message");
   }
@@ -18,8 +18,8 @@ HubNode::HubNode(const mjModel* planning, const Platform& platform, const HubNod
   newest_sample_.assign(estimator_.num_arms(), -INFINITY);
 }
 
-void HubNode::Receive(std::span<const uint8_t> datagram, double now) {
-  if (!filter_.Accept(datagram, now, &header_, &payload_)) return;
+void HubNode::Receive(std::span<const uint8_t> datagram, int source, double now) {
+  if (!filter_.Accept(datagram, source, now, &header_, &payload_)) return;
   if (const auto* samples = std::get_if<net::EncoderSamples>(&payload_)) {
     for (int k = 0; k < samples->count; ++k) {
       const net::ArmEncoderSample& s = samples->arms[k];

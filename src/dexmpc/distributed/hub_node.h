@@ -24,9 +24,9 @@ namespace dexmpc {
 
 struct HubNodeSettings {
   StateEstimatorSettings estimator;
-  int control_peer = 4;  // where the state goes
-  uint16_t sender_id = 4, session = 1;
-  double max_age = 0.1;  // the receive filter's (s)
+  int control_peer = 5;  // where the state goes
+  uint16_t sender_id = 4, session = 1;  // sender_id: its peer number
+  net::ReceiveRules rules;  // the receive filter's, and the key
 };
 
 struct HubNodeStatus {
@@ -39,8 +39,9 @@ class HubNode {
   // planning: the planning model (must outlive the node). Throws like StateEstimator.
   HubNode(const mjModel* planning, const Platform& platform, const HubNodeSettings& settings = {});
 
-  // A datagram from a driver (encoder samples) or the mocap (a frame), received at `now`.
-  void Receive(std::span<const uint8_t> datagram, double now);
+  // A datagram from a driver (encoder samples) or the mocap (a frame) that came from peer
+  // `source`, received at `now`.
+  void Receive(std::span<const uint8_t> datagram, int source, double now);
 
   // Estimates the state (at the arms' newest samples, at most `now`) and sends it (flag bit 0:
   // the estimate is ready).

@@ -10,20 +10,38 @@ namespace {
 
 constexpr double kMaxWaitForState = 1.0;  // s of world time
 
-WorldNodeSettings WorldSettings(const PeerMap& peers) {
+net::ReceiveRules Rules(const net::PeerMap& peers) {
+  net::ReceiveRules rules;
+  rules.peers = peers;
+  return rules;
+}
+
+WorldNodeSettings WorldSettings(const net::ReceiveRules& rules) {
+  const net::PeerMap& peers = rules.peers;
   WorldNodeSettings s;
+  s.rules = rules;
   s.drivers.clear();
   s.driver_peers.clear();
   for (int d = 0; d < peers.num_drivers(); ++d) {
     s.drivers.push_back(peers.arms_of(d));
     s.driver_peers.push_back(peers.driver(d));
   }
-  s.mocap_peer = peers.hub();  // no mocap process: the cameras' frames go straight to the hub
+  s.mocap_peer = peers.mocap();
   return s;
 }
 
-HubNodeSettings HubSettings(const DistributedPlantSettings& s, const PeerMap& peers) {
+MocapNodeSettings MocapSettings(const net::ReceiveRules& rules) {
+  MocapNodeSettings s;
+  s.hub_peer = rules.peers.hub();
+  s.sender_id = static_cast<uint16_t>(rules.peers.mocap());
+  s.rules = rules;
+  return s;
+}
+
+HubNodeSettings HubSettings(const DistributedPlantSettings& s, const net::ReceiveRules& rules) {
+  const net::PeerMap& peers = rules.peers;
   HubNodeSettings hub;
+  hub.rules = rules;
   hub.estimator = PlantEstimatorSettings(s.robot);
   // the frames are timed by the tracker's own stamps (its clock is the world's here), which the
   // network's jitter does not move
@@ -33,8 +51,10 @@ HubNodeSettings HubSettings(const DistributedPlantSettings& s, const PeerMap& pe
   return hub;
 }
 
-ControlNodeSettings ControlSettings(const PeerMap& peers, int arms) {
+ControlNodeSettings ControlSettings(const net::ReceiveRules& rules, int arms) {
+  const net::PeerMap& peers = rules.peers;
   ControlNodeSettings c;
+  c.rules = rules;
   c.driver_peers.clear();
   for (int a = 0; a < arms; ++a) c.driver_peers.push_back(peers.driver(peers.DriverOf(a)));
   c.sender_id = static_cast<uint16_t>(peers.control());
@@ -48,11 +68,13 @@ DistributedPlant::DistributedPlant(const Task& task, const std::string& world_pa
       world_(world_path, s.robot.world, s.robot.sphere_cylinder),
       phantom_(&world_, s.robot.phantom),
       mocap_(world_.model(), world_.data(), s.robot.mocap),
-      peers_(DefaultDriverArms(world_.num_arms())),
+      peers_(net::DefaultDriverArms(world_.num_arms())),
+      rules_(Rules(peers_)),
       bus_(peers_.size()),
-      world_node_(&world_, &phantom_, &mocap_, WorldSettings(peers_)),
-      hub_(task.model.get(), task.platform, HubSettings(s, peers_)),
-      control_(task.model.get(), task.platform, ControlSettings(peers_, world_.num_arms())),
+      world_node_(&world_, &phantom_, &mocap_, WorldSettings(rules_)),
+      mocap_node_(MocapSettings(rules_)),
+      hub_(task.model.get(), task.platform, HubSettings(s, rules_)),
+      control_(task.model.get(), task.platform, ControlSettings(rules_, world_.num_arms())),
       buffer_(net::kMaxDatagramSize),
       applied_(task.model->nu, 0.0),
       access_(&world_) {
@@ -72,8 +94,9 @@ DistributedPlant::DistributedPlant(const Task& task, const std::string& world_pa
     ds.servo = s.robot.servo;
     ds.hub_peer = hub;
     ds.sender_id = static_cast<uint16_t>(peer);
+    ds.rules = rules_;
     robots_.push_back(std::make_unique<DeviceRobot>(mine, bus_.port(peer), world, static_cast<uint16_t>(peer), 1,
-                                                    phantom_.sample_period()));
+                                                    phantom_.sample_period(), rules_));
     drivers_.push_back(std::make_unique<DriverNode>(robots_.back().get(), pd, ds));
   }
   // the network's links take the faults; the drivers' links to their arms stay perfect
@@ -82,7 +105,7 @@ DistributedPlant::DistributedPlant(const Task& task, const std::string& world_pa
       bus_.SetFaults(control, peers_.driver(d), s.network);
       bus_.SetFaults(peers_.driver(d), hub, s.network);
     }
-    bus_.SetFaults(world, hub, s.network);
+    bus_.SetFaults(peers_.mocap(), hub, s.network);
     bus_.SetFaults(hub, control, s.network);
   }
   // the state at time 0: the encoders through the drivers and the hub to the control node
@@ -105,21 +128,30 @@ DistributedPlant::DistributedPlant(const Task& task, const std::string& world_pa
 void DistributedPlant::Exchange() {
   const int drivers = num_drivers();
   net::MessageType type;
+  int source = net::kUnknownSource;
   for (int d = 0; d < drivers; ++d) {
-    for (size_t n; (n = bus_.Pop(peers_.driver(d), buffer_)) > 0;) {
+    const int peer = peers_.driver(d);
+    for (size_t n; (n = bus_.Pop(peer, buffer_, &source)) > 0;) {
       const std::span<const uint8_t> datagram = std::span(buffer_).first(n);
       if (net::PeekType(datagram, &type) && type == net::MessageType::kEncoderSamples) {
-        robots_[d]->Receive(datagram, bus_.now);
+        robots_[d]->Receive(datagram, source, bus_.now);
       } else {
-        drivers_[d]->Receive(datagram, bus_.now);
+        drivers_[d]->Receive(datagram, source, bus_.now, bus_.port(peer));
       }
     }
-    drivers_[d]->Tick(bus_.port(peers_.driver(d)));
+    drivers_[d]->Tick(bus_.port(peer));
   }
-  for (size_t n; (n = bus_.Pop(peers_.hub(), buffer_)) > 0;) hub_.Receive(std::span(buffer_).first(n), bus_.now);
-  hub_.Tick(bus_.now, bus_.port(peers_.hub()));
-  for (size_t n; (n = bus_.Pop(peers_.control(), buffer_)) > 0;) {
-    control_.Receive(std::span(buffer_).first(n), bus_.now);
+  const int mocap = peers_.mocap(), hub = peers_.hub();
+  for (size_t n; (n = bus_.Pop(mocap, buffer_, &source)) > 0;) {
+    mocap_node_.Receive(std::span(buffer_).first(n), source, bus_.now, bus_.port(mocap));
+  }
+  // the frames first, then the drivers' samples, as the hub took them when the world's frames
+  // came to it directly
+  for (size_t n; (n = bus_.Pop(mocap, hub, buffer_)) > 0;) hub_.Receive(std::span(buffer_).first(n), mocap, bus_.now);
+  for (size_t n; (n = bus_.Pop(hub, buffer_, &source)) > 0;) hub_.Receive(std::span(buffer_).first(n), source, bus_.now);
+  hub_.Tick(bus_.now, bus_.port(hub));
+  for (size_t n; (n = bus_.Pop(peers_.control(), buffer_, &source)) > 0;) {
+    control_.Receive(std::span(buffer_).first(n), source, bus_.now);
   }
 }
 
@@ -131,8 +163,9 @@ void DistributedPlant::Step(const Policy* policy) {
     control_.Publish(*policy, bus_.now, bus_.port(peers_.control()));
     policy->Action(planning_, bus_.now, nullptr, applied_.data(), nullptr);
   }
-  for (size_t n; (n = bus_.Pop(peers_.world(), buffer_)) > 0;) {
-    world_node_.Receive(std::span(buffer_).first(n), bus_.now);
+  int source = net::kUnknownSource;
+  for (size_t n; (n = bus_.Pop(peers_.world(), buffer_, &source)) > 0;) {
+    world_node_.Receive(std::span(buffer_).first(n), source, bus_.now);
   }
   const int steps = static_cast<int>(std::lround(phantom_.sample_period() / world_.timestep()));
   for (int i = 0; i < steps; ++i) world_node_.Advance(bus_.port(peers_.world()));

@@ -3,8 +3,9 @@
 // wired by an in-memory bus instead of UDP, so that the experiments run on them unchanged and
 // repeat to the bit, with the faults of a bad network on its links.
 //
-// The nodes are numbered as the processes are (distributed/peer_map.h), two arms per driver; the
-// mocap's number is unused (the world sends the cameras' frames to the hub itself).
+// The nodes are numbered as the processes are (net/peer_map.h), two arms per driver, and their
+// receivers check what they take as the processes' do (net/receive_filter.h), without a key.
+// The mocap node passes the cameras' frames on to the hub within the same period.
 //
 // Per control period (1 ms): the control node sends a new plan's setpoints to the drivers; the
 // world takes the drivers' newest motor commands, steps and sends the cameras' frames to the hub;
@@ -23,7 +24,8 @@
 #include "dexmpc/distributed/device_robot.h"
 #include "dexmpc/distributed/driver_node.h"
 #include "dexmpc/distributed/hub_node.h"
-#include "dexmpc/distributed/peer_map.h"
+#include "dexmpc/distributed/mocap_node.h"
+#include "dexmpc/net/peer_map.h"
 #include "dexmpc/experiments/plant.h"
 #include "dexmpc/experiments/robot_plant.h"
 #include "dexmpc/experiments/world_access.h"
@@ -68,9 +70,11 @@ class DistributedPlant : public Plant {
   SimulatedWorld world_;
   SimulatedPhantom phantom_;
   SimulatedMocap mocap_;
-  PeerMap peers_;  // the processes' numbering, with their default drivers (no mocap node here)
+  net::PeerMap peers_;  // the processes' numbering, with their default drivers
+  net::ReceiveRules rules_;
   net::MemoryBus bus_;
   WorldNode world_node_;
+  MocapNode mocap_node_;
   std::vector<std::unique_ptr<DeviceRobot>> robots_;
   std::vector<std::unique_ptr<DriverNode>> drivers_;
   HubNode hub_;

@@ -7,6 +7,11 @@
 
 namespace dexmpc::net {
 
+// The source of a datagram received from an address that is none of the peers'. A receiver is
+// told each datagram's source, the peer whose address it came from (a socket's, or the in-memory
+// bus's sender).
+inline constexpr int kUnknownSource = -1;
+
 class DatagramSink {
  public:
   virtual ~DatagramSink() = default;

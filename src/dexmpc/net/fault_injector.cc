@@ -14,11 +14,12 @@ FaultInjector::FaultInjector(const FaultSettings& s) : settings_(s), rng_(s.seed
   for (Slot& slot : slots_) slot.bytes.resize(kMaxDatagramSize);
 }
 
-void FaultInjector::Hold(std::span<const uint8_t> datagram, double due) {
+void FaultInjector::Hold(std::span<const uint8_t> datagram, int source, double due) {
   for (Slot& slot : slots_) {
     if (slot.used) continue;
     slot.used = true;
     slot.due = due;
+    slot.source = source;
     slot.size = std::min(datagram.size(), slot.bytes.size());
     std::memcpy(slot.bytes.data(), datagram.data(), slot.size);
     return;
@@ -26,7 +27,7 @@ void FaultInjector::Hold(std::span<const uint8_t> datagram, double due) {
   ++counters_.overflowed;
 }
 
-void FaultInjector::Push(std::span<const uint8_t> datagram, double now) {
+void FaultInjector::Push(std::span<const uint8_t> datagram, double now, int source) {
   std::uniform_real_distribution<double> u(0.0, 1.0);
   if (u(rng_) < settings_.loss) {
     ++counters_.lost;
@@ -40,17 +41,18 @@ void FaultInjector::Push(std::span<const uint8_t> datagram, double now) {
       due += settings_.reorder_delay;
       ++counters_.reordered;
     }
-    Hold(datagram, due);
+    Hold(datagram, source, due);
   }
 }
 
-size_t FaultInjector::Pop(double now, std::span<uint8_t> buffer) {
+size_t FaultInjector::Pop(double now, std::span<uint8_t> buffer, int* source) {
   Slot* earliest = nullptr;
   for (Slot& slot : slots_) {
     if (slot.used && slot.due <= now && (!earliest || slot.due < earliest->due)) earliest = &slot;
   }
   if (!earliest) return 0;
   earliest->used = false;
+  if (source) *source = earliest->source;
   const size_t n = std::min(earliest->size, buffer.size());
   std::memcpy(buffer.data(), earliest->bytes.data(), n);
   return n;

@@ -35,10 +35,11 @@ class FaultInjector {
   // Throws std::invalid_argument for probabilities outside [0, 1] or negative delays.
   explicit FaultInjector(const FaultSettings& settings);
 
-  // A datagram that arrived at `now` (s).
-  void Push(std::span<const uint8_t> datagram, double now);
-  // The earliest datagram due by `now` into buffer; its size, or 0 when none is due.
-  size_t Pop(double now, std::span<uint8_t> buffer);
+  // A datagram that arrived at `now` (s) from `source` (the sender's peer number, kept with it).
+  void Push(std::span<const uint8_t> datagram, double now, int source = 0);
+  // The earliest datagram due by `now` into buffer (and its source into *source, when given);
+  // its size, or 0 when none is due.
+  size_t Pop(double now, std::span<uint8_t> buffer, int* source = nullptr);
 
   const FaultCounters& counters() const { return counters_; }
 
@@ -46,10 +47,11 @@ class FaultInjector {
   struct Slot {
     bool used = false;
     double due = 0;
+    int source = 0;
     size_t size = 0;
     std::vector<uint8_t> bytes;  // kMaxDatagramSize, allocated once
   };
-  void Hold(std::span<const uint8_t> datagram, double due);
+  void Hold(std::span<const uint8_t> datagram, int source, double due);
 
   FaultSettings settings_;
   std::mt19937 rng_;

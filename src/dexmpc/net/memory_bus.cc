@@ -27,12 +27,17 @@ void MemoryBus::SetFaults(int from, int to, const FaultSettings& faults) {
   link(from, to) = FaultInjector(f);
 }
 
-size_t MemoryBus::Pop(int to, std::span<uint8_t> out) {
+size_t MemoryBus::Pop(int to, std::span<uint8_t> out, int* source) {
   for (int from = 0; from < peers_; ++from) {
-    if (const size_t n = link(from, to).Pop(now, out)) return n;
+    if (const size_t n = Pop(from, to, out)) {
+      if (source) *source = from;
+      return n;
+    }
   }
   return 0;
 }
+
+size_t MemoryBus::Pop(int from, int to, std::span<uint8_t> out) { return link(from, to).Pop(now, out); }
 
 void MemoryBus::Port::Send(int to, std::span<const uint8_t> datagram) { bus->link(from, to).Push(datagram, bus->now); }
 

@@ -24,9 +24,12 @@ class MemoryBus {
   // What peer `from` sends with.
   DatagramSink* port(int from) { return &ports_.at(from); }
 
-  // The next datagram due at `to` by now (links in order of their sender), into out; its size,
-  // or 0 when none is due.
-  size_t Pop(int to, std::span<uint8_t> out);
+  // The next datagram due at `to` by now (links in order of their sender), into out, and the
+  // peer that sent it into *source (when given): the datagram's source, as a socket would tell
+  // it; its size, or 0 when none is due.
+  size_t Pop(int to, std::span<uint8_t> out, int* source = nullptr);
+  // The next datagram due by now on the one link from -> to.
+  size_t Pop(int from, int to, std::span<uint8_t> out);
 
   double now = 0;  // the shared clock (s)
 

@@ -84,6 +84,12 @@ void WritePayload(ByteWriter* w, const EstimatedState& p) {
 }
 
 void WritePayload(ByteWriter* w, const WorldState& p) { WritePayload(w, p.state); }
+void WritePayload(ByteWriter* w, const SessionRefused& p) {
+  w->U16(p.refused_session);
+  w->U16(p.owner_session);
+  w->U32(0);
+  w->F64(p.owner_silent);
+}
 void WritePayload(ByteWriter* w, const WorldCommand& p) {
   w->U16(static_cast<uint16_t>(p.code));
   w->U16(0);
@@ -105,6 +111,7 @@ bool CountsInRange(const Payload& payload) {
     bool operator()(const WorldCommand& p) const {
       return p.code >= WorldCommandCode::kSetTarget && p.code <= WorldCommandCode::kStart;
     }
+    bool operator()(const SessionRefused&) const { return true; }
   };
   return std::visit(Visitor{}, payload);
 }
@@ -219,6 +226,15 @@ DecodeStatus ReadPayload(ByteReader* r, size_t size, WorldCommand* p) {
   return finite ? DecodeStatus::kOk : DecodeStatus::kNonFinite;
 }
 
+DecodeStatus ReadPayload(ByteReader* r, size_t size, SessionRefused* p) {
+  if (size != kSessionRefusedSize) return DecodeStatus::kBadPayload;
+  p->refused_session = r->U16();
+  p->owner_session = r->U16();
+  if (!Reserved(r, 4)) return DecodeStatus::kBadPayload;
+  p->owner_silent = r->F64();
+  return std::isfinite(p->owner_silent) ? DecodeStatus::kOk : DecodeStatus::kNonFinite;
+}
+
 template <typename T>
 DecodeStatus ReadInto(ByteReader* r, size_t size, Payload* out) {
   T value;
@@ -232,7 +248,25 @@ DecodeStatus ReadInto(ByteReader* r, size_t size, Payload* out) {
 MessageType TypeOf(const Payload& payload) {
   return static_cast<MessageType>(payload.index() + 1);
 }
-static_assert(std::variant_size_v<Payload> == 7, "TypeOf: one message type per alternative, in order");
+static_assert(std::variant_size_v<Payload> == 8, "TypeOf: one message type per alternative, in order");
+
+double LatestTime(const Payload& payload) {
+  struct Visitor {
+    double operator()(const EncoderSamples& p) const {
+      double t = -INFINITY;
+      for (int i = 0; i < p.count; ++i) t = std::fmax(t, p.arms[i].time);
+      return t;
+    }
+    double operator()(const MotorCommand& p) const { return p.time; }
+    double operator()(const PolicySetpoints& p) const { return p.start_time; }
+    double operator()(const MocapPoints& p) const { return p.capture_time; }
+    double operator()(const EstimatedState& p) const { return p.time; }
+    double operator()(const WorldState& p) const { return p.state.time; }
+    double operator()(const WorldCommand&) const { return -INFINITY; }
+    double operator()(const SessionRefused&) const { return -INFINITY; }
+  };
+  return std::visit(Visitor{}, payload);
+}
 
 std::string_view DecodeStatusName(DecodeStatus status) {
   switch (status) {
@@ -245,12 +279,14 @@ std::string_view DecodeStatusName(DecodeStatus status) {
     case DecodeStatus::kUnknownType: return "unknown type";
     case DecodeStatus::kBadPayload: return "bad payload";
     case DecodeStatus::kNonFinite: return "non-finite";
+    case DecodeStatus::kBadMac: return "bad mac";
   }
   return "?";
 }
 
-size_t Encode(const Header& header, const Payload& payload, std::span<uint8_t> buffer) {
-  if (buffer.size() < kHeaderSize || !CountsInRange(payload)) return 0;
+size_t Encode(const Header& header, const Payload& payload, std::span<uint8_t> buffer, const MacKey* key) {
+  if (buffer.size() < kHeaderSize + (key ? kMacSize : 0) || !CountsInRange(payload)) return 0;
+  if (key) buffer = buffer.first(buffer.size() - kMacSize);  // room for the MAC
   ByteWriter body(buffer.subspan(kHeaderSize));
   std::visit([&](const auto& p) { WritePayload(&body, p); }, payload);
   if (body.overflow()) return 0;
@@ -264,7 +300,10 @@ size_t Encode(const Header& header, const Payload& payload, std::span<uint8_t> b
   head.F64(header.timestamp);
   head.U32(static_cast<uint32_t>(body.size()));
   head.U32(Crc(buffer.first(kHeaderSize - 4), buffer.subspan(kHeaderSize, body.size())));
-  return kHeaderSize + body.size();
+  const size_t size = kHeaderSize + body.size();
+  if (!key) return size;
+  ComputeMac(*key, std::span<const uint8_t>(buffer.data(), size), buffer.data() + size);
+  return size + kMacSize;
 }
 
 bool PeekType(std::span<const uint8_t> datagram, MessageType* type) {
@@ -273,7 +312,7 @@ bool PeekType(std::span<const uint8_t> datagram, MessageType* type) {
   return true;
 }
 
-DecodeStatus Decode(std::span<const uint8_t> datagram, Header* header, Payload* payload) {
+DecodeStatus Decode(std::span<const uint8_t> datagram, Header* header, Payload* payload, const MacKey* key) {
   if (datagram.size() < kHeaderSize) return DecodeStatus::kTooShort;
   ByteReader head(datagram.first(kHeaderSize));
   if (head.U32() != kMagic) return DecodeStatus::kBadMagic;
@@ -285,7 +324,16 @@ DecodeStatus Decode(std::span<const uint8_t> datagram, Header* header, Payload* 
   header->timestamp = head.F64();
   header->payload_length = head.U32();
   const uint32_t crc = head.U32();
-  if (header->payload_length != datagram.size() - kHeaderSize) return DecodeStatus::kBadLength;
+  const size_t sealed = kHeaderSize + static_cast<size_t>(header->payload_length);  // header and payload
+  if (key) {
+    // without its MAC (a datagram of an unauthenticated sender) it is not the key's either
+    if (datagram.size() == sealed) return DecodeStatus::kBadMac;
+    if (datagram.size() != sealed + kMacSize) return DecodeStatus::kBadLength;
+    if (!VerifyMac(*key, datagram.first(sealed), datagram.data() + sealed)) return DecodeStatus::kBadMac;
+    datagram = datagram.first(sealed);
+  } else if (datagram.size() != sealed) {
+    return DecodeStatus::kBadLength;
+  }
   const std::span<const uint8_t> body = datagram.subspan(kHeaderSize);
   if (crc != Crc(datagram.first(kHeaderSize - 4), body)) return DecodeStatus::kBadChecksum;
   if (type < 1 || type > std::variant_size_v<Payload>) return DecodeStatus::kUnknownType;
@@ -300,6 +348,7 @@ DecodeStatus Decode(std::span<const uint8_t> datagram, Header* header, Payload* 
     case MessageType::kEstimatedState: return ReadInto<EstimatedState>(&r, body.size(), payload);
     case MessageType::kWorldState: return ReadInto<WorldState>(&r, body.size(), payload);
     case MessageType::kWorldCommand: return ReadInto<WorldCommand>(&r, body.size(), payload);
+    case MessageType::kSessionRefused: return ReadInto<SessionRefused>(&r, body.size(), payload);
   }
   return DecodeStatus::kUnknownType;
 }

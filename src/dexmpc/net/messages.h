@@ -14,6 +14,10 @@
 //       24    4  payload length (bytes)
 //       28    4  CRC-32 (zlib's) of bytes 0-27 and the payload
 //
+// In an authenticated set the payload is followed by a MAC of the header and the payload
+// (kMacSize bytes, net/mac_key.h), written by Encode and checked by Decode when given the key:
+// the one place a datagram is sealed and the one place it is checked.
+//
 // Decode accepts a datagram only when every check passes (DecodeStatus says which failed) and
 // every number in it is finite; nothing is allocated and no input crashes it.
 #pragma once
@@ -25,10 +29,12 @@
 #include <string_view>
 #include <variant>
 
+#include "dexmpc/net/mac_key.h"
+
 namespace dexmpc::net {
 
 inline constexpr uint32_t kMagic = 0x504D5844;  // "DXMP" in little-endian byte order
-inline constexpr uint16_t kProtocolVersion = 3;
+inline constexpr uint16_t kProtocolVersion = 4;
 inline constexpr size_t kHeaderSize = 32;
 
 // The largest counts a payload may carry.
@@ -47,6 +53,7 @@ enum class MessageType : uint16_t {
   // the simulation's, between the world process and the process running the experiment's script
   kWorldState = 6,       // world -> control: the world's true state, for logs and figures
   kWorldCommand = 7,     // control -> world: a scripted event (target shown, base moved, push)
+  kSessionRefused = 8,   // driver -> control: your setpoints are refused, the arms are another session's
 };
 
 // ---- payloads ----
@@ -118,9 +125,21 @@ struct WorldCommand {
   std::array<double, 7> values{};
 };
 
+// A driver's answer to setpoints of a control session that does not own its arms: they are
+// refused until the owner's setpoints have been silent for the driver's setpoint timeout.
+struct SessionRefused {
+  uint16_t refused_session = 0;  // the session whose setpoints were refused
+  uint16_t owner_session = 0;    // the session the arms are given to
+  double owner_silent = 0;       // s since the owner's newest accepted datagram
+};
+
 // In the order of MessageType (TypeOf is the index + 1).
 using Payload = std::variant<EncoderSamples, MotorCommand, PolicySetpoints, MocapPoints, EstimatedState, WorldState,
-                             WorldCommand>;
+                             WorldCommand, SessionRefused>;
+
+// The latest time a payload carries (its samples', frame's, plan's, state's or command's time;
+// -inf for one without a time), which receivers bound by their own clock.
+double LatestTime(const Payload& payload);
 
 MessageType TypeOf(const Payload& payload);
 
@@ -141,6 +160,7 @@ inline constexpr size_t kPolicySetpointsFixedSize = 24;
 inline constexpr size_t kMocapPointsFixedSize = 16, kMocapPointSize = 24;
 inline constexpr size_t kEstimatedStateFixedSize = 40, kMocapPoseSize = 56;
 inline constexpr size_t kWorldCommandSize = 64;
+inline constexpr size_t kSessionRefusedSize = 16;
 static_assert(kHeaderSize == 4 + 2 + 2 + 2 + 2 + 4 + 8 + 4 + 4);
 static_assert(kArmEncoderSampleSize == 2 + 2 + 3 * 4 + 8 + 3 * 8);
 static_assert(kMotorCommandSize == 2 + 2 + 4 + 8 + 3 * 8);
@@ -149,17 +169,19 @@ static_assert(kPolicySetpointsFixedSize == 2 + 2 + 4 + 8 + 8);
 static_assert(kMocapPointsFixedSize == 8 + 4 + 4 && kMocapPointSize == 3 * 8);
 static_assert(kEstimatedStateFixedSize == 8 + 8 + 8 + 2 + 2 + 2 + 2 + 4 + 4 && kMocapPoseSize == 7 * 8);
 static_assert(kWorldCommandSize == 2 + 2 + 4 + 7 * 8);
-// The largest datagram: a policy of kMaxPolicyKnots knots.
-inline constexpr size_t kMaxDatagramSize = kHeaderSize + kPolicySetpointsFixedSize + kMaxPolicyKnots * kJointSetpointSize;
-static_assert(kMaxDatagramSize == 6200);
+static_assert(kSessionRefusedSize == 2 + 2 + 4 + 8);
+// The largest datagram: a policy of kMaxPolicyKnots knots, with its MAC.
+inline constexpr size_t kMaxDatagramSize =
+    kHeaderSize + kPolicySetpointsFixedSize + kMaxPolicyKnots * kJointSetpointSize + kMacSize;
+static_assert(kMaxDatagramSize == 6232);
 static_assert(kHeaderSize + kEstimatedStateFixedSize + 8 * 2 * kMaxStateSize + kMocapPoseSize * kMaxMocapBodies <=
               kMaxDatagramSize);
 static_assert(kHeaderSize + kMocapPointsFixedSize + kMocapPointSize * kMaxMocapPoints <= kMaxDatagramSize);
 
 // Writes the datagram of a header (its type and payload_length are set from the payload) and a
-// payload into buffer; returns its size, or 0 when the buffer is too small or the payload's
-// counts are out of range.
-size_t Encode(const Header& header, const Payload& payload, std::span<uint8_t> buffer);
+// payload into buffer, followed by their MAC when a key is given; returns its size, or 0 when
+// the buffer is too small or the payload's counts are out of range.
+size_t Encode(const Header& header, const Payload& payload, std::span<uint8_t> buffer, const MacKey* key = nullptr);
 
 enum class DecodeStatus : uint8_t {
   kOk = 0,
@@ -171,16 +193,18 @@ enum class DecodeStatus : uint8_t {
   kUnknownType,
   kBadPayload,   // the payload's size does not match its type and counts, or a count is too large
   kNonFinite,    // a number in it is NaN or infinite
+  kBadMac,       // decoded with a key: its MAC is missing or not the key's
 };
-inline constexpr int kDecodeStatusCount = 9;
+inline constexpr int kDecodeStatusCount = 10;
 std::string_view DecodeStatusName(DecodeStatus status);
 
 // The type a datagram says it is (offset 6), unchecked, for routing it to its receiver (which
 // decodes and checks it); false when it is shorter than a header.
 bool PeekType(std::span<const uint8_t> datagram, MessageType* type);
 
-// Checks and reads a datagram. On kOk both outputs are set; otherwise *header is set as far as it
-// was read and *payload is unchanged.
-DecodeStatus Decode(std::span<const uint8_t> datagram, Header* header, Payload* payload);
+// Checks and reads a datagram; with a key, only one that carries the key's MAC (checked right
+// after the magic, the version and the length, before the rest is read). On kOk both outputs are set; otherwise *header is set as far as
+// it was read and *payload is unchanged.
+DecodeStatus Decode(std::span<const uint8_t> datagram, Header* header, Payload* payload, const MacKey* key = nullptr);
 
 }  // namespace dexmpc::net

@@ -26,14 +26,31 @@ UdpSocket::Destination& UdpSocket::Destination::operator=(const Destination& oth
   *endpoint_ = *other.endpoint_;
   return *this;
 }
+bool UdpSocket::Destination::operator==(const Destination& other) const {
+  return endpoint_->value == other.endpoint_->value;
+}
+std::string UdpSocket::Destination::ToString() const {
+  return endpoint_->value.address().to_string() + ":" + std::to_string(endpoint_->value.port());
+}
 
 namespace {
 
+// A numeric address as it is; a host name resolved (at start-up only), its IPv4 address first.
 asio::ip::udp::endpoint Parse(const Address& a) {
   asio::error_code error;
   const asio::ip::address address = asio::ip::make_address(a.host, error);
-  if (error) throw NetError(a.ToString() + ": not a numeric IP address (" + error.message() + ")");
-  return {address, a.port};
+  if (!error) return {address, a.port};
+  asio::io_context io;
+  asio::ip::udp::resolver resolver(io);
+  const auto results = resolver.resolve(a.host, std::to_string(a.port), error);
+  if (error || results.empty()) {
+    throw NetError(a.ToString() + ": neither a numeric IP address nor a host name that resolves (" +
+                   (error ? error.message() : std::string("no address")) + ")");
+  }
+  for (const auto& r : results) {
+    if (r.endpoint().address().is_v4()) return r.endpoint();
+  }
+  return results.begin()->endpoint();
 }
 
 }  // namespace
@@ -66,10 +83,11 @@ bool UdpSocket::SendTo(const Destination& to, std::span<const uint8_t> datagram)
   return !error;
 }
 
-size_t UdpSocket::Receive(std::span<uint8_t> buffer) {
+size_t UdpSocket::Receive(std::span<uint8_t> buffer, Destination* from) {
   asio::error_code error;
-  asio::ip::udp::endpoint from;
-  const size_t n = impl_->socket.receive_from(asio::buffer(buffer.data(), buffer.size()), from, 0, error);
+  asio::ip::udp::endpoint source;
+  const size_t n = impl_->socket.receive_from(asio::buffer(buffer.data(), buffer.size()), source, 0, error);
+  if (!error && from) from->endpoint_->value = source;
   // would_block: nothing waiting; other errors (e.g. an ICMP port unreachable reported on Linux
   // for an earlier send) are not datagrams either
   return error ? 0 : n;

@@ -12,7 +12,7 @@
 namespace dexmpc::net {
 
 struct Address {
-  std::string host = "127.0.0.1";  // numeric IPv4 or IPv6
+  std::string host = "127.0.0.1";  // numeric IPv4 or IPv6, or a host name (resolved to IPv4 first)
   uint16_t port = 0;               // 0 when binding: any free port
 
   std::string ToString() const { return host + ":" + std::to_string(port); }
@@ -26,7 +26,8 @@ class NetError : public std::runtime_error {
 
 class UdpSocket {
  public:
-  // Binds to `local`. Throws NetError for an address that does not parse or a port in use.
+  // Binds to `local`. Throws NetError for an address that does not parse or resolve, or a port in
+  // use.
   explicit UdpSocket(const Address& local);
   ~UdpSocket();
   UdpSocket(const UdpSocket&) = delete;
@@ -34,7 +35,7 @@ class UdpSocket {
 
   uint16_t port() const;  // the bound port (the one chosen when local.port was 0)
 
-  // A destination, parsed once (SendTo with it does not parse again). Throws NetError.
+  // A destination, parsed (or resolved) once: SendTo with it does not parse again. Throws NetError.
   class Destination;
   Destination Resolve(const Address& to) const;
 
@@ -42,8 +43,9 @@ class UdpSocket {
   bool SendTo(const Destination& to, std::span<const uint8_t> datagram);
 
   // Takes one waiting datagram into buffer and returns its size; 0 when none is waiting. A
-  // datagram larger than the buffer is truncated (and then fails its decoding).
-  size_t Receive(std::span<uint8_t> buffer);
+  // datagram larger than the buffer is truncated (and then fails its decoding). Its source's
+  // address goes into *from when given (no allocation: *from's storage is reused).
+  size_t Receive(std::span<uint8_t> buffer, Destination* from = nullptr);
 
   // Waits up to timeout_s for a datagram; true when one is waiting.
   bool WaitReadable(double timeout_s);
@@ -59,6 +61,9 @@ class UdpSocket::Destination {
   ~Destination();
   Destination(const Destination&);
   Destination& operator=(const Destination&);
+  // The same address and port.
+  bool operator==(const Destination& other) const;
+  std::string ToString() const;
 
  private:
   friend class UdpSocket;

@@ -14,13 +14,14 @@ namespace dexmpc {
 
 int RunDriverProcess(const DriverProcessSettings& s, StopSignal* stop) {
   const ProcessConfig& c = s.config;
-  const PeerMap peers = c.peer_map();
+  const net::PeerMap peers = c.peer_map();
+  const net::ReceiveRules rules = c.receive_rules();
   if (s.driver < 0 || s.driver >= c.num_drivers()) throw std::invalid_argument("robotd: no driver " + std::to_string(s.driver));
   const std::vector<int>& arms = c.robotd_arms[s.driver];
   const uint16_t id = static_cast<uint16_t>(peers.driver(s.driver)), session = NewSession();
   // the arms' wire (the world's datagrams) is not the network: no faults on it
   UdpLink link(c.robotd[s.driver], c.peers(), c.faults, {peers.world()});
-  DeviceRobot robot(arms, &link, peers.world(), id, session);
+  DeviceRobot robot(arms, &link, peers.world(), id, session, 0.001, rules);
   DriverNodeSettings ns;
   ns.arms = arms;
   ns.servo = s.servo;
@@ -28,8 +29,9 @@ int RunDriverProcess(const DriverProcessSettings& s, StopSignal* stop) {
   ns.hub_peer = peers.hub();
   ns.sender_id = id;
   ns.session = session;
-  ns.max_age = c.max_age;
+  ns.rules = rules;
   DriverNode node(&robot, s.pd, ns);
+  const net::ReceiveFilter gate(id, rules);  // which of the world's datagrams may set the arms' clock
   ClockSync device_clock;  // the arms' (the platform's) clock
   net::Header header;
   net::Payload payload;
@@ -49,16 +51,15 @@ int RunDriverProcess(const DriverProcessSettings& s, StopSignal* stop) {
   while (!stop->requested() && MonotonicNow() - start < s.duration) {
     link.Wait(0.002);
     // every sample is one servo tick, as the device's callback would be, in the order they came
-    for (size_t n; (n = link.Receive(MonotonicNow(), buffer)) > 0;) {
+    int source = net::kUnknownSource;
+    for (size_t n; (n = link.Receive(MonotonicNow(), buffer, &source)) > 0;) {
       const double local = MonotonicNow();
       const std::span<const uint8_t> datagram = std::span(buffer).first(n);
       net::MessageType type;
       if (net::PeekType(datagram, &type) && type == net::MessageType::kEncoderSamples) {
-        if (net::Decode(datagram, &header, &payload) == net::DecodeStatus::kOk && header.sender == peers.world()) {
-          device_clock.Add(header.timestamp, local);
-        }
+        if (gate.Admissible(datagram, source, &header, &payload)) device_clock.Add(header.timestamp, local);
         const double before = robot.time();
-        if (device_clock.valid()) robot.Receive(datagram, device_clock.ToSender(local));
+        if (device_clock.valid()) robot.Receive(datagram, source, device_clock.ToSender(local));
         if (robot.time() <= before) continue;  // no new sample: nothing to command
         node.Tick(&link);
         loop.Tick(local);
@@ -72,7 +73,12 @@ int RunDriverProcess(const DriverProcessSettings& s, StopSignal* stop) {
         }
         was_damping = damping;
       } else if (device_clock.valid()) {
-        node.Receive(datagram, device_clock.ToSender(local));
+        const uint64_t refused = node.status().sessions_refused;
+        node.Receive(datagram, source, device_clock.ToSender(local), &link);
+        if (node.status().sessions_refused > refused && refused % 1000 == 0) {
+          std::printf("robotd %d: setpoints of another control session refused: the arms are its owner's\n", s.driver);
+          std::fflush(stdout);
+        }
       }
     }
   }
@@ -86,6 +92,7 @@ int RunDriverProcess(const DriverProcessSettings& s, StopSignal* stop) {
                                 {"damped_arm_ticks", st.damped_ticks},
                                 {"setpoints", st.setpoints},
                                 {"foreign_setpoints", st.foreign_setpoints},
+                                {"sessions_refused", st.sessions_refused},
                                 {"damping_onsets", damping_onsets},
                                 // the host's monotonic clock (s): when the arms began damping
                                 {"damping_onsets_s", onsets},

@@ -16,7 +16,7 @@ namespace dexmpc {
 
 int RunHubProcess(const Task& task, const HubProcessSettings& s, StopSignal* stop) {
   const ProcessConfig& c = s.config;
-  const PeerMap peers = c.peer_map();
+  const net::PeerMap peers = c.peer_map();
   CheckArms(c, task.platform.num_arms());
   HubNodeSettings ns;
   ns.estimator = s.estimator;
@@ -25,8 +25,9 @@ int RunHubProcess(const Task& task, const HubProcessSettings& s, StopSignal* sto
   ns.control_peer = peers.control();
   ns.sender_id = static_cast<uint16_t>(peers.hub());
   ns.session = NewSession();
-  ns.max_age = c.max_age;
+  ns.rules = c.receive_rules();
   HubNode hub(task.model.get(), task.platform, ns);
+  const net::ReceiveFilter gate(ns.sender_id, ns.rules);  // which datagrams may set a sender's clock
   UdpLink link(c.hub, c.peers(), c.faults);
   std::array<ClockSync, net::ReceiveFilter::kMaxSenders> clocks;
   const int reference = peers.driver(0);
@@ -40,12 +41,11 @@ int RunHubProcess(const Task& task, const HubProcessSettings& s, StopSignal* sto
   for (int64_t k = 1; !stop->requested() && MonotonicNow() - start < s.duration; ++k) {
     SleepUntil(start + k * period);
     const double local = MonotonicNow();
-    for (size_t n; (n = link.Receive(local, buffer)) > 0;) {
+    int source = net::kUnknownSource;
+    for (size_t n; (n = link.Receive(local, buffer, &source)) > 0;) {
       const std::span<const uint8_t> datagram = std::span(buffer).first(n);
-      if (net::Decode(datagram, &header, &payload) == net::DecodeStatus::kOk && header.sender < clocks.size()) {
-        clocks[header.sender].Add(header.timestamp, local);
-      }
-      if (clocks[reference].valid()) hub.Receive(datagram, clocks[reference].ToSender(local));
+      if (gate.Admissible(datagram, source, &header, &payload)) clocks[header.sender].Add(header.timestamp, local);
+      if (clocks[reference].valid()) hub.Receive(datagram, source, clocks[reference].ToSender(local));
     }
     if (!clocks[reference].valid()) continue;  // no driver heard yet
     hub.Tick(clocks[reference].ToSender(local), &link);

@@ -3,8 +3,7 @@
 #include <cstdio>
 #include <vector>
 
-#include "dexmpc/net/message_sender.h"
-#include "dexmpc/net/receive_filter.h"
+#include "dexmpc/distributed/mocap_node.h"
 #include "dexmpc/processes/clock_sync.h"
 #include "dexmpc/processes/loop_stats.h"
 #include "dexmpc/processes/process_clock.h"
@@ -15,37 +14,39 @@ namespace dexmpc {
 
 int RunMocapProcess(const MocapProcessSettings& s, StopSignal* stop) {
   const ProcessConfig& c = s.config;
-  const PeerMap peers = c.peer_map();
+  const net::PeerMap peers = c.peer_map();
   UdpLink link(c.mocapd, c.peers());  // the cameras' wire: no faults
-  net::ReceiveFilter filter(c.max_age);
-  net::MessageSender sender(static_cast<uint16_t>(peers.mocap()), NewSession());
+  MocapNodeSettings ns;
+  ns.hub_peer = peers.hub();
+  ns.sender_id = static_cast<uint16_t>(peers.mocap());
+  ns.session = NewSession();
+  ns.rules = c.receive_rules();
+  MocapNode node(ns);
+  const net::ReceiveFilter gate(ns.sender_id, ns.rules);  // which datagrams may set the tracker's clock
   ClockSync tracker_clock;
   net::Header header;
   net::Payload payload;
   std::vector<uint8_t> buffer(net::kMaxDatagramSize);
   LoopStats loop;
-  uint64_t forwarded = 0;
   std::printf("mocapd: on %s\n", c.mocapd.ToString().c_str());
   std::fflush(stdout);
   const double start = MonotonicNow();
   while (!stop->requested() && MonotonicNow() - start < s.duration) {
     link.Wait(0.01);
     const double local = MonotonicNow();
-    for (size_t n; (n = link.Receive(local, buffer)) > 0;) {
+    int source = net::kUnknownSource;
+    for (size_t n; (n = link.Receive(local, buffer, &source)) > 0;) {
       const std::span<const uint8_t> datagram = std::span(buffer).first(n);
-      if (net::Decode(datagram, &header, &payload) == net::DecodeStatus::kOk) tracker_clock.Add(header.timestamp, local);
-      if (!tracker_clock.valid() || !filter.Accept(datagram, tracker_clock.ToSender(local), &header, &payload)) continue;
-      if (!std::holds_alternative<net::MocapPoints>(payload)) continue;
-      forwarded += sender.Send(&link, peers.hub(), tracker_clock.ToSender(local), payload);
-      loop.Tick(local);
+      if (gate.Admissible(datagram, source, &header, &payload)) tracker_clock.Add(header.timestamp, local);
+      if (tracker_clock.valid() && node.Receive(datagram, source, tracker_clock.ToSender(local), &link)) loop.Tick(local);
     }
   }
   WriteProcessReport(s.report, {{"process", "mocapd"},
                                 {"cpu_s", CpuSeconds()},
                                 {"loop", LoopJson(loop.Figures())},
-                                {"frames", forwarded},
+                                {"frames", node.frames()},
                                 {"tracker_clock_offset_ms", 1e3 * tracker_clock.offset()},
-                                {"receive", ReceiveJson(filter.counters())},
+                                {"receive", ReceiveJson(node.counters())},
                                 {"link", LinkJson(link)}});
   return 0;
 }

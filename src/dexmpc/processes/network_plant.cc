@@ -11,7 +11,7 @@ namespace {
 
 ControlNodeSettings NodeSettings(const Platform& platform, const NetworkPlantSettings& s, uint16_t session) {
   const ProcessConfig& c = s.config;
-  const PeerMap peers = c.peer_map();
+  const net::PeerMap peers = c.peer_map();
   CheckArms(c, platform.num_arms());
   ControlNodeSettings n;
   n.driver_peers.clear();
@@ -19,7 +19,7 @@ ControlNodeSettings NodeSettings(const Platform& platform, const NetworkPlantSet
   n.state_timeout = c.state_timeout;
   n.sender_id = static_cast<uint16_t>(peers.control());
   n.session = session;
-  n.max_age = c.max_age;
+  n.rules = c.receive_rules();
   return n;
 }
 
@@ -31,6 +31,7 @@ NetworkPlant::NetworkPlant(const Task& task, const NetworkPlantSettings& s)
       hub_peer_(s.config.peer_map().hub()),
       link_(s.config.control, s.config.peers(), s.config.faults, {s.config.peer_map().world()}),
       control_(task.model.get(), task.platform, NodeSettings(task.platform, s, NewSession())),
+      gate_(s.config.peer_map().control(), s.config.receive_rules()),
       buffer_(net::kMaxDatagramSize),
       applied_(task.model->nu, 0.0) {
   if (s.world) {
@@ -38,7 +39,7 @@ NetworkPlant::NetworkPlant(const Task& task, const NetworkPlantSettings& s)
     w.world_peer = s.config.peer_map().world();
     w.sender_id = static_cast<uint16_t>(s.config.peer_map().control());
     w.session = NewSession();
-    w.max_age = s.config.max_age;
+    w.rules = s.config.receive_rules();
     world_ = std::make_unique<RemoteWorld>(w, &link_);
   }
 }
@@ -47,19 +48,31 @@ double NetworkPlant::PlatformNow() const { return hub_clock_.ToSender(MonotonicN
 
 void NetworkPlant::Drain() {
   const double local = MonotonicNow();
-  for (size_t n; (n = link_.Receive(local, buffer_)) > 0;) {
+  int source = net::kUnknownSource;
+  for (size_t n; (n = link_.Receive(local, buffer_, &source)) > 0;) {
     const std::span<const uint8_t> datagram = std::span(buffer_).first(n);
     net::MessageType type;
     if (!net::PeekType(datagram, &type)) continue;
     if (type == net::MessageType::kWorldState) {
-      if (world_ && hub_clock_.valid()) world_->Receive(datagram, hub_clock_.ToSender(local));
+      if (world_ && hub_clock_.valid()) world_->Receive(datagram, source, hub_clock_.ToSender(local));
       continue;
     }
-    if (net::Decode(datagram, &header_, &payload_) == net::DecodeStatus::kOk &&
-        header_.sender == hub_peer_) {
+    if (gate_.Admissible(datagram, source, &header_, &payload_) && header_.sender == hub_peer_) {
       hub_clock_.Add(header_.timestamp, local);
     }
-    if (hub_clock_.valid()) control_.Receive(datagram, hub_clock_.ToSender(local));
+    if (hub_clock_.valid()) control_.Receive(datagram, source, hub_clock_.ToSender(local));
+  }
+  net::SessionRefused refused;
+  int driver = 0;
+  if (control_.status().refusals > refusals_reported_ && control_.refusal(&refused, &driver)) {
+    if (refusals_reported_ == 0) {
+      std::fprintf(stderr,
+                   "control: peer %d refuses this controller's setpoints: the arms are another control session's "
+                   "(session %u, heard %.0f ms ago); they pass to this one once it has been silent for the "
+                   "drivers' setpoint timeout\n",
+                   driver, static_cast<unsigned>(refused.owner_session), 1e3 * refused.owner_silent);
+    }
+    refusals_reported_ = control_.status().refusals;
   }
 }
 
@@ -116,6 +129,7 @@ nlohmann::json NetworkPlant::Report() const {
           {"plan_resends", st.resends},
           {"stale_periods", st.stale_periods},
           {"mismatched_states", st.mismatched_states},
+          {"refusals", st.refusals},  // drivers' SessionRefused answers: the arms were another controller's
           {"hub_clock_offset_ms", 1e3 * hub_clock_.offset()},
           {"world_states", world_ ? world_->states() : 0},
           {"receive", ReceiveJson(receive)},

@@ -67,6 +67,8 @@ class NetworkPlant : public Plant {
   int hub_peer_;  // whose datagrams set hub_clock_
   UdpLink link_;
   ControlNode control_;
+  net::ReceiveFilter gate_;  // which of the hub's datagrams may set hub_clock_
+  uint64_t refusals_reported_ = 0;
   std::unique_ptr<RemoteWorld> world_;
   ClockSync hub_clock_;
   net::Header header_;

@@ -1,8 +1,11 @@
 #include "dexmpc/processes/process_config.h"
 
 #include <algorithm>
+#include <filesystem>
 #include <optional>
 #include <set>
+
+#include <asio/ip/address.hpp>
 
 #include "dexmpc/config/toml_reader.h"
 #include "dexmpc/core/error.h"
@@ -21,10 +24,38 @@ void ReadPort(TomlTable& t, const char* key, net::Address* out) {
   if (t.ReadInteger(key, &port, 1, 65535)) out->port = static_cast<uint16_t>(port);
 }
 
+enum class HostKind { kLoopback, kName, kNetwork, kWildcard };
+
+HostKind KindOf(const std::string& host) {
+  if (host == "localhost") return HostKind::kLoopback;
+  asio::error_code error;
+  const asio::ip::address a = asio::ip::make_address(host, error);
+  if (error) return HostKind::kName;
+  if (a.is_unspecified()) return HostKind::kWildcard;
+  return a.is_loopback() ? HostKind::kLoopback : HostKind::kNetwork;
+}
+
+void ReadHost(TomlTable& t, const char* key, net::Address* out) {
+  std::string host;
+  if (!t.ReadString(key, &host)) return;
+  if (host.empty()) throw InputError(t.path(), t.Key(key), "must be a host name or an IP address");
+  out->host = host;
+}
+
 }  // namespace
 
+net::ReceiveRules ProcessConfig::receive_rules() const {
+  net::ReceiveRules r;
+  r.peers = peer_map();
+  r.max_age = max_age;
+  r.max_future = max_future;
+  r.session_timeout = max_age;
+  r.key = key;
+  return r;
+}
+
 std::vector<net::Address> ProcessConfig::peers() const {
-  const PeerMap map = peer_map();
+  const net::PeerMap map = peer_map();
   std::vector<net::Address> out(map.size());
   out[map.world()] = world;
   for (int d = 0; d < num_drivers(); ++d) out[map.driver(d)] = robotd[d];
@@ -39,15 +70,20 @@ ProcessConfig ReadProcessConfig(const std::string& path) {
   TomlTable file(path, &root);
   ProcessConfig c;
   c.path = path;
+  std::optional<bool> authenticate;  // network.authenticate, when given
   {
     TomlTable s = file.Table("network");
-    std::string host;
-    if (s.ReadString("host", &host)) {
-      if (host.empty()) throw InputError(path, s.Key("host"), "must be a numeric IP address");
-      for (net::Address* a : {&c.world, &c.mocapd, &c.hub, &c.control}) a->host = host;
-      for (net::Address& a : c.robotd) a.host = host;
+    net::Address every;
+    if (s.Find("host")) {
+      ReadHost(s, "host", &every);
+      for (net::Address* a : {&c.world, &c.mocapd, &c.hub, &c.control}) a->host = every.host;
+      for (net::Address& a : c.robotd) a.host = every.host;
     }
     ReadScaled(s, "max_age_ms", 1e-3, 1, 10000, &c.max_age);
+    ReadScaled(s, "max_future_ms", 1e-3, 0, 1000, &c.max_future);
+    if (s.Find("allow_any_address")) c.allow_any_address = s.RequireBoolean("allow_any_address");
+    if (s.Find("authenticate")) authenticate = s.RequireBoolean("authenticate");
+    s.ReadString("key_file", &c.key_file);
     s.RejectUnreadKeys();
   }
   {
@@ -62,6 +98,26 @@ ProcessConfig ReadProcessConfig(const std::string& path) {
     ReadPort(s, "mocapd", &c.mocapd);
     ReadPort(s, "hub", &c.hub);
     ReadPort(s, "control", &c.control);
+    s.RejectUnreadKeys();
+  }
+  {
+    // each process's own host, over network.host
+    TomlTable s = file.Table("hosts");
+    ReadHost(s, "world", &c.world);
+    if (const toml::node* node = s.Find("robotd")) {
+      const toml::array* array = node->as_array();
+      if (!array || array->size() != c.robotd.size() || !array->is_homogeneous(toml::node_type::string)) {
+        throw InputError(path, s.Key("robotd"), "must be a list of one host per driver (" + std::to_string(c.robotd.size()) +
+                                                   ", as ports.robotd) (" + TomlLine(*node) + ")");
+      }
+      for (size_t i = 0; i < array->size(); ++i) {
+        c.robotd[i].host = *(*array)[i].value<std::string>();
+        if (c.robotd[i].host.empty()) throw InputError(path, s.Key("robotd"), "a host is empty");
+      }
+    }
+    ReadHost(s, "mocapd", &c.mocapd);
+    ReadHost(s, "hub", &c.hub);
+    ReadHost(s, "control", &c.control);
     s.RejectUnreadKeys();
   }
   {
@@ -118,9 +174,36 @@ ProcessConfig ReadProcessConfig(const std::string& path) {
     throw InputError(path, "ports.robotd", "needs one port per driver of robotd.arms (" +
                                               std::to_string(c.robotd_arms.size()) + ")");
   }
-  std::set<uint16_t> ports;
+  std::set<std::pair<std::string, uint16_t>> ports;
+  bool networked = false;  // an address that is not loopback
   for (const net::Address& a : c.peers()) {
-    if (!ports.insert(a.port).second) throw InputError(path, "ports", "port " + std::to_string(a.port) + " is given twice");
+    if (!ports.insert({a.host, a.port}).second) {
+      throw InputError(path, "ports", a.ToString() + " is given twice");
+    }
+    const HostKind kind = KindOf(a.host);
+    networked |= kind != HostKind::kLoopback;
+    if (kind == HostKind::kWildcard) {
+      throw InputError(path, "hosts", a.host + ": the wildcard address is no peer's: name each process's own host");
+    }
+    if (kind == HostKind::kNetwork && !c.allow_any_address) {
+      throw InputError(path, "hosts", a.host + ": only loopback addresses and host names are taken (a host name says "
+                                          "which machine is meant); set network.allow_any_address = true for a numeric one");
+    }
+  }
+  if (authenticate.value_or(networked || !c.key_file.empty())) {
+    if (c.key_file.empty()) {
+      throw InputError(path, "network.key_file",
+                       networked ? "the set names a non-loopback address, so its datagrams are authenticated: give the "
+                                   "shared key's file (or network.authenticate = false on a network of your own)"
+                                 : "network.authenticate needs the shared key's file");
+    }
+    std::filesystem::path key = c.key_file;
+    if (key.is_relative()) key = std::filesystem::path(path).parent_path() / key;
+    try {
+      c.key = net::ReadMacKey(key.string());
+    } catch (const net::NetError& e) {
+      throw InputError(path, "network.key_file", e.what());
+    }
   }
   return c;
 }

@@ -18,14 +18,25 @@ nlohmann::json ReceiveJson(const net::ReceiveCounters& c) {
   for (int s = 1; s < net::kDecodeStatusCount; ++s) {
     if (c.malformed[s] > 0) malformed[std::string(net::DecodeStatusName(static_cast<net::DecodeStatus>(s)))] = c.malformed[s];
   }
-  return {{"received", c.received},         {"accepted", c.accepted},     {"dropped", c.dropped()},
-          {"malformed", c.malformed_total()}, {"malformed_by_cause", malformed}, {"duplicate", c.duplicate},
-          {"out_of_order", c.out_of_order},  {"stale", c.stale},           {"unknown_sender", c.unknown_sender},
+  return {{"received", c.received},
+          {"accepted", c.accepted},
+          {"dropped", c.dropped()},
+          {"malformed", c.malformed_total()},
+          {"malformed_by_cause", malformed},  // "bad mac": failed the authentication
+          {"unknown_sender", c.unknown_sender},
+          {"wrong_address", c.wrong_address},
+          {"wrong_role", c.wrong_role},
+          {"in_use", c.in_use},
+          {"duplicate", c.duplicate},
+          {"out_of_order", c.out_of_order},
+          {"future", c.future},
+          {"stale", c.stale},
           {"restarts", c.restarts}};
 }
 
 nlohmann::json LinkJson(const UdpLink& link) {
-  nlohmann::json j = {{"sent", link.sent()}, {"send_failures", link.send_failures()}};
+  nlohmann::json j = {{"sent", link.sent()}, {"send_failures", link.send_failures()},
+                      {"unknown_sources", link.unknown_sources()}};
   if (const net::FaultCounters* f = link.fault_counters()) {
     j["injected"] = {{"lost", f->lost}, {"duplicated", f->duplicated}, {"reordered", f->reordered},
                      {"overflowed", f->overflowed}};
@@ -37,19 +48,6 @@ double CpuSeconds() {
   rusage usage{};
   getrusage(RUSAGE_SELF, &usage);
   return usage.ru_utime.tv_sec + usage.ru_stime.tv_sec + 1e-6 * (usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
-}
-
-net::ReceiveCounters Sum(const net::ReceiveCounters& a, const net::ReceiveCounters& b) {
-  net::ReceiveCounters s;
-  s.received = a.received + b.received;
-  s.accepted = a.accepted + b.accepted;
-  for (int i = 0; i < net::kDecodeStatusCount; ++i) s.malformed[i] = a.malformed[i] + b.malformed[i];
-  s.duplicate = a.duplicate + b.duplicate;
-  s.out_of_order = a.out_of_order + b.out_of_order;
-  s.stale = a.stale + b.stale;
-  s.unknown_sender = a.unknown_sender + b.unknown_sender;
-  s.restarts = a.restarts + b.restarts;
-  return s;
 }
 
 void WriteProcessReport(const std::string& path, const nlohmann::json& report) {

@@ -18,8 +18,6 @@ nlohmann::json ReceiveJson(const net::ReceiveCounters& counters);
 nlohmann::json LinkJson(const UdpLink& link);
 // The CPU time this process has used so far (user + system, s).
 double CpuSeconds();
-// The sum of several receivers' counters (a process with more than one).
-net::ReceiveCounters Sum(const net::ReceiveCounters& a, const net::ReceiveCounters& b);
 
 // Writes the report (to a temporary file renamed into place: a reader never sees half of one);
 // nothing for an empty path. Throws std::runtime_error naming a file it cannot write.

@@ -12,12 +12,12 @@ RemoteWorld::RemoteWorld(const RemoteWorldSettings& s, net::DatagramSink* sink)
       access_(&mirror_),
       settings_(s),
       sink_(sink),
-      filter_(s.max_age),
-      sender_(s.sender_id, s.session) {}
+      filter_(s.sender_id, s.rules),
+      sender_(s.sender_id, s.session, s.rules.key) {}
 
-void RemoteWorld::Receive(std::span<const uint8_t> datagram, double now) {
+void RemoteWorld::Receive(std::span<const uint8_t> datagram, int source, double now) {
   now_ = now;
-  if (!filter_.Accept(datagram, now, &header_, &payload_)) return;
+  if (!filter_.Accept(datagram, source, now, &header_, &payload_)) return;
   const auto* world = std::get_if<net::WorldState>(&payload_);
   const mjModel* m = mirror_.model();
   if (!world || world->state.nq != m->nq || world->state.nv != m->nv || world->state.nmocap != m->nmocap) return;

@@ -22,8 +22,8 @@ struct RemoteWorldSettings {
   WorldVariation variation;
   SimulatedPhantomSettings phantom;  // its hidden errors mount the mirror's fingertips
   int world_peer = 0;
-  uint16_t sender_id = 0, session = 1;
-  double max_age = 0.1;
+  uint16_t sender_id = 0, session = 1;  // sender_id: the control's peer number
+  net::ReceiveRules rules;
 };
 
 class RemoteWorld : public SimulationAccess {
@@ -31,8 +31,9 @@ class RemoteWorld : public SimulationAccess {
   // Commands go to settings.world_peer on sink (which must outlive this).
   RemoteWorld(const RemoteWorldSettings& settings, net::DatagramSink* sink);
 
-  // A datagram from the world process (its state), received at `now` (platform clock).
-  void Receive(std::span<const uint8_t> datagram, double now);
+  // A datagram from the world process (its state) that came from peer `source`, received at
+  // `now` (platform clock).
+  void Receive(std::span<const uint8_t> datagram, int source, double now);
   bool has_state() const { return states_ > 0; }
   uint64_t states() const { return states_; }
   const net::ReceiveCounters& counters() const { return filter_.counters(); }

@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "dexmpc/net/messages.h"
+#include "dexmpc/net/receive_filter.h"
 
 namespace dexmpc {
 
@@ -28,19 +29,32 @@ void UdpLink::Send(int peer, std::span<const uint8_t> datagram) {
   send_failures_ += !socket_.SendTo(*peers_[peer], datagram);
 }
 
-size_t UdpLink::Receive(double now, std::span<uint8_t> buffer) {
-  if (!faults_) return socket_.Receive(buffer);
-  if (const size_t due = faults_->Pop(now, buffer)) return due;
-  for (size_t n; (n = socket_.Receive(scratch_)) > 0;) {
-    // the sender id, unchecked (the receiver checks the datagram)
-    const int sender = n >= net::kHeaderSize ? scratch_[8] | scratch_[9] << 8 : -1;
-    if (std::find(fault_free_.begin(), fault_free_.end(), sender) != fault_free_.end()) {
+int UdpLink::PeerOf(const net::UdpSocket::Destination& from) const {
+  for (size_t i = 0; i < peers_.size(); ++i) {
+    if (peers_[i] && *peers_[i] == from) return static_cast<int>(i);
+  }
+  return net::kUnknownSource;
+}
+
+size_t UdpLink::Receive(double now, std::span<uint8_t> buffer, int* source) {
+  if (!faults_) {
+    const size_t n = socket_.Receive(buffer, &from_);
+    if (n > 0) *source = PeerOf(from_);
+    unknown_sources_ += n > 0 && *source == net::kUnknownSource;
+    return n;
+  }
+  if (const size_t due = faults_->Pop(now, buffer, source)) return due;
+  for (size_t n; (n = socket_.Receive(scratch_, &from_)) > 0;) {
+    const int peer = PeerOf(from_);
+    unknown_sources_ += peer == net::kUnknownSource;
+    if (std::find(fault_free_.begin(), fault_free_.end(), peer) != fault_free_.end()) {
       const size_t size = std::min(n, buffer.size());
       std::copy_n(scratch_.begin(), size, buffer.begin());
+      *source = peer;
       return size;
     }
-    faults_->Push(std::span(scratch_).first(n), now);
-    if (const size_t due = faults_->Pop(now, buffer)) return due;
+    faults_->Push(std::span(scratch_).first(n), now, peer);
+    if (const size_t due = faults_->Pop(now, buffer, source)) return due;
   }
   return 0;
 }

@@ -32,7 +32,7 @@ void Apply(const net::WorldCommand& c, SimulatedWorldAccess* access, const mjMod
 
 int RunWorldProcess(const WorldProcessSettings& s, StopSignal* stop) {
   const ProcessConfig& c = s.config;
-  const PeerMap peers = c.peer_map();
+  const net::PeerMap peers = c.peer_map();
   SimulatedWorld world(s.world_path, s.variation, s.sphere_cylinder);
   CheckArms(c, world.num_arms());
   SimulatedPhantom phantom(&world, s.phantom);
@@ -49,13 +49,13 @@ int RunWorldProcess(const WorldProcessSettings& s, StopSignal* stop) {
   ns.mocap_peer = peers.mocap();
   ns.sender_id = static_cast<uint16_t>(peers.world());
   ns.session = session;
-  ns.max_age = c.max_age;
+  ns.rules = c.receive_rules();
   WorldNode node(&world, &phantom, &mocap, ns);
   SimulatedWorldAccess access(&world);
   // the world's links stand for the wires to the arms and the cameras: no faults
   UdpLink link(c.world, c.peers());
-  net::ReceiveFilter script_filter(c.max_age);
-  net::MessageSender truth_sender(ns.sender_id, session);
+  net::ReceiveFilter script_filter(ns.sender_id, ns.rules);
+  net::MessageSender truth_sender(ns.sender_id, session, ns.rules.key);
   net::WorldState truth;
   net::Header header;
   net::Payload payload;
@@ -78,11 +78,12 @@ int RunWorldProcess(const WorldProcessSettings& s, StopSignal* stop) {
     // the world's time on the wall clock: the next period starts when it is due
     SleepUntil(start + world.time());
     loop.Tick(MonotonicNow());
-    for (size_t n; (n = link.Receive(MonotonicNow(), buffer)) > 0;) {
+    int source = net::kUnknownSource;
+    for (size_t n; (n = link.Receive(MonotonicNow(), buffer, &source)) > 0;) {
       const std::span<const uint8_t> datagram = std::span(buffer).first(n);
       net::MessageType type;
       if (net::PeekType(datagram, &type) && type == net::MessageType::kWorldCommand) {
-        if (!script_filter.Accept(datagram, world.time(), &header, &payload)) continue;
+        if (!script_filter.Accept(datagram, source, world.time(), &header, &payload)) continue;
         const auto& command = std::get<net::WorldCommand>(payload);
         if (node.standing_still()) {  // the script's first event, or its start
           std::printf("world: the experiment starts at %.3f s\n", world.time());
@@ -92,7 +93,7 @@ int RunWorldProcess(const WorldProcessSettings& s, StopSignal* stop) {
         Apply(command, &access, m);
         ++events;
       } else {
-        node.Receive(datagram, world.time());
+        node.Receive(datagram, source, world.time());
       }
     }
     for (int i = 0; i < steps; ++i) node.Advance(&link);

@@ -6,8 +6,8 @@ namespace dexmpc {
 
 WorldNode::WorldNode(SimulatedWorld* world, SimulatedPhantom* phantom, SimulatedMocap* mocap,
                      const WorldNodeSettings& settings)
-    : world_(world), phantom_(phantom), mocap_(mocap), settings_(settings), filter_(settings.max_age),
-      sender_(settings.sender_id, settings.session) {
+    : world_(world), phantom_(phantom), mocap_(mocap), settings_(settings), filter_(settings.sender_id, settings.rules),
+      sender_(settings.sender_id, settings.session, settings.rules.key) {
   if (settings.drivers.size() != settings.driver_peers.size()) {
     throw std::invalid_argument("WorldNodeSettings: one peer per driver");
   }
@@ -20,8 +20,8 @@ WorldNode::WorldNode(SimulatedWorld* world, SimulatedPhantom* phantom, Simulated
   frame_.Reserve(mocap->max_points());
 }
 
-void WorldNode::Receive(std::span<const uint8_t> datagram, double now) {
-  if (!filter_.Accept(datagram, now, &header_, &payload_)) return;
+void WorldNode::Receive(std::span<const uint8_t> datagram, int source, double now) {
+  if (!filter_.Accept(datagram, source, now, &header_, &payload_)) return;
   const auto* command = std::get_if<net::MotorCommand>(&payload_);
   if (!command || command->arm >= phantom_->num_arms()) return;
   phantom_->SendCommand(command->arm, MotorCommand{command->time, command->torque});

@@ -21,8 +21,8 @@ struct WorldNodeSettings {
   std::vector<std::vector<int>> drivers = {{0, 1}, {2, 3}};  // the arms of each driver
   std::vector<int> driver_peers = {1, 2};                    // where each driver's samples go
   int mocap_peer = 3;                                        // where the frames go
-  uint16_t sender_id = 0, session = 1;
-  double max_age = 0.1;  // the receive filter's (s)
+  uint16_t sender_id = 0, session = 1;  // sender_id: its peer number
+  net::ReceiveRules rules;  // the receive filter's (motor commands only from the arms' drivers), and the key
 };
 
 struct WorldNodeStatus {
@@ -36,8 +36,9 @@ class WorldNode {
   // list of different sizes, or an arm the world does not have.
   WorldNode(SimulatedWorld* world, SimulatedPhantom* phantom, SimulatedMocap* mocap, const WorldNodeSettings& settings);
 
-  // A datagram from a driver (motor commands), received at world time `now`.
-  void Receive(std::span<const uint8_t> datagram, double now);
+  // A datagram from a driver (motor commands for its own arms) that came from peer `source`,
+  // received at world time `now`.
+  void Receive(std::span<const uint8_t> datagram, int source, double now);
 
   // One world step: SendEncoders, then Advance.
   void Step(net::DatagramSink* sink) {
