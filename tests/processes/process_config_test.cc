@@ -1,5 +1,8 @@
 // The processes' config file: the defaults are the paper's set on loopback; every key is read;
 // a misspelt key, a wrong value and an inconsistent set are errors naming the file and the key.
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <filesystem>
 #include <fstream>
 
@@ -117,6 +120,56 @@ TEST(ProcessConfig, BadFilesAreErrorsNamingTheKey) {
   EXPECT_NE(ErrorOf("[ports\nworld = 1\n").find("line 1"), std::string::npos);
   EXPECT_NE(ErrorOf("network = 3\n").find("network"), std::string::npos);
   EXPECT_THROW(ReadProcessConfig("/nonexistent/dexmpc.toml"), InputError);
+}
+
+// A key file beside the config (mode as given), its path relative to the config's folder.
+std::string KeyFile(const char* name, mode_t mode) {
+  const std::filesystem::path path = std::filesystem::temp_directory_path() / name;
+  std::ofstream(path) << "000102030405060708090a0b0c0d0e0f101112131415161718191a1b1c1d1e1f\n";
+  chmod(path.c_str(), mode);
+  return path.filename().string();
+}
+
+// Per-process hosts; addresses that are neither loopback nor a host name are refused unless
+// allowed; a set that names a non-loopback address is authenticated and needs its key file, which
+// must be its owner's only.
+TEST(ProcessConfig, HostsAddressesAndTheKeyFile) {
+  const ProcessConfig loopback;
+  EXPECT_FALSE(loopback.key.has_value());  // the default set: unauthenticated
+  const std::string key = KeyFile(("dexmpc_lab_" + std::to_string(getpid()) + ".key").c_str(), 0600);
+  const ProcessConfig lab = ReadProcessConfig(Write(R"(
+[network]
+key_file = ")" + key + R"("
+max_future_ms = 5
+[hosts]
+world = "sim-host"
+robotd = ["arms-left", "arms-right"]
+mocapd = "tracker"
+hub = "hub"
+control = "planner"
+)"));
+  EXPECT_EQ(lab.robotd[1].host, "arms-right");
+  EXPECT_EQ(lab.control.ToString(), "planner:47205");
+  ASSERT_TRUE(lab.key.has_value());
+  EXPECT_EQ(lab.key->bytes[31], 31);
+  EXPECT_TRUE(lab.receive_rules().key.has_value());
+  EXPECT_DOUBLE_EQ(lab.receive_rules().max_future, 0.005);
+  EXPECT_EQ(lab.receive_rules().peers.control(), 5);
+  // a host name without a key: the set is authenticated by default
+  EXPECT_NE(ErrorOf("[hosts]\nhub = \"hub\"\n").find("network.key_file"), std::string::npos);
+  EXPECT_EQ(ErrorOf("[network]\nauthenticate = false\n[hosts]\nhub = \"hub\"\n"), "");
+  // numeric addresses on a network: only when allowed; the wildcard never
+  EXPECT_NE(ErrorOf("[network]\nauthenticate = false\n[hosts]\nhub = \"192.168.1.4\"\n").find("allow_any_address"),
+            std::string::npos);
+  EXPECT_EQ(ErrorOf("[network]\nauthenticate = false\nallow_any_address = true\n[hosts]\nhub = \"192.168.1.4\"\n"), "");
+  EXPECT_NE(ErrorOf("[network]\nhost = \"0.0.0.0\"\nallow_any_address = true\nauthenticate = false\n").find("wildcard"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("[hosts]\nrobotd = [\"a\"]\n").find("hosts.robotd"), std::string::npos);
+  // a key file others can read: refused, naming the key and its file
+  const std::string shared = KeyFile(("dexmpc_shared_" + std::to_string(getpid()) + ".key").c_str(), 0644);
+  const std::string error = ErrorOf("[network]\nkey_file = \"" + shared + "\"\n");
+  EXPECT_NE(error.find("network.key_file"), std::string::npos) << error;
+  EXPECT_NE(error.find(shared + ": the key file is readable or writable by its group or others"), std::string::npos) << error;
 }
 
 }  // namespace
