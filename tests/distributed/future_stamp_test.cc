@@ -10,6 +10,7 @@
 #include "dexmpc/net/memory_bus.h"
 #include "dexmpc/net/message_sender.h"
 #include "dexmpc/task/task.h"
+#include "../common/state_messages.h"
 
 namespace dexmpc {
 namespace {
@@ -29,17 +30,6 @@ std::vector<uint8_t> Datagram(int sender, uint32_t sequence, double stamp, const
   return buffer;
 }
 
-net::EstimatedState State(const mjModel* m, double time) {
-  net::EstimatedState s;
-  s.time = time;
-  s.flags = 1;
-  s.nq = m->nq;
-  s.nv = m->nv;
-  s.nmocap = m->nmocap;
-  for (int b = 0; b < s.nmocap; ++b) s.mocap[b] = {0, 0, 0, 1, 0, 0, 0};
-  return s;
-}
-
 net::EncoderSamples Samples(double time) {
   net::EncoderSamples s;
   s.count = 2;
@@ -52,11 +42,11 @@ TEST(FutureStamp, TheControlStillGoesStaleWhenTheHubFallsSilent) {
   const Task task = LoadTask(kLift);
   ControlNode control(task.model.get(), task.platform);
   const int hub = kPeers.hub();
-  control.Receive(Datagram(hub, 0, 1.0, State(task.model.get(), 1.0)), hub, 1.0);
+  control.Receive(Datagram(hub, 0, 1.0, testing::StateMessage(task.model.get(), 1.0)), hub, 1.0);
   ASSERT_TRUE(control.fresh(1.001));
   // stamped and dated far ahead, and a little beyond the bound
-  control.Receive(Datagram(hub, 1, kFuture, State(task.model.get(), kFuture)), hub, 1.002);
-  control.Receive(Datagram(hub, 2, 1.003, State(task.model.get(), 1.5)), hub, 1.003);
+  control.Receive(Datagram(hub, 1, kFuture, testing::StateMessage(task.model.get(), kFuture)), hub, 1.002);
+  control.Receive(Datagram(hub, 2, 1.003, testing::StateMessage(task.model.get(), 1.5)), hub, 1.003);
   EXPECT_FALSE(control.fresh(1.1));  // the hub silent since 1.0: stale after 20 ms
   EXPECT_EQ(control.counters().future, 2u);
   EXPECT_EQ(control.status().states, 1u);

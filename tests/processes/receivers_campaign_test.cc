@@ -23,6 +23,7 @@
 #include "dexmpc/task/task.h"
 #include "dexmpc/world/world_node.h"
 #include "../common/platform_arms.h"
+#include "../common/state_messages.h"
 
 namespace dexmpc {
 namespace {
@@ -378,18 +379,6 @@ TEST(ReceiversCampaign, TheHubEstimatesFromItsPeersDatagramsAlone) {
       });
 }
 
-net::EstimatedState StateOf(const mjModel* m, double time, double q) {
-  net::EstimatedState s;
-  s.time = time;
-  s.flags = 1;
-  s.nq = m->nq;
-  s.nv = m->nv;
-  s.nmocap = m->nmocap;
-  for (int b = 0; b < m->nmocap; ++b) s.mocap[b] = {0, 0, 0, 1, 0, 0, 0};
-  for (int i = 0; i < m->nq; ++i) s.qpos[i] = q;
-  return s;
-}
-
 // The control: the hub's states; what it "sends" is the planner's state it observes.
 TEST(ReceiversCampaign, TheControlPlansFromTheHubsStatesAlone) {
   const Task task = LoadTask(kLift);
@@ -414,7 +403,7 @@ TEST(ReceiversCampaign, TheControlPlansFromTheHubsStatesAlone) {
         r->counters = [control]() -> const net::ReceiveCounters& { return control->counters(); };
       },
       [m = task.model.get()](int ms, double now) {
-        return std::vector<Genuine>{{kHub, StateOf(m, now - 0.001, 0.0001 * (ms % 100))}};
+        return std::vector<Genuine>{{kHub, testing::StateMessage(m, now - 0.001, 0.0001 * (ms % 100))}};
       });
 }
 
@@ -466,7 +455,7 @@ TEST(ReceiversCampaign, TheWorldMirrorShowsTheWorldsStatesAlone) {
         r->counters = [mirror]() -> const net::ReceiveCounters& { return mirror->counters(); };
       },
       [m = world.model()](int ms, double now) {
-        return std::vector<Genuine>{{kWorld, net::WorldState{StateOf(m, now, 0.0001 * (ms % 100))}}};
+        return std::vector<Genuine>{{kWorld, net::WorldState{testing::StateMessage(m, now, 0.0001 * (ms % 100))}}};
       });
 }
 
