@@ -71,7 +71,7 @@ Refusal ReceiveFilter::Check(std::span<const uint8_t> datagram, int source, Head
                              DecodeStatus* status) const {
   *status = Decode(datagram, h, p, rules_.key ? &*rules_.key : nullptr);
   if (*status != DecodeStatus::kOk) return Refusal::kMalformed;
-  const Role from = rules_.peers.RoleOf(h->sender);
+  const Role from = h->sender < kMaxSenders ? rules_.peers.RoleOf(h->sender) : Role::kNone;
   if (from == Role::kNone) return Refusal::kUnknownSender;
   if (source != h->sender) return Refusal::kWrongAddress;
   if (!MayReceive(h->type, from, rules_.peers.RoleOf(self_)) || !ArmsBelong(*p, from, h->sender, self_, rules_.peers)) {

@@ -170,6 +170,11 @@ ProcessConfig ReadProcessConfig(const std::string& path) {
     s.RejectUnreadKeys();
   }
   file.RejectUnreadKeys("unknown section");
+  if (c.peer_map().size() > net::PeerMap::kMaxPeers) {
+    throw InputError(path, "robotd.arms", "at most " + std::to_string(net::PeerMap::kMaxPeers - 4) +
+                                              " drivers: every peer's number is a sender id below " +
+                                              std::to_string(net::PeerMap::kMaxPeers));
+  }
   if (c.robotd.size() != c.robotd_arms.size()) {
     throw InputError(path, "ports.robotd", "needs one port per driver of robotd.arms (" +
                                               std::to_string(c.robotd_arms.size()) + ")");
