@@ -46,7 +46,8 @@ std::vector<Payload> Examples() {
   WorldState world{state};
   world.state.flags = 0;
   WorldCommand push{WorldCommandCode::kApplyForce, 12, {1.0, -0.5, 0.25, 0, 0, 0, 0}};
-  return {encoders, command, policy, frame, state, world, push};
+  SessionRefused refused{0x1234, 0x0007, 0.0125};
+  return {encoders, command, policy, frame, state, world, push, refused};
 }
 
 std::vector<uint8_t> EncodeOne(const Payload& payload, uint32_t sequence = 5) {
@@ -97,6 +98,12 @@ TEST(Messages, EveryTypeRoundTripsToTheBit) {
   EXPECT_EQ(p.knot[29].contact[0], 0.01 * 29);
   ASSERT_EQ(Decode(EncodeOne(Examples()[0]), &header, &decoded), DecodeStatus::kOk);
   EXPECT_EQ(std::get<EncoderSamples>(decoded).arms[1].torque[1], 0.25);
+  const std::vector<uint8_t> refused = EncodeOne(Examples()[7]);
+  ASSERT_EQ(refused.size(), kHeaderSize + kSessionRefusedSize);
+  EXPECT_EQ(refused[kHeaderSize] | refused[kHeaderSize + 1] << 8, 0x1234);      // offset 0: the refused session
+  EXPECT_EQ(refused[kHeaderSize + 2] | refused[kHeaderSize + 3] << 8, 0x0007);  // offset 2: the owner's
+  ASSERT_EQ(Decode(refused, &header, &decoded), DecodeStatus::kOk);
+  EXPECT_EQ(std::get<SessionRefused>(decoded).owner_silent, 0.0125);
 }
 
 TEST(Messages, TheLayoutIsTheDocumentedOne) {
