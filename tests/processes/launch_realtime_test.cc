@@ -8,6 +8,10 @@
 //     later runs lift-drop again from where the object stands and meets its figures. (Killed
 //     while the object is lifted, the limp fingers drop it from 5 cm and it may topple, which no
 //     controller of this task recovers: docs/distributed.md.)
+//   - a set authenticated on the loopback (a key file in its config): every datagram carries the
+//     MAC and every process takes its peers' datagrams, none failing it.
+#include <sys/stat.h>
+
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -93,6 +97,30 @@ TEST(Launch, SigintStopsEveryProcessCleanly) {
   EXPECT_EQ(s["failure"], "stopped by a signal");
   for (const char* p : {"world", "robotd0", "robotd1", "mocapd", "hub", "control"}) {
     EXPECT_TRUE(s["processes"][p].is_object()) << p << " wrote no report";
+  }
+}
+
+TEST(Launch, AnAuthenticatedSetRunsOnItsKey) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "dexmpc_launch_keyed";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "lab.key") << "5a5a5a5a5a5a5a5a5a5a5a5a5a5a5a5a5a5a5a5a5a5a5a5a5a5a5a5a5a5a5a5a\n";
+  chmod((dir / "lab.key").c_str(), 0600);
+  std::ofstream(dir / "keyed.toml") << "[network]\nkey_file = \"lab.key\"\n";
+  const std::string log = (dir / "log").string();
+  // 6 s of lift-drop, then Ctrl-C: every process has run on the key by then
+  const std::string command = "(timeout -s INT 150 " + kDexmpc + " launch lift-drop --config " + (dir / "keyed.toml").string() +
+                              " --hidden-errors none --no-report --log " + log + " > " + log +
+                              ".out 2>&1 & pid=$!; sleep 6; kill -INT $pid; wait $pid; exit $?)";
+  std::system(command.c_str());
+  std::ifstream in(log + "/summary.json");
+  ASSERT_TRUE(in) << command;
+  const nlohmann::json s = nlohmann::json::parse(in);
+  for (const char* p : {"world", "robotd0", "robotd1", "mocapd", "hub", "control"}) {
+    const nlohmann::json& receive = s["processes"][p]["receive"];
+    ASSERT_TRUE(receive.is_object()) << p << " wrote no report";
+    EXPECT_GT(receive["accepted"].get<uint64_t>(), 1000u) << p;
+    EXPECT_EQ(receive["malformed"].get<uint64_t>(), 0u) << p << ": " << receive.dump();
   }
 }
 
