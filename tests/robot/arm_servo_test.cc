@@ -37,6 +37,11 @@ ArmServoSettings Settings() {
   s.contact_feedforward = 0.8;
   s.plan_blend = 1.0;
   s.setpoint_timeout = 0.05;
+  // limits these plans and their PD stay inside (the defaults' shin starts at 35 deg, and a
+  // torque here reaches 1.9 N m): command_limits_test.cc has the limits
+  s.limits.position_low = {-3, -3, -3};
+  s.limits.position_high = {3, 3, 3};
+  s.limits.torque_limit = 10;
   return s;
 }
 

@@ -141,4 +141,13 @@ void DistributedPlant::Step(const Policy* policy) {
   Exchange();
 }
 
+std::vector<ArmServoReport> DistributedPlant::servo_reports() const {
+  std::vector<ArmServoReport> reports(world_.num_arms());
+  for (int d = 0; d < num_drivers(); ++d) {
+    const std::vector<int>& mine = peers_.arms_of(d);
+    for (size_t i = 0; i < mine.size(); ++i) reports.at(mine[i]) = drivers_[d]->servo(static_cast<int>(i)).report();
+  }
+  return reports;
+}
+
 }  // namespace dexmpc

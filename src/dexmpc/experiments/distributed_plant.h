@@ -52,6 +52,7 @@ class DistributedPlant : public Plant {
   void Step(const Policy* policy) override;
   const double* applied_controls() const override { return applied_.data(); }
   bool has_estimator() const override { return true; }
+  std::vector<ArmServoReport> servo_reports() const override;
   SimulationAccess* simulation() override { return &access_; }
 
   const DriverNode& driver(int i) const { return *drivers_.at(i); }

@@ -111,6 +111,32 @@ void EstimationFigures(const ClosedLoop& loop, double t0, double t1, nlohmann::j
 
 }  // namespace
 
+nlohmann::json ArmServoJson(const std::vector<ArmServoReport>& reports) {
+  nlohmann::json arms = nlohmann::json::array();
+  for (const ArmServoReport& r : reports) {
+    const CommandLimitCounts& c = r.limits;
+    arms.push_back({{"damped_ticks", r.damped_ticks},
+                    {"damping_onsets", r.damping_onsets},
+                    {"limits",
+                     {{"range", c.range},
+                      {"slew", c.slew},
+                      {"velocity_target", c.velocity_target},
+                      {"velocity_cut", c.velocity_cut},
+                      {"velocity_cut_onsets", c.velocity_cut_onsets},
+                      {"saturated", c.saturated}}}});
+  }
+  return arms;
+}
+
+uint64_t LimitTicks(const std::vector<ArmServoReport>& reports) {
+  uint64_t ticks = 0;
+  for (const ArmServoReport& r : reports) {
+    const CommandLimitCounts& c = r.limits;
+    ticks += c.range + c.slew + c.velocity_target + c.velocity_cut + c.saturated;
+  }
+  return ticks;
+}
+
 ScenarioResult SummarizeExperiment(const ExperimentSpec& spec, const ClosedLoop& loop) {
   const std::vector<RunSample>& samples = loop.samples();
   nlohmann::json json = {{"experiment", spec.name}};
@@ -136,6 +162,10 @@ ScenarioResult SummarizeExperiment(const ExperimentSpec& spec, const ClosedLoop&
     json["updates_per_second"] = NumberOrNull(rt.updates_per_second);
     json["mean_lag_ms"] = NumberOrNull(rt.mean_lag_ms);
     json["max_lag_ms"] = NumberOrNull(rt.max_lag_ms);
+  }
+  if (const std::vector<ArmServoReport> servos = loop.plant()->servo_reports(); !servos.empty()) {
+    json["driver_limit_ticks"] = LimitTicks(servos);
+    json["arms"] = ArmServoJson(servos);
   }
   json["checks"] = checks;
   json["passed"] = passed;

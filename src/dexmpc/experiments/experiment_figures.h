@@ -4,7 +4,9 @@
 // The summary is {"experiment": NAME, FIGURE: value..., FLAG: bool..., "checks": {FIGURE:
 // {"below" or "at_most": limit, "met": bool}...}, "passed": every check met}, plus the estimator's
 // figures when the plant has one (world truth against the estimate over the whole run, not among
-// the checks) and, for a real-time run, its update rate and lag. A value that is not a number (a
+// the checks), for a real-time run its update rate and lag, and for a plant with drivers
+// "driver_limit_ticks" (every arm's limit counts summed: 0 when no limit changed anything) and
+// "arms" (ArmServoJson). A value that is not a number (a
 // recovery that never came) is null and meets no threshold.
 #pragma once
 
@@ -13,6 +15,12 @@
 #include "dexmpc/experiments/scenario.h"
 
 namespace dexmpc {
+
+// Per arm: {"damped_ticks", "damping_onsets", "limits": {"range", "slew", "velocity_target",
+// "velocity_cut", "velocity_cut_onsets", "saturated"}} (robot/command_limits.h's counts).
+nlohmann::json ArmServoJson(const std::vector<ArmServoReport>& reports);
+// Every arm's limit counts summed (0: no limit changed a target or a torque).
+uint64_t LimitTicks(const std::vector<ArmServoReport>& reports);
 
 ScenarioResult SummarizeExperiment(const ExperimentSpec& spec, const ClosedLoop& loop);
 

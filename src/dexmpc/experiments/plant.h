@@ -9,8 +9,11 @@
 
 #include <mujoco/mujoco.h>
 
+#include <vector>
+
 #include "dexmpc/core/planner_state.h"
 #include "dexmpc/planners/policy.h"
+#include "dexmpc/robot/arm_servo.h"
 #include "dexmpc/experiments/simulation_access.h"
 
 namespace dexmpc {
@@ -32,6 +35,9 @@ class Plant {
   virtual const double* applied_controls() const = 0;
   // True when Observe() gives an estimate rather than the true state (logs then carry both).
   virtual bool has_estimator() const { return false; }
+  // Per arm, in the platform's order: what its robot-rate loop did (damping onsets, the driver's
+  // limits: robot/arm_servo.h); empty for a plant without one.
+  virtual std::vector<ArmServoReport> servo_reports() const { return {}; }
   // The simulated world behind the plant, or nullptr on real hardware.
   virtual SimulationAccess* simulation() { return nullptr; }
   const SimulationAccess* simulation() const { return const_cast<Plant*>(this)->simulation(); }

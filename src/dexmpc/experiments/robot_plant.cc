@@ -133,6 +133,12 @@ RobotPlant::~RobotPlant() {
   }
 }
 
+std::vector<ArmServoReport> RobotPlant::servo_reports() const {
+  std::vector<ArmServoReport> reports;
+  for (const ArmServo& servo : servos_) reports.push_back(servo.report());
+  return reports;
+}
+
 void RobotPlant::Observe(PlannerState* state) {
   const mjModel* m = planning_;
   if (settings_.estimate) {

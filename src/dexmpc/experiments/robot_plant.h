@@ -69,6 +69,7 @@ class RobotPlant : public Plant {
   void Step(const Policy* policy) override;
   const double* applied_controls() const override { return applied_.data(); }
   bool has_estimator() const override { return settings_.estimate; }
+  std::vector<ArmServoReport> servo_reports() const override;
   SimulationAccess* simulation() override { return &access_; }
 
   SimulatedWorld& world() { return world_; }

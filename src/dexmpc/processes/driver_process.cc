@@ -5,6 +5,7 @@
 
 #include "dexmpc/distributed/device_robot.h"
 #include "dexmpc/distributed/driver_node.h"
+#include "dexmpc/experiments/experiment_figures.h"
 #include "dexmpc/processes/clock_sync.h"
 #include "dexmpc/processes/loop_stats.h"
 #include "dexmpc/processes/process_clock.h"
@@ -25,6 +26,7 @@ int RunDriverProcess(const DriverProcessSettings& s, StopSignal* stop) {
   ns.arms = arms;
   ns.servo = s.servo;
   ns.servo.setpoint_timeout = c.setpoint_timeout;
+  ns.servo.limits = c.limits;
   ns.hub_peer = peers.hub();
   ns.sender_id = id;
   ns.session = session;
@@ -77,6 +79,8 @@ int RunDriverProcess(const DriverProcessSettings& s, StopSignal* stop) {
     }
   }
   const DriverNodeStatus& st = node.status();
+  std::vector<ArmServoReport> reports;
+  for (size_t i = 0; i < arms.size(); ++i) reports.push_back(node.servo(static_cast<int>(i)).report());
   WriteProcessReport(s.report, {{"process", "robotd"},
                                 {"cpu_s", CpuSeconds()},
                                 {"driver", s.driver},
@@ -89,6 +93,8 @@ int RunDriverProcess(const DriverProcessSettings& s, StopSignal* stop) {
                                 {"damping_onsets", damping_onsets},
                                 // the host's monotonic clock (s): when the arms began damping
                                 {"damping_onsets_s", onsets},
+                                // per arm: its damping onsets and what the limits changed
+                                {"arm_servos", ArmServoJson(reports)},
                                 {"device_clock_offset_ms", 1e3 * device_clock.offset()},
                                 {"receive", ReceiveJson(Sum(node.counters(), robot.counters()))},
                                 {"link", LinkJson(link)}});

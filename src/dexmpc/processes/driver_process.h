@@ -20,7 +20,7 @@ struct DriverProcessSettings {
   ProcessConfig config;
   int driver = 0;            // which of the config's drivers (its port and arms)
   std::vector<PdSettings> pd;  // one per arm of the driver, in its order
-  // the arms' robot-rate loop (its setpoint_timeout is the config's)
+  // the arms' robot-rate loop (its setpoint_timeout and limits are the config's)
   ArmServoSettings servo;
   double duration = INFINITY;  // s of the process's clock, then it ends
   std::string report;

@@ -89,6 +89,30 @@ ProcessConfig ReadProcessConfig(const std::string& path) {
     s.RejectUnreadKeys();
   }
   {
+    TomlTable s = file.Table("limits");
+    CommandLimitSettings& l = c.limits;
+    for (const char* joint : {"yaw", "thigh", "shin"}) {
+      const int j = joint[0] == 'y' ? 0 : joint[0] == 't' ? 1 : 2;
+      const std::string key = std::string(joint) + "_range_deg";
+      if (const toml::node* node = s.Find(key.c_str())) {
+        const toml::array* range = node->as_array();
+        if (!range || range->size() != 2) throw InputError(path, s.Key(key), "must be [low, high] in degrees (" + TomlLine(*node) + ")");
+        l.position_low[j] = s.NumberOf((*range)[0], key, -360, 360) * kDegree;
+        l.position_high[j] = s.NumberOf((*range)[1], key, -360, 360) * kDegree;
+      }
+    }
+    ReadScaled(s, "range_margin_deg", kDegree, 0, 30, &l.range_margin);
+    ReadScaled(s, "slew_rate_rad_s", 1, 0.01, 1000, &l.slew_rate);
+    ReadScaled(s, "torque_limit_nm", 1, 0.001, 10, &l.torque_limit);
+    ReadScaled(s, "velocity_limit_rad_s", 1, 0.01, 100, &l.velocity_limit);
+    s.RejectUnreadKeys();
+    try {
+      CheckCommandLimitSettings(l);
+    } catch (const std::invalid_argument& e) {
+      throw InputError(path, "limits", e.what());
+    }
+  }
+  {
     TomlTable s = file.Table("hub");
     ReadScaled(s, "rate_hz", 1, 10, 5000, &c.hub_rate);
     s.RejectUnreadKeys();

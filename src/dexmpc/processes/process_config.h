@@ -13,6 +13,7 @@
 #include "dexmpc/distributed/peer_map.h"
 #include "dexmpc/net/fault_injector.h"
 #include "dexmpc/net/udp_socket.h"
+#include "dexmpc/robot/command_limits.h"
 
 namespace dexmpc {
 
@@ -27,6 +28,7 @@ struct ProcessConfig {
 
   std::vector<std::vector<int>> robotd_arms = DefaultDriverArms(4);  // per driver, at most two
   double setpoint_timeout = 0.05;  // s: a driver then damps its arms
+  CommandLimitSettings limits;     // the drivers' limits on every arm (robot/command_limits.h)
   double state_timeout = 0.02;     // s: the controller then stops planning from its state
   double hub_rate = 1000;          // Hz: states sent to the controller
   double max_age = 0.1;            // s: receivers drop datagrams older than this

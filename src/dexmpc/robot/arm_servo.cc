@@ -44,7 +44,7 @@ ArmPlan MakeArmPlanStorage(int max_knots) {
 }
 
 ArmServo::ArmServo(const PdSettings& pd, const ArmServoSettings& settings, int max_knots)
-    : settings_(settings), pd_(ComposedFeedforward(pd)), blend_(settings.plan_blend), plan_(MakeArmPlanStorage(max_knots)) {
+    : settings_(settings), pd_(ComposedFeedforward(pd)), blend_(settings.plan_blend), limits_(settings.limits), plan_(MakeArmPlanStorage(max_knots)) {
   if (!(settings.setpoint_timeout > 0)) throw std::invalid_argument("ArmServoSettings: setpoint_timeout must be > 0");
   for (double d : settings.damping) {
     if (!(d >= 0)) throw std::invalid_argument("ArmServoSettings: damping must be >= 0");
@@ -96,23 +96,30 @@ JointTarget ArmServo::PlanTarget(double t) const {
 }
 
 MotorCommand ArmServo::Update(const EncoderSample& sample) {
+  const bool was_damping = damping_;
   damping_ = !has_plan_ || sample.time - heard_ > settings_.setpoint_timeout;
+  MotorCommand command;
   if (!damping_) {
     const JointTarget target = PlanTarget(sample.time);
     if (new_plan_) blend_.Switch(sample.time, plan_target_, target);
     new_plan_ = false;
     plan_target_ = target;
     target_ = blend_.Apply(sample.time, target);
-    return pd_.Update(sample, target_);
+    pd_.Decode(sample);  // the measured angles the target slews from
+    limits_.LimitTarget(sample.time, pd_.model_angles(), &target_);
+    command = pd_.Update(sample, target_);
+  } else {
+    pd_.Update(sample, JointTarget{});  // keeps the velocity estimate current
+    blend_.Reset();                     // the next plan replaces no plan: nothing to blend from
+    new_plan_ = has_plan_;
+    target_ = JointTarget{};
+    ++damped_ticks_;
+    damping_onsets_ += !was_damping;
+    limits_.NoTarget(sample.time);
+    command.time = sample.time;
+    for (int j = 0; j < kArmJoints; ++j) command.torque[j] = -settings_.damping[j] * pd_.velocities()[j];
   }
-  pd_.Update(sample, JointTarget{});  // keeps the velocity estimate current
-  blend_.Reset();                     // the next plan replaces no plan: nothing to blend from
-  new_plan_ = has_plan_;
-  target_ = JointTarget{};
-  ++damped_ticks_;
-  MotorCommand command;
-  command.time = sample.time;
-  for (int j = 0; j < kArmJoints; ++j) command.torque[j] = -settings_.damping[j] * pd_.velocities()[j];
+  limits_.LimitCommand(pd_.velocities(), &command);
   return command;
 }
 

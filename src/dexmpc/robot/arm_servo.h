@@ -11,10 +11,15 @@
 //        τ_ff = feedforward * u(t) - contact_feedforward * (J_cᵀ f_c)(t)      (model joints);
 //   3. blends a new plan in (plan_switch_blend.h): a plan is new when its id differs from the one
 //      in force (a plan sent again is not new);
-//   4. runs the PD (pd_controller.h) on the sample towards the blended target;
+//   4. limits the target (command_limits.h: the joint ranges with their margin, the slew rate, the
+//      velocity);
+//   5. runs the PD (pd_controller.h) on the sample towards the limited target;
 // unless the plan is stale: none yet, or none set or confirmed within setpoint_timeout of the
 // sample's time. Then the arm is damped to rest, τ = -damping * (Phantom joint velocity), the
-// tick is counted in damped_ticks(), and the next plan is taken without a blend.
+// tick is counted in damped_ticks() (a tick that damps after one that did not in
+// damping_onsets()), and the next plan is taken without a blend. Either command then passes the
+// driver's limits on torques (command_limits.h: the velocity cut, the saturation) before it is
+// returned for Robot::SendCommand.
 //
 // Times are the robot's clock (Robot::time, s), the plan's knots included. One thread (the
 // robot-rate loop) calls it. The plan's storage is sized at construction (max_knots); nothing is
@@ -25,6 +30,7 @@
 #include <vector>
 
 #include "dexmpc/core/arm_joints.h"
+#include "dexmpc/robot/command_limits.h"
 #include "dexmpc/robot/pd_controller.h"
 #include "dexmpc/robot/plan_switch_blend.h"
 #include "dexmpc/robot/robot.h"
@@ -63,13 +69,22 @@ struct ArmServoSettings {
   double plan_blend = kDefaultPlanBlend;
   double setpoint_timeout = 0.05;        // s, robot clock: an older plan is stale
   JointArray damping = {1.0, 1.0, 0.1};  // N m s/rad at the Phantom joints, when stale
+  CommandLimitSettings limits;           // the driver's limits (command_limits.h)
+};
+
+// What an arm's loop did since its construction, for the reports.
+struct ArmServoReport {
+  uint64_t damped_ticks = 0;
+  uint64_t damping_onsets = 0;
+  CommandLimitCounts limits;
 };
 
 class ArmServo {
  public:
   // pd: the arm's gains and encoder calibration (its feedforward_scale must be 1: the servo
   // composes the feedforward). Throws std::invalid_argument for invalid gains, a negative
-  // plan_blend, a non-positive setpoint_timeout or max_knots, or a negative damping.
+  // plan_blend, a non-positive setpoint_timeout or max_knots, a negative damping, or limits that
+  // CheckCommandLimitSettings refuses.
   ArmServo(const PdSettings& pd, const ArmServoSettings& settings, int max_knots = kMaxPlanKnots);
 
   // The controller's newest plan, heard at robot time `now`: copied in. False (nothing changes)
@@ -86,11 +101,16 @@ class ArmServo {
   // The plan's own target at time t (no blend, no staleness); zero without a plan.
   JointTarget PlanTarget(double t) const;
 
-  // The last tick's target (blended; zero when it damped).
+  // The last tick's target (blended and limited; zero when it damped).
   const JointTarget& target() const { return target_; }
   bool has_plan() const { return has_plan_; }
   bool damping() const { return damping_; }  // the last tick damped
   uint64_t damped_ticks() const { return damped_ticks_; }
+  // Ticks that damped after one that followed a plan (the first plan's wait is no onset).
+  uint64_t damping_onsets() const { return damping_onsets_; }
+  // What the driver's limits changed (command_limits.h).
+  const CommandLimitCounts& limit_counts() const { return limits_.counts(); }
+  ArmServoReport report() const { return {damped_ticks_, damping_onsets_, limits_.counts()}; }
   // The encoder decoding (the PD's filter): the arm's angles and velocities.
   const PdController& pd() const { return pd_; }
   const ArmServoSettings& settings() const { return settings_; }
@@ -99,6 +119,7 @@ class ArmServo {
   ArmServoSettings settings_;
   PdController pd_;
   PlanSwitchBlend blend_;
+  CommandLimits limits_;
   ArmPlan plan_;
   bool has_plan_ = false;
   bool new_plan_ = false;   // set, not yet in force
@@ -107,6 +128,7 @@ class ArmServo {
   JointTarget target_;       // the last tick's
   bool damping_ = true;
   uint64_t damped_ticks_ = 0;
+  uint64_t damping_onsets_ = 0;
 };
 
 }  // namespace dexmpc
