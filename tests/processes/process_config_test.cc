@@ -119,5 +119,24 @@ TEST(ProcessConfig, BadFilesAreErrorsNamingTheKey) {
   EXPECT_THROW(ReadProcessConfig("/nonexistent/dexmpc.toml"), InputError);
 }
 
+// The drivers' limits: the defaults are the in-process plant's (the same struct), every key is
+// read in its unit, and a range without room inside its margin or a limit out of bounds is refused.
+TEST(ProcessConfig, ReadsTheDriversLimits) {
+  EXPECT_EQ(ProcessConfig{}.limits.torque_limit, CommandLimitSettings{}.torque_limit);
+  const ProcessConfig c = ReadProcessConfig(Write(
+      "[limits]\nyaw_range_deg = [-45, 45]\nthigh_range_deg = [-10, 100]\nshin_range_deg = [40, 150]\n"
+      "range_margin_rad = 0.03\nslew_rate_rad_s = 5\ntorque_limit_nm = 0.8\nvelocity_limit_rad_s = 6\n"));
+  EXPECT_NEAR(c.limits.position_low[0], -45 * kDegree, 1e-12);
+  EXPECT_NEAR(c.limits.position_high[2], 150 * kDegree, 1e-12);
+  EXPECT_EQ(c.limits.range_margin, 0.03);
+  EXPECT_EQ(c.limits.slew_rate, 5);
+  EXPECT_EQ(c.limits.torque_limit, 0.8);
+  EXPECT_EQ(c.limits.velocity_limit, 6);
+  EXPECT_NE(ErrorOf("[limits]\ntorque_limit_nm = 6000\n").find("limits.torque_limit_nm"), std::string::npos);
+  EXPECT_NE(ErrorOf("[limits]\nyaw_range_deg = 90\n").find("limits.yaw_range_deg"), std::string::npos);
+  EXPECT_NE(ErrorOf("[limits]\nshin_range_deg = [100, 101]\nrange_margin_rad = 0.02\n").find("range_margin"), std::string::npos);
+  EXPECT_NE(ErrorOf("[limits]\ntorque_limit = 1\n").find("torque_limit"), std::string::npos);  // no unit: unknown
+}
+
 }  // namespace
 }  // namespace dexmpc

@@ -101,7 +101,7 @@ ProcessConfig ReadProcessConfig(const std::string& path) {
         l.position_high[j] = s.NumberOf((*range)[1], key, -360, 360) * kDegree;
       }
     }
-    ReadScaled(s, "range_margin_deg", kDegree, 0, 30, &l.range_margin);
+    ReadScaled(s, "range_margin_rad", 1, 0, 0.5, &l.range_margin);
     ReadScaled(s, "slew_rate_rad_s", 1, 0.01, 1000, &l.slew_rate);
     ReadScaled(s, "torque_limit_nm", 1, 0.001, 10, &l.torque_limit);
     ReadScaled(s, "velocity_limit_rad_s", 1, 0.01, 100, &l.velocity_limit);

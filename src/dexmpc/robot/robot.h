@@ -5,6 +5,20 @@
 // phantom_kinematics.h), in the units of the hardware: raw encoder counts in, motor-side joint
 // torques out. Times are on the robot's clock, Robot::time(), in seconds. The calls are made from
 // one thread (the robot-rate control loop) and must not allocate.
+//
+// The safety every Robot keeps, whoever commands it. The commands a Robot is sent come from the
+// robot-rate loop (arm_servo.h), whose limits (command_limits.h: the targets inside the joints'
+// ranges with a margin and slewed, the joints' speed cut, the torques saturated) are the
+// controller's side. A driver must keep its own besides, as the device's firmware would, because
+// a command can come from anything that calls SendCommand:
+//   - saturation: no motor torque beyond the motors' limit (N m at the joint);
+//   - a velocity cut: on a joint faster than its limit, no torque that speeds it up further, and
+//     damping on the excess speed;
+//   - the joint ranges: near an end, torque towards it scaled down, and a spring and a damper
+//     pushing back;
+//   - the watchdog: a command older than its timeout is ignored and the arm damped to rest.
+// ReadAppliedTorques reports what the driver applied after all of them. The simulated Phantom
+// (world/simulated_phantom.h) keeps these; docs/robot.md has both layers' values.
 #pragma once
 
 #include "dexmpc/core/arm_joints.h"
