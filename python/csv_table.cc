@@ -4,6 +4,7 @@
 #include <fstream>
 #include <set>
 #include <sstream>
+#include <string_view>
 
 #include "dexmpc/core/error.h"
 
@@ -107,15 +108,33 @@ CsvTable ReadCsvTable(const std::string& path) {
   return table;
 }
 
-bool ParseNumbers(const std::vector<std::string>& fields, std::vector<double>* values) {
+bool ParseNumbers(const std::vector<std::string>& fields, std::vector<double>* values, const std::string& path,
+                  const std::string& column) {
   values->resize(fields.size());
+  int numbers = 0;
+  int bad = -1;  // the first field that is no number
+  bool cut = false;
   for (size_t i = 0; i < fields.size(); ++i) {
     const std::string& f = fields[i];
     const char* end = f.data() + f.size();
     const auto [ptr, ec] = std::from_chars(f.data(), end, (*values)[i]);
-    if (f.empty() || ec != std::errc() || ptr != end) return false;
+    if (!f.empty() && ec == std::errc() && ptr == end) {
+      ++numbers;
+      continue;
+    }
+    if (bad < 0) bad = static_cast<int>(i);
+    // a number cut after its exponent's mark: what is left is "e", "e+" or "e-"
+    const std::string_view rest(ptr, end - ptr);
+    if (ec == std::errc() && ptr != f.data() && (rest[0] == 'e' || rest[0] == 'E') &&
+        rest.find_first_not_of("+-", 1) == std::string_view::npos) {
+      bad = static_cast<int>(i);
+      cut = true;
+      break;
+    }
   }
-  return true;
+  if (bad < 0) return true;
+  if (numbers == 0 && !cut) return false;  // a column of text
+  throw InputError(path, "row " + std::to_string(bad + 1) + ", column " + column, "'" + fields[bad] + "' is not a number");
 }
 
 }  // namespace dexmpc::python

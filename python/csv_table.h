@@ -17,7 +17,12 @@ struct CsvTable {
 // repeated column name, a row of another width, an unterminated quote.
 CsvTable ReadCsvTable(const std::string& path);
 
-// The fields as numbers when every one of them is one (C locale; nan and inf included).
-bool ParseNumbers(const std::vector<std::string>& fields, std::vector<double>* values);
+// The fields as numbers when every one of them is one (C locale; nan and inf included): true.
+// False for a column of text (an event's): no field is a number. A column of numbers with a field
+// that is not one, or a field that is a number cut short after its exponent's mark ("0.1e",
+// "2e-"), throws InputError(path, "row K, column NAME", "'0.1e' is not a number"): a log cut
+// mid-number is refused, not read as text.
+bool ParseNumbers(const std::vector<std::string>& fields, std::vector<double>* values, const std::string& path,
+                  const std::string& column);
 
 }  // namespace dexmpc::python

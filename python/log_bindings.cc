@@ -15,12 +15,12 @@
 namespace dexmpc::python {
 namespace {
 
-py::dict TableDict(const CsvTable& table) {
+py::dict TableDict(const CsvTable& table, const std::string& path) {
   py::dict d;
   std::vector<double> numbers;
   for (size_t i = 0; i < table.columns.size(); ++i) {
     const std::vector<std::string>& cells = table.cells[i];
-    if (ParseNumbers(cells, &numbers)) {
+    if (ParseNumbers(cells, &numbers, path, table.columns[i])) {
       d[py::str(table.columns[i])] = ToArray(numbers.data(), {static_cast<py::ssize_t>(numbers.size())});
     } else {
       d[py::str(table.columns[i])] = py::cast(cells);
@@ -55,7 +55,7 @@ py::dict LoadLog(const py::object& path) {
     }
   }
   py::dict log;
-  for (const auto& [name, table] : tables) log[py::str(name)] = TableDict(table);
+  for (const auto& [name, table] : tables) log[py::str(name)] = TableDict(table, (dir / (name + ".csv")).string());
   log["summary"] = py::none();
   if (has_summary) {
     try {

@@ -6,12 +6,14 @@
 #include <numbers>
 
 #include "apps/dexmpc/commands.h"
+#include "apps/dexmpc/interrupted.h"
 #include "apps/dexmpc/plant_options.h"
 #include "dexmpc/robot/arm_chain.h"
 #include "dexmpc/calibration/kinematic_fit.h"
 #include "dexmpc/core/timer.h"
 #include "dexmpc/calibration/latency_calibration.h"
 #include "dexmpc/experiments/calibration_run.h"
+#include "dexmpc/processes/stop_signal.h"
 
 namespace dexmpc {
 namespace {
@@ -51,6 +53,7 @@ void AddKinematicsCommand(CLI::App* cmd) {
       ->check(CLI::Range(0.0, 0.2));
   AddRunOptions(kinematics, {"world", "seed", "hidden_errors", "mocap_latency", "mocap_noise"}, &o->run);
   kinematics->callback([o] {
+    StopSignal stop;  // from here Ctrl-C and SIGTERM end the exploration early
     const Task task = LoadTask(o->task);
     CalibrationRunSettings run_settings;
     run_settings.phantom.seed = o->run.plant.seed;
@@ -59,10 +62,15 @@ void AddKinematicsCommand(CLI::App* cmd) {
     run_settings.mocap.latency = o->run.plant.mocap_latency;
     run_settings.mocap.marker_noise = o->run.plant.mocap_noise;
     run_settings.exploration.duration = o->duration;
+    run_settings.stop = [&stop] { return stop.requested(); };
     const std::string world = o->run.plant.world.empty() ? task.world_path : o->run.plant.world;
     Stopwatch timer;
     const CalibrationRun run = RecordCalibrationRun(task, world, run_settings);
     const double record_s = timer.ElapsedMs() / 1e3;
+    if (run.interrupted) {
+      throw Interrupted(stop.signal_number(), "calibrate kinematics: interrupted during the exploration; " + o->out +
+                                                  " is not written");
+    }
     KinematicFitSettings fit_settings;
     if (o->latency >= 0) {
       fit_settings.fit_latency = false;

@@ -6,12 +6,14 @@
 #include <vector>
 
 #include "apps/dexmpc/commands.h"
+#include "apps/dexmpc/interrupted.h"
 #include "apps/dexmpc/loop_options.h"
 #include "apps/dexmpc/plant_options.h"
 #include "apps/dexmpc/report_runner.h"
 #include "dexmpc/core/progress_line.h"
 #include "dexmpc/experiments/experiment_run.h"
 #include "dexmpc/experiments/scenario.h"
+#include "dexmpc/processes/stop_signal.h"
 
 namespace dexmpc {
 namespace {
@@ -65,6 +67,7 @@ void AddExperimentCommand(CLI::App& app) {
     RunOptions run;
     ScenarioSettings scenario;
     bool no_report = false;
+    bool check_only = false;
   };
   auto o = std::make_shared<Options>();
   auto* cmd = app.add_subcommand("experiment", "Run an experiment: lift-drop, track, move-bases, push, or an experiment file");
@@ -73,21 +76,35 @@ void AddExperimentCommand(CLI::App& app) {
   cmd->add_option("--task", o->task, "task file (default: the experiment's, else models/phantom_lift/task.xml)");
   cmd->add_option("--log", o->log, "log directory (default out/NAME)");
   cmd->add_flag("--no-report", o->no_report, "skip the plots");
+  cmd->add_flag("--check-only", o->check_only,
+                "check the options: make the task, the experiment and the plant, run nothing (the sweep's dry run)");
   AddRunOptions(cmd, kAllRunOptions, &o->run);
   AddPushOptions(cmd, &o->scenario);
   cmd->add_option_function<std::vector<std::string>>("--set", [o](const std::vector<std::string>& all) {
     for (const std::string& text : all) o->scenario.events.push_back(ParseEventSetting(text));
   }, "set a number of an event of the experiment: EVENT.KEY=VALUE (the event's id and its key), repeatable");
   cmd->callback([o] {
+    StopSignal stop;  // from here Ctrl-C and SIGTERM end the run between two periods
     std::unique_ptr<Scenario> scenario = MakeScenario(o->name, o->scenario);
     ExperimentRunSettings run;
     run.task = o->task;
     run.plant = o->run.plant;
     run.loop = o->run.loop;
     run.log = o->log.empty() ? "out/" + scenario->name() : o->log;
+    run.stop = [&stop] { return stop.requested(); };
+    if (o->check_only) {
+      run.check_only = true;
+      RunExperiment(*scenario, run);
+      std::printf("%s: the options are valid\n", scenario->name().c_str());
+      return;
+    }
     ProgressLine progress(scenario->name(), scenario->duration());
     const ExperimentRunResult r = RunExperiment(*scenario, run, [&](double t) { progress.Update(t); });
     progress.Finish();
+    if (r.interrupted) {
+      throw Interrupted(stop.signal_number(), scenario->name() + ": interrupted: targets NOT met; the log in " + r.log +
+                                                  " ends at the stop (summary.json: \"interrupted\": true)");
+    }
     std::printf("%s\n", r.result.text().c_str());
     PrintRealTimeReport(r.real_time, run.loop);
     std::printf("%s: %s; log in %s\n", scenario->name().c_str(), r.result.passed ? "targets met" : "targets NOT met",

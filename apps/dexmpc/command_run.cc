@@ -3,11 +3,13 @@
 #include <memory>
 
 #include "apps/dexmpc/commands.h"
+#include "apps/dexmpc/interrupted.h"
 #include "apps/dexmpc/loop_options.h"
 #include "apps/dexmpc/plant_options.h"
 #include "dexmpc/core/progress_line.h"
 #include "dexmpc/experiments/closed_loop.h"
 #include "dexmpc/experiments/video_recorder.h"
+#include "dexmpc/processes/stop_signal.h"
 
 namespace dexmpc {
 
@@ -25,12 +27,14 @@ void AddRunCommand(CLI::App& app) {
   cmd->add_option("--duration", o->duration, "simulated seconds")->check(CLI::PositiveNumber);
   AddRunOptions(cmd, kAllRunOptions, &o->run);
   cmd->callback([o] {
+    StopSignal stop;  // from here Ctrl-C and SIGTERM end the run between two periods
     const Task task = LoadCalibratedTask(o->task, o->run.plant);
     LoopAgent agent = MakeLoopAgent(task, o->run.loop);
     std::unique_ptr<Plant> plant = MakePlant(task, o->run.plant);
     ClosedLoopSettings loop_settings;
     loop_settings.duration = o->duration;
     loop_settings.log_dir = o->log;
+    loop_settings.stop = [&stop] { return stop.requested(); };
     ClosedLoop loop(task, plant.get(), agent.agent.get(), loop_settings);
     std::unique_ptr<VideoRecorder> video;
     if (!o->run.loop.video.empty()) {
@@ -41,6 +45,11 @@ void AddRunCommand(CLI::App& app) {
     loop.Run([&](double t, ClosedLoop&) { progress.Update(t); });
     progress.Finish();
     if (video) video->Close();
+    if (loop.log()) loop.log()->Close();  // throws naming a file that could not be written
+    if (loop.interrupted()) {
+      throw Interrupted(stop.signal_number(), "run: interrupted at " + std::to_string(loop.plant()->time()) +
+                                                  " s; the log in " + o->log + " ends there");
+    }
     const RunSample& last = loop.samples().back();
     std::printf("ran %s for %.2f s: %zu plans; object at %.4f %.4f %.4f; log in %s\n", o->task.c_str(),
                 o->duration, loop.updates().size(), last.truth.object_pos[0], last.truth.object_pos[1],

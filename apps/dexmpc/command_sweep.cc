@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <climits>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -12,8 +13,12 @@
 #include <string>
 
 #include "apps/dexmpc/commands.h"
+#include "apps/dexmpc/interrupted.h"
 #include "dexmpc/core/error.h"
 #include "dexmpc/experiments/scenario.h"
+#include "dexmpc/processes/child_process.h"
+#include "dexmpc/processes/process_clock.h"
+#include "dexmpc/processes/stop_signal.h"
 #include "dexmpc/sweep/sweep_jobs.h"
 #include "dexmpc/sweep/sweep_spec.h"
 #include "dexmpc/sweep/sweep_table.h"
@@ -43,6 +48,23 @@ void Gather(const std::string& out, bool plots) {
   if (std::system(command.c_str()) != 0) throw std::runtime_error("the sweep's plots failed for " + out);
 }
 
+// The first run's arguments, checked by `dexmpc experiment ... --check-only` (the options parsed,
+// the task, the experiment and the plant made, nothing run) before any job starts: a spec whose
+// args no run accepts fails here, naming them, instead of in every run.
+void DryRunFirstJob(const SweepSpec& spec, const std::string& program, const std::string& out) {
+  std::vector<std::string> argv = RunArguments(spec, 0, program, out + "/dry_run");
+  argv.push_back("--check-only");
+  const std::string log = out + "/dry_run.txt";
+  std::filesystem::remove(log);
+  ChildProcess dry("dry run", argv, log);
+  if (!dry.Wait(600)) dry.Stop(1);
+  if (dry.status() != 0) {
+    std::string args;
+    for (const std::string& a : spec.args) args += (args.empty() ? "" : " ") + a;
+    throw InputError(spec.path, "args", "the first run does not start with them (" + args + "):\n" + TailOf(log, 4));
+  }
+}
+
 }  // namespace
 
 void AddSweepCommand(CLI::App& app) {
@@ -54,6 +76,7 @@ void AddSweepCommand(CLI::App& app) {
     std::string sshlogin;
     bool prepare_only = false;
     bool no_plots = false;
+    bool resume = false;
   };
   auto o = std::make_shared<Options>();
   auto* cmd = app.add_subcommand("sweep", "Run an experiment many times with drawn parameters (docs/sweep.md)");
@@ -65,12 +88,15 @@ void AddSweepCommand(CLI::App& app) {
   cmd->add_flag("--prepare-only", o->prepare_only, "write the job list (jobs.txt) and stop, for another engine (scripts/sweep_slurm.sh)");
   cmd->add_option("--gather", o->gather, "only gather the table and plots of an existing sweep directory");
   cmd->add_flag("--no-plots", o->no_plots, "skip the plots");
+  cmd->add_flag("--resume", o->resume,
+                "run only the runs of an interrupted sweep of the same spec in --out that have no exit status yet");
   cmd->callback([o] {
     if (!o->gather.empty()) {
       Gather(o->gather, !o->no_plots);
       return;
     }
     if (o->spec.empty()) throw CLI::RequiredError("spec (or --gather DIR)");
+    StopSignal stop;  // from here Ctrl-C and SIGTERM stop the jobs, then the sweep exits non-zero
     const SweepSpec spec = ReadSweepSpec(o->spec);
     try {
       MakeScenario(spec.experiment);  // a built-in name or an experiment file that loads
@@ -78,17 +104,38 @@ void AddSweepCommand(CLI::App& app) {
       throw InputError(o->spec, "experiment", e.what());
     }
     const std::string out = o->out.empty() ? "out/sweep-" + std::filesystem::path(o->spec).stem().string() : o->out;
-    WriteSweepJobs(spec, ThisProgram(), std::filesystem::absolute(out).string());
-    std::printf("sweep: %d runs of %s in %s\n", spec.runs, spec.experiment.c_str(), out.c_str());
+    const std::string absolute = std::filesystem::absolute(out).string();
+    WriteSweepJobs(spec, ThisProgram(), absolute, o->resume);
+    DryRunFirstJob(spec, ThisProgram(), absolute);
+    std::printf("sweep: %d runs of %s in %s%s\n", spec.runs, spec.experiment.c_str(), out.c_str(),
+                o->resume ? " (resumed: the runs that ended are kept)" : "");
+    std::fflush(stdout);
     if (o->prepare_only) return;
-    std::string command = "parallel --will-cite --halt never --joblog " + ShellQuote(out + "/joblog.tsv");
-    command += o->jobs > 0 ? " --jobs " + std::to_string(o->jobs) : " --jobs 100%";
-    if (!o->sshlogin.empty()) command += " --sshlogin " + ShellQuote(o->sshlogin);
+    // GNU parallel's --resume skips the jobs its joblog has: the runs that ended
+    std::vector<std::string> argv = {"parallel", "--will-cite", "--halt", "never", "--joblog", out + "/joblog.tsv",
+                                     "--jobs", o->jobs > 0 ? std::to_string(o->jobs) : "100%", "--arg-file", out + "/jobs.txt"};
+    if (o->resume) argv.push_back("--resume");
+    if (!o->sshlogin.empty()) argv.insert(argv.end(), {"--sshlogin", o->sshlogin});
     // on a terminal, GNU parallel's own progress bar: runs done, the estimated time left
-    if (isatty(fileno(stderr))) command += " --bar";
-    command += " < " + ShellQuote(out + "/jobs.txt");
-    if (std::system(command.c_str()) != 0) std::fprintf(stderr, "sweep: GNU parallel reported failed jobs (see %s/joblog.tsv)\n", out.c_str());
-    Gather(out, !o->no_plots);
+    if (isatty(fileno(stderr))) argv.push_back("--bar");
+    ChildProcess parallel("GNU parallel", argv, "");
+    bool stopped = false;
+    while (parallel.Running()) {
+      if (!stopped && stop.requested()) {
+        // as Ctrl-C does: parallel ends its running jobs (their runs write no exit status) and starts none
+        parallel.Signal(SIGINT);
+        stopped = true;
+      }
+      SleepUntil(MonotonicNow() + 0.05);
+    }
+    if (!stopped && parallel.status() != 0) {
+      std::fprintf(stderr, "sweep: GNU parallel reported failed jobs (see %s/joblog.tsv)\n", out.c_str());
+    }
+    Gather(out, !o->no_plots && !stopped);
+    if (stopped) {
+      throw Interrupted(stop.signal_number(), "sweep: interrupted; its jobs are stopped. `dexmpc sweep " + o->spec +
+                                                  " --out " + out + " --resume` runs the rest");
+    }
   });
 }
 

@@ -5,6 +5,7 @@
 #include <CLI/CLI.hpp>
 
 #include "apps/dexmpc/commands.h"
+#include "apps/dexmpc/interrupted.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"dexmpc: receding-horizon optimal control of dexterous manipulation"};
@@ -22,6 +23,9 @@ int main(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
+  } catch (const dexmpc::Interrupted& e) {
+    std::fprintf(stderr, "dexmpc: %s\n", e.what());
+    return e.exit_status();
   } catch (const std::exception& e) {
     std::fprintf(stderr, "dexmpc: %s\n", e.what());
     return 1;

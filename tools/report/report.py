@@ -262,17 +262,16 @@ def load_log(logdir):
             raise _error(run.path, "header", "estimator columns are all-or-none; missing "
                          + ", ".join(missing))
         run.require(EST_COLUMNS + RUN_QUAT)
-    for name in run.with_prefix("cost_") + ["plan_object_z"]:
-        if run.has(name):
-            run.col(name)
+    # every column of these three is a number: a cell cut mid-number ("0.1e") is an error
+    # naming it, wherever it is
+    for name in run.columns:
+        run.col(name)
     plans = read_table(join("plans.csv"), PLANS_REQUIRED)
-    for name in ("publish_time", "knot"):
-        if plans.has(name):
-            plans.col(name)
+    for name in plans.columns:
+        plans.col(name)
     planner = read_table(join("planner.csv"), PLANNER_REQUIRED)
-    for name in ("update", "start_time"):
-        if planner.has(name):
-            planner.col(name)
+    for name in planner.columns:
+        planner.col(name)
     events = _read_events(join("events.csv")) if os.path.exists(join("events.csv")) else None
     summary_path = join("summary.json")
     summary = _read_summary(summary_path)

@@ -2,11 +2,13 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <numbers>
 #include <sstream>
 
 #include "dexmpc/config/toml_reader.h"
+#include "dexmpc/core/checked_file.h"
 #include "dexmpc/core/error.h"
 #include "dexmpc/core/model.h"
 #include "dexmpc/robot/arm_chain.h"
@@ -53,16 +55,37 @@ std::string Strings(const std::vector<std::string>& list) {
 
 // ---- reading ----
 
-// A list of n numbers, each times unit, into out[0 .. n-1].
+// n numbers, each within [lo, hi] (in the file's unit, named by `unit_name`), times unit.
 template <typename Vector>
-void ReadList(TomlTable& t, const char* key, double unit, int n, Vector* out) {
+void ReadList(TomlTable& t, const char* key, double unit, int n, Vector* out, double lo, double hi,
+              const char* unit_name) {
   const std::vector<double> values = t.RequireNumbers(key, n);
-  for (int k = 0; k < n; ++k) (*out)[k] = values[k] * unit;
+  for (int k = 0; k < n; ++k) {
+    if (!(values[k] >= lo && values[k] <= hi)) {
+      char text[160];
+      std::snprintf(text, sizeof text, "%g %s (entry %d) is outside the physical bounds %g to %g %s", values[k],
+                    unit_name, k, lo, hi, unit_name);
+      throw InputError(t.path(), t.Key(key), text);
+    }
+    (*out)[k] = values[k] * unit;
+  }
 }
 
 int Count(TomlTable& t, const char* key) { return static_cast<int>(t.RequireInteger(key, 0, 1 << 30)); }
 
 }  // namespace
+
+void CheckCalibrationModel(const KinematicCalibration& c, const Platform& platform, const std::string& path) {
+  namespace fs = std::filesystem;
+  const auto name = [](const std::string& file) {
+    const fs::path p = fs::path(file).lexically_normal();
+    return (p.parent_path().filename() / p.filename()).string();
+  };
+  if (name(c.model) != name(platform.path())) {
+    throw InputError(path, "model", "was fitted for " + c.model + ", not for the task's model " + platform.path() +
+                                        ": calibrate this task's arms (dexmpc calibrate kinematics --task TASK)");
+  }
+}
 
 const ArmKinematicCalibration* KinematicCalibration::arm(const std::string& name) const {
   for (const ArmKinematicCalibration& a : arms) {
@@ -169,9 +192,7 @@ void WriteKinematicCalibration(const std::string& path, const KinematicCalibrati
         << "fixed = " << Strings(a.fixed) << "\n"
         << "warnings = " << Strings(a.warnings) << "\n";
   }
-  std::ofstream file(path);
-  file << out.str();
-  if (!file.good()) throw InputError(path, "", "cannot be written");
+  WriteTextFile(path, out.str());
 }
 
 KinematicCalibration ReadKinematicCalibration(const std::string& path) {
@@ -198,30 +219,28 @@ KinematicCalibration ReadKinematicCalibration(const std::string& path) {
     ArmKinematicCalibration a;
     a.name = r.RequireString("name");
     if (c.arm(a.name)) throw InputError(path, r.Key("name"), "\"" + a.name + "\" appears twice");
-    ReadList(r, "jig_deg", kDeg, 3, &a.jig);
-    ReadList(r, "encoder_offset_deg", kDeg, 3, &a.encoder_offset);
-    ReadList(r, "encoder_offset_std_deg", kDeg, 3, &a.encoder_offset_std);
-    ReadList(r, "ratio_scale", 1, 3, &a.ratio_scale);
-    for (double k : a.ratio_scale) {
-      if (!(k > 0.5 && k < 2)) throw InputError(path, r.Key("ratio_scale"), "must lie in (0.5, 2)");
-    }
-    ReadList(r, "ratio_scale_std", 1, 3, &a.ratio_scale_std);
-    ReadList(r, "tip_marker_mm", kMm, 3, &a.tip_marker);
-    ReadList(r, "tip_marker_std_mm", kMm, 3, &a.tip_marker_std);
-    ReadList(r, "fingertip_mm", kMm, 3, &a.fingertip);
-    ReadList(r, "base_offset_mm", kMm, 3, &a.base_offset);
-    ReadList(r, "base_offset_std_mm", kMm, 3, &a.base_offset_std);
-    ReadList(r, "base_tilt_deg", kDeg, 2, &a.base_tilt);
-    ReadList(r, "base_tilt_std_deg", kDeg, 2, &a.base_tilt_std);
+    // the bounds (docs/calibration.md): what a zeroing on the jig, a cable, a fingertip's
+    // mounting and a base's can be off by, with room to spare; beyond them a file is not a
+    // calibration of this platform
+    const CalibrationBounds& b = kCalibrationBounds;
+    ReadList(r, "jig_deg", kDeg, 3, &a.jig, -180, 180, "deg");
+    ReadList(r, "encoder_offset_deg", kDeg, 3, &a.encoder_offset, -b.encoder_offset_deg, b.encoder_offset_deg, "deg");
+    ReadList(r, "encoder_offset_std_deg", kDeg, 3, &a.encoder_offset_std, 0, b.encoder_offset_deg, "deg");
+    ReadList(r, "ratio_scale", 1, 3, &a.ratio_scale, 1 - b.ratio_scale_error, 1 + b.ratio_scale_error, "");
+    ReadList(r, "ratio_scale_std", 1, 3, &a.ratio_scale_std, 0, b.ratio_scale_error, "");
+    ReadList(r, "tip_marker_mm", kMm, 3, &a.tip_marker, -b.shin_point_mm, b.shin_point_mm, "mm");
+    ReadList(r, "tip_marker_std_mm", kMm, 3, &a.tip_marker_std, 0, b.tip_error_mm, "mm");
+    ReadList(r, "fingertip_mm", kMm, 3, &a.fingertip, -b.shin_point_mm, b.shin_point_mm, "mm");
+    ReadList(r, "base_offset_mm", kMm, 3, &a.base_offset, -b.base_offset_mm, b.base_offset_mm, "mm");
+    ReadList(r, "base_offset_std_mm", kMm, 3, &a.base_offset_std, 0, b.base_offset_mm, "mm");
+    ReadList(r, "base_tilt_deg", kDeg, 2, &a.base_tilt, -b.base_tilt_deg, b.base_tilt_deg, "deg");
+    ReadList(r, "base_tilt_std_deg", kDeg, 2, &a.base_tilt_std, 0, b.base_tilt_deg, "deg");
     // (a file without the gravity moments leaves the planning model's as they are)
     if (r.Find("gravity_moment_g_mm")) {
-      ReadList(r, "gravity_moment_g_mm", kGramMm, kArmGravityMoments, &a.gravity_moment);
-      ReadList(r, "gravity_moment_std_g_mm", kGramMm, kArmGravityMoments, &a.gravity_moment_std);
+      // 50 000 g mm: 50 g at a metre, far beyond a Phantom's links
+      ReadList(r, "gravity_moment_g_mm", kGramMm, kArmGravityMoments, &a.gravity_moment, -50000, 50000, "g mm");
+      ReadList(r, "gravity_moment_std_g_mm", kGramMm, kArmGravityMoments, &a.gravity_moment_std, 0, 50000, "g mm");
       a.gravity_residual_rms = r.RequireNumber("gravity_residual_mNm", 0) * 1e-3;
-      constexpr double kMaxMoment = 0.05;  // kg m: 50 g at a metre, far beyond a Phantom's links
-      for (double v : a.gravity_moment) {
-        if (!(std::abs(v) < kMaxMoment)) throw InputError(path, r.Key("gravity_moment_g_mm"), "must lie within +-50000 g mm");
-      }
     }
     a.residual_rms = r.RequireNumber("residual_rms_mm") * kMm;
     a.validation_rms = r.RequireNumber("validation_rms_mm") * kMm;

@@ -84,9 +84,28 @@ std::vector<ArmCalibration> EncoderCalibrations(const KinematicCalibration& cali
 // (or that of the model m is a copy of).
 void ApplyToModel(const KinematicCalibration& calibration, mjModel* m, const Platform& platform, const std::string& path);
 
+// The physical bounds of a calibration's values, which the reader holds every file to: what a
+// zeroing on the jig (the hidden errors are within 2 deg), a cable (2 %), a fingertip's mounting
+// (3 mm) and a base's can be off by, with wide room; a point of the shin frame lies within the
+// shin's reach.
+struct CalibrationBounds {
+  double encoder_offset_deg = 10;  // |offset|, and its std
+  double ratio_scale_error = 0.2;  // |scale - 1|, and its std
+  double shin_point_mm = 300;      // |coordinate| of the tip marker and the fingertip, shin frame
+  double tip_error_mm = 50;        // the tip marker's std
+  double base_offset_mm = 50;      // |coordinate| of a base's offset, and its std
+  double base_tilt_deg = 10;       // |tilt|, and its std
+};
+inline constexpr CalibrationBounds kCalibrationBounds;
+
+// The calibration was fitted for the planning model `platform` was read from: its `model` names
+// the same file (the file's name and its folder's; the checkout may have moved). Throws
+// InputError(path, "model", ...) otherwise.
+void CheckCalibrationModel(const KinematicCalibration& calibration, const Platform& platform, const std::string& path);
+
 // The file (TOML). Write throws InputError when the file cannot be written; Read throws
 // InputError naming the file, the key and the problem (a syntax error with its line, a missing or
-// mistyped key, a value out of range, an unknown format version).
+// mistyped key, a value out of range or outside kCalibrationBounds, an unknown format version).
 void WriteKinematicCalibration(const std::string& path, const KinematicCalibration& calibration);
 KinematicCalibration ReadKinematicCalibration(const std::string& path);
 

@@ -21,14 +21,18 @@ CalibrationRun RecordCalibrationRun(const Task& task, const std::string& world_p
   const std::vector<PdSettings> pd = NominalPdSettings(task.platform.RequireArms("a calibration run"));
   ExplorationRecorder recorder(task.model.get(), task.platform, &phantom, &mocap, pd, s.exploration);
   mocap.Capture(world.time());
+  CalibrationRun run;
   for (bool more = true; more;) {
+    if (s.stop && s.stop()) {
+      run.interrupted = true;
+      break;
+    }
     phantom.Sense();
     more = recorder.Tick();
     phantom.Actuate();
     world.Step();
     mocap.Capture(world.time());
   }
-  CalibrationRun run;
   run.log = recorder.log();
   for (int i = 0; i < world.num_arms(); ++i) run.hidden_errors.push_back(phantom.hidden_errors(i));
   return run;

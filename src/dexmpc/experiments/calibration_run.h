@@ -4,6 +4,7 @@
 // the cameras see the fingertip markers.
 #pragma once
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -27,12 +28,15 @@ struct CalibrationRunSettings {
     std::string prefix;
   };
   std::vector<Occlusion> occlusions;
+  // polled every tick (may be empty): true ends the run early (CalibrationRun::interrupted)
+  std::function<bool()> stop;
 };
 
 struct CalibrationRun {
   ExplorationLog log;
   // simulation side only, for tests and reports: each arm's hidden errors
   std::vector<HiddenErrors> hidden_errors;
+  bool interrupted = false;  // settings.stop ended it: the log is not the whole exploration
 };
 
 // Runs the exploration on the world model in lockstep (as fast as it computes).

@@ -157,7 +157,13 @@ void ClosedLoop::End() {
 
 void ClosedLoop::Run(const Script& script) {
   Begin();
-  while (!done()) Step(script);
+  while (!done()) {
+    if (settings_.stop && settings_.stop()) {
+      interrupted_ = true;
+      break;
+    }
+    Step(script);
+  }
   End();
 }
 

@@ -21,6 +21,9 @@ struct ClosedLoopSettings {
   double log_period = 0.01;  // seconds between samples (run.csv rows)
   std::string log_dir;       // empty: no files, samples only
   bool log_plans = true;     // write every published plan to plans.csv
+  // Polled before every control period of Run (may be empty): true ends the run there, early
+  // (interrupted()), as a signal asks.
+  std::function<bool()> stop;
 };
 
 class ClosedLoop;
@@ -48,8 +51,11 @@ class ClosedLoop {
   // Borrows the task, plant and agent for its lifetime.
   ClosedLoop(const Task& task, Plant* plant, Agent* agent, ClosedLoopSettings settings);
 
-  // Runs for settings.duration; lockstep or real time as the agent is set up.
+  // Runs for settings.duration, or until settings.stop asks; lockstep or real time as the agent
+  // is set up.
   void Run(const Script& script);
+  // Run ended before settings.duration because settings.stop asked.
+  bool interrupted() const { return interrupted_; }
 
   // The same run in pieces (for the viewer): Begin, then Step until done(), then End.
   void Begin();
@@ -114,6 +120,7 @@ class ClosedLoop {
   double start_time_ = 0;
   double next_frame_ = 0;
   bool started_ = false;  // real time: the planner thread runs
+  bool interrupted_ = false;
   std::chrono::steady_clock::time_point wall_start_;
   RealTimeReport real_time_;
   double lag_sum_ms_ = 0;

@@ -42,7 +42,7 @@ class KnownTimes {
       for (const auto& [k, v] : times_) known += (known.empty() ? "" : ", ") + k;
       throw InputError(t.path(), t.Key(key), "'" + *name + "' names no time (known: " + known + ")");
     }
-    return t.NumberOf(*node, key, 0);
+    return t.NumberOf(*node, key, 0, kMaxExperimentDuration);
   }
 
  private:
@@ -305,16 +305,23 @@ ExperimentSpec LoadExperimentFile(const std::string& path, const std::vector<Eve
     spec.mode = FromName<AgentMode>(mode);
     if (!spec.mode) throw InputError(path, "mode", "must be lockstep or realtime, not '" + mode + "'");
   }
-  spec.duration = top.RequireNumber("duration", 1e-3, 3600);
+  spec.duration = top.RequireNumber("duration", 1e-3, kMaxExperimentDuration);
   double after_events = 0;
-  top.ReadNumber("duration_after_events", &after_events, 0, 3600);
+  top.ReadNumber("duration_after_events", &after_events, 0, kMaxExperimentDuration);
 
   KnownTimes times;
   ForEachTable(top, "event", [&](TomlTable& t, const std::string& element) {
     spec.events.push_back(ReadEvent(t, element, times));
     times.Add(spec.events.back());
   });
-  for (const ExperimentEvent& e : spec.events) spec.duration = std::max(spec.duration, e.at + after_events);
+  for (const ExperimentEvent& e : spec.events) {
+    if (e.at + after_events > kMaxExperimentDuration) {
+      throw InputError(path, e.element + ".at",
+                       "at " + std::to_string(e.at) + " s with duration_after_events " + std::to_string(after_events) +
+                           " s makes the run longer than its maximum " + std::to_string(kMaxExperimentDuration) + " s");
+    }
+    spec.duration = std::max(spec.duration, e.at + after_events);
+  }
   for (ExperimentEvent& e : spec.events) {
     if (std::isinf(e.until)) e.until = spec.duration;  // a path without an end runs to the run's
     if (e.at >= spec.duration || e.until > spec.duration + kTimeSlack) {

@@ -119,6 +119,10 @@ struct ExperimentSpec {
   std::vector<FlagSpec> flags;
 };
 
+// The longest run an experiment file may ask for, events included (s): every time in a file
+// (duration, at, until) lies within it.
+inline constexpr double kMaxExperimentDuration = 3600;
+
 // A value of an event set from outside the file (the command line, a sweep): event `event`'s key
 // `key` (as the file spells it) becomes `value`, before the file is checked.
 struct EventSetting {

@@ -19,20 +19,24 @@ struct ExperimentRunSettings {
   PlantOptions plant;  // plant.world "": the experiment's, else the task's
   LoopOptions loop;    // loop.mode none and loop.latency NaN: the experiment's, else the defaults
   std::string log;     // a log directory; "": none
+  std::function<bool()> stop;  // polled every control period: true ends the run early
+  bool check_only = false;     // make the task, agent, plant and loop, run nothing, write nothing
 };
 
 struct ExperimentRunResult {
   ScenarioResult result;
   RealTimeReport real_time;  // all zero in lockstep
   std::string log;           // the log directory written, "" for none
+  // the run ended early (settings.stop): its summary has "interrupted": true and has not passed
+  bool interrupted = false;
 };
 
 // Fills what `settings` leaves open from the experiment's setup (above).
 ExperimentRunSettings ResolveExperimentSettings(const Scenario& scenario, ExperimentRunSettings settings);
 
 // Runs it. `each_period` (may be empty) is called every control period after the script, with the
-// simulated time (a progress line, a check for a signal). Throws InputError as the task, plant and
-// experiment do.
+// simulated time (a progress line). Throws InputError as the task, plant and experiment do, and as
+// the log's writes (a full disk: RunLog).
 ExperimentRunResult RunExperiment(Scenario& scenario, const ExperimentRunSettings& settings,
                                   const std::function<void(double)>& each_period = {});
 

@@ -20,7 +20,11 @@ std::string CalibrationFile(const Task& task, const PlantOptions& o) {
 Task LoadCalibratedTask(const std::string& path, const PlantOptions& o) {
   Task task = LoadTask(path, o.sphere_cylinder);
   const std::string file = CalibrationFile(task, o);
-  if (!file.empty()) ApplyToModel(ReadKinematicCalibration(file), task.model.get(), task.platform, file);
+  if (!file.empty()) {
+    const KinematicCalibration calibration = ReadKinematicCalibration(file);
+    CheckCalibrationModel(calibration, task.platform, file);
+    ApplyToModel(calibration, task.model.get(), task.platform, file);
+  }
   return task;
 }
 

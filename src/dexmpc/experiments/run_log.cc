@@ -2,18 +2,14 @@
 
 #include <filesystem>
 
+#include "dexmpc/core/checked_file.h"
 #include "dexmpc/core/error.h"
 #include "dexmpc/core/state.h"
 #include "dexmpc/core/platform.h"
 
 namespace dexmpc {
 
-std::FILE* RunLog::Open(const std::string& name) {
-  const std::string path = dir_ + "/" + name;
-  std::FILE* f = std::fopen(path.c_str(), "w");
-  if (!f) throw InputError(path, "", "cannot open for writing");
-  return f;
-}
+CheckedFile RunLog::Open(const std::string& name) { return CheckedFile(dir_ + "/" + name); }
 
 RunLog::RunLog(const std::string& dir, const Task& task, bool with_estimate)
     : dir_(dir), model_(task.model.get()), nterms_(task.cost.num_terms()), with_estimate_(with_estimate) {
@@ -28,99 +24,107 @@ RunLog::RunLog(const std::string& dir, const Task& task, bool with_estimate)
   plans_ = Open("plans.csv");
   planner_ = Open("planner.csv");
   events_ = Open("events.csv");
-  std::fprintf(run_, "time,target_x,target_y,target_z,object_x,object_y,object_z,object_qw,object_qx,object_qy,object_qz");
+  run_.Printf("time,target_x,target_y,target_z,object_x,object_y,object_z,object_qw,object_qx,object_qy,object_qz");
   if (with_estimate_) {
-    std::fprintf(run_, ",est_object_x,est_object_y,est_object_z,est_object_qw,est_object_qx,est_object_qy,est_object_qz,est_object_mass,est_object_radius_change");
+    run_.Printf(",est_object_x,est_object_y,est_object_z,est_object_qw,est_object_qx,est_object_qy,est_object_qz,est_object_mass,est_object_radius_change");
   }
-  std::fprintf(run_, ",plan_object_z,cost_total");
-  for (const CostTerm& t : cost.terms()) std::fprintf(run_, ",cost_%s", t.name.c_str());
-  for (int i = 0; i < model->nu; ++i) std::fprintf(run_, ",ctrl_%d", i);
-  for (int i = 0; i < num_tips_; ++i) std::fprintf(run_, ",tip%d_x,tip%d_y,tip%d_z", i, i, i);
-  std::fprintf(run_, "\n");
-  std::fprintf(plans_, "update,publish_time,knot,time,object_x,object_y,object_z\n");
-  std::fprintf(planner_, "update,start_time,rollout_ms,derivatives_ms,backward_ms,forward_ms,total_ms,cost,alpha,regularization,line_search_rollouts\n");
-  std::fprintf(events_, "time,event\n");
+  run_.Printf(",plan_object_z,cost_total");
+  for (const CostTerm& t : cost.terms()) run_.Printf(",cost_%s", t.name.c_str());
+  for (int i = 0; i < model->nu; ++i) run_.Printf(",ctrl_%d", i);
+  for (int i = 0; i < num_tips_; ++i) run_.Printf(",tip%d_x,tip%d_y,tip%d_z", i, i, i);
+  run_.Printf("\n");
+  plans_.Printf("update,publish_time,knot,time,object_x,object_y,object_z\n");
+  planner_.Printf("update,start_time,rollout_ms,derivatives_ms,backward_ms,forward_ms,total_ms,cost,alpha,regularization,line_search_rollouts\n");
+  events_.Printf("time,event\n");
 }
 
-RunLog::~RunLog() { Close(); }
+RunLog::~RunLog() {
+  try {
+    Close();
+  } catch (const InputError&) {
+    // a caller that must know calls Close itself
+  }
+}
 
 void RunLog::Close() {
-  for (std::FILE** f : {&run_, &plans_, &planner_, &events_}) {
-    if (*f) std::fclose(*f);
-    *f = nullptr;
+  // every file is closed; the first failure is reported
+  std::string failure;
+  for (CheckedFile* f : {&run_, &plans_, &planner_, &events_}) {
+    try {
+      f->Close();
+    } catch (const InputError& e) {
+      if (failure.empty()) failure = e.what();
+    }
   }
+  if (!failure.empty()) throw std::runtime_error(failure);
 }
 
 void RunLog::WriteSample(const RunSample& s, const double* term_costs, double total_cost,
                          const double* ctrl) {
-  if (!run_) return;
+  if (!run_.is_open()) return;
   const WorldTruth& w = s.truth;
-  std::fprintf(run_, "%.6f,%.9g,%.9g,%.9g", s.time, s.target[0], s.target[1], s.target[2]);
+  run_.Printf("%.6f,%.9g,%.9g,%.9g", s.time, s.target[0], s.target[1], s.target[2]);
   if (w.has_object) {
-    std::fprintf(run_, ",%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g", w.object_pos[0], w.object_pos[1], w.object_pos[2],
+    run_.Printf(",%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g", w.object_pos[0], w.object_pos[1], w.object_pos[2],
                  w.object_quat[0], w.object_quat[1], w.object_quat[2], w.object_quat[3]);
   } else {
-    std::fprintf(run_, ",nan,nan,nan,nan,nan,nan,nan");
+    run_.Printf(",nan,nan,nan,nan,nan,nan,nan");
   }
   if (with_estimate_) {
     if (s.has_estimate) {
-      std::fprintf(run_, ",%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g", s.est_pos[0], s.est_pos[1], s.est_pos[2],
+      run_.Printf(",%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g", s.est_pos[0], s.est_pos[1], s.est_pos[2],
                    s.est_quat[0], s.est_quat[1], s.est_quat[2], s.est_quat[3], s.est_object_mass,
                    s.est_object_radius_change);
     } else {
-      std::fprintf(run_, ",nan,nan,nan,nan,nan,nan,nan,nan,nan");
+      run_.Printf(",nan,nan,nan,nan,nan,nan,nan,nan,nan");
     }
   }
-  std::fprintf(run_, ",%.9g,%.9g", s.plan_object_z, total_cost);
-  for (int i = 0; i < nterms_; ++i) std::fprintf(run_, ",%.9g", term_costs[i]);
-  for (int i = 0; i < model_->nu; ++i) std::fprintf(run_, ",%.9g", ctrl[i]);
+  run_.Printf(",%.9g,%.9g", s.plan_object_z, total_cost);
+  for (int i = 0; i < nterms_; ++i) run_.Printf(",%.9g", term_costs[i]);
+  for (int i = 0; i < model_->nu; ++i) run_.Printf(",%.9g", ctrl[i]);
   for (int i = 0; i < num_tips_; ++i) {
     if (i < static_cast<int>(w.tips.size())) {
-      std::fprintf(run_, ",%.9g,%.9g,%.9g", w.tips[i][0], w.tips[i][1], w.tips[i][2]);
+      run_.Printf(",%.9g,%.9g,%.9g", w.tips[i][0], w.tips[i][1], w.tips[i][2]);
     } else {
-      std::fprintf(run_, ",nan,nan,nan");
+      run_.Printf(",nan,nan,nan");
     }
   }
-  std::fprintf(run_, "\n");
+  run_.Printf("\n");
 }
 
 void RunLog::WritePlan(const Policy& policy, double publish_time) {
-  if (!plans_) return;
+  if (!plans_.is_open()) return;
   const int ns = StateDim(model_);
   for (int k = 0; k <= policy.horizon(); ++k) {
     const double* x = policy.states().data() + k * ns;
     const double t = policy.start_time() + k * policy.timestep();
     if (object_qpos_ >= 0) {
-      std::fprintf(plans_, "%llu,%.6f,%d,%.6f,%.9g,%.9g,%.9g\n", static_cast<unsigned long long>(policy.update()),
+      plans_.Printf("%llu,%.6f,%d,%.6f,%.9g,%.9g,%.9g\n", static_cast<unsigned long long>(policy.update()),
                    publish_time, k, t, x[object_qpos_], x[object_qpos_ + 1], x[object_qpos_ + 2]);
     } else {
-      std::fprintf(plans_, "%llu,%.6f,%d,%.6f,nan,nan,nan\n", static_cast<unsigned long long>(policy.update()),
+      plans_.Printf("%llu,%.6f,%d,%.6f,nan,nan,nan\n", static_cast<unsigned long long>(policy.update()),
                    publish_time, k, t);
     }
   }
 }
 
 void RunLog::WriteUpdate(const AgentUpdate& u) {
-  if (!planner_) return;
+  if (!planner_.is_open()) return;
   const PlannerTimes& t = u.report.times;
-  std::fprintf(planner_, "%llu,%.6f,%.4f,%.4f,%.4f,%.4f,%.4f,%.9g,%.6g,%.6g,%d\n",
+  planner_.Printf("%llu,%.6f,%.4f,%.4f,%.4f,%.4f,%.4f,%.9g,%.6g,%.6g,%d\n",
                static_cast<unsigned long long>(u.update), u.state_time, t.rollout, t.derivatives,
                t.backward, t.forward, t.total, u.report.cost, u.report.alpha, u.report.regularization,
                u.report.line_search_rollouts);
 }
 
 void RunLog::WriteEvent(double time, const std::string& text) {
-  if (!events_) return;
+  if (!events_.is_open()) return;
   std::string quoted = "\"";
   for (char c : text) quoted += c == '"' ? std::string("\"\"") : std::string(1, c);
   quoted += "\"";
-  std::fprintf(events_, "%.6f,%s\n", time, quoted.c_str());
+  events_.Printf("%.6f,%s\n", time, quoted.c_str());
 }
 
-void RunLog::WriteSummary(const std::string& json_object) {
-  std::FILE* f = Open("summary.json");
-  std::fprintf(f, "%s\n", json_object.c_str());
-  std::fclose(f);
-}
+void RunLog::WriteSummary(const std::string& json_object) { WriteTextFile(dir_ + "/summary.json", json_object + "\n"); }
 
 }  // namespace dexmpc

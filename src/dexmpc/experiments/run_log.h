@@ -7,6 +7,8 @@
 
 #include <mujoco/mujoco.h>
 
+#include "dexmpc/core/checked_file.h"
+
 #include "dexmpc/agent/agent.h"
 #include "dexmpc/experiments/plant.h"
 #include "dexmpc/task/cost.h"
@@ -41,16 +43,21 @@ class RunLog {
                    const double* ctrl);
   void WritePlan(const Policy& policy, double publish_time);
   void WriteUpdate(const AgentUpdate& update);
+  // Every write is checked: one that fails (a full disk) throws InputError naming the file, and
+  // that file gets nothing more. A run stopped early ends between rows (the commands stop the
+  // loop on a signal, ClosedLoopSettings::stop) and Close flushes them: the files end on a whole
+  // row.
   void WriteEvent(double time, const std::string& text);
-  // Writes summary.json (one JSON object) from its already-formatted members.
+  // Writes summary.json (one JSON object) from its already-formatted members; throws as above.
   void WriteSummary(const std::string& json_object);
-  // Flushes and closes the files (the destructor does it too); nothing is written after.
+  // Flushes and closes the files (the destructor does it too, silently); nothing is written
+  // after. Throws std::runtime_error naming the first file whose data could not be written.
   void Close();
 
   const std::string& dir() const { return dir_; }
 
  private:
-  std::FILE* Open(const std::string& name);
+  CheckedFile Open(const std::string& name);
 
   std::string dir_;
   const mjModel* model_;
@@ -58,10 +65,7 @@ class RunLog {
   bool with_estimate_;
   int num_tips_ = 0;     // the planning model's arms: a fingertip's columns each
   int object_qpos_ = -1;  // qpos address of the object's free joint in the planning model
-  std::FILE* run_ = nullptr;
-  std::FILE* plans_ = nullptr;
-  std::FILE* planner_ = nullptr;
-  std::FILE* events_ = nullptr;
+  CheckedFile run_, plans_, planner_, events_;
 };
 
 }  // namespace dexmpc

@@ -1,5 +1,8 @@
-// A process `launch` started: spawned with its output going to a log file, polled, signalled and
-// waited for with a bound (nothing here blocks without one).
+// A process `launch` (or `sweep`) started: spawned with its output going to a log file, polled,
+// signalled and waited for with a bound (nothing here blocks without one). It ends when the
+// thread that started it does, however that dies (the kernel sends it SIGTERM: PR_SET_PDEATHSIG),
+// so a killed launcher leaves no child holding its ports: start children from the thread that
+// lives as long as they should (the main thread).
 #pragma once
 
 #include <sys/types.h>
@@ -11,8 +14,9 @@ namespace dexmpc {
 
 class ChildProcess {
  public:
-  // Starts argv[0] with argv, stdout and stderr appended to log_path. Throws std::runtime_error
-  // naming the program when it cannot be started.
+  // Starts argv[0] (a path, or a name looked up in PATH) with argv, stdout and stderr appended to
+  // log_path ("": the parent's). Throws std::runtime_error naming the program when it cannot be
+  // started.
   ChildProcess(std::string name, const std::vector<std::string>& argv, const std::string& log_path);
   ~ChildProcess();  // kills it if it still runs
   ChildProcess(const ChildProcess&) = delete;
@@ -20,6 +24,7 @@ class ChildProcess {
 
   const std::string& name() const { return name_; }
   const std::string& log_path() const { return log_path_; }
+  pid_t pid() const { return pid_; }
 
   // Whether it still runs (reaps it when it has ended).
   bool Running();

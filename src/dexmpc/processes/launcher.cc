@@ -7,6 +7,7 @@
 #include <memory>
 #include <optional>
 
+#include "dexmpc/core/checked_file.h"
 #include "dexmpc/processes/child_process.h"
 #include "dexmpc/processes/process_clock.h"
 
@@ -248,7 +249,7 @@ int Launch(const LaunchSettings& s, StopSignal* stop, nlohmann::json* summary) {
   if (!result.failure.empty()) std::fprintf(stderr, "launch: %s\n", result.failure.c_str());
 
   *summary = Summarize(s, log, dir, result, test ? &*test : nullptr);
-  std::ofstream(log / "summary.json") << summary->dump(2) << "\n";
+  WriteTextFile((log / "summary.json").string(), summary->dump(2) + "\n");
   return result.status;
 }
 

@@ -6,6 +6,8 @@
 #include <fstream>
 #include <stdexcept>
 
+#include "dexmpc/core/checked_file.h"
+
 namespace dexmpc {
 
 nlohmann::json LoopJson(const LoopFigures& f) {
@@ -55,11 +57,7 @@ net::ReceiveCounters Sum(const net::ReceiveCounters& a, const net::ReceiveCounte
 void WriteProcessReport(const std::string& path, const nlohmann::json& report) {
   if (path.empty()) return;
   const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp);
-    if (!out) throw std::runtime_error(path + ": cannot write the process report");
-    out << report.dump(2) << "\n";
-  }
+  WriteTextFile(tmp, report.dump(2) + "\n");  // checked: a full disk names the file
   std::filesystem::rename(tmp, path);
 }
 

@@ -13,7 +13,7 @@ struct StopSignal::Impl {
 
   void Wait() {
     signals.async_wait([this](const asio::error_code& error, int number) {
-      if (!error) signal = number;
+      if (!error && signal == 0) signal = number;
     });
   }
 };
@@ -25,5 +25,7 @@ bool StopSignal::requested() {
   impl_->io.poll();
   return impl_->signal != 0;
 }
+
+int StopSignal::signal_number() const { return impl_->signal; }
 
 }  // namespace dexmpc

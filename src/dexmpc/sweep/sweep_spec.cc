@@ -156,9 +156,7 @@ SweepSpec ReadSweepSpec(const std::string& path) {
   spec.runs = static_cast<int>(top.RequireInteger("runs", 1, 100000));
   int64_t seed = 0;
   if (top.ReadInteger("seed", &seed, 0, std::numeric_limits<int64_t>::max())) spec.seed = static_cast<std::uint64_t>(seed);
-  if (top.ReadNumber("timeout_s", &spec.timeout_s) && !(spec.timeout_s > 0)) {
-    throw InputError(path, "timeout_s", "must be positive");
-  }
+  top.ReadNumber("timeout_s", &spec.timeout_s, 1, kMaxSweepTimeout);
   top.ReadStrings("args", &spec.args);
   const TomlTable parameters = top.Table("parameters");
   if (parameters.table()) {

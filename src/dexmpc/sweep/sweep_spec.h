@@ -18,12 +18,15 @@ struct SweepParameter {
   std::vector<double> choice;  // when not empty: one of these, each equally likely
 };
 
+// The longest a spec's timeout_s may be (s): a week.
+inline constexpr double kMaxSweepTimeout = 7 * 86400;
+
 struct SweepSpec {
   std::string path;        // the file it was read from (for messages)
   std::string experiment;  // an experiment name (dexmpc experiment NAME)
   int runs = 0;
   std::uint64_t seed = 1;  // run i uses world seed `seed + i` and the draws of (seed, i)
-  double timeout_s = 1800;  // a run still going after this is killed and counted as failed
+  double timeout_s = 1800;  // a run still going after this is killed and counted as failed (1 s to a week)
   std::vector<std::string> args;  // extra arguments for every run (e.g. "--threads", "1")
   std::vector<SweepParameter> parameters;  // in the file's (sorted) key order
 };

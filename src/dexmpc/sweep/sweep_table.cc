@@ -10,6 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "dexmpc/core/checked_file.h"
 #include "dexmpc/core/error.h"
 #include "dexmpc/sweep/sweep_jobs.h"
 
@@ -125,6 +126,16 @@ int SweepTable::Count(RunStatus status) const {
 }
 
 SweepTable GatherSweep(const std::string& out_dir) {
+  // the runs are the recorded spec's: a spec.toml that is not it (copied or edited since) is refused
+  if (const fs::path hash = fs::path(out_dir) / "spec_hash"; fs::exists(hash)) {
+    std::ifstream in(hash);
+    std::string recorded;
+    in >> recorded;
+    if (recorded != SpecHash((fs::path(out_dir) / "spec.toml").string())) {
+      throw InputError(hash.string(), "", "is not the hash of " + (fs::path(out_dir) / "spec.toml").string() +
+                                              ": the runs are another spec's");
+    }
+  }
   const fs::path draws_path = fs::path(out_dir) / "draws.csv";
   const std::string file = draws_path.string();
   std::ifstream draws(draws_path);
@@ -166,8 +177,7 @@ SweepTable GatherSweep(const std::string& out_dir) {
 }
 
 void WriteSweepCsv(const SweepTable& table, const std::string& path) {
-  std::ofstream out(path);
-  if (!out) throw std::runtime_error(path + ": cannot write");
+  std::ostringstream out;
   out << "run,seed,status,passed";
   for (const std::string& p : table.parameters) out << "," << p;
   for (const std::string& f : table.figures) out << "," << f;
@@ -182,12 +192,11 @@ void WriteSweepCsv(const SweepTable& table, const std::string& path) {
     }
     out << "\n";
   }
-  if (!out) throw std::runtime_error(path + ": write failed");
+  WriteTextFile(path, out.str());
 }
 
 void WriteSweepMarkdown(const SweepTable& table, const std::string& path) {
-  std::ofstream out(path);
-  if (!out) throw std::runtime_error(path + ": cannot write");
+  std::ostringstream out;
   const int n = static_cast<int>(table.rows.size());
   char text[256];
   out << "# Sweep: " << (table.experiment.empty() ? "?" : table.experiment) << ", " << n << " runs\n\n";
