@@ -114,7 +114,17 @@ TEST_F(CalibrationFile, BadFilesNameTheKeyAndTheProblem) {
   std::string e = InputErrorOf([&] { ReadKinematicCalibration(edited("version = 1", "version = 9")); });
   EXPECT_NE(e.find("bad.toml: version: is 9"), std::string::npos) << e;
   e = InputErrorOf([&] { ReadKinematicCalibration(edited("ratio_scale = [1.01", "ratio_scale = [7")); });
-  EXPECT_NE(e.find("arm[0].ratio_scale: must lie in (0.5, 2)"), std::string::npos) << e;
+  EXPECT_NE(e.find("arm[0].ratio_scale: 7 (entry 0) is outside the physical bounds 0.8 to 1.2"), std::string::npos) << e;
+  // an encoder zeroed a quarter turn off is no calibration of this platform
+  e = InputErrorOf([&] { ReadKinematicCalibration(edited("encoder_offset_deg = [0", "encoder_offset_deg = [90")); });
+  EXPECT_NE(e.find("arm[0].encoder_offset_deg: 90 deg (entry 0) is outside the physical bounds -10 to 10 deg"),
+            std::string::npos) << e;
+  e = InputErrorOf([&] { ReadKinematicCalibration(edited("base_offset_mm = [", "base_offset_mm = [80, ")); });
+  EXPECT_NE(e.find("arm[0].base_offset_mm"), std::string::npos) << e;
+  e = InputErrorOf([&] { ReadKinematicCalibration(edited("base_tilt_deg = [", "base_tilt_deg = [45, ")); });
+  EXPECT_NE(e.find("arm[0].base_tilt_deg"), std::string::npos) << e;
+  e = InputErrorOf([&] { ReadKinematicCalibration(edited("fingertip_mm = [", "fingertip_mm = [900, ")); });
+  EXPECT_NE(e.find("arm[0].fingertip_mm"), std::string::npos) << e;
   e = InputErrorOf([&] { ReadKinematicCalibration(edited("tip_marker_mm = [", "tip_marker_mm = [1, ")); });
   EXPECT_NE(e.find("arm[0].tip_marker_mm: must be a list of 3 numbers"), std::string::npos) << e;
   e = InputErrorOf([&] { ReadKinematicCalibration(edited("name = \"arm0\"\n", "")); });
@@ -124,7 +134,7 @@ TEST_F(CalibrationFile, BadFilesNameTheKeyAndTheProblem) {
   e = InputErrorOf([&] { ReadKinematicCalibration(edited("gravity_moment_g_mm = [", "gravity_moment_g_mm = [9e9, ")); });
   EXPECT_NE(e.find("arm[0].gravity_moment_g_mm: must be a list of 4 numbers"), std::string::npos) << e;
   e = InputErrorOf([&] { ReadKinematicCalibration(edited("gravity_moment_g_mm = [1050", "gravity_moment_g_mm = [90000")); });
-  EXPECT_NE(e.find("arm[0].gravity_moment_g_mm: must lie within"), std::string::npos) << e;
+  EXPECT_NE(e.find("arm[0].gravity_moment_g_mm: 90000 g mm (entry 0) is outside the physical bounds"), std::string::npos) << e;
   e = InputErrorOf([&] { ReadKinematicCalibration(Write("empty.toml", "version = 1\n")); });
   EXPECT_NE(e.find("empty.toml: model: missing"), std::string::npos) << e;
   e = InputErrorOf([&] { ReadKinematicCalibration(Path("absent.toml")); });
@@ -154,6 +164,13 @@ TEST_F(CalibrationFile, ACalibrationOfAnotherModelIsRefused) {
   renamed.arms[2].name = "finger2";
   e = InputErrorOf([&] { EncoderCalibrations(renamed, platform.arms(), "renamed.toml"); });
   EXPECT_NE(e.find("renamed.toml: arm: has no arm named arm2"), std::string::npos) << e;
+  // the model it names must be the task's: the same file in the same folder, wherever the checkout is
+  KinematicCalibration c = Sample(4);
+  c.model = "/elsewhere/models/phantom/planning.xml";
+  EXPECT_NO_THROW(CheckCalibrationModel(c, platform, "moved.toml"));
+  c.model = "models/phantom_lift/task.xml";
+  e = InputErrorOf([&] { CheckCalibrationModel(c, platform, "lift.toml"); });
+  EXPECT_NE(e.find("lift.toml: model: was fitted for models/phantom_lift/task.xml"), std::string::npos) << e;
 }
 
 TEST_F(CalibrationFile, ApplyingItMovesThePlanningModelsFingertipsAndDecoding) {

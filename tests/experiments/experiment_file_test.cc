@@ -107,6 +107,11 @@ TEST(ExperimentFile, BadFilesNameTheElementAndTheProblem) {
   expect(kHeader + kFigure + "below = 1\nat_most = 2\n", "figure[0].at_most", "one threshold");
   expect(kHeader + "mode = \"fast\"\n" + kFigure, "mode", "lockstep or realtime");
   expect(kHeader + push + kFigure, "event 'q'", "no event has this id", {{"q", "force", 2}});
+  // the run's length is bounded however the events ask for it (no run of 1e7 s is allocated)
+  expect(kHeader + "[[event]]\nkind = \"target\"\nat = 1e7\n" + kFigure, "event[0].at", "[0, 3600]");
+  expect(kHeader + "duration_after_events = 3000\n[[event]]\nkind = \"target\"\nat = 1000\n" + kFigure, "event[0].at",
+         "longer than its maximum 3600");
+  expect(kHeader + push + kFigure, "event[0].at", "[0, 3600]", {{"p", "at", 1e7}});
   // a setting is checked as the file's own value would be
   expect(kHeader + push + kFigure, "event[0].force", "finite number", {{"p", "force", -2}});
 }

@@ -72,6 +72,20 @@ def test_the_formats_rules(tmp_path):
         assert_loaded_equals_csv(log[name], tmp_path / (name + ".csv"))
 
 
+def test_a_number_cut_short_is_refused_not_read_as_text(tmp_path):
+    (tmp_path / "run.csv").write_text("time,object_z\n0,0.1\n0.01,0.1e\n")
+    with pytest.raises(dexmpc.InputError, match=r"run.csv: row 2, column object_z: '0.1e' is not a number"):
+        dexmpc.load_log(tmp_path)
+    # alone in its column too, and with a cut exponent's sign
+    (tmp_path / "run.csv").write_text("time,object_z\n0,2e-\n")
+    with pytest.raises(dexmpc.InputError, match=r"row 1, column object_z: '2e-' is not a number"):
+        dexmpc.load_log(tmp_path)
+    # a column of numbers with a word among them
+    (tmp_path / "run.csv").write_text("time,object_z\n0,0.1\n0.01,oops\n")
+    with pytest.raises(dexmpc.InputError, match=r"row 2, column object_z: 'oops' is not a number"):
+        dexmpc.load_log(tmp_path)
+
+
 def test_a_row_of_the_wrong_width_is_named(tmp_path):
     (tmp_path / "run.csv").write_text("time,object_z\n0,0.1\n0.01\n")
     with pytest.raises(dexmpc.InputError, match=r"run.csv: line 3: 1 fields, but the header has 2"):

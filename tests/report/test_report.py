@@ -617,6 +617,19 @@ class MalformedLogTest(LogTestCase):
             f.write("\n".join(lines))
         self.assert_fails("run.csv", "line 4", "object_z", "abc")
 
+    def test_number_cut_in_the_last_column(self):
+        # a log cut mid-number in a column the plots do not read is refused all the same
+        path = os.path.join(self.dir, "run.csv")
+        with open(path) as f:
+            lines = f.read().rstrip("\n").split("\n")
+        header = [c.strip() for c in lines[0].split(",")]
+        fields = lines[-1].split(", ")
+        fields[-1] = "0.1e"
+        lines[-1] = ", ".join(fields)
+        with open(path, "w") as f:
+            f.write("\n".join(lines) + "\n")
+        self.assert_fails("run.csv", f"line {len(lines)}", header[-1], "'0.1e' is not a number")
+
     def test_missing_required_column(self):
         self.replace_in("run.csv", "object_z,", "objectz,")
         self.assert_fails("run.csv", "object_z")

@@ -131,6 +131,8 @@ TEST(SweepSpec, BadFilesNameTheKeyAndProblem) {
   ExpectError("integer", "experiment = \"push\"\nruns = 3\n[parameters]\narm_push_arm = [0, 3]\n",
               "parameters.arm_push_arm", "integer");
   ExpectError("no_runs", "experiment = \"push\"\n", "runs", "missing");
+  ExpectError("timeout", "experiment = \"push\"\nruns = 2\ntimeout_s = 1e9\n", "timeout_s", "[1, 604800]");
+  ExpectError("no_timeout", "experiment = \"push\"\nruns = 2\ntimeout_s = 0\n", "timeout_s", "[1, 604800]");
   ExpectError("runs_type", "experiment = \"push\"\nruns = \"many\"\n", "runs", "integer");
   ExpectError("args_type", "experiment = \"push\"\nruns = 2\nargs = [1]\n", "args", "strings");
   EXPECT_THROW(ReadSweepSpec("/nonexistent/spec.toml"), InputError);

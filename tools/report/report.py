@@ -28,6 +28,7 @@ import html
 import json
 import math
 import os
+import re
 import sys
 import urllib.parse
 import warnings
@@ -64,6 +65,9 @@ PLANS_REQUIRED = ("update", "time", "object_z")
 PLANNER_REQUIRED = tuple(phase + "_ms" for phase in PHASES)
 EVENTS_REQUIRED = ("time", "event")
 
+
+# a number cut after its exponent's mark, as a log cut mid-write ends
+_CUT_NUMBER = re.compile(r"^[+-]?(\d+\.?\d*|\.\d+)[eE][+-]?$")
 
 class ReportError(Exception):
     """A problem with the log or the arguments; the message names the file."""
@@ -113,6 +117,24 @@ class Table:
                                  f"{cell!r} is not a number") from None
             self._cache[name] = values
         return self._cache[name]
+
+    def check_numbers(self):
+        """Every column with a number in it has only numbers, and no cell is a number cut after
+        its exponent's mark ("0.1e", "2e-"): either is an error naming the cell."""
+        for i, name in enumerate(self.columns):
+            numbers, bad = 0, None
+            for k, row in enumerate(self._rows):
+                try:
+                    float(row[i])
+                    numbers += 1
+                except ValueError:
+                    if bad is None or _CUT_NUMBER.match(row[i]):
+                        bad = k
+                    if _CUT_NUMBER.match(row[i]):
+                        break
+            if bad is not None and (numbers or _CUT_NUMBER.match(self._rows[bad][i])):
+                raise _error(self.path, f"line {self._lines[bad]}, column {name}",
+                             f"{self._rows[bad][i]!r} is not a number")
 
     def require(self, names):
         missing = [n for n in names if n not in self.columns]
@@ -262,16 +284,13 @@ def load_log(logdir):
             raise _error(run.path, "header", "estimator columns are all-or-none; missing "
                          + ", ".join(missing))
         run.require(EST_COLUMNS + RUN_QUAT)
-    # every column of these three is a number: a cell cut mid-number ("0.1e") is an error
-    # naming it, wherever it is
-    for name in run.columns:
-        run.col(name)
+    # a column of numbers with a cell that is none (a log cut mid-number: "0.1e") is an error
+    # naming it, wherever it is; a column of text stays text
+    run.check_numbers()
     plans = read_table(join("plans.csv"), PLANS_REQUIRED)
-    for name in plans.columns:
-        plans.col(name)
+    plans.check_numbers()
     planner = read_table(join("planner.csv"), PLANNER_REQUIRED)
-    for name in planner.columns:
-        planner.col(name)
+    planner.check_numbers()
     events = _read_events(join("events.csv")) if os.path.exists(join("events.csv")) else None
     summary_path = join("summary.json")
     summary = _read_summary(summary_path)

@@ -62,9 +62,10 @@ void ReadList(TomlTable& t, const char* key, double unit, int n, Vector* out, do
   const std::vector<double> values = t.RequireNumbers(key, n);
   for (int k = 0; k < n; ++k) {
     if (!(values[k] >= lo && values[k] <= hi)) {
+      const std::string unit_text = unit_name[0] ? std::string(" ") + unit_name : "";
       char text[160];
-      std::snprintf(text, sizeof text, "%g %s (entry %d) is outside the physical bounds %g to %g %s", values[k],
-                    unit_name, k, lo, hi, unit_name);
+      std::snprintf(text, sizeof text, "%g%s (entry %d) is outside the physical bounds %g to %g%s", values[k],
+                    unit_text.c_str(), k, lo, hi, unit_text.c_str());
       throw InputError(t.path(), t.Key(key), text);
     }
     (*out)[k] = values[k] * unit;

@@ -247,7 +247,7 @@ void WriteSweepMarkdown(const SweepTable& table, const std::string& path) {
     for (double v : row.draws) out << " " << Format(v) << " |";
     out << " " << row.problem << " |\n";
   }
-  if (!out) throw std::runtime_error(path + ": write failed");
+  WriteTextFile(path, out.str());
 }
 
 }  // namespace dexmpc
