@@ -15,6 +15,7 @@
 
 #include "dexmpc/processes/child_process.h"
 #include "dexmpc/processes/process_clock.h"
+#include "../common/dexmpc_program.h"
 #include "../common/temp_path.h"
 
 namespace dexmpc {
@@ -24,17 +25,10 @@ namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 using ::testing::Not;
 
-const std::string kDexmpc = std::string(DEXMPC_BINARY_DIR) + "/dexmpc";
-
-std::string Read(const fs::path& p) {
-  std::stringstream s;
-  s << std::ifstream(p).rdbuf();
-  return s.str();
-}
 
 // Every line of a CSV file ends with a newline and has the header's number of fields.
 void ExpectWholeRows(const fs::path& csv) {
-  const std::string text = Read(csv);
+  const std::string text = testing::ReadText(csv);
   ASSERT_FALSE(text.empty()) << csv;
   EXPECT_EQ(text.back(), '\n') << csv << " ends mid-row";
   std::istringstream lines(text);
@@ -53,8 +47,8 @@ void ExpectWholeRows(const fs::path& csv) {
   for (std::string line; std::getline(lines, line); ++row) ASSERT_EQ(fields(line), fields(header)) << csv << " row " << row;
 }
 
-// Waits (bounded) until the run has logged `rows` rows of run.csv past its header.
-bool WaitForRows(ChildProcess* p, const fs::path& csv, size_t bytes) {
+// Waits (bounded) until the run's csv holds more than `bytes` bytes.
+bool WaitForBytes(ChildProcess* p, const fs::path& csv, size_t bytes) {
   for (const double give_up = MonotonicNow() + 120; MonotonicNow() < give_up;) {
     std::error_code error;
     if (fs::exists(csv, error) && fs::file_size(csv, error) > bytes) return true;
@@ -76,7 +70,7 @@ TEST_P(StoppedCommand, LeavesWholeLogsAndSaysSo) {
   const fs::path log = testing::TestTempPath("stopped");
   fs::remove_all(log);
   const bool experiment = std::string(stop.command) == "experiment";
-  std::vector<std::string> argv = {kDexmpc, stop.command};
+  std::vector<std::string> argv = {testing::kDexmpcProgram, stop.command};
   if (experiment) {
     argv.insert(argv.end(), {"lift-drop", "--no-report"});
   } else {
@@ -86,16 +80,16 @@ TEST_P(StoppedCommand, LeavesWholeLogsAndSaysSo) {
   const std::string output = log.string() + ".out";
   ChildProcess p("dexmpc", argv, output);
   // past the first 4 KiB that stdio flushes: the file has been cut at a buffer's end before
-  ASSERT_TRUE(WaitForRows(&p, log / "run.csv", 8192)) << TailOf(output, 10);
+  ASSERT_TRUE(WaitForBytes(&p, log / "run.csv", 8192)) << TailOf(output, 10);
   p.Signal(stop.signal);
   ASSERT_TRUE(p.Wait(60)) << "still running after the signal";
   EXPECT_EQ(p.status(), 128 + stop.signal) << TailOf(output, 10);
   for (const char* csv : {"run.csv", "plans.csv", "planner.csv", "events.csv"}) ExpectWholeRows(log / csv);
-  const std::string said = Read(output);
+  const std::string said = testing::ReadText(output);
   EXPECT_THAT(said, HasSubstr("interrupted"));
   EXPECT_THAT(said, Not(HasSubstr("targets met")));
   if (experiment) {
-    const nlohmann::json summary = nlohmann::json::parse(Read(log / "summary.json"));
+    const nlohmann::json summary = nlohmann::json::parse(testing::ReadText(log / "summary.json"));
     EXPECT_EQ(summary.value("interrupted", false), true);
     EXPECT_EQ(summary.value("passed", true), false);
   }
@@ -117,12 +111,12 @@ TEST(FullDisk, AFailedWriteNamesTheFileAndMeetsNoTarget) {
   fs::create_symlink("/dev/full", log / "run.csv");  // every write to it fails: no space left
   const std::string output = log.string() + ".out";
   ChildProcess p("dexmpc",
-                 {kDexmpc, "experiment", "lift-drop", "--no-report", "--hidden-errors", "none", "--threads", "1",
+                 {testing::kDexmpcProgram, "experiment", "lift-drop", "--no-report", "--hidden-errors", "none", "--threads", "1",
                   "--log", log.string()},
                  output);
   ASSERT_TRUE(p.Wait(300));
   EXPECT_NE(p.status(), 0);
-  const std::string said = Read(output);
+  const std::string said = testing::ReadText(output);
   EXPECT_THAT(said, HasSubstr((log / "run.csv").string() + ": write failed: No space left on device"));
   EXPECT_THAT(said, Not(HasSubstr("targets met")));
   fs::remove_all(log);

@@ -17,6 +17,7 @@
 
 #include "dexmpc/processes/child_process.h"
 #include "dexmpc/processes/process_clock.h"
+#include "../common/dexmpc_program.h"
 #include "../common/temp_path.h"
 
 namespace dexmpc {
@@ -25,13 +26,6 @@ namespace {
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 
-const std::string kDexmpc = std::string(DEXMPC_BINARY_DIR) + "/dexmpc";
-
-std::string Read(const fs::path& p) {
-  std::stringstream s;
-  s << std::ifstream(p).rdbuf();
-  return s.str();
-}
 
 // A file of run `run`'s directory.
 fs::path RunFile(const fs::path& out, int run, const char* name) {
@@ -77,7 +71,7 @@ class SweepResume : public ::testing::Test {
 
   // `dexmpc sweep` in a process group of its own, one job at a time.
   std::vector<std::string> Sweep(const std::string& spec, const fs::path& out, bool resume) {
-    std::vector<std::string> argv = {"setsid", kDexmpc, "sweep", spec, "--out", out.string(), "--jobs", "1", "--no-plots"};
+    std::vector<std::string> argv = {"setsid", testing::kDexmpcProgram, "sweep", spec, "--out", out.string(), "--jobs", "1", "--no-plots"};
     if (resume) argv.push_back("--resume");
     return argv;
   }
@@ -115,7 +109,7 @@ TEST_F(SweepResume, AStoppedSweepResumesOnlyItsMissingRuns) {
     const int ended = CountExitCodes(out, kRuns);
     ASSERT_GE(ended, 2);
     ASSERT_LT(ended, kRuns) << "the jobs kept running after the stop";
-    EXPECT_THAT(Read(root_ / "stopped.txt"), HasSubstr("--resume"));
+    EXPECT_THAT(testing::ReadText(root_ / "stopped.txt"), HasSubstr("--resume"));
     // the runs that ended: their output must not be written again
     std::vector<long long> before(kRuns, -1);
     for (int run = 0; run < kRuns; ++run) {
@@ -128,7 +122,7 @@ TEST_F(SweepResume, AStoppedSweepResumesOnlyItsMissingRuns) {
     for (int run = 0; run < kRuns; ++run) {
       if (before[run] >= 0) EXPECT_EQ(Written(RunFile(out, run, "output.txt")), before[run]) << "run " << run << " ran again";
     }
-    EXPECT_THAT(Read(root_ / "resumed.txt"), HasSubstr("6 of 6 runs passed"));
+    EXPECT_THAT(testing::ReadText(root_ / "resumed.txt"), HasSubstr("6 of 6 runs passed"));
   }
 }
 
@@ -138,7 +132,7 @@ TEST_F(SweepResume, AFreshSweepNeverGathersAnEarlierOnesRuns) {
   ASSERT_TRUE(first.Wait(300));
   ASSERT_EQ(first.status(), 0) << TailOf((root_ / "first.txt").string(), 5);
   StopAfter(out, 2, true);
-  const std::string table = Read(out / "sweep.csv");
+  const std::string table = testing::ReadText(out / "sweep.csv");
   EXPECT_THAT(table, HasSubstr("not run")) << table;  // the first sweep's runs are gone
 }
 
@@ -150,14 +144,14 @@ TEST_F(SweepResume, AnotherSpecsDirectoryAndBadArgsAreRefusedBeforeAnyJob) {
   ChildProcess other("sweep", Sweep(spec_, out, false), (root_ / "other.txt").string());
   ASSERT_TRUE(other.Wait(60));
   EXPECT_NE(other.status(), 0);
-  EXPECT_THAT(Read(root_ / "other.txt"), HasSubstr((out / "spec_hash").string() + ": this directory holds the runs of another spec"));
+  EXPECT_THAT(testing::ReadText(root_ / "other.txt"), HasSubstr((out / "spec_hash").string() + ": this directory holds the runs of another spec"));
   EXPECT_EQ(CountExitCodes(out, 2), 2);  // the earlier runs are left alone
 
   const fs::path bad_out = root_ / "bad_args";
   ChildProcess bad("sweep", Sweep(Spec("bad.toml", 2, ", \"--no-such-flag\""), bad_out, false), (root_ / "bad.txt").string());
   ASSERT_TRUE(bad.Wait(60));
   EXPECT_NE(bad.status(), 0);
-  const std::string said = Read(root_ / "bad.txt");
+  const std::string said = testing::ReadText(root_ / "bad.txt");
   EXPECT_THAT(said, HasSubstr("bad.toml: args: the first run does not start with them"));
   EXPECT_THAT(said, HasSubstr("--no-such-flag"));
   EXPECT_EQ(CountExitCodes(bad_out, 2), 0);  // no job ran

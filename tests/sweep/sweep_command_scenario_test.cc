@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 
 #include "dexmpc/sweep/sweep_jobs.h"
+#include "../common/dexmpc_program.h"
 #include "../common/temp_path.h"
 
 namespace dexmpc {
@@ -20,13 +21,9 @@ namespace {
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 
-const std::string kDexmpc = std::string(DEXMPC_BINARY_DIR) + "/dexmpc";
+const std::string& kDexmpc = testing::kDexmpcProgram;
 
-std::string Read(const fs::path& p) {
-  std::stringstream s;
-  s << std::ifstream(p).rdbuf();
-  return s.str();
-}
+std::string Read(const fs::path& p) { return testing::ReadText(p); }
 
 std::vector<std::string> Lines(const fs::path& p) {
   std::istringstream s(Read(p));
