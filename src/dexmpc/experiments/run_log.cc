@@ -41,7 +41,7 @@ RunLog::RunLog(const std::string& dir, const Task& task, bool with_estimate)
 RunLog::~RunLog() {
   try {
     Close();
-  } catch (const InputError&) {
+  } catch (const std::exception&) {
     // a caller that must know calls Close itself
   }
 }
