@@ -11,7 +11,9 @@
 // ref_fd_ratio: the median over one mjd_transitionFD of the frozen reference model
 // (bench/reference/lift_task.xml at its keyframe "bench", with MuJoCo's own collision functions)
 // measured before and every 50 updates during the case (the median of those), so machine speed
-// cancels and a cheaper planning model counts as a gain. Every case but the yardstick runs with
+// cancels and a cheaper planning model counts as a gain. BM_ConvergedIteration/threads:T times
+// the iteration converged at one fixed state, as a planner is timed side by side with another
+// (docs/performance.md, "The peer"). Every case but the yardstick runs with
 // the sphere-cylinder collision of dexmpc's runs (the exact one: LoadTask's and RobotPlant's default).
 #include <benchmark/benchmark.h>
 
@@ -205,6 +207,68 @@ BENCHMARK(BM_RecedingHorizon)
     ->Arg(1)
     ->Arg(2)
     ->Iterations(550)
+    ->Unit(benchmark::kMillisecond)
+    ->UseManualTime();
+
+// The mean time of one mj_step of the planning copy from its held state, in microseconds.
+double TimeStepUs(PlanningCopy& p, const PlannerState& held, int steps) {
+  std::vector<double> times;
+  for (int i = 0; i < steps; ++i) {
+    SetState(p.m.get(), p.d.get(), held.state.data());
+    Stopwatch watch;
+    mj_step(p.m.get(), p.d.get());
+    times.push_back(watch.ElapsedMs() * 1e3);
+  }
+  return Median(times);
+}
+
+// One iteration converged at one fixed state, timed as MuJoCo MPC's planner is timed side by
+// side with this one: the planner replays the recorded lift up to the held state (1.5 s), then
+// iterates from that state again and again with the clock standing still, so each warm start is
+// its own last plan unshifted; 50 such iterations are untimed, the next 200 timed. Both planners
+// warm, the task's cost and settings. Counters: the median and p95 iteration (ms), ref_fd_ratio
+// as BM_RecedingHorizon's, and, measured in the same case on the planning copy at that state,
+// one mj_step (step_us) and one mjd_transitionFD (transition_fd_ms): the engine's own speed,
+// which a comparison with another build of MuJoCo must divide out.
+void BM_ConvergedIteration(benchmark::State& bench) {
+  const LiftFixture& f = Fixture();
+  const int threads = static_cast<int>(bench.range(0));
+  Yardstick yardstick;
+  std::vector<double> reference{yardstick.Time(51)};
+  IlqgPlanner planner(f.task, ReadIlqgSettings(f.task.model.get(), f.task.path), threads);
+  for (const PlannerState& s : f.states) {
+    if (s.time >= f.held.time) break;
+    planner.SetState(s);
+    planner.Iterate();
+  }
+  planner.SetState(f.held);
+  for (int i = 0; i < 50; ++i) planner.Iterate();
+  std::vector<double> total;
+  std::vector<double> rollouts;
+  for (auto _ : bench) {
+    Stopwatch watch;
+    const IterationReport r = planner.Iterate();
+    const double ms = watch.ElapsedMs();
+    bench.SetIterationTime(ms * 1e-3);
+    total.push_back(ms);
+    rollouts.push_back(r.line_search_rollouts);
+    if (total.size() % 50 == 0) reference.push_back(yardstick.Time(11));
+  }
+  PlanningCopy p(f);
+  const double reference_ms = Median(reference);
+  bench.counters["median_ms"] = Median(total);
+  bench.counters["p95_ms"] = Percentile(total, 0.95);
+  bench.counters["line_search_rollouts"] = Median(rollouts);
+  bench.counters["ref_fd_ms"] = reference_ms;
+  bench.counters["ref_fd_ratio"] = Median(total) / reference_ms;
+  bench.counters["step_us"] = TimeStepUs(p, f.held, 201);
+  bench.counters["transition_fd_ms"] = TimeTransitionFD(p.m.get(), p.d.get(), p.settings.fd_epsilon, 51);
+}
+BENCHMARK(BM_ConvergedIteration)
+    ->ArgName("threads")
+    ->Arg(1)
+    ->Arg(2)
+    ->Iterations(200)
     ->Unit(benchmark::kMillisecond)
     ->UseManualTime();
 
