@@ -65,6 +65,18 @@ TEST(ArmServo, FollowsTheInterpolatedPlanThroughThePd) {
   EXPECT_EQ(servo.damped_ticks(), 0u);
 }
 
+// With a target lead the PD is given the plan's target that far ahead of the sample's time.
+TEST(ArmServo, ALeadTakesThePlansTargetThatFarAhead) {
+  const PdSettings pd;
+  ArmServoSettings led = Settings();
+  led.target_lead = 0.01;
+  ArmServo servo(pd, led);
+  ASSERT_TRUE(servo.SetPlan(TwoKnots(1, 0.0, {0, 0, 0}, {0.2, -0.4, 0.6}), 0.0));
+  servo.Update(SampleAt(pd, 0.02));
+  EXPECT_NEAR(servo.target().position[0], 0.2 * 0.3, 1e-12);  // the plan's at 0.03 s
+  EXPECT_NEAR(servo.target().position[2], 0.6 * 0.3, 1e-12);
+}
+
 TEST(ArmServo, DampsWithoutAPlanAndOnceItIsStale) {
   const PdSettings pd;
   const ArmServoSettings settings = Settings();
@@ -143,6 +155,9 @@ TEST(ArmServo, RefusesPlansItCannotFollowAndInvalidSettings) {
   EXPECT_THROW(ArmServo(pd, bad), std::invalid_argument);
   bad = Settings();
   bad.plan_blend = -0.5;
+  EXPECT_THROW(ArmServo(pd, bad), std::invalid_argument);
+  bad = Settings();
+  bad.target_lead = -0.01;
   EXPECT_THROW(ArmServo(pd, bad), std::invalid_argument);
   EXPECT_THROW(ArmServo(pd, Settings(), 0), std::invalid_argument);
 }

@@ -30,6 +30,7 @@ RobotPlantSettings MakeRobotPlantSettings(const Task& task, const PlantOptions& 
   settings.servo.feedforward = o.feedforward;
   settings.servo.contact_feedforward = o.contact_feedforward;
   settings.servo.plan_blend = o.plan_blend;
+  settings.servo.target_lead = o.plan_lead;
   settings.estimate = o.state == StateSource::kEstimate;
   settings.mocap.seed = o.seed;
   settings.mocap.latency = o.mocap_latency;

@@ -28,6 +28,7 @@ struct PlantOptions {
   double feedforward = 0;          // fraction of the plan's torques the PD controller adds
   double contact_feedforward = kDefaultContactFeedforward;  // fraction of the plan's contact torques it adds
   double plan_blend = kDefaultPlanBlend;  // plan switches blended over this fraction of the time between plans
+  double plan_lead = 0;  // s: the servos evaluate the plan this far ahead (a diagnostic)
   StateSource state = StateSource::kEstimate;  // the planner's state
   // the simulated motion capture's delay (s) and noise per marker coordinate, std (m)
   double mocap_latency = SimulatedMocapSettings{}.latency;

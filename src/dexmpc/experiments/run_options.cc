@@ -136,6 +136,8 @@ std::vector<RunOption> MakeTable() {
       Number("plan_blend",
              "blend plan switches at the PD controllers over this fraction of the time between plans (0: none)", "",
              kControllerOptions, 0, 4, [](auto& o) -> auto& { return o.plant.plan_blend; }),
+      Number("plan_lead", "the PD controllers take the plan's targets this far ahead of their time (a diagnostic)",
+             "s", kControllerOptions, 0, 0.1, [](auto& o) -> auto& { return o.plant.plan_lead; }),
       Choice<SphereCylinderCollider>("sphere_cylinder",
                                      "sphere-cylinder collision of the planner and the world: analytic (exact) or "
                                      "mujoco (MuJoCo 2.2.2's MPR)",

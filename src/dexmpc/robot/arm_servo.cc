@@ -45,6 +45,9 @@ ArmPlan MakeArmPlanStorage(int max_knots) {
 
 ArmServo::ArmServo(const PdSettings& pd, const ArmServoSettings& settings, int max_knots)
     : settings_(settings), pd_(ComposedFeedforward(pd)), blend_(settings.plan_blend), plan_(MakeArmPlanStorage(max_knots)) {
+  if (!(settings.target_lead >= 0) || !std::isfinite(settings.target_lead)) {
+    throw std::invalid_argument("ArmServoSettings: target_lead must be finite and >= 0");
+  }
   if (!(settings.setpoint_timeout > 0)) throw std::invalid_argument("ArmServoSettings: setpoint_timeout must be > 0");
   for (double d : settings.damping) {
     if (!(d >= 0)) throw std::invalid_argument("ArmServoSettings: damping must be >= 0");
@@ -98,7 +101,7 @@ JointTarget ArmServo::PlanTarget(double t) const {
 MotorCommand ArmServo::Update(const EncoderSample& sample) {
   damping_ = !has_plan_ || sample.time - heard_ > settings_.setpoint_timeout;
   if (!damping_) {
-    const JointTarget target = PlanTarget(sample.time);
+    const JointTarget target = PlanTarget(sample.time + settings_.target_lead);
     if (new_plan_) blend_.Switch(sample.time, plan_target_, target);
     new_plan_ = false;
     plan_target_ = target;

@@ -61,6 +61,10 @@ struct ArmServoSettings {
   double contact_feedforward = kDefaultContactFeedforward;
   // plan switches blended over this fraction of the time the last plan was in force (0: none)
   double plan_blend = kDefaultPlanBlend;
+  // the plan is evaluated this far (s) ahead of each sample's time: a diagnostic of how the PD's
+  // lead over the state a plan started from changes the hold (docs/performance.md, "Faster
+  // re-planning"); 0: at the sample's time
+  double target_lead = 0;
   double setpoint_timeout = 0.05;        // s, robot clock: an older plan is stale
   JointArray damping = {1.0, 1.0, 0.1};  // N m s/rad at the Phantom joints, when stale
 };
@@ -69,7 +73,7 @@ class ArmServo {
  public:
   // pd: the arm's gains and encoder calibration (its feedforward_scale must be 1: the servo
   // composes the feedforward). Throws std::invalid_argument for invalid gains, a negative
-  // plan_blend, a non-positive setpoint_timeout or max_knots, or a negative damping.
+  // plan_blend or target_lead, a non-positive setpoint_timeout or max_knots, or a negative damping.
   ArmServo(const PdSettings& pd, const ArmServoSettings& settings, int max_knots = kMaxPlanKnots);
 
   // The controller's newest plan, heard at robot time `now`: copied in. False (nothing changes)
