@@ -35,6 +35,7 @@ RobotPlantSettings MakeRobotPlantSettings(const Task& task, const PlantOptions& 
   settings.servo.contact_feedforward = o.contact_feedforward;
   settings.servo.plan_blend = o.plan_blend;
   settings.servo.limits = o.limits;
+  settings.servo.target_lead = o.plan_lead;
   settings.estimate = o.state == StateSource::kEstimate;
   settings.mocap.seed = o.seed;
   settings.mocap.latency = o.mocap_latency;

@@ -30,6 +30,7 @@ struct PlantOptions {
   double plan_blend = kDefaultPlanBlend;  // plan switches blended over this fraction of the time between plans
   // the drivers' limits on every arm (robot/command_limits.h); the processes take their config's
   CommandLimitSettings limits;
+  double plan_lead = 0;  // s: the servos evaluate the plan this far ahead (a diagnostic)
   StateSource state = StateSource::kEstimate;  // the planner's state
   // the simulated motion capture's delay (s) and noise per marker coordinate, std (m)
   double mocap_latency = SimulatedMocapSettings{}.latency;
