@@ -128,6 +128,8 @@ void AddSweepCommand(CLI::App& app) {
       }
       SleepUntil(MonotonicNow() + 0.05);
     }
+    // Ctrl-C signals the whole group: parallel may have ended on it before the loop saw it
+    stopped = stopped || stop.requested();
     if (!stopped && parallel.status() != 0) {
       std::fprintf(stderr, "sweep: GNU parallel reported failed jobs (see %s/joblog.tsv)\n", out.c_str());
     }

@@ -170,6 +170,8 @@ control = "planner"
   const std::string error = ErrorOf("[network]\nkey_file = \"" + shared + "\"\n");
   EXPECT_NE(error.find("network.key_file"), std::string::npos) << error;
   EXPECT_NE(error.find(shared + ": the key file is readable or writable by its group or others"), std::string::npos) << error;
+}
+
 // The drivers' limits: the defaults are the in-process plant's (the same struct), every key is
 // read in its unit, and a range without room inside its margin or a limit out of bounds is refused.
 TEST(ProcessConfig, ReadsTheDriversLimits) {
