@@ -28,8 +28,8 @@ namespace dexmpc {
 namespace {
 
 // Seeds 1-3: any three draws do; these three's figures sit at 0.68-0.80 of the eight seeds'
-// largest on average. Each run takes about 6 s of one core (one planner thread): three seeds of
-// four experiments, about 75 s.
+// largest on average. Each run takes about 6 s of one core (one planner thread; rotate-90 about
+// 10): three seeds of five experiments, about 105 s.
 constexpr unsigned kSeeds[] = {1, 2, 3};
 constexpr double kMedianMargin = 1.25;
 constexpr double kEachMargin = 2.0;
@@ -83,6 +83,15 @@ const std::vector<Experiment>& Experiments() {
         {"estimate_position_rms_mm", 0.6601},
         {"estimate_orientation_rms_deg", 1.715},
         {"identified_mass_error_kg", 0.02168}}},
+      {"rotate-90",
+       {{"yaw_hold_rms_deg", 2.257},
+        {"yaw_turn_rms_deg", 3.112},
+        {"height_turn_rms_mm", 0.8473},
+        {"height_max_mm", 5.500},
+        {"error_rms_mm", 2.608},
+        {"estimate_position_rms_mm", 0.7073},
+        {"estimate_orientation_rms_deg", 1.101},
+        {"identified_mass_error_kg", 0.02318}}},
   };
   return experiments;
 }

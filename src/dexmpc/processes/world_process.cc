@@ -1,5 +1,6 @@
 #include "dexmpc/processes/world_process.h"
 
+#include <cmath>
 #include <cstdio>
 #include <vector>
 
@@ -15,20 +16,25 @@
 #include "dexmpc/core/time_slack.h"
 
 namespace dexmpc {
-namespace {
 
-void Apply(const net::WorldCommand& c, SimulatedWorldAccess* access, const mjModel* m) {
-  switch (c.code) {
-    case net::WorldCommandCode::kSetTarget: access->SetTarget(c.values.data(), c.values.data() + 3); break;
-    case net::WorldCommandCode::kMoveBase: access->MoveBase(c.index, c.values.data(), c.values.data() + 3); break;
-    case net::WorldCommandCode::kApplyForce:
-      if (c.index >= 0 && c.index < m->nbody) access->ApplyForce(c.index, c.values.data());
-      break;
-    case net::WorldCommandCode::kStart: break;
+bool ApplyWorldCommand(const net::WorldCommand& c, SimulationAccess* access, const mjModel* m, int num_arms) {
+  for (const double v : c.values) {
+    if (!std::isfinite(v)) return false;
   }
+  switch (c.code) {
+    case net::WorldCommandCode::kSetTarget: access->SetTarget(c.values.data(), c.values.data() + 3); return true;
+    case net::WorldCommandCode::kMoveBase:
+      if (c.index < 0 || c.index >= num_arms) return false;
+      access->MoveBase(c.index, c.values.data(), c.values.data() + 3);
+      return true;
+    case net::WorldCommandCode::kApplyForce:
+      if (c.index < 0 || c.index >= m->nbody) return false;
+      access->ApplyForce(c.index, c.values.data());
+      return true;
+    case net::WorldCommandCode::kStart: return true;
+  }
+  return false;
 }
-
-}  // namespace
 
 int RunWorldProcess(const WorldProcessSettings& s, StopSignal* stop) {
   const ProcessConfig& c = s.config;
@@ -61,7 +67,7 @@ int RunWorldProcess(const WorldProcessSettings& s, StopSignal* stop) {
   net::Payload payload;
   std::vector<uint8_t> buffer(net::kMaxDatagramSize);
   LoopStats loop;
-  uint64_t events = 0;
+  uint64_t events = 0, refused_commands = 0;
   // nothing diverges: the world's fastest joint and whether its state stayed finite
   double max_speed = 0;
   bool finite = true;
@@ -90,8 +96,11 @@ int RunWorldProcess(const WorldProcessSettings& s, StopSignal* stop) {
           std::fflush(stdout);
         }
         node.StandStill(false);
-        Apply(command, &access, m);
-        ++events;
+        if (ApplyWorldCommand(command, &access, m, world.num_arms())) {
+          ++events;
+        } else {
+          ++refused_commands;
+        }
       } else {
         node.Receive(datagram, source, world.time());
       }
@@ -117,6 +126,7 @@ int RunWorldProcess(const WorldProcessSettings& s, StopSignal* stop) {
                                 {"steps", node.status().steps},
                                 {"commands", node.status().commands},
                                 {"events", events},
+                                {"refused_commands", refused_commands},
                                 {"frames", node.status().frames},
                                 {"max_joint_speed", max_speed},
                                 {"state_finite", finite},

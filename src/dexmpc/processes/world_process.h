@@ -10,6 +10,8 @@
 #include <cmath>
 #include <string>
 
+#include "dexmpc/experiments/simulation_access.h"
+#include "dexmpc/net/messages.h"
 #include "dexmpc/processes/process_config.h"
 #include "dexmpc/processes/stop_signal.h"
 #include "dexmpc/world/simulated_mocap.h"
@@ -33,5 +35,10 @@ struct WorldProcessSettings {
 // Runs until `stop` or the duration; returns the exit status. Throws net::NetError (a port in
 // use) or InputError (the world model) before it starts.
 int RunWorldProcess(const WorldProcessSettings& settings, StopSignal* stop);
+
+// Applies a script's command (net/messages.h) to the world; returns false, changing nothing, for
+// one the world cannot carry out: an arm or a body it does not have, a value that is not finite.
+// m is the world's model, num_arms its arms.
+bool ApplyWorldCommand(const net::WorldCommand& command, SimulationAccess* access, const mjModel* m, int num_arms);
 
 }  // namespace dexmpc
