@@ -519,17 +519,23 @@ def plot_height(log):
     if run.has("plan_object_z"):
         ax.plot(t, run.col("plan_object_z"), color="tab:orange", linewidth=0.9,
                 linestyle="--", zorder=3, gid="plan_in_force", label="plan in force")
-    ax.plot(t, run.col("target_z"), color="tab:green", linewidth=1.2, drawstyle="steps-post",
-            zorder=3, gid="target", label="target")
-    ax.plot(t, run.col("object_z"), color="black", linewidth=1.6, zorder=4, gid="actual",
+    _against_target(ax, log, t, run.col("target_z"), run.col("object_z"), "object height z (m)",
+                    "planned vs actual object height", drawstyle="steps-post")
+    return fig
+
+
+def _against_target(ax, log, t, target, actual, ylabel, what, **target_style):
+    """Draws the target and the actual (truth) series over the plans, the events, the labels."""
+    ax.plot(t, target, color="tab:green", linewidth=1.2, zorder=3, gid="target", label="target",
+            **target_style)
+    ax.plot(t, actual, color="black", linewidth=1.6, zorder=4, gid="actual",
             label="actual (truth)")
     _mark_events(ax, log.events)
     ax.set_xlabel("time (s)")
-    ax.set_ylabel("object height z (m)")
-    ax.set_title(_title(log, "planned vs actual object height"))
+    ax.set_ylabel(ylabel)
+    ax.set_title(_title(log, what))
     ax.grid(True, alpha=0.3)
     _legend(ax)
-    return fig
 
 
 def plot_xy(log):
@@ -763,16 +769,9 @@ def plot_yaw(log):
     if run.has("est_object_yaw"):
         ax.plot(t, _unwrapped_degrees(run.col("est_object_yaw")), color="tab:red", linewidth=0.8,
                 alpha=0.8, zorder=3, gid="estimate", label="estimate")
-    ax.plot(t, _unwrapped_degrees(run.col("target_yaw")), color="tab:green", linewidth=1.2,
-            zorder=3, gid="target", label="target")
-    ax.plot(t, _unwrapped_degrees(run.col("object_yaw")), color="black", linewidth=1.6, zorder=4,
-            gid="actual", label="actual (truth)")
-    _mark_events(ax, log.events)
-    ax.set_xlabel("time (s)")
-    ax.set_ylabel("object yaw (deg)")
-    ax.set_title(_title(log, "planned vs actual object yaw"))
-    ax.grid(True, alpha=0.3)
-    _legend(ax)
+    _against_target(ax, log, t, _unwrapped_degrees(run.col("target_yaw")),
+                    _unwrapped_degrees(run.col("object_yaw")), "object yaw (deg)",
+                    "planned vs actual object yaw")
     return fig
 
 
