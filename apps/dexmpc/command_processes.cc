@@ -278,7 +278,7 @@ void AddLaunch(CLI::App& app) {
       ->check(CLI::Range(0, 99));
   cmd->add_flag("--no-report", o->no_report, "skip the plots");
   AddSetOptions(cmd, &o->process);
-  cmd->callback([o] {
+  cmd->callback([o, cmd] {
     StopSignal stop;
     LaunchSettings s;
     char exe[PATH_MAX];
@@ -286,7 +286,12 @@ void AddLaunch(CLI::App& app) {
     if (n <= 0) throw std::runtime_error("launch: cannot find its own executable");
     s.program.assign(exe, static_cast<size_t>(n));
     s.experiment = o->experiment;
-    s.duration = MakeScenario(o->experiment)->duration();
+    const std::unique_ptr<Scenario> scenario = MakeScenario(o->experiment);
+    s.duration = scenario->duration();
+    // the experiment's task and world, as `dexmpc experiment` runs it, unless the command names others
+    const ExperimentSetup setup = scenario->setup();
+    if (cmd->get_option("--task")->count() == 0 && !setup.task.empty()) o->process.task = setup.task;
+    if (cmd->get_option("--world")->count() == 0 && !setup.world.empty()) o->process.run.plant.world = setup.world;
     s.config_path = o->process.config;
     s.config = Config(o->process);
     // a bad task or calibration fails here, not in six processes; and the warning of hidden

@@ -8,6 +8,7 @@
 //     later runs lift-drop again from where the object stands and meets its figures. (Killed
 //     while the object is lifted, the limp fingers drop it from 5 cm and it may topple, which no
 //     controller of this task recovers: docs/distributed.md.)
+//   - rotate-90 on the default set turns the object (the experiment's own task);
 //   - a set authenticated on the loopback (a key file in its config): every datagram carries the
 //     MAC and every process takes its peers' datagrams, none failing it.
 #include <sys/stat.h>
@@ -25,15 +26,26 @@ namespace {
 const std::string kDexmpc = std::string(DEXMPC_BINARY_DIR) + "/dexmpc";
 const std::string kConfig = std::string(DEXMPC_SOURCE_DIR) + "/configs/faulty_network.toml";
 
-nlohmann::json Launch(const std::string& name, const std::string& extra, int* status) {
+nlohmann::json Launch(const std::string& name, const std::string& extra, int* status,
+                      const std::string& experiment = "lift-drop --config " + kConfig) {
   const std::string log = (std::filesystem::temp_directory_path() / ("dexmpc_launch_" + name)).string();
   std::filesystem::remove_all(log);
-  const std::string command = "timeout -s INT 150 " + kDexmpc + " launch lift-drop --config " + kConfig +
+  const std::string command = "timeout -s INT 150 " + kDexmpc + " launch " + experiment +
                               " --hidden-errors none --no-report --log " + log + " " + extra + " > " + log + ".out 2>&1";
   *status = std::system(command.c_str());
   std::ifstream in(log + "/summary.json");
   EXPECT_TRUE(in) << command;
   return in ? nlohmann::json::parse(in) : nlohmann::json::object();
+}
+
+// rotate-90 on the default loopback set: launch runs the experiment's own task (the rotation
+// task, not the lift), and the fingers turn the object as they do in one process.
+TEST(Launch, TheFingersTurnTheObjectOnTheDistributedSystem) {
+  int status;
+  const nlohmann::json s = Launch("rotate", "", &status, "rotate-90");
+  ASSERT_EQ(status, 0) << s.dump(2);
+  EXPECT_TRUE(s["never_dropped"].get<bool>()) << s.dump(2);
+  EXPECT_LT(s["yaw_hold_rms_deg"].get<double>(), 5.0) << s.dump(2);
 }
 
 TEST(Launch, LiftDropHoldsOverABadNetwork) {
