@@ -34,6 +34,14 @@ constexpr BuiltIn kBuiltIns[] = {{"lift-drop", "phantom_lift"},  {"track", "phan
                                  {"move-bases", "phantom_lift"}, {"push", "phantom_lift"},
                                  {"rotate-90", "phantom_rotate"}};
 
+// The built-in experiment of that name, or nullptr.
+const BuiltIn* FindBuiltIn(const std::string& name) {
+  for (const BuiltIn& b : kBuiltIns) {
+    if (name == b.name) return &b;
+  }
+  return nullptr;
+}
+
 }  // namespace
 
 std::vector<std::string> ScenarioNames() {
@@ -49,16 +57,14 @@ std::string ScenarioNameList() {
 }
 
 std::string BuiltInExperimentFile(const std::string& name) {
-  for (const BuiltIn& b : kBuiltIns) {
-    if (name == b.name) return std::string(DEXMPC_SOURCE_DIR) + "/models/" + b.folder + "/experiments/" + name + ".toml";
-  }
-  throw InputError("", "experiment '" + name + "'", "is not a built-in experiment");
+  const BuiltIn* b = FindBuiltIn(name);
+  if (!b) throw InputError("", "experiment '" + name + "'", "is not a built-in experiment");
+  return std::string(DEXMPC_SOURCE_DIR) + "/models/" + b->folder + "/experiments/" + name + ".toml";
 }
 
 std::unique_ptr<Scenario> MakeScenario(const std::string& name_or_file, const ScenarioSettings& settings) {
-  const std::vector<std::string> names = ScenarioNames();
   std::string path = name_or_file;
-  if (std::find(names.begin(), names.end(), name_or_file) != names.end()) {
+  if (FindBuiltIn(name_or_file)) {
     path = BuiltInExperimentFile(name_or_file);
   } else if (!std::filesystem::is_regular_file(name_or_file)) {
     throw InputError("", "experiment '" + name_or_file + "'", "neither a built-in experiment (" + ScenarioNameList() + ") nor a file");
