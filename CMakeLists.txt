@@ -1,5 +1,6 @@
 cmake_minimum_required(VERSION 3.25)
-project(dexmpc LANGUAGES C CXX)
+project(dexmpc VERSION 0.9.0 LANGUAGES C CXX)
+include(GNUInstallDirs)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -73,9 +74,13 @@ function(dexmpc_area area)
     add_library(dexmpc_${area} INTERFACE)  # an area with headers only (or none yet)
     set(scope INTERFACE)
   endif()
-  target_include_directories(dexmpc_${area} ${scope} ${PROJECT_SOURCE_DIR}/src)
+  target_include_directories(dexmpc_${area} ${scope} $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src>
+                             $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   target_link_libraries(dexmpc_${area} ${scope} ${ARGN})
-  target_compile_definitions(dexmpc_${area} ${scope} DEXMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  # the source tree, for the tests' files and core/data_directory.h's last resort; not exported
+  target_compile_definitions(dexmpc_${area} ${scope} $<BUILD_INTERFACE:DEXMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}">)
+  set_target_properties(dexmpc_${area} PROPERTIES EXPORT_NAME ${area})  # dexmpc::<area> when installed
+  install(TARGETS dexmpc_${area} EXPORT dexmpcTargets)
 endfunction()
 
 dexmpc_area(core mujoco::mujoco Eigen3::Eigen Threads::Threads)
@@ -111,12 +116,32 @@ dexmpc_area(sweep dexmpc_config dexmpc_experiments nlohmann_json::nlohmann_json)
 
 add_library(dexmpc INTERFACE)
 target_link_libraries(dexmpc INTERFACE dexmpc_experiments dexmpc_processes)
+install(TARGETS dexmpc EXPORT dexmpcTargets)
 
 file(GLOB app_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/dexmpc/*.cc)
 add_executable(dexmpc_cli ${app_sources})
 set_target_properties(dexmpc_cli PROPERTIES OUTPUT_NAME dexmpc)
 target_link_libraries(dexmpc_cli PRIVATE dexmpc dexmpc_sweep CLI11::CLI11)
 target_include_directories(dexmpc_cli PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(dexmpc_cli PRIVATE DEXMPC_VERSION="${PROJECT_VERSION}")
+install(TARGETS dexmpc_cli)
+
+# `cmake --install BUILD --prefix P` (docs/install.md): the libraries (P/lib), their headers
+# (P/include/dexmpc), the program (P/bin), the data (P/share/dexmpc: models, configs, sweeps, the
+# report's scripts; core/data_directory.h finds it from P/bin or the Python module) and the CMake
+# package (find_package(dexmpc): the targets dexmpc::<area>, their dependencies found).
+install(DIRECTORY src/dexmpc DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.h")
+install(DIRECTORY models configs sweeps DESTINATION ${CMAKE_INSTALL_DATADIR}/dexmpc)
+install(DIRECTORY tools/report DESTINATION ${CMAKE_INSTALL_DATADIR}/dexmpc/tools FILES_MATCHING PATTERN "*.py"
+        PATTERN __pycache__ EXCLUDE)
+include(CMakePackageConfigHelpers)
+set(DEXMPC_PACKAGE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/dexmpc)
+install(EXPORT dexmpcTargets NAMESPACE dexmpc:: DESTINATION ${DEXMPC_PACKAGE_DIR})
+configure_package_config_file(cmake/dexmpcConfig.cmake.in ${PROJECT_BINARY_DIR}/dexmpcConfig.cmake
+                              INSTALL_DESTINATION ${DEXMPC_PACKAGE_DIR} PATH_VARS CMAKE_INSTALL_DATADIR)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/dexmpcConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/dexmpcConfig.cmake ${PROJECT_BINARY_DIR}/dexmpcConfigVersion.cmake
+        DESTINATION ${DEXMPC_PACKAGE_DIR})
 
 # Tests: every tests/<area>/<name>_test.cc is one executable linked to dexmpc_<area>.
 # Names ending in _scenario_test are closed-loop runs (label "scenario": release build only);
@@ -177,6 +202,18 @@ if(DEXMPC_TESTS AND GTest_FOUND AND DEXMPC_SYSTEM_PYTHON AND DEXMPC_SANITIZE STR
            COMMAND ${DEXMPC_SYSTEM_PYTHON} -B -m unittest discover -s ${PROJECT_SOURCE_DIR}/tests/structure -p "test_*.py" -v
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   set_tests_properties(structure_test PROPERTIES LABELS unit TIMEOUT 60)
+  # the install (tests/install/): a fresh prefix, the CMake package, examples/consumer built on it
+  if(NOT DEXMPC_FUZZ)
+    set(python_module 0)
+    if(DEXMPC_PYTHON)
+      set(python_module 1)
+    endif()
+    add_test(NAME install_test
+             COMMAND ${DEXMPC_SYSTEM_PYTHON} -B -m unittest discover -s ${PROJECT_SOURCE_DIR}/tests/install -p "test_*.py" -v
+             WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+    set_tests_properties(install_test PROPERTIES LABELS install TIMEOUT 600
+                         ENVIRONMENT "DEXMPC_BUILD_DIR=${PROJECT_BINARY_DIR};DEXMPC_PYTHON_MODULE=${python_module}")
+  endif()
 endif()
 
 # The Python module: build/<type>/python/dexmpc.*.so (PYTHONPATH=build/release/python). Its tests
@@ -188,6 +225,8 @@ if(DEXMPC_PYTHON)
   set_target_properties(dexmpc_python_module PROPERTIES OUTPUT_NAME dexmpc LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/python)
   target_include_directories(dexmpc_python_module PRIVATE ${PROJECT_SOURCE_DIR})
   target_link_libraries(dexmpc_python_module PRIVATE dexmpc_experiments)
+  # Debian's folder for python3's modules under a prefix (core/data_directory.h counts on it)
+  install(TARGETS dexmpc_python_module LIBRARY DESTINATION lib/python3/dist-packages)
   execute_process(COMMAND ${DEXMPC_SYSTEM_PYTHON} -c "import pytest" RESULT_VARIABLE pytest_missing OUTPUT_QUIET ERROR_QUIET)
   if(DEXMPC_TESTS AND GTest_FOUND AND NOT pytest_missing)
     file(GLOB python_tests CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tests/python/test_*.py)

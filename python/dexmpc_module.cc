@@ -2,6 +2,7 @@
 // numpy arrays. Built by CMake into build/<type>/python (PYTHONPATH=build/release/python).
 #include <algorithm>
 
+#include "dexmpc/core/data_directory.h"
 #include "dexmpc/core/error.h"
 #include "dexmpc/core/model.h"
 #include "python/bindings.h"
@@ -49,6 +50,8 @@ run_loop(task, duration, callback, ...)
                                 the closed loop on the simulated world, lockstep, calling
                                 callback(time, loop) every control period
 load_log(directory)             a log directory's CSV files as numpy arrays, and its summary
+data_directory()                where models/, configs/ and sweeps/ are read from (an installed
+                                module: P/share/dexmpc)
 
 Errors in input (files, tasks, logs) raise dexmpc.InputError (a ValueError) whose message reads
 "FILE: ELEMENT: PROBLEM"; runs release the GIL, and Ctrl-C interrupts them.)";
@@ -59,4 +62,7 @@ Errors in input (files, tasks, logs) raise dexmpc.InputError (a ValueError) whos
   BindPlanner(m);
   BindLoops(m);
   BindLogLoading(m);
+  m.def("data_directory", [] { return dexmpc::DataDirectory(); },
+        "The folder models/, configs/ and sweeps/ are read from: $DEXMPC_DATA_DIR, else an installed "
+        "module's P/share/dexmpc, else the source tree it was built from.");
 }

@@ -8,6 +8,7 @@
 #include "apps/dexmpc/commands.h"
 #include "apps/dexmpc/interrupted.h"
 #include "apps/dexmpc/plant_options.h"
+#include "dexmpc/core/data_directory.h"
 #include "dexmpc/robot/arm_chain.h"
 #include "dexmpc/calibration/kinematic_fit.h"
 #include "dexmpc/core/timer.h"
@@ -36,7 +37,7 @@ void AddLatencyCommand(CLI::App* cmd) {
 
 void AddKinematicsCommand(CLI::App* cmd) {
   struct Options {
-    std::string task = std::string(DEXMPC_SOURCE_DIR) + "/models/phantom_lift/task.xml";
+    std::string task = DataPath("models/phantom_lift/task.xml");
     std::string out = "out/calibration.toml";
     RunOptions run;  // the simulated world's: world, seed, hidden errors, motion capture
     double duration = ExplorationSettings{}.duration;

@@ -15,6 +15,7 @@
 #include "apps/dexmpc/loop_options.h"
 #include "apps/dexmpc/plant_options.h"
 #include "apps/dexmpc/report_runner.h"
+#include "dexmpc/core/data_directory.h"
 #include "dexmpc/core/error.h"
 #include "dexmpc/experiments/scenario.h"
 #include "dexmpc/processes/driver_process.h"
@@ -34,7 +35,7 @@ namespace {
 // options (the same in every process of a set: launch passes them on), a report and a bound.
 struct ProcessOptions {
   std::string config;
-  std::string task = std::string(DEXMPC_SOURCE_DIR) + "/models/phantom_lift/task.xml";
+  std::string task = DataPath("models/phantom_lift/task.xml");
   std::string report;
   double duration = INFINITY;
   int rt_priority = 0;
@@ -209,7 +210,13 @@ void AddControlProcess(CLI::App& app) {
     const RobotPlantSettings robot = MakeRobotPlantSettings(task, p.run.plant);
     NetworkPlantSettings ns;
     ns.config = config;
-    if (o->world_access) ns.world = RemoteWorldSettings{WorldPath(task, p.run.plant), robot.world, robot.phantom};
+    if (o->world_access) {
+      RemoteWorldSettings world;  // its peers and receive rules come from the config (NetworkPlant)
+      world.world_path = WorldPath(task, p.run.plant);
+      world.variation = robot.world;
+      world.phantom = robot.phantom;
+      ns.world = world;
+    }
     NetworkPlant plant(task, ns);
     std::printf("control: %s on %s, waiting for the hub's state\n", task.path.c_str(), config.control.ToString().c_str());
     std::fflush(stdout);

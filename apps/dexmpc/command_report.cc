@@ -5,13 +5,14 @@
 
 #include "apps/dexmpc/commands.h"
 #include "apps/dexmpc/report_runner.h"
+#include "dexmpc/core/data_directory.h"
 #include "dexmpc/sweep/sweep_jobs.h"  // ShellQuote
 
 namespace dexmpc {
 
 int RunReport(const std::string& log_dir) {
   // matplotlib comes from Debian's python3-matplotlib, installed for /usr/bin/python3
-  const std::string command = "/usr/bin/python3 " + ShellQuote(std::string(DEXMPC_SOURCE_DIR) + "/tools/report/report.py") +
+  const std::string command = "/usr/bin/python3 " + ShellQuote(DataPath("tools/report/report.py")) +
                               " " + ShellQuote(log_dir);
   return std::system(command.c_str());
 }

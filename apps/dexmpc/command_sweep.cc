@@ -14,6 +14,7 @@
 
 #include "apps/dexmpc/commands.h"
 #include "apps/dexmpc/interrupted.h"
+#include "dexmpc/core/data_directory.h"
 #include "dexmpc/core/error.h"
 #include "dexmpc/experiments/scenario.h"
 #include "dexmpc/processes/child_process.h"
@@ -43,7 +44,7 @@ void Gather(const std::string& out, bool plots) {
               table.Count(RunStatus::kFailed), table.Count(RunStatus::kCrashed), table.Count(RunStatus::kTimedOut),
               table.Count(RunStatus::kNotRun), out.c_str());
   if (!plots) return;
-  const std::string command = "/usr/bin/python3 " + ShellQuote(std::string(DEXMPC_SOURCE_DIR) + "/tools/report/sweep_plots.py") +
+  const std::string command = "/usr/bin/python3 " + ShellQuote(DataPath("tools/report/sweep_plots.py")) +
                               " " + ShellQuote(out);
   if (std::system(command.c_str()) != 0) throw std::runtime_error("the sweep's plots failed for " + out);
 }

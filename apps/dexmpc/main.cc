@@ -6,9 +6,12 @@
 
 #include "apps/dexmpc/commands.h"
 #include "apps/dexmpc/interrupted.h"
+#include "dexmpc/core/data_directory.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"dexmpc: receding-horizon optimal control of dexterous manipulation"};
+  // the version, and where the built-in experiments and default task are read from
+  app.set_version_flag("--version", [] { return "dexmpc " DEXMPC_VERSION "\ndata: " + dexmpc::DataDirectory(); });
   app.require_subcommand(1);
   dexmpc::AddInfoCommand(app);
   dexmpc::AddPlanCommand(app);

@@ -3,13 +3,14 @@
 #include <cmath>
 #include <memory>
 
+#include "dexmpc/core/data_directory.h"
 #include "dexmpc/experiments/video_recorder.h"
 
 namespace dexmpc {
 
 ExperimentRunSettings ResolveExperimentSettings(const Scenario& scenario, ExperimentRunSettings s) {
   const ExperimentSetup setup = scenario.setup();
-  if (s.task.empty()) s.task = setup.task.empty() ? std::string(DEXMPC_SOURCE_DIR) + "/models/phantom_lift/task.xml" : setup.task;
+  if (s.task.empty()) s.task = setup.task.empty() ? DataPath("models/phantom_lift/task.xml") : setup.task;
   if (s.plant.world.empty()) s.plant.world = setup.world;
   if (!s.loop.mode) s.loop.mode = setup.mode;
   if (std::isnan(s.loop.latency)) s.loop.latency = setup.planner_latency;

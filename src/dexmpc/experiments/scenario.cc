@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <filesystem>
 
+#include "dexmpc/core/data_directory.h"
 #include "dexmpc/core/error.h"
 #include "dexmpc/experiments/experiment_figures.h"
 #include "dexmpc/experiments/experiment_timeline.h"
@@ -59,7 +60,7 @@ std::string ScenarioNameList() {
 std::string BuiltInExperimentFile(const std::string& name) {
   const BuiltIn* b = FindBuiltIn(name);
   if (!b) throw InputError("", "experiment '" + name + "'", "is not a built-in experiment");
-  return std::string(DEXMPC_SOURCE_DIR) + "/models/" + b->folder + "/experiments/" + name + ".toml";
+  return DataPath("models/" + std::string(b->folder) + "/experiments/" + name + ".toml");
 }
 
 std::unique_ptr<Scenario> MakeScenario(const std::string& name_or_file, const ScenarioSettings& settings) {
