@@ -61,7 +61,7 @@ class InstalledPrefix(unittest.TestCase):
         self.assertEqual(pathlib.Path(data), self.data)
 
     def test_every_library_is_a_target_of_the_package(self):
-        targets = next(self.prefix.glob("lib*/cmake/dexmpc/dexmpcTargets.cmake")).read_text()
+        targets = next(self.prefix.rglob("dexmpcTargets.cmake")).read_text()  # lib/ or lib/<multiarch>/
         exported = set(re.findall(r"add_library\(dexmpc::(\w+) ", targets))
         areas = {p.name for p in (REPO / "src" / "dexmpc").iterdir() if p.is_dir()}
         self.assertEqual(exported, areas | {"dexmpc"})
