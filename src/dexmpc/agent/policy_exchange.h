@@ -1,9 +1,10 @@
-// Hands plans from the planner thread to the controller thread without copies or allocation.
-//
-// Triple buffering: the writer fills back(), then Publish() swaps it with the middle buffer
-// under a short lock; the reader's Acquire() swaps the middle buffer with its front buffer
-// when a newer plan is there, and returns the front buffer, which only the reader touches
-// until its next Acquire(). One writer thread and one reader thread.
+/// \file
+/// Hands plans from the planner thread to the controller thread without copies or allocation.
+///
+/// Triple buffering: the writer fills back(), then Publish() swaps it with the middle buffer
+/// under a short lock; the reader's Acquire() swaps the middle buffer with its front buffer
+/// when a newer plan is there, and returns the front buffer, which only the reader touches
+/// until its next Acquire(). One writer thread and one reader thread.
 #pragma once
 
 #include <array>
@@ -16,18 +17,18 @@ namespace dexmpc {
 
 class PolicyExchange {
  public:
-  // Sizes the three buffers (e.g. with Planner::AllocatePolicy).
+  /// Sizes the three buffers (e.g. with Planner::AllocatePolicy).
   template <typename AllocateFn>
   void Allocate(AllocateFn&& allocate) {
     for (Policy& p : buffers_) allocate(&p);
   }
 
-  // Writer: the buffer to fill next.
+  /// Writer: the buffer to fill next.
   Policy* back() { return &buffers_[back_]; }
-  // Writer: makes back() the newest plan. The previous newest, if never acquired, is dropped.
+  /// Writer: makes back() the newest plan. The previous newest, if never acquired, is dropped.
   void Publish();
 
-  // Reader: the newest plan published, or nullptr before the first. Valid until the next call.
+  /// Reader: the newest plan published, or nullptr before the first. Valid until the next call.
   const Policy* Acquire();
 
   uint64_t published() const;

@@ -1,4 +1,5 @@
-// Errors that name where a problem is: the file, the element in it, and what is wrong.
+/// \file
+/// Errors that name where a problem is: the file, the element in it, and what is wrong.
 #pragma once
 
 #include <stdexcept>
@@ -7,8 +8,8 @@
 
 namespace dexmpc {
 
-// An error in user input (a model, a task, a message, a log). Its what() reads
-// "FILE: ELEMENT: PROBLEM", with the parts that are known.
+/// An error in user input (a model, a task, a message, a log). Its what() reads
+/// "FILE: ELEMENT: PROBLEM", with the parts that are known.
 class InputError : public std::runtime_error {
  public:
   InputError(std::string_view file, std::string_view element, std::string_view problem);

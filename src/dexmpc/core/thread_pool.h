@@ -1,9 +1,10 @@
-// A fixed pool of worker threads that runs parallel-for loops.
-//
-// ParallelFor(n, f) calls f(job, worker) for job = 0..n-1 across the calling thread (worker 0)
-// and the pool's threads (workers 1..size()-1), and returns when all are done. Which worker runs
-// which job varies from call to call: a job must depend only on its index and on per-worker
-// scratch that it fully resets. No allocation after construction.
+/// \file
+/// A fixed pool of worker threads that runs parallel-for loops.
+///
+/// ParallelFor(n, f) calls f(job, worker) for job = 0..n-1 across the calling thread (worker 0)
+/// and the pool's threads (workers 1..size()-1), and returns when all are done. Which worker runs
+/// which job varies from call to call: a job must depend only on its index and on per-worker
+/// scratch that it fully resets. No allocation after construction.
 #pragma once
 
 #include <atomic>
@@ -17,7 +18,7 @@ namespace dexmpc {
 
 class ThreadPool {
  public:
-  // size: total workers including the caller (>= 1).
+  /// size: total workers including the caller (>= 1).
   explicit ThreadPool(int size);
   ~ThreadPool();
   ThreadPool(const ThreadPool&) = delete;

@@ -1,4 +1,5 @@
-// Wall-clock stopwatch for the planner's phase times.
+/// \file
+/// Wall-clock stopwatch for the planner's phase times.
 #pragma once
 
 #include <chrono>

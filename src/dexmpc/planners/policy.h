@@ -1,7 +1,8 @@
-// A plan that a controller can execute: nominal states and controls on knots
-// t_k = start_time + k * timestep, and feedback gains, evaluated at any time by interpolation.
-//
-// A published Policy is never changed: the agent publishes a new one instead.
+/// \file
+/// A plan that a controller can execute: nominal states and controls on knots
+/// t_k = start_time + k * timestep, and feedback gains, evaluated at any time by interpolation.
+///
+/// A published Policy is never changed: the agent publishes a new one instead.
 #pragma once
 
 #include <cstdint>
@@ -13,7 +14,7 @@ namespace dexmpc {
 
 class Policy {
  public:
-  // Sizes every buffer for m and horizon (knots 0..horizon). No allocation after this.
+  /// Sizes every buffer for m and horizon (knots 0..horizon). No allocation after this.
   void Allocate(const mjModel* m, int horizon);
 
   int horizon() const { return horizon_; }
@@ -22,34 +23,34 @@ class Policy {
   double end_time() const { return start_time_ + horizon_ * timestep_; }
   bool empty() const { return horizon_ == 0 || !valid_; }
 
-  // The controls at time t: the nominal controls interpolated linearly between knots, plus,
-  // when state is not null, feedback K (x - x_nominal(t)) (tangent space, zero-order hold of K).
-  // Clamped to the actuators' ranges. Before the start or after the end, the first or last
-  // knot's controls. work: WorkSize() doubles of scratch.
+  /// The controls at time t: the nominal controls interpolated linearly between knots, plus,
+  /// when state is not null, feedback K (x - x_nominal(t)) (tangent space, zero-order hold of K).
+  /// Clamped to the actuators' ranges. Before the start or after the end, the first or last
+  /// knot's controls. work: WorkSize() doubles of scratch.
   void Action(const mjModel* m, double t, const double* state, double* ctrl, double* work) const;
 
-  // The planned qpos and qvel at time t, interpolated linearly (quaternions renormalised).
+  /// The planned qpos and qvel at time t, interpolated linearly (quaternions renormalised).
   void PlannedState(const mjModel* m, double t, double* qpos, double* qvel) const;
 
-  // The contacts' planned generalized force at time t (nv values, interpolated linearly between
-  // running knots like the controls): J_cᵀ f_c, the force the planned contacts exert on each
-  // dof. A controller that cannot reproduce the plan's contacts by tracking positions (a stiff
-  // world, a compliant arm) feeds its negative forward. Zero when the planner gave none.
+  /// The contacts' planned generalized force at time t (nv values, interpolated linearly between
+  /// running knots like the controls): J_cᵀ f_c, the force the planned contacts exert on each
+  /// dof. A controller that cannot reproduce the plan's contacts by tracking positions (a stiff
+  /// world, a compliant arm) feeds its negative forward. Zero when the planner gave none.
   void PlannedContactForce(double t, double* qfrc) const;
 
   int WorkSize() const { return nx_ + ns_; }
 
-  // Writes every buffer except the contact forces, which it zeroes; used by planners.
+  /// Writes every buffer except the contact forces, which it zeroes; used by planners.
   void Set(double start_time, double timestep, const double* states, const double* controls,
            const double* gains, double cost, uint64_t update);
-  // Writes the contact forces (horizon x nv), after Set.
+  /// Writes the contact forces (horizon x nv), after Set.
   void SetContactForces(const double* forces);
-  const std::vector<double>& states() const { return states_; }      // (horizon+1) x StateDim
-  const std::vector<double>& controls() const { return controls_; }  // horizon x nu
-  const std::vector<double>& gains() const { return gains_; }        // horizon x nu x TangentDim
-  const std::vector<double>& contact_forces() const { return contact_forces_; }  // horizon x nv
+  const std::vector<double>& states() const { return states_; }      ///< (horizon+1) x StateDim
+  const std::vector<double>& controls() const { return controls_; }  ///< horizon x nu
+  const std::vector<double>& gains() const { return gains_; }        ///< horizon x nu x TangentDim
+  const std::vector<double>& contact_forces() const { return contact_forces_; }  ///< horizon x nv
   double cost() const { return cost_; }
-  uint64_t update() const { return update_; }  // the planner's update counter
+  uint64_t update() const { return update_; }  ///< the planner's update counter
 
  private:
   // knot index k and weight w in [0,1) of time t, clamped to the horizon
@@ -69,9 +70,9 @@ class Policy {
   std::vector<double> states_, controls_, gains_, contact_forces_;
 };
 
-// Moves the values of `knots` knots (`width` each, knot-major) `shift` knots earlier: knot t takes
-// knot t + shift's, the last knot's repeating at the end; shift <= 0 changes nothing. What a plan
-// shifted to a later start does to values given per knot (its feedback gains).
+/// Moves the values of `knots` knots (`width` each, knot-major) `shift` knots earlier: knot t takes
+/// knot t + shift's, the last knot's repeating at the end; shift <= 0 changes nothing. What a plan
+/// shifted to a later start does to values given per knot (its feedback gains).
 void ShiftKnotsEarlier(double* values, int knots, int width, int shift);
 
 }  // namespace dexmpc

@@ -1,6 +1,7 @@
-// iLQG (Tassa, Erez, Todorov 2012) with control limits (Tassa, Mansard, Todorov 2014), run as a
-// receding-horizon planner: each Iterate() warm-starts from the last plan shifted to the newest
-// state, then takes one derivative / backward pass / line-searched forward pass step.
+/// \file
+/// iLQG (Tassa, Erez, Todorov 2012) with control limits (Tassa, Mansard, Todorov 2014), run as a
+/// receding-horizon planner: each Iterate() warm-starts from the last plan shifted to the newest
+/// state, then takes one derivative / backward pass / line-searched forward pass step.
 #pragma once
 
 #include <atomic>
@@ -22,21 +23,21 @@ namespace dexmpc {
 
 class IlqgPlanner : public Planner {
  public:
-  // Plans over a copy of the task's model (its timestep and mpr_tolerance set from settings),
-  // on `threads` workers (including the calling thread). All memory is taken here. The task's
-  // cost is borrowed, not copied: the task must outlive the planner.
-  // Its copies collide spheres with cylinders as the task's model does, or in closed form with
-  // settings.analytic_sphere_cylinder (core/sphere_cylinder_collision.h).
+  /// Plans over a copy of the task's model (its timestep and mpr_tolerance set from settings),
+  /// on `threads` workers (including the calling thread). All memory is taken here. The task's
+  /// cost is borrowed, not copied: the task must outlive the planner.
+  /// Its copies collide spheres with cylinders as the task's model does, or in closed form with
+  /// settings.analytic_sphere_cylinder (core/sphere_cylinder_collision.h).
   IlqgPlanner(const Task& task, const IlqgSettings& settings, int threads);
   ~IlqgPlanner() override;
   IlqgPlanner(const IlqgPlanner&) = delete;
   IlqgPlanner& operator=(const IlqgPlanner&) = delete;
 
   void SetState(const PlannerState& state) override;
-  // Sets the mass of the platform's object (core/platform.h; and scales its inertia) and its
-  // radius (core/object_radius.h: the round geoms of the body, from the task model's radii; a
-  // change that would leave a geom under 1 mm is not applied) in every model copy. A NaN keeps
-  // the value in force.
+  /// Sets the mass of the platform's object (core/platform.h; and scales its inertia) and its
+  /// radius (core/object_radius.h: the round geoms of the body, from the task model's radii; a
+  /// change that would leave a geom under 1 mm is not applied) in every model copy. A NaN keeps
+  /// the value in force.
   void SetObjectParameters(const ObjectParameters& object) override;
   IterationReport Iterate() override;
   void GetPolicy(Policy* policy) const override;
@@ -45,16 +46,16 @@ class IlqgPlanner : public Planner {
   int iterations_per_update() const override { return settings_.iterations; }
 
   const mjModel* model() const { return model_.get(); }
-  // The mass the planner gives the object (the model's until SetObjectParameters sets another).
+  /// The mass the planner gives the object (the model's until SetObjectParameters sets another).
   double object_mass() const { return object_body_ >= 0 ? model_->body_mass[object_body_] : NAN; }
-  // The change of the object's radius from the task model's the planner plans with (m; 0 until
-  // SetObjectParameters sets one, NaN for a model without the object's cylinder).
+  /// The change of the object's radius from the task model's the planner plans with (m; 0 until
+  /// SetObjectParameters sets one, NaN for a model without the object's cylinder).
   double object_radius_change() const { return object_radius_ ? object_radius_change_ : NAN; }
   const IlqgSettings& settings() const { return settings_; }
   const Trajectory& nominal() const { return *nominal_; }
   const BackwardPass& backward_pass() const { return backward_; }
   double regularization() const { return mu_; }
-  // The derivatives of the last iteration, knots 0..horizon.
+  /// The derivatives of the last iteration, knots 0..horizon.
   const std::vector<KnotDerivatives>& derivatives() const { return knots_; }
 
  private:

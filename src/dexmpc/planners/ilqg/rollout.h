@@ -1,4 +1,5 @@
-// Rolling a control law out on the planning model.
+/// \file
+/// Rolling a control law out on the planning model.
 #pragma once
 
 #include <algorithm>
@@ -14,28 +15,28 @@
 
 namespace dexmpc {
 
-// Clamps ctrl to the actuators' control ranges.
+/// Clamps ctrl to the actuators' control ranges.
 void ClampControls(const mjModel* m, double* ctrl);
 
-// What seeds the constraint solver in a rollout, so that the result depends only on the inputs.
+/// What seeds the constraint solver in a rollout, so that the result depends only on the inputs.
 struct RolloutWarmStart {
-  // nv values for the first step; each later step starts from the one before's accelerations,
-  // as mj_step does. Used when per_knot is null.
+  /// nv values for the first step; each later step starts from the one before's accelerations,
+  /// as mj_step does. Used when per_knot is null.
   const double* first = nullptr;
-  // (horizon+1) x nv values, one per knot: a nearby trajectory's accelerations (the nominal's,
-  // for a line-search candidate). In contact, the previous step's accelerations are a poor
-  // start (3-7 solver iterations a step on a grasp); a nearby trajectory's are a good one.
+  /// (horizon+1) x nv values, one per knot: a nearby trajectory's accelerations (the nominal's,
+  /// for a line-search candidate). In contact, the previous step's accelerations are a poor
+  /// start (3-7 solver iterations a step on a grasp); a nearby trajectory's are a good one.
   const double* per_knot = nullptr;
 };
 
-// Rolls out from `x0` at `t0`, the mocap bodies at each knot where `scene` puts them at the knot's
-// time (a moving target moves along the horizon): at each knot t < horizon, the law
-// `control(t, state, ctrl)` writes the controls (clamped afterwards), one mj_step follows.
-// The final knot's residuals come from mj_forward with zero controls. Each knot's accelerations
-// (qacc, as the constraint solver found them) are recorded: they warm-start its derivatives.
-// Each running knot's contact forces (J_cᵀ f_c, nv values) are recorded for controllers that
-// feed them forward. Sets total_cost (running costs plus the final cost without control terms)
-// and marks a non-finite state as diverged (its cost is then +infinity).
+/// Rolls out from `x0` at `t0`, the mocap bodies at each knot where `scene` puts them at the knot's
+/// time (a moving target moves along the horizon): at each knot t < horizon, the law
+/// `control(t, state, ctrl)` writes the controls (clamped afterwards), one mj_step follows.
+/// The final knot's residuals come from mj_forward with zero controls. Each knot's accelerations
+/// (qacc, as the constraint solver found them) are recorded: they warm-start its derivatives.
+/// Each running knot's contact forces (J_cᵀ f_c, nv values) are recorded for controllers that
+/// feed them forward. Sets total_cost (running costs plus the final cost without control terms)
+/// and marks a non-finite state as diverged (its cost is then +infinity).
 template <typename ControlLaw>
 void Rollout(const mjModel* m, mjData* d, const Cost& cost, const PlannerState& scene, double t0, const double* x0,
              const RolloutWarmStart& warmstart, ControlLaw&& control, Trajectory* out) {
