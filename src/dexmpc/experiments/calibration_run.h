@@ -1,7 +1,8 @@
-// The kinematic-calibration run on the simulated platform: the world model with its hidden
-// errors, the simulated Phantom drivers and motion capture, driven by the ExplorationRecorder
-// through the same interfaces a real platform offers. The object is moved far from the arms, and
-// the cameras see the fingertip markers.
+/// \file
+/// The kinematic-calibration run on the simulated platform: the world model with its hidden
+/// errors, the simulated Phantom drivers and motion capture, driven by the ExplorationRecorder
+/// through the same interfaces a real platform offers. The object is moved far from the arms, and
+/// the cameras see the fingertip markers.
 #pragma once
 
 #include <functional>
@@ -18,28 +19,28 @@ namespace dexmpc {
 
 struct CalibrationRunSettings {
   WorldVariation world;
-  SimulatedPhantomSettings phantom;  // its seed draws the hidden errors
-  SimulatedMocapSettings mocap;      // the fingertip markers are added to what it sees
+  SimulatedPhantomSettings phantom;  ///< its seed draws the hidden errors
+  SimulatedMocapSettings mocap;      ///< the fingertip markers are added to what it sees
   ExplorationSettings exploration;
-  // windows of capture time in which the cameras miss the sites whose names start with a prefix
-  // (SimulatedMocap::Occlude), e.g. {0, 60, "arm2_tip_marker"}
+  /// windows of capture time in which the cameras miss the sites whose names start with a prefix
+  /// (SimulatedMocap::Occlude), e.g. {0, 60, "arm2_tip_marker"}
   struct Occlusion {
     double start = 0, end = 0;
     std::string prefix;
   };
   std::vector<Occlusion> occlusions;
-  // polled every tick (may be empty): true ends the run early (CalibrationRun::interrupted)
+  /// polled every tick (may be empty): true ends the run early (CalibrationRun::interrupted)
   std::function<bool()> stop;
 };
 
 struct CalibrationRun {
   ExplorationLog log;
-  // simulation side only, for tests and reports: each arm's hidden errors
+  /// simulation side only, for tests and reports: each arm's hidden errors
   std::vector<HiddenErrors> hidden_errors;
-  bool interrupted = false;  // settings.stop ended it: the log is not the whole exploration
+  bool interrupted = false;  ///< settings.stop ended it: the log is not the whole exploration
 };
 
-// Runs the exploration on the world model in lockstep (as fast as it computes).
+/// Runs the exploration on the world model in lockstep (as fast as it computes).
 CalibrationRun RecordCalibrationRun(const Task& task, const std::string& world_path, const CalibrationRunSettings& settings);
 
 }  // namespace dexmpc

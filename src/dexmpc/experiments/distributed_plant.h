@@ -1,20 +1,21 @@
-// The plant of the distributed system, in one process and in lockstep: the nodes of the separate
-// processes (world, two-arm drivers, hub, control: src/dexmpc/distributed, world/world_node.h)
-// wired by an in-memory bus instead of UDP, so that the experiments run on them unchanged and
-// repeat to the bit, with the faults of a bad network on its links.
-//
-// The nodes are numbered as the processes are (net/peer_map.h), two arms per driver, and their
-// receivers check what they take as the processes' do (net/receive_filter.h), without a key.
-// The mocap node passes the cameras' frames on to the hub within the same period.
-//
-// Per control period (1 ms): the control node sends a new plan's setpoints to the drivers; the
-// world takes the drivers' newest motor commands, steps and sends the cameras' frames to the hub;
-// the world latches the encoders and sends them to the drivers; each driver runs its PD loop on
-// its newest setpoints (or damps) and sends its commands to the world and its samples to the
-// hub; the hub estimates and sends the state to the control node, which the planner observes.
-// The links between the world and the drivers stand for the drivers' own connection to their
-// arms and stay perfect; the others (control -> drivers, drivers -> hub, cameras -> hub,
-// hub -> control) take `network`'s faults.
+/// \file
+/// The plant of the distributed system, in one process and in lockstep: the nodes of the separate
+/// processes (world, two-arm drivers, hub, control: src/dexmpc/distributed, world/world_node.h)
+/// wired by an in-memory bus instead of UDP, so that the experiments run on them unchanged and
+/// repeat to the bit, with the faults of a bad network on its links.
+///
+/// The nodes are numbered as the processes are (net/peer_map.h), two arms per driver, and their
+/// receivers check what they take as the processes' do (net/receive_filter.h), without a key.
+/// The mocap node passes the cameras' frames on to the hub within the same period.
+///
+/// Per control period (1 ms): the control node sends a new plan's setpoints to the drivers; the
+/// world takes the drivers' newest motor commands, steps and sends the cameras' frames to the hub;
+/// the world latches the encoders and sends them to the drivers; each driver runs its PD loop on
+/// its newest setpoints (or damps) and sends its commands to the world and its samples to the
+/// hub; the hub estimates and sends the state to the control node, which the planner observes.
+/// The links between the world and the drivers stand for the drivers' own connection to their
+/// arms and stay perfect; the others (control -> drivers, drivers -> hub, cameras -> hub,
+/// hub -> control) take `network`'s faults.
 #pragma once
 
 #include <memory>
@@ -36,15 +37,15 @@
 namespace dexmpc {
 
 struct DistributedPlantSettings {
-  // the world, the drivers' PD gains and robot-rate loop, the cameras, the estimator, the
-  // encoders' calibration, as in one process (estimate is always true)
+  /// the world, the drivers' PD gains and robot-rate loop, the cameras, the estimator, the
+  /// encoders' calibration, as in one process (estimate is always true)
   RobotPlantSettings robot;
-  net::FaultSettings network;  // the faults of every network link
+  net::FaultSettings network;  ///< the faults of every network link
 };
 
 class DistributedPlant : public Plant {
  public:
-  // Throws like RobotPlant.
+  /// Throws like RobotPlant.
   DistributedPlant(const Task& task, const std::string& world_path, const DistributedPlantSettings& settings);
 
   double time() const override { return world_.time(); }

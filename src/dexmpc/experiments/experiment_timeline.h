@@ -1,11 +1,12 @@
-// Plays an experiment's events (experiment_file.h) on a closed loop, one call per control period:
-// targets and their turns for the planner (and the world's display), base moves, pushes and object changes in
-// the simulated world.
-//
-// The first call takes the task's target as the offsets' origin and finds in the world model what
-// the events act on (an arm's base and its pose, a body to push); a body or an arm the world does
-// not have is InputError(file, "event[i].body" or "event[i].arm", problem). Events that act on the
-// world need a plant with a simulation (ClosedLoop::simulation). Events run in the file's order.
+/// \file
+/// Plays an experiment's events (experiment_file.h) on a closed loop, one call per control period:
+/// targets and their turns for the planner (and the world's display), base moves, pushes and object changes in
+/// the simulated world.
+///
+/// The first call takes the task's target as the offsets' origin and finds in the world model what
+/// the events act on (an arm's base and its pose, a body to push); a body or an arm the world does
+/// not have is InputError(file, "event[i].body" or "event[i].arm", problem). Events that act on the
+/// world need a plant with a simulation (ClosedLoop::simulation). Events run in the file's order.
 #pragma once
 
 #include <vector>
@@ -17,7 +18,7 @@ namespace dexmpc {
 
 class ExperimentTimeline {
  public:
-  // Borrows the spec for its lifetime.
+  /// Borrows the spec for its lifetime.
   explicit ExperimentTimeline(const ExperimentSpec& spec);
 
   void Play(double time, ClosedLoop& loop);

@@ -1,5 +1,6 @@
-// What the viewer shows of a closed loop: the world, the plan's trace, the targets, the
-// planner's figures; keys and the mouse change targets and push bodies.
+/// \file
+/// What the viewer shows of a closed loop: the world, the plan's trace, the targets, the
+/// planner's figures; keys and the mouse change targets and push bodies.
 #pragma once
 
 #include <functional>
@@ -11,7 +12,7 @@
 
 namespace dexmpc {
 
-// A closed loop and the parts it borrows, made anew on Reset.
+/// A closed loop and the parts it borrows, made anew on Reset.
 struct LoopParts {
   std::unique_ptr<Plant> plant;
   std::unique_ptr<Planner> planner;
@@ -21,7 +22,7 @@ struct LoopParts {
 
 class LoopViewerSource : public ViewerSource {
  public:
-  // make builds the parts (the loop's duration bounds the session). planning: the planning model.
+  /// make builds the parts (the loop's duration bounds the session). planning: the planning model.
   LoopViewerSource(std::function<LoopParts()> make, const Task& planning);
 
   const mjModel* model() const override { return parts_.loop->simulation("viewer").world_model(); }

@@ -1,11 +1,12 @@
-// The plant of the paper's system: the world model stands in for reality, the simulated Phantom
-// drivers read encoders and drive motors, and each arm's robot-rate loop (robot/arm_servo.h, the
-// same as the distributed system's drivers run) tracks the plan's joint positions and velocities.
-//
-// The planner sees the arms only through the encoders, and the object and the bases only through
-// the simulated motion capture, both fused by the estimator hub (estimation/state_estimator.h).
-// With estimate = false the object's and bases' true poses are used instead (a diagnostic), and
-// the arms' joints as the servos' encoder filters decode them.
+/// \file
+/// The plant of the paper's system: the world model stands in for reality, the simulated Phantom
+/// drivers read encoders and drive motors, and each arm's robot-rate loop (robot/arm_servo.h, the
+/// same as the distributed system's drivers run) tracks the plan's joint positions and velocities.
+///
+/// The planner sees the arms only through the encoders, and the object and the bases only through
+/// the simulated motion capture, both fused by the estimator hub (estimation/state_estimator.h).
+/// With estimate = false the object's and bases' true poses are used instead (a diagnostic), and
+/// the arms' joints as the servos' encoder filters decode them.
 #pragma once
 
 #include <memory>
@@ -25,38 +26,38 @@
 namespace dexmpc {
 
 struct RobotPlantSettings {
-  WorldVariation world;              // the world's object and friction against its model's
-  // the world model's fingertip-lip collision (core/sphere_cylinder_collision.h)
+  WorldVariation world;              ///< the world's object and friction against its model's
+  /// the world model's fingertip-lip collision (core/sphere_cylinder_collision.h)
   SphereCylinderCollider sphere_cylinder = SphereCylinderCollider::kAnalytic;
-  SimulatedPhantomSettings phantom;  // the drivers (torque limits, watchdog, hidden errors)
-  // the encoders' decoding per arm, for the PD controllers and the estimator (a kinematic
-  // calibration's EncoderCalibrations); empty: the nominal PlatformCalibration
+  SimulatedPhantomSettings phantom;  ///< the drivers (torque limits, watchdog, hidden errors)
+  /// the encoders' decoding per arm, for the PD controllers and the estimator (a kinematic
+  /// calibration's EncoderCalibrations); empty: the nominal PlatformCalibration
   std::vector<ArmCalibration> encoder_calibration;
-  double pd_gain_scale = 1;          // scales Kd (and with it Kp = 10 Kd) of every joint
-  // the robot-rate loop: feedforward, plan blend, setpoint timeout, damping (robot/arm_servo.h)
+  double pd_gain_scale = 1;          ///< scales Kd (and with it Kp = 10 Kd) of every joint
+  /// the robot-rate loop: feedforward, plan blend, setpoint timeout, damping (robot/arm_servo.h)
   ArmServoSettings servo;
-  bool estimate = true;              // the planner's state from encoders + mocap (else truth)
-  SimulatedMocapSettings mocap;      // the simulated motion capture (its seed included)
-  StateEstimatorSettings estimator;  // the estimator hub
-  // When set: record arm 0's encoder-predicted fingertip marker and the mocap frames (with the
-  // first arm's fingertip marker added to the cameras' view) for `dexmpc calibrate latency`.
+  bool estimate = true;              ///< the planner's state from encoders + mocap (else truth)
+  SimulatedMocapSettings mocap;      ///< the simulated motion capture (its seed included)
+  StateEstimatorSettings estimator;  ///< the estimator hub
+  /// When set: record arm 0's encoder-predicted fingertip marker and the mocap frames (with the
+  /// first arm's fingertip marker added to the cameras' view) for `dexmpc calibrate latency`.
   std::string latency_log;
 };
 
-// One arm's PD controller as the world plants run it: the platform's gains scaled by
-// pd_gain_scale and the encoders' calibration (the servo composes the feedforward).
+/// One arm's PD controller as the world plants run it: the platform's gains scaled by
+/// pd_gain_scale and the encoders' calibration (the servo composes the feedforward).
 PdSettings PlantPdSettings(const RobotPlantSettings& settings, const ModelArm& arm);
-// The estimator's settings with the encoders' calibration.
+/// The estimator's settings with the encoders' calibration.
 StateEstimatorSettings PlantEstimatorSettings(const RobotPlantSettings& settings);
 
-// The settings of a robot without hidden kinematic errors, as if exactly calibrated: for tests and
-// benchmarks of the controller that must not depend on calibration.
+/// The settings of a robot without hidden kinematic errors, as if exactly calibrated: for tests and
+/// benchmarks of the controller that must not depend on calibration.
 RobotPlantSettings ExactlyCalibratedRobot();
 
 class RobotPlant : public Plant {
  public:
-  // world_path: the world model (e.g. the task's task:world). Throws InputError when the world
-  // lacks an arm, a joint or the object that the task's model has.
+  /// world_path: the world model (e.g. the task's task:world). Throws InputError when the world
+  /// lacks an arm, a joint or the object that the task's model has.
   RobotPlant(const Task& task, const std::string& world_path, const RobotPlantSettings& settings);
   ~RobotPlant() override;
 
@@ -75,7 +76,7 @@ class RobotPlant : public Plant {
   SimulatedWorld& world() { return world_; }
   SimulatedPhantom& phantom() { return phantom_; }
   const StateEstimator& estimator() const { return estimator_; }
-  // Writes the latency log, if one was asked for (also done on destruction).
+  /// Writes the latency log, if one was asked for (also done on destruction).
   void WriteLatencyLog();
 
  private:

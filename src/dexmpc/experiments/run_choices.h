@@ -1,7 +1,8 @@
-// The choices among a run's options (experiments/run_options.h) as enums, and the one spelling
-// of each value at the edges (the command line, Python's keywords, files, the launcher's argv).
-// Inside the library a choice is its enum; text is parsed into it (FromName) and printed from it
-// (NameOf) only where it enters or leaves.
+/// \file
+/// The choices among a run's options (experiments/run_options.h) as enums, and the one spelling
+/// of each value at the edges (the command line, Python's keywords, files, the launcher's argv).
+/// Inside the library a choice is its enum; text is parsed into it (FromName) and printed from it
+/// (NameOf) only where it enters or leaves.
 #pragma once
 
 #include <optional>
@@ -15,26 +16,26 @@
 
 namespace dexmpc {
 
-// The plant a run drives (experiments/plant_factory.h).
+/// The plant a run drives (experiments/plant_factory.h).
 enum class PlantKind {
-  kWorld,        // "world": the world model through the simulated robot and its PD controller
-  kPlanning,     // "planning": the planning model as its own world, controls applied as planned
-  kDistributed,  // "distributed": the world through the distributed system's nodes, in one process
+  kWorld,        ///< "world": the world model through the simulated robot and its PD controller
+  kPlanning,     ///< "planning": the planning model as its own world, controls applied as planned
+  kDistributed,  ///< "distributed": the world through the distributed system's nodes, in one process
 };
 
-// Where the planner's state comes from.
+/// Where the planner's state comes from.
 enum class StateSource {
-  kEstimate,  // "estimate": the estimator's, from the encoders and the motion capture
-  kTruth,     // "truth": the simulated world's (a diagnostic)
+  kEstimate,  ///< "estimate": the estimator's, from the encoders and the motion capture
+  kTruth,     ///< "truth": the simulated world's (a diagnostic)
 };
 
-// The simulated world's hidden kinematic errors (docs/calibration.md).
+/// The simulated world's hidden kinematic errors (docs/calibration.md).
 enum class WorldHiddenErrors {
-  kFromSeed,  // "default": drawn from the run's seed
-  kNone,      // "none": a world without them (a diagnostic)
+  kFromSeed,  ///< "default": drawn from the run's seed
+  kNone,      ///< "none": a world without them (a diagnostic)
 };
 
-// Each enum's values with their names, in documentation order (the first is the default).
+/// Each enum's values with their names, in documentation order (the first is the default).
 template <typename E>
 struct EnumNames;
 
@@ -58,14 +59,14 @@ struct EnumNames<SphereCylinderCollider> {
   static constexpr std::pair<SphereCylinderCollider, const char*> kNames[] = {
       {SphereCylinderCollider::kAnalytic, "analytic"}, {SphereCylinderCollider::kMuJoCo, "mujoco"}};
 };
-// The run mode: the agent's.
+/// The run mode: the agent's.
 template <>
 struct EnumNames<AgentMode> {
   static constexpr std::pair<AgentMode, const char*> kNames[] = {{AgentMode::kLockstep, "lockstep"},
                                                                  {AgentMode::kRealTime, "realtime"}};
 };
 
-// The name of a value ("" for a value without one, which no enum above has).
+/// The name of a value ("" for a value without one, which no enum above has).
 template <typename E>
 const char* NameOf(E value) {
   for (const auto& [v, name] : EnumNames<E>::kNames) {
@@ -74,7 +75,7 @@ const char* NameOf(E value) {
   return "";
 }
 
-// The value of a name; nullopt for a name that is none of them.
+/// The value of a name; nullopt for a name that is none of them.
 template <typename E>
 std::optional<E> FromName(std::string_view name) {
   for (const auto& [v, n] : EnumNames<E>::kNames) {
@@ -83,7 +84,7 @@ std::optional<E> FromName(std::string_view name) {
   return std::nullopt;
 }
 
-// Every name, in documentation order.
+/// Every name, in documentation order.
 template <typename E>
 std::vector<std::string> NamesOf() {
   std::vector<std::string> names;

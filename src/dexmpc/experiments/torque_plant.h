@@ -1,5 +1,6 @@
-// The simplest plant: the planning model is its own world, the planner sees the true state, and
-// the plan's controls (with its feedback) are applied as they are.
+/// \file
+/// The simplest plant: the planning model is its own world, the planner sees the true state, and
+/// the plan's controls (with its feedback) are applied as they are.
 #pragma once
 
 #include <string>
@@ -14,7 +15,7 @@ namespace dexmpc {
 
 class TorquePlant : public Plant, public SimulationAccess {
  public:
-  // Copies the task's model; starts from the task's initial state.
+  /// Copies the task's model; starts from the task's initial state.
   explicit TorquePlant(const Task& task);
 
   double time() const override { return d_->time; }
@@ -28,7 +29,7 @@ class TorquePlant : public Plant, public SimulationAccess {
   WorldTruth Truth() const override;
   void MoveBase(int arm, const double pos[3], const double quat[4]) override;
   void ApplyForce(int body, const double force[3]) override;
-  // On this plant's copy of the planning model (the planner's own copies keep theirs).
+  /// On this plant's copy of the planning model (the planner's own copies keep theirs).
   void VaryWorld(const WorldVariation& variation) override;
   const mjModel* world_model() const override { return m_.get(); }
   const Platform& world_platform() const override { return platform_; }
@@ -45,8 +46,8 @@ class TorquePlant : public Plant, public SimulationAccess {
   Platform platform_;  // the task's
 };
 
-// The object's pose, the fingertips' positions and their contacts with the object in d, a state
-// of m, the platform's model.
+/// The object's pose, the fingertips' positions and their contacts with the object in d, a state
+/// of m, the platform's model.
 WorldTruth ReadTruth(const mjModel* m, const mjData* d, const Platform& platform);
 
 }  // namespace dexmpc

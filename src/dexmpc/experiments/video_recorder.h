@@ -1,4 +1,5 @@
-// A FrameSink that renders the world with the plan's trace off-screen and writes an mp4.
+/// \file
+/// A FrameSink that renders the world with the plan's trace off-screen and writes an mp4.
 #pragma once
 
 #include <memory>
@@ -12,20 +13,20 @@
 namespace dexmpc {
 
 struct VideoRecorderSettings {
-  int width = 640;   // pixels (even)
-  int height = 360;  // pixels (even)
-  double fps = 30;   // frames per second of simulated time
+  int width = 640;   ///< pixels (even)
+  int height = 360;  ///< pixels (even)
+  double fps = 30;   ///< frames per second of simulated time
 };
 
 class VideoRecorder : public FrameSink {
  public:
-  // world: the model rendered; planning: the model the plan's states belong to. Throws
-  // RenderError without a display (run under xvfb-run) and InputError when ffmpeg fails.
+  /// world: the model rendered; planning: the model the plan's states belong to. Throws
+  /// RenderError without a display (run under xvfb-run) and InputError when ffmpeg fails.
   VideoRecorder(const std::string& path, const mjModel* world, const Task& planning,
                 const VideoRecorderSettings& settings = {});
   double frame_period() const override { return 1.0 / settings_.fps; }
   void Frame(const mjData* world, const Policy* policy, const double target[3]) override;
-  // Finishes the file (checks ffmpeg's exit status).
+  /// Finishes the file (checks ffmpeg's exit status).
   void Close();
   int frames() const { return frames_; }
 

@@ -1,5 +1,6 @@
-// Where a node sends its datagrams: in a process, a UDP socket and the addresses of its peers; in
-// a test, an in-memory bus. Peers are numbered by whoever wires the nodes together.
+/// \file
+/// Where a node sends its datagrams: in a process, a UDP socket and the addresses of its peers; in
+/// a test, an in-memory bus. Peers are numbered by whoever wires the nodes together.
 #pragma once
 
 #include <cstdint>
@@ -7,9 +8,9 @@
 
 namespace dexmpc::net {
 
-// The source of a datagram received from an address that is none of the peers'. A receiver is
-// told each datagram's source, the peer whose address it came from (a socket's, or the in-memory
-// bus's sender).
+/// The source of a datagram received from an address that is none of the peers'. A receiver is
+/// told each datagram's source, the peer whose address it came from (a socket's, or the in-memory
+/// bus's sender).
 inline constexpr int kUnknownSource = -1;
 
 class DatagramSink {

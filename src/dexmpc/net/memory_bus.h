@@ -1,6 +1,7 @@
-// Datagrams between nodes of one process, on a shared clock: one FaultInjector per link (sender,
-// receiver), so that lockstep runs of the distributed nodes repeat to the bit and can be given
-// the faults of a bad network, link by link.
+/// \file
+/// Datagrams between nodes of one process, on a shared clock: one FaultInjector per link (sender,
+/// receiver), so that lockstep runs of the distributed nodes repeat to the bit and can be given
+/// the faults of a bad network, link by link.
 #pragma once
 
 #include <span>
@@ -13,25 +14,25 @@ namespace dexmpc::net {
 
 class MemoryBus {
  public:
-  // `peers` nodes, numbered 0 .. peers - 1; every link starts perfect (no faults, no delay).
+  /// `peers` nodes, numbered 0 .. peers - 1; every link starts perfect (no faults, no delay).
   explicit MemoryBus(int peers);
   MemoryBus(const MemoryBus&) = delete;
   MemoryBus& operator=(const MemoryBus&) = delete;
 
-  // The faults of the link from -> to (its seed is made distinct per link).
+  /// The faults of the link from -> to (its seed is made distinct per link).
   void SetFaults(int from, int to, const FaultSettings& faults);
 
-  // What peer `from` sends with.
+  /// What peer `from` sends with.
   DatagramSink* port(int from) { return &ports_.at(from); }
 
-  // The next datagram due at `to` by now (links in order of their sender), into out, and the
-  // peer that sent it into *source (when given): the datagram's source, as a socket would tell
-  // it; its size, or 0 when none is due.
+  /// The next datagram due at `to` by now (links in order of their sender), into out, and the
+  /// peer that sent it into *source (when given): the datagram's source, as a socket would tell
+  /// it; its size, or 0 when none is due.
   size_t Pop(int to, std::span<uint8_t> out, int* source = nullptr);
-  // The next datagram due by now on the one link from -> to.
+  /// The next datagram due by now on the one link from -> to.
   size_t Pop(int from, int to, std::span<uint8_t> out);
 
-  double now = 0;  // the shared clock (s)
+  double now = 0;  ///< the shared clock (s)
 
  private:
   struct Port : DatagramSink {

@@ -1,5 +1,6 @@
-// A node's outgoing side: its sender id and session, its sequence numbers, the set's key (its
-// datagrams then carry their MAC) and one buffer to encode into (so sending allocates nothing).
+/// \file
+/// A node's outgoing side: its sender id and session, its sequence numbers, the set's key (its
+/// datagrams then carry their MAC) and one buffer to encode into (so sending allocates nothing).
 #pragma once
 
 #include <cstdint>
@@ -17,8 +18,8 @@ class MessageSender {
   MessageSender(uint16_t sender_id, uint16_t session, const std::optional<MacKey>& key = std::nullopt)
       : id_(sender_id), session_(session), key_(key), buffer_(kMaxDatagramSize) {}
 
-  // Encodes the payload stamped with `timestamp` (the sender's clock) and the next sequence
-  // number, and sends it to `peer`; false (nothing sent) when it does not encode.
+  /// Encodes the payload stamped with `timestamp` (the sender's clock) and the next sequence
+  /// number, and sends it to `peer`; false (nothing sent) when it does not encode.
   bool Send(DatagramSink* sink, int peer, double timestamp, const Payload& payload) {
     Header header;
     header.sender = id_;

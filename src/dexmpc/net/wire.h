@@ -1,6 +1,7 @@
-// Little-endian byte writing and reading for the wire protocol (docs/protocol.md): every field is
-// written at its offset, byte by byte, so the layout does not depend on the host's endianness,
-// its struct padding or its alignment. Neither class allocates.
+/// \file
+/// Little-endian byte writing and reading for the wire protocol (docs/protocol.md): every field is
+/// written at its offset, byte by byte, so the layout does not depend on the host's endianness,
+/// its struct padding or its alignment. Neither class allocates.
 #pragma once
 
 #include <bit>
@@ -11,8 +12,8 @@
 
 namespace dexmpc::net {
 
-// Writes fields one after the other into a caller's buffer. Writing past its end sets overflow()
-// and writes nothing more.
+/// Writes fields one after the other into a caller's buffer. Writing past its end sets overflow()
+/// and writes nothing more.
 class ByteWriter {
  public:
   explicit ByteWriter(std::span<uint8_t> buffer) : buffer_(buffer) {}
@@ -50,7 +51,7 @@ class ByteWriter {
   bool overflow_ = false;
 };
 
-// Reads fields one after the other. Reading past the end sets underflow() and gives zeros.
+/// Reads fields one after the other. Reading past the end sets underflow() and gives zeros.
 class ByteReader {
  public:
   explicit ByteReader(std::span<const uint8_t> data) : data_(data) {}

@@ -1,7 +1,8 @@
-// `dexmpc hub`: the estimation hub (distributed/hub_node.h) as a process. It fuses the drivers'
-// encoder streams and the mocap's frames and sends the state to the control process at its
-// rate (1 kHz). It keeps the clock offset of every sender (clock_sync.h) and runs on the arms'
-// clock: its `now` is the first driver's clock, as the samples' times are.
+/// \file
+/// `dexmpc hub`: the estimation hub (distributed/hub_node.h) as a process. It fuses the drivers'
+/// encoder streams and the mocap's frames and sends the state to the control process at its
+/// rate (1 kHz). It keeps the clock offset of every sender (clock_sync.h) and runs on the arms'
+/// clock: its `now` is the first driver's clock, as the samples' times are.
 #pragma once
 
 #include <cmath>
@@ -16,7 +17,7 @@ namespace dexmpc {
 
 struct HubProcessSettings {
   ProcessConfig config;
-  StateEstimatorSettings estimator;  // the encoders' calibration included
+  StateEstimatorSettings estimator;  ///< the encoders' calibration included
   double duration = INFINITY;
   std::string report;
 };

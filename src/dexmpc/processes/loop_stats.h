@@ -1,6 +1,7 @@
-// How steadily a process's loop ran: its rate and the distribution of its periods (p50, p99,
-// max), from the times of its ticks. Periods go into a histogram of 10 µs bins up to 50 ms
-// (longer ones into the last), allocated once.
+/// \file
+/// How steadily a process's loop ran: its rate and the distribution of its periods (p50, p99,
+/// max), from the times of its ticks. Periods go into a histogram of 10 µs bins up to 50 ms
+/// (longer ones into the last), allocated once.
 #pragma once
 
 #include <cstdint>
@@ -10,15 +11,15 @@ namespace dexmpc {
 
 struct LoopFigures {
   uint64_t ticks = 0;
-  double rate_hz = 0;  // ticks per second between the first and the last
-  double p50_ms = 0, p99_ms = 0, max_ms = 0;  // of the periods between ticks
-  double max_at_s = 0;  // when the longest period ended, from the first tick
+  double rate_hz = 0;  ///< ticks per second between the first and the last
+  double p50_ms = 0, p99_ms = 0, max_ms = 0;  ///< of the periods between ticks
+  double max_at_s = 0;  ///< when the longest period ended, from the first tick
 };
 
 class LoopStats {
  public:
   LoopStats();
-  // A tick at `time` (s, any monotonic clock).
+  /// A tick at `time` (s, any monotonic clock).
   void Tick(double time);
   LoopFigures Figures() const;
 

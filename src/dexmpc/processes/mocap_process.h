@@ -1,6 +1,7 @@
-// `dexmpc mocapd`: the motion-capture process. It takes the tracker's frames of unlabeled
-// points (here the world process's simulated cameras, at their 240 Hz) and sends each to the hub
-// as it comes, stamped on the tracker's clock; labeling and filtering are the hub's.
+/// \file
+/// `dexmpc mocapd`: the motion-capture process. It takes the tracker's frames of unlabeled
+/// points (here the world process's simulated cameras, at their 240 Hz) and sends each to the hub
+/// as it comes, stamped on the tracker's clock; labeling and filtering are the hub's.
 #pragma once
 
 #include <cmath>
@@ -13,7 +14,7 @@ namespace dexmpc {
 
 struct MocapProcessSettings {
   ProcessConfig config;
-  double duration = INFINITY;  // s, then it ends
+  double duration = INFINITY;  ///< s, then it ends
   std::string report;
 };
 

@@ -1,13 +1,14 @@
-// The control process's plant (`dexmpc control`): the controller's side of the distributed
-// system. The hub's state comes in over UDP and each new plan's setpoints go out to the drivers
-// (distributed/control_node.h); when the world is simulated, its truth and the script's events
-// go through a RemoteWorld (simulation()). A real robot's control process runs the same plant
-// without the RemoteWorld.
-//
-// Clocks: the plant runs on the hub's clock (the arms', mapped by clock_sync.h) and counts its
-// own time from when it first heard a state (Connect): time() is k control periods from there,
-// so a run's script and log start at 0 as in one process, and a restarted control process starts
-// its task again from the world as it finds it.
+/// \file
+/// The control process's plant (`dexmpc control`): the controller's side of the distributed
+/// system. The hub's state comes in over UDP and each new plan's setpoints go out to the drivers
+/// (distributed/control_node.h); when the world is simulated, its truth and the script's events
+/// go through a RemoteWorld (simulation()). A real robot's control process runs the same plant
+/// without the RemoteWorld.
+///
+/// Clocks: the plant runs on the hub's clock (the arms', mapped by clock_sync.h) and counts its
+/// own time from when it first heard a state (Connect): time() is k control periods from there,
+/// so a run's script and log start at 0 as in one process, and a restarted control process starts
+/// its task again from the world as it finds it.
 #pragma once
 
 #include <memory>
@@ -30,18 +31,18 @@ namespace dexmpc {
 
 struct NetworkPlantSettings {
   ProcessConfig config;
-  double control_period = 0.001;  // s
-  // the simulated world's mirror; nullopt: real hardware (no truth, no scripted events)
+  double control_period = 0.001;  ///< s
+  /// the simulated world's mirror; nullopt: real hardware (no truth, no scripted events)
   std::optional<RemoteWorldSettings> world;
 };
 
 class NetworkPlant : public Plant {
  public:
-  // Binds the control port (throws net::NetError naming it).
+  /// Binds the control port (throws net::NetError naming it).
   NetworkPlant(const Task& task, const NetworkPlantSettings& settings);
 
-  // Waits up to timeout_s for the hub's first state (and the world's, when simulated); false on
-  // timeout or stop. Time 0 is then.
+  /// Waits up to timeout_s for the hub's first state (and the world's, when simulated); false on
+  /// timeout or stop. Time 0 is then.
   bool Connect(double timeout_s, StopSignal* stop);
 
   double time() const override { return steps_ * settings_.control_period; }
@@ -53,7 +54,7 @@ class NetworkPlant : public Plant {
   bool has_estimator() const override { return true; }
   SimulationAccess* simulation() override { return world_ ? world_.get() : nullptr; }
 
-  // Whether the newest state is fresh (its age within the config's state_timeout).
+  /// Whether the newest state is fresh (its age within the config's state_timeout).
   bool state_fresh() const { return fresh_; }
   const ControlNode& node() const { return control_; }
   nlohmann::json Report() const;

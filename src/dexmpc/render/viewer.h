@@ -1,22 +1,23 @@
-// A live window over GLFW that draws a ViewerSource with MuJoCo's renderer and lets the user
-// drive it, like MuJoCo's simulate:
-//
-//   space              pause / resume
-//   right arrow        when paused: one step (one model timestep); running: target +x
-//   left/right arrow   move the target along world -x / +x (shift+right: +x also when paused)
-//   up/down arrow      move the target along world +y / -y
-//   page up/down       move the target along world +z / -z
-//   backspace          reset
-//   escape             quit
-//   mouse              left drag: rotate the camera (shift: about the vertical), right drag:
-//                      translate (shift: horizontally), middle drag or wheel: zoom;
-//                      double-click (ctrl or not): select the body under the cursor (on
-//                      nothing: deselect); right double-click: look at the point under it;
-//                      ctrl+left drag: rotate the selected body, ctrl+right drag: translate it
-//                      (ctrl+shift+right: horizontally) (mjvPerturb via ApplyPerturbation)
-//
-// Needs a display (X11; headless: xvfb-run -a -s "-screen 0 1280x1024x24"). Use from the main
-// thread. docs/rendering.md has the details.
+/// \file
+/// A live window over GLFW that draws a ViewerSource with MuJoCo's renderer and lets the user
+/// drive it, like MuJoCo's simulate:
+///
+///   space              pause / resume
+///   right arrow        when paused: one step (one model timestep); running: target +x
+///   left/right arrow   move the target along world -x / +x (shift+right: +x also when paused)
+///   up/down arrow      move the target along world +y / -y
+///   page up/down       move the target along world +z / -z
+///   backspace          reset
+///   escape             quit
+///   mouse              left drag: rotate the camera (shift: about the vertical), right drag:
+///                      translate (shift: horizontally), middle drag or wheel: zoom;
+///                      double-click (ctrl or not): select the body under the cursor (on
+///                      nothing: deselect); right double-click: look at the point under it;
+///                      ctrl+left drag: rotate the selected body, ctrl+right drag: translate it
+///                      (ctrl+shift+right: horizontally) (mjvPerturb via ApplyPerturbation)
+///
+/// Needs a display (X11; headless: xvfb-run -a -s "-screen 0 1280x1024x24"). Use from the main
+/// thread. docs/rendering.md has the details.
 #pragma once
 
 #include <exception>
@@ -36,45 +37,45 @@ namespace dexmpc {
 class ViewerSource;
 
 struct ViewerSettings {
-  int width = 1280;              // initial window width (pixels)
-  int height = 720;              // initial window height (pixels)
-  std::string title = "dexmpc";  // window title
-  CameraSettings camera;         // initial free camera
-  int max_frames = 0;            // --frames N: quit after N rendered frames; 0: until closed
-  std::string screenshot;        // --screenshot PATH: PNG of the last frame on quitting
-  bool start_paused = false;     // --paused: start paused
-  double realtime_factor = 1.0;  // simulated seconds per wall-clock second
-  double max_advance = 0.1;      // most simulated time per frame (s): slow frames do not jump
-  double target_step = 0.005;    // target move per key press (m)
-  int samples = 4;               // window multisampling (falls back to none if unavailable)
-  bool shadows = true;           // draw shadows (off: about twice as fast with software GL)
-  bool vsync = true;             // wait for the display's refresh on each frame
-  int max_geoms = 4000;          // the scene's capacity: model geoms plus the plan trace
+  int width = 1280;              ///< initial window width (pixels)
+  int height = 720;              ///< initial window height (pixels)
+  std::string title = "dexmpc";  ///< window title
+  CameraSettings camera;         ///< initial free camera
+  int max_frames = 0;            ///< --frames N: quit after N rendered frames; 0: until closed
+  std::string screenshot;        ///< --screenshot PATH: PNG of the last frame on quitting
+  bool start_paused = false;     ///< --paused: start paused
+  double realtime_factor = 1.0;  ///< simulated seconds per wall-clock second
+  double max_advance = 0.1;      ///< most simulated time per frame (s): slow frames do not jump
+  double target_step = 0.005;    ///< target move per key press (m)
+  int samples = 4;               ///< window multisampling (falls back to none if unavailable)
+  bool shadows = true;           ///< draw shadows (off: about twice as fast with software GL)
+  bool vsync = true;             ///< wait for the display's refresh on each frame
+  int max_geoms = 4000;          ///< the scene's capacity: model geoms plus the plan trace
 };
 
 class Viewer {
  public:
-  // Opens the window and MuJoCo's GL context for source->model(). source must outlive the
-  // viewer. Throws RenderError when there is no display or no usable OpenGL.
+  /// Opens the window and MuJoCo's GL context for source->model(). source must outlive the
+  /// viewer. Throws RenderError when there is no display or no usable OpenGL.
   Viewer(ViewerSource* source, const ViewerSettings& settings = {});
   ~Viewer();
   Viewer(const Viewer&) = delete;
   Viewer& operator=(const Viewer&) = delete;
 
-  // Runs frames until escape, the window closing, or max_frames frames; then writes the
-  // screenshot if settings.screenshot is set. Returns the number of frames rendered.
+  /// Runs frames until escape, the window closing, or max_frames frames; then writes the
+  /// screenshot if settings.screenshot is set. Returns the number of frames rendered.
   int Run();
 
-  // One frame: events, perturbation, Advance (or pending single steps), draw, swap. Returns
-  // false when the viewer should quit.
+  /// One frame: events, perturbation, Advance (or pending single steps), draw, swap. Returns
+  /// false when the viewer should quit.
   bool Frame();
 
-  // Draws the last frame's scene again and writes it as a PNG (a valid PNG of the window's
-  // framebuffer size). Throws RenderError when the file cannot be written.
+  /// Draws the last frame's scene again and writes it as a PNG (a valid PNG of the window's
+  /// framebuffer size). Throws RenderError when the file cannot be written.
   void Screenshot(const std::string& path);
 
-  // Keys and mouse as GLFW reports them (the window's callbacks call these; public for tests
-  // and scripted use). key, button, action, mods: GLFW's codes; x, y: window coordinates.
+  /// Keys and mouse as GLFW reports them (the window's callbacks call these; public for tests
+  /// and scripted use). key, button, action, mods: GLFW's codes; x, y: window coordinates.
   void OnKey(int key, int action, int mods);
   void OnMouseButton(int button, int action, int mods, double x, double y);
   void OnMouseMove(double x, double y);

@@ -1,7 +1,8 @@
-// The viewer's command-line options, for programs that open a Viewer:
-//   --frames N         quit after N rendered frames (ViewerSettings::max_frames)
-//   --screenshot PATH  write a PNG of the last frame on quitting (ViewerSettings::screenshot)
-//   --paused           start paused (ViewerSettings::start_paused)
+/// \file
+/// The viewer's command-line options, for programs that open a Viewer:
+///   --frames N         quit after N rendered frames (ViewerSettings::max_frames)
+///   --screenshot PATH  write a PNG of the last frame on quitting (ViewerSettings::screenshot)
+///   --paused           start paused (ViewerSettings::start_paused)
 #pragma once
 
 #include <string>
@@ -11,8 +12,8 @@
 
 namespace dexmpc {
 
-// Applies the options above found in args to settings and returns the other arguments, in
-// order. Throws InputError("command line", option, problem) for a missing or bad value.
+/// Applies the options above found in args to settings and returns the other arguments, in
+/// order. Throws InputError("command line", option, problem) for a missing or bad value.
 std::vector<std::string> ParseViewerOptions(const std::vector<std::string>& args,
                                             ViewerSettings* settings);
 

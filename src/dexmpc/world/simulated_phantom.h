@@ -1,26 +1,27 @@
-// The simulated Phantom drivers: the Robot interface on the world model, for all its arms.
-//
-// Sensing (Sense): the true model joint angles are transformed to the Phantom convention and read
-// by encoders with hidden errors, known only to the world (zero offsets and cable-ratio errors
-// against the nominal calibration the controller uses), quantized by floor, and latched with the
-// world time every sample_period.
-//
-// Actuation (Actuate), per arm, each world step, in this order (Phantom convention unless said):
-//   1. the newest command, or, when it is older than watchdog_timeout (or there is none yet),
-//      watchdog damping τ = -b ṗ that brings the arm to rest;
-//   2. saturation at torque_limit;
-//   3. velocity limit: on a joint faster than velocity_limit, torque that would speed it up
-//      further is dropped and damping on the excess speed is added;
-//   4. soft virtual limits (model convention, where the hard joint ranges are): inside
-//      soft_limit_margin of a range end, torque towards the end is scaled down to zero at the
-//      end, and a spring and a damper (the damper only when moving towards the end) push back;
-//   5. saturation at torque_limit again (the motors can do no more), then the model torques
-//      τm = T⁻ᵀ τp go to the world's motors.
-// The safety terms use the true joint state (the simulation's stand-in for the firmware's own
-// encoder readings, which differ by the hidden errors only).
-//
-// A world step is: Sense(); the controller reads and sends; Actuate(); world.Step(). Nothing
-// waits for wall-clock time. No allocation after construction.
+/// \file
+/// The simulated Phantom drivers: the Robot interface on the world model, for all its arms.
+///
+/// Sensing (Sense): the true model joint angles are transformed to the Phantom convention and read
+/// by encoders with hidden errors, known only to the world (zero offsets and cable-ratio errors
+/// against the nominal calibration the controller uses), quantized by floor, and latched with the
+/// world time every sample_period.
+///
+/// Actuation (Actuate), per arm, each world step, in this order (Phantom convention unless said):
+///   1. the newest command, or, when it is older than watchdog_timeout (or there is none yet),
+///      watchdog damping τ = -b ṗ that brings the arm to rest;
+///   2. saturation at torque_limit;
+///   3. velocity limit: on a joint faster than velocity_limit, torque that would speed it up
+///      further is dropped and damping on the excess speed is added;
+///   4. soft virtual limits (model convention, where the hard joint ranges are): inside
+///      soft_limit_margin of a range end, torque towards the end is scaled down to zero at the
+///      end, and a spring and a damper (the damper only when moving towards the end) push back;
+///   5. saturation at torque_limit again (the motors can do no more), then the model torques
+///      τm = T⁻ᵀ τp go to the world's motors.
+/// The safety terms use the true joint state (the simulation's stand-in for the firmware's own
+/// encoder readings, which differ by the hidden errors only).
+///
+/// A world step is: Sense(); the controller reads and sends; Actuate(); world.Step(). Nothing
+/// waits for wall-clock time. No allocation after construction.
 #pragma once
 
 #include <cstdint>
@@ -37,98 +38,98 @@
 
 namespace dexmpc {
 
-// The kinematic errors of one arm that only the world knows (docs/calibration.md).
-//
-// Encoders: the driver zeroes them with the arm held on its jig (PhantomJigPose), by hand, so the
-// arm is really at jig + jig_error there; the cables' true ratios are nominal * (1 + error). The
-// nominal calibration then reads
-//   p_read = jig + (p_true - jig - jig_error) * (1 + cable_ratio_error)      (Phantom joints)
-// Fingertip: the fingertip (its sphere and its marker) is mounted displaced by tip_offset and
-// rotated by tip_rotation about the sphere's nominal centre, in the shin's frame. The world
-// model's fingertip geom, tip site and tip marker carry it; the planning model does not.
+/// The kinematic errors of one arm that only the world knows (docs/calibration.md).
+///
+/// Encoders: the driver zeroes them with the arm held on its jig (PhantomJigPose), by hand, so the
+/// arm is really at jig + jig_error there; the cables' true ratios are nominal * (1 + error). The
+/// nominal calibration then reads
+///   p_read = jig + (p_true - jig - jig_error) * (1 + cable_ratio_error)      (Phantom joints)
+/// Fingertip: the fingertip (its sphere and its marker) is mounted displaced by tip_offset and
+/// rotated by tip_rotation about the sphere's nominal centre, in the shin's frame. The world
+/// model's fingertip geom, tip site and tip marker carry it; the planning model does not.
 struct HiddenErrors {
-  JointArray jig_error{};          // rad, Phantom joints
-  JointArray cable_ratio_error{};  // relative
-  Eigen::Vector3d tip_offset = Eigen::Vector3d::Zero();    // m, shin frame
-  Eigen::Vector3d tip_rotation = Eigen::Vector3d::Zero();  // rotation vector (rad), shin frame
+  JointArray jig_error{};          ///< rad, Phantom joints
+  JointArray cable_ratio_error{};  ///< relative
+  Eigen::Vector3d tip_offset = Eigen::Vector3d::Zero();    ///< m, shin frame
+  Eigen::Vector3d tip_rotation = Eigen::Vector3d::Zero();  ///< rotation vector (rad), shin frame
 };
 
-// Bounds of drawn hidden errors: encoder errors uniform in [-bound, bound] per joint; the tip's
-// offset and rotation with a uniform direction and a length uniform in [0, bound].
+/// Bounds of drawn hidden errors: encoder errors uniform in [-bound, bound] per joint; the tip's
+/// offset and rotation with a uniform direction and a length uniform in [0, bound].
 struct HiddenErrorBounds {
-  double jig_error = 2.0 * std::numbers::pi / 180;     // rad
-  double cable_ratio_error = 0.02;                      // relative
-  double tip_offset = 0.003;                            // m
-  double tip_rotation = 3.0 * std::numbers::pi / 180;  // rad
+  double jig_error = 2.0 * std::numbers::pi / 180;     ///< rad
+  double cable_ratio_error = 0.02;                      ///< relative
+  double tip_offset = 0.003;                            ///< m
+  double tip_rotation = 3.0 * std::numbers::pi / 180;  ///< rad
 };
 
 HiddenErrors RandomHiddenErrors(std::mt19937* rng, const HiddenErrorBounds& bounds);
 
-// The calibration the encoders really have after zeroing on the jig: decoding a count with it
-// gives the true angle.
+/// The calibration the encoders really have after zeroing on the jig: decoding a count with it
+/// gives the true angle.
 ArmCalibration TrueCalibration(const ArmCalibration& nominal, const HiddenErrors& errors, const JointArray& jig);
 
 struct SimulatedPhantomSettings {
-  double sample_period = 0.001;  // encoder sampling period (s); rounded to whole world steps
-  // nominal calibration per arm; empty: each arm's NominalCalibration
+  double sample_period = 0.001;  ///< encoder sampling period (s); rounded to whole world steps
+  /// nominal calibration per arm; empty: each arm's NominalCalibration
   std::vector<ArmCalibration> calibration;
-  JointArray jig = PhantomJigPose();  // where the encoders were zeroed (Phantom joints, rad)
-  // hidden errors per arm; empty: drawn (random_hidden_errors) or none
+  JointArray jig = PhantomJigPose();  ///< where the encoders were zeroed (Phantom joints, rad)
+  /// hidden errors per arm; empty: drawn (random_hidden_errors) or none
   std::vector<HiddenErrors> hidden_errors;
-  bool random_hidden_errors = true;  // with hidden_errors empty: draw every arm's from the seed
-  uint32_t seed = 1;                 // seeds the draw
+  bool random_hidden_errors = true;  ///< with hidden_errors empty: draw every arm's from the seed
+  uint32_t seed = 1;                 ///< seeds the draw
   HiddenErrorBounds hidden_error_bounds;
 
-  // motor torque limit at each Phantom joint (N m): 0.14 N m continuous at the motor x cable
-  // ratio ~10
+  /// motor torque limit at each Phantom joint (N m): 0.14 N m continuous at the motor x cable
+  /// ratio ~10
   JointArray torque_limit = {1.4, 1.4, 1.4};
-  double velocity_limit = 8.0;                 // Phantom joint speed beyond which torque is cut (rad/s)
-  JointArray velocity_damping = {0.4, 0.4, 0.08};  // on the speed beyond the limit (N m s/rad)
-  double soft_limit_margin = 0.15;             // width of the soft zone inside each joint range (rad)
-  double soft_limit_stiffness = 15;            // spring in the soft zone (N m/rad)
-  JointArray soft_limit_damping = {0.4, 0.4, 0.08};  // damper in the soft zone, model joints (N m s/rad)
-  double watchdog_timeout = 0.05;              // a command older than this is ignored (s)
-  // watchdog damping at each Phantom joint (N m s/rad): strong enough that the arms' residual
-  // gravity (<= 0.015 N m at the thigh) lets them creep at < 0.02 rad/s, and well below the
-  // stability bound of damping computed once per step, 2 I / dt (3 for the thigh's 1.5e-3 kg m²,
-  // 0.5 for the shin's 2.5e-4 kg m²)
+  double velocity_limit = 8.0;                 ///< Phantom joint speed beyond which torque is cut (rad/s)
+  JointArray velocity_damping = {0.4, 0.4, 0.08};  ///< on the speed beyond the limit (N m s/rad)
+  double soft_limit_margin = 0.15;             ///< width of the soft zone inside each joint range (rad)
+  double soft_limit_stiffness = 15;            ///< spring in the soft zone (N m/rad)
+  JointArray soft_limit_damping = {0.4, 0.4, 0.08};  ///< damper in the soft zone, model joints (N m s/rad)
+  double watchdog_timeout = 0.05;              ///< a command older than this is ignored (s)
+  /// watchdog damping at each Phantom joint (N m s/rad): strong enough that the arms' residual
+  /// gravity (<= 0.015 N m at the thigh) lets them creep at < 0.02 rad/s, and well below the
+  /// stability bound of damping computed once per step, 2 I / dt (3 for the thigh's 1.5e-3 kg m²,
+  /// 0.5 for the shin's 2.5e-4 kg m²)
   JointArray watchdog_damping = {1.0, 1.0, 0.1};
 };
 
-// What the driver did to an arm on the latest Actuate().
+/// What the driver did to an arm on the latest Actuate().
 struct ArmDriveStatus {
-  bool watchdog = false;         // the command was stale (or missing): the arm is being damped
-  std::array<bool, kArmJoints> saturated{};         // the final torque hit torque_limit
-  std::array<bool, kArmJoints> velocity_limited{};  // the joint was over velocity_limit
-  std::array<bool, kArmJoints> soft_limited{};      // the model joint was in a soft zone
-  JointArray torque{};           // the applied Phantom torques (N m)
-  int rejected_commands = 0;     // commands with non-finite torques, since construction
+  bool watchdog = false;         ///< the command was stale (or missing): the arm is being damped
+  std::array<bool, kArmJoints> saturated{};         ///< the final torque hit torque_limit
+  std::array<bool, kArmJoints> velocity_limited{};  ///< the joint was over velocity_limit
+  std::array<bool, kArmJoints> soft_limited{};      ///< the model joint was in a soft zone
+  JointArray torque{};           ///< the applied Phantom torques (N m)
+  int rejected_commands = 0;     ///< commands with non-finite torques, since construction
 };
 
 class SimulatedPhantom : public Robot {
  public:
-  // The world must outlive the driver; the driver mounts the fingertips on it with their hidden
-  // errors (SimulatedWorld::MountFingertip). Throws std::invalid_argument for settings whose
-  // per-arm lists are neither empty nor one per arm, or a non-positive sample period.
+  /// The world must outlive the driver; the driver mounts the fingertips on it with their hidden
+  /// errors (SimulatedWorld::MountFingertip). Throws std::invalid_argument for settings whose
+  /// per-arm lists are neither empty nor one per arm, or a non-positive sample period.
   SimulatedPhantom(SimulatedWorld* world, const SimulatedPhantomSettings& settings = {});
 
   int num_arms() const override { return world_->num_arms(); }
   double time() const override { return world_->time(); }
   double sample_period() const override { return sample_steps_ * world_->timestep(); }
   bool ReadEncoders(int arm, EncoderSample* out) override;
-  // The torques of the last Actuate (status(arm).torque).
+  /// The torques of the last Actuate (status(arm).torque).
   bool ReadAppliedTorques(int arm, JointArray* out) override;
-  // The hand puts the arm on its jig at `angles` + its hidden jig_error, at rest (the world's
-  // arm state is set), and the encoders are zeroed there.
+  /// The hand puts the arm on its jig at `angles` + its hidden jig_error, at rest (the world's
+  /// arm state is set), and the encoders are zeroed there.
   bool ZeroEncoders(int arm, const JointArray& angles) override;
   void SendCommand(int arm, const MotorCommand& command) override;
 
-  // Latches every arm's encoders when a sample is due at the world's current time.
+  /// Latches every arm's encoders when a sample is due at the world's current time.
   void Sense();
-  // Writes the torques for the coming world step (the sequence in the file comment).
+  /// Writes the torques for the coming world step (the sequence in the file comment).
   void Actuate();
 
-  // Simulation side only: the hidden errors, the true calibration and the latest drive status.
+  /// Simulation side only: the hidden errors, the true calibration and the latest drive status.
   const HiddenErrors& hidden_errors(int arm) const { return arms_.at(arm).hidden; }
   const ArmCalibration& true_calibration(int arm) const { return arms_.at(arm).true_calibration; }
   const ArmCalibration& nominal_calibration(int arm) const { return arms_.at(arm).nominal; }
