@@ -177,6 +177,13 @@ if(DEXMPC_TESTS AND GTest_FOUND AND DEXMPC_SYSTEM_PYTHON AND DEXMPC_SANITIZE STR
            COMMAND ${DEXMPC_SYSTEM_PYTHON} -B -m unittest discover -s ${PROJECT_SOURCE_DIR}/tests/structure -p "test_*.py" -v
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   set_tests_properties(structure_test PROPERTIES LABELS unit TIMEOUT 60)
+  # the API reference (scripts/docs.sh: Doxygen over the headers) builds without a warning
+  find_program(DEXMPC_DOXYGEN doxygen)
+  if(DEXMPC_DOXYGEN)
+    add_test(NAME api_docs_test COMMAND ${PROJECT_SOURCE_DIR}/scripts/docs.sh ${PROJECT_BINARY_DIR}/api_docs
+             WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+    set_tests_properties(api_docs_test PROPERTIES LABELS unit TIMEOUT 60 ENVIRONMENT DOXYGEN=${DEXMPC_DOXYGEN})
+  endif()
 endif()
 
 # The Python module: build/<type>/python/dexmpc.*.so (PYTHONPATH=build/release/python). Its tests
