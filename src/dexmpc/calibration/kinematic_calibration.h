@@ -3,7 +3,9 @@
 /// the controller side loads (the file format: docs/calibration.md).
 ///
 /// Per arm, in the Phantom convention, with the encoders zeroed on the jig (PhantomJigPose):
+/// ```
 ///   p_true = jig + encoder_offset + (p_read - jig) / ratio_scale
+/// ```
 /// where p_read is the nominal decoding of the counts and ratio_scale the true cable ratio over
 /// the nominal one. The fingertip marker and the fingertip's sphere are points in the shin's
 /// frame; the base correction moves the turntable against its base (arm_chain.h).

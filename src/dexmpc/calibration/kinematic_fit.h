@@ -17,6 +17,7 @@
 ///   4. ceres::Covariance gives each parameter's standard deviation (scaled by each arm's
 ///      residual variance); the last part of the run (validation_fraction) gives the fingertip
 ///      error the fit did not see.
+///
 /// What the run cannot separate is held fixed and said in `fixed`: the shin's encoder offset (the
 /// same motion as the marker turning about the shin's axis), the base's yaw (the yaw encoder's
 /// offset), the fingertip's orientation (one marker does not show it); a joint that barely moved

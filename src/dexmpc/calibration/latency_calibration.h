@@ -5,10 +5,12 @@
 /// find how long B lags A.
 ///
 /// The log (one CSV file, docs/estimation.md):
+/// ```
 ///   # dexmpc latency log v1; mocap_time=arrival          (or capture)
 ///   time,tip_x,tip_y,tip_z,marker_x,marker_y,marker_z
 ///   0.001,0.1234,...,nan,nan,nan                        encoder-derived tip marker (A)
 ///   0.0152,nan,nan,nan,0.1236,...                       a mocap point: a candidate for the tip
+/// ```
 /// A mocap frame gives one row per candidate point (points the estimator did not label as object
 /// or base markers), all with the frame's time; CalibrateLatency takes in each frame the candidate
 /// nearest the predicted tip.

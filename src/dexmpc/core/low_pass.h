@@ -10,7 +10,9 @@
 namespace dexmpc {
 
 /// The gain a of a first-order low-pass of cutoff `cutoff_hz` (Hz) over a step of `dt` (s):
+/// ```
 ///   x += a (input - x),   a = 1 - exp(-2π f_c dt).
+/// ```
 /// It is the continuous filter's response over dt to an input held through the step, so it is
 /// exact for any dt: n steps of dt move x as one step of n dt. In [0, 1) for a finite cutoff >= 0
 /// and dt >= 0; callers decide what a cutoff <= 0 (no filter) or a restart means.

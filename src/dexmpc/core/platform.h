@@ -9,6 +9,7 @@
 ///
 /// The elements are the ones the model generator (tools/models/generate_phantom.py) writes.
 /// An arm i is the set named arm{i}_...:
+/// ```
 ///   joints    arm{i}_yaw, arm{i}_thigh, arm{i}_shin   hinges, in this order
 ///   motors    of the same names, each driving its joint (the plan's controls for the arm)
 ///   bodies    arm{i}_base (a mocap body: the base as seen by markers), arm{i}_turntable (the
@@ -16,8 +17,9 @@
 ///   sites     arm{i}_tip (the fingertip's centre, on the shin); optional: arm{i}_tip_marker, and
 ///             arm{i}_base_marker0, 1, ... on the base
 ///   geom      optional: arm{i}_tip (the fingertip sphere)
-///   kind      optional: `<text name="phantom:arm{i}" data="premium_1.0">` or "premium_1.5", the
+///   kind      optional: <text name="phantom:arm{i}" data="premium_1.0"> or "premium_1.5", the
 ///             Phantom model the arm is (its nominal calibration and gains); default premium_1.0
+/// ```
 /// Arms are numbered from 0 without gaps: arm0, arm1, ... as long as arm{i}_yaw exists; a joint
 /// arm{k}_yaw beyond the first gap is an error, not an arm silently left out.
 /// The object, optional: a body "object" with a free joint "object", marker sites object_marker0,

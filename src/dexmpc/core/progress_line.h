@@ -1,6 +1,8 @@
 /// \file
 /// A long command's progress on a terminal: one line, rewritten in place, e.g.
+/// ```
 ///   lift-drop  4.20 / 12.00 s  3.1x real time  about 2.5 s left
+/// ```
 /// at most every `period` wall seconds, and ended by Finish. When the stream is not a terminal (a
 /// log file, a pipe, CI) it writes nothing, so logs stay as they were.
 #pragma once

@@ -14,6 +14,7 @@
 ///   4. one encoder-samples datagram with the tick's samples and the torques the robot applied
 ///      over the period before them (Robot::ReadAppliedTorques; zero when it does not report
 ///      them), to the hub.
+///
 /// Datagrams from the network go through a ReceiveFilter (Receive): setpoints only from the
 /// control, and from one control session at a time. The session whose setpoints were accepted
 /// owns the arms while it is heard; another one's are refused, and answered with a

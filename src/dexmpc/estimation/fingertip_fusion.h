@@ -3,9 +3,11 @@
 /// (between two radii from its estimated axis, within a height band of its centre), the object's
 /// position is the fingertips' centroid (the planning model's kinematics of the encoder angles: no
 /// delay) plus the cameras' offset from it, low-passed at cutoff_hz:
+/// ```
 ///   offset_k = offset_{k-1} + a (p_camera - centroid - offset_{k-1}),  a = 1 - exp(-2π f_c dt)
 ///                                                                       (core/low_pass.h)
 ///   p = centroid + offset_k
+/// ```
 /// a complementary filter: the fast motion of a held object from the encoders, the slow from the
 /// cameras. An offset that jumps by more than max_jump from its low-pass (a fingertip sliding on
 /// the object) or a fingertip off the object turns the fusion off (the cameras' position stands)

@@ -7,17 +7,21 @@
 /// its velocity v, the orientation q (unit quaternion, body to world) and the angular velocity w
 /// (world frame). Errors are the 12-vector e = (dp, dv, dth, dw), with q_true = exp(dth) q (dth in
 /// the world frame). Between measurements (dt = time step, I = 3x3 identity):
+/// ```
 ///   p += v dt,   q = exp(w dt) q,   v, w constant
 ///   P = F P F' + Q,  F = [I dt I 0 0; 0 I 0 0; 0 0 I dt I; 0 0 0 I]
 ///   Q = [qa G11 I, qa G12 I, 0, 0; qa G12 I, qa G22 I, 0, 0; 0, 0, G11 Qr, G12 Qr; 0, 0, G12 Qr, G22 Qr]
 ///   G11 = dt^3/3, G12 = dt^2/2, G22 = dt,   Qr = diag(qt, qt, qy) (world x, y, z)
+/// ```
 /// with qa = acceleration_noise^2, qt = tilt_acceleration_noise^2, qy = yaw_acceleration_noise^2
 /// (white accelerations).
 /// A measurement is a pose (p_m of the reference point, q_m) with a 6x6 covariance Rm (from the
 /// marker geometry: FitCovariance). Innovation y = (p_m - p, log(q_m q^-1)), H = [I 0 0 0; 0 0 I 0],
+/// ```
 ///   S = H P H' + Rm,   d2 = y' S^-1 y     (squared Mahalanobis distance, 6 degrees of freedom)
 ///   K = P H' S^-1,  e = K y,  p += dp, v += dv, q = exp(dth) q, w += dw,
 ///   P = (I - K H) P (I - K H)' + K Rm K'                                          (Joseph form)
+/// ```
 /// A measurement with d2 > gate is rejected (the filter is unchanged); after max_rejections
 /// consecutive rejections, or a measurement more than reinit_gap after the last accepted one, the
 /// filter restarts from the measurement (zero velocity).
@@ -59,7 +63,9 @@ struct PoseMeasurement {
 /// isotropic noise of std sigma per coordinate, linearized at rotation: for the position of
 /// reference_point (body frame) and the world-frame rotation error. With c the markers' centroid,
 /// r_i = b_i - c, J = sum(|r_i|^2 I - r_i r_i') and L = [R (reference - c)]x:
+/// ```
 ///   cov(dth) = sigma^2 R J^-1 R',  cov(dp) = sigma^2 / n I + L cov(dth) L',  cov(dp, dth) = -L cov(dth)
+/// ```
 Eigen::Matrix<double, 6, 6> FitCovariance(const Eigen::Ref<const Eigen::Matrix3Xd>& body_points,
                                           const Eigen::Matrix3d& rotation,
                                           const Eigen::Vector3d& reference_point, double sigma);

@@ -2,10 +2,12 @@
 /// The estimator hub: the planner's state from the sensors only (joint encoders and motion capture),
 /// never from the world's true state.
 ///
+/// ```
 ///   encoders (1 kHz) --AddEncoders--> ArmStateFilter per arm --------------------+
 ///   mocap frames (240 Hz) --AddMocapFrame--> labeling (object, then bases)        |
 ///        --> Procrustes poses --> ObjectFilter (object), BaseFilter (bases) -----+--> Estimate(now)
 ///                                                                                   PlannerState
+/// ```
 ///
 /// The planning model's platform (core/platform.h) tells the estimator what to look for:
 ///   - its arms: their qpos/qvel come from the encoders (nominal calibration unless
@@ -15,6 +17,7 @@
 ///   - bases: mocap bodies arm{i}_base with sites arm{i}_base_marker0, 1, ... on them; their
 ///     mocap_pos/mocap_quat in the PlannerState come from the motion capture (the model's pose
 ///     until first seen). Bases have identical layouts; each is told apart by its last pose.
+///
 /// Other joints keep qpos0 and zero velocity; other mocap bodies (e.g. the target) are untouched.
 ///
 /// Labeling a frame (MarkerLabeler::LabelFrame; points go to at most one body):
@@ -23,6 +26,7 @@
 ///      the estimate (the layouts are identical, so a base is told apart by where it was);
 ///   3. a base still missing among all points left (it was moved far), unless it turns up near
 ///      another base's estimate.
+///
 /// The object's pose goes to the ObjectFilter with the covariance of its markers' geometry
 /// (FitCovariance); bases' poses to their BaseFilters. The object's fits also teach the labeling
 /// the cameras' noise (MarkerNoiseLearner, marker_noise_learner.h); with the fingertip fusion on,

@@ -4,6 +4,7 @@
 ///
 /// A datagram is a 32-byte header and one payload, little-endian, no padding:
 ///
+/// ```
 ///   offset size  field
 ///        0    4  magic "DXMP"
 ///        4    2  protocol version (kProtocolVersion)
@@ -14,6 +15,7 @@
 ///       16    8  the sender's monotonic clock when sent (s, IEEE-754 double)
 ///       24    4  payload length (bytes)
 ///       28    4  CRC-32 (zlib's) of bytes 0-27 and the payload
+/// ```
 ///
 /// In an authenticated set the payload is followed by a MAC of the header and the payload
 /// (kMacSize bytes, net/mac_key.h), written by Encode and checked by Decode when given the key:

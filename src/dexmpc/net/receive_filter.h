@@ -2,6 +2,7 @@
 /// What a receiver keeps of the datagrams that reach it: the decoded ones that come from whom they
 /// say, of a type their sender may send it, from the session that owns the sender's stream, new,
 /// in order and timely. Every datagram is counted once, under the first check it fails:
+/// ```
 ///   malformed (one counter per DecodeStatus; with a key, a bad or missing MAC is kBadMac)
 ///   -> unknown sender (an id that is no peer of the map)
 ///   -> wrong address (it did not come from its sender's own address: the source the caller
@@ -17,6 +18,7 @@
 ///      receipt, the sender's clock mapped onto the receiver's by its clock offset: one such
 ///      datagram would otherwise hold a receiver's notion of "newest" ahead of every later one)
 ///   -> stale (sent longer than max_age before it was received) -> accepted.
+/// ```
 /// Order is kept per stream: the datagrams of one arm (setpoints, motor commands: StreamOf) are one
 /// stream of their sender, everything else another, so a sender's datagrams for two arms may
 /// overtake each other without either being dropped. No allocation after construction.

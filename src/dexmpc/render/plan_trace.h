@@ -5,10 +5,12 @@
 /// The positions come from mj_kinematics on a scratch mjData of the *planning* model, one knot
 /// state at a time, so the trace shows the planner's own prediction (not the world's).
 ///
+/// ```
 ///   PlanTrace trace(planning_model);
 ///   trace.Update(policy);                         // when a new plan arrives
 ///   mjv_updateScene(world, d, &opt, &pert, &cam, mjCAT_ALL, &scene);
 ///   trace.AddTo(&scene);                          // every frame, after mjv_updateScene
+/// ```
 #pragma once
 
 #include <array>

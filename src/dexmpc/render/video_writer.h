@@ -1,6 +1,8 @@
 /// \file
 /// Writes RGB frames to a video file (H.264 in mp4) through an ffmpeg child process:
+/// ```
 ///   ffmpeg -f rawvideo -pix_fmt rgb24 -s WxH -r FPS -i - -pix_fmt yuv420p -c:v libx264 ... PATH
+/// ```
 /// Frames go to ffmpeg's stdin; its exit status is checked on Close.
 #pragma once
 

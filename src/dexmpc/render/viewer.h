@@ -2,6 +2,7 @@
 /// A live window over GLFW that draws a ViewerSource with MuJoCo's renderer and lets the user
 /// drive it, like MuJoCo's simulate:
 ///
+/// ```
 ///   space              pause / resume
 ///   right arrow        when paused: one step (one model timestep); running: target +x
 ///   left/right arrow   move the target along world -x / +x (shift+right: +x also when paused)
@@ -15,6 +16,7 @@
 ///                      nothing: deselect); right double-click: look at the point under it;
 ///                      ctrl+left drag: rotate the selected body, ctrl+right drag: translate it
 ///                      (ctrl+shift+right: horizontally) (mjvPerturb via ApplyPerturbation)
+/// ```
 ///
 /// Needs a display (X11; headless: xvfb-run -a -s "-screen 0 1280x1024x24"). Use from the main
 /// thread. docs/rendering.md has the details.

@@ -1,8 +1,10 @@
 /// \file
 /// The viewer's command-line options, for programs that open a Viewer:
+/// ```
 ///   --frames N         quit after N rendered frames (ViewerSettings::max_frames)
 ///   --screenshot PATH  write a PNG of the last frame on quitting (ViewerSettings::screenshot)
 ///   --paused           start paused (ViewerSettings::start_paused)
+/// ```
 #pragma once
 
 #include <string>

@@ -1,7 +1,9 @@
 /// \file
 /// What a Viewer shows and controls: implemented by the closed-loop code (world, agent, planner).
 /// The viewer calls every method from its own (the main) thread, once per frame at most:
+/// ```
 ///   ApplyPerturbation, Advance (when running) or single steps, data (copied), AddPlanTrace.
+/// ```
 #pragma once
 
 #include <string>
@@ -37,9 +39,11 @@ class ViewerSource {
   /// The mouse perturbation, every frame before Advance: perturb.select is the selected body
   /// (0: none), perturb.active the mjtPertBit being applied (0: none). The usual implementation,
   /// on the world data before stepping (and kept while stepping):
+  /// ```
   ///   mju_zero(d->xfrc_applied, 6 * m->nbody);
   ///   mjv_applyPerturbPose(m, d, &perturb, 0);  // moves mocap bodies
   ///   mjv_applyPerturbForce(m, d, &perturb);    // pushes dynamic bodies
+  /// ```
   virtual void ApplyPerturbation(const mjvPerturb& perturb) = 0;
 
   /// Text shown in the top-left corner: lines "name  value" (e.g. cost, planner rate, phase

@@ -15,6 +15,7 @@
 ///   4. limits the target (command_limits.h: the joint ranges with their margin, the slew rate, the
 ///      velocity);
 ///   5. runs the PD (pd_controller.h) on the sample towards the limited target;
+///
 /// unless the plan is stale: none yet, or none set or confirmed within setpoint_timeout of the
 /// sample's time. Then the arm is damped to rest, τ = -damping * (Phantom joint velocity), the
 /// tick is counted in damped_ticks() (a tick that damps after one that did not in

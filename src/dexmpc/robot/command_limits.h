@@ -9,11 +9,13 @@
 ///      tick without a target (the arm damped) from the measured angles instead; the first tick
 ///      after construction, when no time step is known, only the range holds;
 ///   3. the velocity is clamped to +-velocity_limit.
+///
 /// On the command, after the PD (Phantom joints, the motors' convention):
 ///   4. the velocity cut: on a joint faster than velocity_limit, torque that would speed it up
 ///      further is dropped and velocity_damping times the excess speed is added against it (the
 ///      damping's onset, a joint crossing the limit, is counted);
 ///   5. saturation at +-torque_limit.
+///
 /// A value inside its limits passes bit for bit, so with limits that do not bind the loop runs as
 /// without them. The defaults (docs/robot.md, "The driver's limits") are the Phantom Premium's
 /// data: its mechanical ranges, the 0.14 N m motors through cables of ratio ~10, and the simulated

@@ -4,12 +4,14 @@
 /// share, each with its own cutoff.
 ///
 /// Per sample k (times t_k strictly increasing):
+/// ```
 ///   p_k = CountsToAngles(counts_k)                      the middle of the count (encoder_model.h),
 ///                                                        the decoding the calibrations fit to
 ///   r_k = (p_k - p_{k-1}) / (t_k - t_{k-1})             the raw finite difference
 ///   v_k = v_{k-1} + a (r_k - v_{k-1}),  a = 1 - exp(-2π f_c dt)   a first-order low-pass, exact for
 ///                                                        this dt (core/low_pass.h; f_c <= 0: none,
 ///                                                        v = r)
+/// ```
 /// v starts at the first difference, and a gap longer than max_sample_gap restarts it there. No
 /// allocation.
 #pragma once

@@ -3,9 +3,11 @@
 ///
 /// A Phantom joint is driven by a capstan cable from a motor whose optical encoder has `lines`
 /// cycles per motor revolution, decoded in quadrature (x4). At the joint:
+/// ```
 ///   counts per radian = lines * quadrature / (2π) * cable_ratio
 ///   angle = (counts - zero_counts + 1/2) / counts_per_radian  (Phantom convention, rad; the
 ///                                                             middle of the count)
+/// ```
 /// The defaults: 1024 lines x 4 and cable ratio 10 for the Premium 1.0 arms (6519 counts/rad,
 /// 1.53e-4 rad/count); 13.3 / 11.2 / 11.2 for the Premium 1.5 (8670 / 7301 / 7301 counts/rad,
 /// 1.15e-4 / 1.37e-4 rad/count).
@@ -48,7 +50,9 @@ std::vector<ArmCalibration> NominalCalibrations(const std::vector<ModelArm>& arm
 JointArray PhantomJigPose();
 
 /// The angle (rad) a count stands for: the middle of the count,
+/// ```
 ///   (counts - zero_counts + 1/2) / counts_per_radian.
+/// ```
 /// An encoder floors (AngleToCounts), so the true angle lies in [edge, edge + 1 count); the middle
 /// is the unbiased estimate (the edge would read half a count low on average) and its error is
 /// within half a count. This is the one decoding: the run-time filter (encoder_filter.h) and the

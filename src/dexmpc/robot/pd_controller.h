@@ -5,7 +5,9 @@
 /// transformed to Phantom joints and compared with the encoder angles and velocities of an
 /// EncoderFilter (encoder_filter.h: the calibration, finite differences, a low-pass at
 /// velocity_cutoff_hz):
+/// ```
 ///   τp = Kp (p_des - p) + Kd (ṗ_des - ṗ) + feedforward_scale * Tᵀ τm_plan,   Kp = kp_ratio * Kd
+/// ```
 /// The output is a MotorCommand in the Phantom convention, stamped with the encoder sample's time.
 /// It does not saturate: the driver does (and adds its safety terms). No allocation.
 #pragma once

@@ -7,14 +7,18 @@
 /// about -y, shin about +y of the turntable frame) the shin's elevation above the turntable's
 /// horizontal is θ2 - θ3 = -p3: p3 is the shin's angle below the horizontal.
 ///
+/// ```
 ///   θ = T p,  T = [1 0 0; 0 1 0; 0 1 1]       θ3 = p3 + p2 ("model shin = Phantom shin + thigh")
 ///   p = T⁻¹ θ                                 p3 = θ3 - θ2
+/// ```
 ///
 /// Velocities and accelerations map like positions. Torques map by conservation of power
 /// (τmᵀ θ̇ = τpᵀ ṗ):
 ///
+/// ```
 ///   τp = Tᵀ τm  = (τm1, τm2 + τm3, τm3)
 ///   τm = T⁻ᵀ τp = (τp1, τp2 - τp3, τp3)
+/// ```
 #pragma once
 
 #include <Eigen/Core>

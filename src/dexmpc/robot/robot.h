@@ -18,6 +18,7 @@
 ///   - the joint ranges: near an end, torque towards it scaled down, and a spring and a damper
 ///     pushing back;
 ///   - the watchdog: a command older than its timeout is ignored and the arm damped to rest.
+///
 /// ReadAppliedTorques reports what the driver applied after all of them. The simulated Phantom
 /// (world/simulated_phantom.h) keeps these; docs/robot.md has both layers' values.
 #pragma once

@@ -3,6 +3,7 @@
 /// parallel locally or over ssh, a Slurm array job: scripts/sweep_slurm.sh).
 ///
 /// Layout of a sweep directory OUT:
+/// ```
 ///   OUT/spec.toml              a copy of the spec
 ///   OUT/spec_hash              the spec's hash (SpecHash): the runs in OUT are that spec's
 ///   OUT/draws.csv              run, seed, then one column per parameter (the spec's units)
@@ -11,6 +12,7 @@
 ///   OUT/runs/NNNN/output.txt   its stdout and stderr, and
 ///   OUT/runs/NNNN/exit_code    its exit status (124: killed by the timeout)
 ///   OUT/joblog.tsv             GNU parallel's joblog: the runs that ended (--resume skips them)
+/// ```
 #pragma once
 
 #include <string>

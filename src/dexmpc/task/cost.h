@@ -2,7 +2,9 @@
 /// A task's cost, declared in the model's XML and evaluated from MuJoCo's sensors.
 ///
 /// Each `<custom><text name="cost:NAME" data="..."/>` of the model is one term:
+/// ```
 ///   weight * norm(residual)
+/// ```
 /// where the residual is the selected components of a sensor (or of the difference of two
 /// sensors), or of the control vector. docs/task-format.md is the contract for the syntax.
 #pragma once

@@ -1,12 +1,14 @@
 /// \file
 /// Norms that turn a residual vector r into a scalar cost n(r), with derivatives.
 ///
+/// ```
 ///   quadratic     n = r'r
 ///   smooth_l2     n = sqrt(r'r + p^2) - p                      (~|r| away from 0, smooth at 0)
 ///   smooth_abs    n = sum_i sqrt(r_i^2 + p^2) - p              (~sum |r_i|)
 ///   smooth_angle  n = atan2(sqrt(r0^2 + r1^2 + p^2) - p, r2)   (r in R^3: the angle between r and
 ///                                                               the axis of its last component;
 ///                 n = atan2(sqrt(r0^2 + p^2) - p, r1)          r in R^2 likewise, in the plane)
+/// ```
 /// docs/task-format.md is the contract for these formulas.
 #pragma once
 

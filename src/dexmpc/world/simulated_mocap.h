@@ -19,6 +19,7 @@
 ///   4. the points are shuffled (no order, no labels);
 ///   5. delivery: arrival_time = capture_time + latency (+ uniform jitter in [0, latency_jitter]),
 ///      never earlier than the previous frame's arrival; Poll(now) hands out frames that arrived.
+///
 /// The reported capture_time is the true capture time plus clock_offset (the tracker's own
 /// clock), or the arrival time (timestamps = kArrival: the driver knows only when it got it).
 ///

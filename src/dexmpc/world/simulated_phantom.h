@@ -17,6 +17,7 @@
 ///      end, and a spring and a damper (the damper only when moving towards the end) push back;
 ///   5. saturation at torque_limit again (the motors can do no more), then the model torques
 ///      τm = T⁻ᵀ τp go to the world's motors.
+///
 /// The safety terms use the true joint state (the simulation's stand-in for the firmware's own
 /// encoder readings, which differ by the hidden errors only).
 ///
@@ -43,7 +44,9 @@ namespace dexmpc {
 /// Encoders: the driver zeroes them with the arm held on its jig (PhantomJigPose), by hand, so the
 /// arm is really at jig + jig_error there; the cables' true ratios are nominal * (1 + error). The
 /// nominal calibration then reads
+/// ```
 ///   p_read = jig + (p_true - jig - jig_error) * (1 + cable_ratio_error)      (Phantom joints)
+/// ```
 /// Fingertip: the fingertip (its sphere and its marker) is mounted displaced by tip_offset and
 /// rotated by tip_rotation about the sphere's nominal centre, in the shin's frame. The world
 /// model's fingertip geom, tip site and tip marker carry it; the planning model does not.

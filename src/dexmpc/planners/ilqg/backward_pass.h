@@ -32,12 +32,16 @@ struct KnotDerivatives {
 /// t = 0..N-1 (plus the final knot N), with u_t + k_t kept inside [lower, upper].
 ///
 /// At each knot, from the value expansion (Vx, Vxx) of knot t+1:
+/// ```
 ///   Qx = cx + A'Vx, Qu = cu + B'Vx, Qxx = cxx + A'Vxx A, Quu = cuu + B'Vxx B, Qux = cux + B'Vxx A,
+/// ```
 /// and their regularized forms Quu~ = Quu + mu B'B, Qux~ = Qux + mu B'A (that is, Vxx + mu I in
 /// place of Vxx). k_t minimizes 0.5 du'Quu~ du + Qu'du over lower - u_t <= du <= upper - u_t
 /// (BoxQP); K_t = -Quu~_ff^{-1} Qux~_f on the free rows and 0 on the clamped rows. The value update
 /// uses the unregularized terms (it is exact for any k, K):
+/// ```
 ///   Vx = Qx + K'Quu k + K'Qu + Qux'k,  Vxx = Qxx + K'Quu K + K'Qux + Qux'K (then symmetrized),
+/// ```
 /// and the expected cost change of the step alpha is alpha dv1 + alpha^2 dv2, with
 /// dv1 = sum_t k_t'Qu and dv2 = sum_t 0.5 k_t'Quu k_t.
 ///
