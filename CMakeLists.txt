@@ -177,6 +177,14 @@ if(DEXMPC_TESTS AND GTest_FOUND AND DEXMPC_SYSTEM_PYTHON AND DEXMPC_SANITIZE STR
            COMMAND ${DEXMPC_SYSTEM_PYTHON} -B -m unittest discover -s ${PROJECT_SOURCE_DIR}/tests/structure -p "test_*.py" -v
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   set_tests_properties(structure_test PROPERTIES LABELS unit TIMEOUT 60)
+  # scripts/sweep_slurm.sh on a real one-node Slurm (tests/slurm/): munged, slurmctld and slurmd
+  # started by the test, as root, from Debian's slurm-wlm and munge. Label "slurm" (not "unit"):
+  # `ctest -LE slurm` leaves it out where Slurm cannot run. Alone: its runs take the cores.
+  add_test(NAME sweep_slurm_test
+           COMMAND ${DEXMPC_SYSTEM_PYTHON} -B -m unittest discover -s ${PROJECT_SOURCE_DIR}/tests/slurm -p "test_*.py" -v
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(sweep_slurm_test PROPERTIES LABELS slurm RUN_SERIAL TRUE TIMEOUT 180
+                       ENVIRONMENT "DEXMPC_BINARY=$<TARGET_FILE:dexmpc_cli>;DEXMPC_SLURM_TEST_DIR=${PROJECT_BINARY_DIR}/slurm_test")
 endif()
 
 # The Python module: build/<type>/python/dexmpc.*.so (PYTHONPATH=build/release/python). Its tests

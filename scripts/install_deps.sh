@@ -17,6 +17,7 @@ packages=(
   python3-pytest               # the Python module's tests (tests/python)
   libtomlplusplus-dev nlohmann-json3-dev   # sweep specs (TOML), run summaries (JSON)
   parallel                     # GNU parallel: the sweeps' job engine
+  slurm-wlm munge              # a one-node Slurm the sweep test starts (tests/slurm), for scripts/sweep_slurm.sh
   libasio-dev zlib1g-dev       # the processes' UDP transport (standalone Asio), CRC-32
   libsodium-dev pkg-config     # the datagrams' MAC (crypto_auth) on a lab network; found by pkg-config
   clang libfuzzer-14-dev       # the wire decoder's libFuzzer target

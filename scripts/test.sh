@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The test command: installs what it needs, builds and runs every test.
-#   1. release build: all tests, the closed-loop scenarios included;
+#   1. release build: all tests, the closed-loop scenarios and a sweep on a one-node Slurm
+#      (tests/slurm) included;
 #   2. ASan + UBSan build: the unit tests;
 #   3. TSan build: the threading tests (names ending in _thread_test);
 #   4. clang libFuzzer build: a million inputs at the wire decoder (fuzz/decode_fuzzer.cc).
