@@ -15,6 +15,7 @@ the jobs' programs too). Every wait is bounded. Needs root (slurmd starts the jo
     ctest --test-dir build/release -L slurm      # ctest -LE slurm skips it
 """
 
+import ctypes
 import os
 import re
 import shutil
@@ -71,6 +72,14 @@ def wait_until(what, condition, timeout_s, period_s=0.2):
         time.sleep(period_s)
 
 
+def die_with_parent():
+    """In a child before its exec: the kernel kills it when the test's process ends, however it
+    ends (ctest's timeout kills the test, and a stop_cluster never runs)."""
+    PR_SET_PDEATHSIG = 1
+    if ctypes.CDLL(None, use_errno=True).prctl(PR_SET_PDEATHSIG, signal.SIGKILL) != 0:
+        os._exit(127)
+
+
 def tail(path, lines=15):
     try:
         with open(path, errors="replace") as f:
@@ -111,7 +120,7 @@ class SweepOnRealSlurm(unittest.TestCase):
     def start(self, name, argv):
         with open(self.path("log", name + ".out"), "w") as out:
             self.daemons[name] = subprocess.Popen(argv, stdout=out, stderr=subprocess.STDOUT, env=self.env,
-                                                  cwd=self.dir, start_new_session=True)
+                                                  cwd=self.dir, start_new_session=True, preexec_fn=die_with_parent)
 
     def start_munge(self):
         key = self.path("munge", "munge.key")
