@@ -177,6 +177,17 @@ if(DEXMPC_TESTS AND GTest_FOUND AND DEXMPC_SYSTEM_PYTHON AND DEXMPC_SANITIZE STR
            COMMAND ${DEXMPC_SYSTEM_PYTHON} -B -m unittest discover -s ${PROJECT_SOURCE_DIR}/tests/structure -p "test_*.py" -v
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   set_tests_properties(structure_test PROPERTIES LABELS unit TIMEOUT 60)
+  # report.html of a short run in headless Chromium (tests/browser/; Debian's chromium): every
+  # image and the video load, the checks table shows. Label browser, not unit: `ctest -LE
+  # browser` skips it. Its run records a video: it needs an X display (xvfb-run).
+  find_program(DEXMPC_CHROMIUM chromium)
+  if(DEXMPC_CHROMIUM)
+    add_test(NAME report_browser_test
+             COMMAND ${DEXMPC_SYSTEM_PYTHON} -B ${PROJECT_SOURCE_DIR}/tests/browser/test_report_browser.py -v
+             WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+    set_tests_properties(report_browser_test PROPERTIES LABELS browser TIMEOUT 180
+                         ENVIRONMENT "DEXMPC_BINARY=$<TARGET_FILE:dexmpc_cli>;DEXMPC_CHROMIUM=${DEXMPC_CHROMIUM};MPLBACKEND=Agg")
+  endif()
 endif()
 
 # The Python module: build/<type>/python/dexmpc.*.so (PYTHONPATH=build/release/python). Its tests

@@ -20,6 +20,7 @@ packages=(
   libasio-dev zlib1g-dev       # the processes' UDP transport (standalone Asio), CRC-32
   libsodium-dev pkg-config     # the datagrams' MAC (crypto_auth) on a lab network; found by pkg-config
   clang libfuzzer-14-dev       # the wire decoder's libFuzzer target
+  chromium                     # the test that opens report.html in a browser (tests/browser)
 )
 
 missing=()
