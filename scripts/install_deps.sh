@@ -22,6 +22,7 @@ packages=(
   libsodium-dev pkg-config     # the datagrams' MAC (crypto_auth) on a lab network; found by pkg-config
   clang libfuzzer-14-dev       # the wire decoder's libFuzzer target
   doxygen                      # the API reference (scripts/docs.sh) and its test, api_docs_test
+  chromium                     # the test that opens report.html in a browser (tests/browser)
 )
 
 missing=()
