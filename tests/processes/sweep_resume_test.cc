@@ -120,7 +120,9 @@ TEST_F(SweepResume, AStoppedSweepResumesOnlyItsMissingRuns) {
     ASSERT_EQ(resumed.status(), 0) << TailOf((root_ / "resumed.txt").string(), 5);
     EXPECT_EQ(CountExitCodes(out, kRuns), kRuns);
     for (int run = 0; run < kRuns; ++run) {
-      if (before[run] >= 0) EXPECT_EQ(Written(RunFile(out, run, "output.txt")), before[run]) << "run " << run << " ran again";
+      if (before[run] >= 0) {
+        EXPECT_EQ(Written(RunFile(out, run, "output.txt")), before[run]) << "run " << run << " ran again";
+      }
     }
     EXPECT_THAT(testing::ReadText(root_ / "resumed.txt"), HasSubstr("6 of 6 runs passed"));
   }
