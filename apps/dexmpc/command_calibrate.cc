@@ -8,7 +8,9 @@
 #include <numbers>
 
 #include "apps/dexmpc/commands.h"
+#include "apps/dexmpc/interrupted.h"
 #include "apps/dexmpc/plant_options.h"
+#include "dexmpc/core/data_directory.h"
 #include "dexmpc/robot/arm_chain.h"
 #include "dexmpc/calibration/dynamics_fit.h"
 #include "dexmpc/calibration/kinematic_calibration.h"
@@ -16,6 +18,7 @@
 #include "dexmpc/core/timer.h"
 #include "dexmpc/calibration/latency_calibration.h"
 #include "dexmpc/experiments/calibration_run.h"
+#include "dexmpc/processes/stop_signal.h"
 
 namespace dexmpc {
 namespace {
@@ -38,7 +41,7 @@ void AddLatencyCommand(CLI::App* cmd) {
 
 void AddKinematicsCommand(CLI::App* cmd) {
   struct Options {
-    std::string task = std::string(DEXMPC_SOURCE_DIR) + "/models/phantom_lift/task.xml";
+    std::string task = DataPath("models/phantom_lift/task.xml");
     std::string out = "out/calibration.toml";
     RunOptions run;  // the simulated world's: world, seed, hidden errors, motion capture
     double duration = ExplorationSettings{}.duration;
@@ -55,6 +58,7 @@ void AddKinematicsCommand(CLI::App* cmd) {
       ->check(CLI::Range(0.0, 0.2));
   AddRunOptions(kinematics, {"world", "seed", "hidden_errors", "mocap_latency", "mocap_noise"}, &o->run);
   kinematics->callback([o] {
+    StopSignal stop;  // from here Ctrl-C and SIGTERM end the exploration early
     const Task task = LoadTask(o->task);
     CalibrationRunSettings run_settings;
     run_settings.phantom.seed = o->run.plant.seed;
@@ -63,10 +67,15 @@ void AddKinematicsCommand(CLI::App* cmd) {
     run_settings.mocap.latency = o->run.plant.mocap_latency;
     run_settings.mocap.marker_noise = o->run.plant.mocap_noise;
     run_settings.exploration.duration = o->duration;
+    run_settings.stop = [&stop] { return stop.requested(); };
     const std::string world = o->run.plant.world.empty() ? task.world_path : o->run.plant.world;
     Stopwatch timer;
     const CalibrationRun run = RecordCalibrationRun(task, world, run_settings);
     const double record_s = timer.ElapsedMs() / 1e3;
+    if (run.interrupted) {
+      throw Interrupted(stop.signal_number(), "calibrate kinematics: interrupted during the exploration; " + o->out +
+                                                  " is not written");
+    }
     KinematicFitSettings fit_settings;
     if (o->latency >= 0) {
       fit_settings.fit_latency = false;

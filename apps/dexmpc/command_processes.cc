@@ -15,6 +15,7 @@
 #include "apps/dexmpc/loop_options.h"
 #include "apps/dexmpc/plant_options.h"
 #include "apps/dexmpc/report_runner.h"
+#include "dexmpc/core/data_directory.h"
 #include "dexmpc/core/error.h"
 #include "dexmpc/experiments/scenario.h"
 #include "dexmpc/processes/driver_process.h"
@@ -34,7 +35,7 @@ namespace {
 // options (the same in every process of a set: launch passes them on), a report and a bound.
 struct ProcessOptions {
   std::string config;
-  std::string task = std::string(DEXMPC_SOURCE_DIR) + "/models/phantom_lift/task.xml";
+  std::string task = DataPath("models/phantom_lift/task.xml");
   std::string report;
   double duration = INFINITY;
   int rt_priority = 0;
@@ -209,7 +210,13 @@ void AddControlProcess(CLI::App& app) {
     const RobotPlantSettings robot = MakeRobotPlantSettings(task, p.run.plant);
     NetworkPlantSettings ns;
     ns.config = config;
-    if (o->world_access) ns.world = RemoteWorldSettings{WorldPath(task, p.run.plant), robot.world, robot.phantom};
+    if (o->world_access) {
+      RemoteWorldSettings world;  // its peers and receive rules come from the config (NetworkPlant)
+      world.world_path = WorldPath(task, p.run.plant);
+      world.variation = robot.world;
+      world.phantom = robot.phantom;
+      ns.world = world;
+    }
     NetworkPlant plant(task, ns);
     std::printf("control: %s on %s, waiting for the hub's state\n", task.path.c_str(), config.control.ToString().c_str());
     std::fflush(stdout);
@@ -264,7 +271,7 @@ void AddLaunch(CLI::App& app) {
   auto o = std::make_shared<Options>();
   o->process.run.loop.threads = 1;  // the control process's
   auto* cmd = app.add_subcommand("launch", "Run an experiment on the distributed system: every process on this host");
-  cmd->add_option("experiment", o->experiment, "a built-in experiment (lift-drop, track, move-bases, push) or an experiment file")
+  cmd->add_option("experiment", o->experiment, "a built-in experiment (" + ScenarioNameList() + ") or an experiment file")
       ->required();
   cmd->add_option("--log", o->log, "log directory (default out/launch-EXPERIMENT)");
   AddRunOptions(cmd, kPlannerOptions, &o->process.run);  // the control process's
@@ -278,7 +285,7 @@ void AddLaunch(CLI::App& app) {
       ->check(CLI::Range(0, 99));
   cmd->add_flag("--no-report", o->no_report, "skip the plots");
   AddSetOptions(cmd, &o->process);
-  cmd->callback([o] {
+  cmd->callback([o, cmd] {
     StopSignal stop;
     LaunchSettings s;
     char exe[PATH_MAX];
@@ -286,7 +293,12 @@ void AddLaunch(CLI::App& app) {
     if (n <= 0) throw std::runtime_error("launch: cannot find its own executable");
     s.program.assign(exe, static_cast<size_t>(n));
     s.experiment = o->experiment;
-    s.duration = MakeScenario(o->experiment)->duration();
+    const std::unique_ptr<Scenario> scenario = MakeScenario(o->experiment);
+    s.duration = scenario->duration();
+    // the experiment's task and world, as `dexmpc experiment` runs it, unless the command names others
+    const ExperimentSetup setup = scenario->setup();
+    if (cmd->get_option("--task")->count() == 0 && !setup.task.empty()) o->process.task = setup.task;
+    if (cmd->get_option("--world")->count() == 0 && !setup.world.empty()) o->process.run.plant.world = setup.world;
     s.config_path = o->process.config;
     s.config = Config(o->process);
     // a bad task or calibration fails here, not in six processes; and the warning of hidden

@@ -5,9 +5,13 @@
 #include <CLI/CLI.hpp>
 
 #include "apps/dexmpc/commands.h"
+#include "apps/dexmpc/interrupted.h"
+#include "dexmpc/core/data_directory.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"dexmpc: receding-horizon optimal control of dexterous manipulation"};
+  // the version, and where the built-in experiments and default task are read from
+  app.set_version_flag("--version", [] { return "dexmpc " DEXMPC_VERSION "\ndata: " + dexmpc::DataDirectory(); });
   app.require_subcommand(1);
   dexmpc::AddInfoCommand(app);
   dexmpc::AddPlanCommand(app);
@@ -22,6 +26,9 @@ int main(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
+  } catch (const dexmpc::Interrupted& e) {
+    std::fprintf(stderr, "dexmpc: %s\n", e.what());
+    return e.exit_status();
   } catch (const std::exception& e) {
     std::fprintf(stderr, "dexmpc: %s\n", e.what());
     return 1;

@@ -37,6 +37,11 @@ ArmServoSettings Settings() {
   s.contact_feedforward = 0.8;
   s.plan_blend = 1.0;
   s.setpoint_timeout = 0.05;
+  // limits these plans and their PD stay inside (the defaults' shin starts at 35 deg, and a
+  // torque here reaches 1.9 N m): command_limits_test.cc has the limits
+  s.limits.position_low = {-3, -3, -3};
+  s.limits.position_high = {3, 3, 3};
+  s.limits.torque_limit = 10;
   return s;
 }
 
@@ -63,6 +68,18 @@ TEST(ArmServo, FollowsTheInterpolatedPlanThroughThePd) {
   // past the last knot the plan holds it
   EXPECT_NEAR(servo.PlanTarget(0.5).position[1], -0.4, 1e-15);
   EXPECT_EQ(servo.damped_ticks(), 0u);
+}
+
+// With a target lead the PD is given the plan's target that far ahead of the sample's time.
+TEST(ArmServo, ALeadTakesThePlansTargetThatFarAhead) {
+  const PdSettings pd;
+  ArmServoSettings led = Settings();
+  led.target_lead = 0.01;
+  ArmServo servo(pd, led);
+  ASSERT_TRUE(servo.SetPlan(TwoKnots(1, 0.0, {0, 0, 0}, {0.2, -0.4, 0.6}), 0.0));
+  servo.Update(SampleAt(pd, 0.02));
+  EXPECT_NEAR(servo.target().position[0], 0.2 * 0.3, 1e-12);  // the plan's at 0.03 s
+  EXPECT_NEAR(servo.target().position[2], 0.6 * 0.3, 1e-12);
 }
 
 TEST(ArmServo, DampsWithoutAPlanAndOnceItIsStale) {
@@ -143,6 +160,9 @@ TEST(ArmServo, RefusesPlansItCannotFollowAndInvalidSettings) {
   EXPECT_THROW(ArmServo(pd, bad), std::invalid_argument);
   bad = Settings();
   bad.plan_blend = -0.5;
+  EXPECT_THROW(ArmServo(pd, bad), std::invalid_argument);
+  bad = Settings();
+  bad.target_lead = -0.01;
   EXPECT_THROW(ArmServo(pd, bad), std::invalid_argument);
   EXPECT_THROW(ArmServo(pd, Settings(), 0), std::invalid_argument);
 }

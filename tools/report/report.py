@@ -28,6 +28,7 @@ import html
 import json
 import math
 import os
+import re
 import sys
 import urllib.parse
 import warnings
@@ -64,6 +65,9 @@ PLANS_REQUIRED = ("update", "time", "object_z")
 PLANNER_REQUIRED = tuple(phase + "_ms" for phase in PHASES)
 EVENTS_REQUIRED = ("time", "event")
 
+
+# a number cut after its exponent's mark, as a log cut mid-write ends
+_CUT_NUMBER = re.compile(r"^[+-]?(\d+\.?\d*|\.\d+)[eE][+-]?$")
 
 class ReportError(Exception):
     """A problem with the log or the arguments; the message names the file."""
@@ -113,6 +117,24 @@ class Table:
                                  f"{cell!r} is not a number") from None
             self._cache[name] = values
         return self._cache[name]
+
+    def check_numbers(self):
+        """Every column with a number in it has only numbers, and no cell is a number cut after
+        its exponent's mark ("0.1e", "2e-"): either is an error naming the cell."""
+        for i, name in enumerate(self.columns):
+            numbers, bad = 0, None
+            for k, row in enumerate(self._rows):
+                try:
+                    float(row[i])
+                    numbers += 1
+                except ValueError:
+                    if bad is None or _CUT_NUMBER.match(row[i]):
+                        bad = k
+                    if _CUT_NUMBER.match(row[i]):
+                        break
+            if bad is not None and (numbers or _CUT_NUMBER.match(self._rows[bad][i])):
+                raise _error(self.path, f"line {self._lines[bad]}, column {name}",
+                             f"{self._rows[bad][i]!r} is not a number")
 
     def require(self, names):
         missing = [n for n in names if n not in self.columns]
@@ -262,17 +284,13 @@ def load_log(logdir):
             raise _error(run.path, "header", "estimator columns are all-or-none; missing "
                          + ", ".join(missing))
         run.require(EST_COLUMNS + RUN_QUAT)
-    for name in run.with_prefix("cost_") + ["plan_object_z"]:
-        if run.has(name):
-            run.col(name)
+    # a column of numbers with a cell that is none (a log cut mid-number: "0.1e") is an error
+    # naming it, wherever it is; a column of text stays text
+    run.check_numbers()
     plans = read_table(join("plans.csv"), PLANS_REQUIRED)
-    for name in ("publish_time", "knot"):
-        if plans.has(name):
-            plans.col(name)
+    plans.check_numbers()
     planner = read_table(join("planner.csv"), PLANNER_REQUIRED)
-    for name in ("update", "start_time"):
-        if planner.has(name):
-            planner.col(name)
+    planner.check_numbers()
     events = _read_events(join("events.csv")) if os.path.exists(join("events.csv")) else None
     summary_path = join("summary.json")
     summary = _read_summary(summary_path)
@@ -501,17 +519,23 @@ def plot_height(log):
     if run.has("plan_object_z"):
         ax.plot(t, run.col("plan_object_z"), color="tab:orange", linewidth=0.9,
                 linestyle="--", zorder=3, gid="plan_in_force", label="plan in force")
-    ax.plot(t, run.col("target_z"), color="tab:green", linewidth=1.2, drawstyle="steps-post",
-            zorder=3, gid="target", label="target")
-    ax.plot(t, run.col("object_z"), color="black", linewidth=1.6, zorder=4, gid="actual",
+    _against_target(ax, log, t, run.col("target_z"), run.col("object_z"), "object height z (m)",
+                    "planned vs actual object height", drawstyle="steps-post")
+    return fig
+
+
+def _against_target(ax, log, t, target, actual, ylabel, what, **target_style):
+    """Draws the target and the actual (truth) series over the plans, the events, the labels."""
+    ax.plot(t, target, color="tab:green", linewidth=1.2, zorder=3, gid="target", label="target",
+            **target_style)
+    ax.plot(t, actual, color="black", linewidth=1.6, zorder=4, gid="actual",
             label="actual (truth)")
     _mark_events(ax, log.events)
     ax.set_xlabel("time (s)")
-    ax.set_ylabel("object height z (m)")
-    ax.set_title(_title(log, "planned vs actual object height"))
+    ax.set_ylabel(ylabel)
+    ax.set_title(_title(log, what))
     ax.grid(True, alpha=0.3)
     _legend(ax)
-    return fig
 
 
 def plot_xy(log):
@@ -714,6 +738,83 @@ def plot_estimation(log):
     return fig
 
 
+def _unwrapped_degrees(values):
+    """Headings in radians (-pi to pi) as a continuous angle in degrees (NaN kept)."""
+    out = np.full(values.shape, np.nan)
+    finite = np.isfinite(values)
+    out[finite] = np.degrees(np.unwrap(values[finite]))
+    return out
+
+
+def _turns(run):
+    """True when the run is about yaw: a yaw cost term, or a target whose yaw changes."""
+    if not (run.has("target_yaw") and run.has("object_yaw")):
+        return False
+    target = run.col("target_yaw")
+    return run.has("cost_yaw") or bool(np.nanmax(target) - np.nanmin(target) > 1e-9)
+
+
+def plot_yaw(log):
+    """The object's yaw, actual (truth), estimated and planned (the plan in force), against the
+    target's, unwrapped, in degrees (like the paper's Fig. 5 for the height); None when the run
+    is not about yaw."""
+    run = log.run
+    if not _turns(run):
+        return None
+    fig, (ax,) = _figure()
+    t = run.col("time")
+    if run.has("plan_object_yaw"):
+        ax.plot(t, _unwrapped_degrees(run.col("plan_object_yaw")), color="tab:orange",
+                linewidth=0.9, linestyle="--", zorder=3, gid="plan_in_force", label="plan in force")
+    if run.has("est_object_yaw"):
+        ax.plot(t, _unwrapped_degrees(run.col("est_object_yaw")), color="tab:red", linewidth=0.8,
+                alpha=0.8, zorder=3, gid="estimate", label="estimate")
+    _against_target(ax, log, t, _unwrapped_degrees(run.col("target_yaw")),
+                    _unwrapped_degrees(run.col("object_yaw")), "object yaw (deg)",
+                    "planned vs actual object yaw")
+    return fig
+
+
+def contact_intervals(t, touching):
+    """The [start, end) times over which a 0/1 series is 1, each ending at the next sample."""
+    intervals, start = [], None
+    for k, value in enumerate(touching):
+        on = bool(np.isfinite(value) and value > 0.5)
+        if on and start is None:
+            start = t[k]
+        if not on and start is not None:
+            intervals.append((start, t[k]))
+            start = None
+    if start is not None:
+        intervals.append((start, t[-1]))
+    return intervals
+
+
+def plot_gait(log):
+    """Which finger touches the object when (tip{i}_contact): a bar per finger over the times it
+    touches; None when the log has no contact columns with values."""
+    run = log.run
+    fingers = []
+    while run.has(f"tip{len(fingers)}_contact"):
+        fingers.append(run.col(f"tip{len(fingers)}_contact"))
+    if not fingers or not any(np.isfinite(f).any() for f in fingers):
+        return None
+    t = run.col("time")
+    fig, (ax,) = _figure()
+    for i, touching in enumerate(fingers):
+        spans = [(start, end - start) for start, end in contact_intervals(t, touching)]
+        bars = ax.broken_barh(spans, (i - 0.35, 0.7), facecolors="tab:blue")
+        bars.set_gid(f"finger{i}")
+    _mark_events(ax, log.events)
+    ax.set_yticks(range(len(fingers)))
+    ax.set_ylabel("finger")
+    ax.set_ylim(-0.6, len(fingers) - 0.4)
+    ax.set_xlabel("time (s)")
+    ax.set_title(_title(log, "gait: fingertips touching the object"))
+    ax.grid(True, axis="x", alpha=0.3)
+    return fig
+
+
 class Plot(NamedTuple):
     """A plot: its file, the function that draws it (a Figure, or None when the log has nothing
     for it), its place on the page (beside the video, under it, or among the plots at the end),
@@ -732,6 +833,14 @@ PLOTS = (
          "Black: actual height (truth); green: target; thin blue: every published "
          "plan over its horizon, dots where it was published; dashed orange: the "
          "plan in force; dotted verticals: events."),
+    Plot("yaw.png", plot_yaw, "end", "Planned vs actual object yaw",
+         "Black: actual yaw (truth); green: target; red: estimate; dashed orange: the plan in "
+         "force; unwrapped; dotted verticals: events.",
+         absent="No yaw plot: the run is not about yaw (no yaw term, a target that does not "
+                "turn)."),
+    Plot("gait.png", plot_gait, "end", "Gait",
+         "A bar where a fingertip touches the object (the world's contacts).",
+         absent="No gait diagram: run.csv has no tip contact columns."),
     Plot("xy.png", plot_xy, "end", "Object path in the horizontal plane"),
     Plot("planner_time.png", plot_planner_time, "beside video",
          "Planner time per iteration phase (Fig. 4)",

@@ -23,6 +23,7 @@ double ErrorOf(FigureError e, const RunSample& s) {
     case FigureError::kPlanar: return PlanarError(s);
     case FigureError::kTarget: return TargetError(s);
     case FigureError::kTilt: return Tilt(s);
+    case FigureError::kYaw: return YawError(s);
   }
   return NAN;
 }
@@ -50,7 +51,8 @@ double Measure(const FigureSpec& f, const std::vector<RunSample>& s, const std::
       double rms, max;
       WindowStats(s, f.from, f.until, [&](const RunSample& x) { return ErrorOf(f.error, x); }, &rms, &max);
       const double v = f.measure == FigureMeasure::kRms ? rms : max;
-      return f.error == FigureError::kTilt ? v * 180 / std::numbers::pi : v * 1e3;
+      const bool angle = f.error == FigureError::kTilt || f.error == FigureError::kYaw;
+      return angle ? v * 180 / std::numbers::pi : v * 1e3;
     }
     case FigureMeasure::kSettle: return SettleTime(s, f.from, f.tolerance, f.hold);
     case FigureMeasure::kRecovery: {
@@ -111,6 +113,32 @@ void EstimationFigures(const ClosedLoop& loop, double t0, double t1, nlohmann::j
 
 }  // namespace
 
+nlohmann::json ArmServoJson(const std::vector<ArmServoReport>& reports) {
+  nlohmann::json arms = nlohmann::json::array();
+  for (const ArmServoReport& r : reports) {
+    const CommandLimitCounts& c = r.limits;
+    arms.push_back({{"damped_ticks", r.damped_ticks},
+                    {"damping_onsets", r.damping_onsets},
+                    {"limits",
+                     {{"range", c.range},
+                      {"slew", c.slew},
+                      {"velocity_target", c.velocity_target},
+                      {"velocity_cut", c.velocity_cut},
+                      {"velocity_cut_onsets", c.velocity_cut_onsets},
+                      {"saturated", c.saturated}}}});
+  }
+  return arms;
+}
+
+uint64_t LimitTicks(const std::vector<ArmServoReport>& reports) {
+  uint64_t ticks = 0;
+  for (const ArmServoReport& r : reports) {
+    const CommandLimitCounts& c = r.limits;
+    ticks += c.range + c.slew + c.velocity_target + c.velocity_cut + c.saturated;
+  }
+  return ticks;
+}
+
 ScenarioResult SummarizeExperiment(const ExperimentSpec& spec, const ClosedLoop& loop) {
   const std::vector<RunSample>& samples = loop.samples();
   nlohmann::json json = {{"experiment", spec.name}};
@@ -136,6 +164,10 @@ ScenarioResult SummarizeExperiment(const ExperimentSpec& spec, const ClosedLoop&
     json["updates_per_second"] = NumberOrNull(rt.updates_per_second);
     json["mean_lag_ms"] = NumberOrNull(rt.mean_lag_ms);
     json["max_lag_ms"] = NumberOrNull(rt.max_lag_ms);
+  }
+  if (const std::vector<ArmServoReport> servos = loop.plant()->servo_reports(); !servos.empty()) {
+    json["driver_limit_ticks"] = LimitTicks(servos);
+    json["arms"] = ArmServoJson(servos);
   }
   json["checks"] = checks;
   json["passed"] = passed;

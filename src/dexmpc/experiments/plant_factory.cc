@@ -22,7 +22,10 @@ Task LoadCalibratedTask(const std::string& path, const PlantOptions& o) {
   const std::string file = CalibrationFile(task, o);
   if (file.empty()) return task;
   const Calibration c = ReadCalibration(file);
-  if (c.kinematic) ApplyToModel(*c.kinematic, task.model.get(), task.platform, c.kinematic_path);
+  if (c.kinematic) {
+    CheckCalibrationModel(*c.kinematic, task.platform, c.kinematic_path);
+    ApplyToModel(*c.kinematic, task.model.get(), task.platform, c.kinematic_path);
+  }
   if (c.dynamics) {
     // the arms must be the model's; the PD position control does not use the identified dynamics
     for (const ModelArm& arm : task.platform.RequireArms("a dynamics calibration")) {
@@ -38,6 +41,8 @@ RobotPlantSettings MakeRobotPlantSettings(const Task& task, const PlantOptions& 
   settings.servo.feedforward = o.feedforward;
   settings.servo.contact_feedforward = o.contact_feedforward;
   settings.servo.plan_blend = o.plan_blend;
+  settings.servo.limits = o.limits;
+  settings.servo.target_lead = o.plan_lead;
   settings.estimate = o.state == StateSource::kEstimate;
   settings.mocap.seed = o.seed;
   settings.mocap.latency = o.mocap_latency;

@@ -104,6 +104,14 @@ std::vector<RunOption> MakeTable() {
       Flag("radius_identification",
            "plan with the object radius the estimator identifies in the fingers (off: the model's radius)",
            kPlantOptions, [](auto& o) -> auto& { return o.plant.identify_radius; }),
+      Number("torque_limit", "the drivers' torque saturation at each Phantom joint (the processes: the config's [limits])",
+             "N m", kPlantOptions, 0.001, 10, [](auto& o) -> auto& { return o.plant.limits.torque_limit; }),
+      Number("velocity_limit", "the drivers' velocity cut and the targets' speed limit at each joint", "rad/s",
+             kPlantOptions, 0.01, 100, [](auto& o) -> auto& { return o.plant.limits.velocity_limit; }),
+      Number("target_slew_rate", "the drivers' slew limit: the most a joint's target moves per second", "rad/s",
+             kPlantOptions, 0.01, 1000, [](auto& o) -> auto& { return o.plant.limits.slew_rate; }),
+      Number("joint_range_margin", "the drivers keep the joints' targets this far inside the Phantom's ranges",
+             "rad", kPlantOptions, 0, 0.5, [](auto& o) -> auto& { return o.plant.limits.range_margin; }),
       Text("latency_log", "record encoders and mocap in this file for `dexmpc calibrate latency`", kPlantOptions,
            [](auto& o) -> auto& { return o.plant.latency_log; }),
 
@@ -136,6 +144,8 @@ std::vector<RunOption> MakeTable() {
       Number("plan_blend",
              "blend plan switches at the PD controllers over this fraction of the time between plans (0: none)", "",
              kControllerOptions, 0, 4, [](auto& o) -> auto& { return o.plant.plan_blend; }),
+      Number("plan_lead", "the PD controllers take the plan's targets this far ahead of their time (a diagnostic)",
+             "s", kControllerOptions, 0, 0.1, [](auto& o) -> auto& { return o.plant.plan_lead; }),
       Choice<SphereCylinderCollider>("sphere_cylinder",
                                      "sphere-cylinder collision of the planner and the world: analytic (exact) or "
                                      "mujoco (MuJoCo 2.2.2's MPR)",

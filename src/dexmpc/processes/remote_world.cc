@@ -12,12 +12,12 @@ RemoteWorld::RemoteWorld(const RemoteWorldSettings& s, net::DatagramSink* sink)
       access_(&mirror_),
       settings_(s),
       sink_(sink),
-      filter_(s.max_age),
-      sender_(s.sender_id, s.session) {}
+      filter_(s.sender_id, s.rules),
+      sender_(s.sender_id, s.session, s.rules.key) {}
 
-void RemoteWorld::Receive(std::span<const uint8_t> datagram, double now) {
+void RemoteWorld::Receive(std::span<const uint8_t> datagram, int source, double now) {
   now_ = now;
-  if (!filter_.Accept(datagram, now, &header_, &payload_)) return;
+  if (!filter_.Accept(datagram, source, now, &header_, &payload_)) return;
   const auto* world = std::get_if<net::WorldState>(&payload_);
   const mjModel* m = mirror_.model();
   if (!world || world->state.nq != m->nq || world->state.nv != m->nv || world->state.nmocap != m->nmocap) return;
@@ -47,9 +47,10 @@ void RemoteWorld::Start(double now) {
   Send(net::WorldCommandCode::kStart, 0, {});
 }
 
-void RemoteWorld::SetTarget(const double pos[3]) {
-  access_.SetTarget(pos);  // the mirror shows it at once
-  Send(net::WorldCommandCode::kSetTarget, 0, std::span(pos, 3));
+void RemoteWorld::SetTarget(const double pos[3], const double quat[4]) {
+  access_.SetTarget(pos, quat);  // the mirror shows it at once
+  const double pose[7] = {pos[0], pos[1], pos[2], quat[0], quat[1], quat[2], quat[3]};
+  Send(net::WorldCommandCode::kSetTarget, 0, pose);
 }
 
 void RemoteWorld::MoveBase(int arm, const double pos[3], const double quat[4]) {

@@ -1,5 +1,6 @@
 #include "dexmpc/processes/world_process.h"
 
+#include <cmath>
 #include <cstdio>
 #include <vector>
 
@@ -15,24 +16,29 @@
 #include "dexmpc/core/time_slack.h"
 
 namespace dexmpc {
-namespace {
 
-void Apply(const net::WorldCommand& c, SimulatedWorldAccess* access, const mjModel* m) {
-  switch (c.code) {
-    case net::WorldCommandCode::kSetTarget: access->SetTarget(c.values.data()); break;
-    case net::WorldCommandCode::kMoveBase: access->MoveBase(c.index, c.values.data(), c.values.data() + 3); break;
-    case net::WorldCommandCode::kApplyForce:
-      if (c.index >= 0 && c.index < m->nbody) access->ApplyForce(c.index, c.values.data());
-      break;
-    case net::WorldCommandCode::kStart: break;
+bool ApplyWorldCommand(const net::WorldCommand& c, SimulationAccess* access, const mjModel* m, int num_arms) {
+  for (const double v : c.values) {
+    if (!std::isfinite(v)) return false;
   }
+  switch (c.code) {
+    case net::WorldCommandCode::kSetTarget: access->SetTarget(c.values.data(), c.values.data() + 3); return true;
+    case net::WorldCommandCode::kMoveBase:
+      if (c.index < 0 || c.index >= num_arms) return false;
+      access->MoveBase(c.index, c.values.data(), c.values.data() + 3);
+      return true;
+    case net::WorldCommandCode::kApplyForce:
+      if (c.index < 0 || c.index >= m->nbody) return false;
+      access->ApplyForce(c.index, c.values.data());
+      return true;
+    case net::WorldCommandCode::kStart: return true;
+  }
+  return false;
 }
-
-}  // namespace
 
 int RunWorldProcess(const WorldProcessSettings& s, StopSignal* stop) {
   const ProcessConfig& c = s.config;
-  const PeerMap peers = c.peer_map();
+  const net::PeerMap peers = c.peer_map();
   SimulatedWorld world(s.world_path, s.variation, s.sphere_cylinder);
   CheckArms(c, world.num_arms());
   SimulatedPhantom phantom(&world, s.phantom);
@@ -49,19 +55,19 @@ int RunWorldProcess(const WorldProcessSettings& s, StopSignal* stop) {
   ns.mocap_peer = peers.mocap();
   ns.sender_id = static_cast<uint16_t>(peers.world());
   ns.session = session;
-  ns.max_age = c.max_age;
+  ns.rules = c.receive_rules();
   WorldNode node(&world, &phantom, &mocap, ns);
   SimulatedWorldAccess access(&world);
   // the world's links stand for the wires to the arms and the cameras: no faults
   UdpLink link(c.world, c.peers());
-  net::ReceiveFilter script_filter(c.max_age);
-  net::MessageSender truth_sender(ns.sender_id, session);
+  net::ReceiveFilter script_filter(ns.sender_id, ns.rules);
+  net::MessageSender truth_sender(ns.sender_id, session, ns.rules.key);
   net::WorldState truth;
   net::Header header;
   net::Payload payload;
   std::vector<uint8_t> buffer(net::kMaxDatagramSize);
   LoopStats loop;
-  uint64_t events = 0;
+  uint64_t events = 0, refused_commands = 0;
   // nothing diverges: the world's fastest joint and whether its state stayed finite
   double max_speed = 0;
   bool finite = true;
@@ -78,21 +84,25 @@ int RunWorldProcess(const WorldProcessSettings& s, StopSignal* stop) {
     // the world's time on the wall clock: the next period starts when it is due
     SleepUntil(start + world.time());
     loop.Tick(MonotonicNow());
-    for (size_t n; (n = link.Receive(MonotonicNow(), buffer)) > 0;) {
+    int source = net::kUnknownSource;
+    for (size_t n; (n = link.Receive(MonotonicNow(), buffer, &source)) > 0;) {
       const std::span<const uint8_t> datagram = std::span(buffer).first(n);
       net::MessageType type;
       if (net::PeekType(datagram, &type) && type == net::MessageType::kWorldCommand) {
-        if (!script_filter.Accept(datagram, world.time(), &header, &payload)) continue;
+        if (!script_filter.Accept(datagram, source, world.time(), &header, &payload)) continue;
         const auto& command = std::get<net::WorldCommand>(payload);
         if (node.standing_still()) {  // the script's first event, or its start
           std::printf("world: the experiment starts at %.3f s\n", world.time());
           std::fflush(stdout);
         }
         node.StandStill(false);
-        Apply(command, &access, m);
-        ++events;
+        if (ApplyWorldCommand(command, &access, m, world.num_arms())) {
+          ++events;
+        } else {
+          ++refused_commands;
+        }
       } else {
-        node.Receive(datagram, world.time());
+        node.Receive(datagram, source, world.time());
       }
     }
     for (int i = 0; i < steps; ++i) node.Advance(&link);
@@ -116,6 +126,7 @@ int RunWorldProcess(const WorldProcessSettings& s, StopSignal* stop) {
                                 {"steps", node.status().steps},
                                 {"commands", node.status().commands},
                                 {"events", events},
+                                {"refused_commands", refused_commands},
                                 {"frames", node.status().frames},
                                 {"max_joint_speed", max_speed},
                                 {"state_finite", finite},
