@@ -48,7 +48,9 @@ TEST(DynamicsCalibration, FindsTheWorldsArmDynamicsOnSeveralSeeds) {
                     f.value[k], f.std[k], 100 * (f.value[k] - truth[k]) / std::abs(truth[k]), identifiable ? "" : "  (not identifiable)");
         // within 12 %: on seeds 1-3 these come out 2-10 % off, the Coulomb friction 3-9 % low
         // (docs/calibration.md; the 5 % asked for is not reached)
-        if (identifiable) EXPECT_NEAR(f.value[k], truth[k], 0.12 * std::abs(truth[k])) << f.base.Definition(k);
+        if (identifiable) {
+          EXPECT_NEAR(f.value[k], truth[k], 0.12 * std::abs(truth[k])) << f.base.Definition(k);
+        }
       }
     }
   }

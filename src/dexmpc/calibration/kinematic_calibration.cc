@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <numbers>
+#include <random>
 #include <sstream>
 
 #include "dexmpc/config/toml_reader.h"
@@ -12,6 +13,8 @@
 #include "dexmpc/core/error.h"
 #include "dexmpc/core/model.h"
 #include "dexmpc/robot/arm_chain.h"
+#include "dexmpc/robot/arm_dynamics.h"
+#include "dexmpc/robot/arm_gravity.h"
 
 namespace dexmpc {
 namespace {
@@ -368,9 +371,11 @@ DynamicsCalibration ReadDynamics(const std::string& path, TomlTable& top) {
     if (a.definitions.size() != a.parameters.size()) {
       throw InputError(path, r.Key("definitions"), "must have one entry per parameter (" + std::to_string(a.parameters.size()) + ")");
     }
-    ReadList(r, "variance_explained", 1, 3, &a.variance_explained);
-    ReadList(r, "validation_rms_mNm", 1e-3, 3, &a.validation_rms);
-    ReadList(r, "fit_rms_mNm", 1e-3, 3, &a.fit_rms);
+    // a fraction of the variance (1: all of it; below 0 a fit worse than none), errors up to the
+    // motors' peak torques
+    ReadList(r, "variance_explained", 1, 3, &a.variance_explained, -1e3, 1, "");
+    ReadList(r, "validation_rms_mNm", 1e-3, 3, &a.validation_rms, 0, 1e4, "mN m");
+    ReadList(r, "fit_rms_mNm", 1e-3, 3, &a.fit_rms, 0, 1e4, "mN m");
     a.fit_samples = Count(r, "fit_samples");
     a.validation_samples = Count(r, "validation_samples");
     r.RejectUnreadKeys();
@@ -387,6 +392,46 @@ DynamicsCalibration ReadDynamicsCalibration(const std::string& path) {
   std::string kind;
   if (!top.ReadString("kind", &kind) || kind != "dynamics") throw InputError(path, "kind", "must be \"dynamics\"");
   return ReadDynamics(path, top);
+}
+
+std::vector<double> ApplyIdentifiedGravity(const DynamicsCalibration& c, mjModel* m, const Platform& platform,
+                                           const std::string& path) {
+  // Poses drawn over the joints' ranges: enough that the four moments are well determined and the
+  // fit does not follow one region of the workspace.
+  constexpr int kPoses = 200;
+  const DataPtr data = MakeData(m);
+  mjData* d = data.get();
+  std::vector<double> jacobian(3 * m->nv);
+  std::vector<double> unexplained;
+  for (const ModelArm& arm : platform.RequireArms("a dynamics calibration")) {
+    const ArmDynamicsCalibration* identified = c.arm(arm.name);
+    if (!identified) throw InputError(path, "arm", "has no arm \"" + arm.name + "\" of the model");
+    // gravity alone: the regressor at rest (friction and inertia make no torque there)
+    const ArmDynamicsParameters difference = identified->Parameters() - ArmDynamicsParametersOf(m, arm);
+    Eigen::Matrix<double, 3 * kPoses, kArmGravityMoments> a;
+    Eigen::Matrix<double, 3 * kPoses, 1> b;
+    std::mt19937 rng(1);
+    mj_resetData(m, d);
+    for (int pose = 0; pose < kPoses; ++pose) {
+      for (int j = 0; j < kArmJoints; ++j) {
+        const int joint = arm.joint[j];
+        const bool limited = m->jnt_limited[joint] != 0;
+        std::uniform_real_distribution<double> angle(limited ? m->jnt_range[2 * joint] : -std::numbers::pi,
+                                                     limited ? m->jnt_range[2 * joint + 1] : std::numbers::pi);
+        d->qpos[arm.qpos_adr[j]] = angle(rng);
+      }
+      mj_kinematics(m, d);
+      mj_comPos(m, d);
+      b.segment<3>(3 * pose) = ComputeArmDynamicsRegressor(m, d, arm, JointArray{}, JointArray{}) * difference;
+      ArmGravityRegressor y;
+      ComputeArmGravityRegressor(m, d, arm, jacobian.data(), &y);
+      a.block<3, kArmGravityMoments>(3 * pose, 0) = y;
+    }
+    const Eigen::Matrix<double, kArmGravityMoments, 1> moments = a.colPivHouseholderQr().solve(b);
+    unexplained.push_back(std::sqrt((a * moments - b).squaredNorm() / b.size()));
+    AddArmGravityMoments(m, arm, {moments[0], moments[1], moments[2], moments[3]}, path);
+  }
+  return unexplained;
 }
 
 Calibration ReadCalibration(const std::string& path) {

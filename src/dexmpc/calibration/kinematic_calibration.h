@@ -119,41 +119,53 @@ void CheckCalibrationModel(const KinematicCalibration& calibration, const Platfo
 void WriteKinematicCalibration(const std::string& path, const KinematicCalibration& calibration);
 KinematicCalibration ReadKinematicCalibration(const std::string& path);
 
-// One arm's identified dynamics: its base parameters (calibration/dynamics_fit.h), each named by
-// the parameter of robot/arm_dynamics.h it is kept as, with what is folded into it.
+/// One arm's identified dynamics: its base parameters (calibration/dynamics_fit.h), each named by
+/// the parameter of robot/arm_dynamics.h it is kept as, with what is folded into it.
 struct ArmDynamicsCalibration {
   std::string name;
-  std::vector<std::string> parameters;   // ArmDynamicsParameterName of each
-  std::vector<std::string> definitions;  // "thigh.armature + thigh.Iyy", informative
-  std::vector<double> value, std;        // SI: kg, kg m, kg m^2, N m s/rad, N m
-  JointArray variance_explained{};       // on the held-back trajectory, per model joint
-  JointArray validation_rms{}, fit_rms{};  // N m
+  std::vector<std::string> parameters;   ///< ArmDynamicsParameterName of each
+  std::vector<std::string> definitions;  ///< "thigh.armature + thigh.Iyy", informative
+  std::vector<double> value, std;        ///< SI: kg, kg m, kg m^2, N m s/rad, N m
+  JointArray variance_explained{};       ///< on the held-back trajectory, per model joint
+  JointArray validation_rms{}, fit_rms{};  ///< N m
   int fit_samples = 0, validation_samples = 0;
 
-  // A parameter vector with these values (the others 0): the torques of the identified model
-  // (ComputeArmDynamicsRegressor times it).
+  /// A parameter vector with these values (the others 0): the torques of the identified model
+  /// (ComputeArmDynamicsRegressor times it).
   ArmDynamicsParameters Parameters() const;
 };
 
 struct DynamicsCalibration {
-  std::string model;                  // the task it was measured for (informative)
-  std::string kinematic_calibration;  // the file whose decoding the run used, relative to this one; "": none
-  double period = 0;                  // the excitation's period (s)
+  std::string model;                  ///< the task it was measured for (informative)
+  std::string kinematic_calibration;  ///< the file whose decoding the run used, relative to this one; "": none
+  double period = 0;                  ///< the excitation's period (s)
   std::vector<ArmDynamicsCalibration> arms;
 
   const ArmDynamicsCalibration* arm(const std::string& name) const;
 };
 
-// The file (TOML, docs/calibration.md), `kind = "dynamics"`: errors as the kinematic file's, and an
-// unknown parameter name, lists of different lengths or a parameter named twice.
+/// The file (TOML, docs/calibration.md), `kind = "dynamics"`: errors as the kinematic file's, and an
+/// unknown parameter name, lists of different lengths or a parameter named twice.
 void WriteDynamicsCalibration(const std::string& path, const DynamicsCalibration& calibration);
 DynamicsCalibration ReadDynamicsCalibration(const std::string& path);
 
-// What --calibration loads: a kinematic file, or a dynamics file with the kinematic file it names
-// (relative to the dynamics file; none when it names none).
+/// Writes the arms' identified gravity into a model, after the kinematic calibration if there is
+/// one: the links' gravity moments (AddArmGravityMoments) that make m's gravity torques those of
+/// the identified parameters (their crank's included), in the least-squares sense over each arm's
+/// joint ranges. The moments replace, in effect, the kinematic calibration's still-pose ones,
+/// which the joints' Coulomb friction biases; the held object's mass is read against these
+/// torques (estimation/held_object_mass.h). The model's inertia, armature and damping are left as
+/// they are. Returns, per arm of the platform, the RMS gravity torque (N m) the moments leave
+/// unexplained (the crank's, which no link moment carries exactly). Throws InputError naming
+/// `path` when an arm of the platform is not in the calibration, or a link is massless.
+std::vector<double> ApplyIdentifiedGravity(const DynamicsCalibration& calibration, mjModel* m, const Platform& platform,
+                                           const std::string& path);
+
+/// What --calibration loads: a kinematic file, or a dynamics file with the kinematic file it names
+/// (relative to the dynamics file; none when it names none).
 struct Calibration {
   std::optional<KinematicCalibration> kinematic;
-  std::string kinematic_path;  // where it was read from ("": none)
+  std::string kinematic_path;  ///< where it was read from ("": none)
   std::optional<DynamicsCalibration> dynamics;
 };
 Calibration ReadCalibration(const std::string& path);

@@ -46,22 +46,22 @@ CalibrationRun RecordCalibrationRun(const Task& task, const std::string& world_p
 
 struct ExcitationRunSettings {
   WorldVariation world;
-  SimulatedPhantomSettings phantom;  // its seed draws the hidden errors
+  SimulatedPhantomSettings phantom;  ///< its seed draws the hidden errors
   ExcitationSettings excitation;
-  // per arm, the decoding of the counts (a kinematic calibration's); empty: the nominal
+  /// per arm, the decoding of the counts (a kinematic calibration's); empty: the nominal
   std::vector<ArmCalibration> encoder_calibration;
 };
 
 struct ExcitationRun {
   ExcitationLog log;
-  // simulation side only, for tests and reports: each arm's hidden errors and the dynamics the
-  // world gave it
+  /// simulation side only, for tests and reports: each arm's hidden errors and the dynamics the
+  /// world gave it
   std::vector<HiddenErrors> hidden_errors;
   std::vector<ArmDynamics> dynamics;
 };
 
-// The dynamics calibration's excitation (calibration/dynamics_excitation.h) on the world model in
-// lockstep, the object moved far from the arms; each arm under its nominal PD gains.
+/// The dynamics calibration's excitation (calibration/dynamics_excitation.h) on the world model in
+/// lockstep, the object moved far from the arms; each arm under its nominal PD gains.
 ExcitationRun RecordExcitationRun(const Task& task, const std::string& world_path, const ExcitationRunSettings& settings);
 
 }  // namespace dexmpc

@@ -26,12 +26,9 @@ Task LoadCalibratedTask(const std::string& path, const PlantOptions& o) {
     CheckCalibrationModel(*c.kinematic, task.platform, c.kinematic_path);
     ApplyToModel(*c.kinematic, task.model.get(), task.platform, c.kinematic_path);
   }
-  if (c.dynamics) {
-    // the arms must be the model's; the PD position control does not use the identified dynamics
-    for (const ModelArm& arm : task.platform.RequireArms("a dynamics calibration")) {
-      if (!c.dynamics->arm(arm.name)) throw InputError(file, "arm", "has no arm \"" + arm.name + "\" of the model");
-    }
-  }
+  // the identified gravity, which the held object's mass is read against; PD position control
+  // uses nothing else of the identified dynamics
+  if (c.dynamics) ApplyIdentifiedGravity(*c.dynamics, task.model.get(), task.platform, file);
   return task;
 }
 

@@ -70,10 +70,10 @@ struct HiddenErrorBounds {
   ArmDynamicsErrorBounds dynamics;
 };
 
-// An arm's kinematic errors, drawn from rng.
+/// An arm's kinematic errors, drawn from rng.
 HiddenErrors RandomHiddenErrors(std::mt19937* rng, const HiddenErrorBounds& bounds);
-// An arm's dynamics errors, drawn from rng. The driver draws them after every arm's kinematic
-// errors, so that a seed's kinematic errors do not depend on the dynamics' draw.
+/// An arm's dynamics errors, drawn from rng. The driver draws them after every arm's kinematic
+/// errors, so that a seed's kinematic errors do not depend on the dynamics' draw.
 ArmDynamicsErrors RandomDynamicsErrors(std::mt19937* rng, const ArmDynamicsErrorBounds& bounds);
 
 /// The calibration the encoders really have after zeroing on the jig: decoding a count with it
@@ -141,7 +141,7 @@ class SimulatedPhantom : public Robot {
   const HiddenErrors& hidden_errors(int arm) const { return arms_.at(arm).hidden; }
   const ArmCalibration& true_calibration(int arm) const { return arms_.at(arm).true_calibration; }
   const ArmCalibration& nominal_calibration(int arm) const { return arms_.at(arm).nominal; }
-  // the motors' torque limits (N m, Phantom joints): PhantomTorqueLimit with the hidden error
+  /// the motors' torque limits (N m, Phantom joints): PhantomTorqueLimit with the hidden error
   const JointArray& torque_limit(int arm) const { return arms_.at(arm).torque_limit; }
   const ArmDriveStatus& status(int arm) const { return arms_.at(arm).status; }
   const SimulatedPhantomSettings& settings() const { return settings_; }

@@ -28,7 +28,7 @@ struct WorldArm : ModelArm {
   Eigen::Vector3d nominal_geom_pos = Eigen::Vector3d::Zero();
   Eigen::Quaterniond nominal_geom_quat = Eigen::Quaterniond::Identity();
   Eigen::Vector3d nominal_marker_pos = Eigen::Vector3d::Zero();
-  ArmDynamics nominal_dynamics;  // as loaded (world_variation.h)
+  ArmDynamics nominal_dynamics;  ///< as loaded (world_variation.h)
 };
 
 class SimulatedWorld {
