@@ -85,10 +85,8 @@ TEST(IdentifiedGravity, TheModelsGravityTorquesBecomeTheIdentifiedOnes) {
   }
   ASSERT_GT(before, 5e-3) << "the change must move the torques for the test to mean anything";
 
-  const std::vector<double> unexplained = ApplyIdentifiedGravity(c, m.get(), platform, "dynamics.toml");
-  ASSERT_EQ(unexplained.size(), platform.arms().size());
+  ApplyIdentifiedGravity(c, m.get(), platform, "dynamics.toml");
   for (const ModelArm& arm : platform.arms()) {
-    EXPECT_LT(unexplained[&arm - &platform.arms()[0]], 1e-9) << arm.name << ": link moments carry this change exactly";
     for (int pose = 0; pose < 20; ++pose) {
       const GravityPair g = Gravity(m.get(), arm, c.arm(arm.name)->Parameters(), &rng);
       for (int j = 0; j < kArmJoints; ++j) EXPECT_NEAR(g.model[j], g.identified[j], 1e-9) << arm.name << " joint " << j;
@@ -108,23 +106,21 @@ double GravityErrorRms(const mjModel* m, const ModelArm& arm, const ArmDynamicsP
   return std::sqrt(sum / (kPoses * kArmJoints));
 }
 
-TEST(IdentifiedGravity, WhatTheMomentsCannotCarryIsLeftSmallerAndReported) {
+TEST(IdentifiedGravity, TheCranksGravityIsCarriedByTheShin) {
   const ModelPtr m = LoadModel(kPlanning);
   const Platform platform(m.get(), kPlanning);
-  // the parallelogram's crank turns with the shin about the shoulder: no link of the serial chain
-  // carries its moment exactly
+  // the parallelogram's crank, which the planning model lacks, turns with the shin's angle: the
+  // shin's moments carry its torque
   ArmDynamicsParameters change = ArmDynamicsParameters::Zero();
   change[ParameterIndex("crank.moment")] = 0.003;
   const DynamicsCalibration c = Identified(m.get(), platform, change);
   std::vector<double> before;
   for (const ModelArm& arm : platform.arms()) before.push_back(GravityErrorRms(m.get(), arm, c.arm(arm.name)->Parameters()));
-  const std::vector<double> unexplained = ApplyIdentifiedGravity(c, m.get(), platform, "dynamics.toml");
+  ApplyIdentifiedGravity(c, m.get(), platform, "dynamics.toml");
   for (size_t i = 0; i < platform.arms().size(); ++i) {
     const ModelArm& arm = platform.arms()[i];
-    ASSERT_GT(before[i], 1e-3) << arm.name;
-    const double after = GravityErrorRms(m.get(), arm, c.arm(arm.name)->Parameters());
-    EXPECT_LT(after, 0.5 * before[i]) << arm.name << ": the moments take most of the crank's torque";
-    EXPECT_NEAR(unexplained[i], after, 0.3 * after + 1e-6) << arm.name << ": the returned figure is the residual";
+    EXPECT_GT(before[i], 0.01) << arm.name << ": 0.003 kg m makes about 0.017 N m RMS";
+    EXPECT_LT(GravityErrorRms(m.get(), arm, c.arm(arm.name)->Parameters()), 1e-9) << arm.name;
   }
 }
 

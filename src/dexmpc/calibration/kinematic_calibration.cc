@@ -394,15 +394,13 @@ DynamicsCalibration ReadDynamicsCalibration(const std::string& path) {
   return ReadDynamics(path, top);
 }
 
-std::vector<double> ApplyIdentifiedGravity(const DynamicsCalibration& c, mjModel* m, const Platform& platform,
-                                           const std::string& path) {
+void ApplyIdentifiedGravity(const DynamicsCalibration& c, mjModel* m, const Platform& platform, const std::string& path) {
   // Poses drawn over the joints' ranges: enough that the four moments are well determined and the
   // fit does not follow one region of the workspace.
   constexpr int kPoses = 200;
   const DataPtr data = MakeData(m);
   mjData* d = data.get();
   std::vector<double> jacobian(3 * m->nv);
-  std::vector<double> unexplained;
   for (const ModelArm& arm : platform.RequireArms("a dynamics calibration")) {
     const ArmDynamicsCalibration* identified = c.arm(arm.name);
     if (!identified) throw InputError(path, "arm", "has no arm \"" + arm.name + "\" of the model");
@@ -428,10 +426,8 @@ std::vector<double> ApplyIdentifiedGravity(const DynamicsCalibration& c, mjModel
       a.block<3, kArmGravityMoments>(3 * pose, 0) = y;
     }
     const Eigen::Matrix<double, kArmGravityMoments, 1> moments = a.colPivHouseholderQr().solve(b);
-    unexplained.push_back(std::sqrt((a * moments - b).squaredNorm() / b.size()));
     AddArmGravityMoments(m, arm, {moments[0], moments[1], moments[2], moments[3]}, path);
   }
-  return unexplained;
 }
 
 Calibration ReadCalibration(const std::string& path) {

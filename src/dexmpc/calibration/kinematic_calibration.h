@@ -151,15 +151,14 @@ DynamicsCalibration ReadDynamicsCalibration(const std::string& path);
 
 /// Writes the arms' identified gravity into a model, after the kinematic calibration if there is
 /// one: the links' gravity moments (AddArmGravityMoments) that make m's gravity torques those of
-/// the identified parameters (their crank's included), in the least-squares sense over each arm's
-/// joint ranges. The moments replace, in effect, the kinematic calibration's still-pose ones,
-/// which the joints' Coulomb friction biases; the held object's mass is read against these
-/// torques (estimation/held_object_mass.h). The model's inertia, armature and damping are left as
-/// they are. Returns, per arm of the platform, the RMS gravity torque (N m) the moments leave
-/// unexplained (the crank's, which no link moment carries exactly). Throws InputError naming
+/// the identified parameters, the crank's included (it turns with the shin's angle, as a moment
+/// of the shin does), fitted over poses drawn across each arm's joint ranges. The moments replace,
+/// in effect, the kinematic calibration's still-pose ones, which the joints' Coulomb friction
+/// biases; the held object's mass is read against these torques (estimation/held_object_mass.h).
+/// The model's inertia, armature and damping are left as they are. Throws InputError naming
 /// `path` when an arm of the platform is not in the calibration, or a link is massless.
-std::vector<double> ApplyIdentifiedGravity(const DynamicsCalibration& calibration, mjModel* m, const Platform& platform,
-                                           const std::string& path);
+void ApplyIdentifiedGravity(const DynamicsCalibration& calibration, mjModel* m, const Platform& platform,
+                            const std::string& path);
 
 /// What --calibration loads: a kinematic file, or a dynamics file with the kinematic file it names
 /// (relative to the dynamics file; none when it names none).
