@@ -270,6 +270,10 @@ TEST_F(CalibrationFile, BadDynamicsFilesNameTheKeyAndTheProblem) {
   EXPECT_NE(e.find("arm[0].value: must be a list of 4 numbers"), std::string::npos) << e;
   e = InputErrorOf([&] { ReadDynamicsCalibration(edited("std = [", "std = [-1, ")); });
   EXPECT_NE(e.find("arm[0].std"), std::string::npos) << e;
+  e = InputErrorOf([&] { ReadDynamicsCalibration(edited("variance_explained = [0.99", "variance_explained = [1.99")); });
+  EXPECT_NE(e.find("arm[0].variance_explained: 1.9962 (entry 0) is outside the physical bounds"), std::string::npos) << e;
+  e = InputErrorOf([&] { ReadDynamicsCalibration(edited("validation_rms_mNm = [1.", "validation_rms_mNm = [-1.")); });
+  EXPECT_NE(e.find("arm[0].validation_rms_mNm: -1.31 mN m (entry 0) is outside the physical bounds"), std::string::npos) << e;
   e = InputErrorOf([&] { ReadDynamicsCalibration(edited("fit_samples = 120000", "fit_samples = 120000\ncolour = 3")); });
   EXPECT_NE(e.find("arm[0].colour: unknown key"), std::string::npos) << e;
   e = InputErrorOf([&] { ReadDynamicsCalibration(edited("kind = \"dynamics\"", "kind = \"dynamic\"")); });
