@@ -9,7 +9,7 @@
 /// contact point, taken as the point of the fingertip's sphere that faces the object's axis (a
 /// side contact). Where the contact is matters: the friction that carries the object acts at the
 /// sphere's surface, so taken at the centre it adds 15% to the mass, and a point 15 degrees up or
-/// down the sphere moves the estimate by 15%. Measured on the world (docs/sweep.md) the side
+/// down the sphere moves the estimate by 15%. Measured on the world (docs/estimation.md) the side
 /// point reads 5-10% high; the planning model's own collision at the estimated poses, tried as
 /// the contact point, read 40-50% high (the lip's contacts below it take the deepest). The estimate is the
 /// low-passed upward force over g; the low-pass averages the object's accelerations out.
